@@ -1,0 +1,25 @@
+// The `reproduce` and `bounds` commands' formatting (kept out of main for testability).
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include "fxsmc/control/bounds.hpp"
+#include "fxsmc/io/config.hpp"
+
+namespace fxsmc::cli {
+
+struct ReproduceOptions {
+  std::string out;
+  double t_final{10.0};
+  std::vector<double> extra_tf{1.0, 2.0, 5.0};
+  std::string config_dir;
+  std::vector<std::string> sets;
+};
+
+int cmd_reproduce(const ReproduceOptions& o);
+std::string format_bounds(const RunConfig& cfg, const Bounds& b);
+/// configs/paper relative to the working directory, else the source tree's.
+std::string find_paper_configs(const std::string& hint);
+
+}  // namespace fxsmc::cli

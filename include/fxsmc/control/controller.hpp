@@ -1,0 +1,149 @@
+/// @file
+/// The observer-based sliding-mode controller: sliding surfaces (eq. 12 / 25), control law
+/// (eq. 13 / 26, or the direct-switching law of OFSMC, Remark 5), state observer (eq. 14 / 27) and
+/// disturbance observer (eq. 15 / 28), as one design with options (MethodTraits).
+///
+/// The controller's inputs are the measured x1, the reference, its own state vector and a
+/// DerivativeEstimate; it holds only the designer's Model (f, g, delta1, delta2, eta). There is
+/// no parameter through which the true x2 or d could reach it (tests/test_controller.cpp checks
+/// this at compile time).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "fxsmc/control/derivatives.hpp"
+#include "fxsmc/control/params.hpp"
+#include "fxsmc/control/surfaces.hpp"
+#include "fxsmc/core/math.hpp"
+#include "fxsmc/observer/disturbance_observer.hpp"
+#include "fxsmc/observer/state_observer.hpp"
+#include "fxsmc/plant/reference.hpp"
+
+namespace fxsmc {
+
+/// Named indices of the controller/observer state. Every integral of the laws is a state.
+inline constexpr int kXh1 = 0;    ///< x̂1, eq. (14)
+inline constexpr int kXh11 = 1;   ///< x̂11, eq. (14)
+inline constexpr int kXh2 = 2;    ///< x̂2, eq. (14)
+inline constexpr int kU1 = 3;     ///< u1, eq. (13) (held at 0 by direct switching)
+inline constexpr int kH = 4;      ///< h, h' = d̂, eq. (15)
+inline constexpr int kPInt = 5;   ///< ∫ p dt, eq. (15)
+inline constexpr int kXiInt = 6;  ///< ∫ (A4(Z) + B4(Z)) dt, eq. (15)
+inline constexpr int kNCtrl = 7;
+using CtrlState = Eigen::Matrix<double, kNCtrl, 1>;
+
+/// Measurement handed to the controller: time and the measured x1 only.
+struct Measurement {
+  double t{0.0};
+  double x1{0.0};
+};
+
+/// Everything the controller computes at one evaluation (Drake-style computed outputs).
+struct ControlSignals {
+  double u{0.0};
+  double dhat{0.0};
+  double e1{0.0}, e1_dot{0.0}, e1_ddot{0.0};
+  double s1{0.0}, s2{0.0}, sigma{0.0}, xi{0.0}, Z{0.0}, q{0.0}, q_dot{0.0};
+  double x1_dot_est{0.0};
+  CtrlState rate{CtrlState::Zero()};  ///< time derivative of the controller state
+};
+
+struct ControllerConfig {
+  Method method{Method::kFfsmc};
+  Gains gains{};
+  DerivativeSource derivatives{DerivativeSource::kBackwardDifference};
+};
+
+template <class Model>
+class ObserverController {
+ public:
+  ObserverController(const ControllerConfig& cfg, const Model& model)
+      : cfg_(cfg), tr_(traits_of(cfg.method)), surf_(cfg.gains, tr_.fixed_time), model_(model) {}
+
+  [[nodiscard]] const ControllerConfig& config() const noexcept { return cfg_; }
+  [[nodiscard]] const Model& model() const noexcept { return model_; }
+
+  /// Evaluates the laws. `est` is ignored by the observer derivative source.
+  [[nodiscard]] ControlSignals evaluate(const Measurement& y, const RefSample& ref,
+                                        const CtrlState& c, const DerivativeEstimate& est) const noexcept {
+    const Gains& g = cfg_.gains;
+    const bool ft = tr_.fixed_time;
+    const double t = y.t, x1 = y.x1;
+    const double xh1 = c[kXh1], xh11 = c[kXh11], xh2 = c[kXh2];
+    const double f_hat = model_.f(t, x1, xh2);  // f(t, x̂), x̂ = [x1, x̂2] (Assumption 2)
+    const double gg = model_.g(t, x1);
+    const double d1 = model_.delta1(t, x1, xh2);
+    const double d2 = model_.delta2(t, x1, xh2);
+    const bool obs = cfg_.derivatives == DerivativeSource::kObserver;
+
+    ControlSignals o;
+    // NOTE(interp-7): x1' is replaced by x̂2 (observer) or by the source's estimate.
+    o.x1_dot_est = obs ? xh2 : est.x1_dot;
+    o.e1 = x1 - ref.x1d;                    // eq. (10)
+    o.e1_dot = o.x1_dot_est - ref.x2d;      // e1' = x1' - x2d
+    o.s1 = o.e1_dot + surf_.AB(0, o.e1);    // eq. (12): s1 = e1' + A1(e1) + B1(e1)
+    const double dab1 = surf_.dA(0, o.e1, o.e1_dot) + surf_.dB(0, o.e1, o.e1_dot);  // Ȧ1 + Ḃ1
+    const double ab2 = surf_.AB(1, o.s1);   // A2(s1) + B2(s1)
+
+    // State observer, first line of eq. (14), and sigma of eq. (12).
+    const double xt1 = xh1 - x1;                              // x̃1 = x̂1 - x1, eq. (10)
+    const double ab3 = surf_.AB(2, xt1);
+    const double xh1_dot = -ab3 + xh11;                       // eq. (14)
+    o.sigma = (xh1_dot - o.x1_dot_est) + ab3;                 // eq. (12): σ = x̃1' + A3 + B3
+
+    // Disturbance observer, eq. (15).
+    o.q = o.e1_dot - c[kPInt];                                // q = e1' - ∫p dt
+    o.Z = c[kH] - o.q;                                        // Z = h - q
+    o.xi = o.Z + c[kXiInt];                                   // ξ = Z + ∫(A4 + B4) dt
+    const double ab4 = surf_.AB(3, o.Z);
+    const double h1 = do_h1(g, ft, o.xi);
+    // NOTE(interp-7): with the observer source q' = (x̂2' - x2d') - p = -c1 x̂2: the u terms cancel
+    // identically, so the DO receives no information about d.
+    o.q_dot = obs ? -g.c[0] * xh2 : est.q_dot;
+    o.dhat = do_dhat(h1, ab4, o.q_dot);
+
+    // Control law.
+    double u_sw = 0.0;
+    if (tr_.integrated_switching) {
+      u_sw = c[kU1];  // eq. (13): u1 enters u, its derivative carries the sign()
+    } else {
+      // NOTE(interp-11) OFSMC: conventional fixed-time reaching law on s1, switching applied
+      // directly: -(delta1 + iota1 |s1|^beta1 + iota2 |s1|^beta2) sign(s1).
+      u_sw = -(d1 + g.iota[0] * abs_pow(o.s1, g.beta1) + g.iota[1] * abs_pow(o.s1, g.beta2)) *
+             sign(o.s1);
+    }
+    // eq. (13): u = g^-1 (-f(t,x̂) + x2d' - Ȧ1 - Ḃ1 - A2(s1) - B2(s1) - d̂ + u1)
+    o.u = (-f_hat + ref.x2d_dot - dab1 - ab2 - o.dhat + u_sw) / gg;
+    const double gu = gg * o.u;
+
+    const double xh2_dot = so_xh2_dot(g, xh2, f_hat, gu);     // eq. (14)
+    // e1'' for s2: observer -> x̂2' - x2d'; held/oracle -> estimate (+ oracle's u term).
+    o.e1_ddot = obs ? xh2_dot - ref.x2d_dot
+                    : est.x1_ddot + est.x1_ddot_per_u * o.u - ref.x2d_dot;
+    o.s2 = (o.e1_ddot + dab1) + ab2;                          // eq. (12): s2 = s1' + A2 + B2
+
+    const double Q = so_gain_Q(g, ft, o.sigma, xh2, o.dhat, d1, model_.eta());
+    o.rate[kXh1] = xh1_dot;                                   // eq. (14)
+    o.rate[kXh11] = Q * sign(o.sigma) + f_hat + gu;           // eq. (14)
+    o.rate[kXh2] = xh2_dot;                                   // eq. (14)
+    if (tr_.integrated_switching) {
+      double k = d2 + g.iota[0] * abs_pow(o.s2, g.beta1);    // eq. (26)
+      if (ft) k += g.iota[1] * abs_pow(o.s2, g.beta2);        // eq. (13)
+      o.rate[kU1] = -k * sign(o.s2);                          // u1' = (-δ2 - ι1|s2|^β1 - ι2|s2|^β2) sign(s2)
+    } else {
+      o.rate[kU1] = 0.0;
+    }
+    o.rate[kH] = o.dhat;                                      // h' = d̂, eq. (15)
+    o.rate[kPInt] = f_hat + gu - ref.x2d_dot;                 // p = f(t,x̂) + g u - x2d'
+    o.rate[kXiInt] = ab4;                                     // (A4 + B4)(Z)
+    return o;
+  }
+
+ private:
+  ControllerConfig cfg_;
+  MethodTraits tr_;
+  Surfaces surf_;
+  Model model_;
+};
+
+}  // namespace fxsmc

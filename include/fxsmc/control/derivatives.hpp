@@ -1,0 +1,63 @@
+/// @file
+/// Derivative sources: how the quantities the laws need but nobody measures (e1' in s1 and in
+/// dA1/dt, e1'' in s2, x1' inside sigma, q' inside d-hat; see docs/interpretation.md#7) are
+/// obtained. The controller never reads the true x2, x2' or d; the oracle source (a diagnostic,
+/// labelled in every output) is the only place where truth is handed to it, and it is built by
+/// the simulator, not by the controller.
+#pragma once
+
+#include <string_view>
+
+namespace fxsmc {
+
+enum class DerivativeSource {
+  kBackwardDifference,  ///< differences of the sampled x1, once per step, held over RK4 stages
+  kObserver,            ///< unknowns replaced by the observers' estimates only
+  kOracle,              ///< DIAGNOSTIC: true x2, x2' (reads the plant; not a realisable controller)
+};
+
+[[nodiscard]] std::string_view to_string(DerivativeSource s) noexcept;
+[[nodiscard]] bool parse_derivative_source(std::string_view s, DerivativeSource& out) noexcept;
+
+/// Estimates handed to the controller for one evaluation (ignored by the observer source, which
+/// forms its own from the observer states).
+struct DerivativeEstimate {
+  double x1_dot{0.0};         ///< estimate of x1' (rad/s)
+  double x1_ddot{0.0};        ///< estimate of x1'' without the u term (rad/s^2)
+  double x1_ddot_per_u{0.0};  ///< coefficient of u in x1'' (oracle only; 0 for held estimates)
+  double q_dot{0.0};          ///< estimate of q' (eq. 15)
+};
+
+/// Backward differences of the sampled x1 and of the DO's q = e1' - int p dt, updated once per
+/// step at t_k and held over the RK4 stages (a zero-order hold, as a Simulink Derivative block
+/// followed by a hold would give). Start-up rule (NOTE(interp-7)): a difference whose stencil
+/// lacks samples is 0 (x1' from k >= 1; x1'' and q' from k >= 2).
+class BackwardDifference {
+ public:
+  explicit BackwardDifference(double h) : inv_h_(1.0 / h) {}
+
+  /// Push the samples taken at t_k: measured x1, the x2d(t_k) of the reference and the DO
+  /// state P = int p dt. Returns the held estimate for the step [t_k, t_k+1].
+  DerivativeEstimate push(double x1, double x2d, double p_int) noexcept {
+    y2_ = y1_;
+    y1_ = y0_;
+    y0_ = x1;
+    const double q_prev = q0_;
+    ++count_;
+    DerivativeEstimate e{};
+    if (count_ >= 2) e.x1_dot = (y0_ - y1_) * inv_h_;                              // x1'(t_k)
+    if (count_ >= 3) e.x1_ddot = (y0_ - 2.0 * y1_ + y2_) * inv_h_ * inv_h_;         // x1''
+    q0_ = (e.x1_dot - x2d) - p_int;                                                // q = e1' - ∫p
+    if (count_ >= 3) e.q_dot = (q0_ - q_prev) * inv_h_;                            // q'(t_k)
+    return e;
+  }
+  [[nodiscard]] long samples() const noexcept { return count_; }
+
+ private:
+  double inv_h_;
+  double y0_{0.0}, y1_{0.0}, y2_{0.0};
+  double q0_{0.0};
+  long count_{0};
+};
+
+}  // namespace fxsmc

@@ -1,0 +1,42 @@
+/// @file
+/// Scalar helpers of the paper's Section 2: sign (eq. 1), sig^b (Definition 1) and the real odd
+/// power rho^(p/q) used by every A_j, B_j term (eq. 12).
+#pragma once
+
+#include <cmath>
+
+namespace fxsmc {
+
+/// eq. (1): sign(0) = 0 exactly (not copysign).
+[[nodiscard]] constexpr double sign(double a) noexcept {
+  return a > 0.0 ? 1.0 : (a < 0.0 ? -1.0 : 0.0);
+}
+
+/// Definition 1: sig^b(a) = |a|^b sign(a). Finite for every finite a and b > 0.
+[[nodiscard]] inline double sig(double a, double b) noexcept {
+  return a == 0.0 ? 0.0 : sign(a) * std::pow(std::abs(a), b);
+}
+
+/// |a|^b with |0|^b = 0 for b > 0 (the |s|^beta factors of eq. 13-15).
+[[nodiscard]] inline double abs_pow(double a, double b) noexcept {
+  return a == 0.0 ? 0.0 : std::pow(std::abs(a), b);
+}
+
+/// A ratio of two odd positive integers (p/q or m/n of eq. 12). With both odd, rho^(p/q) is the
+/// real odd root sign(rho)|rho|^(p/q) (std::pow of a negative base would give NaN).
+struct OddRatio {
+  int num{1};  ///< p_j or m_j
+  int den{1};  ///< q_j or n_j
+  [[nodiscard]] constexpr double value() const noexcept {
+    return static_cast<double>(num) / static_cast<double>(den);
+  }
+};
+
+/// rho^(p/q) for odd p, q: the real root, equal to sig^(p/q)(rho) (Remark 5).
+[[nodiscard]] inline double odd_pow(double rho, const OddRatio& r) noexcept {
+  return sig(rho, r.value());
+}
+
+[[nodiscard]] constexpr bool is_odd(int v) noexcept { return v % 2 != 0; }
+
+}  // namespace fxsmc

@@ -1,0 +1,32 @@
+/// @file
+/// Output files: timeseries.csv, metrics.json (and table2.json for reproduce). Every file is
+/// written to a temporary name in the same folder and renamed when complete.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "fxsmc/io/config.hpp"
+#include "fxsmc/sim/run.hpp"
+
+namespace fxsmc {
+
+/// Writes `content` to `path` atomically (temporary file + rename). Throws std::runtime_error.
+void atomic_write(const std::string& path, const std::string& content);
+
+/// The CSV columns, in order.
+[[nodiscard]] const std::vector<std::string>& timeseries_columns();
+
+[[nodiscard]] std::string timeseries_csv(const std::vector<Signals>& log, int decimation, bool oracle);
+
+[[nodiscard]] nlohmann::json metrics_json(const Metrics& m);
+[[nodiscard]] nlohmann::json bounds_json(const Bounds& b);
+
+/// metrics.json: the Table 2 keys at top level, convergence, bounds, chattering, status, run settings.
+[[nodiscard]] nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out);
+
+/// Writes DIR/timeseries.csv and DIR/metrics.json (creating DIR).
+void write_run(const std::string& dir, const RunConfig& cfg, const RunOutput& out);
+
+}  // namespace fxsmc

@@ -1,0 +1,48 @@
+/// @file
+/// Performance indexes of Section 5: IAE (eq. 29) and ISV (eq. 30), convergence times (the
+/// section-5 bullets) and chattering indexes of u and d̂ (docs/interpretation.md#10).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "fxsmc/sim/closed_loop.hpp"
+
+namespace fxsmc {
+
+struct MetricsSettings {
+  double convergence_tol{0.01};  ///< |error| <= tol from then on counts as converged
+  double hf_cutoff_hz{50.0};     ///< chattering: share of power above this frequency
+  double steady_from{1.0};       ///< s; chattering indexes use t >= steady_from (if < t_final)
+};
+
+struct ChatterIndex {
+  double tv_per_s{0.0};     ///< total variation per second, sum |x_{k+1} - x_k| / T
+  double hf_share{0.0};     ///< share of (mean-removed) power above hf_cutoff_hz, in [0, 1]
+};
+
+struct Metrics {
+  double t_final{0.0};  ///< the t_f the integrals run to (the last logged sample)
+  double ISV_u{0.0};    ///< eq. (30): ∫ u^2 dt
+  double IAE_e1{0.0}, IAE_e2{0.0}, IAE_ehat1{0.0}, IAE_ehat2{0.0};  ///< eq. (29)
+  double IAE_xtilde1{0.0}, IAE_xtilde2{0.0}, IAE_Z{0.0};
+  double IAE_dtilde{0.0};
+  /// Convergence times (s), nullopt when the error is outside tol at t_final.
+  std::optional<double> conv_xtilde1, conv_xtilde2, conv_e1, conv_e2, conv_Z, conv_dtilde;
+  ChatterIndex chatter_u, chatter_dhat;
+};
+
+/// Trapezoidal integrals over the logged samples (uniform step), eq. (29)-(30).
+[[nodiscard]] Metrics compute_metrics(const std::vector<Signals>& log, double step,
+                                      const MetricsSettings& ms);
+
+/// First time after which |x(t)| <= tol for every later sample; nullopt if the last sample
+/// is outside tol.
+[[nodiscard]] std::optional<double> convergence_time(const std::vector<double>& t,
+                                                     const std::vector<double>& x, double tol);
+
+/// Chattering index of a uniformly sampled signal (see MetricsSettings).
+[[nodiscard]] ChatterIndex chatter_index(const std::vector<double>& x, double step, double hf_cutoff_hz);
+
+}  // namespace fxsmc

@@ -1,0 +1,36 @@
+/// @file
+/// The sliding-mode state observer, eq. (14) (FFSMC, OFSMC) and eq. (27) (FTSMC):
+/// @f[ \dot{\hat x}_1 = -A_3(\tilde x_1) - B_3(\tilde x_1) + \hat x_{11},\quad
+///     \dot{\hat x}_{11} = Q\,\mathrm{sign}(\sigma) + f(t,\hat x) + g u,\quad
+///     \dot{\hat x}_2 = -c_1 \hat x_2 + f(t,\hat x) + g u @f]
+/// @f[ Q = -2(|\hat d| + \delta_1) - |c_1 \hat x_2| + Q_1,\quad
+///     Q_1 = -c_2|\sigma|^{\beta_1} - c_3(|\hat x_2|+\eta)^{\beta_1}
+///           - c_4|\sigma|^{\beta_2} - c_5(|\hat x_2|+\eta)^{\beta_2} @f]
+/// Only measured x1, the observer's own states, u and d-hat enter; never the true x2 or d.
+#pragma once
+
+#include <cmath>
+
+#include "fxsmc/control/params.hpp"
+#include "fxsmc/core/math.hpp"
+
+namespace fxsmc {
+
+/// Q of eq. (14) / (27). NOTE(interp-3): the unbalanced bar of eq. (14) is read as eq. (27)
+/// prints it, c3 ||xhat2| + eta|^beta1.
+[[nodiscard]] inline double so_gain_Q(const Gains& g, bool fixed_time, double sigma, double xh2,
+                                      double dhat, double delta1, double eta) noexcept {
+  const double w = std::abs(xh2) + eta;
+  double q1 = -g.c[1] * abs_pow(sigma, g.beta1) - g.c[2] * std::pow(w, g.beta1);  // eq. (27)
+  if (fixed_time) {
+    q1 += -g.c[3] * abs_pow(sigma, g.beta2) - g.c[4] * std::pow(w, g.beta2);  // eq. (14)
+  }
+  return -2.0 * (std::abs(dhat) + delta1) - std::abs(g.c[0] * xh2) + q1;  // eq. (14): Q
+}
+
+/// x̂̇2 = -c1 x̂2 + f(t,x̂) + g u (eq. 14, last line)
+[[nodiscard]] inline double so_xh2_dot(const Gains& g, double xh2, double f_hat, double gu) noexcept {
+  return -g.c[0] * xh2 + f_hat + gu;
+}
+
+}  // namespace fxsmc

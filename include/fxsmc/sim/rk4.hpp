@@ -1,0 +1,30 @@
+/// @file
+/// Fixed-step integrators: classical RK4 (MATLAB/Simulink ode4) and forward Euler (ode1).
+#pragma once
+
+#include <string_view>
+
+namespace fxsmc {
+
+enum class Integrator { kRk4, kEuler };
+
+[[nodiscard]] std::string_view to_string(Integrator i) noexcept;
+[[nodiscard]] bool parse_integrator(std::string_view s, Integrator& out) noexcept;
+
+/// One classical RK4 step of x' = f(t, x).
+template <class F, class V>
+[[nodiscard]] V rk4_step(const F& f, double t, const V& x, double h) {
+  const V k1 = f(t, x);                          // k1 = f(t, x)
+  const V k2 = f(t + 0.5 * h, V(x + (0.5 * h) * k1));  // k2 = f(t + h/2, x + h/2 k1)
+  const V k3 = f(t + 0.5 * h, V(x + (0.5 * h) * k2));  // k3 = f(t + h/2, x + h/2 k2)
+  const V k4 = f(t + h, V(x + h * k3));                // k4 = f(t + h, x + h k3)
+  return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+/// One forward-Euler step (ode1).
+template <class F, class V>
+[[nodiscard]] V euler_step(const F& f, double t, const V& x, double h) {
+  return x + h * f(t, x);
+}
+
+}  // namespace fxsmc

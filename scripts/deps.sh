@@ -1,0 +1,22 @@
+#!/usr/bin/env bash
+# Installs fxsmc's build and run dependencies from Debian packages (run as root).
+set -euo pipefail
+PKGS=(build-essential cmake make pkg-config
+      libeigen3-dev libfmt-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
+      libgtest-dev libgmock-dev googletest libbenchmark-dev
+      libmatio-dev libmuparser-dev
+      python3 python3-numpy python3-scipy python3-matplotlib
+      clang-format clang-tidy)
+missing=()
+for p in "${PKGS[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "deps: all Debian packages present"
+  exit 0
+fi
+echo "deps: installing ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO="sudo"
+$SUDO apt-get update
+DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"

@@ -1,0 +1,148 @@
+#include "fxsmc/io/output.hpp"
+
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <unistd.h>
+
+namespace fxsmc {
+
+void atomic_write(const std::string& path, const std::string& content) {
+  const std::string tmp = fmt::format("{}.tmp-{}", path, static_cast<long>(::getpid()));
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw std::runtime_error("cannot write " + tmp);
+    out.write(content.data(), static_cast<std::streamsize>(content.size()));
+    out.flush();
+    if (!out) {
+      std::remove(tmp.c_str());
+      throw std::runtime_error("error while writing " + tmp);
+    }
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) {
+    std::remove(tmp.c_str());
+    throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp, path, ec.message()));
+  }
+}
+
+const std::vector<std::string>& timeseries_columns() {
+  static const std::vector<std::string> cols = {
+      "t",     "x1",     "x2",      "x1d",     "x2d",     "xhat1",   "xhat11", "xhat2",
+      "d",     "dhat",   "dtilde",  "u",       "u1",      "e1",      "e2",     "ehat1",
+      "ehat2", "xtilde1", "xtilde2", "s1",     "s2",      "sigma",   "Z",      "xi"};
+  return cols;
+}
+
+std::string timeseries_csv(const std::vector<Signals>& log, int decimation, bool oracle) {
+  std::string out;
+  out.reserve(log.size() / static_cast<std::size_t>(decimation) * 24 * 14 + 256);
+  const auto& cols = timeseries_columns();
+  for (std::size_t i = 0; i < cols.size(); ++i) out += (i ? "," : "") + cols[i];
+  if (oracle) out += ",ORACLE_DIAGNOSTIC";
+  out += '\n';
+  for (std::size_t k = 0; k < log.size(); k += static_cast<std::size_t>(decimation)) {
+    const Signals& s = log[k];
+    fmt::format_to(std::back_inserter(out),
+                   "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", s.t, s.x1,
+                   s.x2, s.x1d, s.x2d, s.xhat1, s.xhat11, s.xhat2, s.d, s.dhat, s.dtilde, s.u, s.u1,
+                   s.e1, s.e2, s.ehat1, s.ehat2, s.xtilde1, s.xtilde2, s.s1, s.s2, s.sigma, s.Z, s.xi);
+    if (oracle) out += ",1";
+    out += '\n';
+  }
+  return out;
+}
+
+namespace {
+nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
+nlohmann::json chatter(const ChatterIndex& c) { return {{"tv_per_s", c.tv_per_s}, {"hf_share", c.hf_share}}; }
+}  // namespace
+
+nlohmann::json metrics_json(const Metrics& m) {
+  nlohmann::json j;
+  j["t_final"] = m.t_final;
+  j["ISV_u"] = m.ISV_u;
+  j["IAE_e1"] = m.IAE_e1;
+  j["IAE_e2"] = m.IAE_e2;
+  j["IAE_ehat1"] = m.IAE_ehat1;
+  j["IAE_ehat2"] = m.IAE_ehat2;
+  j["IAE_xtilde1"] = m.IAE_xtilde1;
+  j["IAE_xtilde2"] = m.IAE_xtilde2;
+  j["IAE_Z"] = m.IAE_Z;
+  j["IAE_dtilde"] = m.IAE_dtilde;
+  j["convergence"] = {{"xhat1_to_x1", opt(m.conv_xtilde1)}, {"xhat2_to_x2", opt(m.conv_xtilde2)},
+                      {"e1", opt(m.conv_e1)},           {"e2", opt(m.conv_e2)},
+                      {"Z", opt(m.conv_Z)},             {"dhat_to_d", opt(m.conv_dtilde)}};
+  j["chattering"] = {{"u", chatter(m.chatter_u)}, {"dhat", chatter(m.chatter_dhat)}};
+  return j;
+}
+
+nlohmann::json bounds_json(const Bounds& b) {
+  nlohmann::json j;
+  if (!b.applicable) {
+    j["T1"] = nullptr;
+    j["T2"] = nullptr;
+    j["T"] = nullptr;
+    j["note"] = "finite-time method (eq. 25-28): no fixed-time bound; settling time depends on x(0)";
+    return j;
+  }
+  j["T1"] = b.T1;
+  j["T2"] = b.T2;
+  j["T"] = b.T;
+  j["omega1"] = b.omega1;
+  j["omega1_from"] = b.omega1_from;
+  j["omega2"] = b.omega2;
+  j["omega2_from"] = b.omega2_from;
+  j["rho"] = {b.rho1, b.rho2, b.rho3, b.rho4};
+  j["T1_exact"] = b.T1_exact;
+  j["T2_terms"] = b.T2_terms;
+  j["T2_terms_corrected"] = b.T2_terms_corrected;
+  j["T2_terms_exact"] = b.T2_terms_exact;
+  j["T2_exact_cascade"] = b.T2_exact_cascade;
+  j["T_exact"] = b.T_exact;
+  return j;
+}
+
+nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out) {
+  nlohmann::json j = metrics_json(out.metrics);
+  j["bounds"] = bounds_json(out.bounds);
+  const bool oracle = cfg.controller.derivatives == DerivativeSource::kOracle;
+  j["status"] = out.sim.status.ok() ? "ok" : "diverged";
+  if (!out.sim.status.ok()) {
+    j["diverged"] = {{"t", out.sim.status.t}, {"signal", out.sim.status.signal},
+                     {"message", out.sim.status.describe()}};
+    j["partial"] = true;
+  } else {
+    j["partial"] = false;
+  }
+  j["run"] = {{"method", std::string(to_string(cfg.controller.method))},
+              {"derivatives", std::string(to_string(cfg.controller.derivatives))},
+              {"integrator", std::string(to_string(cfg.sim.integrator))},
+              {"controller_mode", "continuous"},
+              {"step", cfg.sim.step},
+              {"t_final", cfg.sim.t_final},
+              {"convergence_tol", cfg.metrics.convergence_tol},
+              {"config", cfg.source},
+              {"version", FXSMC_VERSION}};
+  if (oracle) {
+    j["ORACLE_DIAGNOSTIC"] =
+        "derivatives = oracle reads the true x2 and d: not a realisable controller";
+  }
+  return j;
+}
+
+void write_run(const std::string& dir, const RunConfig& cfg, const RunOutput& out) {
+  std::filesystem::create_directories(dir);
+  const bool oracle = cfg.controller.derivatives == DerivativeSource::kOracle;
+  // Build everything first, then write: nothing half-written on a formatting error.
+  const std::string csv = timeseries_csv(out.sim.log, cfg.output.decimation, oracle);
+  const std::string js = run_json(cfg, out).dump(2) + "\n";
+  atomic_write(dir + "/timeseries.csv", csv);
+  atomic_write(dir + "/metrics.json", js);
+}
+
+}  // namespace fxsmc
