@@ -23,9 +23,8 @@ target_compile_options(fxsmc_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wold-style-cast -Wdouble-promotion -Wnon-virtual-dtor
   $<$<BOOL:${FXSMC_WERROR}>:-Werror>)
 
-add_library(fxsmc
-  src/error.cpp src/params.cpp src/derivatives.cpp src/simulator.cpp src/metrics.cpp
-  src/bounds.cpp src/config.cpp src/run.cpp src/output.cpp)
+file(GLOB FXSMC_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+add_library(fxsmc ${FXSMC_SOURCES})
 add_library(fxsmc::fxsmc ALIAS fxsmc)
 target_compile_features(fxsmc PUBLIC cxx_std_20)
 target_include_directories(fxsmc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
@@ -33,7 +32,8 @@ target_link_libraries(fxsmc PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohman
                       PRIVATE tomlplusplus::tomlplusplus fxsmc_warnings)
 target_compile_definitions(fxsmc PRIVATE FXSMC_VERSION="${PROJECT_VERSION}")
 
-add_executable(fxsmc_cli apps/fxsmc_cli.cpp apps/reproduce.cpp)
+file(GLOB FXSMC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
+add_executable(fxsmc_cli ${FXSMC_CLI_SOURCES})
 set_target_properties(fxsmc_cli PROPERTIES OUTPUT_NAME fxsmc)
 target_link_libraries(fxsmc_cli PRIVATE fxsmc CLI11::CLI11 fxsmc_warnings)
 target_compile_definitions(fxsmc_cli PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

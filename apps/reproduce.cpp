@@ -1,5 +1,9 @@
 #include "reproduce.hpp"
 
+#include <memory>
+
+#include "commands.hpp"
+
 #include <fmt/format.h>
 
 #include <array>
@@ -180,6 +184,17 @@ int cmd_reproduce(const ReproduceOptions& o) {
   }
   fmt::print("Wrote {}/table2.json and {}/{{ffsmc,ftsmc,ofsmc}}/\n", o.out, o.out);
   return rc;
+}
+
+Command add_reproduce(CLI::App& app) {
+  auto o = std::make_shared<ReproduceOptions>();
+  CLI::App* sub = app.add_subcommand("reproduce", "Re-run the paper's Section 5 (FFSMC, FTSMC, OFSMC)");
+  sub->add_option("--out", o->out, "Output folder")->required();
+  sub->add_option("--tf", o->t_final, "Final time t_f in s (the paper does not state it)");
+  sub->add_option("--at", o->extra_tf, "Also report Table 2 at these t_f (s), e.g. --at 1 2 5");
+  sub->add_option("--configs", o->config_dir, "Folder with ffsmc.toml, ftsmc.toml, ofsmc.toml");
+  sub->add_option("--set", o->sets, "Override a key in all three configurations");
+  return {sub, [o] { return cmd_reproduce(*o); }};
 }
 
 }  // namespace fxsmc::cli

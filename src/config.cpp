@@ -147,15 +147,21 @@ class Reader {
         walk(*n.as_table(), key);
         continue;
       }
+      std::set<std::string> candidates = known_;
+      for (const auto& s : known_) {
+        for (auto dot = s.find('.'); dot != std::string::npos; dot = s.find('.', dot + 1)) {
+          candidates.insert(s.substr(0, dot));
+        }
+      }
       std::string best;
       std::size_t best_d = 1000;
-      for (const auto& s : known_) {
+      for (const auto& s : candidates) {
         const std::size_t d = edit_distance(key, s);
         if (d < best_d) { best_d = d; best = s; }
       }
-      const std::string hint = best_d <= std::max<std::size_t>(3, key.size() / 3)
+      const std::string hint = best_d <= std::max<std::size_t>(3, key.size() / 2)
                                    ? fmt::format(" (did you mean \"{}\"?)", best) : "";
-      v_.fail(key, node_text(n), "is not a known key" + hint);
+      v_.fail(key, node_text(n), (n.is_table() ? "is not a known section" : "is not a known key") + hint);
     }
   }
 

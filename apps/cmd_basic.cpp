@@ -1,0 +1,78 @@
+// simulate, bounds, validate.
+#include <fmt/format.h>
+
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "fxsmc/io/config.hpp"
+#include "fxsmc/io/output.hpp"
+#include "fxsmc/sim/run.hpp"
+#include "reproduce.hpp"
+
+namespace fxsmc::cli {
+namespace {
+struct ConfigArgs {
+  std::string config;
+  std::vector<std::string> sets;
+};
+void add_config_args(CLI::App* sub, ConfigArgs& a) {
+  sub->add_option("config", a.config, "TOML configuration")->required();
+  sub->add_option("--set", a.sets, "Override a key: --set simulation.t_final=20 (TOML value syntax)");
+}
+}  // namespace
+
+Command add_simulate(CLI::App& app) {
+  auto a = std::make_shared<ConfigArgs>();
+  auto out = std::make_shared<std::string>();
+  CLI::App* sub = app.add_subcommand("simulate", "Run one configuration; write timeseries.csv and metrics.json");
+  add_config_args(sub, *a);
+  sub->add_option("--out", *out, "Output folder")->required();
+  return {sub, [a, out] {
+            const RunConfig cfg = load_config(a->config, a->sets);
+            const RunOutput r = run(cfg);
+            write_run(*out, cfg, r);
+            const Metrics& m = r.metrics;
+            fmt::print("{} ({} derivatives{}), t_f = {:g} s, h = {:g} s: {}\n", to_string(cfg.controller.method),
+                       to_string(cfg.controller.derivatives),
+                       cfg.controller.derivatives == DerivativeSource::kOracle ? ", ORACLE DIAGNOSTIC" : "",
+                       m.t_final, cfg.sim.step, r.sim.status.describe());
+            fmt::print("  ISV_u = {:.6g}  IAE_e1 = {:.6g}  IAE_e2 = {:.6g}  IAE_xtilde1 = {:.6g}  IAE_Z = {:.6g}\n",
+                       m.ISV_u, m.IAE_e1, m.IAE_e2, m.IAE_xtilde1, m.IAE_Z);
+            fmt::print("  wrote {}/timeseries.csv, {}/metrics.json\n", *out, *out);
+            if (!r.sim.status.ok()) {
+              std::cerr << "fxsmc: " << r.sim.status.describe()
+                        << "; the time series up to then is kept and metrics.json says \"partial\": true\n";
+              return kExitDiverged;
+            }
+            return kExitOk;
+          }};
+}
+
+Command add_bounds(CLI::App& app) {
+  auto a = std::make_shared<ConfigArgs>();
+  CLI::App* sub = app.add_subcommand("bounds", "Print the settling-time bounds T1, T2, T and their parts");
+  add_config_args(sub, *a);
+  return {sub, [a] {
+            const RunConfig cfg = load_config(a->config, a->sets);
+            fmt::print("{}", format_bounds(cfg, compute_bounds(cfg.controller.method, cfg.controller.gains)));
+            return kExitOk;
+          }};
+}
+
+Command add_validate(CLI::App& app) {
+  auto a = std::make_shared<ConfigArgs>();
+  CLI::App* sub = app.add_subcommand("validate", "Check a configuration and explain every violation");
+  add_config_args(sub, *a);
+  return {sub, [a] {
+            const RunConfig cfg = load_config(a->config, a->sets);
+            fmt::print("{}: valid ({}, {} derivatives, {}, h = {:g} s, t_f = {:g} s)\n", a->config,
+                       to_string(cfg.controller.method), to_string(cfg.controller.derivatives),
+                       to_string(cfg.sim.integrator), cfg.sim.step, cfg.sim.t_final);
+            return kExitOk;
+          }};
+}
+
+}  // namespace fxsmc::cli

@@ -1,0 +1,27 @@
+// Sub-command registry of the fxsmc CLI. Each command lives in its own apps/cmd_*.cpp, adds its
+// options to the CLI11 app and returns the function that runs it. main() owns error handling.
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <memory>
+
+namespace fxsmc::cli {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitError = 1;     ///< runtime / I/O error
+inline constexpr int kExitBadInput = 2;  ///< configuration or command line breaks a rule
+inline constexpr int kExitDiverged = 3;  ///< a simulation diverged (partial output kept)
+
+struct Command {
+  CLI::App* sub{nullptr};
+  std::function<int()> run;
+};
+
+Command add_simulate(CLI::App& app);
+Command add_reproduce(CLI::App& app);
+Command add_bounds(CLI::App& app);
+Command add_validate(CLI::App& app);
+
+}  // namespace fxsmc::cli
