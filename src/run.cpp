@@ -4,14 +4,26 @@
 
 namespace fxsmc {
 
-RunOutput run(const RunConfig& cfg) {
-  const Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
-  const ClosedLoop<Manipulator, SinusoidReference> loop(plant, cfg.reference, cfg.controller);
+namespace {
+
+/// One plant/reference pair through the configured simulation mode.
+template <Plant P, class Ref>
+RunOutput run_loop(const P& plant, const Ref& ref, const RunConfig& cfg) {
+  const ClosedLoop<P, Ref> loop(plant, ref, cfg.controller);
   RunOutput out;
+  // Simulation mode: controller evaluated in every RK4 stage ("continuous").
   out.sim = simulate(loop, initial_state(cfg), cfg.sim);
   out.metrics = compute_metrics(out.sim.log, cfg.sim.step, cfg.metrics);
   out.bounds = compute_bounds(cfg.controller.method, cfg.controller.gains);
   return out;
+}
+
+}  // namespace
+
+RunOutput run(const RunConfig& cfg) {
+  // Plant selection ([plant] model): the built-in manipulator of eq. (31)-(36).
+  const Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
+  return run_loop(plant, cfg.reference, cfg);
 }
 
 Metrics metrics_up_to(const SimResult& sim, double t_final, const MetricsSettings& ms) {

@@ -17,6 +17,7 @@
 #include "fxsmc/core/math.hpp"
 #include "fxsmc/observer/disturbance_observer.hpp"
 #include "fxsmc/observer/state_observer.hpp"
+#include "fxsmc/plant/concepts.hpp"
 #include "fxsmc/plant/reference.hpp"
 
 namespace fxsmc {
@@ -54,7 +55,7 @@ struct ControllerConfig {
   DerivativeSource derivatives{DerivativeSource::kBackwardDifference};
 };
 
-template <class Model>
+template <NominalModel Model>
 class ObserverController {
  public:
   ObserverController(const ControllerConfig& cfg, const Model& model)

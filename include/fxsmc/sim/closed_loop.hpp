@@ -7,6 +7,7 @@
 
 #include "fxsmc/control/controller.hpp"
 #include "fxsmc/control/derivatives.hpp"
+#include "fxsmc/plant/concepts.hpp"
 #include "fxsmc/plant/reference.hpp"
 
 namespace fxsmc {
@@ -27,15 +28,15 @@ struct Signals {
 
 [[nodiscard]] inline CtrlState ctrl_part(const State& x) { return x.segment<kNCtrl>(kNPlant); }
 
-template <class Plant, class Ref>
+template <Plant P, class Ref>
 class ClosedLoop {
  public:
-  using Model = typename Plant::Model;
-  ClosedLoop(const Plant& plant, const Ref& ref, const ControllerConfig& cfg)
+  using Model = typename P::Model;
+  ClosedLoop(const P& plant, const Ref& ref, const ControllerConfig& cfg)
       : plant_(plant), ref_(ref), ctrl_(cfg, plant.model()) {}
 
   [[nodiscard]] const ObserverController<Model>& controller() const noexcept { return ctrl_; }
-  [[nodiscard]] const Plant& plant() const noexcept { return plant_; }
+  [[nodiscard]] const P& plant() const noexcept { return plant_; }
   [[nodiscard]] const Ref& reference() const noexcept { return ref_; }
 
   /// DIAGNOSTIC only: the "oracle" derivative source reads the true plant state. Never used by
@@ -103,7 +104,7 @@ class ClosedLoop {
   }
 
  private:
-  Plant plant_;
+  P plant_;
   Ref ref_;
   ObserverController<Model> ctrl_;
 };

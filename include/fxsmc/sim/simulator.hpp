@@ -45,8 +45,8 @@ struct SimResult {
 /// Finds the first non-finite or oversized value among the logged signals and the state.
 [[nodiscard]] SimStatus check_sample(const Signals& s, const double* state, int n, double max_abs);
 
-template <class Plant, class Ref>
-[[nodiscard]] SimResult simulate(const ClosedLoop<Plant, Ref>& loop, const State& x0,
+template <Plant P, class Ref>
+[[nodiscard]] SimResult simulate(const ClosedLoop<P, Ref>& loop, const State& x0,
                                  const SimSettings& set) {
   SimResult res;
   res.step = set.step;
