@@ -78,6 +78,23 @@ TEST(Bounds, Lemma4SystemSettlesInsideItsBoundFromSeveralInitialConditions) {
   }
 }
 
+TEST(Bounds, Eq7AsPrintedCanBeViolated) {
+  // eq. (7) pairs 1/alpha with m/(m-n) and 1/beta with q/(q-p); integrating eq. (6) gives
+  // 1/(alpha (1-p/q)) + 1/(beta (m/n-1)). With p/q = 19/21, m/n = 5/3, alpha = 1, beta = 100:
+  // printed = (1)(5/2) + (1/100)(21/2) = 2.605 s, below the exact sup (6.06 s), and a
+  // simulation from y0 = 1e3 exceeds it.
+  const OddRatio pq{19, 21}, mn{5, 3};
+  const double alpha = 1, beta = 100;
+  const double printed = eq7_bound_as_printed(alpha, pq, beta, mn);
+  const double exact = exact_fixed_time_bound(alpha, pq.value(), beta, mn.value());
+  EXPECT_NEAR(printed, 2.5 + 0.105, 1e-12);
+  EXPECT_GT(exact, printed);
+  const double ts = settle(alpha, pq.value(), beta, mn.value(), 1e3, 1e-3, 1e-9);
+  EXPECT_GT(ts, printed);  // eq. (7) as printed is not an upper bound here
+  EXPECT_LE(ts, exact);
+  EXPECT_LE(ts, eq7_bound_corrected(alpha, pq, beta, mn));
+}
+
 TEST(Bounds, SimulationApproachesTheExactBoundFromBelow) {
   const double exact = exact_fixed_time_bound(1, 0.5, 1, 1.5);
   double prev = 0;
