@@ -1,0 +1,187 @@
+// fxsmc.Config, fxsmc.load_config, fxsmc.ConfigError.
+#include <fmt/format.h>
+
+#include <fstream>
+#include <sstream>
+#include <utility>
+
+#include "bindings.hpp"
+#include "fxsmc/core/error.hpp"
+
+namespace fxsmc::py_bind {
+
+Config::Config(std::string text, std::string name, std::vector<std::string> overrides)
+    : text_(std::move(text)), name_(std::move(name)), overrides_(std::move(overrides)),
+      cfg_(parse_config(text_, name_, overrides_)) {}
+
+Config Config::from_file(const std::string& path, const std::vector<std::string>& overrides) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) (void)load_config(path, overrides);  // throws the CLI's "(file) ... cannot be opened"
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  // load_config(path, o) is parse_config(contents, path, o): same messages, same result.
+  return Config(ss.str(), path, overrides);
+}
+
+void Config::set_override(const std::string& key_value) {
+  std::vector<std::string> o = overrides_;
+  o.push_back(key_value);
+  cfg_ = parse_config(text_, name_, o);  // throws before anything changes
+  overrides_ = std::move(o);
+}
+
+Config Config::with_overrides(const std::vector<std::string>& more) const {
+  std::vector<std::string> o = overrides_;
+  o.insert(o.end(), more.begin(), more.end());
+  return Config(text_, name_, o);
+}
+
+namespace {
+
+template <std::size_t N, class T>
+py::list list_of(const std::array<T, N>& a) {
+  py::list l;
+  for (const T& x : a) l.append(x);
+  return l;
+}
+
+/// The effective values under the same keys as the TOML file (defaults included).
+py::dict to_dict(const RunConfig& c) {
+  py::dict d;
+  d["method"] = std::string(to_string(c.controller.method));
+  py::dict sim;
+  sim["t0"] = c.sim.t0;
+  sim["t_final"] = c.sim.t_final;
+  sim["step"] = c.sim.step;
+  sim["max_abs"] = c.sim.max_abs;
+  sim["integrator"] = std::string(to_string(c.sim.integrator));
+  sim["derivatives"] = std::string(to_string(c.controller.derivatives));
+  sim["controller_mode"] = "continuous";
+  d["simulation"] = sim;
+  const Gains& g = c.controller.gains;
+  py::dict gains;
+  gains["a"] = list_of(g.a);
+  gains["b"] = list_of(g.b);
+  gains["p"] = list_of(g.p);
+  gains["q"] = list_of(g.q);
+  gains["m"] = list_of(g.m);
+  gains["n"] = list_of(g.n);
+  gains["iota"] = list_of(g.iota);
+  gains["r"] = list_of(g.r);
+  gains["c"] = list_of(g.c);
+  gains["beta1"] = g.beta1;
+  gains["beta2"] = g.beta2;
+  gains["singularity_eps"] = g.singularity_eps;
+  d["gains"] = gains;
+  const ManipulatorParams& p = c.plant;
+  py::dict plant;
+  plant["model"] = "manipulator";
+  plant["J"] = p.J;
+  plant["B"] = p.B;
+  plant["MGL"] = p.MGL;
+  plant["eta"] = p.eta;
+  plant["d_dot_bound"] = p.d_dot_bound;
+  plant["d_norm_gain"] = p.d_norm_gain;
+  plant["d_sin_amp"] = p.d_sin_amp;
+  plant["d_sin_freq"] = p.d_sin_freq;
+  plant["disturbance_entry"] = p.entry == DisturbanceEntry::kEq33 ? "eq33" : "eq31";
+  d["plant"] = plant;
+  py::dict ref;
+  ref["model"] = "paper";
+  ref["amplitude"] = c.reference.amplitude;
+  ref["omega"] = c.reference.omega;
+  ref["phase"] = c.reference.phase;
+  d["reference"] = ref;
+  const InitialConditions& i = c.initial;
+  py::dict ini;
+  ini["x1"] = i.x1;
+  ini["x2"] = i.x2;
+  ini["xhat1"] = i.xhat1;
+  ini["xhat2"] = i.xhat2;
+  ini["h"] = i.h;
+  ini["xhat11"] = i.xhat11;
+  ini["u1"] = i.u1;
+  d["initial"] = ini;
+  py::dict met;
+  met["convergence_tol"] = c.metrics.convergence_tol;
+  met["hf_cutoff_hz"] = c.metrics.hf_cutoff_hz;
+  met["steady_from"] = c.metrics.steady_from;
+  d["metrics"] = met;
+  py::dict out;
+  out["decimation"] = c.output.decimation;
+  d["output"] = out;
+  return d;
+}
+
+}  // namespace
+
+void bind_config(py::module_& m) {
+  // ConfigError(ValueError): str(e) is the C++ message (one violation per line, each
+  // "file: key = value rule"); e.violations is the list of those lines.
+  static py::exception<ConfigError> config_error(m, "ConfigError", PyExc_ValueError);
+  config_error.doc() =
+      "A configuration breaks one or more rules. str(e) is the C++ ConfigError message (one line per "
+      "violation, 'FILE: KEY = VALUE RULE'); e.violations lists the lines. The CLI prints the same "
+      "lines, each after 'fxsmc: error: '.";
+  py::register_exception_translator([](std::exception_ptr p) {
+    try {
+      if (p) std::rethrow_exception(p);
+    } catch (const ConfigError& e) {
+      py::list lines;
+      for (const Violation& v : e.violations()) lines.append(v.message());
+      py::object exc = py::handle(config_error.ptr())(e.what());  // an instance, not yet raised
+      exc.attr("violations") = lines;
+      PyErr_SetObject(config_error.ptr(), exc.ptr());
+    }
+  });
+
+  py::class_<Config>(m, "Config", R"doc(
+A validated run configuration (the TOML schema of configs/paper/*.toml).
+
+Config()                                   all defaults (the paper's FFSMC case)
+Config.from_toml(text, name="<string>", overrides=[])
+fxsmc.load_config(path, overrides=[])      from a file
+
+Changes go through the same parser and validator as the CLI's --set: cfg.set("gains.a",
+[7, 7, 30, 10]) is `--set gains.a=[7, 7, 30, 10]`, and a violation raises fxsmc.ConfigError with
+the CLI's message, leaving the configuration unchanged. Units are SI (s, rad, rad/s).)doc")
+      .def(py::init<>(), "All defaults (messages are labelled '<python>').")
+      .def_static("from_toml", [](const std::string& text, const std::string& name,
+                                  const std::vector<std::string>& overrides) { return Config(text, name, overrides); },
+                  py::arg("text"), py::arg("name") = "<string>", py::arg("overrides") = std::vector<std::string>{},
+                  "Parse TOML text; `name` labels the error messages.")
+      .def("set_toml", &Config::set_override, py::arg("key_value"),
+           "Apply one override 'key=value' (value in TOML syntax), exactly like the CLI's --set. "
+           "Raises ConfigError (configuration unchanged) on a violation.")
+      .def("with_overrides", &Config::with_overrides, py::arg("overrides"),
+           "A copy with more 'key=value' overrides applied.")
+      .def("to_dict", [](const Config& c) { return to_dict(c.run_config()); },
+           "The effective values (defaults included) as a nested dict under the TOML keys.")
+      .def("copy", [](const Config& c) { return c; })
+      .def("__copy__", [](const Config& c) { return c; })
+      .def("__deepcopy__", [](const Config& c, py::dict) { return c; }, py::arg("memo"))
+      .def_property_readonly("source", &Config::name, "The file (or name) the configuration came from.")
+      .def_property_readonly("text", &Config::text, "The TOML text it was parsed from.")
+      .def_property_readonly("overrides", &Config::overrides, "The 'key=value' overrides applied, in order.")
+      .def_property_readonly("method", [](const Config& c) { return std::string(to_string(c.run_config().controller.method)); })
+      .def_property_readonly("derivatives",
+                             [](const Config& c) { return std::string(to_string(c.run_config().controller.derivatives)); })
+      .def_property_readonly("t_final", [](const Config& c) { return c.run_config().sim.t_final; }, "s")
+      .def_property_readonly("step", [](const Config& c) { return c.run_config().sim.step; }, "s")
+      .def("__repr__", [](const Config& c) {
+        const RunConfig& r = c.run_config();
+        return fmt::format("<fxsmc.Config {} ({}, {} derivatives, h = {:g} s, t_f = {:g} s, {} override{})>", c.name(),
+                           to_string(r.controller.method), to_string(r.controller.derivatives), r.sim.step,
+                           r.sim.t_final, c.overrides().size(), c.overrides().size() == 1 ? "" : "s");
+      });
+
+  m.def("load_config", &Config::from_file, py::arg("path"), py::arg("overrides") = std::vector<std::string>{},
+        R"doc(Load a TOML configuration file and validate it.
+
+path       str, e.g. 'configs/paper/ffsmc.toml'
+overrides  list of 'key=value' strings (value in TOML syntax), applied in order, exactly as the
+           CLI's --set (e.g. ['simulation.t_final=20', 'method="ofsmc"'])
+Returns a Config. Raises fxsmc.ConfigError with the CLI's messages on any violation.)doc");
+}
+
+}  // namespace fxsmc::py_bind

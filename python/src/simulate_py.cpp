@@ -1,0 +1,348 @@
+// fxsmc.simulate, fxsmc.Result (NumPy views of the C++ log), fxsmc.Plant (Python callables as
+// the plant), fxsmc.reproduce (the three runs of Section 5 and the Table 2 dict).
+#include <fmt/format.h>
+
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <exception>
+#include <limits>
+#include <memory>
+#include <type_traits>
+
+#include "bindings.hpp"
+#include "fxsmc/io/output.hpp"
+#include "fxsmc/io/paper.hpp"
+#include "fxsmc/plant/concepts.hpp"
+
+namespace fxsmc::py_bind {
+namespace {
+
+// ---- The log as NumPy views -------------------------------------------------------------
+// Signals is a standard-layout struct of doubles only, so log[k].field sits at
+// data + k sizeof(Signals) + offsetof(field): every column is a strided view into the log.
+static_assert(std::is_standard_layout_v<Signals>);
+constexpr std::size_t kNSignals = sizeof(Signals) / sizeof(double);
+static_assert(sizeof(Signals) == kNSignals * sizeof(double), "Signals must hold doubles only");
+
+struct Column {
+  const char* name;
+  std::size_t offset;
+  const char* doc;
+};
+#define FXSMC_COL(f, doc) Column{#f, offsetof(Signals, f), doc}
+// In the struct's memory order (the 2-D `table` view has these columns).
+constexpr std::array<Column, kNSignals> kColumns = {{
+    FXSMC_COL(t, "time t_k = t0 + k h (s)"),
+    FXSMC_COL(x1, "plant angle x1 (rad), eq. (33)"),
+    FXSMC_COL(x2, "plant angular velocity x2 (rad/s), true state (never seen by the controller)"),
+    FXSMC_COL(x1d, "reference x1d (rad), eq. (35)"),
+    FXSMC_COL(x2d, "reference x2d (rad/s)"),
+    FXSMC_COL(xhat1, "state-observer estimate x̂1 (rad), eq. (14)"),
+    FXSMC_COL(xhat11, "observer state x̂11 (rad/s), eq. (14)"),
+    FXSMC_COL(xhat2, "state-observer estimate x̂2 (rad/s), eq. (14)"),
+    FXSMC_COL(d, "true disturbance d as it enters x2' (rad/s^2), eq. (35)"),
+    FXSMC_COL(dhat, "disturbance estimate d̂ (rad/s^2), eq. (15)"),
+    FXSMC_COL(u, "control u (N m), eq. (13)"),
+    FXSMC_COL(e1, "tracking error e1 = x1 - x1d (rad), eq. (10)"),
+    FXSMC_COL(e2, "tracking error e2 = x2 - x2d (rad/s)"),
+    FXSMC_COL(ehat1, "x̂1 - x1d (rad)"),
+    FXSMC_COL(ehat2, "x̂2 - x2d (rad/s)"),
+    FXSMC_COL(xtilde1, "estimation error x̃1 = x̂1 - x1 (rad)"),
+    FXSMC_COL(xtilde2, "estimation error x̃2 = x̂2 - x2 (rad/s)"),
+    FXSMC_COL(s1, "sliding surface s1, eq. (12)"),
+    FXSMC_COL(s2, "sliding surface s2, eq. (12)"),
+    FXSMC_COL(sigma, "observer surface sigma, eq. (14)"),
+    FXSMC_COL(Z, "disturbance-observer error surface Z, eq. (15)"),
+    FXSMC_COL(xi, "observer surface xi, eq. (15)"),
+    FXSMC_COL(u1, "switching-integrator state u1, eq. (13)"),
+    FXSMC_COL(dtilde, "d̂ - d (rad/s^2)"),
+}};
+#undef FXSMC_COL
+
+py::array view(const py::object& self, std::size_t offset, bool two_d) {
+  const Result& r = self.cast<const Result&>();
+  const auto& log = r.out.sim.log;
+  const auto n = static_cast<py::ssize_t>(log.size());
+  const char* base = reinterpret_cast<const char*>(log.data()) + offset;
+  const auto* ptr = reinterpret_cast<const double*>(base);
+  constexpr auto row = static_cast<py::ssize_t>(sizeof(Signals));
+  // `self` is the base object: the array keeps the Result (and its log) alive; no copy.
+  py::array a = two_d ? py::array(py::dtype::of<double>(), {n, static_cast<py::ssize_t>(kNSignals)},
+                                  {row, static_cast<py::ssize_t>(sizeof(double))}, ptr, self)
+                      : py::array(py::dtype::of<double>(), {n}, {row}, ptr, self);
+  a.attr("setflags")(py::arg("write") = false);
+  return a;
+}
+
+// ---- A plant from Python callables --------------------------------------------------------
+/// The callables and the first exception any of them raised. The ClosedLoop API is noexcept, so
+/// an exception is stored here, the call returns NaN (which stops the run at the next check) and
+/// simulate() re-raises it.
+struct Callables {
+  py::object f, g, d, delta1, delta2;
+  double eta{1.0};
+  std::exception_ptr error;
+
+  double call(const py::object& fn, double a, double b, double c) noexcept {
+    if (error) return std::numeric_limits<double>::quiet_NaN();
+    try {
+      return fn(a, b, c).cast<double>();
+    } catch (...) {
+      error = std::current_exception();
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+  double call(const py::object& fn, double a, double b) noexcept {
+    if (error) return std::numeric_limits<double>::quiet_NaN();
+    try {
+      return fn(a, b).cast<double>();
+    } catch (...) {
+      error = std::current_exception();
+      return std::numeric_limits<double>::quiet_NaN();
+    }
+  }
+};
+
+/// NominalModel from callables: f, g, delta1, delta2, eta only (no d: the controller's view).
+class PyModel {
+ public:
+  explicit PyModel(std::shared_ptr<Callables> c) : c_(std::move(c)) {}
+  [[nodiscard]] double f(double t, double x1, double x2) const noexcept { return c_->call(c_->f, t, x1, x2); }
+  [[nodiscard]] double g(double t, double x1) const noexcept { return c_->call(c_->g, t, x1); }
+  [[nodiscard]] double delta1(double t, double x1, double xh2) const noexcept {
+    return c_->call(c_->delta1, t, x1, xh2);
+  }
+  [[nodiscard]] double delta2(double t, double x1, double xh2) const noexcept {
+    return c_->call(c_->delta2, t, x1, xh2);
+  }
+  [[nodiscard]] double eta() const noexcept { return c_->eta; }
+
+ private:
+  std::shared_ptr<Callables> c_;
+};
+
+/// Plant: the model plus the true d (simulator only), x2' = f + g u + d (eq. 8).
+class PyPlant {
+ public:
+  using Model = PyModel;
+  explicit PyPlant(std::shared_ptr<Callables> c) : c_(c), model_(std::move(c)) {}
+  [[nodiscard]] const Model& model() const noexcept { return model_; }
+  [[nodiscard]] double accel(double t, double x1, double x2, double u) const noexcept {
+    return model_.f(t, x1, x2) + model_.g(t, x1) * u + d_effective(t, x1, x2);
+  }
+  [[nodiscard]] double d_effective(double t, double x1, double x2) const noexcept {
+    return c_->call(c_->d, t, x1, x2);
+  }
+  [[nodiscard]] const std::shared_ptr<Callables>& callables() const noexcept { return c_; }
+
+ private:
+  std::shared_ptr<Callables> c_;
+  Model model_;
+};
+
+static_assert(NominalModel<PyModel>);
+static_assert(Plant<PyPlant>);
+template <class M>
+concept ExposesD = requires(const M& m) { m.d(0.0, 0.0, 0.0); };
+static_assert(!ExposesD<PyModel>, "the model (the controller's view) must not expose d");
+
+/// The same steps as fxsmc::run's run_loop, for the Python plant (src/run.cpp).
+RunOutput run_python_plant(const PyPlant& plant, const RunConfig& cfg) {
+  const ClosedLoop<PyPlant, SinusoidReference> loop(plant, cfg.reference, cfg.controller);
+  RunOutput out;
+  out.sim = simulate(loop, initial_state(cfg), cfg.sim);
+  if (plant.callables()->error) std::rethrow_exception(plant.callables()->error);
+  out.metrics = compute_metrics(out.sim.log, cfg.sim.step, cfg.metrics);
+  out.bounds = compute_bounds(cfg.controller.method, cfg.controller.gains);
+  return out;
+}
+
+Config as_config(const py::object& cfg_or_path, const std::vector<std::string>& overrides) {
+  if (py::isinstance<Config>(cfg_or_path)) {
+    const Config& c = cfg_or_path.cast<const Config&>();
+    return overrides.empty() ? c : c.with_overrides(overrides);
+  }
+  // str or os.PathLike
+  const std::string path = py::str(py::module_::import("os").attr("fspath")(cfg_or_path));
+  return Config::from_file(path, overrides);
+}
+
+py::dict metrics_dict(const Result& r) {
+  nlohmann::json j = run_json(r.config.run_config(), r.out);
+  if (r.plant == "python") j["run"]["plant"] = "python callables";
+  return to_py(j).cast<py::dict>();
+}
+
+constexpr const char* kSimulateDoc = R"doc(simulate(config, overrides=[], plant=None) -> Result
+
+Run one closed-loop simulation (the CLI's `fxsmc simulate`, without writing files).
+
+config     a path (str / os.PathLike) to a TOML file such as 'configs/paper/ffsmc.toml', or a
+           fxsmc.Config
+overrides  list of 'key=value' strings (TOML value syntax), as the CLI's --set
+plant      None: the plant chosen by the configuration (the built-in manipulator of eq. 31-36,
+           run in C++ with the GIL released). Or a fxsmc.Plant of Python callables (slow: about
+           35 Python calls per RK4 step); the configuration then supplies gains, reference,
+           initial state and simulation settings, and its [plant] section is not used.
+
+Returns a Result: NumPy views of the log (result.t, result.x1, ... shape (n,), n = t_final/step
++ 1 samples; result.table shape (n, 24)), result.metrics (dict, the keys and values of
+metrics.json) and result.status. SI units throughout (s, rad, rad/s, N m).
+
+A diverging run is not an exception: it returns the samples computed so far, with
+result.status == 'diverged' and result.metrics['partial'] == True (the CLI exits with 3 there);
+fxsmc.simulate also issues a fxsmc.DivergenceWarning. Raises fxsmc.ConfigError on a bad
+configuration, with the CLI's messages.)doc";
+
+}  // namespace
+
+void bind_simulate(py::module_& m) {
+  py::class_<Callables, std::shared_ptr<Callables>>(m, "Plant", R"doc(
+Plant(f, g, d, delta1, delta2, eta) - a plant of the class (8) given by Python callables:
+
+    x1' = x2,   x2' = f(t, x1, x2) + g(t, x1) u + d(t, x1, x2)
+
+f(t, x1, x2) -> float        nominal drift (rad/s^2); the controller calls it as f(t, x1, x̂2)
+g(t, x1) -> float            input gain (rad/s^2 per N m), must not vanish
+d(t, x1, x2) -> float        the true disturbance (rad/s^2): the simulator's truth only, never
+                             handed to the controller or observers
+delta1(t, x1, xhat2) -> float, delta2(t, x1, xhat2) -> float   the bounds of Assumption 2
+eta: float                   the bound |x2| <= eta of Assumption 1 (rad/s)
+
+All arguments are floats (t in s, x1 in rad, x2 in rad/s). This is slow: each RK4 step makes
+about 35 Python calls (docs/python.md gives the measured cost). An exception raised by a
+callable stops the run and is re-raised by fxsmc.simulate.)doc")
+      .def(py::init([](py::object f, py::object g, py::object d, py::object delta1, py::object delta2, double eta) {
+             for (const auto& [name, fn] : {std::pair{"f", &f}, std::pair{"g", &g}, std::pair{"d", &d},
+                                            std::pair{"delta1", &delta1}, std::pair{"delta2", &delta2}}) {
+               if (!PyCallable_Check(fn->ptr())) throw py::type_error(fmt::format("Plant: {} must be callable", name));
+             }
+             if (!(eta > 0.0) || !std::isfinite(eta)) {
+               throw py::value_error(fmt::format("Plant: eta = {} must be positive (Assumption 1)", eta));
+             }
+             auto c = std::make_shared<Callables>();
+             c->f = std::move(f);
+             c->g = std::move(g);
+             c->d = std::move(d);
+             c->delta1 = std::move(delta1);
+             c->delta2 = std::move(delta2);
+             c->eta = eta;
+             return c;
+           }),
+           py::arg("f"), py::arg("g"), py::arg("d"), py::arg("delta1"), py::arg("delta2"), py::arg("eta"))
+      .def_readonly("f", &Callables::f)
+      .def_readonly("g", &Callables::g)
+      .def_readonly("d", &Callables::d)
+      .def_readonly("delta1", &Callables::delta1)
+      .def_readonly("delta2", &Callables::delta2)
+      .def_readonly("eta", &Callables::eta);
+
+  auto result_cls = py::class_<Result>(m, "Result", R"doc(
+The outcome of one run. Every signal is a read-only NumPy view (float64, shape (n,)) into the
+C++ log: no copy is made, the view keeps the Result alive, and all columns of one Result share
+one buffer (stride 192 bytes = one logged row of 24 doubles). `table` is the whole log as a
+(n, 24) view with columns in the order of `names`. np.array(result.x1) makes an owned copy.)doc");
+  for (const Column& c : kColumns) {
+    const std::size_t off = c.offset;
+    result_cls.def_property_readonly(
+        c.name, [off](const py::object& self) { return view(self, off, false); },
+        fmt::format("{}; float64 view, shape (n,)", c.doc).c_str());
+  }
+  result_cls.def_property_readonly("table", [](const py::object& self) { return view(self, 0, true); },
+                            "The whole log, float64 view of shape (n, 24), columns as `names`.")
+      .def_property_readonly_static("names",
+                                    [](const py::object&) {
+                                      py::tuple t(kNSignals);
+                                      for (std::size_t i = 0; i < kNSignals; ++i) t[i] = kColumns[i].name;
+                                      return t;
+                                    },
+                                    "Column names of `table`, in order.")
+      .def("__getitem__",
+           [](const py::object& self, const std::string& name) {
+             for (const Column& c : kColumns) {
+               if (name == c.name) return view(self, c.offset, false);
+             }
+             throw py::key_error(fmt::format("no signal '{}'", name));
+           },
+           py::arg("name"), "result['x1'] is result.x1.")
+      .def("__len__", [](const Result& r) { return r.out.sim.log.size(); }, "Number of samples n.")
+      .def_property_readonly("metrics", &metrics_dict,
+                             "dict with the keys and values of the CLI's metrics.json (Table 2 indexes at top level, "
+                             "convergence, chattering, bounds, status, run).")
+      .def_property_readonly("status", [](const Result& r) { return r.out.sim.status.ok() ? "ok" : "diverged"; })
+      .def_property_readonly("ok", [](const Result& r) { return r.out.sim.status.ok(); })
+      .def_property_readonly("message", [](const Result& r) { return r.out.sim.status.describe(); },
+                             "'ok' or the divergence message (time and signal).")
+      .def_property_readonly("config", [](const Result& r) { return r.config; }, "The Config that was run.")
+      .def_property_readonly("method", [](const Result& r) {
+        return std::string(to_string(r.config.run_config().controller.method));
+      })
+      .def_property_readonly("plant", [](const Result& r) { return r.plant; })
+      .def_property_readonly("step", [](const Result& r) { return r.out.sim.step; }, "s")
+      .def("__repr__", [](const Result& r) {
+        return fmt::format("<fxsmc.Result {} {} samples, {}>", to_string(r.config.run_config().controller.method),
+                           r.out.sim.log.size(), r.out.sim.status.describe());
+      });
+
+  m.def(
+      "_simulate",
+      [](const py::object& cfg_or_path, const std::vector<std::string>& overrides, const py::object& plant) {
+        Result r{as_config(cfg_or_path, overrides), {}, "manipulator"};
+        if (plant.is_none()) {
+          py::gil_scoped_release nogil;
+          r.out = run(r.config.run_config());
+        } else {
+          auto c = plant.cast<std::shared_ptr<Callables>>();
+          c->error = nullptr;
+          r.plant = "python";
+          r.out = run_python_plant(PyPlant(c), r.config.run_config());
+        }
+        return r;
+      },
+      py::arg("config"), py::arg("overrides") = std::vector<std::string>{}, py::arg("plant") = py::none(),
+      kSimulateDoc);
+
+  m.def(
+      "_reproduce",
+      [](const std::string& dir, double t_final, const std::vector<double>& at, const std::vector<std::string>& sets) {
+        // The same composition as the CLI's `reproduce` (apps/reproduce.cpp) -> table2.json.
+        static constexpr std::array<const char*, 3> kMethods = {"ffsmc", "ftsmc", "ofsmc"};
+        std::vector<std::string> o = sets;
+        o.push_back(fmt::format("simulation.t_final={}", t_final));
+        std::vector<Result> res;
+        for (const char* name : kMethods) res.push_back({Config::from_file(fmt::format("{}/{}.toml", dir, name), o), {}, "manipulator"});
+        {
+          py::gil_scoped_release nogil;
+          for (Result& r : res) r.out = run(r.config.run_config());
+        }
+        nlohmann::json table2;
+        for (std::size_t i = 0; i < 3; ++i) table2[kMethods[i]] = metrics_json(res[i].out.metrics);
+        table2["t_final"] = t_final;
+        table2["derivatives"] = std::string(to_string(res[0].config.run_config().controller.derivatives));
+        nlohmann::json by_tf = nlohmann::json::object();
+        for (double tf : at) {
+          if (tf <= 0.0 || tf > t_final) continue;
+          nlohmann::json row;
+          for (std::size_t i = 0; i < 3; ++i) {
+            row[kMethods[i]] = metrics_json(metrics_up_to(res[i].out.sim, tf, res[i].config.run_config().metrics));
+          }
+          by_tf[fmt::format("{:g}", tf)] = row;
+        }
+        table2["by_t_final"] = by_tf;
+        nlohmann::json paper_j;  // the paper's printed numbers, labelled as the paper's
+        for (const auto& c : paper::kTable2) {
+          paper_j[std::string(c.method)] = {{"ISV_u_printed_row_x1e6", c.ISV_u_printed}, {"IAE_e1", c.IAE_e1},
+                                            {"IAE_e2", c.IAE_e2}, {"IAE_ehat1", c.IAE_ehat1},
+                                            {"IAE_ehat2", c.IAE_ehat2}, {"IAE_xtilde1", c.IAE_xtilde1},
+                                            {"IAE_xtilde2", c.IAE_xtilde2}, {"IAE_Z", c.IAE_Z}};
+        }
+        table2["paper_as_printed"] = paper_j;
+        py::dict results;
+        for (std::size_t i = 0; i < 3; ++i) results[kMethods[i]] = py::cast(std::move(res[i]));
+        return py::make_tuple(to_py(table2), results);
+      },
+      py::arg("config_dir"), py::arg("t_final"), py::arg("at"), py::arg("overrides"));
+}
+
+}  // namespace fxsmc::py_bind

@@ -1,0 +1,147 @@
+"""simulate(): the same numbers as `fxsmc simulate`, NumPy views without copies."""
+import gc
+import math
+
+import numpy as np
+import pytest
+
+import fxsmc
+from conftest import PAPER, load_json, run_cli
+
+METHODS = ("ffsmc", "ftsmc", "ofsmc")
+
+
+def cli_simulate(tmp_path, path, overrides=()):
+    out = tmp_path / "out"
+    args = ["simulate", path, "--out", out]
+    for o in overrides:
+        args += ["--set", o]
+    p = run_cli(*args)
+    return p, out
+
+
+@pytest.mark.parametrize("method", METHODS)
+def test_metrics_equal_the_cli_exactly(tmp_path, method):
+    # Exact equality (not a tolerance): Python calls the same compiled fxsmc::run and the same
+    # run_json builder; nlohmann writes each double in shortest round-trip form, so parsing
+    # metrics.json gives back the identical double.
+    path = f"configs/paper/{method}.toml"
+    p, out = cli_simulate(tmp_path, path)
+    assert p.returncode == 0, p.stderr
+    r = fxsmc.simulate(path)
+    assert r.metrics == load_json(out / "metrics.json")
+    assert r.ok and r.status == "ok" and r.method == method
+
+
+def test_signals_equal_the_cli_timeseries_exactly(tmp_path):
+    path = "configs/paper/ofsmc.toml"
+    p, out = cli_simulate(tmp_path, path, ["simulation.t_final=2"])
+    assert p.returncode == 0, p.stderr
+    csv = np.genfromtxt(out / "timeseries.csv", delimiter=",", names=True)
+    r = fxsmc.simulate(path, ["simulation.t_final=2"])
+    assert len(csv) == len(r)
+    for name in csv.dtype.names:
+        np.testing.assert_array_equal(r[name], csv[name], err_msg=name)
+
+
+def test_shapes_and_column_mapping():
+    cfg = fxsmc.load_config(str(PAPER / "ffsmc.toml"), ["simulation.t_final=1.5", "simulation.step=0.0005"])
+    r = fxsmc.simulate(cfg)
+    n = 3001  # t_final / step + 1 samples
+    assert len(r) == n
+    assert r.table.shape == (n, 24) and len(r.names) == 24
+    for name in r.names:
+        a = r[name]
+        assert a.shape == (n,) and a.dtype == np.float64
+        np.testing.assert_array_equal(a, r.table[:, r.names.index(name)])
+        assert getattr(r, name) is not a  # a new view per access ...
+        np.testing.assert_array_equal(getattr(r, name), a)  # ... of the same data
+    # t_k = t0 + k h, and the relations of eq. (10) and the reference of eq. (35), computed here.
+    np.testing.assert_array_equal(r.t, np.arange(n) * 0.0005)
+    np.testing.assert_allclose(r.x1d, np.cos(r.t), rtol=0, atol=1e-15)
+    np.testing.assert_allclose(r.x2d, -np.sin(r.t), rtol=0, atol=1e-15)
+    np.testing.assert_array_equal(r.e1, r.x1 - r.x1d)
+    np.testing.assert_array_equal(r.xtilde2, r.xhat2 - r.x2)
+    np.testing.assert_array_equal(r.dtilde, r.dhat - r.d)
+    # d of eq. (35) from the logged true state.
+    np.testing.assert_allclose(r.d, 0.1 * np.hypot(r.x1, r.x2) + 0.1 * np.sin(10 * r.t), rtol=0, atol=1e-14)
+    assert r.x1[0] == 2.0 and r.x2[0] == -1.0  # eq. (34)
+
+
+def test_views_do_not_copy_and_keep_the_result_alive():
+    r = fxsmc.simulate("configs/paper/ffsmc.toml", {"simulation.t_final": 1})
+    x1, u, tab = r.x1, r.u, r.table
+    for a in (x1, u, tab):
+        assert a.flags.owndata is False
+        assert a.flags.writeable is False
+        assert a.base is r
+    assert np.shares_memory(x1, u) and np.shares_memory(x1, tab)
+    assert x1.strides == (192,) and tab.strides == (192, 8)
+    assert x1.__array_interface__["data"][0] == tab.__array_interface__["data"][0] + 8 * r.names.index("x1")
+    with pytest.raises(ValueError):
+        x1[0] = 1.0
+    expected = np.array(x1)  # an owned copy
+    assert expected.flags.owndata
+    del r, tab, u
+    gc.collect()
+    np.testing.assert_array_equal(x1, expected)  # the view kept the log alive
+
+
+def test_config_object_path_and_overrides_agree():
+    a = fxsmc.simulate("configs/paper/ftsmc.toml", ["simulation.t_final=1", "gains.a=[7, 7, 30, 12]"])
+    b = fxsmc.simulate(fxsmc.load_config("configs/paper/ftsmc.toml").set("simulation.t_final", 1)
+                       .set("gains.a", [7, 7, 30, 12]))
+    c = fxsmc.simulate(fxsmc.load_config("configs/paper/ftsmc.toml"), {"simulation.t_final": 1, "gains.a": [7, 7, 30, 12]})
+    assert a.metrics == b.metrics == c.metrics
+    np.testing.assert_array_equal(a.u, c.u)
+
+
+def test_bad_config_raises_the_cli_message(tmp_path):
+    p, out = cli_simulate(tmp_path, "configs/paper/ffsmc.toml", ["gains.beta1=2"])
+    assert p.returncode == 2 and not out.exists()
+    with pytest.raises(fxsmc.ConfigError) as e:
+        fxsmc.simulate("configs/paper/ffsmc.toml", ["gains.beta1=2"])
+    assert [f"fxsmc: error: {v}" for v in e.value.violations] == p.stderr.splitlines()[:-1]
+
+
+def test_divergence_returns_the_partial_result_like_the_cli(tmp_path):
+    ov = ["simulation.max_abs=5"]  # |u| grows past 5 early on: the run stops there
+    p, out = cli_simulate(tmp_path, "configs/paper/ofsmc.toml", ov)
+    assert p.returncode == 3, p.stderr
+    with pytest.warns(fxsmc.DivergenceWarning):
+        r = fxsmc.simulate("configs/paper/ofsmc.toml", ov)
+    assert r.status == "diverged" and not r.ok
+    m = load_json(out / "metrics.json")
+    assert r.metrics == m and m["partial"] is True
+    assert r.message == m["diverged"]["message"]
+    assert len(r) == round(m["diverged"]["t"] / 0.001) + 1 < 10001
+
+
+def test_bounds_equal_metrics_json_and_the_closed_form(tmp_path):
+    p, out = cli_simulate(tmp_path, "configs/paper/ffsmc.toml", ["simulation.t_final=0.1"])
+    assert p.returncode == 0
+    assert fxsmc.bounds("configs/paper/ffsmc.toml") == load_json(out / "metrics.json")["bounds"]
+    ft = fxsmc.bounds(fxsmc.paper_config("ftsmc"))
+    assert ft["T"] is None and "finite-time" in ft["note"]
+    # The closed form against a quadrature written here: T* = ∫_0^∞ dy / (alpha y^a + beta y^b).
+    from scipy.integrate import quad
+    alpha, a, beta, b = 2.0, 0.5, 3.0, 1.5
+    f = lambda y: 1.0 / (alpha * y**a + beta * y**b)  # noqa: E731
+    T = quad(f, 0, 1)[0] + quad(f, 1, math.inf)[0]
+    assert fxsmc.exact_fixed_time_bound(alpha, a, beta, b) == pytest.approx(T, rel=1e-8)
+
+
+def test_reproduce_equals_the_cli_table2(tmp_path):
+    p = run_cli("reproduce", "--out", tmp_path / "rep")
+    assert p.returncode == 0, p.stderr
+    rep = fxsmc.reproduce()
+    assert rep.table2 == load_json(tmp_path / "rep" / "table2.json")
+    for m in METHODS:
+        assert rep[m].metrics == load_json(tmp_path / "rep" / m / "metrics.json")
+    assert rep.table2["paper_as_printed"]["ffsmc"]["IAE_e1"] == 0.5550  # the paper's column, labelled
+
+
+def test_help_says_what_simulate_takes():
+    doc = fxsmc.simulate.__doc__
+    for word in ("config", "overrides", "plant", "shape (n,)", "metrics.json", "ConfigError", "SI units"):
+        assert word in doc
