@@ -31,7 +31,7 @@ _ONCE = {"x1d", "x2d", "d"}  # the same for every run of one plant and reference
 def _runs(results):
     """-> list of (label, Result)."""
     if hasattr(results, "results") and hasattr(results, "table2"):  # Reproduction
-        results = results.results
+        return [(m.upper(), r) for m, r in results.results.items()]
     if isinstance(results, dict):
         return [(str(k), v) for k, v in results.items()]
     if hasattr(results, "metrics"):  # a single Result

@@ -84,19 +84,18 @@ struct Callables {
   double eta{1.0};
   std::exception_ptr error;
 
-  double call(const py::object& fn, double a, double b, double c) noexcept {
+  template <class... A>
+  double call(const char* name, const py::object& fn, A... args) noexcept {
     if (error) return std::numeric_limits<double>::quiet_NaN();
     try {
-      return fn(a, b, c).cast<double>();
-    } catch (...) {
-      error = std::current_exception();
-      return std::numeric_limits<double>::quiet_NaN();
-    }
-  }
-  double call(const py::object& fn, double a, double b) noexcept {
-    if (error) return std::numeric_limits<double>::quiet_NaN();
-    try {
-      return fn(a, b).cast<double>();
+      const py::object r = fn(args...);
+      const double v = PyFloat_AsDouble(r.ptr());  // float, int, NumPy scalar, __float__
+      if (v == -1.0 && PyErr_Occurred() != nullptr) {
+        PyErr_Clear();
+        throw py::type_error(fmt::format("Plant.{} returned {}, which is not a real number", name,
+                                         std::string(py::repr(r))));
+      }
+      return v;
     } catch (...) {
       error = std::current_exception();
       return std::numeric_limits<double>::quiet_NaN();
@@ -108,13 +107,13 @@ struct Callables {
 class PyModel {
  public:
   explicit PyModel(std::shared_ptr<Callables> c) : c_(std::move(c)) {}
-  [[nodiscard]] double f(double t, double x1, double x2) const noexcept { return c_->call(c_->f, t, x1, x2); }
-  [[nodiscard]] double g(double t, double x1) const noexcept { return c_->call(c_->g, t, x1); }
+  [[nodiscard]] double f(double t, double x1, double x2) const noexcept { return c_->call("f", c_->f, t, x1, x2); }
+  [[nodiscard]] double g(double t, double x1) const noexcept { return c_->call("g", c_->g, t, x1); }
   [[nodiscard]] double delta1(double t, double x1, double xh2) const noexcept {
-    return c_->call(c_->delta1, t, x1, xh2);
+    return c_->call("delta1", c_->delta1, t, x1, xh2);
   }
   [[nodiscard]] double delta2(double t, double x1, double xh2) const noexcept {
-    return c_->call(c_->delta2, t, x1, xh2);
+    return c_->call("delta2", c_->delta2, t, x1, xh2);
   }
   [[nodiscard]] double eta() const noexcept { return c_->eta; }
 
@@ -132,7 +131,7 @@ class PyPlant {
     return model_.f(t, x1, x2) + model_.g(t, x1) * u + d_effective(t, x1, x2);
   }
   [[nodiscard]] double d_effective(double t, double x1, double x2) const noexcept {
-    return c_->call(c_->d, t, x1, x2);
+    return c_->call("d", c_->d, t, x1, x2);
   }
   [[nodiscard]] const std::shared_ptr<Callables>& callables() const noexcept { return c_; }
 
@@ -174,7 +173,7 @@ py::dict metrics_dict(const Result& r) {
   return to_py(j).cast<py::dict>();
 }
 
-constexpr const char* kSimulateDoc = R"doc(simulate(config, overrides=[], plant=None) -> Result
+constexpr const char* kSimulateDoc = R"doc(simulate(config, overrides=(), plant=None) -> Result
 
 Run one closed-loop simulation (the CLI's `fxsmc simulate`, without writing files).
 

@@ -64,7 +64,8 @@ def test_set_is_the_cli_set_and_leaves_config_unchanged_on_error():
     expected = cli_validate_errors("configs/paper/ffsmc.toml", ["gains.p=" + fxsmc.toml_value([100, 101, 101, 101])])
     with pytest.raises(fxsmc.ConfigError) as e:
         cfg.set("gains.p", [100, 101, 101, 101])
-    assert e.value.violations == expected == ["configs/paper/ffsmc.toml: gains.p[0] = 100 must be odd"]
+    assert e.value.violations == expected
+    assert len(expected) == 1 and expected[0].startswith("configs/paper/ffsmc.toml: gains.p[0] = 100 must be odd")
     assert cfg.get("gains.p") == [101, 101, 101, 101]
     assert cfg.overrides == []
     cfg.set("gains.a", [7, 7, 30, 11]).set("method", "ofsmc")

@@ -75,7 +75,10 @@ def test_views_do_not_copy_and_keep_the_result_alive():
         assert a.flags.owndata is False
         assert a.flags.writeable is False
         assert a.base is r
-    assert np.shares_memory(x1, u) and np.shares_memory(x1, tab)
+    # One buffer: each column shares bytes with the (n, 24) table; two columns interleave in it
+    # (their byte ranges overlap, their elements are distinct).
+    assert np.shares_memory(x1, tab) and np.shares_memory(u, tab)
+    assert np.may_share_memory(x1, u) and not np.shares_memory(x1, u)
     assert x1.strides == (192,) and tab.strides == (192, 8)
     assert x1.__array_interface__["data"][0] == tab.__array_interface__["data"][0] + 8 * r.names.index("x1")
     with pytest.raises(ValueError):

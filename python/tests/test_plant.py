@@ -1,0 +1,93 @@
+"""A plant given by Python callables, through the same ClosedLoop / simulate templates."""
+import math
+
+import numpy as np
+import pytest
+
+import fxsmc
+
+# The manipulator of eq. (32)-(36), written here from the paper (J = 1, B = 2, MGL = 10).
+THETA1, THETA2, ETA, DDOT, C1 = -2.0, -10.0, 1.0, 1.1, 1e-4
+
+
+def f(t, x1, x2):
+    return THETA1 * x2 + THETA2 * math.sin(x1)
+
+
+def g(t, x1):
+    return 1.0
+
+
+def d(t, x1, x2):
+    return 0.1 * math.sqrt(x1 * x1 + x2 * x2) + 0.1 * math.sin(10.0 * t)
+
+
+def delta1(t, x1, xh2):
+    return abs(THETA1) * (abs(xh2) + ETA)
+
+
+def delta2(t, x1, xh2):
+    return abs(THETA1) * (abs(C1 * xh2) + delta1(t, x1, xh2) + DDOT)
+
+
+MANIPULATOR = fxsmc.Plant(f, g, d, delta1, delta2, ETA)
+KEYS = ("ISV_u", "IAE_e1", "IAE_e2", "IAE_ehat1", "IAE_ehat2", "IAE_xtilde1", "IAE_xtilde2", "IAE_Z")
+
+
+@pytest.mark.parametrize("method", ["ffsmc", "ofsmc"])
+def test_python_manipulator_matches_the_builtin(method):
+    ov = ["simulation.t_final=2"]
+    ref = fxsmc.simulate(f"configs/paper/{method}.toml", ov)
+    py = fxsmc.simulate(f"configs/paper/{method}.toml", ov, plant=MANIPULATOR)
+    assert py.plant == "python" and py.metrics["run"]["plant"] == "python callables"
+    assert len(py) == len(ref)
+    # Not bit-identical: Python's sqrt(x1^2 + x2^2) vs C++ std::hypot differ in the last ulp,
+    # and the switching laws amplify such differences a little. 1e-9 relative is far below
+    # any difference between methods or step sizes (those are >= 1e-3).
+    for k in KEYS:
+        assert py.metrics[k] == pytest.approx(ref.metrics[k], rel=1e-9), k
+    np.testing.assert_allclose(py.x1, ref.x1, rtol=0, atol=1e-9)
+    np.testing.assert_allclose(py.d, ref.d, rtol=0, atol=1e-9)
+
+
+def test_a_different_python_plant_changes_the_run():
+    heavy = fxsmc.Plant(lambda t, x1, x2: THETA1 * x2 + THETA2 * math.sin(x1), lambda t, x1: 0.5, d, delta1, delta2, ETA)
+    a = fxsmc.simulate("configs/paper/ffsmc.toml", ["simulation.t_final=1"], plant=MANIPULATOR)
+    b = fxsmc.simulate("configs/paper/ffsmc.toml", ["simulation.t_final=1"], plant=heavy)
+    assert a.ok and b.ok
+    assert abs(a.metrics["ISV_u"] - b.metrics["ISV_u"]) > 1e-3 * a.metrics["ISV_u"]
+
+
+def test_controller_calls_f_with_the_estimate_and_never_d_outside_the_plant():
+    calls = {"d": 0}
+
+    def d_count(t, x1, x2):
+        calls["d"] += 1
+        return d(t, x1, x2)
+
+    p = fxsmc.Plant(f, g, d_count, delta1, delta2, ETA)
+    r = fxsmc.simulate("configs/paper/ffsmc.toml", ["simulation.t_final=0.01"], plant=p)
+    steps = len(r) - 1
+    # d is called by the plant only: 4 RK4 stages per step + 1 logged sample per step.
+    assert calls["d"] == 4 * steps + len(r)
+
+
+def test_exceptions_from_callables_are_re_raised():
+    def bad_d(t, x1, x2):
+        if t > 0.05:
+            raise ZeroDivisionError("boom at t > 0.05")
+        return 0.0
+
+    p = fxsmc.Plant(f, g, bad_d, delta1, delta2, ETA)
+    with pytest.raises(ZeroDivisionError, match="boom"):
+        fxsmc.simulate("configs/paper/ffsmc.toml", ["simulation.t_final=1"], plant=p)
+    with pytest.raises(TypeError, match="Plant.d returned 'x', which is not a real number"):
+        fxsmc.simulate("configs/paper/ffsmc.toml", ["simulation.t_final=0.01"],
+                       plant=fxsmc.Plant(f, g, lambda t, x1, x2: "x", delta1, delta2, ETA))
+
+
+def test_plant_arguments_are_checked():
+    with pytest.raises(TypeError, match="d must be callable"):
+        fxsmc.Plant(f, g, 1.0, delta1, delta2, ETA)
+    with pytest.raises(ValueError, match="eta"):
+        fxsmc.Plant(f, g, d, delta1, delta2, 0.0)
