@@ -181,8 +181,8 @@ config     a path (str / os.PathLike) to a TOML file such as 'configs/paper/ffsm
            fxsmc.Config
 overrides  list of 'key=value' strings (TOML value syntax), as the CLI's --set
 plant      None: the plant chosen by the configuration (the built-in manipulator of eq. 31-36,
-           run in C++ with the GIL released). Or a fxsmc.Plant of Python callables (slow: about
-           35 Python calls per RK4 step); the configuration then supplies gains, reference,
+           run in C++ with the GIL released). Or a fxsmc.Plant of Python callables (slow: 33
+           Python calls per step, see docs/python.md); the configuration then supplies gains, reference,
            initial state and simulation settings, and its [plant] section is not used.
 
 Returns a Result: NumPy views of the log (result.t, result.x1, ... shape (n,), n = t_final/step
@@ -209,8 +209,8 @@ d(t, x1, x2) -> float        the true disturbance (rad/s^2): the simulator's tru
 delta1(t, x1, xhat2) -> float, delta2(t, x1, xhat2) -> float   the bounds of Assumption 2
 eta: float                   the bound |x2| <= eta of Assumption 1 (rad/s)
 
-All arguments are floats (t in s, x1 in rad, x2 in rad/s). This is slow: each RK4 step makes
-about 35 Python calls (docs/python.md gives the measured cost). An exception raised by a
+All arguments are floats (t in s, x1 in rad, x2 in rad/s). This is slow: each step makes 33 Python
+calls (4 RK4 stages x 7, plus 5 for the logged sample; docs/python.md gives the measured cost). An exception raised by a
 callable stops the run and is re-raised by fxsmc.simulate.)doc")
       .def(py::init([](py::object f, py::object g, py::object d, py::object delta1, py::object delta2, double eta) {
              for (const auto& [name, fn] : {std::pair{"f", &f}, std::pair{"g", &g}, std::pair{"d", &d},

@@ -58,18 +58,25 @@ def test_a_different_python_plant_changes_the_run():
     assert abs(a.metrics["ISV_u"] - b.metrics["ISV_u"]) > 1e-3 * a.metrics["ISV_u"]
 
 
-def test_controller_calls_f_with_the_estimate_and_never_d_outside_the_plant():
-    calls = {"d": 0}
+def test_call_counts_d_only_in_the_plant():
+    calls = {k: 0 for k in ("f", "g", "d", "delta1", "delta2")}
 
-    def d_count(t, x1, x2):
-        calls["d"] += 1
-        return d(t, x1, x2)
+    def counted(name, fn):
+        def w(*a):
+            calls[name] += 1
+            return fn(*a)
+        return w
 
-    p = fxsmc.Plant(f, g, d_count, delta1, delta2, ETA)
+    p = fxsmc.Plant(counted("f", f), counted("g", g), counted("d", d), counted("delta1", delta1),
+                    counted("delta2", delta2), ETA)
     r = fxsmc.simulate("configs/paper/ffsmc.toml", ["simulation.t_final=0.01"], plant=p)
-    steps = len(r) - 1
-    # d is called by the plant only: 4 RK4 stages per step + 1 logged sample per step.
-    assert calls["d"] == 4 * steps + len(r)
+    steps, n = len(r) - 1, len(r)
+    # Per RK4 stage: controller f, g, delta1, delta2 + plant f, g, d; per logged sample: the
+    # controller's 4 + d. d is called by the plant side only (the model has no d).
+    assert calls["d"] == 4 * steps + n
+    assert calls["delta1"] == calls["delta2"] == 4 * steps + n
+    assert calls["f"] == calls["g"] == 8 * steps + n
+    assert sum(calls.values()) == 33 * steps + 5  # the "33 calls per step" of the docs
 
 
 def test_exceptions_from_callables_are_re_raised():
