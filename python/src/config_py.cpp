@@ -157,6 +157,12 @@ the CLI's message, leaving the configuration unchanged. Units are SI (s, rad, ra
            "A copy with more 'key=value' overrides applied.")
       .def("to_dict", [](const Config& c) { return to_dict(c.run_config()); },
            "The effective values (defaults included) as a nested dict under the TOML keys.")
+      .def(py::pickle(  // (text, name, overrides): re-validated on load, e.g. for multiprocessing
+          [](const Config& c) { return py::make_tuple(c.text(), c.name(), c.overrides()); },
+          [](const py::tuple& t) {
+            if (t.size() != 3) throw std::runtime_error("fxsmc.Config: bad pickle state");
+            return Config(t[0].cast<std::string>(), t[1].cast<std::string>(), t[2].cast<std::vector<std::string>>());
+          }))
       .def("copy", [](const Config& c) { return c; })
       .def("__copy__", [](const Config& c) { return c; })
       .def("__deepcopy__", [](const Config& c, py::dict) { return c; }, py::arg("memo"))

@@ -104,3 +104,13 @@ def test_toml_value():
     assert fxsmc.toml_value(1e-4) == "0.0001"
     with pytest.raises(TypeError):
         fxsmc.toml_value(object())
+
+
+def test_config_pickles_and_copies_by_value():
+    import copy
+    import pickle
+    cfg = fxsmc.paper_config("ofsmc").set("simulation.t_final", 3)
+    back = pickle.loads(pickle.dumps(cfg))
+    assert back.to_dict() == cfg.to_dict() and back.overrides == cfg.overrides and back.source == cfg.source
+    c2 = copy.copy(cfg).set("simulation.t_final", 4)
+    assert cfg.t_final == 3.0 and c2.t_final == 4.0
