@@ -13,8 +13,8 @@ void bind_bounds(py::module_& m) {
         return to_py(bounds_json(compute_bounds(r.controller.method, r.controller.gains)));
       },
       py::arg("config"));
-  m.def("exact_fixed_time_bound", &exact_fixed_time_bound, py::arg("alpha"), py::arg("a"), py::arg("beta"),
-        py::arg("b"),
+  m.def("exact_fixed_time_bound", &exact_fixed_time_bound, py::arg("alpha"), py::arg("a"),
+        py::arg("beta"), py::arg("b"),
         "sup over y(0) of the settling time (s) of y' = -alpha y^a - beta y^b, 0 < a < 1 < b "
         "(closed form, docs/interpretation.md#12).");
 }

@@ -11,7 +11,9 @@
 namespace fxsmc::py_bind {
 
 Config::Config(std::string text, std::string name, std::vector<std::string> overrides)
-    : text_(std::move(text)), name_(std::move(name)), overrides_(std::move(overrides)),
+    : text_(std::move(text)),
+      name_(std::move(name)),
+      overrides_(std::move(overrides)),
       cfg_(parse_config(text_, name_, overrides_)) {}
 
 Config Config::from_file(const std::string& path, const std::vector<std::string>& overrides) {
@@ -120,7 +122,8 @@ void bind_config(py::module_& m) {
   // "file: key = value rule"); e.violations is the list of those lines.
   static py::exception<ConfigError> config_error(m, "ConfigError", PyExc_ValueError);
   config_error.doc() =
-      "A configuration breaks one or more rules. str(e) is the C++ ConfigError message (one line per "
+      "A configuration breaks one or more rules. str(e) is the C++ ConfigError message (one line "
+      "per "
       "violation, 'FILE: KEY = VALUE RULE'); e.violations lists the lines. The CLI prints the same "
       "lines, each after 'fxsmc: error: '.";
   py::register_exception_translator([](std::exception_ptr p) {
@@ -146,42 +149,58 @@ Changes go through the same parser and validator as the CLI's --set: cfg.set("ga
 [7, 7, 30, 10]) is `--set gains.a=[7, 7, 30, 10]`, and a violation raises fxsmc.ConfigError with
 the CLI's message, leaving the configuration unchanged. Units are SI (s, rad, rad/s).)doc")
       .def(py::init<>(), "All defaults (messages are labelled '<python>').")
-      .def_static("from_toml", [](const std::string& text, const std::string& name,
-                                  const std::vector<std::string>& overrides) { return Config(text, name, overrides); },
-                  py::arg("text"), py::arg("name") = "<string>", py::arg("overrides") = std::vector<std::string>{},
-                  "Parse TOML text; `name` labels the error messages.")
+      .def_static(
+          "from_toml",
+          [](const std::string& text, const std::string& name,
+             const std::vector<std::string>& overrides) { return Config(text, name, overrides); },
+          py::arg("text"), py::arg("name") = "<string>",
+          py::arg("overrides") = std::vector<std::string>{},
+          "Parse TOML text; `name` labels the error messages.")
       .def("set_toml", &Config::set_override, py::arg("key_value"),
            "Apply one override 'key=value' (value in TOML syntax), exactly like the CLI's --set. "
            "Raises ConfigError (configuration unchanged) on a violation.")
       .def("with_overrides", &Config::with_overrides, py::arg("overrides"),
            "A copy with more 'key=value' overrides applied.")
-      .def("to_dict", [](const Config& c) { return to_dict(c.run_config()); },
-           "The effective values (defaults included) as a nested dict under the TOML keys.")
+      .def(
+          "to_dict", [](const Config& c) { return to_dict(c.run_config()); },
+          "The effective values (defaults included) as a nested dict under the TOML keys.")
       .def(py::pickle(  // (text, name, overrides): re-validated on load, e.g. for multiprocessing
           [](const Config& c) { return py::make_tuple(c.text(), c.name(), c.overrides()); },
           [](const py::tuple& t) {
             if (t.size() != 3) throw std::runtime_error("fxsmc.Config: bad pickle state");
-            return Config(t[0].cast<std::string>(), t[1].cast<std::string>(), t[2].cast<std::vector<std::string>>());
+            return Config(t[0].cast<std::string>(), t[1].cast<std::string>(),
+                          t[2].cast<std::vector<std::string>>());
           }))
       .def("copy", [](const Config& c) { return c; })
       .def("__copy__", [](const Config& c) { return c; })
-      .def("__deepcopy__", [](const Config& c, py::dict) { return c; }, py::arg("memo"))
-      .def_property_readonly("source", &Config::name, "The file (or name) the configuration came from.")
+      .def(
+          "__deepcopy__", [](const Config& c, py::dict) { return c; }, py::arg("memo"))
+      .def_property_readonly("source", &Config::name,
+                             "The file (or name) the configuration came from.")
       .def_property_readonly("text", &Config::text, "The TOML text it was parsed from.")
-      .def_property_readonly("overrides", &Config::overrides, "The 'key=value' overrides applied, in order.")
-      .def_property_readonly("method", [](const Config& c) { return std::string(to_string(c.run_config().controller.method)); })
+      .def_property_readonly("overrides", &Config::overrides,
+                             "The 'key=value' overrides applied, in order.")
+      .def_property_readonly(
+          "method",
+          [](const Config& c) { return std::string(to_string(c.run_config().controller.method)); })
       .def_property_readonly("derivatives",
-                             [](const Config& c) { return std::string(to_string(c.run_config().controller.derivatives)); })
-      .def_property_readonly("t_final", [](const Config& c) { return c.run_config().sim.t_final; }, "s")
-      .def_property_readonly("step", [](const Config& c) { return c.run_config().sim.step; }, "s")
+                             [](const Config& c) {
+                               return std::string(to_string(c.run_config().controller.derivatives));
+                             })
+      .def_property_readonly(
+          "t_final", [](const Config& c) { return c.run_config().sim.t_final; }, "s")
+      .def_property_readonly(
+          "step", [](const Config& c) { return c.run_config().sim.step; }, "s")
       .def("__repr__", [](const Config& c) {
         const RunConfig& r = c.run_config();
-        return fmt::format("<fxsmc.Config {} ({}, {} derivatives, h = {:g} s, t_f = {:g} s, {} override{})>", c.name(),
-                           to_string(r.controller.method), to_string(r.controller.derivatives), r.sim.step,
-                           r.sim.t_final, c.overrides().size(), c.overrides().size() == 1 ? "" : "s");
+        return fmt::format(
+            "<fxsmc.Config {} ({}, {} derivatives, h = {:g} s, t_f = {:g} s, {} override{})>",
+            c.name(), to_string(r.controller.method), to_string(r.controller.derivatives),
+            r.sim.step, r.sim.t_final, c.overrides().size(), c.overrides().size() == 1 ? "" : "s");
       });
 
-  m.def("load_config", &Config::from_file, py::arg("path"), py::arg("overrides") = std::vector<std::string>{},
+  m.def("load_config", &Config::from_file, py::arg("path"),
+        py::arg("overrides") = std::vector<std::string>{},
         R"doc(Load a TOML configuration file and validate it.
 
 path       str, e.g. 'configs/paper/ffsmc.toml'

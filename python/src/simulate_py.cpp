@@ -30,7 +30,8 @@ struct Column {
   std::size_t offset;
   const char* doc;
 };
-#define FXSMC_COL(f, doc) Column{#f, offsetof(Signals, f), doc}
+#define FXSMC_COL(f, doc) \
+  Column { #f, offsetof(Signals, f), doc }
 // In the struct's memory order (the 2-D `table` view has these columns).
 constexpr std::array<Column, kNSignals> kColumns = {{
     FXSMC_COL(t, "time t_k = t0 + k h (s)"),
@@ -107,7 +108,9 @@ struct Callables {
 class PyModel {
  public:
   explicit PyModel(std::shared_ptr<Callables> c) : c_(std::move(c)) {}
-  [[nodiscard]] double f(double t, double x1, double x2) const noexcept { return c_->call("f", c_->f, t, x1, x2); }
+  [[nodiscard]] double f(double t, double x1, double x2) const noexcept {
+    return c_->call("f", c_->f, t, x1, x2);
+  }
   [[nodiscard]] double g(double t, double x1) const noexcept { return c_->call("g", c_->g, t, x1); }
   [[nodiscard]] double delta1(double t, double x1, double xh2) const noexcept {
     return c_->call("delta1", c_->delta1, t, x1, xh2);
@@ -143,7 +146,9 @@ class PyPlant {
 static_assert(NominalModel<PyModel>);
 static_assert(Plant<PyPlant>);
 template <class M>
-concept ExposesD = requires(const M& m) { m.d(0.0, 0.0, 0.0); };
+concept ExposesD = requires(const M& m) {
+  m.d(0.0, 0.0, 0.0);
+};
 static_assert(!ExposesD<PyModel>, "the model (the controller's view) must not expose d");
 
 /// The same steps as fxsmc::run's run_loop, for the Python plant (src/run.cpp).
@@ -212,13 +217,17 @@ eta: float                   the bound |x2| <= eta of Assumption 1 (rad/s)
 All arguments are floats (t in s, x1 in rad, x2 in rad/s). This is slow: each step makes 33 Python
 calls (4 RK4 stages x 7, plus 5 for the logged sample; docs/python.md gives the measured cost). An exception raised by a
 callable stops the run and is re-raised by fxsmc.simulate.)doc")
-      .def(py::init([](py::object f, py::object g, py::object d, py::object delta1, py::object delta2, double eta) {
-             for (const auto& [name, fn] : {std::pair{"f", &f}, std::pair{"g", &g}, std::pair{"d", &d},
-                                            std::pair{"delta1", &delta1}, std::pair{"delta2", &delta2}}) {
-               if (!PyCallable_Check(fn->ptr())) throw py::type_error(fmt::format("Plant: {} must be callable", name));
+      .def(py::init([](py::object f, py::object g, py::object d, py::object delta1,
+                       py::object delta2, double eta) {
+             for (const auto& [name, fn] :
+                  {std::pair{"f", &f}, std::pair{"g", &g}, std::pair{"d", &d},
+                   std::pair{"delta1", &delta1}, std::pair{"delta2", &delta2}}) {
+               if (!PyCallable_Check(fn->ptr()))
+                 throw py::type_error(fmt::format("Plant: {} must be callable", name));
              }
              if (!(eta > 0.0) || !std::isfinite(eta)) {
-               throw py::value_error(fmt::format("Plant: eta = {} must be positive (Assumption 1)", eta));
+               throw py::value_error(
+                   fmt::format("Plant: eta = {} must be positive (Assumption 1)", eta));
              }
              auto c = std::make_shared<Callables>();
              c->f = std::move(f);
@@ -229,7 +238,8 @@ callable stops the run and is re-raised by fxsmc.simulate.)doc")
              c->eta = eta;
              return c;
            }),
-           py::arg("f"), py::arg("g"), py::arg("d"), py::arg("delta1"), py::arg("delta2"), py::arg("eta"))
+           py::arg("f"), py::arg("g"), py::arg("d"), py::arg("delta1"), py::arg("delta2"),
+           py::arg("eta"))
       .def_readonly("f", &Callables::f)
       .def_readonly("g", &Callables::g)
       .def_readonly("d", &Callables::d)
@@ -248,50 +258,66 @@ one buffer (stride 192 bytes = one logged row of 24 doubles). `table` is the who
         c.name, [off](const py::object& self) { return view(self, off, false); },
         fmt::format("{}; float64 view, shape (n,)", c.doc).c_str());
   }
-  result_cls.def_property_readonly("table", [](const py::object& self) { return view(self, 0, true); },
-                            "The whole log, float64 view of shape (n, 24), columns as `names`.")
-      .def_property_readonly_static("names",
-                                    [](const py::object&) {
-                                      py::tuple t(kNSignals);
-                                      for (std::size_t i = 0; i < kNSignals; ++i) t[i] = kColumns[i].name;
-                                      return t;
-                                    },
-                                    "Column names of `table`, in order.")
-      .def("__getitem__",
-           [](const py::object& self, const std::string& name) {
-             for (const Column& c : kColumns) {
-               if (name == c.name) return view(self, c.offset, false);
-             }
-             throw py::key_error(fmt::format("no signal '{}'", name));
-           },
-           py::arg("name"), "result['x1'] is result.x1.")
-      .def("__len__", [](const Result& r) { return r.out.sim.log.size(); }, "Number of samples n.")
-      .def_property_readonly("metrics", &metrics_dict,
-                             "dict with the keys and values of the CLI's metrics.json (Table 2 indexes at top level, "
-                             "convergence, chattering, bounds, status, run).")
-      .def_property_readonly("status", [](const Result& r) { return r.out.sim.status.ok() ? "ok" : "diverged"; })
+  result_cls
+      .def_property_readonly(
+          "table", [](const py::object& self) { return view(self, 0, true); },
+          "The whole log, float64 view of shape (n, 24), columns as `names`.")
+      .def_property_readonly_static(
+          "names",
+          [](const py::object&) {
+            py::tuple t(kNSignals);
+            for (std::size_t i = 0; i < kNSignals; ++i) t[i] = kColumns[i].name;
+            return t;
+          },
+          "Column names of `table`, in order.")
+      .def(
+          "__getitem__",
+          [](const py::object& self, const std::string& name) {
+            for (const Column& c : kColumns) {
+              if (name == c.name) return view(self, c.offset, false);
+            }
+            throw py::key_error(fmt::format("no signal '{}'", name));
+          },
+          py::arg("name"), "result['x1'] is result.x1.")
+      .def(
+          "__len__", [](const Result& r) { return r.out.sim.log.size(); }, "Number of samples n.")
+      .def_property_readonly(
+          "metrics", &metrics_dict,
+          "dict with the keys and values of the CLI's metrics.json (Table 2 indexes at top level, "
+          "convergence, chattering, bounds, status, run).")
+      .def_property_readonly(
+          "status", [](const Result& r) { return r.out.sim.status.ok() ? "ok" : "diverged"; })
       .def_property_readonly("ok", [](const Result& r) { return r.out.sim.status.ok(); })
-      .def_property_readonly("message", [](const Result& r) { return r.out.sim.status.describe(); },
-                             "'ok' or the divergence message (time and signal).")
-      .def_property_readonly("config", [](const Result& r) { return r.config; }, "The Config that was run.")
-      .def_property_readonly("method", [](const Result& r) {
-        return std::string(to_string(r.config.run_config().controller.method));
-      })
+      .def_property_readonly(
+          "message", [](const Result& r) { return r.out.sim.status.describe(); },
+          "'ok' or the divergence message (time and signal).")
+      .def_property_readonly(
+          "config", [](const Result& r) { return r.config; }, "The Config that was run.")
+      .def_property_readonly(
+          "method",
+          [](const Result& r) {
+            return std::string(to_string(r.config.run_config().controller.method));
+          })
       .def_property_readonly("plant", [](const Result& r) { return r.plant; })
-      .def_property_readonly("step", [](const Result& r) { return r.out.sim.step; }, "s")
+      .def_property_readonly(
+          "step", [](const Result& r) { return r.out.sim.step; }, "s")
       .def("__repr__", [](const Result& r) {
-        return fmt::format("<fxsmc.Result {} {} samples, {}>", to_string(r.config.run_config().controller.method),
-                           r.out.sim.log.size(), r.out.sim.status.describe());
+        return fmt::format("<fxsmc.Result {} {} samples, {}>",
+                           to_string(r.config.run_config().controller.method), r.out.sim.log.size(),
+                           r.out.sim.status.describe());
       });
 
   m.def(
       "_simulate",
-      [](const py::object& cfg_or_path, const std::vector<std::string>& overrides, const py::object& plant) {
+      [](const py::object& cfg_or_path, const std::vector<std::string>& overrides,
+         const py::object& plant) {
         Result r{as_config(cfg_or_path, overrides), {}, "manipulator"};
         if (plant.is_none()) {
           py::gil_scoped_release nogil;
           r.out = run(r.config.run_config());
         } else {
+          if (!py::isinstance<Callables>(plant))
+            throw py::type_error("plant must be a fxsmc.Plant or None");
           auto c = plant.cast<std::shared_ptr<Callables>>();
           c->error = nullptr;
           r.plant = "python";
@@ -299,18 +325,21 @@ one buffer (stride 192 bytes = one logged row of 24 doubles). `table` is the who
         }
         return r;
       },
-      py::arg("config"), py::arg("overrides") = std::vector<std::string>{}, py::arg("plant") = py::none(),
-      kSimulateDoc);
+      py::arg("config"), py::arg("overrides") = std::vector<std::string>{},
+      py::arg("plant") = py::none(), kSimulateDoc);
 
   m.def(
       "_reproduce",
-      [](const std::string& dir, double t_final, const std::vector<double>& at, const std::vector<std::string>& sets) {
+      [](const std::string& dir, double t_final, const std::vector<double>& at,
+         const std::vector<std::string>& sets) {
         // The same composition as the CLI's `reproduce` (apps/reproduce.cpp) -> table2.json.
         static constexpr std::array<const char*, 3> kMethods = {"ffsmc", "ftsmc", "ofsmc"};
         std::vector<std::string> o = sets;
         o.push_back(fmt::format("simulation.t_final={}", t_final));
         std::vector<Result> res;
-        for (const char* name : kMethods) res.push_back({Config::from_file(fmt::format("{}/{}.toml", dir, name), o), {}, "manipulator"});
+        for (const char* name : kMethods)
+          res.push_back(
+              {Config::from_file(fmt::format("{}/{}.toml", dir, name), o), {}, "manipulator"});
         {
           py::gil_scoped_release nogil;
           for (Result& r : res) r.out = run(r.config.run_config());
@@ -318,23 +347,29 @@ one buffer (stride 192 bytes = one logged row of 24 doubles). `table` is the who
         nlohmann::json table2;
         for (std::size_t i = 0; i < 3; ++i) table2[kMethods[i]] = metrics_json(res[i].out.metrics);
         table2["t_final"] = t_final;
-        table2["derivatives"] = std::string(to_string(res[0].config.run_config().controller.derivatives));
+        table2["derivatives"] =
+            std::string(to_string(res[0].config.run_config().controller.derivatives));
         nlohmann::json by_tf = nlohmann::json::object();
         for (double tf : at) {
           if (tf <= 0.0 || tf > t_final) continue;
           nlohmann::json row;
           for (std::size_t i = 0; i < 3; ++i) {
-            row[kMethods[i]] = metrics_json(metrics_up_to(res[i].out.sim, tf, res[i].config.run_config().metrics));
+            row[kMethods[i]] =
+                metrics_json(metrics_up_to(res[i].out.sim, tf, res[i].config.run_config().metrics));
           }
           by_tf[fmt::format("{:g}", tf)] = row;
         }
         table2["by_t_final"] = by_tf;
         nlohmann::json paper_j;  // the paper's printed numbers, labelled as the paper's
         for (const auto& c : paper::kTable2) {
-          paper_j[std::string(c.method)] = {{"ISV_u_printed_row_x1e6", c.ISV_u_printed}, {"IAE_e1", c.IAE_e1},
-                                            {"IAE_e2", c.IAE_e2}, {"IAE_ehat1", c.IAE_ehat1},
-                                            {"IAE_ehat2", c.IAE_ehat2}, {"IAE_xtilde1", c.IAE_xtilde1},
-                                            {"IAE_xtilde2", c.IAE_xtilde2}, {"IAE_Z", c.IAE_Z}};
+          paper_j[std::string(c.method)] = {{"ISV_u_printed_row_x1e6", c.ISV_u_printed},
+                                            {"IAE_e1", c.IAE_e1},
+                                            {"IAE_e2", c.IAE_e2},
+                                            {"IAE_ehat1", c.IAE_ehat1},
+                                            {"IAE_ehat2", c.IAE_ehat2},
+                                            {"IAE_xtilde1", c.IAE_xtilde1},
+                                            {"IAE_xtilde2", c.IAE_xtilde2},
+                                            {"IAE_Z", c.IAE_Z}};
         }
         table2["paper_as_printed"] = paper_j;
         py::dict results;
