@@ -6,7 +6,7 @@ PKGS=(build-essential cmake make pkg-config
       libgtest-dev libgmock-dev googletest libbenchmark-dev
       libmatio-dev libmuparser-dev
       python3 python3-numpy python3-scipy python3-matplotlib
-      pybind11-dev python3-dev python3-pytest
+      pybind11-dev python3-dev python3-pytest python3-nbclient python3-nbformat python3-ipykernel
       clang-format clang-tidy)
 missing=()
 for p in "${PKGS[@]}"; do
