@@ -10,8 +10,7 @@ from conftest import ROOT
 
 def test_example_notebook_executes_and_prints_table2():
     nb = nbformat.read(ROOT / "examples" / "python" / "table2_fig9.ipynb", as_version=4)
-    env_ok = "PYTHONPATH" in os.environ  # the kernel inherits it (ctest sets build/python)
-    assert env_ok
+    assert "PYTHONPATH" in os.environ, "the kernel inherits PYTHONPATH (ctest sets it to build/python)"
     nbclient.NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(ROOT)}}).execute()
     text = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.outputs)
     rep = fxsmc.reproduce(t_final=10.0)
