@@ -2,11 +2,11 @@
 # Installs fxsmc's build and run dependencies from Debian packages (run as root).
 set -euo pipefail
 PKGS=(build-essential cmake make pkg-config
+      pybind11-dev python3-dev python3-pytest python3-nbclient python3-nbformat python3-ipykernel
       libeigen3-dev libfmt-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
       libgtest-dev libgmock-dev googletest libbenchmark-dev
       libmatio-dev libmuparser-dev
       python3 python3-numpy python3-scipy python3-matplotlib
-      pybind11-dev python3-dev python3-pytest python3-nbclient python3-nbformat python3-ipykernel
       clang-format clang-tidy)
 missing=()
 for p in "${PKGS[@]}"; do
