@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <exception>
+#include <iterator>
 #include <limits>
 #include <memory>
 #include <type_traits>
@@ -33,7 +34,7 @@ struct Column {
 #define FXSMC_COL(f, doc) \
   Column { #f, offsetof(Signals, f), doc }
 // In the struct's memory order (the 2-D `table` view has these columns).
-constexpr std::array<Column, kNSignals> kColumns = {{
+constexpr Column kColumns[] = {
     FXSMC_COL(t, "time t_k = t0 + k h (s)"),
     FXSMC_COL(x1, "plant angle x1 (rad), eq. (33)"),
     FXSMC_COL(x2, "plant angular velocity x2 (rad/s), true state (never seen by the controller)"),
@@ -58,8 +59,18 @@ constexpr std::array<Column, kNSignals> kColumns = {{
     FXSMC_COL(xi, "observer surface xi, eq. (15)"),
     FXSMC_COL(u1, "switching-integrator state u1, eq. (13)"),
     FXSMC_COL(dtilde, "d̂ - d (rad/s^2)"),
-}};
+};
+
 #undef FXSMC_COL
+static_assert(std::size(kColumns) == kNSignals,
+              "every Signals field needs its entry in kColumns (name, offset, doc)");
+constexpr bool in_memory_order() {
+  for (std::size_t i = 0; i < kNSignals; ++i) {
+    if (kColumns[i].offset != i * sizeof(double)) return false;
+  }
+  return true;
+}
+static_assert(in_memory_order(), "kColumns must list the Signals fields in declaration order");
 
 py::array view(const py::object& self, std::size_t offset, bool two_d) {
   const Result& r = self.cast<const Result&>();

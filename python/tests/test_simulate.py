@@ -49,7 +49,8 @@ def test_shapes_and_column_mapping():
     r = fxsmc.simulate(cfg)
     n = 3001  # t_final / step + 1 samples
     assert len(r) == n
-    assert r.table.shape == (n, 24) and len(r.names) == 24
+    ncol = len(r.names)  # 24: one per double of the C++ Signals row
+    assert r.table.shape == (n, ncol) and len(set(r.names)) == ncol >= 24
     for name in r.names:
         a = r[name]
         assert a.shape == (n,) and a.dtype == np.float64
@@ -79,7 +80,8 @@ def test_views_do_not_copy_and_keep_the_result_alive():
     # (their byte ranges overlap, their elements are distinct).
     assert np.shares_memory(x1, tab) and np.shares_memory(u, tab)
     assert np.may_share_memory(x1, u) and not np.shares_memory(x1, u)
-    assert x1.strides == (192,) and tab.strides == (192, 8)
+    row = 8 * len(r.names)  # one logged row of doubles
+    assert x1.strides == (row,) and tab.strides == (row, 8)
     assert x1.__array_interface__["data"][0] == tab.__array_interface__["data"][0] + 8 * r.names.index("x1")
     with pytest.raises(ValueError):
         x1[0] = 1.0
