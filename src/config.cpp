@@ -221,10 +221,15 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
   r.num("simulation.step", c.sim.step);
   r.num("simulation.max_abs", c.sim.max_abs);
   if (r.str("simulation.integrator", s, {"rk4", "euler"})) (void)parse_integrator(s, c.sim.integrator);
-  if (r.str("simulation.derivatives", s, {"backward-difference", "observer", "oracle"})) {
+  if (r.str("simulation.derivatives", s, {"backward-difference", "observer", "oracle", "levant"})) {
     (void)parse_derivative_source(s, c.controller.derivatives);
   }
-  r.str("simulation.controller_mode", s, {"continuous"});
+  // Simulation mode (issue 8): "continuous" (default, Simulink parity) or "sampled" at
+  // simulation.sample_time (a whole multiple of simulation.step; default = step).
+  if (r.str("simulation.controller_mode", s, {"continuous", "sampled"})) {
+    c.sim.mode = s == "sampled" ? ControllerMode::kSampled : ControllerMode::kContinuous;
+  }
+  r.num("simulation.sample_time", c.sim.sample_time);
   // [gains]
   Gains& g = c.controller.gains;
   r.arr("gains.a", g.a);
@@ -274,6 +279,33 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
   r.num("metrics.steady_from", c.metrics.steady_from);
   // [output]
   r.integer("output.decimation", c.output.decimation);
+  // [levant] (issue 8): Levant's robust exact differentiator, simulation.derivatives = "levant".
+  r.integer("levant.order", c.extras.levant.order);
+  r.num("levant.lipschitz", c.extras.levant.lipschitz);
+  r.num("levant.lipschitz_q", c.extras.levant.lipschitz_q);
+  if (r.str("levant.discretisation", s, {"homogeneous", "euler"})) {
+    (void)parse_levant_discretisation(s, c.extras.levant.discretisation);
+  }
+  // [measurement] (issue 8): the x1 sensor; all off by default.
+  if (r.str("measurement.noise", s, {"none", "gaussian", "uniform"})) {
+    (void)parse_noise_kind(s, c.extras.measurement.noise);
+  }
+  r.num("measurement.noise_std", c.extras.measurement.noise_std);
+  r.num("measurement.noise_bound", c.extras.measurement.noise_bound);
+  {
+    int seed = 1;
+    if (r.find("measurement.seed") != nullptr) {
+      r.integer("measurement.seed", seed);
+      v.require_int(seed >= 0, "measurement.seed", seed, "must be non-negative");
+      c.extras.measurement.seed = static_cast<std::uint64_t>(seed < 0 ? 0 : seed);
+    }
+    int cpr = 0;
+    r.integer("measurement.counts_per_rev", cpr);
+    c.extras.measurement.counts_per_rev = cpr;
+  }
+  r.integer("measurement.delay_samples", c.extras.measurement.delay_samples);
+  // [actuator] (issue 8): saturation |u| <= u_max; 0 or absent = off.
+  r.num("actuator.u_max", c.extras.actuator.u_max);
   r.check_unknown();
 }
 
@@ -303,6 +335,30 @@ void validate_into(const RunConfig& c, Validator& v) {
   v.require(c.metrics.hf_cutoff_hz > 0.0, "metrics.hf_cutoff_hz", c.metrics.hf_cutoff_hz, "must be positive");
   v.require(c.metrics.steady_from >= 0.0, "metrics.steady_from", c.metrics.steady_from, "must be non-negative");
   v.require_int(c.output.decimation >= 1, "output.decimation", c.output.decimation, "must be at least 1");
+  // Issue 8: sampled mode, [levant], [measurement], [actuator].
+  if (s.mode == ControllerMode::kSampled) {
+    const double ts = s.sample_time == 0.0 ? s.step : s.sample_time;
+    v.require(ts > 0.0, "simulation.sample_time", s.sample_time, "must be positive (s)");
+    if (ts > 0.0 && s.step > 0.0) {
+      const double m = std::round(ts / s.step);
+      v.require(m >= 1.0 && std::abs(m * s.step - ts) <= 1e-9 * ts, "simulation.sample_time", s.sample_time,
+                fmt::format("must be a whole multiple of simulation.step = {}", format_value(s.step)));
+    }
+    if (c.controller.derivatives == DerivativeSource::kOracle) {
+      v.fail("simulation.derivatives", "\"oracle\"",
+             "is not allowed with simulation.controller_mode = \"sampled\" (the deployable controller never reads x2 or d)");
+    }
+  } else {
+    v.require(s.sample_time == 0.0, "simulation.sample_time", s.sample_time,
+              "is only used with simulation.controller_mode = \"sampled\"");
+  }
+  if (c.controller.derivatives == DerivativeSource::kLevant) {
+    validate(c.extras.levant, v, "levant");
+    v.require_int(c.extras.levant.order >= 2, "levant.order", c.extras.levant.order,
+                  "must be at least 2 for simulation.derivatives = \"levant\" (s2 needs x1'')");
+  }
+  validate(c.extras.measurement, v);
+  validate(c.extras.actuator, v);
 }
 
 RunConfig parse_table(toml::table root, const std::string& name, const std::vector<std::string>& overrides) {

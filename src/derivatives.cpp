@@ -7,6 +7,7 @@ std::string_view to_string(DerivativeSource s) noexcept {
     case DerivativeSource::kBackwardDifference: return "backward-difference";
     case DerivativeSource::kObserver: return "observer";
     case DerivativeSource::kOracle: return "oracle";
+    case DerivativeSource::kLevant: return "levant";
   }
   return "?";
 }
@@ -15,6 +16,7 @@ bool parse_derivative_source(std::string_view s, DerivativeSource& out) noexcept
   if (s == "backward-difference") { out = DerivativeSource::kBackwardDifference; return true; }
   if (s == "observer") { out = DerivativeSource::kObserver; return true; }
   if (s == "oracle") { out = DerivativeSource::kOracle; return true; }
+  if (s == "levant") { out = DerivativeSource::kLevant; return true; }
   return false;
 }
 

@@ -34,7 +34,8 @@ const std::vector<std::string>& timeseries_columns() {
   static const std::vector<std::string> cols = {
       "t",     "x1",     "x2",      "x1d",     "x2d",     "xhat1",   "xhat11", "xhat2",
       "d",     "dhat",   "dtilde",  "u",       "u1",      "e1",      "e2",     "ehat1",
-      "ehat2", "xtilde1", "xtilde2", "s1",     "s2",      "sigma",   "Z",      "xi"};
+      "ehat2", "xtilde1", "xtilde2", "s1",     "s2",      "sigma",   "Z",      "xi",
+      "u_cmd", "x1_meas"};  // issue 8: command before saturation, x1 as the controller saw it
   return cols;
 }
 
@@ -48,9 +49,10 @@ std::string timeseries_csv(const std::vector<Signals>& log, int decimation, bool
   for (std::size_t k = 0; k < log.size(); k += static_cast<std::size_t>(decimation)) {
     const Signals& s = log[k];
     fmt::format_to(std::back_inserter(out),
-                   "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", s.t, s.x1,
+                   "{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", s.t, s.x1,
                    s.x2, s.x1d, s.x2d, s.xhat1, s.xhat11, s.xhat2, s.d, s.dhat, s.dtilde, s.u, s.u1,
-                   s.e1, s.e2, s.ehat1, s.ehat2, s.xtilde1, s.xtilde2, s.s1, s.s2, s.sigma, s.Z, s.xi);
+                   s.e1, s.e2, s.ehat1, s.ehat2, s.xtilde1, s.xtilde2, s.s1, s.s2, s.sigma, s.Z, s.xi,
+                   s.u_cmd, s.x1_meas);
     if (oracle) out += ",1";
     out += '\n';
   }
@@ -122,12 +124,26 @@ nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out) {
   j["run"] = {{"method", std::string(to_string(cfg.controller.method))},
               {"derivatives", std::string(to_string(cfg.controller.derivatives))},
               {"integrator", std::string(to_string(cfg.sim.integrator))},
-              {"controller_mode", "continuous"},
+              {"controller_mode", std::string(to_string(cfg.sim.mode))},
               {"step", cfg.sim.step},
               {"t_final", cfg.sim.t_final},
               {"convergence_tol", cfg.metrics.convergence_tol},
               {"config", cfg.source},
               {"version", FXSMC_VERSION}};
+  // Issue 8: the sampled mode, the differentiator, the sensor and the actuator as run.
+  if (cfg.sim.mode == ControllerMode::kSampled) {
+    j["run"]["sample_time"] = cfg.sim.sample_time == 0.0 ? cfg.sim.step : cfg.sim.sample_time;
+  }
+  if (cfg.controller.derivatives == DerivativeSource::kLevant) {
+    const LevantParams& lp = cfg.extras.levant;
+    j["run"]["levant"] = {{"order", lp.order}, {"lipschitz", lp.lipschitz}, {"lipschitz_q", lp.lipschitz_q},
+                          {"discretisation", std::string(to_string(lp.discretisation))}};
+  }
+  const MeasurementParams& mp = cfg.extras.measurement;
+  j["run"]["measurement"] = {{"noise", std::string(to_string(mp.noise))}, {"noise_std", mp.noise_std},
+                             {"noise_bound", mp.noise_bound}, {"seed", mp.seed},
+                             {"counts_per_rev", mp.counts_per_rev}, {"delay_samples", mp.delay_samples}};
+  j["run"]["actuator"] = {{"u_max", cfg.extras.actuator.u_max}};
   if (oracle) {
     j["ORACLE_DIAGNOSTIC"] =
         "derivatives = oracle reads the true x2 and d: not a realisable controller";

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "fxsmc/sim/sampled.hpp"
+
 namespace fxsmc {
 
 namespace {
@@ -11,8 +13,13 @@ template <Plant P, class Ref>
 RunOutput run_loop(const P& plant, const Ref& ref, const RunConfig& cfg) {
   const ClosedLoop<P, Ref> loop(plant, ref, cfg.controller);
   RunOutput out;
-  // Simulation mode: controller evaluated in every RK4 stage ("continuous").
-  out.sim = simulate(loop, initial_state(cfg), cfg.sim);
+  // Simulation mode: "continuous" evaluates the controller in every RK4 stage (Simulink parity);
+  // "sampled" runs the deployable SampledController at sample_time with u held (sim/sampled.hpp).
+  if (cfg.sim.mode == ControllerMode::kSampled) {
+    out.sim = simulate_sampled(plant, ref, cfg.controller, initial_state(cfg), cfg.sim, cfg.extras);
+  } else {
+    out.sim = simulate(loop, initial_state(cfg), cfg.sim, cfg.extras);
+  }
   out.metrics = compute_metrics(out.sim.log, cfg.sim.step, cfg.metrics);
   out.bounds = compute_bounds(cfg.controller.method, cfg.controller.gains);
   return out;

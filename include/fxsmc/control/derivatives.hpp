@@ -14,6 +14,7 @@ enum class DerivativeSource {
   kBackwardDifference,  ///< differences of the sampled x1, once per step, held over RK4 stages
   kObserver,            ///< unknowns replaced by the observers' estimates only
   kOracle,              ///< DIAGNOSTIC: true x2, x2' (reads the plant; not a realisable controller)
+  kLevant,              ///< Levant's robust exact differentiator of the sampled x1 (control/levant.hpp)
 };
 
 [[nodiscard]] std::string_view to_string(DerivativeSource s) noexcept;

@@ -38,6 +38,8 @@ struct RunConfig {
   InitialConditions initial{};
   MetricsSettings metrics{};
   OutputSettings output{};
+  /// Issue 8: the robust differentiator, the x1 sensor and the actuator (all ideal by default).
+  LoopExtras extras{};
 };
 
 /// Loads `path`, applies `overrides` ("key=value", value in TOML syntax), validates.

@@ -4,11 +4,13 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <optional>
 
 #include "fxsmc/control/controller.hpp"
 #include "fxsmc/control/derivatives.hpp"
 #include "fxsmc/plant/concepts.hpp"
 #include "fxsmc/plant/reference.hpp"
+#include "fxsmc/sim/measurement.hpp"
 
 namespace fxsmc {
 
@@ -24,6 +26,8 @@ struct Signals {
   double e1{0}, e2{0}, ehat1{0}, ehat2{0}, xtilde1{0}, xtilde2{0};
   double s1{0}, s2{0}, sigma{0}, Z{0}, xi{0}, u1{0};
   double dtilde{0};  ///< d̂ - d (the disturbance estimation error itself)
+  double u_cmd{0};   ///< the controller's command before saturation (= u without [actuator])
+  double x1_meas{0}; ///< the x1 the controller saw (= x1 without [measurement])
 };
 
 [[nodiscard]] inline CtrlState ctrl_part(const State& x) { return x.segment<kNCtrl>(kNPlant); }
@@ -52,28 +56,36 @@ class ClosedLoop {
     return e;
   }
 
-  /// Controller signals and the full state derivative at (t, x).
-  [[nodiscard]] ControlSignals control(double t, const State& x,
-                                       const DerivativeEstimate& held) const noexcept {
+  /// Actuator saturation applied to the u that drives the plant ([actuator], off by default).
+  void set_actuator(const ActuatorParams& a) noexcept { act_ = a; }
+  [[nodiscard]] const ActuatorParams& actuator() const noexcept { return act_; }
+
+  /// Controller signals and the full state derivative at (t, x). `y_held`: the per-step held
+  /// sensor output when a [measurement] model is active; otherwise the controller sees the
+  /// stage value of x1 (Simulink parity).
+  [[nodiscard]] ControlSignals control(double t, const State& x, const DerivativeEstimate& held,
+                                       std::optional<double> y_held = std::nullopt) const noexcept {
     const bool oracle = ctrl_.config().derivatives == DerivativeSource::kOracle;
     const DerivativeEstimate est = oracle ? oracle_estimate(t, x) : held;
     // The controller sees the measurement x1 and its own states only.
-    return ctrl_.evaluate(Measurement{t, x[kX1]}, ref_(t), ctrl_part(x), est);
+    return ctrl_.evaluate(Measurement{t, y_held.value_or(x[kX1])}, ref_(t), ctrl_part(x), est);
   }
 
   /// X' = F(t, X): the plant is the only place that reads the true x2 and d.
-  [[nodiscard]] State rhs(double t, const State& x, const DerivativeEstimate& held) const noexcept {
-    const ControlSignals cs = control(t, x, held);
+  [[nodiscard]] State rhs(double t, const State& x, const DerivativeEstimate& held,
+                          std::optional<double> y_held = std::nullopt) const noexcept {
+    const ControlSignals cs = control(t, x, held, y_held);
     State dx;
     dx[kX1] = x[kX2];                                          // eq. (33): x1' = x2
-    dx[kX2] = plant_.accel(t, x[kX1], x[kX2], cs.u);           // x2' = f + g u + d
+    dx[kX2] = plant_.accel(t, x[kX1], x[kX2], act_.apply(cs.u));  // x2' = f + g sat(u) + d
     dx.template segment<kNCtrl>(kNPlant) = cs.rate;
     return dx;
   }
 
   /// The logged signals at (t, x), from the same evaluation that drives the plant.
-  [[nodiscard]] Signals signals(double t, const State& x, const DerivativeEstimate& held) const noexcept {
-    const ControlSignals cs = control(t, x, held);
+  [[nodiscard]] Signals signals(double t, const State& x, const DerivativeEstimate& held,
+                                std::optional<double> y_held = std::nullopt) const noexcept {
+    const ControlSignals cs = control(t, x, held, y_held);
     const RefSample r = ref_(t);
     Signals s;
     s.t = t;
@@ -86,7 +98,9 @@ class ClosedLoop {
     s.xhat2 = x[kNPlant + kXh2];
     s.d = plant_.d_effective(t, s.x1, s.x2);
     s.dhat = cs.dhat;
-    s.u = cs.u;
+    s.u = act_.apply(cs.u);  // the applied u
+    s.u_cmd = cs.u;
+    s.x1_meas = y_held.value_or(s.x1);
     s.e1 = s.x1 - r.x1d;        // eq. (10)
     s.e2 = s.x2 - r.x2d;
     s.ehat1 = s.xhat1 - r.x1d;
@@ -107,6 +121,7 @@ class ClosedLoop {
   P plant_;
   Ref ref_;
   ObserverController<Model> ctrl_;
+  ActuatorParams act_{};
 };
 
 }  // namespace fxsmc

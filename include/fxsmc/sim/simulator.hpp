@@ -6,13 +6,21 @@
 #pragma once
 
 #include <cmath>
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "fxsmc/control/levant.hpp"
 #include "fxsmc/sim/closed_loop.hpp"
+#include "fxsmc/sim/measurement.hpp"
 #include "fxsmc/sim/rk4.hpp"
 
 namespace fxsmc {
+
+/// simulation.controller_mode: "continuous" (controller in every RK4 stage, Simulink parity) or
+/// "sampled" (SampledController at simulation.sample_time, u held in between; sim/sampled.hpp).
+enum class ControllerMode { kContinuous, kSampled };
+[[nodiscard]] std::string_view to_string(ControllerMode m) noexcept;
 
 struct SimSettings {
   double t0{0.0};
@@ -20,6 +28,16 @@ struct SimSettings {
   double step{1e-3};     ///< s (the paper: ode4, 0.001)
   Integrator integrator{Integrator::kRk4};
   double max_abs{1e9};   ///< a state or output beyond this magnitude counts as diverged
+  ControllerMode mode{ControllerMode::kContinuous};
+  double sample_time{0.0};  ///< s, sampled mode only (a whole multiple of step); 0 = step
+};
+
+/// What the loop adds to the ideal one: Levant parameters (derivatives = levant), the x1 sensor
+/// and the actuator. All defaults are the ideal loop.
+struct LoopExtras {
+  LevantParams levant{};
+  MeasurementParams measurement{};
+  ActuatorParams actuator{};
 };
 
 struct SimStatus {
@@ -45,27 +63,40 @@ struct SimResult {
 /// Finds the first non-finite or oversized value among the logged signals and the state.
 [[nodiscard]] SimStatus check_sample(const Signals& s, const double* state, int n, double max_abs);
 
+/// Continuous mode. With `ex.measurement` active, the sensor is sampled once per step and the
+/// held output is what the derivative source AND the controller see in every stage; the actuator
+/// saturates the u that drives the plant (the loop's own set_actuator is overridden by ex).
 template <Plant P, class Ref>
-[[nodiscard]] SimResult simulate(const ClosedLoop<P, Ref>& loop, const State& x0,
-                                 const SimSettings& set) {
+[[nodiscard]] SimResult simulate(const ClosedLoop<P, Ref>& loop_in, const State& x0,
+                                 const SimSettings& set, const LoopExtras& ex = {}) {
+  ClosedLoop<P, Ref> loop = loop_in;
+  loop.set_actuator(ex.actuator);
   SimResult res;
   res.step = set.step;
   const long n = step_count(set);
   const double h = set.step;
   res.log.reserve(static_cast<std::size_t>(n + 1));
+  const bool levant = loop.controller().config().derivatives == DerivativeSource::kLevant;
   BackwardDifference bd(h);
+  std::optional<LevantSource> lev;
+  if (levant) lev.emplace(ex.levant, h);
+  Sensor sensor(ex.measurement);
+  const bool sensed = ex.measurement.active();
   State x = x0;
   for (long k = 0; k <= n; ++k) {
     const double t = set.t0 + static_cast<double>(k) * h;  // t_k = t0 + k h
     // Sampled once per step, held over the stages (only measured x1 and the DO's own ∫p).
     const RefSample r = loop.reference()(t);
-    const DerivativeEstimate held = bd.push(x[kX1], r.x2d, x[kNPlant + kPInt]);
-    const Signals s = loop.signals(t, x, held);
+    const double y = sensor.sample(x[kX1]);
+    const DerivativeEstimate held = levant ? lev->push(y, r.x1d, x[kNPlant + kPInt])
+                                           : bd.push(y, r.x2d, x[kNPlant + kPInt]);
+    const std::optional<double> y_held = sensed ? std::optional<double>(y) : std::nullopt;
+    const Signals s = loop.signals(t, x, held, y_held);
     res.status = check_sample(s, x.data(), kNx, set.max_abs);
     res.log.push_back(s);
     if (!res.status.ok()) return res;
     if (k == n) break;
-    const auto f = [&](double tt, const State& xx) { return loop.rhs(tt, xx, held); };
+    const auto f = [&](double tt, const State& xx) { return loop.rhs(tt, xx, held, y_held); };
     x = set.integrator == Integrator::kRk4 ? rk4_step(f, t, x, h) : euler_step(f, t, x, h);
   }
   return res;

@@ -1,0 +1,174 @@
+/// @file
+/// Levant's arbitrary-order robust exact differentiator (A. Levant, "Higher-order sliding modes,
+/// differentiation and output-feedback control", Int. J. Control 76(9/10):924-941, 2003), in its
+/// non-recursive form, discretised at a fixed sample period tau.
+///
+/// Continuous form, order n, input f(t) with |f^(n+1)| <= L (L: the Lipschitz constant of f^(n)):
+///   z_i' = -k_i L^{(i+1)/(n+1)} |z_0 - f|^{(n-i)/(n+1)} sign(z_0 - f) + z_{i+1},  i = 0..n-1
+///   z_n' = -k_n L sign(z_0 - f)
+/// z_i -> f^(i) in finite time without noise. The gains k_i are the non-recursive images of
+/// Levant's (2003) recursive coefficients lambda_0..lambda_5 = 1.1, 1.5, 2, 3, 5, 8 (valid for
+/// n <= 5): k_i = prod_{j=0..i} lambda_{n-j}^{(n-i)/(n-j)}; for n = 2, k = (2, 2.12, 1.1).
+///
+/// Discretisation (one update per sample, period tau, input f_k = f(t_k) + noise), e = z_0 - f_k:
+///  - "euler":       z_i(k+1) = z_i + tau (-k_i L^.. |e|^.. sign(e) + z_{i+1})   (explicit Euler)
+///  - "homogeneous": the same plus the Taylor terms sum_{j=2}^{n-i} tau^j / j! z_{i+j}(k)
+///                   (M. Livne, A. Levant, "Proper discretization of homogeneous differentiators",
+///                   Automatica 50:2007-2014, 2014); exact for polynomials of degree <= n.
+/// Accuracy (Levant 2003, Thm 6-7): with |noise| <= eps, after a finite transient
+///   |z_i - f^(i)| <= mu_i L rho^{n+1-i},  rho = max(tau, (eps/L)^{1/(n+1)}),
+/// i.e. O(L tau^{n+1-i}) without noise and O(L^{i/(n+1)} eps^{(n+1-i)/(n+1)}) when noise dominates
+/// (order 2: x' error ~ L^{1/3} eps^{2/3}, x'' error ~ L^{2/3} eps^{1/3}).
+///
+/// The update is noexcept and allocation-free (fixed-size arrays); parameters are validated once.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <string_view>
+
+#include "fxsmc/control/derivatives.hpp"
+#include "fxsmc/core/error.hpp"
+#include "fxsmc/core/math.hpp"
+
+namespace fxsmc {
+
+enum class LevantDiscretisation { kEuler, kHomogeneous };
+
+[[nodiscard]] std::string_view to_string(LevantDiscretisation d) noexcept;
+[[nodiscard]] bool parse_levant_discretisation(std::string_view s, LevantDiscretisation& out) noexcept;
+
+/// [levant] section: order n (estimates f', ..., f^(n)), L bounds |f^(n+1)|.
+struct LevantParams {
+  int order{2};
+  /// L, in rad/s^(n+1) for f = x1. Default: the paper's loop (docs/robustness.md): below ~5e3
+  /// the differentiator is too slow for the start-up transient (u(0) = -188 N m) and FFSMC diverges.
+  double lipschitz{1e4};
+  double lipschitz_q{100.0};  ///< L of the q' differentiator (LevantSource); 0 = lipschitz
+  LevantDiscretisation discretisation{LevantDiscretisation::kHomogeneous};
+};
+
+inline constexpr int kLevantMaxOrder = 5;
+
+/// Rules: 1 <= order <= 5 (the coefficient table), lipschitz > 0. `prefix` names the section.
+void validate(const LevantParams& p, Validator& v, const std::string& prefix);
+
+class LevantDifferentiator {
+ public:
+  /// Throws ConfigError if `p` breaks a rule or tau <= 0.
+  LevantDifferentiator(const LevantParams& p, double tau);
+
+  /// Sets z_0 = f0 and the derivative estimates to 0 (done by the first update()).
+  void reset(double f0) noexcept {
+    z_.fill(0.0);
+    z_[0] = f0;
+    started_ = true;
+  }
+
+  /// One sample: returns nothing; afterwards z(i) estimates f^(i)(t_k + tau).
+  void update(double f) noexcept {
+    if (!started_) reset(f);
+    const double e = z_[0] - f;
+    const double se = sign(e);
+    const double ae = std::abs(e);
+    std::array<double, kLevantMaxOrder + 1> zn{};
+    for (int i = 0; i <= n_; ++i) {
+      const auto iu = static_cast<std::size_t>(i);
+      // correction -k_i L^{(i+1)/(n+1)} |e|^{(n-i)/(n+1)} sign(e)
+      double corr = -gain_[iu] * se;
+      if (i < n_) corr *= std::pow(ae, expo_[iu]);
+      double next = z_[iu] + tau_ * corr;
+      // Taylor part: tau z_{i+1} (Euler) and, homogeneous, + sum_{j>=2} tau^j/j! z_{i+j}
+      const int jmax = homogeneous_ ? n_ - i : std::min(1, n_ - i);
+      for (int j = 1; j <= jmax; ++j) next += taylor_[static_cast<std::size_t>(j)] * z_[iu + static_cast<std::size_t>(j)];
+      zn[iu] = next;
+    }
+    z_ = zn;
+  }
+
+  /// z_i (i = 0..order): estimate of f^(i) at the time following the last update.
+  [[nodiscard]] double z(int i) const noexcept { return z_[static_cast<std::size_t>(i)]; }
+  [[nodiscard]] int order() const noexcept { return n_; }
+  [[nodiscard]] double tau() const noexcept { return tau_; }
+  [[nodiscard]] bool started() const noexcept { return started_; }
+  /// The non-recursive coefficient k_i (without the L factor).
+  [[nodiscard]] static double coefficient(int n, int i) noexcept;
+
+ private:
+  int n_;
+  double tau_;
+  bool homogeneous_;
+  bool started_{false};
+  std::array<double, kLevantMaxOrder + 1> z_{};
+  std::array<double, kLevantMaxOrder + 1> gain_{};    ///< k_i L^{(i+1)/(n+1)}
+  std::array<double, kLevantMaxOrder + 1> expo_{};    ///< (n-i)/(n+1)
+  std::array<double, kLevantMaxOrder + 1> taylor_{};  ///< tau^j / j!
+};
+
+}  // namespace fxsmc
+
+namespace fxsmc {
+
+/// The "levant" derivative source (sampled once per step/sample at period h, held in between).
+/// Two differentiators of the same order n >= 2, fed with signals the controller has:
+///   on x1:  x1' = z_1, x1'' = z_2 (for e1' in s1 and dA1/dt, x1' in sigma, e1'' in s2);
+///   on W = e1 - PP, PP = int P dt, P = int p dt the DO's own state (eq. 15):  q' = w_2.
+/// Why W: q = e1' - P, so W' = q and W'' = q' = e1'' - p = f + d - f(t, x̂): the u terms cancel
+/// inside the signal itself (p is the controller's own g u), so W depends on u only through the
+/// plant and observer integrators. Differentiating x1 twice and subtracting p instead gives
+/// u_k = u_{k-1} + g^-1 (... - z_2): a unit-gain integrator closed through the differentiator's
+/// lag, which diverges (t = 0.37 s on the paper's case for every L we tried, 5 .. 5000), and
+/// using p with the current u would cancel the u terms of d-hat and u exactly (the algebraic loop,
+/// docs/interpretation.md#7). PP is accumulated by the trapezoid rule over the samples of P
+/// (exact for the piecewise-linear P of the forward-Euler sampled controller).
+/// The estimates for t_k are the differentiators' outputs z(k), formed from the samples up to
+/// t_{k-1}; then both are updated with the samples at t_k. z(0) = (signal, 0, ..., 0).
+/// W's differentiator has its own Lipschitz constant levant.lipschitz_q (it bounds the third
+/// derivative of W, i.e. the derivative of f + d - f(t,x̂), typically much smaller than that of
+/// x1'' = f + g u + d, which contains g u').
+class LevantSource {
+ public:
+  /// Throws ConfigError if the parameters break a rule or p.order < 2 (x1'' is needed by s2).
+  LevantSource(const LevantParams& p, double h)
+      : dx_(checked(p), h), dw_(w_params(p), h), h_(h) {}
+
+  [[nodiscard]] DerivativeEstimate push(double x1, double x1d, double p_int) noexcept {
+    if (count_ >= 1) pp_ += 0.5 * h_ * (p_prev_ + p_int);  // PP = int P dt (trapezoid)
+    const double w = (x1 - x1d) - pp_;
+    if (!dx_.started()) dx_.reset(x1);
+    if (!dw_.started()) dw_.reset(w);
+    DerivativeEstimate e{};
+    e.x1_dot = dx_.z(1);
+    e.x1_ddot = dx_.z(2);
+    e.q_dot = dw_.z(2);
+    p_prev_ = p_int;
+    ++count_;
+    dx_.update(x1);
+    dw_.update(w);
+    return e;
+  }
+  [[nodiscard]] const LevantDifferentiator& differentiator() const noexcept { return dx_; }
+  [[nodiscard]] const LevantDifferentiator& q_differentiator() const noexcept { return dw_; }
+
+ private:
+  static const LevantParams& checked(const LevantParams& p) {
+    Validator v;
+    v.require_int(p.order >= 2, "levant.order", p.order,
+                  "must be at least 2 for simulation.derivatives = \"levant\" (s2 needs x1'')");
+    v.throw_if_any();
+    return p;
+  }
+  static LevantParams w_params(const LevantParams& p) {
+    LevantParams w = p;
+    if (p.lipschitz_q > 0.0) w.lipschitz = p.lipschitz_q;
+    return w;
+  }
+  LevantDifferentiator dx_;
+  LevantDifferentiator dw_;
+  double h_;
+  double pp_{0.0};
+  double p_prev_{0.0};
+  long count_{0};
+};
+
+}  // namespace fxsmc

@@ -1,0 +1,70 @@
+// The SampledController's update path (and the Sensor) performs no heap allocation: operator new
+// is replaced for this test binary and counted around 10000 updates per derivative source.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cmath>
+#include <cstdlib>
+#include <new>
+#include <vector>
+
+#include "fxsmc/control/sampled_controller.hpp"
+#include "fxsmc/plant/manipulator.hpp"
+#include "fxsmc/sim/measurement.hpp"
+
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+
+namespace {
+std::atomic<long> g_allocs{0};
+}  // namespace
+void* operator new(std::size_t n) {
+  ++g_allocs;
+  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
+  throw std::bad_alloc();
+}
+void operator delete(void* p) noexcept { std::free(p); }
+void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+namespace fxsmc {
+namespace {
+
+TEST(SampledController, UpdateDoesNotAllocate) {
+  const ManipulatorParams mp{};
+  const ManipulatorModel model(mp, 1e-4);
+  MeasurementParams sp;
+  sp.noise = NoiseKind::kGaussian;
+  sp.noise_std = 1e-4;
+  sp.counts_per_rev = 4096;
+  sp.delay_samples = 1;
+  for (DerivativeSource src :
+       {DerivativeSource::kBackwardDifference, DerivativeSource::kObserver, DerivativeSource::kLevant}) {
+    SampledControllerConfig cfg;
+    cfg.controller.derivatives = src;
+    cfg.sample_time = 1e-3;
+    cfg.initial[kXh1] = 0.0;
+    SampledController<ManipulatorModel, SinusoidReference> ctrl(cfg, model, SinusoidReference{});
+    Sensor sensor(sp);
+    static_assert(noexcept(ctrl.update(0.0, 0.0)));
+    const long before = g_allocs.load();
+    double x1 = 2.0, acc = 0.0;
+    for (int k = 0; k < 10000; ++k) {
+      const double t = k * 1e-3;
+      const double u = ctrl.update(t, sensor.sample(x1));
+      acc += u;
+      x1 = std::cos(t) + 0.01 * std::tanh(u);  // any signal: only the update path is counted
+    }
+    EXPECT_EQ(g_allocs.load() - before, 0) << to_string(src);
+    EXPECT_TRUE(std::isfinite(acc)) << to_string(src);
+  }
+}
+
+TEST(NoAlloc, CounterSeesAllocations) {
+  const long before = g_allocs.load();
+  std::vector<double> v(static_cast<std::size_t>(g_allocs.load() % 7 + 3));
+  v[0] = 1.0;
+  EXPECT_EQ(v[0], 1.0);
+  EXPECT_EQ(g_allocs.load() - before, 1);  // the counter itself works
+}
+
+}  // namespace
+}  // namespace fxsmc
