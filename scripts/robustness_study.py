@@ -22,6 +22,9 @@ NOISE = [0.0, 1e-6, 1e-5, 1e-4, 1e-3]
 SAMPLE_TIMES = [1e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2]
 UMAX = [0.0, 20.0, 10.0, 5.0]
 SEED = 1
+SENSORS = [("encoder 4096 counts/rev", ["measurement.counts_per_rev=4096"]),
+           ("encoder 65536 counts/rev", ["measurement.counts_per_rev=65536"]),
+           ("1-sample delay", ["measurement.delay_samples=1"])]
 LEVANT_L = 1e4     # levant.lipschitz (x1 differentiator)
 LEVANT_LQ = 100.0  # levant.lipschitz_q (q' differentiator)
 
@@ -53,12 +56,20 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--fx", default=os.path.join(ROOT, "build", "bin", "fxsmc"))
     ap.add_argument("--quick", action="store_true", help="fewer points (smoke test)")
+    ap.add_argument("--from-json", action="store_true",
+                    help="no runs: rebuild the tables and the figure from docs/robustness_data.json")
     a = ap.parse_args()
+    docs = os.path.join(ROOT, "docs")
+    if a.from_json:
+        data = json.load(open(os.path.join(docs, "robustness_data.json")))
+        write_tables(data, os.path.join(docs, "robustness.md"))
+        plot(data, os.path.join(docs, "figures", "robustness.png"))
+        return
     noise = NOISE[::2] if a.quick else NOISE
     tss = SAMPLE_TIMES[::2] if a.quick else SAMPLE_TIMES
     data = {"settings": {"t_final": 10.0, "step": 1e-3, "seed": SEED, "levant_lipschitz": LEVANT_L, "levant_lipschitz_q": LEVANT_LQ,
                          "levant_order": 2, "noise": "gaussian std on x1 (rad)"},
-            "noise": [], "sampling": [], "saturation": []}
+            "noise": [], "sampling": [], "saturation": [], "sensor": []}
     with tempfile.TemporaryDirectory() as tmp:
         for m in METHODS:
             for src in SOURCES:
@@ -68,16 +79,21 @@ def main():
                     print("noise", m, src, std, r, flush=True)
                 for ts in tss:
                     r = run(a.fx, m, [f'simulation.derivatives="{src}"', 'simulation.controller_mode="sampled"',
-                                      "simulation.step=0.0001", f"simulation.sample_time={ts}"], tmp)
+                                      "simulation.step=0.0001", f"simulation.sample_time={ts}",
+                                      # 90000 = 2^4 3^2 5^4 samples in the chattering FFT (90001 is slow)
+                                      "metrics.steady_from=1.0001"], tmp)
                     data["sampling"].append({"method": m, "source": src, "sample_time": ts, **r})
                     print("sampling", m, src, ts, r, flush=True)
+                for name, sets in SENSORS:
+                    r = run(a.fx, m, [f'simulation.derivatives="{src}"'] + sets, tmp)
+                    data["sensor"].append({"method": m, "source": src, "sensor": name, **r})
+                    print("sensor", m, src, name, r, flush=True)
             for umax in UMAX:
                 for src, std in (("backward-difference", 0.0), ("levant", 1e-4)):
                     r = run(a.fx, m, [f'simulation.derivatives="{src}"', f"actuator.u_max={umax}"]
                             + noise_sets(std), tmp)
                     data["saturation"].append({"method": m, "source": src, "noise_std": std, "u_max": umax, **r})
                     print("saturation", m, src, umax, r, flush=True)
-    docs = os.path.join(ROOT, "docs")
     json.dump(data, open(os.path.join(docs, "robustness_data.json"), "w"), indent=1)
     write_tables(data, os.path.join(docs, "robustness.md"))
     plot(data, os.path.join(docs, "figures", "robustness.png"))
@@ -117,6 +133,13 @@ def write_tables(data, path):
                 rows = {r["sample_time"]: r for r in data["sampling"] if r["method"] == m and r["source"] == src}
                 L.append(f"| {m} | {src} | " + " | ".join(fmt(rows[t], key) for t in tss) + " |")
         L.append("")
+    L.append("### Encoder quantisation and measurement delay (continuous mode, h = 1 ms, no noise)\n")
+    L.append("| method | source | sensor | ISV_u | IAE_e1 | IAE_e2 | tv_u |")
+    L.append("|---|---|---|---|---|---|---|")
+    for r in data.get("sensor", []):
+        L.append(f"| {r['method']} | {r['source']} | {r['sensor']} | {fmt(r, 'ISV_u')} | {fmt(r, 'IAE_e1')} | "
+                 f"{fmt(r, 'IAE_e2')} | {fmt(r, 'tv_u')} |")
+    L.append("")
     L.append("### Actuator saturation (continuous mode; u_max = 0: none)\n")
     L.append("| method | source, noise | u_max | ISV_u | IAE_e1 | IAE_e2 | tv_u |")
     L.append("|---|---|---|---|---|---|---|")
@@ -142,10 +165,10 @@ def plot(data, path):
         ax[0].loglog(x, [r["ISV_u"] for r in rows], sty[src], label=src)
         ax[1].loglog(x, [r["tv_u"] for r in rows], sty[src], label=src)
         rows = [r for r in data["sampling"] if r["method"] == "ffsmc" and r["source"] == src and r["status"] == "ok"]
-        ax[2].loglog([r["sample_time"] * 1e3 for r in rows], [r["IAE_e1"] for r in rows], sty[src], label=src)
+        ax[2].loglog([r["sample_time"] * 1e3 for r in rows], [r["ISV_u"] for r in rows], sty[src], label=src)
     ax[0].set(xlabel="noise std on x1 (rad; 1e-7 = none)", ylabel="ISV_u", title="FFSMC: ISV_u vs noise")
     ax[1].set(xlabel="noise std on x1 (rad; 1e-7 = none)", ylabel="TV(u) per s", title="FFSMC: chattering vs noise")
-    ax[2].set(xlabel="sample time (ms)", ylabel="IAE_e1", title="FFSMC: IAE_e1 vs Ts (sampled)")
+    ax[2].set(xlabel="sample time (ms)", ylabel="ISV_u", title="FFSMC: ISV_u vs Ts (sampled; levant diverges >= 5 ms)")
     for a_ in ax:
         a_.grid(True, which="both", alpha=0.3)
         a_.legend(fontsize=7)

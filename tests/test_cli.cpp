@@ -35,7 +35,7 @@ TEST(Cli, SimulateWritesTimeseriesAndMetrics) {
   const std::string csv = slurp((out / "timeseries.csv").string());
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
             "t,x1,x2,x1d,x2d,xhat1,xhat11,xhat2,d,dhat,dtilde,u,u1,e1,e2,ehat1,ehat2,xtilde1,xtilde2,s1,s2,"
-            "sigma,Z,xi");
+            "sigma,Z,xi,u_cmd,x1_meas");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2002);  // header + 2001 samples
   const auto m = nlohmann::json::parse(slurp((out / "metrics.json").string()));
   for (const char* k : {"ISV_u", "IAE_e1", "IAE_e2", "IAE_ehat1", "IAE_ehat2", "IAE_xtilde1", "IAE_xtilde2",

@@ -86,22 +86,26 @@ TEST(Levant, RejectsBadParameters) {
 
 TEST(Levant, ExactInFiniteTimeWithoutNoise) {
   // Starts with z1 = z2 = 0 while f'(0) = 1, f''(0) = -2: converges in finite time, afterwards
-  // the error is the discretisation floor mu L tau^2 (tau = 1e-4: ~1e-7 scale).
+  // the error is the discretisation floor: homogeneous mu L tau^2 for f' (tau = 1e-4: < 1e-5);
+  // explicit Euler drops the tau^2/2 z2 term of z0, an O(tau) error in f' (< 1e-3).
   for (auto disc : {LevantDiscretisation::kEuler, LevantDiscretisation::kHomogeneous}) {
     const Err e = run(1e-4, 0.0, 5.0, 20.0, disc);
     EXPECT_LT(e.t_conv1, 5.0) << to_string(disc);
-    EXPECT_LT(e.e1, 1e-5) << to_string(disc);
+    EXPECT_LT(e.e1, disc == LevantDiscretisation::kHomogeneous ? 1e-5 : 1e-3) << to_string(disc);
     EXPECT_LT(e.e2, 1e-2) << to_string(disc);
   }
 }
 
 TEST(Levant, DiscretisationErrorScalesAsTauToTheNPlusOneMinusI) {
-  // Levant (2003): |z_i - f^(i)| <= mu_i L tau^(n+1-i): slope 2 for f', 1 for f'' (n = 2).
+  // Levant (2003): |z_i - f^(i)| <= mu_i L tau^(n+1-i): slope 2 for f', 1 for f'' (n = 2), kept
+  // by the homogeneous discretisation (Livne & Levant 2014). Explicit Euler loses the tau^2/2 z2
+  // term in z0, so its f' error is O(tau): slope 1.
   for (auto disc : {LevantDiscretisation::kEuler, LevantDiscretisation::kHomogeneous}) {
     const Err a = run(1e-3, 0.0, 10.0, 30.0, disc);
     const Err b = run(1e-4, 0.0, 10.0, 30.0, disc);
     const double s1 = std::log10(a.e1 / b.e1), s2 = std::log10(a.e2 / b.e2);
-    EXPECT_TRUE(near(s1, 2.0, 0.5)) << to_string(disc) << " e1 " << a.e1 << " -> " << b.e1;
+    const double s1_law = disc == LevantDiscretisation::kHomogeneous ? 2.0 : 1.0;
+    EXPECT_TRUE(near(s1, s1_law, 0.5)) << to_string(disc) << " e1 " << a.e1 << " -> " << b.e1;
     EXPECT_TRUE(near(s2, 1.0, 0.5)) << to_string(disc) << " e2 " << a.e2 << " -> " << b.e2;
   }
 }
@@ -166,21 +170,28 @@ TEST(Levant, HomogeneousStepsMatchTheFormulaByHand) {
   EXPECT_TRUE(near(d.z(2), z2, 1e-15));
 }
 
-TEST(Levant, SourceQDotUsesTheDifferenceOfIntPNotTheCurrentU) {
-  // q' = (z2 - x2d') - (P_k - P_{k-1}) / h, zero at the first sample.
+TEST(Levant, SourceDifferentiatesWEqualsE1MinusIntIntP) {
+  // q' = W'' with W = (x1 - x1d) - PP, PP = int P dt by the trapezoid rule; outputs z(k) before
+  // the update with the sample at t_k. Steps written out by hand (n = 2, L_q = 100, homogeneous).
   LevantParams p;
   p.order = 2;
-  p.lipschitz = 10.0;
+  p.lipschitz = 1e4;
+  p.lipschitz_q = 100.0;
   const double h = 1e-3;
   LevantSource src(p, h);
-  const DerivativeEstimate e0 = src.push(0.2, 0.3, 5.0);
+  const DerivativeEstimate e0 = src.push(0.2, 0.1, 5.0);  // W0 = 0.1: reset, e = 0, no change
   EXPECT_EQ(e0.q_dot, 0.0);
   EXPECT_EQ(e0.x1_dot, 0.0);  // z(0) = (x1_0, 0, 0)
-  const double z2 = src.differentiator().z(2);
-  const DerivativeEstimate e1 = src.push(0.2, 0.3, 5.004);
-  EXPECT_TRUE(near(e1.x1_ddot, z2, 0.0));
-  EXPECT_TRUE(near(e1.q_dot, (z2 - 0.3) - 0.004 / h, 1e-9));
-  EXPECT_EQ(e1.x1_ddot_per_u, 0.0);
+  EXPECT_EQ(src.q_differentiator().z(0), 0.1);
+  const DerivativeEstimate e1 = src.push(0.2, 0.1, 5.004);  // PP = h/2 (5 + 5.004)
+  EXPECT_EQ(e1.q_dot, 0.0);
+  const double w1 = 0.1 - 0.5 * h * (5.0 + 5.004), e = 0.1 - w1;
+  const double k0 = 2.0, k2 = 1.1;
+  EXPECT_TRUE(near(src.q_differentiator().z(0), 0.1 - h * k0 * std::cbrt(100.0) * std::pow(e, 2.0 / 3.0), 1e-14));
+  EXPECT_TRUE(near(src.q_differentiator().z(2), -h * k2 * 100.0, 1e-14));
+  const DerivativeEstimate e2 = src.push(0.2, 0.1, 5.008);
+  EXPECT_TRUE(near(e2.q_dot, -h * k2 * 100.0, 1e-14));
+  EXPECT_EQ(e2.x1_ddot_per_u, 0.0);
 }
 
 }  // namespace

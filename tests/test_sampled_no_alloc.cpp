@@ -11,6 +11,7 @@
 #include "fxsmc/control/sampled_controller.hpp"
 #include "fxsmc/plant/manipulator.hpp"
 #include "fxsmc/sim/measurement.hpp"
+#include "fxsmc/sim/rk4.hpp"
 
 #pragma GCC diagnostic ignored "-Wmismatched-new-delete"
 
@@ -33,8 +34,8 @@ TEST(SampledController, UpdateDoesNotAllocate) {
   const ManipulatorModel model(mp, 1e-4);
   MeasurementParams sp;
   sp.noise = NoiseKind::kGaussian;
-  sp.noise_std = 1e-4;
-  sp.counts_per_rev = 4096;
+  sp.noise_std = 1e-6;          // mild, so that every source stays finite (backward differences
+  sp.counts_per_rev = 1 << 20;  // diverge with a 4096-count encoder, docs/robustness.md)
   sp.delay_samples = 1;
   for (DerivativeSource src :
        {DerivativeSource::kBackwardDifference, DerivativeSource::kObserver, DerivativeSource::kLevant}) {
@@ -46,12 +47,16 @@ TEST(SampledController, UpdateDoesNotAllocate) {
     Sensor sensor(sp);
     static_assert(noexcept(ctrl.update(0.0, 0.0)));
     const long before = g_allocs.load();
-    double x1 = 2.0, acc = 0.0;
+    const Manipulator plant(mp, 1e-4);
+    Eigen::Vector2d x(2.0, -1.0);
+    double acc = 0.0;
     for (int k = 0; k < 10000; ++k) {
       const double t = k * 1e-3;
-      const double u = ctrl.update(t, sensor.sample(x1));
+      const double u = ctrl.update(t, sensor.sample(x[0]));
       acc += u;
-      x1 = std::cos(t) + 0.01 * std::tanh(u);  // any signal: only the update path is counted
+      x = rk4_step([&](double tt, const Eigen::Vector2d& z) {
+        return Eigen::Vector2d(z[1], plant.accel(tt, z[0], z[1], u));
+      }, t, x, 1e-3);
     }
     EXPECT_EQ(g_allocs.load() - before, 0) << to_string(src);
     EXPECT_TRUE(std::isfinite(acc)) << to_string(src);
