@@ -148,6 +148,13 @@ TEST(SampledMode, ConfigRules) {
             "");
 }
 
+TEST(SampledMode, ExampleConfigLoads) {
+  const RunConfig c = load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/robustness/ffsmc_levant_sampled.toml");
+  EXPECT_EQ(c.sim.mode, ControllerMode::kSampled);
+  EXPECT_EQ(c.controller.derivatives, DerivativeSource::kLevant);
+  EXPECT_EQ(c.extras.measurement.noise, NoiseKind::kGaussian);
+}
+
 TEST(SampledMode, LevantRunsInBothModes) {
   for (const char* mode : {"continuous", "sampled"}) {
     const RunOutput r = run(paper("ffsmc", {std::string("simulation.controller_mode=\"") + mode + "\"",

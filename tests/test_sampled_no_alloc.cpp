@@ -36,7 +36,8 @@ TEST(SampledController, UpdateDoesNotAllocate) {
   sp.noise = NoiseKind::kGaussian;
   sp.noise_std = 1e-6;          // mild, so that every source stays finite (backward differences
   sp.counts_per_rev = 1 << 20;  // diverge with a 4096-count encoder, docs/robustness.md)
-  sp.delay_samples = 1;
+  // (no delay here: a one-sample delay makes the backward-difference loop diverge,
+  // docs/robustness.md; the delay line is counted on its own below)
   for (DerivativeSource src :
        {DerivativeSource::kBackwardDifference, DerivativeSource::kObserver, DerivativeSource::kLevant}) {
     SampledControllerConfig cfg;
@@ -61,6 +62,20 @@ TEST(SampledController, UpdateDoesNotAllocate) {
     EXPECT_EQ(g_allocs.load() - before, 0) << to_string(src);
     EXPECT_TRUE(std::isfinite(acc)) << to_string(src);
   }
+}
+
+TEST(Sensor, SampleDoesNotAllocate) {
+  MeasurementParams sp;
+  sp.noise = NoiseKind::kGaussian;
+  sp.noise_std = 1e-4;
+  sp.counts_per_rev = 4096;
+  sp.delay_samples = 3;
+  Sensor s(sp);
+  double acc = 0.0;
+  const long before = g_allocs.load();
+  for (int k = 0; k < 10000; ++k) acc += s.sample(std::sin(1e-3 * k));
+  EXPECT_EQ(g_allocs.load() - before, 0);
+  EXPECT_TRUE(std::isfinite(acc));
 }
 
 TEST(NoAlloc, CounterSeesAllocations) {
