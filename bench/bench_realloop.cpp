@@ -10,23 +10,27 @@
 namespace {
 
 void BM_SampledUpdate(benchmark::State& st, fxsmc::DerivativeSource src) {
-  const fxsmc::RunConfig cfg = fxsmc::load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/paper/ffsmc.toml");
+  const fxsmc::RunConfig cfg =
+      fxsmc::load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/paper/ffsmc.toml");
   fxsmc::SampledControllerConfig sc;
   sc.controller = cfg.controller;
   sc.controller.derivatives = src;
   sc.sample_time = 1e-3;
   const fxsmc::ManipulatorModel model(cfg.plant, cfg.controller.gains.c[0]);
-  fxsmc::SampledController<fxsmc::ManipulatorModel, fxsmc::SinusoidReference> ctrl(sc, model, cfg.reference);
+  fxsmc::SampledController<fxsmc::ManipulatorModel, fxsmc::SinusoidReference> ctrl(sc, model,
+                                                                                   cfg.reference);
   // run in along the reference so the states are in their operating range
   long k = 0;
-  for (; k < 3000; ++k) (void)ctrl.update(static_cast<double>(k) * 1e-3, std::cos(static_cast<double>(k) * 1e-3));
+  for (; k < 3000; ++k)
+    (void)ctrl.update(static_cast<double>(k) * 1e-3, std::cos(static_cast<double>(k) * 1e-3));
   for (auto _ : st) {
     const double t = static_cast<double>(k) * 1e-3;
     benchmark::DoNotOptimize(ctrl.update(t, std::cos(t) + 1e-4 * std::sin(1e3 * t)));
     ++k;
   }
 }
-BENCHMARK_CAPTURE(BM_SampledUpdate, backward_difference, fxsmc::DerivativeSource::kBackwardDifference);
+BENCHMARK_CAPTURE(BM_SampledUpdate, backward_difference,
+                  fxsmc::DerivativeSource::kBackwardDifference);
 BENCHMARK_CAPTURE(BM_SampledUpdate, observer, fxsmc::DerivativeSource::kObserver);
 BENCHMARK_CAPTURE(BM_SampledUpdate, levant, fxsmc::DerivativeSource::kLevant);
 

@@ -23,9 +23,12 @@ int main(int argc, char** argv) {
   std::string src = "levant";
   double noise = 1e-4;
   for (int i = 1; i < argc; ++i) {
-    if (std::strcmp(argv[i], "--derivatives") == 0 && i + 1 < argc) src = argv[++i];
-    else if (std::strcmp(argv[i], "--noise") == 0 && i + 1 < argc) noise = std::atof(argv[++i]);
-    else path = argv[i];
+    if (std::strcmp(argv[i], "--derivatives") == 0 && i + 1 < argc)
+      src = argv[++i];
+    else if (std::strcmp(argv[i], "--noise") == 0 && i + 1 < argc)
+      noise = std::atof(argv[++i]);
+    else
+      path = argv[i];
   }
   try {
     const RunConfig cfg = load_config(path, {"simulation.derivatives=\"" + src + "\""});
@@ -53,15 +56,18 @@ int main(int argc, char** argv) {
       const double e1 = x[0] - cfg.reference(t).x1d;
       if (t >= 3.0) worst = std::max(worst, std::abs(e1));
       isv += u * u * ts;
-      if (k % 2000 == 0) fmt::print("t = {:5.2f} s  x1 = {:+.5f}  e1 = {:+.2e}  u = {:+8.4f}  dhat = {:+.4f}\n",
-                                    t, x[0], e1, u, ctrl.last().dhat);
+      if (k % 2000 == 0)
+        fmt::print("t = {:5.2f} s  x1 = {:+.5f}  e1 = {:+.2e}  u = {:+8.4f}  dhat = {:+.4f}\n", t,
+                   x[0], e1, u, ctrl.last().dhat);
       const auto f = [&](double tt, const Eigen::Vector2d& z) {
         return Eigen::Vector2d(z[1], plant.accel(tt, z[0], z[1], u));  // eq. (33), u held
       };
       for (int j = 0; j < sub; ++j) x = rk4_step(f, t + j * ts / sub, x, ts / sub);
     }
-    fmt::print("{} with {} derivatives at 1 kHz, noise std {:g} rad: ISV_u ~ {:.4g}, max |e1| (t >= 3 s) = {:.3g} rad\n",
-               to_string(cfg.controller.method), src, noise, isv, worst);
+    fmt::print(
+        "{} with {} derivatives at 1 kHz, noise std {:g} rad: ISV_u ~ {:.4g}, max |e1| (t >= 3 s) "
+        "= {:.3g} rad\n",
+        to_string(cfg.controller.method), src, noise, isv, worst);
     return worst <= 0.02 ? EXIT_SUCCESS : EXIT_FAILURE;
   } catch (const ConfigError& e) {
     fmt::print(stderr, "{}\n", e.what());

@@ -14,14 +14,21 @@ std::string_view to_string(LevantDiscretisation d) noexcept {
 }
 
 bool parse_levant_discretisation(std::string_view s, LevantDiscretisation& out) noexcept {
-  if (s == "euler") { out = LevantDiscretisation::kEuler; return true; }
-  if (s == "homogeneous") { out = LevantDiscretisation::kHomogeneous; return true; }
+  if (s == "euler") {
+    out = LevantDiscretisation::kEuler;
+    return true;
+  }
+  if (s == "homogeneous") {
+    out = LevantDiscretisation::kHomogeneous;
+    return true;
+  }
   return false;
 }
 
 void validate(const LevantParams& p, Validator& v, const std::string& prefix) {
-  v.require_int(p.order >= 1 && p.order <= kLevantMaxOrder, prefix + ".order", p.order,
-                fmt::format("must be between 1 and {} (Levant's coefficient table)", kLevantMaxOrder));
+  v.require_int(
+      p.order >= 1 && p.order <= kLevantMaxOrder, prefix + ".order", p.order,
+      fmt::format("must be between 1 and {} (Levant's coefficient table)", kLevantMaxOrder));
   v.require(p.lipschitz > 0.0, prefix + ".lipschitz", p.lipschitz,
             "must be positive (L bounds |f^(order+1)|)");
   v.require(p.lipschitz_q >= 0.0, prefix + ".lipschitz_q", p.lipschitz_q,

@@ -6,23 +6,36 @@ namespace fxsmc {
 
 std::string_view to_string(NoiseKind k) noexcept {
   switch (k) {
-    case NoiseKind::kNone: return "none";
-    case NoiseKind::kGaussian: return "gaussian";
-    case NoiseKind::kUniform: return "uniform";
+    case NoiseKind::kNone:
+      return "none";
+    case NoiseKind::kGaussian:
+      return "gaussian";
+    case NoiseKind::kUniform:
+      return "uniform";
   }
   return "?";
 }
 
 bool parse_noise_kind(std::string_view s, NoiseKind& out) noexcept {
-  if (s == "none") { out = NoiseKind::kNone; return true; }
-  if (s == "gaussian") { out = NoiseKind::kGaussian; return true; }
-  if (s == "uniform") { out = NoiseKind::kUniform; return true; }
+  if (s == "none") {
+    out = NoiseKind::kNone;
+    return true;
+  }
+  if (s == "gaussian") {
+    out = NoiseKind::kGaussian;
+    return true;
+  }
+  if (s == "uniform") {
+    out = NoiseKind::kUniform;
+    return true;
+  }
   return false;
 }
 
 void validate(const MeasurementParams& p, Validator& v) {
   v.require(p.noise_std >= 0.0, "measurement.noise_std", p.noise_std, "must be non-negative (rad)");
-  v.require(p.noise_bound >= 0.0, "measurement.noise_bound", p.noise_bound, "must be non-negative (rad)");
+  v.require(p.noise_bound >= 0.0, "measurement.noise_bound", p.noise_bound,
+            "must be non-negative (rad)");
   if (p.noise == NoiseKind::kGaussian) {
     v.require(p.noise_std > 0.0, "measurement.noise_std", p.noise_std,
               "must be positive when measurement.noise = \"gaussian\"");
@@ -33,8 +46,9 @@ void validate(const MeasurementParams& p, Validator& v) {
   }
   v.require_int(p.counts_per_rev >= 0, "measurement.counts_per_rev", p.counts_per_rev,
                 "must be non-negative (0 = no quantisation)");
-  v.require_int(p.delay_samples >= 0 && p.delay_samples <= kMaxDelaySamples, "measurement.delay_samples",
-                p.delay_samples, fmt::format("must be between 0 and {}", kMaxDelaySamples));
+  v.require_int(p.delay_samples >= 0 && p.delay_samples <= kMaxDelaySamples,
+                "measurement.delay_samples", p.delay_samples,
+                fmt::format("must be between 0 and {}", kMaxDelaySamples));
 }
 
 void validate(const ActuatorParams& p, Validator& v) {

@@ -6,8 +6,8 @@ namespace fxsmc {
 
 void validate(const SampledControllerConfig& c, Validator& v) {
   validate(c.controller.gains, v, "gains");
-  v.require(c.sample_time > 0.0 && std::isfinite(c.sample_time), "simulation.sample_time", c.sample_time,
-            "must be a positive number of seconds");
+  v.require(c.sample_time > 0.0 && std::isfinite(c.sample_time), "simulation.sample_time",
+            c.sample_time, "must be a positive number of seconds");
   if (c.controller.derivatives == DerivativeSource::kOracle) {
     v.fail("simulation.derivatives", "\"oracle\"",
            "is not allowed for the sampled controller (the oracle reads the true x2 and d)");
@@ -18,8 +18,8 @@ void validate(const SampledControllerConfig& c, Validator& v) {
                   "must be at least 2 for simulation.derivatives = \"levant\" (s2 needs x1'')");
   }
   for (int i = 0; i < kNCtrl; ++i) {
-    v.require(std::isfinite(c.initial[i]), fmt::format("initial controller state [{}]", i), c.initial[i],
-              "must be finite");
+    v.require(std::isfinite(c.initial[i]), fmt::format("initial controller state [{}]", i),
+              c.initial[i], "must be finite");
   }
 }
 

@@ -130,7 +130,10 @@ TEST(Levant, NoiseErrorScalesAsEpsToTheTwoThirdsAndOneThird) {
   }
   const auto slope = [&](const std::vector<double>& y) {
     double mx = 0, my = 0;
-    for (std::size_t i = 0; i < lx.size(); ++i) { mx += lx[i]; my += y[i]; }
+    for (std::size_t i = 0; i < lx.size(); ++i) {
+      mx += lx[i];
+      my += y[i];
+    }
     mx /= static_cast<double>(lx.size());
     my /= static_cast<double>(lx.size());
     double sxy = 0, sxx = 0;
@@ -187,7 +190,8 @@ TEST(Levant, SourceDifferentiatesWEqualsE1MinusIntIntP) {
   EXPECT_EQ(e1.q_dot, 0.0);
   const double w1 = 0.1 - 0.5 * h * (5.0 + 5.004), e = 0.1 - w1;
   const double k0 = 2.0, k2 = 1.1;
-  EXPECT_TRUE(near(src.q_differentiator().z(0), 0.1 - h * k0 * std::cbrt(100.0) * std::pow(e, 2.0 / 3.0), 1e-14));
+  EXPECT_TRUE(near(src.q_differentiator().z(0),
+                   0.1 - h * k0 * std::cbrt(100.0) * std::pow(e, 2.0 / 3.0), 1e-14));
   EXPECT_TRUE(near(src.q_differentiator().z(2), -h * k2 * 100.0, 1e-14));
   const DerivativeEstimate e2 = src.push(0.2, 0.1, 5.008);
   EXPECT_TRUE(near(e2.q_dot, -h * k2 * 100.0, 1e-14));

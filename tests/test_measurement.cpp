@@ -18,7 +18,8 @@ namespace {
 using test::near;
 
 RunConfig paper(const std::string& m, std::vector<std::string> sets = {}) {
-  return load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/paper/" + m + ".toml", std::move(sets));
+  return load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/paper/" + m + ".toml",
+                     std::move(sets));
 }
 
 TEST(Sensor, OffIsTheIdentity) {
@@ -47,7 +48,9 @@ TEST(Sensor, GaussianHasItsMeanAndStdAndIsSeeded) {
   EXPECT_LT(std::abs(m), 5.0 * 1e-3 / std::sqrt(n));  // 5 standard errors
   EXPECT_TRUE(near(sd, 1e-3, 0.01, test::Tol::kRel));
   // share within one sigma: 68.27 %
-  const double in1 = static_cast<double>(std::count_if(xs.begin(), xs.end(), [](double y) { return std::abs(y) <= 1e-3; })) / n;
+  const double in1 = static_cast<double>(std::count_if(
+                         xs.begin(), xs.end(), [](double y) { return std::abs(y) <= 1e-3; })) /
+                     n;
   EXPECT_TRUE(near(in1, 0.6827, 0.005));
   p.seed = 43;
   Sensor c(p);
@@ -105,8 +108,9 @@ TEST(Actuator, Saturation) {
 
 TEST(ClosedLoop, SaturationLimitsTheAppliedUInBothModes) {
   for (const char* mode : {"continuous", "sampled"}) {
-    const RunOutput r = run(paper("ffsmc", {std::string("simulation.controller_mode=\"") + mode + "\"",
-                                            "actuator.u_max=8", "simulation.t_final=3"}));
+    const RunOutput r =
+        run(paper("ffsmc", {std::string("simulation.controller_mode=\"") + mode + "\"",
+                            "actuator.u_max=8", "simulation.t_final=3"}));
     double umax = 0, ucmd = 0;
     for (const Signals& s : r.sim.log) {
       umax = std::max(umax, std::abs(s.u));
@@ -119,15 +123,18 @@ TEST(ClosedLoop, SaturationLimitsTheAppliedUInBothModes) {
 
 TEST(ClosedLoop, NoiseReachesTheControllerOnlyThroughX1Meas) {
   // Continuous mode: with noise the controller's x1 is the held measurement; the plant's x1 is not.
-  const RunOutput r = run(paper("ffsmc", {"measurement.noise=\"gaussian\"", "measurement.noise_std=1e-4",
-                                          "measurement.seed=3", "simulation.t_final=1"}));
+  const RunOutput r =
+      run(paper("ffsmc", {"measurement.noise=\"gaussian\"", "measurement.noise_std=1e-4",
+                          "measurement.seed=3", "simulation.t_final=1"}));
   ASSERT_TRUE(r.sim.status.ok());
   double sq = 0;
   for (const Signals& s : r.sim.log) sq += (s.x1_meas - s.x1) * (s.x1_meas - s.x1);
-  EXPECT_TRUE(near(std::sqrt(sq / static_cast<double>(r.sim.log.size())), 1e-4, 0.1, test::Tol::kRel));
+  EXPECT_TRUE(
+      near(std::sqrt(sq / static_cast<double>(r.sim.log.size())), 1e-4, 0.1, test::Tol::kRel));
   // and the same seed gives the same run
-  const RunOutput r2 = run(paper("ffsmc", {"measurement.noise=\"gaussian\"", "measurement.noise_std=1e-4",
-                                           "measurement.seed=3", "simulation.t_final=1"}));
+  const RunOutput r2 =
+      run(paper("ffsmc", {"measurement.noise=\"gaussian\"", "measurement.noise_std=1e-4",
+                          "measurement.seed=3", "simulation.t_final=1"}));
   EXPECT_EQ(r.metrics.ISV_u, r2.metrics.ISV_u);
 }
 
@@ -137,7 +144,8 @@ TEST(Robustness, LevantKeepsIsvUnderNoiseWhileBackwardDifferenceDegrades) {
   const auto isv = [](const char* src, bool noisy) {
     std::vector<std::string> sets = {std::string("simulation.derivatives=\"") + src + "\""};
     if (noisy) {
-      sets.insert(sets.end(), {"measurement.noise=\"gaussian\"", "measurement.noise_std=1e-4", "measurement.seed=1"});
+      sets.insert(sets.end(), {"measurement.noise=\"gaussian\"", "measurement.noise_std=1e-4",
+                               "measurement.seed=1"});
     }
     const RunOutput r = run(paper("ffsmc", sets));
     EXPECT_TRUE(r.sim.status.ok()) << src << " " << r.sim.status.describe();

@@ -17,7 +17,8 @@ using test::near;
 using Ctrl = SampledController<ManipulatorModel, SinusoidReference>;
 
 RunConfig paper(const std::string& m, std::vector<std::string> sets = {}) {
-  return load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/paper/" + m + ".toml", std::move(sets));
+  return load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/paper/" + m + ".toml",
+                     std::move(sets));
 }
 
 SampledControllerConfig scfg(DerivativeSource src, double ts) {
@@ -44,7 +45,8 @@ TEST(SampledController, ForwardEulerOfTheControllerStates) {
     EXPECT_EQ(u, ref_sig.u);
     for (int i = 0; i < kNCtrl; ++i) {
       EXPECT_EQ(ctrl.state_used()[i], c[i]);
-      EXPECT_TRUE(near(ctrl.state()[i], c[i] + 2e-3 * ref_sig.rate[i], 1e-15 * (1 + std::abs(c[i]))));
+      EXPECT_TRUE(
+          near(ctrl.state()[i], c[i] + 2e-3 * ref_sig.rate[i], 1e-15 * (1 + std::abs(c[i]))));
     }
     c = c + 2e-3 * ref_sig.rate;
   }
@@ -60,7 +62,8 @@ TEST(SampledController, BackwardDifferenceUsesTheSamplePeriod) {
   EXPECT_TRUE(near(ctrl.last().x1_dot_est, 0.02 / 5e-3, 1e-12));
   (void)ctrl.update(10e-3, 1.05);
   EXPECT_TRUE(near(ctrl.last().x1_dot_est, 0.03 / 5e-3, 1e-12));
-  EXPECT_TRUE(near(ctrl.last().e1_ddot + SinusoidReference{}(10e-3).x2d_dot, (1.05 - 2 * 1.02 + 1.0) / 25e-6, 1e-6));
+  EXPECT_TRUE(near(ctrl.last().e1_ddot + SinusoidReference{}(10e-3).x2d_dot,
+                   (1.05 - 2 * 1.02 + 1.0) / 25e-6, 1e-6));
 }
 
 TEST(SampledController, RejectsBadParametersAtConstruction) {
@@ -88,7 +91,8 @@ TEST(SampledMode, MatchesContinuousModeAtTsEqualH) {
   // IAE_xtilde1 and IAE_Z (the sign()-driven observer states), per method.
   for (const char* m : {"ffsmc", "ftsmc", "ofsmc"}) {
     const RunOutput c = run(paper(m));
-    const RunOutput s = run(paper(m, {"simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.001"}));
+    const RunOutput s =
+        run(paper(m, {"simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.001"}));
     ASSERT_TRUE(c.sim.status.ok());
     ASSERT_TRUE(s.sim.status.ok());
     ASSERT_EQ(c.sim.log.size(), s.sim.log.size());
@@ -101,8 +105,9 @@ TEST(SampledMode, MatchesContinuousModeAtTsEqualH) {
 }
 
 TEST(SampledMode, HoldsUOverTheSamplePeriod) {
-  const RunOutput s = run(paper("ffsmc", {"simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.005",
-                                          "simulation.t_final=1.0"}));
+  const RunOutput s =
+      run(paper("ffsmc", {"simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.005",
+                          "simulation.t_final=1.0"}));
   ASSERT_TRUE(s.sim.status.ok());
   const auto& log = s.sim.log;
   int changes_inside = 0, changes_at_samples = 0;
@@ -125,31 +130,40 @@ TEST(SampledMode, ConfigRules) {
     }
     return "";
   };
-  EXPECT_NE(msg({"simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.0015"})
-                .find("simulation.sample_time = 0.0015 must be a whole multiple of simulation.step"),
-            std::string::npos);
+  EXPECT_NE(
+      msg({"simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.0015"})
+          .find("simulation.sample_time = 0.0015 must be a whole multiple of simulation.step"),
+      std::string::npos);
   EXPECT_NE(msg({"simulation.controller_mode=\"sampled\"", "simulation.derivatives=\"oracle\""})
                 .find("simulation.derivatives = \"oracle\" is not allowed"),
             std::string::npos);
   EXPECT_NE(msg({"simulation.sample_time=0.002"}).find("only used with simulation.controller_mode"),
             std::string::npos);
-  EXPECT_NE(msg({"simulation.derivatives=\"levant\"", "levant.order=1"}).find("levant.order = 1 must be at least 2"),
+  EXPECT_NE(msg({"simulation.derivatives=\"levant\"", "levant.order=1"})
+                .find("levant.order = 1 must be at least 2"),
             std::string::npos);
-  EXPECT_NE(msg({"simulation.derivatives=\"levant\"", "levant.lipschitz=-1"}).find("levant.lipschitz = -1 must be positive"),
+  EXPECT_NE(msg({"simulation.derivatives=\"levant\"", "levant.lipschitz=-1"})
+                .find("levant.lipschitz = -1 must be positive"),
             std::string::npos);
-  EXPECT_NE(msg({"measurement.noise=\"gaussian\""}).find("measurement.noise_std = 0 must be positive"),
+  EXPECT_NE(
+      msg({"measurement.noise=\"gaussian\""}).find("measurement.noise_std = 0 must be positive"),
+      std::string::npos);
+  EXPECT_NE(msg({"measurement.delay_samples=-1"}).find("measurement.delay_samples = -1"),
             std::string::npos);
-  EXPECT_NE(msg({"measurement.delay_samples=-1"}).find("measurement.delay_samples = -1"), std::string::npos);
-  EXPECT_NE(msg({"actuator.u_max=-2"}).find("actuator.u_max = -2 must be non-negative"), std::string::npos);
-  EXPECT_NE(msg({"measurement.noyse=\"none\""}).find("did you mean \"measurement.noise\""), std::string::npos);
-  EXPECT_EQ(msg({"simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.002",
-                 "simulation.derivatives=\"levant\"", "levant.order=3", "measurement.noise=\"uniform\"",
-                 "measurement.noise_bound=1e-4", "measurement.counts_per_rev=4096", "actuator.u_max=20"}),
-            "");
+  EXPECT_NE(msg({"actuator.u_max=-2"}).find("actuator.u_max = -2 must be non-negative"),
+            std::string::npos);
+  EXPECT_NE(msg({"measurement.noyse=\"none\""}).find("did you mean \"measurement.noise\""),
+            std::string::npos);
+  EXPECT_EQ(
+      msg({"simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.002",
+           "simulation.derivatives=\"levant\"", "levant.order=3", "measurement.noise=\"uniform\"",
+           "measurement.noise_bound=1e-4", "measurement.counts_per_rev=4096", "actuator.u_max=20"}),
+      "");
 }
 
 TEST(SampledMode, ExampleConfigLoads) {
-  const RunConfig c = load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/robustness/ffsmc_levant_sampled.toml");
+  const RunConfig c =
+      load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/robustness/ffsmc_levant_sampled.toml");
   EXPECT_EQ(c.sim.mode, ControllerMode::kSampled);
   EXPECT_EQ(c.controller.derivatives, DerivativeSource::kLevant);
   EXPECT_EQ(c.extras.measurement.noise, NoiseKind::kGaussian);
@@ -157,8 +171,9 @@ TEST(SampledMode, ExampleConfigLoads) {
 
 TEST(SampledMode, LevantRunsInBothModes) {
   for (const char* mode : {"continuous", "sampled"}) {
-    const RunOutput r = run(paper("ffsmc", {std::string("simulation.controller_mode=\"") + mode + "\"",
-                                            "simulation.derivatives=\"levant\"", "simulation.t_final=5"}));
+    const RunOutput r =
+        run(paper("ffsmc", {std::string("simulation.controller_mode=\"") + mode + "\"",
+                            "simulation.derivatives=\"levant\"", "simulation.t_final=5"}));
     ASSERT_TRUE(r.sim.status.ok()) << mode << ": " << r.sim.status.describe();
     EXPECT_LT(std::abs(r.sim.log.back().e1), 0.05) << mode;  // tracks cos t
   }

@@ -38,8 +38,8 @@ TEST(SampledController, UpdateDoesNotAllocate) {
   sp.counts_per_rev = 1 << 20;  // diverge with a 4096-count encoder, docs/robustness.md)
   // (no delay here: a one-sample delay makes the backward-difference loop diverge,
   // docs/robustness.md; the delay line is counted on its own below)
-  for (DerivativeSource src :
-       {DerivativeSource::kBackwardDifference, DerivativeSource::kObserver, DerivativeSource::kLevant}) {
+  for (DerivativeSource src : {DerivativeSource::kBackwardDifference, DerivativeSource::kObserver,
+                               DerivativeSource::kLevant}) {
     SampledControllerConfig cfg;
     cfg.controller.derivatives = src;
     cfg.sample_time = 1e-3;
@@ -55,9 +55,11 @@ TEST(SampledController, UpdateDoesNotAllocate) {
       const double t = k * 1e-3;
       const double u = ctrl.update(t, sensor.sample(x[0]));
       acc += u;
-      x = rk4_step([&](double tt, const Eigen::Vector2d& z) {
-        return Eigen::Vector2d(z[1], plant.accel(tt, z[0], z[1], u));
-      }, t, x, 1e-3);
+      x = rk4_step(
+          [&](double tt, const Eigen::Vector2d& z) {
+            return Eigen::Vector2d(z[1], plant.accel(tt, z[0], z[1], u));
+          },
+          t, x, 1e-3);
     }
     EXPECT_EQ(g_allocs.load() - before, 0) << to_string(src);
     EXPECT_TRUE(std::isfinite(acc)) << to_string(src);

@@ -23,6 +23,7 @@
 /// The update is noexcept and allocation-free (fixed-size arrays); parameters are validated once.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <string_view>
@@ -36,13 +37,15 @@ namespace fxsmc {
 enum class LevantDiscretisation { kEuler, kHomogeneous };
 
 [[nodiscard]] std::string_view to_string(LevantDiscretisation d) noexcept;
-[[nodiscard]] bool parse_levant_discretisation(std::string_view s, LevantDiscretisation& out) noexcept;
+[[nodiscard]] bool parse_levant_discretisation(std::string_view s,
+                                               LevantDiscretisation& out) noexcept;
 
 /// [levant] section: order n (estimates f', ..., f^(n)), L bounds |f^(n+1)|.
 struct LevantParams {
   int order{2};
   /// L, in rad/s^(n+1) for f = x1. Default: the paper's loop (docs/robustness.md): below ~5e3
-  /// the differentiator is too slow for the start-up transient (u(0) = -188 N m) and FFSMC diverges.
+  /// the differentiator is too slow for the start-up transient (u(0) = -188 N m) and FFSMC
+  /// diverges.
   double lipschitz{1e4};
   double lipschitz_q{100.0};  ///< L of the q' differentiator (LevantSource); 0 = lipschitz
   LevantDiscretisation discretisation{LevantDiscretisation::kHomogeneous};
@@ -80,7 +83,8 @@ class LevantDifferentiator {
       double next = z_[iu] + tau_ * corr;
       // Taylor part: tau z_{i+1} (Euler) and, homogeneous, + sum_{j>=2} tau^j/j! z_{i+j}
       const int jmax = homogeneous_ ? n_ - i : std::min(1, n_ - i);
-      for (int j = 1; j <= jmax; ++j) next += taylor_[static_cast<std::size_t>(j)] * z_[iu + static_cast<std::size_t>(j)];
+      for (int j = 1; j <= jmax; ++j)
+        next += taylor_[static_cast<std::size_t>(j)] * z_[iu + static_cast<std::size_t>(j)];
       zn[iu] = next;
     }
     z_ = zn;
@@ -129,8 +133,7 @@ namespace fxsmc {
 class LevantSource {
  public:
   /// Throws ConfigError if the parameters break a rule or p.order < 2 (x1'' is needed by s2).
-  LevantSource(const LevantParams& p, double h)
-      : dx_(checked(p), h), dw_(w_params(p), h), h_(h) {}
+  LevantSource(const LevantParams& p, double h) : dx_(checked(p), h), dw_(w_params(p), h), h_(h) {}
 
   [[nodiscard]] DerivativeEstimate push(double x1, double x1d, double p_int) noexcept {
     if (count_ >= 1) pp_ += 0.5 * h_ * (p_prev_ + p_int);  // PP = int P dt (trapezoid)

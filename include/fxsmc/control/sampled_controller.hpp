@@ -29,9 +29,9 @@
 namespace fxsmc {
 
 struct SampledControllerConfig {
-  ControllerConfig controller{};  ///< method, gains, derivative source
-  double sample_time{1e-3};       ///< Ts, s
-  LevantParams levant{};          ///< used when controller.derivatives = levant
+  ControllerConfig controller{};         ///< method, gains, derivative source
+  double sample_time{1e-3};              ///< Ts, s
+  LevantParams levant{};                 ///< used when controller.derivatives = levant
   CtrlState initial{CtrlState::Zero()};  ///< c(0): x̂1, x̂11, x̂2, u1, h, ∫p, ∫(A4+B4)
 };
 
@@ -43,9 +43,14 @@ class SampledController {
  public:
   /// Throws ConfigError naming every broken rule.
   SampledController(const SampledControllerConfig& cfg, const Model& model, const Ref& ref)
-      : cfg_(checked(cfg)), ctrl_(cfg.controller, model), ref_(ref), bd_(cfg.sample_time),
-        c_(cfg.initial), c_used_(cfg.initial) {
-    if (cfg.controller.derivatives == DerivativeSource::kLevant) lev_.emplace(cfg.levant, cfg.sample_time);
+      : cfg_(checked(cfg)),
+        ctrl_(cfg.controller, model),
+        ref_(ref),
+        bd_(cfg.sample_time),
+        c_(cfg.initial),
+        c_used_(cfg.initial) {
+    if (cfg.controller.derivatives == DerivativeSource::kLevant)
+      lev_.emplace(cfg.levant, cfg.sample_time);
   }
 
   /// One sample at time t with the measured x1: returns u(t_k), to be held until t_k + Ts.
@@ -53,10 +58,15 @@ class SampledController {
     const RefSample r = ref_(t);
     DerivativeEstimate est{};
     switch (cfg_.controller.derivatives) {
-      case DerivativeSource::kBackwardDifference: est = bd_.push(x1_measured, r.x2d, c_[kPInt]); break;
-      case DerivativeSource::kLevant: est = lev_->push(x1_measured, r.x1d, c_[kPInt]); break;
+      case DerivativeSource::kBackwardDifference:
+        est = bd_.push(x1_measured, r.x2d, c_[kPInt]);
+        break;
+      case DerivativeSource::kLevant:
+        est = lev_->push(x1_measured, r.x1d, c_[kPInt]);
+        break;
       case DerivativeSource::kObserver:
-      case DerivativeSource::kOracle: break;  // observer: formed inside evaluate(); oracle refused
+      case DerivativeSource::kOracle:
+        break;  // observer: formed inside evaluate(); oracle refused
     }
     last_ = ctrl_.evaluate(Measurement{t, x1_measured}, r, c_, est);
     c_used_ = c_;

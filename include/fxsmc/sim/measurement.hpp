@@ -38,8 +38,8 @@ struct MeasurementParams {
   double noise_std{0.0};    ///< rad (gaussian)
   double noise_bound{0.0};  ///< rad (uniform)
   std::uint64_t seed{1};
-  long counts_per_rev{0};   ///< encoder counts per revolution; 0 = no quantisation
-  int delay_samples{0};     ///< whole samples, 0..kMaxDelaySamples
+  long counts_per_rev{0};  ///< encoder counts per revolution; 0 = no quantisation
+  int delay_samples{0};    ///< whole samples, 0..kMaxDelaySamples
   /// True when the sensor is not the identity (then, in continuous mode, the controller sees the
   /// per-step held measurement instead of the stage values of x1).
   [[nodiscard]] bool active() const noexcept {
@@ -62,8 +62,11 @@ void validate(const ActuatorParams& p, Validator& v);
 class Sensor {
  public:
   explicit Sensor(const MeasurementParams& p)
-      : p_(p), rng_(p.seed),
-        quantum_(p.counts_per_rev > 0 ? 2.0 * std::numbers::pi / static_cast<double>(p.counts_per_rev) : 0.0) {}
+      : p_(p),
+        rng_(p.seed),
+        quantum_(p.counts_per_rev > 0
+                     ? 2.0 * std::numbers::pi / static_cast<double>(p.counts_per_rev)
+                     : 0.0) {}
 
   /// The measurement delivered at this sample, from the true x1 at this sample.
   [[nodiscard]] double sample(double x1_true) noexcept {
@@ -82,13 +85,13 @@ class Sensor {
 
  private:
   /// Uniform in (0, 1) from the top 53 bits of one engine output.
-  double unit() noexcept {
-    return (static_cast<double>(rng_() >> 11) + 0.5) * 0x1.0p-53;
-  }
+  double unit() noexcept { return (static_cast<double>(rng_() >> 11) + 0.5) * 0x1.0p-53; }
   double noise() noexcept {
     switch (p_.noise) {
-      case NoiseKind::kNone: return 0.0;
-      case NoiseKind::kUniform: return p_.noise_bound * (2.0 * unit() - 1.0);
+      case NoiseKind::kNone:
+        return 0.0;
+      case NoiseKind::kUniform:
+        return p_.noise_bound * (2.0 * unit() - 1.0);
       case NoiseKind::kGaussian: {
         if (have_spare_) {
           have_spare_ = false;

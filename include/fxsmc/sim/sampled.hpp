@@ -21,7 +21,8 @@ namespace fxsmc {
 
 template <Plant P, class Ref>
 [[nodiscard]] SimResult simulate_sampled(const P& plant, const Ref& ref, const ControllerConfig& cc,
-                                         const State& x0, const SimSettings& set, const LoopExtras& ex) {
+                                         const State& x0, const SimSettings& set,
+                                         const LoopExtras& ex) {
   const long M = samples_per_period(set);
   const double h = set.step;
   SampledControllerConfig scfg;
@@ -84,7 +85,8 @@ template <Plant P, class Ref>
     res.log.push_back(s);
     if (!res.status.ok()) return res;
     if (k == n) break;
-    xp = set.integrator == Integrator::kRk4 ? rk4_step(plant_rhs, t, xp, h) : euler_step(plant_rhs, t, xp, h);
+    xp = set.integrator == Integrator::kRk4 ? rk4_step(plant_rhs, t, xp, h)
+                                            : euler_step(plant_rhs, t, xp, h);
   }
   return res;
 }
