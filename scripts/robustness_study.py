@@ -1,0 +1,180 @@
+#!/usr/bin/python3
+"""Robustness study of issue 8 (docs/robustness.md): the three methods under each derivative
+source at measurement-noise levels, versus the sample time (sampled mode) and under actuator
+saturation. Drives build/bin/fxsmc simulate with --set overrides and reads metrics.json.
+
+  /usr/bin/python3 scripts/robustness_study.py [--fx build/bin/fxsmc] [--quick]
+
+Writes docs/robustness_data.json, the tables between the TABLES markers of docs/robustness.md and
+docs/figures/robustness.png. Every number in those tables comes from this script.
+"""
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+METHODS = ["ffsmc", "ftsmc", "ofsmc"]
+SOURCES = ["backward-difference", "observer", "levant"]
+NOISE = [0.0, 1e-6, 1e-5, 1e-4, 1e-3]
+SAMPLE_TIMES = [1e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2]
+UMAX = [0.0, 20.0, 10.0, 5.0]
+SEED = 1
+SENSORS = [("encoder 4096 counts/rev", ["measurement.counts_per_rev=4096"]),
+           ("encoder 65536 counts/rev", ["measurement.counts_per_rev=65536"]),
+           ("1-sample delay", ["measurement.delay_samples=1"])]
+LEVANT_L = 1e4     # levant.lipschitz (x1 differentiator)
+LEVANT_LQ = 100.0  # levant.lipschitz_q (q' differentiator)
+
+
+def run(fx, method, sets, tmp):
+    out = os.path.join(tmp, "run")
+    cfg = os.path.join(ROOT, "configs", "paper", method + ".toml")
+    args = [fx, "simulate", cfg, "--out", out, "--set", "output.decimation=1000",
+            "--set", f"levant.lipschitz={LEVANT_L}", "--set", f"levant.lipschitz_q={LEVANT_LQ}"]
+    for s in sets:
+        args += ["--set", s]
+    p = subprocess.run(args, capture_output=True, text=True)
+    if p.returncode not in (0, 3):
+        sys.exit(f"fxsmc failed ({p.returncode}): {' '.join(args)}\n{p.stderr}")
+    m = json.load(open(os.path.join(out, "metrics.json")))
+    row = {"status": m["status"], "ISV_u": m["ISV_u"], "IAE_e1": m["IAE_e1"], "IAE_e2": m["IAE_e2"],
+           "tv_u": m["chattering"]["u"]["tv_per_s"], "hf_u": m["chattering"]["u"]["hf_share"]}
+    if m["status"] != "ok":
+        row["diverged_at"] = m["diverged"]["t"]
+    return row
+
+
+def noise_sets(std):
+    return [] if std == 0 else ['measurement.noise="gaussian"', f"measurement.noise_std={std}",
+                                f"measurement.seed={SEED}"]
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--fx", default=os.path.join(ROOT, "build", "bin", "fxsmc"))
+    ap.add_argument("--quick", action="store_true", help="fewer points (smoke test)")
+    ap.add_argument("--from-json", action="store_true",
+                    help="no runs: rebuild the tables and the figure from docs/robustness_data.json")
+    a = ap.parse_args()
+    docs = os.path.join(ROOT, "docs")
+    if a.from_json:
+        data = json.load(open(os.path.join(docs, "robustness_data.json")))
+        write_tables(data, os.path.join(docs, "robustness.md"))
+        plot(data, os.path.join(docs, "figures", "robustness.png"))
+        return
+    noise = NOISE[::2] if a.quick else NOISE
+    tss = SAMPLE_TIMES[::2] if a.quick else SAMPLE_TIMES
+    data = {"settings": {"t_final": 10.0, "step": 1e-3, "seed": SEED, "levant_lipschitz": LEVANT_L, "levant_lipschitz_q": LEVANT_LQ,
+                         "levant_order": 2, "noise": "gaussian std on x1 (rad)"},
+            "noise": [], "sampling": [], "saturation": [], "sensor": []}
+    with tempfile.TemporaryDirectory() as tmp:
+        for m in METHODS:
+            for src in SOURCES:
+                for std in noise:
+                    r = run(a.fx, m, [f'simulation.derivatives="{src}"'] + noise_sets(std), tmp)
+                    data["noise"].append({"method": m, "source": src, "noise_std": std, **r})
+                    print("noise", m, src, std, r, flush=True)
+                for ts in tss:
+                    r = run(a.fx, m, [f'simulation.derivatives="{src}"', 'simulation.controller_mode="sampled"',
+                                      "simulation.step=0.0001", f"simulation.sample_time={ts}",
+                                      # 90000 = 2^4 3^2 5^4 samples in the chattering FFT (90001 is slow)
+                                      "metrics.steady_from=1.0001"], tmp)
+                    data["sampling"].append({"method": m, "source": src, "sample_time": ts, **r})
+                    print("sampling", m, src, ts, r, flush=True)
+                for name, sets in SENSORS:
+                    r = run(a.fx, m, [f'simulation.derivatives="{src}"'] + sets, tmp)
+                    data["sensor"].append({"method": m, "source": src, "sensor": name, **r})
+                    print("sensor", m, src, name, r, flush=True)
+            for umax in UMAX:
+                for src, std in (("backward-difference", 0.0), ("levant", 1e-4)):
+                    r = run(a.fx, m, [f'simulation.derivatives="{src}"', f"actuator.u_max={umax}"]
+                            + noise_sets(std), tmp)
+                    data["saturation"].append({"method": m, "source": src, "noise_std": std, "u_max": umax, **r})
+                    print("saturation", m, src, umax, r, flush=True)
+    json.dump(data, open(os.path.join(docs, "robustness_data.json"), "w"), indent=1)
+    write_tables(data, os.path.join(docs, "robustness.md"))
+    plot(data, os.path.join(docs, "figures", "robustness.png"))
+
+
+def fmt(r, key):
+    if r["status"] != "ok":
+        return f"div. {r['diverged_at']:.2f} s"
+    return f"{r[key]:.4g}"
+
+
+def write_tables(data, path):
+    L = []
+    L.append("Generated by `scripts/robustness_study.py` (t_f = 10 s, paper gains and plant; Gaussian noise "
+             f"on x1, seed {SEED}; levant order 2, L = {LEVANT_L:g}, L_q = {LEVANT_LQ:g}). `div. T s`: the run diverged at T "
+             "(the metrics are then partial and not shown).\n")
+    L.append("### Measurement noise (continuous mode, h = 1 ms)\n")
+    for key, name in (("ISV_u", "ISV_u"), ("IAE_e1", "IAE_e1"), ("tv_u", "chattering of u: total variation per s"),
+                      ("hf_u", "chattering of u: share of power above 50 Hz")):
+        L.append(f"**{name}**\n")
+        stds = sorted({r["noise_std"] for r in data["noise"]})
+        L.append("| method | source | " + " | ".join(f"{s:g}" for s in stds) + " |")
+        L.append("|---|---|" + "---|" * len(stds))
+        for m in METHODS:
+            for src in SOURCES:
+                rows = {r["noise_std"]: r for r in data["noise"] if r["method"] == m and r["source"] == src}
+                L.append(f"| {m} | {src} | " + " | ".join(fmt(rows[s], key) for s in stds) + " |")
+        L.append("")
+    L.append("### Sample time (sampled mode, plant RK4 at 0.1 ms, u held, no noise)\n")
+    for key, name in (("ISV_u", "ISV_u"), ("IAE_e1", "IAE_e1"), ("tv_u", "chattering of u: total variation per s")):
+        L.append(f"**{name}**\n")
+        tss = sorted({r["sample_time"] for r in data["sampling"]})
+        L.append("| method | source | " + " | ".join(f"{t * 1e3:g} ms" for t in tss) + " |")
+        L.append("|---|---|" + "---|" * len(tss))
+        for m in METHODS:
+            for src in SOURCES:
+                rows = {r["sample_time"]: r for r in data["sampling"] if r["method"] == m and r["source"] == src}
+                L.append(f"| {m} | {src} | " + " | ".join(fmt(rows[t], key) for t in tss) + " |")
+        L.append("")
+    L.append("### Encoder quantisation and measurement delay (continuous mode, h = 1 ms, no noise)\n")
+    L.append("| method | source | sensor | ISV_u | IAE_e1 | IAE_e2 | tv_u |")
+    L.append("|---|---|---|---|---|---|---|")
+    for r in data.get("sensor", []):
+        L.append(f"| {r['method']} | {r['source']} | {r['sensor']} | {fmt(r, 'ISV_u')} | {fmt(r, 'IAE_e1')} | "
+                 f"{fmt(r, 'IAE_e2')} | {fmt(r, 'tv_u')} |")
+    L.append("")
+    L.append("### Actuator saturation (continuous mode; u_max = 0: none)\n")
+    L.append("| method | source, noise | u_max | ISV_u | IAE_e1 | IAE_e2 | tv_u |")
+    L.append("|---|---|---|---|---|---|---|")
+    for r in data["saturation"]:
+        L.append(f"| {r['method']} | {r['source']}, {r['noise_std']:g} | {r['u_max']:g} | {fmt(r, 'ISV_u')} | "
+                 f"{fmt(r, 'IAE_e1')} | {fmt(r, 'IAE_e2')} | {fmt(r, 'tv_u')} |")
+    L.append("")
+    text = open(path).read()
+    b, e = "<!-- BEGIN TABLES (scripts/robustness_study.py) -->", "<!-- END TABLES -->"
+    i, j = text.index(b) + len(b), text.index(e)
+    open(path, "w").write(text[:i] + "\n" + "\n".join(L) + "\n" + text[j:])
+
+
+def plot(data, path):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    fig, ax = plt.subplots(1, 3, figsize=(12, 3.4))
+    sty = {"backward-difference": "o-", "observer": "s--", "levant": "^-"}
+    for src in SOURCES:
+        rows = [r for r in data["noise"] if r["method"] == "ffsmc" and r["source"] == src and r["status"] == "ok"]
+        x = [max(r["noise_std"], 1e-7) for r in rows]
+        ax[0].loglog(x, [r["ISV_u"] for r in rows], sty[src], label=src)
+        ax[1].loglog(x, [r["tv_u"] for r in rows], sty[src], label=src)
+        rows = [r for r in data["sampling"] if r["method"] == "ffsmc" and r["source"] == src and r["status"] == "ok"]
+        ax[2].loglog([r["sample_time"] * 1e3 for r in rows], [r["ISV_u"] for r in rows], sty[src], label=src)
+    ax[0].set(xlabel="noise std on x1 (rad; 1e-7 = none)", ylabel="ISV_u", title="FFSMC: ISV_u vs noise")
+    ax[1].set(xlabel="noise std on x1 (rad; 1e-7 = none)", ylabel="TV(u) per s", title="FFSMC: chattering vs noise")
+    ax[2].set(xlabel="sample time (ms)", ylabel="ISV_u", title="FFSMC: ISV_u vs Ts (sampled; levant diverges >= 5 ms)")
+    for a_ in ax:
+        a_.grid(True, which="both", alpha=0.3)
+        a_.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path, dpi=70)
+
+
+if __name__ == "__main__":
+    main()
