@@ -31,6 +31,11 @@ target_include_directories(fxsmc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/
 target_link_libraries(fxsmc PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
                       PRIVATE tomlplusplus::tomlplusplus fxsmc_warnings)
 target_compile_definitions(fxsmc PRIVATE FXSMC_VERSION="${PROJECT_VERSION}")
+# -fno-math-errno (docs/performance.md): libm calls stop setting errno, which fxsmc never reads.
+# Results are bit-identical (sqrt becomes the IEEE sqrtsd instruction, correctly rounded either
+# way); the compiler may then treat sin/pow as pure and share repeated calls. PUBLIC because the
+# controller is header-only and is compiled into every consumer. No -ffast-math.
+target_compile_options(fxsmc PUBLIC -fno-math-errno)
 
 file(GLOB FXSMC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(fxsmc_cli ${FXSMC_CLI_SOURCES})

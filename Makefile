@@ -1,8 +1,11 @@
-# fxsmc entry points: make deps | build | test | reproduce
+# fxsmc entry points: make deps | build | test | reproduce | bench
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 OUT ?= results/paper
 
-.PHONY: deps build test reproduce lint asan clean
+BENCH_OUT ?= results/bench
+BENCH_ARGS ?=
+
+.PHONY: deps build test reproduce bench bench-deps lint asan clean
 
 deps:
 	./scripts/deps.sh
@@ -16,6 +19,14 @@ test: build
 
 reproduce: build
 	./build/bin/fxsmc reproduce --out $(OUT)
+
+# Peers (Octave, Python), agreement check, interleaved timings, Google Benchmark, scaling:
+# writes $(BENCH_OUT)/results.json. E.g. make bench BENCH_ARGS="--reps 5 --octave-t-final 2"
+bench-deps:
+	./scripts/deps.sh --bench
+
+bench: build bench-deps
+	/usr/bin/python3 bench/compare.py --out $(BENCH_OUT) $(BENCH_ARGS)
 
 lint:
 	./scripts/lint.sh

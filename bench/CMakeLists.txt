@@ -1,3 +1,7 @@
 add_executable(bench_fxsmc bench_fxsmc.cpp)
 target_link_libraries(bench_fxsmc PRIVATE fxsmc benchmark::benchmark fxsmc_warnings)
 target_compile_definitions(bench_fxsmc PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# fxsmc's side of `make bench` (bench/compare.py): in-process timing, agreement metrics, throughput.
+add_executable(fxsmc_timed fxsmc_timed.cpp)
+target_link_libraries(fxsmc_timed PRIVATE fxsmc CLI11::CLI11 fxsmc_warnings)

@@ -1,7 +1,11 @@
-// Google Benchmark: one closed-loop RHS evaluation, one RK4 step, and a full 10 s paper run.
+// Google Benchmark: one controller+observer evaluation, one closed-loop RHS evaluation, one RK4
+// step, a full 10 s paper run, sweep throughput over threads, and the per-call cost of the libm
+// functions the step needs (the transcendental floor, docs/performance.md).
 #include <benchmark/benchmark.h>
 
+#include <array>
 #include <cmath>
+#include <random>
 
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/sim/run.hpp"
@@ -27,6 +31,24 @@ void BM_Rhs(benchmark::State& st) {
 }
 BENCHMARK(BM_Rhs);
 
+// One controller + observer evaluation (eq. 12-15) at a generic point: what each RK4 stage pays
+// besides the plant.
+void BM_ControllerEval(benchmark::State& st) {
+  const fxsmc::RunConfig cfg = paper("ffsmc");
+  const fxsmc::ManipulatorModel model(cfg.plant, cfg.controller.gains.c[0]);
+  const fxsmc::ObserverController<fxsmc::ManipulatorModel> ctrl(cfg.controller, model);
+  fxsmc::CtrlState c;
+  c << 0.5, -0.2, -0.4, 0.3, 0.1, -0.05, 0.02;
+  const fxsmc::DerivativeEstimate est{-0.6, -1.5, 0.0, 0.25};
+  double t = 0.3;
+  for (auto _ : st) {
+    const fxsmc::RefSample ref = cfg.reference(t);
+    benchmark::DoNotOptimize(ctrl.evaluate(fxsmc::Measurement{t, 0.7}, ref, c, est));
+    t += 1e-9;
+  }
+}
+BENCHMARK(BM_ControllerEval);
+
 void BM_Rk4Step(benchmark::State& st) {
   const fxsmc::RunConfig cfg = paper("ffsmc");
   const fxsmc::Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
@@ -50,6 +72,95 @@ void BM_PaperRun(benchmark::State& st, const char* m) {
 }
 BENCHMARK_CAPTURE(BM_PaperRun, ffsmc_10s, "ffsmc")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_PaperRun, ofsmc_10s, "ofsmc")->Unit(benchmark::kMillisecond);
+
+// The simulation alone (no metrics), as a sweep would run it: 10 s of the paper's FFSMC case.
+void BM_Simulate10s(benchmark::State& st) {
+  const fxsmc::RunConfig cfg = paper("ffsmc");
+  const fxsmc::Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
+  const fxsmc::ClosedLoop<fxsmc::Manipulator, fxsmc::SinusoidReference> loop(plant, cfg.reference, cfg.controller);
+  for (auto _ : st) {
+    fxsmc::SimResult r = fxsmc::simulate(loop, fxsmc::initial_state(cfg), cfg.sim);
+    benchmark::DoNotOptimize(r.log.back().u);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_Simulate10s)->Unit(benchmark::kMillisecond);
+
+// Sweep throughput: independent 10 s simulations on 1 and 2 threads (items_per_second = runs/s,
+// summed over threads). Until `fxsmc sweep` lands this is the throughput figure.
+void BM_SweepThroughput(benchmark::State& st) {
+  const fxsmc::RunConfig cfg = paper("ffsmc");
+  const fxsmc::Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
+  const fxsmc::ClosedLoop<fxsmc::Manipulator, fxsmc::SinusoidReference> loop(plant, cfg.reference, cfg.controller);
+  fxsmc::State x0 = fxsmc::initial_state(cfg);
+  x0[fxsmc::kX1] += 1e-3 * st.thread_index();
+  for (auto _ : st) {
+    fxsmc::SimResult r = fxsmc::simulate(loop, x0, cfg.sim);
+    benchmark::DoNotOptimize(r.log.back().u);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK(BM_SweepThroughput)->Threads(1)->Threads(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+
+// Per-call cost of the libm functions of one RK4 step, on arguments in the ranges the paper run
+// produces. Independent calls (throughput): the floor is the time these calls alone would take.
+constexpr std::size_t kN = 1024;
+std::array<double, kN> args(double lo, double hi, unsigned seed) {
+  std::mt19937_64 gen(seed);
+  std::uniform_real_distribution<double> u(lo, hi);
+  std::array<double, kN> a{};
+  for (double& v : a) v = u(gen);
+  return a;
+}
+template <class F>
+void libm_loop(benchmark::State& st, const std::array<double, kN>& a, F f) {
+  for (auto _ : st) {
+    double acc = 0.0;
+    for (double v : a) acc += f(v);
+    benchmark::DoNotOptimize(acc);
+  }
+  st.SetItemsProcessed(st.iterations() * static_cast<long>(kN));
+}
+void BM_Libm_pow(benchmark::State& st) {
+  const auto a = args(1e-4, 3.0, 1);
+  libm_loop(st, a, [](double v) { return std::pow(v, 101.0 / 103.0); });
+}
+void BM_Libm_sin(benchmark::State& st) {
+  const auto a = args(-3.0, 3.0, 2);
+  libm_loop(st, a, [](double v) { return std::sin(v); });
+}
+void BM_Libm_sin_large(benchmark::State& st) {  // sin(10 t), t in [0, 10]
+  const auto a = args(0.0, 100.0, 3);
+  libm_loop(st, a, [](double v) { return std::sin(v); });
+}
+void BM_Libm_cos(benchmark::State& st) {
+  const auto a = args(0.0, 10.0, 4);
+  libm_loop(st, a, [](double v) { return std::cos(v); });
+}
+void BM_Libm_hypot(benchmark::State& st) {
+  const auto a = args(-3.0, 3.0, 5);
+  libm_loop(st, a, [](double v) { return std::hypot(v, 0.5 * v + 0.3); });
+}
+void BM_Libm_sqrt(benchmark::State& st) {
+  const auto a = args(1e-4, 3.0, 6);
+  libm_loop(st, a, [](double v) { return std::sqrt(v); });
+}
+void BM_Libm_exp(benchmark::State& st) {
+  const auto a = args(-5.0, 2.0, 7);
+  libm_loop(st, a, [](double v) { return std::exp(v); });
+}
+void BM_Libm_log(benchmark::State& st) {
+  const auto a = args(1e-4, 3.0, 8);
+  libm_loop(st, a, [](double v) { return std::log(v); });
+}
+BENCHMARK(BM_Libm_pow);
+BENCHMARK(BM_Libm_sin);
+BENCHMARK(BM_Libm_sin_large);
+BENCHMARK(BM_Libm_cos);
+BENCHMARK(BM_Libm_hypot);
+BENCHMARK(BM_Libm_sqrt);
+BENCHMARK(BM_Libm_exp);
+BENCHMARK(BM_Libm_log);
 
 }  // namespace
 

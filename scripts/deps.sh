@@ -7,6 +7,11 @@ PKGS=(build-essential cmake make pkg-config
       libmatio-dev libmuparser-dev
       python3 python3-numpy python3-scipy python3-matplotlib
       clang-format clang-tidy)
+# `make bench` only (scripts/deps.sh --bench): the Octave peer of bench/peers/. Not needed by
+# `make test`.
+if [ "${1:-}" = "--bench" ]; then
+  PKGS=(octave)
+fi
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -82,8 +82,9 @@ class ObserverController {
     o.x1_dot_est = obs ? xh2 : est.x1_dot;
     o.e1 = x1 - ref.x1d;                    // eq. (10)
     o.e1_dot = o.x1_dot_est - ref.x2d;      // e1' = x1' - x2d
-    o.s1 = o.e1_dot + surf_.AB(0, o.e1);    // eq. (12): s1 = e1' + A1(e1) + B1(e1)
-    const double dab1 = surf_.dA(0, o.e1, o.e1_dot) + surf_.dB(0, o.e1, o.e1_dot);  // Ȧ1 + Ḃ1
+    const Surfaces::Terms t1 = surf_.terms(0, o.e1);  // one |e1| evaluation for A1, B1, Ȧ1, Ḃ1
+    o.s1 = o.e1_dot + t1.ab;                // eq. (12): s1 = e1' + A1(e1) + B1(e1)
+    const double dab1 = t1.slope * o.e1_dot;  // Ȧ1 + Ḃ1 = (a1 (p/q)|e1|^(p/q-1) + b1 (m/n)|e1|^(m/n-1)) e1'
     const double ab2 = surf_.AB(1, o.s1);   // A2(s1) + B2(s1)
 
     // State observer, first line of eq. (14), and sigma of eq. (12).
@@ -110,8 +111,8 @@ class ObserverController {
     } else {
       // NOTE(interp-11) OFSMC: conventional fixed-time reaching law on s1, switching applied
       // directly: -(delta1 + iota1 |s1|^beta1 + iota2 |s1|^beta2) sign(s1).
-      u_sw = -(d1 + g.iota[0] * abs_pow(o.s1, g.beta1) + g.iota[1] * abs_pow(o.s1, g.beta2)) *
-             sign(o.s1);
+      const PowPair ps1 = abs_pow_pair(o.s1, g.beta1, g.beta2);
+      u_sw = -(d1 + g.iota[0] * ps1.lo + g.iota[1] * ps1.hi) * sign(o.s1);
     }
     // eq. (13): u = g^-1 (-f(t,x̂) + x2d' - Ȧ1 - Ḃ1 - A2(s1) - B2(s1) - d̂ + u1)
     o.u = (-f_hat + ref.x2d_dot - dab1 - ab2 - o.dhat + u_sw) / gg;
@@ -128,8 +129,13 @@ class ObserverController {
     o.rate[kXh11] = Q * sign(o.sigma) + f_hat + gu;           // eq. (14)
     o.rate[kXh2] = xh2_dot;                                   // eq. (14)
     if (tr_.integrated_switching) {
-      double k = d2 + g.iota[0] * abs_pow(o.s2, g.beta1);    // eq. (26)
-      if (ft) k += g.iota[1] * abs_pow(o.s2, g.beta2);        // eq. (13)
+      double k = d2;
+      if (ft) {
+        const PowPair ps2 = abs_pow_pair(o.s2, g.beta1, g.beta2);
+        k += g.iota[0] * ps2.lo + g.iota[1] * ps2.hi;         // eq. (13)
+      } else {
+        k += g.iota[0] * abs_pow(o.s2, g.beta1);              // eq. (26)
+      }
       o.rate[kU1] = -k * sign(o.s2);                          // u1' = (-δ2 - ι1|s2|^β1 - ι2|s2|^β2) sign(s2)
     } else {
       o.rate[kU1] = 0.0;

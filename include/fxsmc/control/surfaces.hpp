@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <limits>
 
 #include "fxsmc/control/params.hpp"
 #include "fxsmc/core/math.hpp"
@@ -23,15 +24,53 @@ class Surfaces {
       b_[j] = fixed_time ? g.b[j] : 0.0;
       pq_[j] = pq_ratio(g, j).value();
       mn_[j] = mn_ratio(g, j).value();
+      eps_pow_[j] = std::pow(eps_, pq_[j] - 1.0);
+      // p/q + m/n = k (an integer, exactly: (p n + m q) divisible by q n) lets |rho|^(m/n) be
+      // |rho|^k / |rho|^(p/q): one pow per base instead of two. Table 1: 101/103 + 105/103 = 2.
+      const long num = static_cast<long>(g.p[j]) * g.n[j] + static_cast<long>(g.m[j]) * g.q[j];
+      const long den = static_cast<long>(g.q[j]) * g.n[j];
+      k_[j] = (den > 0 && num % den == 0 && num / den <= kMaxK) ? static_cast<int>(num / den) : 0;
     }
   }
+
+  /// A_j + B_j and its slope d(A_j + B_j)/d rho at one base (the clamp of dA applies).
+  struct Terms {
+    double ab{0.0};     ///< A_j(rho) + B_j(rho), eq. (12)
+    double slope{0.0};  ///< a_j (p/q) max(|rho|, eps)^(p/q-1) + b_j (m/n) |rho|^(m/n-1)
+  };
+
+  /// The shared-|rho| evaluation used by the controller (issue 6): |rho|^(p/q) by one pow,
+  /// |rho|^(m/n) from it when p/q + m/n is an integer, |rho|^(e-1) = |rho|^e / |rho|. Agrees
+  /// with the literal A + B, dA + dB (below) to a few ulp (tests/test_fast_terms.cpp).
+  [[nodiscard]] Terms terms(int j, double rho) const noexcept {
+    const double x = std::abs(rho);
+    if (x == 0.0) return {0.0, a_[j] * pq_[j] * eps_pow_[j]};
+    const double pa = std::pow(x, pq_[j]);                          // |rho|^(p/q)
+    const double da = x >= eps_ ? pa / x : eps_pow_[j];             // max(|rho|, eps)^(p/q-1)
+    if (!fixed_time_) return {sign(rho) * a_[j] * pa, a_[j] * pq_[j] * da};
+    const double pb = pow_mn(j, x, pa);                             // |rho|^(m/n)
+    const bool pb_normal =
+        pb >= std::numeric_limits<double>::min() && pb <= std::numeric_limits<double>::max();
+    const double db = pb_normal ? pb / x : std::pow(x, mn_[j] - 1.0);  // |rho|^(m/n-1)
+    return {sign(rho) * (a_[j] * pa + b_[j] * pb), a_[j] * pq_[j] * da + b_[j] * mn_[j] * db};
+  }
+
+  /// A_j(rho) + B_j(rho), eq. (12), by the shared-|rho| path of terms().
+  [[nodiscard]] double AB(int j, double rho) const noexcept {
+    const double x = std::abs(rho);
+    if (x == 0.0) return 0.0;
+    const double pa = std::pow(x, pq_[j]);
+    if (!fixed_time_) return sign(rho) * a_[j] * pa;
+    return sign(rho) * (a_[j] * pa + b_[j] * pow_mn(j, x, pa));
+  }
+
+  // The literal transcriptions of eq. (12)-(13); the reference of tests/test_fast_terms.cpp.
   /// A_j(rho) = a_j sig^(p_j/q_j)(rho), eq. (12)
   [[nodiscard]] double A(int j, double rho) const noexcept { return a_[j] * sig(rho, pq_[j]); }
   /// B_j(rho) = b_j sig^(m_j/n_j)(rho), eq. (12); 0 without fixed-time terms (eq. 25)
   [[nodiscard]] double B(int j, double rho) const noexcept {
     return fixed_time_ ? b_[j] * sig(rho, mn_[j]) : 0.0;
   }
-  [[nodiscard]] double AB(int j, double rho) const noexcept { return A(j, rho) + B(j, rho); }
   /// d/dt A_j = a_j (p/q) |rho|^(p/q-1) rho'. p/q < 1 makes the power singular at rho = 0;
   /// |rho| is clamped below by singularity_eps. NOTE(interp-9).
   [[nodiscard]] double dA(int j, double rho, double rho_dot) const noexcept {
@@ -45,12 +84,30 @@ class Surfaces {
   [[nodiscard]] bool fixed_time() const noexcept { return fixed_time_; }
 
  private:
+  static constexpr long kMaxK = 4;
+  /// |rho|^(m/n) given pa = |rho|^(p/q): |rho|^k / pa when k > 0 and |rho|^k is a normal number
+  /// (no underflow/overflow), else pow.
+  [[nodiscard]] double pow_mn(int j, double x, double pa) const noexcept {
+    const int k = k_[j];
+    if (k > 0) {
+      double xk = x;
+      for (int i = 1; i < k; ++i) xk *= x;
+      if (xk >= std::numeric_limits<double>::min() && xk <= std::numeric_limits<double>::max() &&
+          pa >= std::numeric_limits<double>::min()) {
+        return xk / pa;
+      }
+    }
+    return std::pow(x, mn_[j]);
+  }
+
   bool fixed_time_{true};
   double eps_{1e-9};
   std::array<double, 4> a_{};
   std::array<double, 4> b_{};
   std::array<double, 4> pq_{};
   std::array<double, 4> mn_{};
+  std::array<double, 4> eps_pow_{};  ///< eps^(p/q - 1), the clamped value of |rho|^(p/q-1)
+  std::array<int, 4> k_{};           ///< p/q + m/n when an integer <= kMaxK, else 0
 };
 
 }  // namespace fxsmc

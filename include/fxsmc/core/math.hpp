@@ -22,6 +22,21 @@ namespace fxsmc {
   return a == 0.0 ? 0.0 : std::pow(std::abs(a), b);
 }
 
+/// |a|^e1 and |a|^e2 of one base, both 0 at a = 0 (the |s|^beta1, |s|^beta2 pairs of eq. 13-15).
+struct PowPair {
+  double lo{0.0};  ///< |a|^e1
+  double hi{0.0};  ///< |a|^e2
+};
+
+/// One base, two exponents, the fewest transcendental calls (issue 6): e1 = 1/2 (Table 1's
+/// beta1) is sqrt, which is correctly rounded; glibc's pow(x, 0.5) is within 1 ulp of it
+/// (pow's bound is 0.52 ulp), so the pair differs from two pow calls by at most 1 ulp each.
+[[nodiscard]] inline PowPair abs_pow_pair(double a, double e1, double e2) noexcept {
+  if (a == 0.0) return {};
+  const double x = std::abs(a);
+  return {e1 == 0.5 ? std::sqrt(x) : std::pow(x, e1), std::pow(x, e2)};
+}
+
 /// A ratio of two odd positive integers (p/q or m/n of eq. 12). With both odd, rho^(p/q) is the
 /// real odd root sign(rho)|rho|^(p/q) (std::pow of a negative base would give NaN).
 struct OddRatio {

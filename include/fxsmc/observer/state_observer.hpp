@@ -20,10 +20,15 @@ namespace fxsmc {
 /// prints it, c3 ||xhat2| + eta|^beta1.
 [[nodiscard]] inline double so_gain_Q(const Gains& g, bool fixed_time, double sigma, double xh2,
                                       double dhat, double delta1, double eta) noexcept {
-  const double w = std::abs(xh2) + eta;
-  double q1 = -g.c[1] * abs_pow(sigma, g.beta1) - g.c[2] * std::pow(w, g.beta1);  // eq. (27)
-  if (fixed_time) {
-    q1 += -g.c[3] * abs_pow(sigma, g.beta2) - g.c[4] * std::pow(w, g.beta2);  // eq. (14)
+  const double w = std::abs(xh2) + eta;  // >= 0
+  double q1 = 0.0;
+  if (fixed_time) {  // eq. (14): one |sigma| and one w evaluation for both exponents
+    const PowPair ps = abs_pow_pair(sigma, g.beta1, g.beta2);
+    const PowPair pw = abs_pow_pair(w, g.beta1, g.beta2);
+    q1 = -g.c[1] * ps.lo - g.c[2] * pw.lo;
+    q1 += -g.c[3] * ps.hi - g.c[4] * pw.hi;
+  } else {
+    q1 = -g.c[1] * abs_pow(sigma, g.beta1) - g.c[2] * std::pow(w, g.beta1);  // eq. (27)
   }
   return -2.0 * (std::abs(dhat) + delta1) - std::abs(g.c[0] * xh2) + q1;  // eq. (14): Q
 }

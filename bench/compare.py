@@ -1,0 +1,267 @@
+#!/usr/bin/python3
+"""`make bench`: fxsmc against the peers a user would write instead, in one run.
+
+1. Agreement first: every timed run of every peer must reproduce fxsmc's Table 2 metrics
+   (ISV_u, IAE_*) within the stated tolerance, or no time is reported for it (exit 1).
+2. Interleaved repetitions (fxsmc, Python loop, Octave, solve_ivp, fxsmc, ...): median wall and
+   CPU time per simulation, ratios peer/fxsmc.
+3. Google Benchmark (build/bin/bench_fxsmc): ns of one controller+observer evaluation, one RHS,
+   one RK4 step, libm per-call costs; the transcendental floor = counted calls x cost.
+4. Cost as work grows: fxsmc time vs t_f and vs 1/h; sweep throughput vs threads.
+
+Writes OUT/results.json (OUT defaults to results/bench, git-ignored) and prints a summary.
+"""
+import argparse
+import datetime
+import json
+import os
+import platform
+import re
+import statistics
+import subprocess
+import sys
+import time
+
+ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+PY = "/usr/bin/python3"
+METRICS = ["ISV_u", "IAE_e1", "IAE_e2", "IAE_ehat1", "IAE_ehat2", "IAE_xtilde1", "IAE_xtilde2",
+           "IAE_Z", "IAE_dtilde"]
+# Agreement tolerances (relative, per metric). The loops do the same operations as fxsmc on the
+# same libm, so they agree to round-off (observed ~1e-14); 1e-9 leaves room for the few-ulp
+# differences of the optimised controller growing through 10^4 steps. solve_ivp integrates each
+# sample interval with adaptive RK45 (rtol 1e-6) instead of RK4: it agrees to its tolerance only.
+TOL = {"python-loop": 1e-9, "octave-loop": 1e-9, "python-solve_ivp": 1e-3}
+
+
+def run_json(cmd, timeout=3600):
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True, timeout=timeout)
+    wall = time.perf_counter() - t0
+    if p.returncode != 0:
+        sys.exit(f"bench: {' '.join(cmd)} failed ({p.returncode}):\n{p.stderr[-2000:]}")
+    line = [ln for ln in p.stdout.splitlines() if ln.startswith("{")][-1]
+    out = json.loads(line)
+    out["process_wall_s"] = wall
+    return out
+
+
+def check(name, got, ref):
+    worst = max(abs(got[k] - ref[k]) / abs(ref[k]) for k in METRICS)
+    ok = worst <= TOL[name]
+    if not ok:
+        bad = {k: (got[k], ref[k]) for k in METRICS if abs(got[k] - ref[k]) / abs(ref[k]) > TOL[name]}
+        print(f"bench: {name} DISAGREES with fxsmc (worst rel {worst:.3g} > {TOL[name]:g}): {bad}")
+    return ok, worst
+
+
+def fx_cmd(build, cfg, sets=(), reps=1):
+    cmd = [f"{build}/bin/fxsmc_timed", cfg, "--reps", str(reps)]
+    for s in sets:
+        cmd += ["--set", s]
+    return cmd
+
+
+def machine():
+    info = {"date_utc": datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="seconds"),
+            "platform": platform.platform()}
+    try:
+        ls = subprocess.run(["lscpu"], capture_output=True, text=True).stdout
+        for key in ["Model name", "CPU(s)", "Thread(s) per core", "CPU max MHz", "L2 cache", "L3 cache"]:
+            m = re.search(rf"^{re.escape(key)}:\s*(.+)$", ls, re.M)
+            if m:
+                info[key] = m.group(1).strip()
+    except OSError:
+        pass
+    info["loadavg"] = os.getloadavg()
+    return info
+
+
+def gbench(build, min_time):
+    p = subprocess.run([f"{build}/bin/bench_fxsmc", f"--benchmark_min_time={min_time}",
+                        "--benchmark_filter=ControllerEval|Rhs|Rk4Step|Simulate10s|SweepThroughput|Libm_",
+                        "--benchmark_format=json"], cwd=ROOT, capture_output=True, text=True)
+    if p.returncode != 0:
+        sys.exit(f"bench: bench_fxsmc failed:\n{p.stderr[-2000:]}")
+    res = {}
+    for b in json.loads(p.stdout)["benchmarks"]:
+        scale = {"ns": 1.0, "us": 1e3, "ms": 1e6, "s": 1e9}[b["time_unit"]]
+        e = {"real_ns": b["real_time"] * scale, "cpu_ns": b["cpu_time"] * scale}
+        if "items_per_second" in b:
+            e["items_per_second"] = b["items_per_second"]
+        res[b["name"]] = e
+    return res
+
+
+def counts(build):
+    """libm calls in one RK4 step of the paper loop, counted by the interposing test binary."""
+    p = subprocess.run([f"{build}/bin/test_transcendental_count",
+                        "--gtest_filter=TranscendentalCount.Rk4StepOfThePaperLoop"],
+                       cwd=ROOT, capture_output=True, text=True)
+    m = re.search(r"one RK4 step: (.*)", p.stdout)
+    if p.returncode != 0 or not m:
+        sys.exit(f"bench: test_transcendental_count failed:\n{p.stdout[-2000:]}")
+    return {k: int(v) for k, v in re.findall(r"(\w+) (\d+)", m.group(1))}
+
+
+def floor_ns(cnt, gb, per_call=None):
+    cost = per_call or {
+        "pow": gb["BM_Libm_pow"]["cpu_ns"] / 1024, "sin": gb["BM_Libm_sin"]["cpu_ns"] / 1024,
+        "cos": gb["BM_Libm_cos"]["cpu_ns"] / 1024, "hypot": gb["BM_Libm_hypot"]["cpu_ns"] / 1024,
+        "sincos": (gb["BM_Libm_sin"]["cpu_ns"] + gb["BM_Libm_cos"]["cpu_ns"]) / 1024,
+        "exp": gb["BM_Libm_exp"]["cpu_ns"] / 1024, "log": gb["BM_Libm_log"]["cpu_ns"] / 1024}
+    return sum(cnt.get(k, 0) * cost[k] for k in cost), cost
+
+
+def med(xs):
+    return statistics.median(xs)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--build", default=os.path.join(ROOT, "build"))
+    ap.add_argument("--out", default=os.path.join(ROOT, "results", "bench"))
+    ap.add_argument("--reps", type=int, default=3, help="interleaved repetitions")
+    ap.add_argument("--t-final", type=float, default=10.0, help="t_f of fxsmc and the Python loop")
+    ap.add_argument("--octave-t-final", type=float, default=10.0,
+                    help="t_f of the Octave run (cost per simulated second is scaled to --t-final)")
+    ap.add_argument("--ivp-t-final", type=float, default=1.0,
+                    help="t_f of the solve_ivp run (slow: adaptive RK45 per sample interval)")
+    ap.add_argument("--min-time", default="0.2", help="Google Benchmark min time per benchmark (s)")
+    ap.add_argument("--skip-octave", action="store_true")
+    ap.add_argument("--skip-scaling", action="store_true")
+    a = ap.parse_args()
+    os.makedirs(a.out, exist_ok=True)
+    cfg = os.path.join(ROOT, "configs/paper/ffsmc.toml")
+    tf = a.t_final
+
+    peers = {"python-loop": (lambda t: [PY, "bench/peers/ffsmc_loop.py", "--t-final", str(t)], tf),
+             "python-solve_ivp": (lambda t: [PY, "bench/peers/ffsmc_solve_ivp.py", "--t-final", str(t),
+                                             "--rtol", "1e-6", "--atol", "1e-9"], a.ivp_t_final)}
+    if not a.skip_octave:
+        peers["octave-loop"] = (lambda t: ["octave-cli", "--no-gui", "--quiet", "--norc",
+                                           "bench/peers/ffsmc_loop.m", str(t), "0.001"], a.octave_t_final)
+    # fxsmc reference metrics at every t_f a peer uses
+    ref = {}
+    for t in sorted({tf} | {p[1] for p in peers.values()}):
+        ref[t] = run_json(fx_cmd(a.build, cfg, [f"simulation.t_final={t}"]))["metrics"]
+
+    rec = {"fxsmc": {"wall": [], "cpu": [], "process_wall": []}}
+    rec.update({n: {"wall": [], "cpu": [], "process_wall": [], "worst_rel": [], "t_final": p[1]}
+                for n, p in peers.items()})
+    agree = True
+    for r in range(a.reps):
+        fx = run_json(fx_cmd(a.build, cfg, [f"simulation.t_final={tf}"], reps=3))
+        ok, _ = (True, 0.0) if fx["metrics"] == ref[tf] else (False, 0.0)
+        agree &= ok
+        rec["fxsmc"]["wall"].append(med(fx["sim_s"]))
+        rec["fxsmc"]["cpu"].append(med(fx["sim_cpu_s"]))
+        rec["fxsmc"]["metrics_s"] = fx["metrics_s"]
+        t0 = time.perf_counter()
+        subprocess.run([f"{a.build}/bin/fxsmc", "simulate", cfg, "--out", os.path.join(a.out, "simulate")],
+                       cwd=ROOT, capture_output=True, check=True)
+        rec["fxsmc"]["process_wall"].append(time.perf_counter() - t0)
+        for name, (cmd, t) in peers.items():
+            if name == "python-solve_ivp" and r > 0:
+                continue  # one run: it is ~100x slower per simulated second than the loop
+            out = run_json(cmd(t))
+            ok, worst = check(name, out["metrics"], ref[t])
+            agree &= ok
+            rec[name]["worst_rel"].append(worst)
+            rec[name]["wall"].append(out["wall_s"])
+            rec[name]["cpu"].append(out["cpu_s"])
+            rec[name]["process_wall"].append(out["process_wall_s"])
+            print(f"rep {r}: {name:17s} t_f={t:g} s wall {out['wall_s']:.3f} s cpu {out['cpu_s']:.3f} s "
+                  f"(agrees to {worst:.1e})", flush=True)
+        print(f"rep {r}: {'fxsmc':17s} t_f={tf:g} s wall {rec['fxsmc']['wall'][-1] * 1e3:.2f} ms "
+              f"cpu {rec['fxsmc']['cpu'][-1] * 1e3:.2f} ms", flush=True)
+    if not agree:
+        sys.exit("bench: a peer disagrees with fxsmc; no times reported")
+
+    fx_wall, fx_cpu = med(rec["fxsmc"]["wall"]), med(rec["fxsmc"]["cpu"])
+    summary = {"fxsmc": {"t_final": tf, "median_wall_s": fx_wall, "median_cpu_s": fx_cpu,
+                         "metrics_s": rec["fxsmc"]["metrics_s"],
+                         "cli_simulate_process_wall_s": med(rec["fxsmc"]["process_wall"])}}
+    for name in peers:
+        d = rec[name]
+        scale = tf / d["t_final"]  # per simulated second, scaled to t_f (cost is linear in t_f)
+        summary[name] = {"t_final": d["t_final"], "tolerance": TOL[name], "worst_rel": max(d["worst_rel"]),
+                         "median_wall_s": med(d["wall"]), "median_cpu_s": med(d["cpu"]),
+                         "scaled_to_t_final": scale != 1.0,
+                         "ratio_wall": med(d["wall"]) * scale / fx_wall,
+                         "ratio_cpu": med(d["cpu"]) * scale / fx_cpu,
+                         "process_wall_s": med(d["process_wall"]), "runs": len(d["wall"])}
+
+    gb = gbench(a.build, a.min_time)
+    cnt = counts(a.build)
+    fl, cost = floor_ns(cnt, gb)
+    # The literal transcription (before issue 6), by reading the code: per RHS 18 pow, sin(x1) in
+    # f(t, x̂) and in the plant, cos t and sin t of the reference, hypot and sin(10 t) of d.
+    lit = {"pow": 4 * 18, "sin": 4 * 4, "cos": 4 * 1, "hypot": 4 * 1}
+    fl_lit, _ = floor_ns(lit, gb, cost)
+    step = gb["BM_Rk4Step"]["cpu_ns"]
+    limit = {"counts_per_rk4_step": cnt, "per_call_ns": cost, "floor_ns": fl,
+             "literal_counts_per_rk4_step": lit, "literal_floor_ns": fl_lit,
+             "rk4_step_ns": step, "ratio_to_floor": step / fl, "ratio_to_literal_floor": step / fl_lit,
+             "controller_eval_ns": gb["BM_ControllerEval"]["cpu_ns"], "rhs_ns": gb["BM_Rhs"]["cpu_ns"]}
+
+    scaling = {}
+    if not a.skip_scaling:
+        for t in [2.5, 5.0, 10.0, 20.0]:
+            o = run_json(fx_cmd(a.build, cfg, [f"simulation.t_final={t}"], reps=3))
+            scaling.setdefault("t_final", []).append({"t_final": t, "steps": o["steps"],
+                                                      "cpu_s": med(o["sim_cpu_s"]), "wall_s": med(o["sim_s"])})
+        for h in [2e-3, 1e-3, 5e-4, 2.5e-4]:
+            o = run_json(fx_cmd(a.build, cfg, [f"simulation.step={h}"], reps=3))
+            scaling.setdefault("step", []).append({"step": h, "steps": o["steps"],
+                                                   "cpu_s": med(o["sim_cpu_s"]), "wall_s": med(o["sim_s"])})
+        for th in [1, 2]:
+            o = run_json([f"{a.build}/bin/fxsmc_timed", cfg, "--throughput", "--threads", str(th),
+                          "--runs", "200"])
+            scaling.setdefault("threads", []).append(o)
+    for k, v in gb.items():
+        if k.startswith("BM_SweepThroughput"):
+            scaling.setdefault("gbench_threads", {})[k] = v.get("items_per_second")
+
+    goals = {"python_loop_ratio_ge_100": summary["python-loop"]["ratio_cpu"],
+             "octave_ratio_ge_1000": summary.get("octave-loop", {}).get("ratio_cpu"),
+             "rk4_step_within_2x_floor": limit["ratio_to_floor"],
+             "runs_per_s_on_2_threads_ge_1000": next((o["runs_per_s"] for o in scaling.get("threads", [])
+                                                      if o["threads"] == 2), None)}
+    res = {"machine": machine(), "summary": summary, "limit": limit, "scaling": scaling, "goals": goals,
+           "gbench": gb, "raw": rec}
+    path = os.path.join(a.out, "results.json")
+    with open(path + ".tmp", "w") as f:
+        json.dump(res, f, indent=2)
+    os.replace(path + ".tmp", path)
+
+    print(f"\nmachine: {res['machine'].get('Model name')} ({res['machine'].get('CPU(s)')} CPUs), "
+          f"load {res['machine']['loadavg'][0]:.1f}, {res['machine']['date_utc']}")
+    print(f"{'program':18s} {'t_f':>5s} {'median wall':>12s} {'median cpu':>11s} {'x fxsmc (cpu)':>14s} "
+          f"{'x fxsmc (wall)':>15s} {'agrees to':>10s}")
+    print(f"{'fxsmc':18s} {tf:5g} {fx_wall * 1e3:10.2f}ms {fx_cpu * 1e3:9.2f}ms {1:14.0f} {1:15.0f} {'(ref)':>10s}")
+    for name in peers:
+        s = summary[name]
+        star = "*" if s["scaled_to_t_final"] else " "
+        print(f"{name:18s} {s['t_final']:5g} {s['median_wall_s']:11.3f}s {s['median_cpu_s']:10.3f}s "
+              f"{s['ratio_cpu']:13.0f}{star} {s['ratio_wall']:14.0f}{star} {s['worst_rel']:10.1e}")
+    print("  * per simulated second, scaled to t_f = %g s" % tf)
+    print(f"fxsmc metrics after the run (compute_metrics, incl. chattering FFT): "
+          f"{med(summary['fxsmc']['metrics_s']) * 1e3:.1f} ms; `fxsmc simulate` process incl. CSV: "
+          f"{summary['fxsmc']['cli_simulate_process_wall_s'] * 1e3:.0f} ms")
+    print(f"controller+observer eval {limit['controller_eval_ns']:.0f} ns, RHS {limit['rhs_ns']:.0f} ns, "
+          f"RK4 step {step:.0f} ns")
+    print(f"libm calls per RK4 step {cnt}; per call (ns) "
+          + ", ".join(f"{k} {v:.1f}" for k, v in cost.items()))
+    print(f"transcendental floor {fl:.0f} ns/step -> RK4 step is {step / fl:.2f}x the floor "
+          f"(literal code path: {fl_lit:.0f} ns floor)")
+    for o in scaling.get("threads", []):
+        print(f"throughput: {o['threads']} thread(s): {o['runs_per_s']:.0f} runs/s of {tf:g} s")
+    for row in scaling.get("t_final", []):
+        print(f"t_f = {row['t_final']:5g} s: {row['steps']:6d} steps, cpu {row['cpu_s'] * 1e3:7.2f} ms")
+    for row in scaling.get("step", []):
+        print(f"h = {row['step']:.2e} s: {row['steps']:6d} steps, cpu {row['cpu_s'] * 1e3:7.2f} ms")
+    print(f"wrote {path}")
+
+
+if __name__ == "__main__":
+    main()
