@@ -3,6 +3,9 @@
 // functions the step needs (the transcendental floor, docs/performance.md).
 #include <benchmark/benchmark.h>
 
+#include <immintrin.h>
+
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <random>
@@ -153,6 +156,48 @@ void BM_Libm_log(benchmark::State& st) {
   const auto a = args(1e-4, 3.0, 8);
   libm_loop(st, a, [](double v) { return std::log(v); });
 }
+// SIMD lanes (considered for sweeps, not adopted; docs/performance.md): glibc's libmvec pow on 4
+// (AVX2) and 8 (AVX-512) lanes, per element, with its largest deviation from scalar pow in ulp.
+extern "C" __m256d _ZGVdN4vv_pow(__m256d, __m256d);  // NOLINT: glibc libmvec ABI name
+extern "C" __m512d _ZGVeN8vv_pow(__m512d, __m512d);  // NOLINT
+double ulp_diff(double a, double b) { return std::abs(a - b) / (std::nextafter(std::abs(b), INFINITY) - std::abs(b)); }
+__attribute__((target("avx2,fma"))) void BM_Libmvec_pow4(benchmark::State& st) {
+  if (!__builtin_cpu_supports("avx2")) {
+    st.SkipWithError("no AVX2");
+    return;
+  }
+  const auto a = args(1e-4, 3.0, 1);
+  const __m256d e = _mm256_set1_pd(101.0 / 103.0);
+  for (auto _ : st) {
+    __m256d acc = _mm256_setzero_pd();
+    for (std::size_t i = 0; i < kN; i += 4) acc = _mm256_add_pd(acc, _ZGVdN4vv_pow(_mm256_loadu_pd(&a[i]), e));
+    benchmark::DoNotOptimize(acc);
+  }
+  double worst = 0.0;
+  for (std::size_t i = 0; i < kN; i += 4) {
+    alignas(32) double r[4];
+    _mm256_store_pd(r, _ZGVdN4vv_pow(_mm256_loadu_pd(&a[i]), e));
+    for (std::size_t l = 0; l < 4; ++l) worst = std::max(worst, ulp_diff(r[l], std::pow(a[i + l], 101.0 / 103.0)));
+  }
+  st.counters["max_ulp_vs_scalar"] = worst;
+  st.SetItemsProcessed(st.iterations() * static_cast<long>(kN));
+}
+__attribute__((target("avx512f"))) void BM_Libmvec_pow8(benchmark::State& st) {
+  if (!__builtin_cpu_supports("avx512f")) {
+    st.SkipWithError("no AVX-512");
+    return;
+  }
+  const auto a = args(1e-4, 3.0, 1);
+  const __m512d e = _mm512_set1_pd(101.0 / 103.0);
+  for (auto _ : st) {
+    __m512d acc = _mm512_setzero_pd();
+    for (std::size_t i = 0; i < kN; i += 8) acc = _mm512_add_pd(acc, _ZGVeN8vv_pow(_mm512_loadu_pd(&a[i]), e));
+    benchmark::DoNotOptimize(acc);
+  }
+  st.SetItemsProcessed(st.iterations() * static_cast<long>(kN));
+}
+BENCHMARK(BM_Libmvec_pow4);
+BENCHMARK(BM_Libmvec_pow8);
 BENCHMARK(BM_Libm_pow);
 BENCHMARK(BM_Libm_sin);
 BENCHMARK(BM_Libm_sin_large);

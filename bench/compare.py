@@ -78,7 +78,7 @@ def machine():
 
 def gbench(build, min_time):
     p = subprocess.run([f"{build}/bin/bench_fxsmc", f"--benchmark_min_time={min_time}",
-                        "--benchmark_filter=ControllerEval|Rhs|Rk4Step|Simulate10s|SweepThroughput|Libm_",
+                        "--benchmark_filter=ControllerEval|Rhs|Rk4Step|Simulate10s|SweepThroughput|Libm_|Libmvec_",
                         "--benchmark_format=json"], cwd=ROOT, capture_output=True, text=True)
     if p.returncode != 0:
         sys.exit(f"bench: bench_fxsmc failed:\n{p.stderr[-2000:]}")
@@ -101,6 +101,20 @@ def counts(build):
     if p.returncode != 0 or not m:
         sys.exit(f"bench: test_transcendental_count failed:\n{p.stdout[-2000:]}")
     return {k: int(v) for k, v in re.findall(r"(\w+) (\d+)", m.group(1))}
+
+
+def counts_real(build, cfg):
+    """libm calls per simulated step of the real fxsmc_timed binary (LD_PRELOAD counter): one
+    1 s simulation (1000 steps: RK4 + the logged evaluation + the held derivatives), no metrics."""
+    env = dict(os.environ, LD_PRELOAD=f"{build}/lib/libm_count.so")
+    p = subprocess.run([f"{build}/bin/fxsmc_timed", cfg, "--throughput", "--threads", "1", "--runs", "1",
+                        "--set", "simulation.t_final=1.0"], cwd=ROOT, capture_output=True, text=True, env=env)
+    m = re.search(r"libm_count: (.*)", p.stderr)
+    if p.returncode != 0 or not m:
+        sys.exit(f"bench: libm_count failed:\n{p.stderr[-2000:]}")
+    total = {k: int(v) for k, v in re.findall(r"(\w+) (\d+)", m.group(1))}
+    steps = 1000
+    return {k: v / steps for k, v in total.items()}
 
 
 def floor_ns(cnt, gb, per_call=None):
@@ -199,10 +213,15 @@ def main():
     lit = {"pow": 4 * 18, "sin": 4 * 4, "cos": 4 * 1, "hypot": 4 * 1}
     fl_lit, _ = floor_ns(lit, gb, cost)
     step = gb["BM_Rk4Step"]["cpu_ns"]
+    real = counts_real(a.build, cfg)
+    fl_sim, _ = floor_ns(real, gb, cost)
+    sim_step = gb["BM_Simulate10s"]["cpu_ns"] / 10000.0
     limit = {"counts_per_rk4_step": cnt, "per_call_ns": cost, "floor_ns": fl,
              "literal_counts_per_rk4_step": lit, "literal_floor_ns": fl_lit,
              "rk4_step_ns": step, "ratio_to_floor": step / fl, "ratio_to_literal_floor": step / fl_lit,
-             "controller_eval_ns": gb["BM_ControllerEval"]["cpu_ns"], "rhs_ns": gb["BM_Rhs"]["cpu_ns"]}
+             "controller_eval_ns": gb["BM_ControllerEval"]["cpu_ns"], "rhs_ns": gb["BM_Rhs"]["cpu_ns"],
+             "real_binary_counts_per_simulated_step": real, "simulated_step_floor_ns": fl_sim,
+             "simulated_step_ns": sim_step, "simulated_step_ratio_to_floor": sim_step / fl_sim}
 
     scaling = {}
     if not a.skip_scaling:
@@ -254,6 +273,12 @@ def main():
           + ", ".join(f"{k} {v:.1f}" for k, v in cost.items()))
     print(f"transcendental floor {fl:.0f} ns/step -> RK4 step is {step / fl:.2f}x the floor "
           f"(literal code path: {fl_lit:.0f} ns floor)")
+    print(f"real binary, per simulated step (RK4 + logged evaluation): "
+          + ", ".join(f"{k} {v:g}" for k, v in real.items() if v)
+          + f"; floor {fl_sim:.0f} ns, measured {sim_step:.0f} ns ({sim_step / fl_sim:.2f}x)")
+    for k in ["BM_Libmvec_pow4", "BM_Libmvec_pow8"]:
+        if k in gb:
+            print(f"{k}: {gb[k]['cpu_ns'] / 1024:.2f} ns per element (scalar pow {cost['pow']:.2f} ns)")
     for o in scaling.get("threads", []):
         print(f"throughput: {o['threads']} thread(s): {o['runs_per_s']:.0f} runs/s of {tf:g} s")
     for row in scaling.get("t_final", []):
