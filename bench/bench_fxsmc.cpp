@@ -140,6 +140,14 @@ void BM_Libm_cos(benchmark::State& st) {
   const auto a = args(0.0, 10.0, 4);
   libm_loop(st, a, [](double v) { return std::cos(v); });
 }
+void BM_Libm_sincos(benchmark::State& st) {  // the reference's cos t, sin t (GCC fuses them)
+  const auto a = args(0.0, 10.0, 9);
+  libm_loop(st, a, [](double v) {
+    double s = 0.0, c = 0.0;
+    sincos(v, &s, &c);
+    return s + c;
+  });
+}
 void BM_Libm_hypot(benchmark::State& st) {
   const auto a = args(-3.0, 3.0, 5);
   libm_loop(st, a, [](double v) { return std::hypot(v, 0.5 * v + 0.3); });
@@ -202,6 +210,7 @@ BENCHMARK(BM_Libm_pow);
 BENCHMARK(BM_Libm_sin);
 BENCHMARK(BM_Libm_sin_large);
 BENCHMARK(BM_Libm_cos);
+BENCHMARK(BM_Libm_sincos);
 BENCHMARK(BM_Libm_hypot);
 BENCHMARK(BM_Libm_sqrt);
 BENCHMARK(BM_Libm_exp);

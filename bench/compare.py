@@ -121,7 +121,7 @@ def floor_ns(cnt, gb, per_call=None):
     cost = per_call or {
         "pow": gb["BM_Libm_pow"]["cpu_ns"] / 1024, "sin": gb["BM_Libm_sin"]["cpu_ns"] / 1024,
         "cos": gb["BM_Libm_cos"]["cpu_ns"] / 1024, "hypot": gb["BM_Libm_hypot"]["cpu_ns"] / 1024,
-        "sincos": (gb["BM_Libm_sin"]["cpu_ns"] + gb["BM_Libm_cos"]["cpu_ns"]) / 1024,
+        "sincos": gb["BM_Libm_sincos"]["cpu_ns"] / 1024,
         "exp": gb["BM_Libm_exp"]["cpu_ns"] / 1024, "log": gb["BM_Libm_log"]["cpu_ns"] / 1024}
     return sum(cnt.get(k, 0) * cost[k] for k in cost), cost
 
@@ -138,7 +138,7 @@ def main():
     ap.add_argument("--t-final", type=float, default=10.0, help="t_f of fxsmc and the Python loop")
     ap.add_argument("--octave-t-final", type=float, default=10.0,
                     help="t_f of the Octave run (cost per simulated second is scaled to --t-final)")
-    ap.add_argument("--ivp-t-final", type=float, default=1.0,
+    ap.add_argument("--ivp-t-final", type=float, default=0.2,
                     help="t_f of the solve_ivp run (slow: adaptive RK45 per sample interval)")
     ap.add_argument("--min-time", default="0.2", help="Google Benchmark min time per benchmark (s)")
     ap.add_argument("--skip-octave", action="store_true")
@@ -164,7 +164,7 @@ def main():
                 for n, p in peers.items()})
     agree = True
     for r in range(a.reps):
-        fx = run_json(fx_cmd(a.build, cfg, [f"simulation.t_final={tf}"], reps=3))
+        fx = run_json(fx_cmd(a.build, cfg, [f"simulation.t_final={tf}"], reps=5))
         ok, _ = (True, 0.0) if fx["metrics"] == ref[tf] else (False, 0.0)
         agree &= ok
         rec["fxsmc"]["wall"].append(med(fx["sim_s"]))
@@ -280,7 +280,8 @@ def main():
         if k in gb:
             print(f"{k}: {gb[k]['cpu_ns'] / 1024:.2f} ns per element (scalar pow {cost['pow']:.2f} ns)")
     for o in scaling.get("threads", []):
-        print(f"throughput: {o['threads']} thread(s): {o['runs_per_s']:.0f} runs/s of {tf:g} s")
+        print(f"throughput: {o['threads']} thread(s): {o['runs_per_s']:.0f} runs/s of {tf:g} s (wall), "
+              f"{o['runs_per_cpu_s']:.0f} runs per CPU-second")
     for row in scaling.get("t_final", []):
         print(f"t_f = {row['t_final']:5g} s: {row['steps']:6d} steps, cpu {row['cpu_s'] * 1e3:7.2f} ms")
     for row in scaling.get("step", []):

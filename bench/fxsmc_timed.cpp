@@ -72,6 +72,7 @@ int throughput(const fxsmc::RunConfig& cfg, int threads, int runs) {
                                                                              cfg.controller);
   std::vector<int> ok(static_cast<std::size_t>(threads), 0);
   const auto t0 = Clock::now();
+  const double c0 = cpu_now();
   std::vector<std::thread> pool;
   for (int w = 0; w < threads; ++w) {
     pool.emplace_back([&, w] {
@@ -85,10 +86,12 @@ int throughput(const fxsmc::RunConfig& cfg, int threads, int runs) {
   }
   for (std::thread& t : pool) t.join();
   const double wall = seconds(t0, Clock::now());
+  const double cpu = cpu_now() - c0;  // all threads; runs/cpu is what each core delivers
   int n_ok = 0;
   for (int v : ok) n_ok += v;
   const nlohmann::json out = {{"threads", threads}, {"runs", runs},          {"runs_ok", n_ok},
-                              {"wall_s", wall},     {"runs_per_s", runs / wall}};
+                              {"wall_s", wall},     {"runs_per_s", runs / wall},
+                              {"cpu_s", cpu},       {"runs_per_cpu_s", runs / cpu}};
   std::cout << out.dump() << "\n";
   return n_ok == runs ? 0 : 3;
 }
