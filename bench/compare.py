@@ -165,8 +165,9 @@ def main():
     agree = True
     for r in range(a.reps):
         fx = run_json(fx_cmd(a.build, cfg, [f"simulation.t_final={tf}"], reps=5))
-        ok, _ = (True, 0.0) if fx["metrics"] == ref[tf] else (False, 0.0)
-        agree &= ok
+        if fx["metrics"] != ref[tf]:  # fxsmc is deterministic: every run must give the same metrics
+            print(f"bench: fxsmc run {r} differs from its reference run: {fx['metrics']} vs {ref[tf]}")
+            agree = False
         rec["fxsmc"]["wall"].append(med(fx["sim_s"]))
         rec["fxsmc"]["cpu"].append(med(fx["sim_cpu_s"]))
         rec["fxsmc"]["metrics_s"] = fx["metrics_s"]
@@ -245,7 +246,9 @@ def main():
              "octave_ratio_ge_1000": summary.get("octave-loop", {}).get("ratio_cpu"),
              "rk4_step_within_2x_floor": limit["ratio_to_floor"],
              "runs_per_s_on_2_threads_ge_1000": next((o["runs_per_s"] for o in scaling.get("threads", [])
-                                                      if o["threads"] == 2), None)}
+                                                      if o["threads"] == 2), None),
+             "runs_per_cpu_s_per_core": next((o["runs_per_cpu_s"] for o in scaling.get("threads", [])
+                                              if o["threads"] == 2), None)}
     res = {"machine": machine(), "summary": summary, "limit": limit, "scaling": scaling, "goals": goals,
            "gbench": gb, "raw": rec}
     path = os.path.join(a.out, "results.json")

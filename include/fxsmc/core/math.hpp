@@ -7,9 +7,10 @@
 
 namespace fxsmc {
 
-/// eq. (1): sign(0) = 0 exactly (not copysign).
+/// eq. (1): sign(0) = 0 exactly (not copysign); sign(NaN) = 0. Branch-free (issue 6): the
+/// switching signals s2, sigma, xi chatter around 0, where a branch would be mispredicted.
 [[nodiscard]] constexpr double sign(double a) noexcept {
-  return a > 0.0 ? 1.0 : (a < 0.0 ? -1.0 : 0.0);
+  return static_cast<double>(static_cast<int>(a > 0.0) - static_cast<int>(a < 0.0));
 }
 
 /// Definition 1: sig^b(a) = |a|^b sign(a). Finite for every finite a and b > 0.
