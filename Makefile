@@ -1,8 +1,8 @@
-# fxsmc entry points: make deps | build | test | reproduce
+# fxsmc entry points: make deps | build | test | reproduce | docs
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 OUT ?= results/paper
 
-.PHONY: deps build test reproduce lint asan clean
+.PHONY: deps build test reproduce docs lint asan clean
 
 deps:
 	./scripts/deps.sh
@@ -16,6 +16,11 @@ test: build
 
 reproduce: build
 	./build/bin/fxsmc reproduce --out $(OUT)
+
+# Regenerates the marked blocks of docs/reproduction.md (and docs/figures/*.png) from a fresh run;
+# the hand-written text around the blocks is left alone.
+docs: reproduce
+	./build/bin/fxsmc report $(OUT) --update docs/reproduction.md
 
 lint:
 	./scripts/lint.sh

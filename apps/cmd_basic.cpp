@@ -27,11 +27,14 @@ void add_config_args(CLI::App* sub, ConfigArgs& a) {
 Command add_simulate(CLI::App& app) {
   auto a = std::make_shared<ConfigArgs>();
   auto out = std::make_shared<std::string>();
+  auto mat = std::make_shared<bool>(false);
   CLI::App* sub = app.add_subcommand("simulate", "Run one configuration; write timeseries.csv and metrics.json");
   add_config_args(sub, *a);
   sub->add_option("--out", *out, "Output folder")->required();
-  return {sub, [a, out] {
-            const RunConfig cfg = load_config(a->config, a->sets);
+  sub->add_flag("--mat", *mat, "Also write timeseries.mat (MATLAB; same as output.mat = true)");
+  return {sub, [a, out, mat] {
+            RunConfig cfg = load_config(a->config, a->sets);
+            if (*mat) cfg.output.mat = true;
             const RunOutput r = run(cfg);
             write_run(*out, cfg, r);
             const Metrics& m = r.metrics;
@@ -41,7 +44,8 @@ Command add_simulate(CLI::App& app) {
                        m.t_final, cfg.sim.step, r.sim.status.describe());
             fmt::print("  ISV_u = {:.6g}  IAE_e1 = {:.6g}  IAE_e2 = {:.6g}  IAE_xtilde1 = {:.6g}  IAE_Z = {:.6g}\n",
                        m.ISV_u, m.IAE_e1, m.IAE_e2, m.IAE_xtilde1, m.IAE_Z);
-            fmt::print("  wrote {}/timeseries.csv, {}/metrics.json\n", *out, *out);
+            fmt::print("  wrote {}/timeseries.csv, {}/metrics.json{}\n", *out, *out,
+                       cfg.output.mat ? fmt::format(", {}/timeseries.mat", *out) : "");
             if (!r.sim.status.ok()) {
               std::cerr << "fxsmc: " << r.sim.status.describe()
                         << "; the time series up to then is kept and metrics.json says \"partial\": true\n";

@@ -13,6 +13,8 @@
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/io/paper.hpp"
 #include "fxsmc/sim/run.hpp"
+#include "plot.hpp"
+#include "report.hpp"
 
 namespace fxsmc::cli {
 namespace {
@@ -68,7 +70,10 @@ int cmd_reproduce(const ReproduceOptions& o) {
   std::vector<std::string> sets = o.sets;
   sets.push_back(fmt::format("simulation.t_final={}", o.t_final));
   std::array<RunConfig, 3> cfgs;
-  for (std::size_t i = 0; i < 3; ++i) cfgs[i] = load_config(fmt::format("{}/{}.toml", dir, kMethods[i]), sets);
+  for (std::size_t i = 0; i < 3; ++i) {
+    cfgs[i] = load_config(fmt::format("{}/{}.toml", dir, kMethods[i]), sets);
+    if (o.mat) cfgs[i].output.mat = true;
+  }
   std::array<RunOutput, 3> res;
   for (std::size_t i = 0; i < 3; ++i) res[i] = run(cfgs[i]);
 
@@ -182,7 +187,20 @@ int cmd_reproduce(const ReproduceOptions& o) {
       rc = 3;
     }
   }
-  fmt::print("Wrote {}/table2.json and {}/{{ffsmc,ftsmc,ofsmc}}/\n", o.out, o.out);
+  fmt::print("Wrote {}/table2.json and {}/{{ffsmc,ftsmc,ofsmc}}/ (timeseries.csv, metrics.json{})\n", o.out,
+             o.out, o.mat ? ", timeseries.mat" : "");
+
+  // ---- Figures (matplotlib) and report.md; a missing matplotlib leaves the data and says how ----
+  if (o.figures) {
+    PlotOptions po;
+    po.dirs = {o.out};
+    const PlotResult pr = run_plot(po);
+    if (pr.rc != kExitOk) {
+      fmt::print(stderr, "fxsmc: figures not drawn: {}\n", pr.message);
+      fmt::print(stderr, "fxsmc: the data and report.md are complete without them (exit status unchanged)\n");
+    }
+  }
+  fmt::print("Wrote {}\n", write_report(o.out));
   return rc;
 }
 
@@ -194,6 +212,8 @@ Command add_reproduce(CLI::App& app) {
   sub->add_option("--at", o->extra_tf, "Also report Table 2 at these t_f (s), e.g. --at 1 2 5");
   sub->add_option("--configs", o->config_dir, "Folder with ffsmc.toml, ftsmc.toml, ofsmc.toml");
   sub->add_option("--set", o->sets, "Override a key in all three configurations");
+  sub->add_flag("!--no-mat", o->mat, "Do not write */timeseries.mat");
+  sub->add_flag("!--no-figures", o->figures, "Do not draw figures/ (report.md is still written)");
   return {sub, [o] { return cmd_reproduce(*o); }};
 }
 

@@ -15,6 +15,8 @@ struct ReproduceOptions {
   std::vector<double> extra_tf{1.0, 2.0, 5.0};
   std::string config_dir;
   std::vector<std::string> sets;
+  bool mat{true};      ///< write */timeseries.mat (MATLAB) besides the CSV
+  bool figures{true};  ///< draw figures/fig3..fig9 (matplotlib); report.md is always written
 };
 
 int cmd_reproduce(const ReproduceOptions& o);

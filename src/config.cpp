@@ -77,6 +77,16 @@ class Reader {
     out = static_cast<int>(x);
   }
 
+  void boolean(const std::string& key, bool& out) {
+    const toml::node* n = find(key);
+    if (n == nullptr) return;
+    if (!n->is_boolean()) {
+      v_.fail(key, node_text(*n), "must be true or false");
+      return;
+    }
+    out = n->as_boolean()->get();
+  }
+
   template <class T, std::size_t N>
   void arr(const std::string& key, std::array<T, N>& out) {
     const toml::node* n = find(key);
@@ -274,6 +284,9 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
   r.num("metrics.steady_from", c.metrics.steady_from);
   // [output]
   r.integer("output.decimation", c.output.decimation);
+  // [output] MATLAB file: output.mat = true also writes timeseries.mat (libmatio, MAT v5, one
+  // double column vector per CSV column; MATLAB load() and scipy.io.loadmat read it).
+  r.boolean("output.mat", c.output.mat);
   r.check_unknown();
 }
 

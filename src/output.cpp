@@ -126,6 +126,10 @@ nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out) {
               {"step", cfg.sim.step},
               {"t_final", cfg.sim.t_final},
               {"convergence_tol", cfg.metrics.convergence_tol},
+              {"steady_from", cfg.metrics.steady_from},
+              {"hf_cutoff_hz", cfg.metrics.hf_cutoff_hz},
+              {"decimation", cfg.output.decimation},
+              {"mat", cfg.output.mat},
               {"config", cfg.source},
               {"version", FXSMC_VERSION}};
   if (oracle) {
@@ -142,6 +146,7 @@ void write_run(const std::string& dir, const RunConfig& cfg, const RunOutput& ou
   const std::string csv = timeseries_csv(out.sim.log, cfg.output.decimation, oracle);
   const std::string js = run_json(cfg, out).dump(2) + "\n";
   atomic_write(dir + "/timeseries.csv", csv);
+  if (cfg.output.mat) write_timeseries_mat(dir + "/timeseries.mat", out.sim.log, cfg.output.decimation, oracle);
   atomic_write(dir + "/metrics.json", js);
 }
 

@@ -5,7 +5,8 @@ include(GoogleTest)
 function(add_fxsmc_test src)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE fxsmc GTest::gtest GTest::gmock GTest::gtest_main fxsmc_warnings)
+  target_link_libraries(${name} PRIVATE fxsmc GTest::gtest GTest::gmock GTest::gtest_main
+                        PkgConfig::MATIO fxsmc_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(${name} PRIVATE
     FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -27,6 +27,7 @@ struct InitialConditions {
 
 struct OutputSettings {
   int decimation{1};  ///< write every n-th sample to timeseries.csv (metrics use all samples)
+  bool mat{false};    ///< also write timeseries.mat (same columns and samples as the CSV)
 };
 
 struct RunConfig {

@@ -1,5 +1,5 @@
 /// @file
-/// Output files: timeseries.csv, metrics.json (and table2.json for reproduce). Every file is
+/// Output files: timeseries.csv, metrics.json, optionally timeseries.mat (and table2.json for reproduce). Every file is
 /// written to a temporary name in the same folder and renamed when complete.
 #pragma once
 
@@ -26,7 +26,12 @@ void atomic_write(const std::string& path, const std::string& content);
 /// metrics.json: the Table 2 keys at top level, convergence, bounds, chattering, status, run settings.
 [[nodiscard]] nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out);
 
-/// Writes DIR/timeseries.csv and DIR/metrics.json (creating DIR).
+/// timeseries.mat (MAT v5, libmatio): one double column vector named after each CSV column, the
+/// same samples as timeseries.csv (every `decimation`-th); ORACLE_DIAGNOSTIC = 1s when oracle.
+void write_timeseries_mat(const std::string& path, const std::vector<Signals>& log, int decimation, bool oracle);
+
+/// Writes DIR/timeseries.csv and DIR/metrics.json (creating DIR), and DIR/timeseries.mat when
+/// cfg.output.mat is set.
 void write_run(const std::string& dir, const RunConfig& cfg, const RunOutput& out);
 
 }  // namespace fxsmc
