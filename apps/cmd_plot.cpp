@@ -62,6 +62,10 @@ PlotResult run_plot(const PlotOptions& o) {
     args.emplace_back("--out");
     args.push_back(o.out);
   }
+  if (!o.only.empty()) {
+    args.emplace_back("--only");
+    args.push_back(o.only);
+  }
   args.emplace_back("--");
   for (const auto& d : o.dirs) args.push_back(d);
   std::vector<char*> argv;
@@ -99,6 +103,7 @@ Command add_plot(CLI::App& app) {
   sub->add_option("--out", o->out, "Figure folder (default DIR/figures; required for several DIRs)");
   sub->add_option("--dpi", o->dpi, "Resolution: 100 gives 1200 px wide figures")->check(CLI::Range(10, 600));
   sub->add_option("--formats", o->formats, "Comma-separated: png, svg, pdf, eps (default png,svg)");
+  sub->add_option("--only", o->only, "Comma-separated subset of fig3,...,fig9 (default: all)");
   return {sub, [o] {
             if (o->dirs.size() > 1 && o->out.empty()) {
               std::cerr << "fxsmc: error: --out is required when several folders are compared\n";

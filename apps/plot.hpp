@@ -11,6 +11,7 @@ struct PlotOptions {
   std::string out;                ///< figure folder; empty: DIR/figures (one DIR only)
   int dpi{100};
   std::string formats{"png,svg"};
+  std::string only;  ///< comma-separated subset of fig3..fig9; empty: all
 };
 
 struct PlotResult {

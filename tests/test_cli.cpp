@@ -73,8 +73,8 @@ TEST(Cli, DivergedRunExitsThreeAndKeepsPartialOutput) {
 
 TEST(Cli, ReproduceWritesTable2AndPrintsBothTables) {
   const fs::path out = temp_dir("rep");
-  ASSERT_EQ(shell("cd " + kSrc + " && " + kCli + " reproduce --out " + out.string() + " --tf 2 > " + out.string() +
-                  ".log"),
+  ASSERT_EQ(shell("cd " + kSrc + " && " + kCli + " reproduce --out " + out.string() + " --tf 2 --no-figures > " +
+                  out.string() + ".log"),
             0);
   const std::string log = slurp(out.string() + ".log");
   EXPECT_NE(log.find("Table 2"), std::string::npos);

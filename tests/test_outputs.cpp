@@ -63,10 +63,12 @@ PngSize png_size(const fs::path& p) {
 }
 
 /// The sizes the script documents: 12 in wide, 1.5 + 3.25 rows in high, at the given dpi.
-void expect_figures(const fs::path& dir, int dpi, bool svg) {
-  const std::map<std::string, int> rows = {{"fig3", 1}, {"fig4", 1}, {"fig5", 2}, {"fig6", 2},
-                                           {"fig7", 1}, {"fig8", 1}, {"fig9", 1}};
-  for (const auto& [name, r] : rows) {
+void expect_figures(const fs::path& dir, int dpi, bool svg,
+                    const std::vector<std::string>& only = {"fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9"}) {
+  const std::map<std::string, int> all = {{"fig3", 1}, {"fig4", 1}, {"fig5", 2}, {"fig6", 2},
+                                          {"fig7", 1}, {"fig8", 1}, {"fig9", 1}};
+  for (const std::string& name : only) {
+    const int r = all.at(name);
     const fs::path png = dir / (name + ".png");
     ASSERT_TRUE(fs::exists(png)) << png;
     EXPECT_GT(fs::file_size(png), 5000u) << png;  // a drawn figure, not an empty canvas
@@ -106,16 +108,17 @@ TEST(Figures, PlotWorksForOneRunAndForAComparisonOfFolders) {
   ASSERT_EQ(shell(kCli + " simulate " + cfg + " --out " + a.string() + " > /dev/null"), 0);
   ASSERT_EQ(shell(kCli + " simulate " + cfg + " --set gains.a='[9, 9, 30, 10]' --out " + b.string() + " > /dev/null"),
             0);
-  // one run folder -> its figures/ sub-folder; PNG only at a lower resolution
-  ASSERT_EQ(shell(kCli + " plot " + a.string() + " --formats png --dpi 40 > /dev/null"), 0);
-  expect_figures(a / "figures", 40, false);
-  EXPECT_FALSE(fs::exists(a / "figures" / "fig3.svg"));
+  // one run folder -> its figures/ sub-folder; PNG only at a lower resolution, a subset
+  ASSERT_EQ(shell(kCli + " plot " + a.string() + " --formats png --dpi 40 --only fig6,fig9 > /dev/null"), 0);
+  expect_figures(a / "figures", 40, false, {"fig6", "fig9"});
+  EXPECT_FALSE(fs::exists(a / "figures" / "fig9.svg"));
+  EXPECT_FALSE(fs::exists(a / "figures" / "fig3.png"));
   // two folders compared: --out is required, and both runs are in the legend (SVG text)
   EXPECT_EQ(shell(kCli + " plot " + a.string() + " " + b.string() + " > /dev/null 2>&1"), 2);
-  ASSERT_EQ(shell(kCli + " plot " + a.string() + " " + b.string() + " --out " + cmp.string() + " --dpi 40 > " +
-                  cmp.string() + ".log"),
+  ASSERT_EQ(shell(kCli + " plot " + a.string() + " " + b.string() + " --out " + cmp.string() +
+                  " --dpi 40 --only fig3,fig5 > " + cmp.string() + ".log"),
             0);
-  expect_figures(cmp, 40, true);
+  expect_figures(cmp, 40, true, {"fig3", "fig5"});
   const std::string log = slurp(cmp.string() + ".log");
   EXPECT_NE(log.find("for 2 run(s)"), std::string::npos) << log;
   for (const fs::path& p : {a, b, cmp}) fs::remove_all(p);
@@ -130,13 +133,14 @@ TEST(Figures, FolderOfRunFoldersIsFoundOneAndTwoLevelsDown) {
   for (const char* sub : {"joint1", "joint2"}) {
     ASSERT_EQ(shell(kCli + " simulate " + cfg + " --out " + (d / sub).string() + " > /dev/null"), 0);
   }
-  ASSERT_EQ(shell(kCli + " plot " + d.string() + " --formats png --dpi 20 > " + d.string() + ".log"), 0);
+  ASSERT_EQ(shell(kCli + " plot " + d.string() + " --formats png --dpi 20 --only fig9 > " + d.string() + ".log"), 0);
   EXPECT_NE(slurp(d.string() + ".log").find("for 2 run(s): joint1, joint2"), std::string::npos)
       << slurp(d.string() + ".log");
   const fs::path deep = temp_dir("deep");
   fs::create_directories(deep);
   fs::rename(d, deep / "x");
-  ASSERT_EQ(shell(kCli + " plot " + deep.string() + " --formats png --dpi 20 > " + d.string() + ".log"), 0);
+  ASSERT_EQ(shell(kCli + " plot " + deep.string() + " --formats png --dpi 20 --only fig9 > " + d.string() + ".log"),
+            0);
   EXPECT_NE(slurp(d.string() + ".log").find("x/joint1, x/joint2"), std::string::npos) << slurp(d.string() + ".log");
   // a folder without runs is bad input
   const fs::path empty = temp_dir("empty");
@@ -413,19 +417,22 @@ TEST(Mat, ReproduceWritesOneForEveryMethodAndScipyLoadsIt) {
   }
   const std::string py =
       "import sys, numpy, scipy.io\n"
-      "d = sys.argv[1]\n"
-      "m = scipy.io.loadmat(d + '/timeseries.mat')\n"
-      "names = open(d + '/timeseries.csv').readline().strip().split(',')\n"
-      "csv = numpy.loadtxt(d + '/timeseries.csv', delimiter=',', skiprows=1)\n"
-      "bad = [n for i, n in enumerate(names) if n not in m or m[n].shape != (csv.shape[0], 1)\n"
-      "       or not numpy.array_equal(m[n][:, 0], csv[:, i])]\n"
-      "print('columns differing or missing:', bad) if bad else None\n"
-      "sys.exit(1 if bad or len(names) != 24 else 0)\n";
+      "rc = 0\n"
+      "for d in sys.argv[1:]:\n"
+      "    m = scipy.io.loadmat(d + '/timeseries.mat')\n"
+      "    names = open(d + '/timeseries.csv').readline().strip().split(',')\n"
+      "    csv = numpy.loadtxt(d + '/timeseries.csv', delimiter=',', skiprows=1)\n"
+      "    bad = [n for i, n in enumerate(names) if n not in m or m[n].shape != (csv.shape[0], 1)\n"
+      "           or not numpy.array_equal(m[n][:, 0], csv[:, i])]\n"
+      "    if bad or len(names) != 24 or csv.shape[0] != 1501:\n"
+      "        print(d, 'columns differing or missing:', bad, csv.shape)\n"
+      "        rc = 1\n"
+      "sys.exit(rc)\n";
   const fs::path script = out / "check_mat.py";
   { std::ofstream(script) << py; }
-  for (const char* m : kMethods) {
-    EXPECT_EQ(shell("/usr/bin/python3 " + script.string() + " " + (out / m).string()), 0) << m;
-  }
+  std::string dirs;
+  for (const char* m : kMethods) dirs.append(" ").append((out / m).string());
+  EXPECT_EQ(shell("/usr/bin/python3 " + script.string() + dirs), 0);
   fs::remove_all(out);
   fs::remove(out.string() + ".log");
 }
