@@ -31,7 +31,9 @@ constexpr std::array<const char*, 3> kUpper = {"FFSMC", "FTSMC", "OFSMC"};
 
 json load_json(const std::string& path) {
   std::ifstream in(path);
-  if (!in) throw ReportInputError(fmt::format("cannot read {} (is it a `fxsmc reproduce` output folder?)", path));
+  if (!in)
+    throw ReportInputError(
+        fmt::format("cannot read {} (is it a `fxsmc reproduce` output folder?)", path));
   try {
     return json::parse(in);
   } catch (const json::exception& e) {
@@ -45,8 +47,10 @@ const json& at(const json& j, const std::string& path, const std::string& file) 
   std::size_t start = 0;
   while (start <= path.size()) {
     const std::size_t slash = path.find('/', start);
-    const std::string key = path.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
-    if (!p->is_object() || !p->contains(key)) throw ReportInputError(fmt::format("{} has no \"{}\"", file, path));
+    const std::string key =
+        path.substr(start, slash == std::string::npos ? std::string::npos : slash - start);
+    if (!p->is_object() || !p->contains(key))
+      throw ReportInputError(fmt::format("{} has no \"{}\"", file, path));
     p = &(*p)[key];
     if (slash == std::string::npos) break;
     start = slash + 1;
@@ -63,7 +67,8 @@ double num(const json& j, const std::string& path, const std::string& file) {
 std::optional<double> opt_num(const json& j, const std::string& path, const std::string& file) {
   const json& v = at(j, path, file);
   if (v.is_null()) return std::nullopt;
-  if (!v.is_number()) throw ReportInputError(fmt::format("{}: \"{}\" is not a number or null", file, path));
+  if (!v.is_number())
+    throw ReportInputError(fmt::format("{}: \"{}\" is not a number or null", file, path));
   return v.get<double>();
 }
 
@@ -101,7 +106,8 @@ Input load_input(const std::string& dir) {
 std::string settings_block(const Input& in) {
   std::string s;
   auto o = std::back_inserter(s);
-  fmt::format_to(o, "| setting | {} | {} | {} |\n|---|---|---|---|\n", kUpper[0], kUpper[1], kUpper[2]);
+  fmt::format_to(o, "| setting | {} | {} | {} |\n|---|---|---|---|\n", kUpper[0], kUpper[1],
+                 kUpper[2]);
   const auto row = [&](const char* name, auto get) {
     fmt::format_to(o, "| {} |", name);
     for (std::size_t i = 0; i < 3; ++i) fmt::format_to(o, " {} |", get(in.m[i], in.files[i]));
@@ -109,24 +115,31 @@ std::string settings_block(const Input& in) {
   };
   row("derivative reading (`simulation.derivatives`)",
       [](const json& j, const std::string& f) { return "`" + str(j, "run/derivatives", f) + "`"; });
-  row("integrator", [](const json& j, const std::string& f) { return str(j, "run/integrator", f); });
+  row("integrator",
+      [](const json& j, const std::string& f) { return str(j, "run/integrator", f); });
   row("step h [s]", [](const json& j, const std::string& f) { return g5(num(j, "run/step", f)); });
   row("t_f [s]", [](const json& j, const std::string& f) { return g5(num(j, "run/t_final", f)); });
-  row("controller mode", [](const json& j, const std::string& f) { return str(j, "run/controller_mode", f); });
-  row("convergence tolerance", [](const json& j, const std::string& f) { return g5(num(j, "run/convergence_tol", f)); });
-  row("configuration", [](const json& j, const std::string& f) { return "`" + str(j, "run/config", f) + "`"; });
+  row("controller mode",
+      [](const json& j, const std::string& f) { return str(j, "run/controller_mode", f); });
+  row("convergence tolerance",
+      [](const json& j, const std::string& f) { return g5(num(j, "run/convergence_tol", f)); });
+  row("configuration",
+      [](const json& j, const std::string& f) { return "`" + str(j, "run/config", f) + "`"; });
   row("status", [](const json& j, const std::string& f) {
     std::string st = str(j, "status", f);
     if (j.contains("diverged")) st += ": " + str(j, "diverged/message", f);
     return st;
   });
-  row("fxsmc version", [](const json& j, const std::string& f) { return str(j, "run/version", f); });
+  row("fxsmc version",
+      [](const json& j, const std::string& f) { return str(j, "run/version", f); });
   for (std::size_t i = 0; i < 3; ++i) {
     if (in.m[i].contains("ORACLE_DIAGNOSTIC")) {
-      fmt::format_to(o, "\n**ORACLE DIAGNOSTIC ({}):** {}.\n", kUpper[i], str(in.m[i], "ORACLE_DIAGNOSTIC", in.files[i]));
+      fmt::format_to(o, "\n**ORACLE DIAGNOSTIC ({}):** {}.\n", kUpper[i],
+                     str(in.m[i], "ORACLE_DIAGNOSTIC", in.files[i]));
     }
   }
-  fmt::format_to(o, "\nSource: `{}` and `{}/{{ffsmc,ftsmc,ofsmc}}/metrics.json`.\n", in.table2_file, in.dir);
+  fmt::format_to(o, "\nSource: `{}` and `{}/{{ffsmc,ftsmc,ofsmc}}/metrics.json`.\n", in.table2_file,
+                 in.dir);
   return s;
 }
 
@@ -150,9 +163,11 @@ std::string table2_block(const Input& in) {
   std::string s;
   auto o = std::back_inserter(s);
   const std::string& f = in.table2_file;
-  fmt::format_to(o, "At t_f = {} s (`table2.json`). *paper* = the number printed in the paper's Table 2; "
-                    "ratio = ours / paper.\n\n",
-                 g5(num(in.table2, "t_final", f)));
+  fmt::format_to(
+      o,
+      "At t_f = {} s (`table2.json`). *paper* = the number printed in the paper's Table 2; "
+      "ratio = ours / paper.\n\n",
+      g5(num(in.table2, "t_final", f)));
   fmt::format_to(o, "| index |");
   for (const char* m : kUpper) fmt::format_to(o, " {} ours | {} paper | ratio |", m, m);
   fmt::format_to(o, "\n|---|");
@@ -169,15 +184,18 @@ std::string table2_block(const Input& in) {
   }
   const double r_ours = num(in.table2, "ofsmc/ISV_u", f) / num(in.table2, "ffsmc/ISV_u", f);
   const double r_paper = paper::kTable2[2].ISV_u_printed / paper::kTable2[0].ISV_u_printed;
-  fmt::format_to(o,
-                 "\nThe paper labels its ISV row \"ISV_u × 10^6\"; its printed numbers are shown as printed "
-                 "(the scaling is ambiguous), so the ISV_u ratio is only meaningful between methods: "
-                 "OFSMC / FFSMC = {} ours, {} paper.\n",
-                 g5(r_ours), g5(r_paper));
+  fmt::format_to(
+      o,
+      "\nThe paper labels its ISV row \"ISV_u × 10^6\"; its printed numbers are shown as printed "
+      "(the scaling is ambiguous), so the ISV_u ratio is only meaningful between methods: "
+      "OFSMC / FFSMC = {} ours, {} paper.\n",
+      g5(r_ours), g5(r_paper));
   const json& by = at(in.table2, "by_t_final", f);
   if (by.is_object() && !by.empty()) {
-    fmt::format_to(o, "\nThe paper does not state t_f; the same indexes of our runs integrated up to other t_f "
-                      "(`table2.json` \"by_t_final\"):\n\n| t_f [s] | method |");
+    fmt::format_to(
+        o,
+        "\nThe paper does not state t_f; the same indexes of our runs integrated up to other t_f "
+        "(`table2.json` \"by_t_final\"):\n\n| t_f [s] | method |");
     for (const Index& ix : kIndexes) fmt::format_to(o, " {} |", ix.key);
     fmt::format_to(o, "\n|---:|---|");
     for (std::size_t k = 0; k < kIndexes.size(); ++k) fmt::format_to(o, "---:|");
@@ -186,8 +204,9 @@ std::string table2_block(const Input& in) {
       for (std::size_t i = 0; i < 3; ++i) {
         fmt::format_to(o, "| {} | {} |", tf, kUpper[i]);
         for (const Index& ix : kIndexes) {
-          fmt::format_to(o, " {} |", g5(num(rowj, fmt::format("{}/{}", kMethods[i], ix.key),
-                                            f + " by_t_final/" + tf)));
+          fmt::format_to(
+              o, " {} |",
+              g5(num(rowj, fmt::format("{}/{}", kMethods[i], ix.key), f + " by_t_final/" + tf)));
         }
         fmt::format_to(o, "\n");
       }
@@ -199,10 +218,12 @@ std::string table2_block(const Input& in) {
 std::string convergence_block(const Input& in) {
   std::string s;
   auto o = std::back_inserter(s);
-  fmt::format_to(o, "First time after which |error| <= {} for the rest of the run (`metrics.json` "
-                    "\"convergence\"), beside the approximate times the paper's Section 5 bullets read off its "
-                    "figures. \"never\": still outside the tolerance at t_f.\n\n",
-                 g5(num(in.m[0], "run/convergence_tol", in.files[0])));
+  fmt::format_to(
+      o,
+      "First time after which |error| <= {} for the rest of the run (`metrics.json` "
+      "\"convergence\"), beside the approximate times the paper's Section 5 bullets read off its "
+      "figures. \"never\": still outside the tolerance at t_f.\n\n",
+      g5(num(in.m[0], "run/convergence_tol", in.files[0])));
   fmt::format_to(o, "| convergence [s] |");
   for (const char* m : kUpper) fmt::format_to(o, " {} ours | {} paper ≈ |", m, m);
   fmt::format_to(o, "\n|---|");
@@ -219,12 +240,14 @@ std::string convergence_block(const Input& in) {
       {"e1 → 0 (x̂1 → x1 → x1d)", "e1", &paper::ConvergenceColumn::e1},
       {"e2 → 0 (x̂2 → x2 → x2d)", "e2", &paper::ConvergenceColumn::e2},
       {"d̂ → d", "dhat_to_d", &paper::ConvergenceColumn::dhat_to_d},
-      {"Z → 0 (paper: the d̂ → d bullet, \"i.e. Z = 0\")", "Z", &paper::ConvergenceColumn::dhat_to_d},
+      {"Z → 0 (paper: the d̂ → d bullet, \"i.e. Z = 0\")", "Z",
+       &paper::ConvergenceColumn::dhat_to_d},
   }};
   for (const Row& r : kRows) {
     fmt::format_to(o, "| {} |", r.label);
     for (std::size_t i = 0; i < 3; ++i) {
-      fmt::format_to(o, " {} | {} |", g5(opt_num(in.m[i], fmt::format("convergence/{}", r.key), in.files[i])),
+      fmt::format_to(o, " {} | {} |",
+                     g5(opt_num(in.m[i], fmt::format("convergence/{}", r.key), in.files[i])),
                      g5(paper::kConvergence[i].*r.paper));
     }
     fmt::format_to(o, "\n");
@@ -235,10 +258,14 @@ std::string convergence_block(const Input& in) {
 std::string bounds_block(const Input& in) {
   std::string s;
   auto o = std::back_inserter(s);
-  fmt::format_to(o, "Theorem 3 (`metrics.json` \"bounds\"): T = T1 + T2 with the paper's formulas (Lemma 3, "
-                    "eq. 22 and eq. 24 as printed), and the exact suprema of the same comparison systems. FTSMC is "
-                    "finite-time (eq. 25-28): no fixed-time bound.\n\n");
-  fmt::format_to(o, "| bound [s] | {} | {} | {} |\n|---|---:|---:|---:|\n", kUpper[0], kUpper[1], kUpper[2]);
+  fmt::format_to(
+      o,
+      "Theorem 3 (`metrics.json` \"bounds\"): T = T1 + T2 with the paper's formulas (Lemma 3, "
+      "eq. 22 and eq. 24 as printed), and the exact suprema of the same comparison systems. FTSMC "
+      "is "
+      "finite-time (eq. 25-28): no fixed-time bound.\n\n");
+  fmt::format_to(o, "| bound [s] | {} | {} | {} |\n|---|---:|---:|---:|\n", kUpper[0], kUpper[1],
+                 kUpper[2]);
   const auto cell = [&](std::size_t i, const char* key) -> std::string {
     const json& b = at(in.m[i], "bounds", in.files[i]);
     if (b.contains("T") && b["T"].is_null()) return "— (finite-time)";
@@ -261,7 +288,8 @@ std::string bounds_block(const Input& in) {
     if (b["T"].is_null()) {
       fmt::format_to(o, " — |");
     } else {
-      fmt::format_to(o, " {} ({}) |", g5(num(b, "omega1", in.files[i])), str(b, "omega1_from", in.files[i]));
+      fmt::format_to(o, " {} ({}) |", g5(num(b, "omega1", in.files[i])),
+                     str(b, "omega1_from", in.files[i]));
     }
   }
   fmt::format_to(o, "\n| longest measured convergence time, ours (x̃1, x̃2, e1, e2, Z) |");
@@ -286,27 +314,32 @@ std::string chattering_block(const Input& in) {
   auto o = std::back_inserter(s);
   const double from = num(in.m[0], "run/steady_from", in.files[0]);
   const double cut = num(in.m[0], "run/hf_cutoff_hz", in.files[0]);
+  fmt::format_to(
+      o,
+      "Measured on t >= {} s (`metrics.steady_from`) to t_f (`metrics.json` \"chattering\"). "
+      "TV/s = total variation per second, Σ|x(k+1) - x(k)| / duration; HF share = share of the "
+      "mean-removed signal power above {} Hz (`metrics.hf_cutoff_hz`), 0 for a smooth signal, "
+      "near 1 for switching at the sampling rate.\n\n",
+      g5(from), g5(cut));
   fmt::format_to(o,
-                 "Measured on t >= {} s (`metrics.steady_from`) to t_f (`metrics.json` \"chattering\"). "
-                 "TV/s = total variation per second, Σ|x(k+1) - x(k)| / duration; HF share = share of the "
-                 "mean-removed signal power above {} Hz (`metrics.hf_cutoff_hz`), 0 for a smooth signal, "
-                 "near 1 for switching at the sampling rate.\n\n",
-                 g5(from), g5(cut));
-  fmt::format_to(o, "| method | u: TV/s [N m/s] | u: HF share > {} Hz | d̂: TV/s [rad/s³] | d̂: HF share > {} Hz |\n"
-                    "|---|---:|---:|---:|---:|\n",
+                 "| method | u: TV/s [N m/s] | u: HF share > {} Hz | d̂: TV/s [rad/s³] | d̂: HF "
+                 "share > {} Hz |\n"
+                 "|---|---:|---:|---:|---:|\n",
                  g5(cut), g5(cut));
   for (std::size_t i = 0; i < 3; ++i) {
     const json& c = at(in.m[i], "chattering", in.files[i]);
-    fmt::format_to(o, "| {} | {} | {} | {} | {} |\n", kUpper[i], g5(num(c, "u/tv_per_s", in.files[i])),
-                   g5(num(c, "u/hf_share", in.files[i])), g5(num(c, "dhat/tv_per_s", in.files[i])),
+    fmt::format_to(o, "| {} | {} | {} | {} | {} |\n", kUpper[i],
+                   g5(num(c, "u/tv_per_s", in.files[i])), g5(num(c, "u/hf_share", in.files[i])),
+                   g5(num(c, "dhat/tv_per_s", in.files[i])),
                    g5(num(c, "dhat/hf_share", in.files[i])));
   }
   const auto tv = [&](std::size_t i, const char* sig) {
     return num(in.m[i], fmt::format("chattering/{}/tv_per_s", sig), in.files[i]);
   };
-  fmt::format_to(o, "\nTotal variation of u, OFSMC / FFSMC = {}, OFSMC / FTSMC = {}; of d̂: {} and {}.\n",
-                 g5(tv(2, "u") / tv(0, "u")), g5(tv(2, "u") / tv(1, "u")), g5(tv(2, "dhat") / tv(0, "dhat")),
-                 g5(tv(2, "dhat") / tv(1, "dhat")));
+  fmt::format_to(
+      o, "\nTotal variation of u, OFSMC / FFSMC = {}, OFSMC / FTSMC = {}; of d̂: {} and {}.\n",
+      g5(tv(2, "u") / tv(0, "u")), g5(tv(2, "u") / tv(1, "u")), g5(tv(2, "dhat") / tv(0, "dhat")),
+      g5(tv(2, "dhat") / tv(1, "dhat")));
   return s;
 }
 
@@ -324,7 +357,8 @@ constexpr std::array<FigInfo, 7> kFigs = {{
     {"fig9", "Fig. 9: control signal u"},
 }};
 
-std::string figures_block(const Input& in, const std::string& fig_abs, const std::string& fig_rel, bool link_svg) {
+std::string figures_block(const Input& in, const std::string& fig_abs, const std::string& fig_rel,
+                          bool link_svg) {
   std::string s;
   auto o = std::back_inserter(s);
   int shown = 0;
@@ -332,15 +366,18 @@ std::string figures_block(const Input& in, const std::string& fig_abs, const std
     const std::string png = fmt::format("{}/{}.png", fig_abs, fi.name);
     if (!fs::exists(png)) continue;
     ++shown;
-    fmt::format_to(o, "**{}** (left: whole run; middle: first second; right: steady-state zoom)", fi.caption);
+    fmt::format_to(o, "**{}** (left: whole run; middle: first second; right: steady-state zoom)",
+                   fi.caption);
     if (link_svg && fs::exists(fmt::format("{}/{}.svg", fig_abs, fi.name))) {
       fmt::format_to(o, " — [SVG]({}/{}.svg)", fig_rel, fi.name);
     }
     fmt::format_to(o, "\n\n![{}]({}/{}.png)\n\n", fi.caption, fig_rel, fi.name);
   }
   if (shown == 0) {
-    fmt::format_to(o, "The figures were not drawn (no `{}/fig3.png`; matplotlib was not available). Draw them with "
-                      "`fxsmc plot {}` and regenerate this report with `fxsmc report {}`.\n",
+    fmt::format_to(o,
+                   "The figures were not drawn (no `{}/fig3.png`; matplotlib was not available). "
+                   "Draw them with "
+                   "`fxsmc plot {}` and regenerate this report with `fxsmc report {}`.\n",
                    fig_abs, in.dir, in.dir);
   } else if (shown < static_cast<int>(kFigs.size())) {
     fmt::format_to(o, "({} of {} figures found in `{}`.)\n", shown, kFigs.size(), fig_abs);
@@ -350,8 +387,8 @@ std::string figures_block(const Input& in, const std::string& fig_abs, const std
 
 }  // namespace
 
-ReportBlocks report_blocks(const std::string& dir, const std::string& fig_abs, const std::string& fig_rel,
-                           bool link_svg) {
+ReportBlocks report_blocks(const std::string& dir, const std::string& fig_abs,
+                           const std::string& fig_rel, bool link_svg) {
   const Input in = load_input(dir);
   ReportBlocks b;
   b["settings"] = settings_block(in);
@@ -366,11 +403,13 @@ ReportBlocks report_blocks(const std::string& dir, const std::string& fig_abs, c
 std::string full_report(const std::string& dir, const ReportBlocks& blocks) {
   std::string s;
   auto o = std::back_inserter(s);
-  fmt::format_to(o, "# fxsmc reproduction of the paper's Section 5\n\n"
-                    "Written by `fxsmc report {}` from the numbers this run computed (`table2.json`, "
-                    "`*/metrics.json`; shown to 5 significant digits). The paper's numbers appear only in "
-                    "columns labelled *paper*.\n",
-                 dir);
+  fmt::format_to(
+      o,
+      "# fxsmc reproduction of the paper's Section 5\n\n"
+      "Written by `fxsmc report {}` from the numbers this run computed (`table2.json`, "
+      "`*/metrics.json`; shown to 5 significant digits). The paper's numbers appear only in "
+      "columns labelled *paper*.\n",
+      dir);
   static constexpr std::array<std::pair<const char*, const char*>, 6> kOrder = {{
       {"settings", "Run settings"},
       {"table2", "Table 2: performance indexes"},
@@ -380,13 +419,14 @@ std::string full_report(const std::string& dir, const ReportBlocks& blocks) {
       {"figures", "Figures 3-9"},
   }};
   for (const auto& [name, title] : kOrder) {
-    fmt::format_to(o, "\n## {}\n\n<!-- BEGIN GENERATED: {} -->\n{}<!-- END GENERATED: {} -->\n", title, name,
-                   blocks.at(name), name);
+    fmt::format_to(o, "\n## {}\n\n<!-- BEGIN GENERATED: {} -->\n{}<!-- END GENERATED: {} -->\n",
+                   title, name, blocks.at(name), name);
   }
   return s;
 }
 
-std::string update_generated(const std::string& text, const ReportBlocks& blocks, const std::string& file) {
+std::string update_generated(const std::string& text, const ReportBlocks& blocks,
+                             const std::string& file) {
   static const std::regex kBegin(R"(^\s*<!--\s*BEGIN GENERATED:\s*([A-Za-z0-9_-]+)\s*-->\s*$)");
   static const std::regex kEnd(R"(^\s*<!--\s*END GENERATED:\s*([A-Za-z0-9_-]+)\s*-->\s*$)");
   std::string out;
@@ -400,8 +440,9 @@ std::string update_generated(const std::string& text, const ReportBlocks& blocks
     const bool had_nl = !in.eof();
     if (std::regex_match(line, mt, kBegin)) {
       if (!open.empty()) {
-        throw ReportInputError(fmt::format("{}:{}: BEGIN GENERATED: {} inside block {} opened at line {}", file, n,
-                                             mt[1].str(), open, open_line));
+        throw ReportInputError(
+            fmt::format("{}:{}: BEGIN GENERATED: {} inside block {} opened at line {}", file, n,
+                        mt[1].str(), open, open_line));
       }
       open = mt[1].str();
       open_line = n;
@@ -418,8 +459,9 @@ std::string update_generated(const std::string& text, const ReportBlocks& blocks
     }
     if (std::regex_match(line, mt, kEnd)) {
       if (open != mt[1].str()) {
-        throw ReportInputError(fmt::format("{}:{}: END GENERATED: {} does not close {}", file, n, mt[1].str(),
-                                             open.empty() ? "any open block" : "block " + open));
+        throw ReportInputError(fmt::format("{}:{}: END GENERATED: {} does not close {}", file, n,
+                                           mt[1].str(),
+                                           open.empty() ? "any open block" : "block " + open));
       }
       open.clear();
       out += line + (had_nl ? "\n" : "");
@@ -428,8 +470,8 @@ std::string update_generated(const std::string& text, const ReportBlocks& blocks
     if (open.empty()) out += line + (had_nl ? "\n" : "");
   }
   if (!open.empty()) {
-    throw ReportInputError(fmt::format("{}:{}: BEGIN GENERATED: {} has no END GENERATED: {}", file, open_line,
-                                         open, open));
+    throw ReportInputError(fmt::format("{}:{}: BEGIN GENERATED: {} has no END GENERATED: {}", file,
+                                       open_line, open, open));
   }
   return out;
 }
@@ -446,20 +488,23 @@ namespace {
 
 int update_doc(const std::string& dir, const std::string& file) {
   if (!fs::exists(file)) {
-    throw ReportInputError(fmt::format("{} does not exist; --update rewrites the blocks between "
-                                         "<!-- BEGIN GENERATED: NAME --> and <!-- END GENERATED: NAME --> of an "
-                                         "existing file (NAME: settings, table2, convergence, bounds, chattering, "
-                                         "figures)",
-                                         file));
+    throw ReportInputError(
+        fmt::format("{} does not exist; --update rewrites the blocks between "
+                    "<!-- BEGIN GENERATED: NAME --> and <!-- END GENERATED: NAME --> of an "
+                    "existing file (NAME: settings, table2, convergence, bounds, chattering, "
+                    "figures)",
+                    file));
   }
   std::ifstream f(file, std::ios::binary);
   std::ostringstream ss;
   ss << f.rdbuf();
   const std::string text = ss.str();
-  const fs::path doc_dir = fs::path(file).parent_path().empty() ? fs::path(".") : fs::path(file).parent_path();
+  const fs::path doc_dir =
+      fs::path(file).parent_path().empty() ? fs::path(".") : fs::path(file).parent_path();
   const fs::path fig_dst = doc_dir / "figures";
   // Check everything (input JSON, markers) before copying or writing anything.
-  (void)update_generated(text, report_blocks(dir, (fs::path(dir) / "figures").string(), "figures", false), file);
+  (void)update_generated(
+      text, report_blocks(dir, (fs::path(dir) / "figures").string(), "figures", false), file);
   int copied = 0;
   for (const FigInfo& fi : kFigs) {
     const fs::path src = fs::path(dir) / "figures" / (std::string(fi.name) + ".png");
@@ -475,8 +520,8 @@ int update_doc(const std::string& dir, const std::string& file) {
   for (const auto& kv : blocks) {
     if (text.find("BEGIN GENERATED: " + kv.first) != std::string::npos) names += " " + kv.first;
   }
-  fmt::print("updated the generated blocks of {}:{} (from {}); copied {} PNG figure(s) to {}\n", file, names, dir,
-             copied, fig_dst.string());
+  fmt::print("updated the generated blocks of {}:{} (from {}); copied {} PNG figure(s) to {}\n",
+             file, names, dir, copied, fig_dst.string());
   return kExitOk;
 }
 
@@ -485,9 +530,11 @@ int update_doc(const std::string& dir, const std::string& file) {
 Command add_report(CLI::App& app) {
   auto dir = std::make_shared<std::string>();
   auto update = std::make_shared<std::string>();
-  CLI::App* sub = app.add_subcommand(
-      "report", "Write DIR/report.md from a reproduce output folder, or regenerate the marked blocks of a document");
-  sub->add_option("dir", *dir, "Output folder of `fxsmc reproduce` (table2.json, ffsmc/, ftsmc/, ofsmc/)")
+  CLI::App* sub = app.add_subcommand("report",
+                                     "Write DIR/report.md from a reproduce output folder, or "
+                                     "regenerate the marked blocks of a document");
+  sub->add_option("dir", *dir,
+                  "Output folder of `fxsmc reproduce` (table2.json, ffsmc/, ftsmc/, ofsmc/)")
       ->required()
       ->check(CLI::ExistingDirectory);
   sub->add_option("--update", *update,

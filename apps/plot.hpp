@@ -15,7 +15,7 @@ struct PlotOptions {
 };
 
 struct PlotResult {
-  int rc{0};            ///< 0 drawn; kExitBadInput; kExitError (python/matplotlib missing, script failed)
+  int rc{0};  ///< 0 drawn; kExitBadInput; kExitError (python/matplotlib missing, script failed)
   std::string message;  ///< why it failed and how to get the figures (empty when rc == 0)
 };
 

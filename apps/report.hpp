@@ -20,8 +20,8 @@ using ReportBlocks = std::map<std::string, std::string>;
 /// Builds the blocks for the reproduce output `dir`. Figures are embedded as
 /// `<fig_rel>/figN.png` when `fig_abs`/figN.png exists (SVG linked when `link_svg` and it exists).
 /// Throws ReportInputError naming the file on missing/unreadable input.
-ReportBlocks report_blocks(const std::string& dir, const std::string& fig_abs, const std::string& fig_rel,
-                           bool link_svg);
+ReportBlocks report_blocks(const std::string& dir, const std::string& fig_abs,
+                           const std::string& fig_rel, bool link_svg);
 
 /// The whole report.md: headings around every block, each between its markers.
 std::string full_report(const std::string& dir, const ReportBlocks& blocks);
@@ -29,7 +29,8 @@ std::string full_report(const std::string& dir, const ReportBlocks& blocks);
 /// Replaces the content between `<!-- BEGIN GENERATED: NAME -->` and `<!-- END GENERATED: NAME -->`
 /// for every NAME in `blocks`, leaving all other text as it is. Throws ReportInputError (naming
 /// `file` and the line) on an unknown NAME, a BEGIN without END, or a nested/mismatched marker.
-std::string update_generated(const std::string& text, const ReportBlocks& blocks, const std::string& file);
+std::string update_generated(const std::string& text, const ReportBlocks& blocks,
+                             const std::string& file);
 
 /// Writes DIR/report.md (figures from DIR/figures). Returns the path.
 std::string write_report(const std::string& dir);

@@ -149,7 +149,7 @@ def collect(dirs):
         for path, label in found:
             runs.append(Run(path, f"{base}/{label}" if prefix else label))
     labels = [r.label for r in runs]
-    for i, r in enumerate(runs):  # disambiguate equal labels by their folder
+    for r in runs:  # disambiguate equal labels by their folder
         if labels.count(r.label) > 1:
             r.label = os.path.normpath(r.path)
     used_colors, used_styles = set(), set()

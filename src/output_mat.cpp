@@ -18,32 +18,38 @@ namespace {
 
 /// The Signals member behind each timeseries_columns() entry, in the same order.
 constexpr std::array<double Signals::*, 24> kMembers = {
-    &Signals::t,     &Signals::x1,      &Signals::x2,      &Signals::x1d,  &Signals::x2d,   &Signals::xhat1,
-    &Signals::xhat11, &Signals::xhat2,  &Signals::d,       &Signals::dhat, &Signals::dtilde, &Signals::u,
-    &Signals::u1,    &Signals::e1,      &Signals::e2,      &Signals::ehat1, &Signals::ehat2, &Signals::xtilde1,
-    &Signals::xtilde2, &Signals::s1,    &Signals::s2,      &Signals::sigma, &Signals::Z,    &Signals::xi};
+    &Signals::t,      &Signals::x1,     &Signals::x2,      &Signals::x1d,     &Signals::x2d,
+    &Signals::xhat1,  &Signals::xhat11, &Signals::xhat2,   &Signals::d,       &Signals::dhat,
+    &Signals::dtilde, &Signals::u,      &Signals::u1,      &Signals::e1,      &Signals::e2,
+    &Signals::ehat1,  &Signals::ehat2,  &Signals::xtilde1, &Signals::xtilde2, &Signals::s1,
+    &Signals::s2,     &Signals::sigma,  &Signals::Z,       &Signals::xi};
 
-void write_var(mat_t* mat, const std::string& name, std::vector<double>& data, const std::string& file) {
+void write_var(mat_t* mat, const std::string& name, std::vector<double>& data,
+               const std::string& file) {
   std::array<std::size_t, 2> dims = {data.size(), 1};
   matvar_t* v = Mat_VarCreate(name.c_str(), MAT_C_DOUBLE, MAT_T_DOUBLE, 2, dims.data(), data.data(),
                               MAT_F_DONT_COPY_DATA);
-  if (v == nullptr) throw std::runtime_error(fmt::format("matio: cannot create variable {} for {}", name, file));
+  if (v == nullptr)
+    throw std::runtime_error(fmt::format("matio: cannot create variable {} for {}", name, file));
   const int rc = Mat_VarWrite(mat, v, MAT_COMPRESSION_ZLIB);
   Mat_VarFree(v);
-  if (rc != 0) throw std::runtime_error(fmt::format("matio: cannot write variable {} to {}", name, file));
+  if (rc != 0)
+    throw std::runtime_error(fmt::format("matio: cannot write variable {} to {}", name, file));
 }
 
 }  // namespace
 
-void write_timeseries_mat(const std::string& path, const std::vector<Signals>& log, int decimation, bool oracle) {
+void write_timeseries_mat(const std::string& path, const std::vector<Signals>& log, int decimation,
+                          bool oracle) {
   static_assert(kMembers.size() == 24);
   const auto& cols = timeseries_columns();
-  if (cols.size() != kMembers.size()) throw std::logic_error("timeseries.mat: column table out of date");
+  if (cols.size() != kMembers.size())
+    throw std::logic_error("timeseries.mat: column table out of date");
   const std::size_t step = static_cast<std::size_t>(decimation);
   const std::size_t n = log.empty() ? 0 : (log.size() - 1) / step + 1;
   const std::string tmp = fmt::format("{}.tmp-{}", path, static_cast<long>(::getpid()));
-  mat_t* mat = Mat_CreateVer(tmp.c_str(), "fxsmc timeseries (one column vector per timeseries.csv column)",
-                             MAT_FT_MAT5);
+  mat_t* mat = Mat_CreateVer(
+      tmp.c_str(), "fxsmc timeseries (one column vector per timeseries.csv column)", MAT_FT_MAT5);
   if (mat == nullptr) throw std::runtime_error("cannot create " + tmp);
   try {
     std::vector<double> col(n);

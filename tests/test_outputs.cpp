@@ -32,7 +32,8 @@ const std::string kSrc = FXSMC_SOURCE_DIR;
 const std::array<const char*, 3> kMethods = {"ffsmc", "ftsmc", "ofsmc"};
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("fxsmc_out_" + name + "_" + std::to_string(::getpid()));
+  const fs::path p =
+      fs::temp_directory_path() / ("fxsmc_out_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
 }
@@ -40,8 +41,8 @@ fs::path temp_dir(const std::string& name) {
 /// A short reproduce run (no figures unless asked), in its own folder.
 fs::path short_reproduce(const std::string& name, const std::string& extra = "--no-figures") {
   const fs::path out = temp_dir(name);
-  const int rc = shell("cd " + kSrc + " && " + kCli + " reproduce --tf 1.5 --at 1 --out " + out.string() + " " +
-                       extra + " > " + out.string() + ".log 2>&1");
+  const int rc = shell("cd " + kSrc + " && " + kCli + " reproduce --tf 1.5 --at 1 --out " +
+                       out.string() + " " + extra + " > " + out.string() + ".log 2>&1");
   EXPECT_EQ(rc, 0) << slurp(out.string() + ".log");
   return out;
 }
@@ -52,7 +53,8 @@ struct PngSize {
 /// Width and height from the PNG signature + IHDR chunk (bytes 16-23, big endian).
 PngSize png_size(const fs::path& p) {
   const std::string b = slurp(p.string());
-  if (b.size() < 24 || b.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0 || b.compare(12, 4, "IHDR") != 0) return {};
+  if (b.size() < 24 || b.compare(0, 8, "\x89PNG\r\n\x1a\n") != 0 || b.compare(12, 4, "IHDR") != 0)
+    return {};
   const auto be = [&](std::size_t i) {
     return (static_cast<std::uint32_t>(static_cast<unsigned char>(b[i])) << 24) |
            (static_cast<std::uint32_t>(static_cast<unsigned char>(b[i + 1])) << 16) |
@@ -64,7 +66,8 @@ PngSize png_size(const fs::path& p) {
 
 /// The sizes the script documents: 12 in wide, 1.5 + 3.25 rows in high, at the given dpi.
 void expect_figures(const fs::path& dir, int dpi, bool svg,
-                    const std::vector<std::string>& only = {"fig3", "fig4", "fig5", "fig6", "fig7", "fig8", "fig9"}) {
+                    const std::vector<std::string>& only = {"fig3", "fig4", "fig5", "fig6", "fig7",
+                                                            "fig8", "fig9"}) {
   const std::map<std::string, int> all = {{"fig3", 1}, {"fig4", 1}, {"fig5", 2}, {"fig6", 2},
                                           {"fig7", 1}, {"fig8", 1}, {"fig9", 1}};
   for (const std::string& name : only) {
@@ -86,12 +89,15 @@ void expect_figures(const fs::path& dir, int dpi, bool svg,
   }
 }
 
-bool have_matplotlib() { return shell("/usr/bin/python3 -c 'import matplotlib, numpy' > /dev/null 2>&1") == 0; }
+bool have_matplotlib() {
+  return shell("/usr/bin/python3 -c 'import matplotlib, numpy' > /dev/null 2>&1") == 0;
+}
 
 // ---------------------------------------------------------------- figures
 
 TEST(Figures, ReproduceDrawsFig3To9AsPngAndSvg) {
-  if (!have_matplotlib()) GTEST_SKIP() << "/usr/bin/python3 has no matplotlib (make deps installs it)";
+  if (!have_matplotlib())
+    GTEST_SKIP() << "/usr/bin/python3 has no matplotlib (make deps installs it)";
   const fs::path out = short_reproduce("fig", "");
   expect_figures(out / "figures", 100, true);
   const std::string report = slurp((out / "report.md").string());
@@ -102,14 +108,18 @@ TEST(Figures, ReproduceDrawsFig3To9AsPngAndSvg) {
 }
 
 TEST(Figures, PlotWorksForOneRunAndForAComparisonOfFolders) {
-  if (!have_matplotlib()) GTEST_SKIP() << "/usr/bin/python3 has no matplotlib (make deps installs it)";
+  if (!have_matplotlib())
+    GTEST_SKIP() << "/usr/bin/python3 has no matplotlib (make deps installs it)";
   const fs::path a = temp_dir("plot_a"), b = temp_dir("plot_b"), cmp = temp_dir("plot_cmp");
   const std::string cfg = kSrc + "/configs/paper/ffsmc.toml --set simulation.t_final=1.5";
   ASSERT_EQ(shell(kCli + " simulate " + cfg + " --out " + a.string() + " > /dev/null"), 0);
-  ASSERT_EQ(shell(kCli + " simulate " + cfg + " --set gains.a='[9, 9, 30, 10]' --out " + b.string() + " > /dev/null"),
+  ASSERT_EQ(shell(kCli + " simulate " + cfg + " --set gains.a='[9, 9, 30, 10]' --out " +
+                  b.string() + " > /dev/null"),
             0);
   // one run folder -> its figures/ sub-folder; PNG only at a lower resolution, a subset
-  ASSERT_EQ(shell(kCli + " plot " + a.string() + " --formats png --dpi 40 --only fig6,fig9 > /dev/null"), 0);
+  ASSERT_EQ(
+      shell(kCli + " plot " + a.string() + " --formats png --dpi 40 --only fig6,fig9 > /dev/null"),
+      0);
   expect_figures(a / "figures", 40, false, {"fig6", "fig9"});
   EXPECT_FALSE(fs::exists(a / "figures" / "fig9.svg"));
   EXPECT_FALSE(fs::exists(a / "figures" / "fig3.png"));
@@ -126,22 +136,28 @@ TEST(Figures, PlotWorksForOneRunAndForAComparisonOfFolders) {
 }
 
 TEST(Figures, FolderOfRunFoldersIsFoundOneAndTwoLevelsDown) {
-  if (!have_matplotlib()) GTEST_SKIP() << "/usr/bin/python3 has no matplotlib (make deps installs it)";
+  if (!have_matplotlib())
+    GTEST_SKIP() << "/usr/bin/python3 has no matplotlib (make deps installs it)";
   // multi-joint layout: DIR/joint1, DIR/joint2 (each a single-run folder), and DIR/x/joint1
   const fs::path d = temp_dir("nested");
   const std::string cfg = kSrc + "/configs/paper/ofsmc.toml --set simulation.t_final=1.5";
   for (const char* sub : {"joint1", "joint2"}) {
-    ASSERT_EQ(shell(kCli + " simulate " + cfg + " --out " + (d / sub).string() + " > /dev/null"), 0);
+    ASSERT_EQ(shell(kCli + " simulate " + cfg + " --out " + (d / sub).string() + " > /dev/null"),
+              0);
   }
-  ASSERT_EQ(shell(kCli + " plot " + d.string() + " --formats png --dpi 20 --only fig9 > " + d.string() + ".log"), 0);
+  ASSERT_EQ(shell(kCli + " plot " + d.string() + " --formats png --dpi 20 --only fig9 > " +
+                  d.string() + ".log"),
+            0);
   EXPECT_NE(slurp(d.string() + ".log").find("for 2 run(s): joint1, joint2"), std::string::npos)
       << slurp(d.string() + ".log");
   const fs::path deep = temp_dir("deep");
   fs::create_directories(deep);
   fs::rename(d, deep / "x");
-  ASSERT_EQ(shell(kCli + " plot " + deep.string() + " --formats png --dpi 20 --only fig9 > " + d.string() + ".log"),
+  ASSERT_EQ(shell(kCli + " plot " + deep.string() + " --formats png --dpi 20 --only fig9 > " +
+                  d.string() + ".log"),
             0);
-  EXPECT_NE(slurp(d.string() + ".log").find("x/joint1, x/joint2"), std::string::npos) << slurp(d.string() + ".log");
+  EXPECT_NE(slurp(d.string() + ".log").find("x/joint1, x/joint2"), std::string::npos)
+      << slurp(d.string() + ".log");
   // a folder without runs is bad input
   const fs::path empty = temp_dir("empty");
   fs::create_directories(empty);
@@ -152,8 +168,8 @@ TEST(Figures, FolderOfRunFoldersIsFoundOneAndTwoLevelsDown) {
 
 TEST(Figures, MissingPythonLeavesDataAndSaysHowToGetFigures) {
   const fs::path out = temp_dir("nopy");
-  ASSERT_EQ(shell("cd " + kSrc + " && FXSMC_PYTHON=/nonexistent/python3 " + kCli + " reproduce --tf 1.5 --out " +
-                  out.string() + " > " + out.string() + ".log 2>&1"),
+  ASSERT_EQ(shell("cd " + kSrc + " && FXSMC_PYTHON=/nonexistent/python3 " + kCli +
+                  " reproduce --tf 1.5 --out " + out.string() + " > " + out.string() + ".log 2>&1"),
             0);  // reproduce still succeeds
   const std::string log = slurp(out.string() + ".log");
   EXPECT_NE(log.find("figures not drawn"), std::string::npos) << log;
@@ -165,8 +181,8 @@ TEST(Figures, MissingPythonLeavesDataAndSaysHowToGetFigures) {
   const std::string report = slurp((out / "report.md").string());
   EXPECT_NE(report.find("figures were not drawn"), std::string::npos);
   // `fxsmc plot` itself fails clearly
-  EXPECT_EQ(shell("FXSMC_PYTHON=/nonexistent/python3 " + kCli + " plot " + out.string() + " 2> " + out.string() +
-                  ".err"),
+  EXPECT_EQ(shell("FXSMC_PYTHON=/nonexistent/python3 " + kCli + " plot " + out.string() + " 2> " +
+                  out.string() + ".err"),
             1);
   EXPECT_NE(slurp(out.string() + ".err").find("install matplotlib"), std::string::npos);
   fs::remove_all(out);
@@ -222,8 +238,9 @@ TEST(Report, NumbersAreTheOnesInTheJsonTheyCameFrom) {
   for (std::size_t i = 0; i < 3; ++i) m[i] = load(out / kMethods[i] / "metrics.json");
 
   const std::vector<std::pair<std::string, std::string>> idx = {
-      {"ISV_u (eq. 30)", "ISV_u"}, {"IAE e1 (eq. 29)", "IAE_e1"}, {"IAE e2", "IAE_e2"},
-      {"IAE ê1", "IAE_ehat1"},     {"IAE ê2", "IAE_ehat2"},       {"IAE x̃1", "IAE_xtilde1"},
+      {"ISV_u (eq. 30)", "ISV_u"}, {"IAE e1 (eq. 29)", "IAE_e1"},
+      {"IAE e2", "IAE_e2"},        {"IAE ê1", "IAE_ehat1"},
+      {"IAE ê2", "IAE_ehat2"},     {"IAE x̃1", "IAE_xtilde1"},
       {"IAE x̃2", "IAE_xtilde2"},   {"IAE Z", "IAE_Z"}};
   for (const auto& [label, key] : idx) {
     const auto r = row(md, label);
@@ -247,9 +264,11 @@ TEST(Report, NumbersAreTheOnesInTheJsonTheyCameFrom) {
     EXPECT_TRUE(shown_as(r[9], t2["by_t_final"]["1"][kMethods[i]]["IAE_Z"].get<double>()));
   }
   // convergence times: ours, or "never" exactly when metrics.json has null
-  const std::vector<std::pair<std::string, std::string>> conv = {
-      {"x̂1 → x1 (x̃1)", "xhat1_to_x1"}, {"x̂2 → x2 (x̃2)", "xhat2_to_x2"}, {"e1 → 0 (x̂1 → x1 → x1d)", "e1"},
-      {"e2 → 0 (x̂2 → x2 → x2d)", "e2"}, {"d̂ → d", "dhat_to_d"}};
+  const std::vector<std::pair<std::string, std::string>> conv = {{"x̂1 → x1 (x̃1)", "xhat1_to_x1"},
+                                                                 {"x̂2 → x2 (x̃2)", "xhat2_to_x2"},
+                                                                 {"e1 → 0 (x̂1 → x1 → x1d)", "e1"},
+                                                                 {"e2 → 0 (x̂2 → x2 → x2d)", "e2"},
+                                                                 {"d̂ → d", "dhat_to_d"}};
   for (const auto& [label, key] : conv) {
     const auto r = row(md, label);
     ASSERT_EQ(r.size(), 7u) << label;
@@ -283,7 +302,8 @@ TEST(Report, NumbersAreTheOnesInTheJsonTheyCameFrom) {
   ASSERT_EQ(rs.size(), 4u);
   EXPECT_TRUE(shown_as(rs[1], m[0]["run"]["step"].get<double>()));
   EXPECT_EQ(row(md, "t_f [s]").at(1), "1.5");
-  EXPECT_EQ(row(md, "derivative reading (`simulation.derivatives`)").at(1), "`backward-difference`");
+  EXPECT_EQ(row(md, "derivative reading (`simulation.derivatives`)").at(1),
+            "`backward-difference`");
   fs::remove_all(out);
   fs::remove(out.string() + ".log");
 }
@@ -296,11 +316,13 @@ TEST(Report, UpdateRewritesOnlyTheMarkedBlocks) {
   const std::string prose1 = "# Title\n\nHand-written analysis, kept as is.\n\n";
   const std::string prose2 = "\nMore prose between blocks | with a pipe.\n\n";
   const std::string prose3 = "\nTrailing words.";
-  const std::string text = prose1 + "<!-- BEGIN GENERATED: table2 -->\nstale table\n<!-- END GENERATED: table2 -->\n" +
-                           prose2 + "<!-- BEGIN GENERATED: chattering -->\n<!-- END GENERATED: chattering -->\n" +
-                           prose3;
+  const std::string text =
+      prose1 + "<!-- BEGIN GENERATED: table2 -->\nstale table\n<!-- END GENERATED: table2 -->\n" +
+      prose2 + "<!-- BEGIN GENERATED: chattering -->\n<!-- END GENERATED: chattering -->\n" +
+      prose3;
   { std::ofstream(doc) << text; }
-  ASSERT_EQ(shell(kCli + " report " + out.string() + " --update " + doc.string() + " > /dev/null"), 0);
+  ASSERT_EQ(shell(kCli + " report " + out.string() + " --update " + doc.string() + " > /dev/null"),
+            0);
   const std::string got = slurp(doc.string());
   EXPECT_EQ(got.rfind(prose1, 0), 0u);
   EXPECT_NE(got.find(prose2), std::string::npos);
@@ -309,17 +331,23 @@ TEST(Report, UpdateRewritesOnlyTheMarkedBlocks) {
   EXPECT_NE(got.find("| IAE e1 (eq. 29) |"), std::string::npos);
   EXPECT_NE(got.find("| OFSMC |"), std::string::npos);  // chattering table
   // running it again changes nothing (idempotent)
-  ASSERT_EQ(shell(kCli + " report " + out.string() + " --update " + doc.string() + " > /dev/null"), 0);
+  ASSERT_EQ(shell(kCli + " report " + out.string() + " --update " + doc.string() + " > /dev/null"),
+            0);
   EXPECT_EQ(slurp(doc.string()), got);
   // an unknown block or an unclosed one is bad input, and the file is left alone
-  const std::string bad = text + "\n<!-- BEGIN GENERATED: nonsense -->\n<!-- END GENERATED: nonsense -->\n";
+  const std::string bad =
+      text + "\n<!-- BEGIN GENERATED: nonsense -->\n<!-- END GENERATED: nonsense -->\n";
   { std::ofstream(doc) << bad; }
-  EXPECT_EQ(shell(kCli + " report " + out.string() + " --update " + doc.string() + " 2> " + doc.string() + ".err"), 2);
-  EXPECT_NE(slurp(doc.string() + ".err").find("unknown generated block \"nonsense\""), std::string::npos);
+  EXPECT_EQ(shell(kCli + " report " + out.string() + " --update " + doc.string() + " 2> " +
+                  doc.string() + ".err"),
+            2);
+  EXPECT_NE(slurp(doc.string() + ".err").find("unknown generated block \"nonsense\""),
+            std::string::npos);
   EXPECT_EQ(slurp(doc.string()), bad);
   const std::string unclosed = prose1 + "<!-- BEGIN GENERATED: bounds -->\nx\n";
   { std::ofstream(doc) << unclosed; }
-  EXPECT_EQ(shell(kCli + " report " + out.string() + " --update " + doc.string() + " 2> /dev/null"), 2);
+  EXPECT_EQ(shell(kCli + " report " + out.string() + " --update " + doc.string() + " 2> /dev/null"),
+            2);
   EXPECT_EQ(slurp(doc.string()), unclosed);
   fs::remove_all(out);
   fs::remove_all(doc_dir);
@@ -328,9 +356,12 @@ TEST(Report, UpdateRewritesOnlyTheMarkedBlocks) {
 
 TEST(Report, CommittedDocHasEveryGeneratedBlock) {
   const std::string doc = slurp(kSrc + "/docs/reproduction.md");
-  for (const char* name : {"settings", "table2", "convergence", "bounds", "chattering", "figures"}) {
-    EXPECT_NE(doc.find(std::string("<!-- BEGIN GENERATED: ") + name + " -->"), std::string::npos) << name;
-    EXPECT_NE(doc.find(std::string("<!-- END GENERATED: ") + name + " -->"), std::string::npos) << name;
+  for (const char* name :
+       {"settings", "table2", "convergence", "bounds", "chattering", "figures"}) {
+    EXPECT_NE(doc.find(std::string("<!-- BEGIN GENERATED: ") + name + " -->"), std::string::npos)
+        << name;
+    EXPECT_NE(doc.find(std::string("<!-- END GENERATED: ") + name + " -->"), std::string::npos)
+        << name;
   }
 }
 
@@ -362,9 +393,11 @@ std::map<std::string, std::vector<double>> read_csv(const fs::path& p) {
 TEST(Mat, ReadsBackThroughMatioWithTheCsvValues) {
   const fs::path out = temp_dir("mat");
   // output.mat from the config key; decimation 3 must give the same samples as the CSV
-  ASSERT_EQ(shell(kCli + " simulate " + kSrc + "/configs/paper/ofsmc.toml --set simulation.t_final=1.5 " +
-                  "--set output.mat=true --set output.decimation=3 --out " + out.string() + " > /dev/null"),
-            0);
+  ASSERT_EQ(
+      shell(kCli + " simulate " + kSrc + "/configs/paper/ofsmc.toml --set simulation.t_final=1.5 " +
+            "--set output.mat=true --set output.decimation=3 --out " + out.string() +
+            " > /dev/null"),
+      0);
   const auto csv = read_csv(out / "timeseries.csv");
   ASSERT_EQ(csv.size(), 24u);
   ASSERT_EQ(csv.at("t").size(), 501u);  // 1500 steps / 3 + 1
@@ -388,22 +421,25 @@ TEST(Mat, ReadsBackThroughMatioWithTheCsvValues) {
   Mat_Close(mat);
   fs::remove_all(out);
   // --mat on the command line; without it (and without the key) there is no .mat
-  ASSERT_EQ(shell(kCli + " simulate " + kSrc + "/configs/paper/ffsmc.toml --set simulation.t_final=1 --mat --out " +
+  ASSERT_EQ(shell(kCli + " simulate " + kSrc +
+                  "/configs/paper/ffsmc.toml --set simulation.t_final=1 --mat --out " +
                   out.string() + " > /dev/null"),
             0);
   EXPECT_TRUE(fs::exists(out / "timeseries.mat"));
   EXPECT_TRUE(load(out / "metrics.json")["run"]["mat"].get<bool>());
   fs::remove_all(out);
-  ASSERT_EQ(shell(kCli + " simulate " + kSrc + "/configs/paper/ffsmc.toml --set simulation.t_final=1 --out " +
-                  out.string() + " > /dev/null"),
+  ASSERT_EQ(shell(kCli + " simulate " + kSrc +
+                  "/configs/paper/ffsmc.toml --set simulation.t_final=1 --out " + out.string() +
+                  " > /dev/null"),
             0);
   EXPECT_FALSE(fs::exists(out / "timeseries.mat"));
   fs::remove_all(out);
   // a non-boolean is rejected with the key, value and rule
-  EXPECT_EQ(shell(kCli + " validate " + kSrc + "/configs/paper/ffsmc.toml --set output.mat=1 2> " + out.string() +
-                  ".err"),
+  EXPECT_EQ(shell(kCli + " validate " + kSrc + "/configs/paper/ffsmc.toml --set output.mat=1 2> " +
+                  out.string() + ".err"),
             2);
-  EXPECT_NE(slurp(out.string() + ".err").find("output.mat = 1 must be true or false"), std::string::npos)
+  EXPECT_NE(slurp(out.string() + ".err").find("output.mat = 1 must be true or false"),
+            std::string::npos)
       << slurp(out.string() + ".err");
   fs::remove(out.string() + ".err");
 }
