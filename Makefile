@@ -1,11 +1,11 @@
-# fxsmc entry points: make deps | build | test | reproduce | bench
+# fxsmc entry points: make deps | build | test | reproduce (and docs | bench | lint | asan)
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 OUT ?= results/paper
 
 BENCH_OUT ?= results/bench
 BENCH_ARGS ?=
 
-.PHONY: deps build test reproduce bench bench-deps lint asan clean
+.PHONY: deps build test reproduce docs bench bench-deps lint asan clean
 
 deps:
 	./scripts/deps.sh
@@ -27,6 +27,11 @@ bench-deps:
 
 bench: build bench-deps
 	/usr/bin/python3 bench/compare.py --out $(BENCH_OUT) $(BENCH_ARGS)
+
+# Regenerates the marked blocks of docs/reproduction.md (and docs/figures/*.png) from a fresh run;
+# the hand-written text around the blocks is left alone.
+docs: reproduce
+	./build/bin/fxsmc report $(OUT) --update docs/reproduction.md
 
 lint:
 	./scripts/lint.sh
