@@ -17,6 +17,8 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)  # expression plants (Debian libmuparser-dev)
 
 add_library(fxsmc_warnings INTERFACE)
 target_compile_options(fxsmc_warnings INTERFACE
@@ -29,7 +31,7 @@ add_library(fxsmc::fxsmc ALIAS fxsmc)
 target_compile_features(fxsmc PUBLIC cxx_std_20)
 target_include_directories(fxsmc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_link_libraries(fxsmc PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-                      PRIVATE tomlplusplus::tomlplusplus fxsmc_warnings)
+                      PRIVATE tomlplusplus::tomlplusplus PkgConfig::MUPARSER fxsmc_warnings)
 target_compile_definitions(fxsmc PRIVATE FXSMC_VERSION="${PROJECT_VERSION}")
 
 file(GLOB FXSMC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)

@@ -22,6 +22,29 @@ void add_config_args(CLI::App* sub, ConfigArgs& a) {
   sub->add_option("config", a.config, "TOML configuration")->required();
   sub->add_option("--set", a.sets, "Override a key: --set simulation.t_final=20 (TOML value syntax)");
 }
+/// plant.model = "two-link": one controller per joint; per-joint columns, metrics and folders.
+int simulate_multi_joint(const RunConfig& cfg, const std::string& out) {
+  const MultiRunOutput r = run_multi(cfg);
+  write_multi_run(out, cfg, r);
+  fmt::print("{} per joint ({} derivatives{}), two-link arm, {} joints, h = {:g} s: {}\n",
+             to_string(cfg.controller.method), to_string(cfg.controller.derivatives),
+             cfg.controller.derivatives == DerivativeSource::kOracle ? ", ORACLE DIAGNOSTIC" : "", r.metrics.size(),
+             cfg.sim.step, r.sim.status.describe());
+  for (std::size_t i = 0; i < r.metrics.size(); ++i) {
+    const Metrics& m = r.metrics[i];
+    fmt::print("  joint {}: t_f = {:g} s  ISV_u = {:.6g}  IAE_e1 = {:.6g}  IAE_e2 = {:.6g}  IAE_xtilde1 = {:.6g}  "
+               "IAE_Z = {:.6g}  e1 settles at {}\n",
+               i + 1, m.t_final, m.ISV_u, m.IAE_e1, m.IAE_e2, m.IAE_xtilde1, m.IAE_Z,
+               m.conv_e1 ? fmt::format("{:.3f} s", *m.conv_e1) : "never");
+  }
+  fmt::print("  wrote {0}/timeseries.csv, {0}/metrics.json, {0}/joint1..{1}/\n", out, r.metrics.size());
+  if (!r.sim.status.ok()) {
+    std::cerr << "fxsmc: " << r.sim.status.describe()
+              << "; the time series up to then is kept and metrics.json says \"partial\": true\n";
+    return kExitDiverged;
+  }
+  return kExitOk;
+}
 }  // namespace
 
 Command add_simulate(CLI::App& app) {
@@ -32,6 +55,7 @@ Command add_simulate(CLI::App& app) {
   sub->add_option("--out", *out, "Output folder")->required();
   return {sub, [a, out] {
             const RunConfig cfg = load_config(a->config, a->sets);
+            if (is_multi_joint(cfg)) return simulate_multi_joint(cfg, *out);
             const RunOutput r = run(cfg);
             write_run(*out, cfg, r);
             const Metrics& m = r.metrics;

@@ -4,6 +4,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -127,6 +128,25 @@ class Reader {
     return true;
   }
 
+  /// An expression key: a string (or a bare number). `required` reports a missing key.
+  void expr(const std::string& key, std::string& out, bool required, const std::string& why) {
+    const toml::node* n = find(key);
+    if (n == nullptr) {
+      if (required) v_.fail(key, "(missing)", "is required " + why);
+      return;
+    }
+    if (n->is_string()) {
+      out = n->as_string()->get();
+    } else if (n->is_integer() || n->is_floating_point()) {
+      out = node_text(*n);
+    } else {
+      v_.fail(key, node_text(*n), "must be a string holding an expression");
+    }
+  }
+
+  [[nodiscard]] const toml::table& root() const noexcept { return root_; }
+  [[nodiscard]] Validator& validator() noexcept { return v_; }
+
   /// Unknown keys -> errors with a "did you mean" suggestion.
   void check_unknown() {
     walk(root_, "");
@@ -211,6 +231,139 @@ void apply_override(toml::table& root, const std::string& kv, Validator& v) {
   }
 }
 
+// ---- [plant] model = "expression": f, g, d, delta1, delta2 (strings), eta (docs/plants.md) ----
+void read_expression_plant(Reader& r, RunConfig& c) {
+  if (c.plant_kind != PlantKind::kExpression) return;
+  ExpressionPlantSpec& e = c.expression_plant;
+  const std::string why = "when plant.model = \"expression\"";
+  r.expr("plant.f", e.f, true, why + " (f in t, x1, x2)");
+  r.expr("plant.g", e.g, true, why + " (g in t, x1)");
+  r.expr("plant.d", e.d, true, why + " (d in t, x1, x2)");
+  r.expr("plant.delta1", e.delta1, true, why + " (delta1 in t, x1, xhat2)");
+  r.expr("plant.delta2", e.delta2, true, why + " (delta2 in t, x1, xhat2)");
+  r.num("plant.eta", e.eta);
+}
+
+// ---- [reference] model = "expression": x1d, x2d, x2d_dot in t ----
+void read_expression_reference(Reader& r, RunConfig& c) {
+  if (c.reference_kind != ReferenceKind::kExpression) return;
+  ExpressionReferenceSpec& e = c.expression_reference;
+  const std::string why = "when reference.model = \"expression\" (in t)";
+  r.expr("reference.x1d", e.x1d, true, why);
+  r.expr("reference.x2d", e.x2d, true, why);
+  r.expr("reference.x2d_dot", e.x2d_dot, true, why);
+}
+
+// ---- [constants]: name = number, usable in every expression ----
+void read_constants(Reader& r, RunConfig& c) {
+  const toml::node* n = r.find("constants");
+  if (n == nullptr) return;
+  Validator& v = r.validator();
+  const toml::table* t = n->as_table();
+  if (t == nullptr) {
+    v.fail("constants", node_text(*n), "must be a table of name = number");
+    return;
+  }
+  static const std::set<std::string> kReserved = {
+      "t", "x1", "x2", "xhat2", "_pi", "_e", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh",
+      "tanh", "asinh", "acosh", "atanh", "log2", "log10", "log", "ln", "exp", "sqrt", "sign", "rint", "abs",
+      "sum", "avg", "min", "max"};
+  ExprConstants cs;
+  for (const auto& [k, node] : *t) {
+    const std::string name(k.str());
+    const std::string key = "constants." + name;
+    (void)r.find(key);
+    const bool ident = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) != 0 || name[0] == '_') &&
+                       std::all_of(name.begin(), name.end(), [](char ch) {
+                         return std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '_';
+                       });
+    if (!ident) {
+      v.fail(key, node_text(node), "has a name that is not an identifier ([A-Za-z_][A-Za-z0-9_]*)");
+      continue;
+    }
+    if (kReserved.count(name) != 0) {
+      v.fail(key, node_text(node), "uses a reserved name (a variable or a built-in function/constant)");
+      continue;
+    }
+    const auto d = node.value<double>();
+    if (!(node.is_integer() || node.is_floating_point()) || !d || !std::isfinite(*d)) {
+      v.fail(key, node_text(node), "must be a finite number");
+      continue;
+    }
+    cs[name] = *d;
+  }
+  c.expression_plant.constants = cs;
+  c.expression_reference.constants = cs;
+}
+
+// ---- [plant] model = "two-link": arm parameters (arrays per link), per-joint gains ----
+void read_two_link(Reader& r, RunConfig& c) {
+  if (c.plant_kind != PlantKind::kTwoLink) return;
+  TwoLinkParams& p = c.two_link.params;
+  r.arr("plant.m", p.m);
+  r.arr("plant.l", p.l);
+  r.arr("plant.lc", p.lc);
+  r.arr("plant.I", p.I);
+  r.arr("plant.damping", p.damping);
+  r.num("plant.gravity", p.gravity);
+  r.num("plant.nominal_q2", p.nominal_q2);
+  r.arr("plant.eta", p.eta);
+  r.arr("plant.d_dot_bound", p.d_dot_bound);
+  r.arr("plant.d_norm_gain", p.d_norm_gain);
+  r.arr("plant.d_sin_amp", p.d_sin_amp);
+  r.arr("plant.d_sin_freq", p.d_sin_freq);
+  // [jointN.gains]: the [gains] table (Table 1 by default) with per-joint overrides.
+  for (std::size_t i = 0; i < 2; ++i) {
+    Gains& g = c.two_link.gains[i];
+    g = c.controller.gains;
+    const std::string pre = fmt::format("joint{}.gains.", i + 1);
+    r.arr(pre + "a", g.a);
+    r.arr(pre + "b", g.b);
+    r.arr(pre + "p", g.p);
+    r.arr(pre + "q", g.q);
+    r.arr(pre + "m", g.m);
+    r.arr(pre + "n", g.n);
+    r.arr(pre + "iota", g.iota);
+    r.arr(pre + "r", g.r);
+    r.arr(pre + "c", g.c);
+    r.num(pre + "beta1", g.beta1);
+    r.num(pre + "beta2", g.beta2);
+    r.num(pre + "singularity_eps", g.singularity_eps);
+  }
+  // [reference] model = "sinusoid": per joint q_id = offset + amplitude cos(omega t + phase).
+  std::array<double, 2> amp{}, om{}, ph{}, off{};
+  for (std::size_t i = 0; i < 2; ++i) {
+    const SinusoidReference& s = c.two_link.reference[i];
+    amp[i] = s.amplitude; om[i] = s.omega; ph[i] = s.phase; off[i] = s.offset;
+  }
+  r.arr("reference.amplitude", amp);
+  r.arr("reference.omega", om);
+  r.arr("reference.phase", ph);
+  r.arr("reference.offset", off);
+  for (std::size_t i = 0; i < 2; ++i) c.two_link.reference[i] = SinusoidReference{amp[i], om[i], ph[i], off[i]};
+}
+
+// ---- [initial] for two-link: arrays [joint1, joint2] ----
+void read_two_link_initial(Reader& r, RunConfig& c) {
+  auto& ic = c.two_link.initial;
+  std::array<double, 2> x1{}, x2{}, xh1{}, xh2{}, h{}, xh11{}, u1{};
+  for (std::size_t i = 0; i < 2; ++i) {
+    x1[i] = ic[i].x1; x2[i] = ic[i].x2; xh1[i] = ic[i].xhat1; xh2[i] = ic[i].xhat2;
+    h[i] = ic[i].h; u1[i] = ic[i].u1;
+  }
+  r.arr("initial.x1", x1);
+  r.arr("initial.x2", x2);
+  r.arr("initial.xhat1", xh1);
+  r.arr("initial.xhat2", xh2);
+  r.arr("initial.h", h);
+  const bool xh11_given = r.find("initial.xhat11") != nullptr;
+  xh11 = xh2;
+  r.arr("initial.xhat11", xh11);
+  if (!xh11_given) xh11 = xh2;
+  r.arr("initial.u1", u1);
+  for (std::size_t i = 0; i < 2; ++i) ic[i] = InitialConditions{x1[i], x2[i], xh1[i], xh2[i], h[i], xh11[i], u1[i]};
+}
+
 void read_all(const toml::table& root, RunConfig& c, Validator& v) {
   Reader r(root, v);
   std::string s;
@@ -239,35 +392,56 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
   r.num("gains.beta1", g.beta1);
   r.num("gains.beta2", g.beta2);
   r.num("gains.singularity_eps", g.singularity_eps);
-  // [plant]
-  r.str("plant.model", s, {"manipulator"});
-  r.num("plant.J", c.plant.J);
-  r.num("plant.B", c.plant.B);
-  r.num("plant.MGL", c.plant.MGL);
-  r.num("plant.eta", c.plant.eta);
-  r.num("plant.d_dot_bound", c.plant.d_dot_bound);
-  r.num("plant.d_norm_gain", c.plant.d_norm_gain);
-  r.num("plant.d_sin_amp", c.plant.d_sin_amp);
-  r.num("plant.d_sin_freq", c.plant.d_sin_freq);
-  if (r.str("plant.disturbance_entry", s, {"eq33", "eq31"})) {
-    c.plant.entry = s == "eq33" ? DisturbanceEntry::kEq33 : DisturbanceEntry::kEq31;
+  // [plant] model selects which keys [plant], [reference] and [initial] take.
+  if (r.str("plant.model", s, {"manipulator", "expression", "two-link"})) {
+    c.plant_kind = s == "expression" ? PlantKind::kExpression
+                                     : (s == "two-link" ? PlantKind::kTwoLink : PlantKind::kManipulator);
   }
+  r.num("plant.g_min", c.sim.g_min);  // every model: |g| <= g_min stops the run (eq. 8)
+  if (c.plant_kind == PlantKind::kManipulator) {
+    // [plant] model = "manipulator": eq. (31)-(36).
+    r.num("plant.J", c.plant.J);
+    r.num("plant.B", c.plant.B);
+    r.num("plant.MGL", c.plant.MGL);
+    r.num("plant.eta", c.plant.eta);
+    r.num("plant.d_dot_bound", c.plant.d_dot_bound);
+    r.num("plant.d_norm_gain", c.plant.d_norm_gain);
+    r.num("plant.d_sin_amp", c.plant.d_sin_amp);
+    r.num("plant.d_sin_freq", c.plant.d_sin_freq);
+    if (r.str("plant.disturbance_entry", s, {"eq33", "eq31"})) {
+      c.plant.entry = s == "eq33" ? DisturbanceEntry::kEq33 : DisturbanceEntry::kEq31;
+    }
+  }
+  read_expression_plant(r, c);
+  read_two_link(r, c);
+  read_constants(r, c);
   // [reference]
-  r.str("reference.model", s, {"paper"});
-  r.num("reference.amplitude", c.reference.amplitude);
-  r.num("reference.omega", c.reference.omega);
-  r.num("reference.phase", c.reference.phase);
-  // [initial]
-  bool xhat11_given = false;
-  r.num("initial.x1", c.initial.x1);
-  r.num("initial.x2", c.initial.x2);
-  r.num("initial.xhat1", c.initial.xhat1);
-  r.num("initial.xhat2", c.initial.xhat2);
-  r.num("initial.h", c.initial.h);
-  if (r.find("initial.xhat11") != nullptr) xhat11_given = true;
-  r.num("initial.xhat11", c.initial.xhat11);
-  r.num("initial.u1", c.initial.u1);
-  if (!xhat11_given) c.initial.xhat11 = c.initial.xhat2;
+  if (c.plant_kind == PlantKind::kTwoLink) {
+    r.str("reference.model", s, {"sinusoid"});
+  } else if (r.str("reference.model", s, {"paper", "expression"})) {
+    c.reference_kind = s == "expression" ? ReferenceKind::kExpression : ReferenceKind::kPaper;
+  }
+  if (c.plant_kind != PlantKind::kTwoLink && c.reference_kind == ReferenceKind::kPaper) {
+    r.num("reference.amplitude", c.reference.amplitude);
+    r.num("reference.omega", c.reference.omega);
+    r.num("reference.phase", c.reference.phase);
+  }
+  read_expression_reference(r, c);
+  if (c.plant_kind == PlantKind::kTwoLink) {
+    read_two_link_initial(r, c);
+  } else {
+    // [initial]
+    bool xhat11_given = false;
+    r.num("initial.x1", c.initial.x1);
+    r.num("initial.x2", c.initial.x2);
+    r.num("initial.xhat1", c.initial.xhat1);
+    r.num("initial.xhat2", c.initial.xhat2);
+    r.num("initial.h", c.initial.h);
+    if (r.find("initial.xhat11") != nullptr) xhat11_given = true;
+    r.num("initial.xhat11", c.initial.xhat11);
+    r.num("initial.u1", c.initial.u1);
+    if (!xhat11_given) c.initial.xhat11 = c.initial.xhat2;
+  }
   // [metrics]
   r.num("metrics.convergence_tol", c.metrics.convergence_tol);
   r.num("metrics.hf_cutoff_hz", c.metrics.hf_cutoff_hz);
@@ -275,6 +449,51 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
   // [output]
   r.integer("output.decimation", c.output.decimation);
   r.check_unknown();
+}
+
+// ---- expression plant / reference: compile, probe at the initial conditions, g away from 0 ----
+void validate_expressions(const RunConfig& c, Validator& v) {
+  if (c.plant_kind == PlantKind::kExpression) {
+    v.require(c.expression_plant.eta > 0.0, "plant.eta", c.expression_plant.eta, "must be positive (Assumption 1)");
+    const ExprProbe p = expression_probe(c);
+    const std::size_t before = v.violations().size();
+    const ExpressionPlant plant = make_expression_plant(c.expression_plant, p, v);
+    if (v.violations().size() == before) {
+      const double g = plant.model().g(p.t, p.x1);
+      if (std::abs(g) <= c.sim.g_min) {
+        v.fail("plant.g", "\"" + c.expression_plant.g + "\"",
+               fmt::format("is {} at t = {}, x1 = {} (the initial conditions); |g| must exceed plant.g_min = {} "
+                           "(eq. 8: g invertible)", g, p.t, p.x1, c.sim.g_min));
+      }
+    }
+  }
+  if (c.reference_kind == ReferenceKind::kExpression) {
+    (void)make_expression_reference(c.expression_reference, c.sim.t0, v);
+  }
+}
+
+// ---- two-link: physical parameters, per-joint gains and reference ----
+void validate_two_link(const RunConfig& c, Validator& v) {
+  if (c.plant_kind != PlantKind::kTwoLink) return;
+  const TwoLinkParams& p = c.two_link.params;
+  for (std::size_t i = 0; i < 2; ++i) {
+    const auto key = [&](const char* k) { return fmt::format("plant.{}[{}]", k, i); };
+    v.require(p.m[i] > 0.0, key("m"), p.m[i], "must be positive (kg)");
+    v.require(p.l[i] > 0.0, key("l"), p.l[i], "must be positive (m)");
+    v.require(p.lc[i] >= 0.0 && p.lc[i] <= p.l[i], key("lc"), p.lc[i],
+              fmt::format("must lie in [0, plant.l[{}] = {}] (m)", i, p.l[i]));
+    v.require(p.I[i] >= 0.0, key("I"), p.I[i], "must be non-negative (kg m^2)");
+    v.require(p.m[i] * p.lc[i] * p.lc[i] + p.I[i] > 0.0, key("I"), p.I[i],
+              "and m lc^2 must not both be 0 (the link needs inertia about its joint)");
+    v.require(p.damping[i] >= 0.0, key("damping"), p.damping[i], "must be non-negative (N m s/rad)");
+    v.require(p.eta[i] > 0.0, key("eta"), p.eta[i], "must be positive (Assumption 1)");
+    v.require(p.d_dot_bound[i] >= 0.0, key("d_dot_bound"), p.d_dot_bound[i], "must be non-negative (eq. 36)");
+    v.require(p.d_sin_freq[i] >= 0.0, key("d_sin_freq"), p.d_sin_freq[i], "must be non-negative");
+    v.require(c.two_link.reference[i].omega >= 0.0, fmt::format("reference.omega[{}]", i),
+              c.two_link.reference[i].omega, "must be non-negative");
+    validate(c.two_link.gains[i], v, fmt::format("joint{}.gains", i + 1));
+  }
+  v.require(p.gravity >= 0.0, "plant.gravity", p.gravity, "must be non-negative (m/s^2)");
 }
 
 void validate_into(const RunConfig& c, Validator& v) {
@@ -303,6 +522,9 @@ void validate_into(const RunConfig& c, Validator& v) {
   v.require(c.metrics.hf_cutoff_hz > 0.0, "metrics.hf_cutoff_hz", c.metrics.hf_cutoff_hz, "must be positive");
   v.require(c.metrics.steady_from >= 0.0, "metrics.steady_from", c.metrics.steady_from, "must be non-negative");
   v.require_int(c.output.decimation >= 1, "output.decimation", c.output.decimation, "must be at least 1");
+  v.require(c.sim.g_min >= 0.0, "plant.g_min", c.sim.g_min, "must be non-negative");
+  validate_expressions(c, v);
+  validate_two_link(c, v);
 }
 
 RunConfig parse_table(toml::table root, const std::string& name, const std::vector<std::string>& overrides) {
@@ -358,9 +580,14 @@ void validate(const RunConfig& cfg) {
   v.throw_if_any();
 }
 
-State initial_state(const RunConfig& cfg) {
+ExprProbe expression_probe(const RunConfig& cfg) {
+  return {cfg.sim.t0, cfg.initial.x1, cfg.initial.x2, cfg.initial.xhat2};
+}
+
+State initial_state(const RunConfig& cfg) { return initial_state(cfg.initial); }
+
+State initial_state(const InitialConditions& i) {
   State x = State::Zero();
-  const InitialConditions& i = cfg.initial;
   x[kX1] = i.x1;
   x[kX2] = i.x2;
   x[kNPlant + kXh1] = i.xhat1;

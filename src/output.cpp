@@ -146,3 +146,98 @@ void write_run(const std::string& dir, const RunConfig& cfg, const RunOutput& ou
 }
 
 }  // namespace fxsmc
+
+namespace fxsmc {
+
+RunOutput joint_output(const MultiRunOutput& out, int i) {
+  const auto k = static_cast<std::size_t>(i);
+  RunOutput r;
+  r.sim.log = out.sim.logs[k];
+  r.sim.status = out.sim.status;
+  r.sim.step = out.sim.step;
+  r.metrics = out.metrics[k];
+  r.bounds = out.bounds[k];
+  return r;
+}
+
+namespace {
+
+std::string multi_csv(const MultiRunOutput& out, int decimation, bool oracle) {
+  const auto& cols = timeseries_columns();
+  const std::size_t nj = out.sim.logs.size();
+  std::string csv = "t";
+  for (std::size_t j = 0; j < nj; ++j) {
+    for (std::size_t c = 1; c < cols.size(); ++c) csv += fmt::format(",{}_{}", cols[c], j + 1);
+  }
+  if (oracle) csv += ",ORACLE_DIAGNOSTIC";
+  csv += '\n';
+  const std::size_t n = nj == 0 ? 0 : out.sim.logs[0].size();
+  for (std::size_t k = 0; k < n; k += static_cast<std::size_t>(decimation)) {
+    fmt::format_to(std::back_inserter(csv), "{}", out.sim.logs[0][k].t);
+    for (std::size_t j = 0; j < nj; ++j) {
+      const Signals& s = out.sim.logs[j][k];
+      fmt::format_to(std::back_inserter(csv), ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
+                     s.x1, s.x2, s.x1d, s.x2d, s.xhat1, s.xhat11, s.xhat2, s.d, s.dhat, s.dtilde, s.u, s.u1, s.e1,
+                     s.e2, s.ehat1, s.ehat2, s.xtilde1, s.xtilde2, s.s1, s.s2, s.sigma, s.Z, s.xi);
+    }
+    if (oracle) csv += ",1";
+    csv += '\n';
+  }
+  return csv;
+}
+
+nlohmann::json two_link_json(const TwoLinkParams& p) {
+  return {{"m", p.m},           {"l", p.l},
+          {"lc", p.lc},         {"I", p.I},
+          {"damping", p.damping}, {"gravity", p.gravity},
+          {"nominal_q2", p.nominal_q2}, {"eta", p.eta},
+          {"d_dot_bound", p.d_dot_bound}, {"d_norm_gain", p.d_norm_gain},
+          {"d_sin_amp", p.d_sin_amp}, {"d_sin_freq", p.d_sin_freq}};
+}
+
+}  // namespace
+
+void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRunOutput& out) {
+  const bool oracle = cfg.controller.derivatives == DerivativeSource::kOracle;
+  const int nj = static_cast<int>(out.sim.logs.size());
+  // Combined metrics.json: run-level keys as in the single-joint file, per-joint objects.
+  nlohmann::json top;
+  top["plant"] = "two-link";
+  top["joint_count"] = nj;
+  nlohmann::json joints = nlohmann::json::array();
+  std::vector<std::pair<std::string, std::string>> files;  // (path, content), formatted first
+  for (int i = 0; i < nj; ++i) {
+    const RunConfig jc = joint_config(cfg, i);
+    const RunOutput jo = joint_output(out, i);
+    nlohmann::json jm = metrics_json(jo.metrics);
+    jm["joint"] = i + 1;
+    jm["bounds"] = bounds_json(jo.bounds);
+    const double jbar = out.nominal_inertia[static_cast<std::size_t>(i)];
+    const nlohmann::json nominal = {{"Jbar", jbar},
+                                    {"g", 1.0 / jbar},
+                                    {"theta1", -cfg.two_link.params.damping[static_cast<std::size_t>(i)] / jbar},
+                                    {"note", "f_i = theta1 x2, g_i = 1/Jbar_i, Jbar_i = 1/[M(qbar)^-1]_ii"}};
+    jm["nominal_model"] = nominal;
+    joints.push_back(jm);
+    nlohmann::json single = run_json(jc, jo);  // exactly the single-joint format, plus labels
+    single["joint"] = i + 1;
+    single["plant"] = "two-link";
+    single["nominal_model"] = nominal;
+    const std::string sub = fmt::format("{}/joint{}", dir, i + 1);
+    files.emplace_back(sub + "/timeseries.csv", timeseries_csv(jo.sim.log, cfg.output.decimation, oracle));
+    files.emplace_back(sub + "/metrics.json", single.dump(2) + "\n");
+  }
+  top["joints"] = joints;
+  const nlohmann::json run0 = run_json(cfg, joint_output(out, 0));
+  for (const char* k : {"status", "partial", "diverged", "run", "ORACLE_DIAGNOSTIC"}) {
+    if (run0.contains(k)) top[k] = run0[k];
+  }
+  top["two_link"] = two_link_json(cfg.two_link.params);
+  files.emplace_back(dir + "/timeseries.csv", multi_csv(out, cfg.output.decimation, oracle));
+  files.emplace_back(dir + "/metrics.json", top.dump(2) + "\n");
+  std::filesystem::create_directories(dir);
+  for (int i = 0; i < nj; ++i) std::filesystem::create_directories(fmt::format("{}/joint{}", dir, i + 1));
+  for (const auto& [path, content] : files) atomic_write(path, content);
+}
+
+}  // namespace fxsmc

@@ -1,6 +1,11 @@
 #include "fxsmc/sim/run.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
+#include <stdexcept>
+
+#include "fxsmc/core/error.hpp"
 
 namespace fxsmc {
 
@@ -18,12 +23,77 @@ RunOutput run_loop(const P& plant, const Ref& ref, const RunConfig& cfg) {
   return out;
 }
 
+/// eq. (8) broken during the run: a configuration error on plant.g (nothing is written).
+[[noreturn]] void throw_g_vanished(const RunConfig& cfg, const SimStatus& st) {
+  const std::string value = cfg.plant_kind == PlantKind::kExpression
+                                ? "\"" + cfg.expression_plant.g + "\""
+                                : format_value(st.value);
+  Violation v{"plant.g", value,
+              fmt::format("reached g = {} at t = {} s, x1 = {}; |g| must stay above plant.g_min = {} and keep its "
+                          "sign (eq. 8: g invertible). The run was stopped; nothing was written",
+                          format_value(st.value), format_value(st.t), format_value(st.x1), format_value(cfg.sim.g_min)),
+              cfg.source};
+  throw ConfigError({v});
+}
+
+/// Reference selection ([reference] model) for a given plant.
+template <Plant P>
+RunOutput with_reference(const P& plant, const RunConfig& cfg) {
+  if (cfg.reference_kind == ReferenceKind::kExpression) {
+    return run_loop(plant, make_expression_reference(cfg.expression_reference, cfg.sim.t0), cfg);
+  }
+  return run_loop(plant, cfg.reference, cfg);
+}
+
 }  // namespace
 
 RunOutput run(const RunConfig& cfg) {
-  // Plant selection ([plant] model): the built-in manipulator of eq. (31)-(36).
-  const Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
-  return run_loop(plant, cfg.reference, cfg);
+  if (is_multi_joint(cfg)) throw std::invalid_argument("run(): a multi-joint configuration needs run_multi()");
+  // Plant selection ([plant] model): the built-in manipulator of eq. (31)-(36), or an expression
+  // plant (docs/plants.md). Both are types; run_loop is compiled for each.
+  RunOutput out = cfg.plant_kind == PlantKind::kExpression
+                      ? with_reference(make_expression_plant(cfg.expression_plant, expression_probe(cfg)), cfg)
+                      : with_reference(Manipulator(cfg.plant, cfg.controller.gains.c[0]), cfg);
+  if (out.sim.status.reason == SimStatus::Reason::kGVanished) throw_g_vanished(cfg, out.sim.status);
+  return out;
+}
+
+RunConfig joint_config(const RunConfig& cfg, int i) {
+  const auto k = static_cast<std::size_t>(i);
+  RunConfig j = cfg;
+  j.controller.gains = cfg.two_link.gains[k];
+  j.initial = cfg.two_link.initial[k];
+  j.reference = cfg.two_link.reference[k];
+  j.reference_kind = ReferenceKind::kPaper;
+  return j;
+}
+
+MultiRunOutput run_multi(const RunConfig& cfg) {
+  if (!is_multi_joint(cfg)) throw std::invalid_argument("run_multi(): not a multi-joint configuration");
+  constexpr int kN = TwoLinkArm::kJoints;
+  // One controller per joint: the joint's gains, the common method and derivative source.
+  std::array<ControllerConfig, kN> cc;
+  for (int i = 0; i < kN; ++i) {
+    cc[static_cast<std::size_t>(i)] = cfg.controller;
+    cc[static_cast<std::size_t>(i)].gains = cfg.two_link.gains[static_cast<std::size_t>(i)];
+  }
+  // c1 of each joint enters that joint's delta2 (eq. 36).
+  const TwoLinkArm arm(cfg.two_link.params, {cfg.two_link.gains[0].c[0], cfg.two_link.gains[1].c[0]});
+  using Loop = MultiClosedLoop<TwoLinkArm, SinusoidReference>;
+  const Loop loop(arm, cfg.two_link.reference, cc);
+  Loop::MState x0;
+  for (int i = 0; i < kN; ++i) {
+    x0.segment<kNx>(Loop::base(i)) = initial_state(cfg.two_link.initial[static_cast<std::size_t>(i)]);
+  }
+  MultiRunOutput out;
+  out.sim = simulate_multi(loop, x0, cfg.sim);
+  for (int i = 0; i < kN; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    out.metrics.push_back(compute_metrics(out.sim.logs[k], cfg.sim.step, cfg.metrics));
+    out.bounds.push_back(compute_bounds(cfg.controller.method, cfg.two_link.gains[k]));
+    out.nominal_inertia.push_back(arm.nominal_inertia(i));
+  }
+  return out;
 }
 
 Metrics metrics_up_to(const SimResult& sim, double t_final, const MetricsSettings& ms) {

@@ -20,6 +20,8 @@ std::string SimStatus::describe() const {
     case Reason::kOk: return "ok";
     case Reason::kNonFinite: return fmt::format("diverged at t = {:.6g} s in {} (non-finite)", t, signal);
     case Reason::kExceeded: return fmt::format("diverged at t = {:.6g} s in {} (|value| > max_abs)", t, signal);
+    case Reason::kGVanished:
+      return fmt::format("g(t, x1) = {:.6g} at t = {:.6g} s, x1 = {:.6g}: g came too close to 0 (eq. 8)", value, t, x1);
   }
   return "?";
 }

@@ -8,8 +8,10 @@
 
 #include "fxsmc/control/controller.hpp"
 #include "fxsmc/metrics/metrics.hpp"
+#include "fxsmc/plant/expression.hpp"
 #include "fxsmc/plant/manipulator.hpp"
 #include "fxsmc/plant/reference.hpp"
+#include "fxsmc/plant/two_link.hpp"
 #include "fxsmc/sim/simulator.hpp"
 
 namespace fxsmc {
@@ -29,11 +31,34 @@ struct OutputSettings {
   int decimation{1};  ///< write every n-th sample to timeseries.csv (metrics use all samples)
 };
 
+/// [plant] model: the built-in manipulator (eq. 31-36), an expression plant, or the two-link arm.
+enum class PlantKind { kManipulator, kExpression, kTwoLink };
+/// [reference] model: the sinusoid of eq. (35) ("paper"; "sinusoid" per joint) or expressions.
+enum class ReferenceKind { kPaper, kExpression };
+
+/// plant.model = "two-link": the arm, and per joint a reference, initial conditions and gains.
+struct TwoLinkConfig {
+  TwoLinkParams params{};
+  /// Joint 1: 0.5 cos t; joint 2: 2 + 0.4 sin t (elbow kept bent around the nominal q2 = 2 rad,
+  /// docs/plants.md explains why).
+  std::array<SinusoidReference, 2> reference{SinusoidReference{0.5, 1.0, 0.0, 0.0},
+                                             SinusoidReference{0.4, 1.0, -1.5707963267948966, 2.0}};
+  /// Non-zero initial errors: q(0) = q_d(0) + (0.3, -0.3), q'(0) = 0; observers start at 0.
+  std::array<InitialConditions, 2> initial{InitialConditions{0.8, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
+                                           InitialConditions{1.7, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
+  std::array<Gains, 2> gains{};  ///< [gains] (Table 1 by default), then [jointN.gains] overrides
+};
+
 struct RunConfig {
   std::string source;  ///< file the configuration came from
   ControllerConfig controller{};
+  PlantKind plant_kind{PlantKind::kManipulator};
   ManipulatorParams plant{};
+  ExpressionPlantSpec expression_plant{};  ///< plant.model = "expression"
+  TwoLinkConfig two_link{};                ///< plant.model = "two-link"
+  ReferenceKind reference_kind{ReferenceKind::kPaper};
   SinusoidReference reference{};
+  ExpressionReferenceSpec expression_reference{};  ///< reference.model = "expression"
   SimSettings sim{};
   InitialConditions initial{};
   MetricsSettings metrics{};
@@ -53,5 +78,10 @@ void validate(const RunConfig& cfg);
 
 /// The initial closed-loop state of eq. (34).
 [[nodiscard]] State initial_state(const RunConfig& cfg);
+/// The same for one set of initial conditions (one joint).
+[[nodiscard]] State initial_state(const InitialConditions& i);
+
+/// Where an expression plant is probed at load: t0 and the initial conditions.
+[[nodiscard]] ExprProbe expression_probe(const RunConfig& cfg);
 
 }  // namespace fxsmc

@@ -29,4 +29,13 @@ void atomic_write(const std::string& path, const std::string& content);
 /// Writes DIR/timeseries.csv and DIR/metrics.json (creating DIR).
 void write_run(const std::string& dir, const RunConfig& cfg, const RunOutput& out);
 
+/// Multi-joint output: DIR/timeseries.csv (t, then every single-joint column with suffix _1, _2,
+/// ...), DIR/metrics.json ("joints": one metrics object per joint), and DIR/jointN/ holding
+/// timeseries.csv + metrics.json in exactly the single-joint format. Everything is formatted
+/// before the first file is written.
+void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRunOutput& out);
+
+/// The single-joint RunOutput of joint i (0-based) of a multi-joint run.
+[[nodiscard]] RunOutput joint_output(const MultiRunOutput& out, int i);
+
 }  // namespace fxsmc

@@ -13,16 +13,18 @@ struct RefSample {
   double x2d_dot{0.0};  ///< rad/s^2
 };
 
-/// eq. (35): x1d = A cos(w t + phi), x2d = -A w sin(w t + phi); the paper has A = w = 1, phi = 0.
+/// eq. (35): x1d = c + A cos(w t + phi), x2d = -A w sin(w t + phi); the paper has A = w = 1,
+/// phi = c = 0 (the offset c is used by the multi-joint configurations).
 struct SinusoidReference {
   double amplitude{1.0};  ///< rad
   double omega{1.0};      ///< rad/s
   double phase{0.0};      ///< rad
+  double offset{0.0};     ///< rad
   [[nodiscard]] RefSample operator()(double t) const noexcept {
     const double th = omega * t + phase;
     const double c = std::cos(th);
     const double s = std::sin(th);
-    return {amplitude * c, -amplitude * omega * s, -amplitude * omega * omega * c};
+    return {offset + amplitude * c, -amplitude * omega * s, -amplitude * omega * omega * c};
   }
 };
 

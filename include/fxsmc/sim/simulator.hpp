@@ -20,13 +20,18 @@ struct SimSettings {
   double step{1e-3};     ///< s (the paper: ode4, 0.001)
   Integrator integrator{Integrator::kRk4};
   double max_abs{1e9};   ///< a state or output beyond this magnitude counts as diverged
+  /// eq. (8) needs g(t,x1) != 0: |g| <= g_min at a step, or a sign change of g between two
+  /// steps, stops the run (status kGVanished; run() turns it into a ConfigError on plant.g).
+  double g_min{1e-6};
 };
 
 struct SimStatus {
-  enum class Reason { kOk, kNonFinite, kExceeded };
+  enum class Reason { kOk, kNonFinite, kExceeded, kGVanished };
   Reason reason{Reason::kOk};
   double t{0.0};           ///< time of the first bad sample
   std::string signal;      ///< the signal that went bad
+  double x1{0.0};          ///< kGVanished: x1 where g came too close to 0
+  double value{0.0};       ///< kGVanished: the value of g there
   [[nodiscard]] bool ok() const noexcept { return reason == Reason::kOk; }
   [[nodiscard]] std::string describe() const;
 };
@@ -45,6 +50,22 @@ struct SimResult {
 /// Finds the first non-finite or oversized value among the logged signals and the state.
 [[nodiscard]] SimStatus check_sample(const Signals& s, const double* state, int n, double max_abs);
 
+/// eq. (8): g(t_k, x1_k) must stay away from 0. `g_prev` is g at the previous step (0 at the
+/// first). A non-finite x1 is left to check_sample (it reports the state that went bad).
+[[nodiscard]] inline SimStatus check_g(double t, double x1, double g, double g_prev, double g_min) {
+  SimStatus st;
+  if (!std::isfinite(x1)) return st;
+  const bool flipped = g_prev != 0.0 && ((g > 0.0) != (g_prev > 0.0));
+  if (!std::isfinite(g) || std::abs(g) <= g_min || flipped) {
+    st.reason = SimStatus::Reason::kGVanished;
+    st.t = t;
+    st.signal = "g";
+    st.x1 = x1;
+    st.value = g;
+  }
+  return st;
+}
+
 template <Plant P, class Ref>
 [[nodiscard]] SimResult simulate(const ClosedLoop<P, Ref>& loop, const State& x0,
                                  const SimSettings& set) {
@@ -55,12 +76,17 @@ template <Plant P, class Ref>
   res.log.reserve(static_cast<std::size_t>(n + 1));
   BackwardDifference bd(h);
   State x = x0;
+  double g_prev = 0.0;
   for (long k = 0; k <= n; ++k) {
     const double t = set.t0 + static_cast<double>(k) * h;  // t_k = t0 + k h
     // Sampled once per step, held over the stages (only measured x1 and the DO's own ∫p).
     const RefSample r = loop.reference()(t);
     const DerivativeEstimate held = bd.push(x[kX1], r.x2d, x[kNPlant + kPInt]);
     const Signals s = loop.signals(t, x, held);
+    const double g = loop.plant().model().g(t, x[kX1]);
+    res.status = check_g(t, x[kX1], g, g_prev, set.g_min);
+    g_prev = g;
+    if (!res.status.ok()) return res;  // nothing logged at a step where eq. (8) fails
     res.status = check_sample(s, x.data(), kNx, set.max_abs);
     res.log.push_back(s);
     if (!res.status.ok()) return res;

@@ -1,0 +1,142 @@
+/// @file
+/// Plants and references of the class (8) written as expressions in the configuration
+/// (docs/plants.md). Expressions are evaluated by muParser (a byte-code interpreter; never a
+/// compiler or a shell). Variables per key:
+///   f(t, x1, x2)   g(t, x1)   d(t, x1, x2)   delta1(t, x1, xhat2)   delta2(t, x1, xhat2)
+///   x1d(t)  x2d(t)  x2d_dot(t)
+/// plus the numbers of the [constants] table. f(t, x̂) is the same f evaluated with x2 := x̂2
+/// (eq. 33); the controller only ever evaluates it that way.
+///
+/// Split as the compiled plants are: `ExpressionModel` (f, g, delta1, delta2, eta) is all the
+/// controller receives and cannot evaluate d; `ExpressionPlant` adds d for the simulator.
+///
+/// Copies are independent: every copy owns its own parsers and variable storage (muParser binds
+/// variables by address), so a sweep may build one plant per thread. One object must not be used
+/// from two threads at once (evaluation writes the object's own variable slots).
+/// Evaluation does not allocate (the byte code is built when the expression is compiled).
+#pragma once
+
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fxsmc/plant/reference.hpp"
+
+namespace fxsmc {
+
+class Validator;
+
+/// Named numbers usable in every expression ([constants] table).
+using ExprConstants = std::map<std::string, double>;
+
+/// One compiled expression in up to three named variables.
+class Expr {
+ public:
+  Expr();
+  /// Compiles `text` over `vars` (at most 3 names). Throws mu-independent std::invalid_argument
+  /// with muParser's message (which names the token and its position) on a bad expression.
+  Expr(std::string text, std::vector<std::string> vars, const ExprConstants& constants);
+  Expr(const Expr& o);
+  Expr& operator=(const Expr& o);
+  Expr(Expr&&) noexcept;
+  Expr& operator=(Expr&&) noexcept;
+  ~Expr();
+
+  /// Evaluates at the given variable values (unused trailing values are ignored).
+  [[nodiscard]] double operator()(double a, double b = 0.0, double c = 0.0) const noexcept;
+  [[nodiscard]] const std::string& text() const noexcept;
+
+  struct Impl;  ///< parser + variable slots (src/expression.cpp)
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
+/// The [plant] model = "expression" keys (strings as written; compiled by make_*).
+struct ExpressionPlantSpec {
+  std::string f{"0"};       ///< f(t, x1, x2), eq. (8)
+  std::string g{"1"};       ///< g(t, x1), eq. (8); |g| > plant.g_min during the run
+  std::string d{"0"};       ///< d(t, x1, x2), the truth (plant only)
+  std::string delta1{"0"};  ///< delta1(t, x1, xhat2), Assumption 2
+  std::string delta2{"0"};  ///< delta2(t, x1, xhat2), Assumption 2
+  double eta{1.0};          ///< Assumption 1
+  ExprConstants constants;
+};
+
+/// The [reference] model = "expression" keys.
+struct ExpressionReferenceSpec {
+  std::string x1d{"0"};
+  std::string x2d{"0"};
+  std::string x2d_dot{"0"};
+  ExprConstants constants;
+};
+
+/// What the designer knows (NominalModel): f, g, delta1, delta2, eta. No d.
+class ExpressionModel {
+ public:
+  ExpressionModel() = default;
+  ExpressionModel(Expr f, Expr g, Expr delta1, Expr delta2, double eta)
+      : f_(std::move(f)), g_(std::move(g)), d1_(std::move(delta1)), d2_(std::move(delta2)), eta_(eta) {}
+  [[nodiscard]] double f(double t, double x1, double x2) const noexcept { return f_(t, x1, x2); }
+  [[nodiscard]] double g(double t, double x1) const noexcept { return g_(t, x1); }
+  [[nodiscard]] double delta1(double t, double x1, double xh2) const noexcept { return d1_(t, x1, xh2); }
+  [[nodiscard]] double delta2(double t, double x1, double xh2) const noexcept { return d2_(t, x1, xh2); }
+  [[nodiscard]] double eta() const noexcept { return eta_; }
+
+ private:
+  Expr f_, g_, d1_, d2_;
+  double eta_{1.0};
+};
+
+/// The simulated expression plant (Plant concept): x2' = f(t,x) + g(t,x1) u + d(t,x), eq. (8).
+class ExpressionPlant {
+ public:
+  using Model = ExpressionModel;
+  ExpressionPlant() = default;
+  ExpressionPlant(Model m, Expr d) : model_(std::move(m)), d_(std::move(d)) {}
+  [[nodiscard]] const Model& model() const noexcept { return model_; }
+  [[nodiscard]] double d(double t, double x1, double x2) const noexcept { return d_(t, x1, x2); }
+  [[nodiscard]] double accel(double t, double x1, double x2, double u) const noexcept {
+    return model_.f(t, x1, x2) + model_.g(t, x1) * u + d_(t, x1, x2);  // eq. (8)
+  }
+  [[nodiscard]] double d_effective(double t, double x1, double x2) const noexcept { return d_(t, x1, x2); }
+
+ private:
+  Model model_;
+  Expr d_;
+};
+
+/// x1d(t), x2d(t), x2d_dot(t) from expressions (eq. 10-11).
+class ExpressionReference {
+ public:
+  ExpressionReference() = default;
+  ExpressionReference(Expr x1d, Expr x2d, Expr x2d_dot)
+      : x1d_(std::move(x1d)), x2d_(std::move(x2d)), x2d_dot_(std::move(x2d_dot)) {}
+  [[nodiscard]] RefSample operator()(double t) const noexcept { return {x1d_(t), x2d_(t), x2d_dot_(t)}; }
+
+ private:
+  Expr x1d_, x2d_, x2d_dot_;
+};
+
+/// Where expressions are probed once at load (the initial conditions): a value that is not
+/// finite there is a configuration error.
+struct ExprProbe {
+  double t{0.0}, x1{0.0}, x2{0.0}, xhat2{0.0};
+};
+
+/// Compiles and probes the plant; every problem is recorded in `v` under "plant.<key>".
+/// Returns a usable plant only when `v` gained no violation.
+[[nodiscard]] ExpressionPlant make_expression_plant(const ExpressionPlantSpec& s, const ExprProbe& probe,
+                                                    Validator& v);
+/// Same for the reference ("reference.<key>").
+[[nodiscard]] ExpressionReference make_expression_reference(const ExpressionReferenceSpec& s, double t0,
+                                                            Validator& v);
+/// Throwing forms (ConfigError) for code that builds from an already validated spec.
+[[nodiscard]] ExpressionPlant make_expression_plant(const ExpressionPlantSpec& s, const ExprProbe& probe);
+[[nodiscard]] ExpressionReference make_expression_reference(const ExpressionReferenceSpec& s, double t0);
+
+/// Variables each key may use (for messages and docs).
+[[nodiscard]] const std::vector<std::string>& expr_vars(const std::string& key);
+
+}  // namespace fxsmc

@@ -1,0 +1,178 @@
+#include "fxsmc/plant/expression.hpp"
+
+#include <fmt/format.h>
+#include <muParser.h>
+
+#include <array>
+#include <cmath>
+#include <stdexcept>
+
+#include "fxsmc/core/error.hpp"
+
+namespace fxsmc {
+
+struct Expr::Impl {
+  std::string text;
+  std::vector<std::string> vars;
+  ExprConstants constants;
+  std::array<double, 3> slot{0.0, 0.0, 0.0};  // muParser holds pointers to these
+  mu::Parser parser;
+
+  Impl(std::string tx, std::vector<std::string> vs, ExprConstants cs)
+      : text(std::move(tx)), vars(std::move(vs)), constants(std::move(cs)) {
+    if (vars.size() > slot.size()) throw std::logic_error("Expr: at most 3 variables");
+    for (std::size_t i = 0; i < vars.size(); ++i) parser.DefineVar(vars[i], &slot[i]);
+    for (const auto& [name, value] : constants) parser.DefineConst(name, value);
+    parser.SetExpr(text);
+    (void)parser.Eval();  // parses now: syntax / unknown names fail here; builds the byte code
+  }
+};
+
+namespace {
+std::unique_ptr<Expr::Impl> build(std::string text, std::vector<std::string> vars, ExprConstants cs) {
+  try {
+    return std::make_unique<Expr::Impl>(std::move(text), std::move(vars), std::move(cs));
+  } catch (const mu::Parser::exception_type& e) {
+    std::string msg = e.GetMsg();
+    if (msg.find("position") == std::string::npos && e.GetPos() >= 0) {
+      msg += fmt::format(" (at position {})", e.GetPos());
+    }
+    throw std::invalid_argument(msg);
+  }
+}
+}  // namespace
+
+Expr::Expr() = default;
+Expr::Expr(std::string text, std::vector<std::string> vars, const ExprConstants& constants)
+    : impl_(build(std::move(text), std::move(vars), constants)) {}
+// A copy compiles its own parser bound to its own slots (never shares the source's pointers).
+Expr::Expr(const Expr& o) : impl_(o.impl_ ? build(o.impl_->text, o.impl_->vars, o.impl_->constants) : nullptr) {}
+Expr& Expr::operator=(const Expr& o) {
+  if (this != &o) impl_ = o.impl_ ? build(o.impl_->text, o.impl_->vars, o.impl_->constants) : nullptr;
+  return *this;
+}
+Expr::Expr(Expr&&) noexcept = default;
+Expr& Expr::operator=(Expr&&) noexcept = default;
+Expr::~Expr() = default;
+
+double Expr::operator()(double a, double b, double c) const noexcept {
+  if (!impl_) return 0.0;
+  impl_->slot[0] = a;
+  impl_->slot[1] = b;
+  impl_->slot[2] = c;
+  try {
+    return impl_->parser.Eval();
+  } catch (...) {
+    return std::nan("");  // cannot happen after a successful compile; reported as divergence
+  }
+}
+
+const std::string& Expr::text() const noexcept {
+  static const std::string kEmpty;
+  return impl_ ? impl_->text : kEmpty;
+}
+
+const std::vector<std::string>& expr_vars(const std::string& key) {
+  static const std::vector<std::string> kTx1x2 = {"t", "x1", "x2"};
+  static const std::vector<std::string> kTx1 = {"t", "x1"};
+  static const std::vector<std::string> kTx1xh2 = {"t", "x1", "xhat2"};
+  static const std::vector<std::string> kT = {"t"};
+  if (key == "f" || key == "d") return kTx1x2;
+  if (key == "g") return kTx1;
+  if (key == "delta1" || key == "delta2") return kTx1xh2;
+  return kT;
+}
+
+namespace {
+
+std::string var_list(const std::vector<std::string>& vs) {
+  std::string s;
+  for (const auto& v : vs) s += (s.empty() ? "" : ", ") + v;
+  return s;
+}
+
+std::string const_list(const ExprConstants& cs) {
+  if (cs.empty()) return "none";
+  std::string s;
+  for (const auto& [k, v] : cs) s += (s.empty() ? "" : ", ") + k;
+  return s;
+}
+
+/// Compiles section.key; on failure records the violation and returns an empty Expr.
+Expr compile(const std::string& section, const std::string& key, const std::string& text,
+             const ExprConstants& cs, Validator& v, bool& ok) {
+  const auto& vars = expr_vars(key);
+  try {
+    return Expr(text, vars, cs);
+  } catch (const std::invalid_argument& e) {
+    v.fail(section + "." + key, "\"" + text + "\"",
+           fmt::format("is not a valid expression in ({}) with constants ({}): {}", var_list(vars),
+                       const_list(cs), e.what()));
+    ok = false;
+    return {};
+  }
+}
+
+void probe_finite(const std::string& key, const Expr& e, double value, const std::string& at, Validator& v,
+                  bool& ok) {
+  if (!std::isfinite(value)) {
+    v.fail(key, "\"" + e.text() + "\"", fmt::format("evaluates to {} at the probe point {} (must be finite)",
+                                                    value, at));
+    ok = false;
+  }
+}
+
+}  // namespace
+
+ExpressionPlant make_expression_plant(const ExpressionPlantSpec& s, const ExprProbe& p, Validator& v) {
+  bool ok = true;
+  const ExprConstants& cs = s.constants;
+  Expr f = compile("plant", "f", s.f, cs, v, ok);
+  Expr g = compile("plant", "g", s.g, cs, v, ok);
+  Expr d = compile("plant", "d", s.d, cs, v, ok);
+  Expr d1 = compile("plant", "delta1", s.delta1, cs, v, ok);
+  Expr d2 = compile("plant", "delta2", s.delta2, cs, v, ok);
+  if (!ok) return {};
+  // Probe once at the initial conditions: f at x and at x̂, g, d, delta1/2 at x̂2.
+  const std::string at_x = fmt::format("t = {}, x1 = {}, x2 = {} (the initial conditions)", p.t, p.x1, p.x2);
+  const std::string at_xh = fmt::format("t = {}, x1 = {}, xhat2 = {} (the initial conditions)", p.t, p.x1, p.xhat2);
+  const std::string at_g = fmt::format("t = {}, x1 = {} (the initial conditions)", p.t, p.x1);
+  probe_finite("plant.f", f, f(p.t, p.x1, p.x2), at_x, v, ok);
+  probe_finite("plant.f", f, f(p.t, p.x1, p.xhat2), fmt::format("t = {}, x1 = {}, x2 := xhat2 = {}", p.t, p.x1, p.xhat2), v, ok);
+  probe_finite("plant.g", g, g(p.t, p.x1), at_g, v, ok);
+  probe_finite("plant.d", d, d(p.t, p.x1, p.x2), at_x, v, ok);
+  probe_finite("plant.delta1", d1, d1(p.t, p.x1, p.xhat2), at_xh, v, ok);
+  probe_finite("plant.delta2", d2, d2(p.t, p.x1, p.xhat2), at_xh, v, ok);
+  if (!ok) return {};
+  return {ExpressionModel(std::move(f), std::move(g), std::move(d1), std::move(d2), s.eta), std::move(d)};
+}
+
+ExpressionReference make_expression_reference(const ExpressionReferenceSpec& s, double t0, Validator& v) {
+  bool ok = true;
+  Expr a = compile("reference", "x1d", s.x1d, s.constants, v, ok);
+  Expr b = compile("reference", "x2d", s.x2d, s.constants, v, ok);
+  Expr c = compile("reference", "x2d_dot", s.x2d_dot, s.constants, v, ok);
+  if (!ok) return {};
+  const std::string at = fmt::format("t = {} (t0)", t0);
+  probe_finite("reference.x1d", a, a(t0), at, v, ok);
+  probe_finite("reference.x2d", b, b(t0), at, v, ok);
+  probe_finite("reference.x2d_dot", c, c(t0), at, v, ok);
+  if (!ok) return {};
+  return {std::move(a), std::move(b), std::move(c)};
+}
+
+ExpressionPlant make_expression_plant(const ExpressionPlantSpec& s, const ExprProbe& probe) {
+  Validator v;
+  ExpressionPlant p = make_expression_plant(s, probe, v);
+  v.throw_if_any();
+  return p;
+}
+
+ExpressionReference make_expression_reference(const ExpressionReferenceSpec& s, double t0) {
+  Validator v;
+  ExpressionReference r = make_expression_reference(s, t0, v);
+  v.throw_if_any();
+  return r;
+}
+
+}  // namespace fxsmc
