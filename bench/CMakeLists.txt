@@ -1,3 +1,6 @@
 add_executable(bench_fxsmc bench_fxsmc.cpp)
 target_link_libraries(bench_fxsmc PRIVATE fxsmc benchmark::benchmark fxsmc_warnings)
 target_compile_definitions(bench_fxsmc PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(bench_plants bench_plants.cpp)
+target_link_libraries(bench_plants PRIVATE fxsmc benchmark::benchmark fxsmc_warnings)
+target_compile_definitions(bench_plants PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -1,3 +1,6 @@
 add_executable(reproduce_sec5 reproduce_sec5.cpp)
 target_link_libraries(reproduce_sec5 PRIVATE fxsmc fxsmc_warnings)
 target_compile_definitions(reproduce_sec5 PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+add_executable(custom_plant custom_plant.cpp)
+target_link_libraries(custom_plant PRIVATE fxsmc fxsmc_warnings)
+add_test(NAME example_custom_plant COMMAND custom_plant)

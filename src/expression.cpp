@@ -22,6 +22,9 @@ struct Expr::Impl {
       : text(std::move(tx)), vars(std::move(vs)), constants(std::move(cs)) {
     if (vars.size() > slot.size()) throw std::logic_error("Expr: at most 3 variables");
     for (std::size_t i = 0; i < vars.size(); ++i) parser.DefineVar(vars[i], &slot[i]);
+    // muParser 2.3.3 defines _pi and _e with 12 digits only; replace them by the double values.
+    parser.DefineConst("_pi", 3.14159265358979323846);
+    parser.DefineConst("_e", 2.71828182845904523536);
     for (const auto& [name, value] : constants) parser.DefineConst(name, value);
     parser.SetExpr(text);
     (void)parser.Eval();  // parses now: syntax / unknown names fail here; builds the byte code
@@ -34,9 +37,9 @@ std::unique_ptr<Expr::Impl> build(std::string text, std::vector<std::string> var
     return std::make_unique<Expr::Impl>(std::move(text), std::move(vars), std::move(cs));
   } catch (const mu::Parser::exception_type& e) {
     std::string msg = e.GetMsg();
-    if (msg.find("position") == std::string::npos && e.GetPos() >= 0) {
-      msg += fmt::format(" (at position {})", e.GetPos());
-    }
+    if (!msg.empty() && msg.back() == '.') msg.pop_back();
+    if (msg.find("position") == std::string::npos && e.GetPos() >= 0) msg += fmt::format(" at position {}", e.GetPos());
+    msg += " (positions count from 0)";
     throw std::invalid_argument(msg);
   }
 }

@@ -29,9 +29,9 @@ RunOutput run_loop(const P& plant, const Ref& ref, const RunConfig& cfg) {
                                 ? "\"" + cfg.expression_plant.g + "\""
                                 : format_value(st.value);
   Violation v{"plant.g", value,
-              fmt::format("reached g = {} at t = {} s, x1 = {}; |g| must stay above plant.g_min = {} and keep its "
-                          "sign (eq. 8: g invertible). The run was stopped; nothing was written",
-                          format_value(st.value), format_value(st.t), format_value(st.x1), format_value(cfg.sim.g_min)),
+              fmt::format("reached g = {:.6g} at t = {:.6g} s, x1 = {:.6g}; |g| must stay above plant.g_min = {} and "
+                          "keep its sign (eq. 8: g invertible). The run was stopped at that step",
+                          st.value, st.t, st.x1, format_value(cfg.sim.g_min)),
               cfg.source};
   throw ConfigError({v});
 }

@@ -1,0 +1,156 @@
+// The two-link arm (docs/plants.md): M, C, G checked against the arm's kinetic and potential
+// energy computed here from the link geometry; one controller per joint tracks both joints;
+// per-joint output in the single-joint format.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "fxsmc/core/error.hpp"
+#include "fxsmc/io/config.hpp"
+#include "fxsmc/sim/run.hpp"
+#include "support/compare.hpp"
+
+namespace fxsmc {
+namespace {
+
+namespace fs = std::filesystem;
+using test::near;
+using test::shell;
+using test::slurp;
+using Vec = TwoLinkArm::Vec;
+
+static_assert(MultiPlant<TwoLinkArm>);
+
+TwoLinkParams odd_arm() {  // deliberately unequal links
+  TwoLinkParams p;
+  p.m = {1.3, 0.7};
+  p.l = {0.9, 0.6};
+  p.lc = {0.4, 0.35};
+  p.I = {0.05, 0.02};
+  return p;
+}
+
+// Kinetic energy from the centre-of-mass velocities of the two links (geometry, not M(q)).
+double kinetic_from_geometry(const TwoLinkParams& p, const Vec& q, const Vec& qd) {
+  const double s1 = std::sin(q[0]), c1 = std::cos(q[0]), s12 = std::sin(q[0] + q[1]), c12 = std::cos(q[0] + q[1]);
+  const double v1x = -p.lc[0] * s1 * qd[0], v1y = p.lc[0] * c1 * qd[0];
+  const double w2 = qd[0] + qd[1];
+  const double v2x = -p.l[0] * s1 * qd[0] - p.lc[1] * s12 * w2, v2y = p.l[0] * c1 * qd[0] + p.lc[1] * c12 * w2;
+  return 0.5 * p.m[0] * (v1x * v1x + v1y * v1y) + 0.5 * p.I[0] * qd[0] * qd[0] +
+         0.5 * p.m[1] * (v2x * v2x + v2y * v2y) + 0.5 * p.I[1] * w2 * w2;
+}
+
+TEST(TwoLink, MassMatrixGivesTheGeometricKineticEnergy) {
+  const TwoLinkParams p = odd_arm();
+  const TwoLinkArm arm(p, {1e-4, 1e-4});
+  for (const auto& [q, qd] : {std::pair{Vec{0.3, 1.1}, Vec{0.7, -1.9}}, {Vec{-2.0, 0.0}, Vec{1.0, 1.0}},
+                              {Vec{1.0, 3.0}, Vec{-0.2, 0.4}}}) {
+    const double t_m = 0.5 * qd.dot(arm.mass(q[0], q[1]) * qd);
+    EXPECT_TRUE(near(t_m, kinetic_from_geometry(p, q, qd), 1e-13, test::Tol::kRel));
+  }
+}
+
+// With tau = tau_d = 0 and no friction the arm is conservative: C and G are consistent with M
+// and the potential only if the total energy stays constant (a wrong Coriolis sign or gravity
+// term drifts by O(1)). RK4 with h = 1e-4 over 3 s: drift below 1e-9 relative.
+TEST(TwoLink, PassiveArmConservesEnergy) {
+  TwoLinkParams p = odd_arm();
+  p.damping = {0.0, 0.0};
+  p.d_norm_gain = {0.0, 0.0};
+  p.d_sin_amp = {0.0, 0.0};
+  const TwoLinkArm arm(p, {1e-4, 1e-4});
+  using S = Eigen::Matrix<double, 4, 1>;
+  S x{0.4, 1.0, 0.5, -1.5};
+  const auto f = [&](double t, const S& s) {
+    const Vec a = arm.accel(t, Vec{s[0], s[1]}, Vec{s[2], s[3]}, Vec::Zero());
+    return S{s[2], s[3], a[0], a[1]};
+  };
+  const double e0 = arm.energy(Vec{x[0], x[1]}, Vec{x[2], x[3]});
+  for (int k = 0; k < 30000; ++k) x = rk4_step(f, k * 1e-4, x, 1e-4);
+  const double e1 = arm.energy(Vec{x[0], x[1]}, Vec{x[2], x[3]});
+  EXPECT_TRUE(near(e1, e0, 1e-9, test::Tol::kRel));
+  EXPECT_GT(std::abs(x[0] - 0.4), 0.1);  // it did move
+}
+
+TEST(TwoLink, NominalModelIsTheInverseInertiaDiagonal) {
+  const TwoLinkParams p;
+  const TwoLinkArm arm(p, {1e-4, 1e-4});
+  // M(0, 2) by hand for uniform 1 kg, 1 m rods: c = cos 2.
+  const double c = std::cos(2.0);
+  const double m11 = 0.25 + (1.0 + 0.25 + c) + 2.0 / 12.0, m12 = 0.25 + 0.5 * c + 1.0 / 12.0, m22 = 0.25 + 1.0 / 12.0;
+  const double det = m11 * m22 - m12 * m12;
+  EXPECT_TRUE(near(arm.model(0).g(0.0, 0.0), m22 / det, 1e-12, test::Tol::kRel));
+  EXPECT_TRUE(near(arm.model(1).g(0.0, 0.0), m11 / det, 1e-12, test::Tol::kRel));
+  EXPECT_TRUE(near(arm.model(0).f(0.0, 0.3, 2.0), -p.damping[0] * (m22 / det) * 2.0, 1e-12, test::Tol::kRel));
+  EXPECT_EQ(arm.model(0).f(0.0, 1.0, 0.0), arm.model(0).f(0.0, -1.0, 0.0));  // no gravity in the nominal f
+}
+
+// Acceptance: both joints track the sinusoids from a non-zero initial error.
+TEST(TwoLink, BothJointsTrackFromNonZeroInitialError) {
+  const RunConfig cfg = load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/examples/two_link.toml");
+  const MultiRunOutput r = run_multi(cfg);
+  ASSERT_TRUE(r.sim.status.ok()) << r.sim.status.describe();
+  ASSERT_EQ(r.sim.logs.size(), 2u);
+  for (std::size_t j = 0; j < 2; ++j) {
+    const auto& log = r.sim.logs[j];
+    EXPECT_GE(std::abs(log.front().e1), 0.29) << "joint " << j + 1;  // starts off the reference
+    double worst = 0.0;
+    for (const Signals& s : log) {
+      if (s.t >= 2.0) worst = std::max(worst, std::abs(s.e1));
+    }
+    EXPECT_LT(worst, 1e-3) << "joint " << j + 1;
+    ASSERT_TRUE(r.metrics[j].conv_e1.has_value());
+    EXPECT_LT(*r.metrics[j].conv_e1, 2.0);
+  }
+  // The coupling is real: joint 1's effective disturbance (gravity, coupling) is far from 0.
+  double dmax = 0.0;
+  for (const Signals& s : r.sim.logs[0]) dmax = std::max(dmax, std::abs(s.d));
+  EXPECT_GT(dmax, 5.0);
+}
+
+TEST(TwoLink, PerJointGainsOverrideTheCommonTable) {
+  const RunConfig cfg = parse_config("[plant]\nmodel = \"two-link\"\n[gains]\na = [8, 7, 30, 10]\n"
+                                     "[joint2.gains]\na = [5, 5, 30, 10]\n", "t.toml");
+  EXPECT_EQ(cfg.two_link.gains[0].a[0], 8.0);
+  EXPECT_EQ(cfg.two_link.gains[1].a[0], 5.0);
+  EXPECT_THROW((void)parse_config("[plant]\nmodel = \"two-link\"\n[joint1.gains]\np = [100, 101, 101, 101]\n", "t"),
+               ConfigError);
+  EXPECT_THROW((void)parse_config("[plant]\nmodel = \"two-link\"\nm = [1.0, -1.0]\n", "t"), ConfigError);
+  EXPECT_THROW((void)parse_config("[plant]\nmodel = \"two-link\"\n[initial]\nx1 = 0.5\n", "t"), ConfigError);
+}
+
+TEST(TwoLinkCli, WritesCombinedAndPerJointOutput) {
+  const fs::path out = fs::temp_directory_path() / ("fxsmc_two_link_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  ASSERT_EQ(shell(std::string(FXSMC_CLI) + " simulate " + FXSMC_SOURCE_DIR + "/configs/examples/two_link.toml --out " +
+                  out.string() + " --set simulation.t_final=2 > /dev/null"),
+            0);
+  const std::string single_header =
+      "t,x1,x2,x1d,x2d,xhat1,xhat11,xhat2,d,dhat,dtilde,u,u1,e1,e2,ehat1,ehat2,xtilde1,xtilde2,s1,s2,sigma,Z,xi";
+  for (int j = 1; j <= 2; ++j) {
+    const fs::path d = out / ("joint" + std::to_string(j));
+    const std::string csv = slurp((d / "timeseries.csv").string());
+    EXPECT_EQ(csv.substr(0, csv.find('\n')), single_header);
+    const auto m = nlohmann::json::parse(slurp((d / "metrics.json").string()));
+    for (const char* k : {"ISV_u", "IAE_e1", "IAE_Z", "convergence", "bounds", "status", "run"}) {
+      EXPECT_TRUE(m.contains(k)) << k;
+    }
+    EXPECT_EQ(m["joint"], j);
+  }
+  const std::string csv = slurp((out / "timeseries.csv").string());
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(header.rfind("t,x1_1,x2_1,", 0), 0u);
+  EXPECT_NE(header.find(",xi_2"), std::string::npos);
+  const auto m = nlohmann::json::parse(slurp((out / "metrics.json").string()));
+  ASSERT_EQ(m["joints"].size(), 2u);
+  const auto j2 = nlohmann::json::parse(slurp((out / "joint2" / "metrics.json").string()));
+  EXPECT_EQ(m["joints"][1]["IAE_e1"], j2["IAE_e1"]);
+  fs::remove_all(out);
+}
+
+}  // namespace
+}  // namespace fxsmc
