@@ -265,7 +265,7 @@ void read_constants(Reader& r, RunConfig& c) {
     return;
   }
   static const std::set<std::string> kReserved = {
-      "t", "x1", "x2", "xhat2", "_pi", "_e", "sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh",
+      "t", "x1", "x2", "xhat2", "_pi", "_e", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh",
       "tanh", "asinh", "acosh", "atanh", "log2", "log10", "log", "ln", "exp", "sqrt", "sign", "rint", "abs",
       "sum", "avg", "min", "max"};
   ExprConstants cs;
@@ -483,7 +483,7 @@ void validate_two_link(const RunConfig& c, Validator& v) {
     v.require(p.lc[i] >= 0.0 && p.lc[i] <= p.l[i], key("lc"), p.lc[i],
               fmt::format("must lie in [0, plant.l[{}] = {}] (m)", i, p.l[i]));
     v.require(p.I[i] >= 0.0, key("I"), p.I[i], "must be non-negative (kg m^2)");
-    v.require(p.m[i] * p.lc[i] * p.lc[i] + p.I[i] > 0.0, key("I"), p.I[i],
+    v.require(p.m[i] <= 0.0 || p.I[i] < 0.0 || p.m[i] * p.lc[i] * p.lc[i] + p.I[i] > 0.0, key("I"), p.I[i],
               "and m lc^2 must not both be 0 (the link needs inertia about its joint)");
     v.require(p.damping[i] >= 0.0, key("damping"), p.damping[i], "must be non-negative (N m s/rad)");
     v.require(p.eta[i] > 0.0, key("eta"), p.eta[i], "must be positive (Assumption 1)");
