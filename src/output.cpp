@@ -132,6 +132,16 @@ nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out) {
     j["ORACLE_DIAGNOSTIC"] =
         "derivatives = oracle reads the true x2 and d: not a realisable controller";
   }
+  // Expression plants / references: record what was simulated (docs/plants.md).
+  if (cfg.plant_kind == PlantKind::kExpression) {
+    const ExpressionPlantSpec& e = cfg.expression_plant;
+    j["plant"] = {{"model", "expression"}, {"f", e.f}, {"g", e.g}, {"d", e.d}, {"delta1", e.delta1},
+                  {"delta2", e.delta2}, {"eta", e.eta}, {"g_min", cfg.sim.g_min}, {"constants", e.constants}};
+  }
+  if (cfg.reference_kind == ReferenceKind::kExpression) {
+    const ExpressionReferenceSpec& r = cfg.expression_reference;
+    j["reference"] = {{"model", "expression"}, {"x1d", r.x1d}, {"x2d", r.x2d}, {"x2d_dot", r.x2d_dot}};
+  }
   return j;
 }
 

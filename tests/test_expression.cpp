@@ -127,6 +127,8 @@ void check_against_python(const std::string& cfg_path, const std::string& tag) {
   ASSERT_EQ(shell("/usr/bin/python3 " + kSrc + "/tools/ffsmc_reference.py " + cfg_path + " > " + py.string()), 0);
   const auto m = nlohmann::json::parse(slurp((out / "metrics.json").string()));
   const auto p = nlohmann::json::parse(slurp(py.string()));
+  EXPECT_EQ(m["plant"]["model"], "expression");  // metrics.json records the simulated plant
+  EXPECT_TRUE(m["plant"].contains("f") && m["plant"].contains("constants"));
   for (const char* k : {"ISV_u", "IAE_e1", "IAE_e2", "IAE_ehat1", "IAE_ehat2", "IAE_xtilde1", "IAE_xtilde2",
                         "IAE_Z"}) {
     EXPECT_TRUE(near(m[k].get<double>(), p[k].get<double>(), 1e-9, test::Tol::kRel)) << tag << " " << k;
