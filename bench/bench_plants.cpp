@@ -8,7 +8,9 @@
 
 namespace {
 
-fxsmc::RunConfig cfg_of(const char* rel) { return fxsmc::load_config(std::string(FXSMC_SOURCE_DIR) + "/" + rel); }
+fxsmc::RunConfig cfg_of(const char* rel) {
+  return fxsmc::load_config(std::string(FXSMC_SOURCE_DIR) + "/" + rel);
+}
 const fxsmc::DerivativeEstimate kEst{-0.5, -1.0, 0.0, 0.1};
 
 void BM_RhsCompiled(benchmark::State& st) {
@@ -65,10 +67,12 @@ void BM_Run10s(benchmark::State& st, const char* rel) {
     }
   }
 }
-BENCHMARK_CAPTURE(BM_Run10s, compiled_manipulator, "configs/paper/ffsmc.toml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run10s, compiled_manipulator, "configs/paper/ffsmc.toml")
+    ->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_Run10s, expression_manipulator, "configs/examples/manipulator_expression.toml")
     ->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(BM_Run10s, two_link, "configs/examples/two_link.toml")->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(BM_Run10s, two_link, "configs/examples/two_link.toml")
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 

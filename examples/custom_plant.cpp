@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "fxsmc/sim/simulator.hpp"
 #include "fxsmc/metrics/metrics.hpp"
+#include "fxsmc/sim/simulator.hpp"
 
 struct ShipModel {  // what the controller knows (NominalModel): f, g, delta1, delta2, eta
   double T = 10.0, K = 0.5, a = 0.3, eta_ = 1.0;  // s, 1/s, s^2/rad^2, rad/s (illustrative)

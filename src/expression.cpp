@@ -32,13 +32,15 @@ struct Expr::Impl {
 };
 
 namespace {
-std::unique_ptr<Expr::Impl> build(std::string text, std::vector<std::string> vars, ExprConstants cs) {
+std::unique_ptr<Expr::Impl> build(std::string text, std::vector<std::string> vars,
+                                  ExprConstants cs) {
   try {
     return std::make_unique<Expr::Impl>(std::move(text), std::move(vars), std::move(cs));
   } catch (const mu::Parser::exception_type& e) {
     std::string msg = e.GetMsg();
     if (!msg.empty() && msg.back() == '.') msg.pop_back();
-    if (msg.find("position") == std::string::npos && e.GetPos() >= 0) msg += fmt::format(" at position {}", e.GetPos());
+    if (msg.find("position") == std::string::npos && e.GetPos() >= 0)
+      msg += fmt::format(" at position {}", e.GetPos());
     msg += " (positions count from 0)";
     throw std::invalid_argument(msg);
   }
@@ -49,9 +51,11 @@ Expr::Expr() = default;
 Expr::Expr(std::string text, std::vector<std::string> vars, const ExprConstants& constants)
     : impl_(build(std::move(text), std::move(vars), constants)) {}
 // A copy compiles its own parser bound to its own slots (never shares the source's pointers).
-Expr::Expr(const Expr& o) : impl_(o.impl_ ? build(o.impl_->text, o.impl_->vars, o.impl_->constants) : nullptr) {}
+Expr::Expr(const Expr& o)
+    : impl_(o.impl_ ? build(o.impl_->text, o.impl_->vars, o.impl_->constants) : nullptr) {}
 Expr& Expr::operator=(const Expr& o) {
-  if (this != &o) impl_ = o.impl_ ? build(o.impl_->text, o.impl_->vars, o.impl_->constants) : nullptr;
+  if (this != &o)
+    impl_ = o.impl_ ? build(o.impl_->text, o.impl_->vars, o.impl_->constants) : nullptr;
   return *this;
 }
 Expr::Expr(Expr&&) noexcept = default;
@@ -116,18 +120,19 @@ Expr compile(const std::string& section, const std::string& key, const std::stri
   }
 }
 
-void probe_finite(const std::string& key, const Expr& e, double value, const std::string& at, Validator& v,
-                  bool& ok) {
+void probe_finite(const std::string& key, const Expr& e, double value, const std::string& at,
+                  Validator& v, bool& ok) {
   if (!std::isfinite(value)) {
-    v.fail(key, "\"" + e.text() + "\"", fmt::format("evaluates to {} at the probe point {} (must be finite)",
-                                                    value, at));
+    v.fail(key, "\"" + e.text() + "\"",
+           fmt::format("evaluates to {} at the probe point {} (must be finite)", value, at));
     ok = false;
   }
 }
 
 }  // namespace
 
-ExpressionPlant make_expression_plant(const ExpressionPlantSpec& s, const ExprProbe& p, Validator& v) {
+ExpressionPlant make_expression_plant(const ExpressionPlantSpec& s, const ExprProbe& p,
+                                      Validator& v) {
   bool ok = true;
   const ExprConstants& cs = s.constants;
   Expr f = compile("plant", "f", s.f, cs, v, ok);
@@ -137,20 +142,25 @@ ExpressionPlant make_expression_plant(const ExpressionPlantSpec& s, const ExprPr
   Expr d2 = compile("plant", "delta2", s.delta2, cs, v, ok);
   if (!ok) return {};
   // Probe once at the initial conditions: f at x and at x̂, g, d, delta1/2 at x̂2.
-  const std::string at_x = fmt::format("t = {}, x1 = {}, x2 = {} (the initial conditions)", p.t, p.x1, p.x2);
-  const std::string at_xh = fmt::format("t = {}, x1 = {}, xhat2 = {} (the initial conditions)", p.t, p.x1, p.xhat2);
+  const std::string at_x =
+      fmt::format("t = {}, x1 = {}, x2 = {} (the initial conditions)", p.t, p.x1, p.x2);
+  const std::string at_xh =
+      fmt::format("t = {}, x1 = {}, xhat2 = {} (the initial conditions)", p.t, p.x1, p.xhat2);
   const std::string at_g = fmt::format("t = {}, x1 = {} (the initial conditions)", p.t, p.x1);
   probe_finite("plant.f", f, f(p.t, p.x1, p.x2), at_x, v, ok);
-  probe_finite("plant.f", f, f(p.t, p.x1, p.xhat2), fmt::format("t = {}, x1 = {}, x2 := xhat2 = {}", p.t, p.x1, p.xhat2), v, ok);
+  probe_finite("plant.f", f, f(p.t, p.x1, p.xhat2),
+               fmt::format("t = {}, x1 = {}, x2 := xhat2 = {}", p.t, p.x1, p.xhat2), v, ok);
   probe_finite("plant.g", g, g(p.t, p.x1), at_g, v, ok);
   probe_finite("plant.d", d, d(p.t, p.x1, p.x2), at_x, v, ok);
   probe_finite("plant.delta1", d1, d1(p.t, p.x1, p.xhat2), at_xh, v, ok);
   probe_finite("plant.delta2", d2, d2(p.t, p.x1, p.xhat2), at_xh, v, ok);
   if (!ok) return {};
-  return {ExpressionModel(std::move(f), std::move(g), std::move(d1), std::move(d2), s.eta), std::move(d)};
+  return {ExpressionModel(std::move(f), std::move(g), std::move(d1), std::move(d2), s.eta),
+          std::move(d)};
 }
 
-ExpressionReference make_expression_reference(const ExpressionReferenceSpec& s, double t0, Validator& v) {
+ExpressionReference make_expression_reference(const ExpressionReferenceSpec& s, double t0,
+                                              Validator& v) {
   bool ok = true;
   Expr a = compile("reference", "x1d", s.x1d, s.constants, v, ok);
   Expr b = compile("reference", "x2d", s.x2d, s.constants, v, ok);

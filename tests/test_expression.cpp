@@ -31,7 +31,9 @@ static_assert(Plant<ExpressionPlant>);
 static_assert(NominalModel<ExpressionModel>);
 // The controller's model cannot evaluate the disturbance.
 template <class M>
-concept CanEvaluateD = requires(const M& m) { m.d(0.0, 0.0, 0.0); };
+concept CanEvaluateD = requires(const M& m) {
+  m.d(0.0, 0.0, 0.0);
+};
 static_assert(!CanEvaluateD<ExpressionModel>);
 static_assert(CanEvaluateD<ExpressionPlant>);
 
@@ -47,9 +49,11 @@ std::string messages(const ConfigError& e) {
 
 /// A valid expression [plant] with one key replaced (key = "" keeps all).
 std::string base_plant(const std::string& key = "", const std::string& value = "") {
-  const std::vector<std::pair<std::string, std::string>> kv = {
-      {"f", "-2*x2 - 10*sin(x1)"}, {"g", "1"}, {"d", "0"}, {"delta1", "2*(abs(xhat2) + 1)"},
-      {"delta2", "2*(abs(xhat2) + 1)"}};
+  const std::vector<std::pair<std::string, std::string>> kv = {{"f", "-2*x2 - 10*sin(x1)"},
+                                                               {"g", "1"},
+                                                               {"d", "0"},
+                                                               {"delta1", "2*(abs(xhat2) + 1)"},
+                                                               {"delta2", "2*(abs(xhat2) + 1)"}};
   std::string s = "[plant]\nmodel = \"expression\"\n";
   for (const auto& [k, v] : kv) s += k + " = \"" + (k == key ? value : v) + "\"\n";
   return s;
@@ -71,8 +75,15 @@ TEST(ExpressionPlant, ManipulatorAsExpressionsMatchesCompiled) {
   for (std::size_t k = 0; k < re.sim.log.size(); ++k) {
     const Signals& a = re.sim.log[k];
     const Signals& b = rc.sim.log[k];
-    for (const auto& [x, y] : {std::pair{a.x1, b.x1}, {a.x2, b.x2}, {a.xhat1, b.xhat1}, {a.xhat2, b.xhat2},
-                               {a.u, b.u}, {a.dhat, b.dhat}, {a.d, b.d}, {a.s2, b.s2}, {a.Z, b.Z}}) {
+    for (const auto& [x, y] : {std::pair{a.x1, b.x1},
+                               {a.x2, b.x2},
+                               {a.xhat1, b.xhat1},
+                               {a.xhat2, b.xhat2},
+                               {a.u, b.u},
+                               {a.dhat, b.dhat},
+                               {a.d, b.d},
+                               {a.s2, b.s2},
+                               {a.Z, b.Z}}) {
       worst = std::max(worst, std::abs(x - y));
     }
   }
@@ -106,12 +117,13 @@ TEST(ExpressionPlant, CopiesAreIndependent) {
 
 // A sweep builds one plant per thread: four concurrent runs give the single-thread result.
 TEST(ExpressionPlant, OnePlantPerThreadGivesTheSameRun) {
-  RunConfig cfg = load_config(kSrc + "/configs/examples/manipulator_expression.toml",
-                              {"simulation.t_final=2"});
+  RunConfig cfg =
+      load_config(kSrc + "/configs/examples/manipulator_expression.toml", {"simulation.t_final=2"});
   const double expected = run(cfg).metrics.ISV_u;
   std::vector<double> got(4, 0.0);
   std::vector<std::thread> th;
-  for (std::size_t i = 0; i < got.size(); ++i) th.emplace_back([&, i] { got[i] = run(cfg).metrics.ISV_u; });
+  for (std::size_t i = 0; i < got.size(); ++i)
+    th.emplace_back([&, i] { got[i] = run(cfg).metrics.ISV_u; });
   for (auto& t : th) t.join();
   for (double g : got) EXPECT_EQ(g, expected);
 }
@@ -124,14 +136,17 @@ void check_against_python(const std::string& cfg_path, const std::string& tag) {
   const fs::path out = temp(tag);
   ASSERT_EQ(shell(kCli + " simulate " + cfg_path + " --out " + out.string() + " > /dev/null"), 0);
   const fs::path py = temp(tag + "_py.json");
-  ASSERT_EQ(shell("/usr/bin/python3 " + kSrc + "/tools/ffsmc_reference.py " + cfg_path + " > " + py.string()), 0);
+  ASSERT_EQ(shell("/usr/bin/python3 " + kSrc + "/tools/ffsmc_reference.py " + cfg_path + " > " +
+                  py.string()),
+            0);
   const auto m = nlohmann::json::parse(slurp((out / "metrics.json").string()));
   const auto p = nlohmann::json::parse(slurp(py.string()));
   EXPECT_EQ(m["plant"]["model"], "expression");  // metrics.json records the simulated plant
   EXPECT_TRUE(m["plant"].contains("f") && m["plant"].contains("constants"));
-  for (const char* k : {"ISV_u", "IAE_e1", "IAE_e2", "IAE_ehat1", "IAE_ehat2", "IAE_xtilde1", "IAE_xtilde2",
-                        "IAE_Z"}) {
-    EXPECT_TRUE(near(m[k].get<double>(), p[k].get<double>(), 1e-9, test::Tol::kRel)) << tag << " " << k;
+  for (const char* k : {"ISV_u", "IAE_e1", "IAE_e2", "IAE_ehat1", "IAE_ehat2", "IAE_xtilde1",
+                        "IAE_xtilde2", "IAE_Z"}) {
+    EXPECT_TRUE(near(m[k].get<double>(), p[k].get<double>(), 1e-9, test::Tol::kRel))
+        << tag << " " << k;
   }
   fs::remove_all(out);
   fs::remove(py);
@@ -148,7 +163,8 @@ TEST(ExpressionPlant, DuffingWithStateDependentGainMatchesIndependentPython) {
                         "[constants]\nk1 = 3.0\nk3 = 0.7\nc = 0.4\n"
                         "[plant]\nmodel = \"expression\"\nf = \"-k1*x1 - k3*x1^3 - c*x2\"\n"
                         "g = \"2 + cos(x1)\"\nd = \"0.4*sin(2*t)*x1 + 0.1\"\n"
-                        "delta1 = \"c*(abs(xhat2) + 1.5)\"\ndelta2 = \"c*(c*(abs(xhat2) + 1.5) + 1.5)\"\neta = 1.5\n"
+                        "delta1 = \"c*(abs(xhat2) + 1.5)\"\ndelta2 = \"c*(c*(abs(xhat2) + 1.5) + "
+                        "1.5)\"\neta = 1.5\n"
                         "[reference]\nmodel = \"expression\"\nx1d = \"0.3*cos(1.5*t) + 0.2\"\n"
                         "x2d = \"-0.45*sin(1.5*t)\"\nx2d_dot = \"-0.675*cos(1.5*t)\"\n"
                         "[initial]\nx1 = 1.2\nx2 = -0.4\nxhat1 = 0.5\n";
@@ -198,23 +214,27 @@ TEST(ExpressionConfig, NonFiniteAtTheProbePointIsAnError) {
 
 TEST(ExpressionConfig, MissingKeysConstantsAndForeignKeys) {
   try {
-    (void)parse_config("[plant]\nmodel = \"expression\"\nf = \"0\"\nJ = 2\n[constants]\nsin = 1\n2k = 1\nk = \"a\"\n",
-                       "t.toml");
+    (void)parse_config(
+        "[plant]\nmodel = \"expression\"\nf = \"0\"\nJ = 2\n[constants]\nsin = 1\n2k = 1\nk = "
+        "\"a\"\n",
+        "t.toml");
     FAIL();
   } catch (const ConfigError& e) {
     const std::string m = messages(e);
     EXPECT_NE(m.find("plant.g = (missing) is required"), std::string::npos) << m;
     EXPECT_NE(m.find("plant.J = 2 is not a known key"), std::string::npos) << m;
     EXPECT_NE(m.find("constants.sin = 1 uses a reserved name"), std::string::npos) << m;
-    EXPECT_NE(m.find("constants.2k = 1 has a name that is not an identifier"), std::string::npos) << m;
+    EXPECT_NE(m.find("constants.2k = 1 has a name that is not an identifier"), std::string::npos)
+        << m;
     EXPECT_NE(m.find("constants.k = \"a\" must be a finite number"), std::string::npos) << m;
   }
 }
 
 TEST(ExpressionConfig, ReferenceErrors) {
   try {
-    (void)parse_config(base_plant() + "[reference]\nmodel = \"expression\"\nx1d = \"cos(t\"\nx2d = \"x1\"\n",
-                       "t.toml");
+    (void)parse_config(
+        base_plant() + "[reference]\nmodel = \"expression\"\nx1d = \"cos(t\"\nx2d = \"x1\"\n",
+        "t.toml");
     FAIL();
   } catch (const ConfigError& e) {
     const std::string m = messages(e);
@@ -227,11 +247,12 @@ TEST(ExpressionConfig, ReferenceErrors) {
 // g = x1 with a reference at 0: x1 -> 0 makes g vanish during the run (eq. 8). The error names
 // plant.g, t, x1 and the value; the value is within g_min of 0 and x1 equals it.
 TEST(ExpressionRun, GReachingZeroStopsWithAClearError) {
-  const std::string text = "[plant]\nmodel = \"expression\"\nf = \"-2*x2\"\ng = \"x1\"\nd = \"0\"\n"
-                           "delta1 = \"2*(abs(xhat2) + 1)\"\ndelta2 = \"2*(abs(xhat2) + 1)\"\n"
-                           "g_min = 0.001\n"
-                           "[reference]\nmodel = \"expression\"\nx1d = \"0\"\nx2d = \"0\"\nx2d_dot = \"0\"\n"
-                           "[initial]\nx1 = 1.0\nx2 = 0.0\n";
+  const std::string text =
+      "[plant]\nmodel = \"expression\"\nf = \"-2*x2\"\ng = \"x1\"\nd = \"0\"\n"
+      "delta1 = \"2*(abs(xhat2) + 1)\"\ndelta2 = \"2*(abs(xhat2) + 1)\"\n"
+      "g_min = 0.001\n"
+      "[reference]\nmodel = \"expression\"\nx1d = \"0\"\nx2d = \"0\"\nx2d_dot = \"0\"\n"
+      "[initial]\nx1 = 1.0\nx2 = 0.0\n";
   const RunConfig cfg = parse_config(text, "g.toml");
   try {
     (void)run(cfg);
@@ -260,13 +281,18 @@ TEST(ExpressionCli, BadExpressionAndVanishingGExitTwoAndWriteNothing) {
   const fs::path cfg = temp("bad.toml");
   const fs::path out = temp("bad_out");
   std::ofstream(cfg) << base_plant("d", "0.1*x3");
-  EXPECT_EQ(shell(kCli + " simulate " + cfg.string() + " --out " + out.string() + " 2> " + out.string() + ".err"), 2);
+  EXPECT_EQ(shell(kCli + " simulate " + cfg.string() + " --out " + out.string() + " 2> " +
+                  out.string() + ".err"),
+            2);
   EXPECT_FALSE(fs::exists(out));
   EXPECT_NE(slurp(out.string() + ".err").find("plant.d = \"0.1*x3\""), std::string::npos);
-  std::ofstream(cfg) << "[plant]\nmodel = \"expression\"\nf = \"-2*x2\"\ng = \"x1\"\nd = \"0\"\n"
-                        "delta1 = \"2\"\ndelta2 = \"2\"\n[reference]\nmodel = \"expression\"\n"
-                        "x1d = \"0\"\nx2d = \"0\"\nx2d_dot = \"0\"\n[initial]\nx1 = 1.0\nx2 = 0.0\n";
-  EXPECT_EQ(shell(kCli + " simulate " + cfg.string() + " --out " + out.string() + " 2> " + out.string() + ".err"), 2);
+  std::ofstream(cfg)
+      << "[plant]\nmodel = \"expression\"\nf = \"-2*x2\"\ng = \"x1\"\nd = \"0\"\n"
+         "delta1 = \"2\"\ndelta2 = \"2\"\n[reference]\nmodel = \"expression\"\n"
+         "x1d = \"0\"\nx2d = \"0\"\nx2d_dot = \"0\"\n[initial]\nx1 = 1.0\nx2 = 0.0\n";
+  EXPECT_EQ(shell(kCli + " simulate " + cfg.string() + " --out " + out.string() + " 2> " +
+                  out.string() + ".err"),
+            2);
   EXPECT_FALSE(fs::exists(out));
   const std::string err = slurp(out.string() + ".err");
   EXPECT_NE(err.find("plant.g = \"x1\" reached g = "), std::string::npos) << err;

@@ -36,10 +36,12 @@ TwoLinkParams odd_arm() {  // deliberately unequal links
 
 // Kinetic energy from the centre-of-mass velocities of the two links (geometry, not M(q)).
 double kinetic_from_geometry(const TwoLinkParams& p, const Vec& q, const Vec& qd) {
-  const double s1 = std::sin(q[0]), c1 = std::cos(q[0]), s12 = std::sin(q[0] + q[1]), c12 = std::cos(q[0] + q[1]);
+  const double s1 = std::sin(q[0]), c1 = std::cos(q[0]), s12 = std::sin(q[0] + q[1]),
+               c12 = std::cos(q[0] + q[1]);
   const double v1x = -p.lc[0] * s1 * qd[0], v1y = p.lc[0] * c1 * qd[0];
   const double w2 = qd[0] + qd[1];
-  const double v2x = -p.l[0] * s1 * qd[0] - p.lc[1] * s12 * w2, v2y = p.l[0] * c1 * qd[0] + p.lc[1] * c12 * w2;
+  const double v2x = -p.l[0] * s1 * qd[0] - p.lc[1] * s12 * w2,
+               v2y = p.l[0] * c1 * qd[0] + p.lc[1] * c12 * w2;
   return 0.5 * p.m[0] * (v1x * v1x + v1y * v1y) + 0.5 * p.I[0] * qd[0] * qd[0] +
          0.5 * p.m[1] * (v2x * v2x + v2y * v2y) + 0.5 * p.I[1] * w2 * w2;
 }
@@ -47,7 +49,8 @@ double kinetic_from_geometry(const TwoLinkParams& p, const Vec& q, const Vec& qd
 TEST(TwoLink, MassMatrixGivesTheGeometricKineticEnergy) {
   const TwoLinkParams p = odd_arm();
   const TwoLinkArm arm(p, {1e-4, 1e-4});
-  for (const auto& [q, qd] : {std::pair{Vec{0.3, 1.1}, Vec{0.7, -1.9}}, {Vec{-2.0, 0.0}, Vec{1.0, 1.0}},
+  for (const auto& [q, qd] : {std::pair{Vec{0.3, 1.1}, Vec{0.7, -1.9}},
+                              {Vec{-2.0, 0.0}, Vec{1.0, 1.0}},
                               {Vec{1.0, 3.0}, Vec{-0.2, 0.4}}}) {
     const double t_m = 0.5 * qd.dot(arm.mass(q[0], q[1]) * qd);
     EXPECT_TRUE(near(t_m, kinetic_from_geometry(p, q, qd), 1e-13, test::Tol::kRel));
@@ -81,17 +84,21 @@ TEST(TwoLink, NominalModelIsTheInverseInertiaDiagonal) {
   const TwoLinkArm arm(p, {1e-4, 1e-4});
   // M(0, 2) by hand for uniform 1 kg, 1 m rods: c = cos 2.
   const double c = std::cos(2.0);
-  const double m11 = 0.25 + (1.0 + 0.25 + c) + 2.0 / 12.0, m12 = 0.25 + 0.5 * c + 1.0 / 12.0, m22 = 0.25 + 1.0 / 12.0;
+  const double m11 = 0.25 + (1.0 + 0.25 + c) + 2.0 / 12.0, m12 = 0.25 + 0.5 * c + 1.0 / 12.0,
+               m22 = 0.25 + 1.0 / 12.0;
   const double det = m11 * m22 - m12 * m12;
   EXPECT_TRUE(near(arm.model(0).g(0.0, 0.0), m22 / det, 1e-12, test::Tol::kRel));
   EXPECT_TRUE(near(arm.model(1).g(0.0, 0.0), m11 / det, 1e-12, test::Tol::kRel));
-  EXPECT_TRUE(near(arm.model(0).f(0.0, 0.3, 2.0), -p.damping[0] * (m22 / det) * 2.0, 1e-12, test::Tol::kRel));
-  EXPECT_EQ(arm.model(0).f(0.0, 1.0, 0.0), arm.model(0).f(0.0, -1.0, 0.0));  // no gravity in the nominal f
+  EXPECT_TRUE(near(arm.model(0).f(0.0, 0.3, 2.0), -p.damping[0] * (m22 / det) * 2.0, 1e-12,
+                   test::Tol::kRel));
+  EXPECT_EQ(arm.model(0).f(0.0, 1.0, 0.0),
+            arm.model(0).f(0.0, -1.0, 0.0));  // no gravity in the nominal f
 }
 
 // Acceptance: both joints track the sinusoids from a non-zero initial error.
 TEST(TwoLink, BothJointsTrackFromNonZeroInitialError) {
-  const RunConfig cfg = load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/examples/two_link.toml");
+  const RunConfig cfg =
+      load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/examples/two_link.toml");
   const MultiRunOutput r = run_multi(cfg);
   ASSERT_TRUE(r.sim.status.ok()) << r.sim.status.describe();
   ASSERT_EQ(r.sim.logs.size(), 2u);
@@ -113,24 +120,32 @@ TEST(TwoLink, BothJointsTrackFromNonZeroInitialError) {
 }
 
 TEST(TwoLink, PerJointGainsOverrideTheCommonTable) {
-  const RunConfig cfg = parse_config("[plant]\nmodel = \"two-link\"\n[gains]\na = [8, 7, 30, 10]\n"
-                                     "[joint2.gains]\na = [5, 5, 30, 10]\n", "t.toml");
+  const RunConfig cfg = parse_config(
+      "[plant]\nmodel = \"two-link\"\n[gains]\na = [8, 7, 30, 10]\n"
+      "[joint2.gains]\na = [5, 5, 30, 10]\n",
+      "t.toml");
   EXPECT_EQ(cfg.two_link.gains[0].a[0], 8.0);
   EXPECT_EQ(cfg.two_link.gains[1].a[0], 5.0);
-  EXPECT_THROW((void)parse_config("[plant]\nmodel = \"two-link\"\n[joint1.gains]\np = [100, 101, 101, 101]\n", "t"),
+  EXPECT_THROW(
+      (void)parse_config(
+          "[plant]\nmodel = \"two-link\"\n[joint1.gains]\np = [100, 101, 101, 101]\n", "t"),
+      ConfigError);
+  EXPECT_THROW((void)parse_config("[plant]\nmodel = \"two-link\"\nm = [1.0, -1.0]\n", "t"),
                ConfigError);
-  EXPECT_THROW((void)parse_config("[plant]\nmodel = \"two-link\"\nm = [1.0, -1.0]\n", "t"), ConfigError);
-  EXPECT_THROW((void)parse_config("[plant]\nmodel = \"two-link\"\n[initial]\nx1 = 0.5\n", "t"), ConfigError);
+  EXPECT_THROW((void)parse_config("[plant]\nmodel = \"two-link\"\n[initial]\nx1 = 0.5\n", "t"),
+               ConfigError);
 }
 
 TEST(TwoLinkCli, WritesCombinedAndPerJointOutput) {
   const fs::path out = fs::temp_directory_path() / ("fxsmc_two_link_" + std::to_string(::getpid()));
   fs::remove_all(out);
-  ASSERT_EQ(shell(std::string(FXSMC_CLI) + " simulate " + FXSMC_SOURCE_DIR + "/configs/examples/two_link.toml --out " +
-                  out.string() + " --set simulation.t_final=2 > /dev/null"),
+  ASSERT_EQ(shell(std::string(FXSMC_CLI) + " simulate " + FXSMC_SOURCE_DIR +
+                  "/configs/examples/two_link.toml --out " + out.string() +
+                  " --set simulation.t_final=2 > /dev/null"),
             0);
   const std::string single_header =
-      "t,x1,x2,x1d,x2d,xhat1,xhat11,xhat2,d,dhat,dtilde,u,u1,e1,e2,ehat1,ehat2,xtilde1,xtilde2,s1,s2,sigma,Z,xi";
+      "t,x1,x2,x1d,x2d,xhat1,xhat11,xhat2,d,dhat,dtilde,u,u1,e1,e2,ehat1,ehat2,xtilde1,xtilde2,s1,"
+      "s2,sigma,Z,xi";
   for (int j = 1; j <= 2; ++j) {
     const fs::path d = out / ("joint" + std::to_string(j));
     const std::string csv = slurp((d / "timeseries.csv").string());

@@ -77,11 +77,19 @@ class ExpressionModel {
  public:
   ExpressionModel() = default;
   ExpressionModel(Expr f, Expr g, Expr delta1, Expr delta2, double eta)
-      : f_(std::move(f)), g_(std::move(g)), d1_(std::move(delta1)), d2_(std::move(delta2)), eta_(eta) {}
+      : f_(std::move(f)),
+        g_(std::move(g)),
+        d1_(std::move(delta1)),
+        d2_(std::move(delta2)),
+        eta_(eta) {}
   [[nodiscard]] double f(double t, double x1, double x2) const noexcept { return f_(t, x1, x2); }
   [[nodiscard]] double g(double t, double x1) const noexcept { return g_(t, x1); }
-  [[nodiscard]] double delta1(double t, double x1, double xh2) const noexcept { return d1_(t, x1, xh2); }
-  [[nodiscard]] double delta2(double t, double x1, double xh2) const noexcept { return d2_(t, x1, xh2); }
+  [[nodiscard]] double delta1(double t, double x1, double xh2) const noexcept {
+    return d1_(t, x1, xh2);
+  }
+  [[nodiscard]] double delta2(double t, double x1, double xh2) const noexcept {
+    return d2_(t, x1, xh2);
+  }
   [[nodiscard]] double eta() const noexcept { return eta_; }
 
  private:
@@ -100,7 +108,9 @@ class ExpressionPlant {
   [[nodiscard]] double accel(double t, double x1, double x2, double u) const noexcept {
     return model_.f(t, x1, x2) + model_.g(t, x1) * u + d_(t, x1, x2);  // eq. (8)
   }
-  [[nodiscard]] double d_effective(double t, double x1, double x2) const noexcept { return d_(t, x1, x2); }
+  [[nodiscard]] double d_effective(double t, double x1, double x2) const noexcept {
+    return d_(t, x1, x2);
+  }
 
  private:
   Model model_;
@@ -113,7 +123,9 @@ class ExpressionReference {
   ExpressionReference() = default;
   ExpressionReference(Expr x1d, Expr x2d, Expr x2d_dot)
       : x1d_(std::move(x1d)), x2d_(std::move(x2d)), x2d_dot_(std::move(x2d_dot)) {}
-  [[nodiscard]] RefSample operator()(double t) const noexcept { return {x1d_(t), x2d_(t), x2d_dot_(t)}; }
+  [[nodiscard]] RefSample operator()(double t) const noexcept {
+    return {x1d_(t), x2d_(t), x2d_dot_(t)};
+  }
 
  private:
   Expr x1d_, x2d_, x2d_dot_;
@@ -127,14 +139,16 @@ struct ExprProbe {
 
 /// Compiles and probes the plant; every problem is recorded in `v` under "plant.<key>".
 /// Returns a usable plant only when `v` gained no violation.
-[[nodiscard]] ExpressionPlant make_expression_plant(const ExpressionPlantSpec& s, const ExprProbe& probe,
-                                                    Validator& v);
+[[nodiscard]] ExpressionPlant make_expression_plant(const ExpressionPlantSpec& s,
+                                                    const ExprProbe& probe, Validator& v);
 /// Same for the reference ("reference.<key>").
-[[nodiscard]] ExpressionReference make_expression_reference(const ExpressionReferenceSpec& s, double t0,
-                                                            Validator& v);
+[[nodiscard]] ExpressionReference make_expression_reference(const ExpressionReferenceSpec& s,
+                                                            double t0, Validator& v);
 /// Throwing forms (ConfigError) for code that builds from an already validated spec.
-[[nodiscard]] ExpressionPlant make_expression_plant(const ExpressionPlantSpec& s, const ExprProbe& probe);
-[[nodiscard]] ExpressionReference make_expression_reference(const ExpressionReferenceSpec& s, double t0);
+[[nodiscard]] ExpressionPlant make_expression_plant(const ExpressionPlantSpec& s,
+                                                    const ExprProbe& probe);
+[[nodiscard]] ExpressionReference make_expression_reference(const ExpressionReferenceSpec& s,
+                                                            double t0);
 
 /// Variables each key may use (for messages and docs).
 [[nodiscard]] const std::vector<std::string>& expr_vars(const std::string& key);

@@ -1,5 +1,6 @@
 /// @file
-/// A two-link planar manipulator in a vertical plane with full rigid-body coupling (docs/plants.md):
+/// A two-link planar manipulator in a vertical plane with full rigid-body coupling
+/// (docs/plants.md):
 ///   M(q) q'' + C(q, q') q' + G(q) + B q' = tau + tau_d(t, q, q'),
 /// M, C, G of the planar elbow manipulator (Spong, Hutchinson & Vidyasagar, "Robot Modeling and
 /// Control", Wiley 2006, ch. 7), angles from the horizontal (q1) and relative (q2).
@@ -26,15 +27,16 @@ namespace fxsmc {
 /// Default numbers: uniform slender rods of 1 kg and 1 m (lc = l/2, I = m l^2 / 12 about the
 /// centre of mass), a textbook-style arm chosen for this project (see docs/plants.md).
 struct TwoLinkParams {
-  std::array<double, 2> m{1.0, 1.0};                ///< link masses, kg
-  std::array<double, 2> l{1.0, 1.0};                ///< link lengths, m
-  std::array<double, 2> lc{0.5, 0.5};               ///< joint -> centre of mass, m
-  std::array<double, 2> I{1.0 / 12.0, 1.0 / 12.0};  ///< link inertia about its centre of mass, kg m^2
-  std::array<double, 2> damping{1.0, 1.0};          ///< viscous joint friction B_i, N m s/rad
-  double gravity{9.81};                              ///< m/s^2 (0: horizontal plane)
-  double nominal_q2{2.0};                            ///< rad, configuration of the nominal model
-  std::array<double, 2> eta{1.0, 1.0};              ///< |q_i'| bound, rad/s (Assumption 1)
-  std::array<double, 2> d_dot_bound{1.1, 1.1};      ///< |d'| term of delta2, eq. (36) form
+  std::array<double, 2> m{1.0, 1.0};   ///< link masses, kg
+  std::array<double, 2> l{1.0, 1.0};   ///< link lengths, m
+  std::array<double, 2> lc{0.5, 0.5};  ///< joint -> centre of mass, m
+  std::array<double, 2> I{1.0 / 12.0,
+                          1.0 / 12.0};          ///< link inertia about its centre of mass, kg m^2
+  std::array<double, 2> damping{1.0, 1.0};      ///< viscous joint friction B_i, N m s/rad
+  double gravity{9.81};                         ///< m/s^2 (0: horizontal plane)
+  double nominal_q2{2.0};                       ///< rad, configuration of the nominal model
+  std::array<double, 2> eta{1.0, 1.0};          ///< |q_i'| bound, rad/s (Assumption 1)
+  std::array<double, 2> d_dot_bound{1.1, 1.1};  ///< |d'| term of delta2, eq. (36) form
   /// External torque tau_d,i = d_norm_gain_i ||(q_i, q_i')|| + d_sin_amp_i sin(d_sin_freq_i t),
   /// eq. (35)'s form per joint, N m.
   std::array<double, 2> d_norm_gain{0.1, 0.1};
@@ -42,7 +44,8 @@ struct TwoLinkParams {
   std::array<double, 2> d_sin_freq{10.0, 10.0};
 };
 
-/// The true coupled arm (simulator only) and the nominal per-joint models (what each controller gets).
+/// The true coupled arm (simulator only) and the nominal per-joint models (what each controller
+/// gets).
 class TwoLinkArm {
  public:
   static constexpr int kJoints = 2;
@@ -66,8 +69,12 @@ class TwoLinkArm {
     }
   }
 
-  [[nodiscard]] const Model& model(int i) const noexcept { return models_[static_cast<std::size_t>(i)]; }
-  [[nodiscard]] double nominal_inertia(int i) const noexcept { return jbar_[static_cast<std::size_t>(i)]; }
+  [[nodiscard]] const Model& model(int i) const noexcept {
+    return models_[static_cast<std::size_t>(i)];
+  }
+  [[nodiscard]] double nominal_inertia(int i) const noexcept {
+    return jbar_[static_cast<std::size_t>(i)];
+  }
   [[nodiscard]] const TwoLinkParams& params() const noexcept { return p_; }
 
   /// M(q) (depends on q2 only).
@@ -91,7 +98,8 @@ class TwoLinkArm {
   [[nodiscard]] Vec gravity(const Vec& q) const noexcept {
     const double g = p_.gravity;
     const double c12 = std::cos(q[0] + q[1]);
-    return {(p_.m[0] * p_.lc[0] + p_.m[1] * p_.l[0]) * g * std::cos(q[0]) + p_.m[1] * p_.lc[1] * g * c12,
+    return {(p_.m[0] * p_.lc[0] + p_.m[1] * p_.l[0]) * g * std::cos(q[0]) +
+                p_.m[1] * p_.lc[1] * g * c12,
             p_.m[1] * p_.lc[1] * g * c12};
   }
   /// tau_d(t, q, q'), the external torque (the truth; never given to a controller).
@@ -99,7 +107,8 @@ class TwoLinkArm {
     Vec d;
     for (int i = 0; i < kJoints; ++i) {
       const auto k = static_cast<std::size_t>(i);
-      d[i] = p_.d_norm_gain[k] * std::hypot(q[i], qd[i]) + p_.d_sin_amp[k] * std::sin(p_.d_sin_freq[k] * t);
+      d[i] = p_.d_norm_gain[k] * std::hypot(q[i], qd[i]) +
+             p_.d_sin_amp[k] * std::sin(p_.d_sin_freq[k] * t);
     }
     return d;
   }

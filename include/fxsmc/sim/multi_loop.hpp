@@ -26,18 +26,24 @@ class MultiClosedLoop {
   using MState = Eigen::Matrix<double, kDim, 1>;
   using Held = std::array<DerivativeEstimate, kN>;
 
-  MultiClosedLoop(const P& plant, const std::array<Ref, kN>& refs, const std::array<ControllerConfig, kN>& cfg)
-      : plant_(plant), refs_(refs), ctrl_(make_ctrls(plant, cfg, std::make_integer_sequence<int, kN>{})) {}
+  MultiClosedLoop(const P& plant, const std::array<Ref, kN>& refs,
+                  const std::array<ControllerConfig, kN>& cfg)
+      : plant_(plant),
+        refs_(refs),
+        ctrl_(make_ctrls(plant, cfg, std::make_integer_sequence<int, kN>{})) {}
 
   [[nodiscard]] const P& plant() const noexcept { return plant_; }
-  [[nodiscard]] const Ref& reference(int i) const noexcept { return refs_[static_cast<std::size_t>(i)]; }
+  [[nodiscard]] const Ref& reference(int i) const noexcept {
+    return refs_[static_cast<std::size_t>(i)];
+  }
   [[nodiscard]] const ObserverController<Model>& controller(int i) const noexcept {
     return ctrl_[static_cast<std::size_t>(i)];
   }
   [[nodiscard]] static int base(int i) noexcept { return i * kNx; }
 
   /// The joints' controls at (t, X); each controller gets its own measurement only.
-  [[nodiscard]] std::array<ControlSignals, kN> control(double t, const MState& x, const Held& held) const noexcept {
+  [[nodiscard]] std::array<ControlSignals, kN> control(double t, const MState& x,
+                                                       const Held& held) const noexcept {
     std::array<ControlSignals, kN> cs;
     for (int i = 0; i < kN; ++i) {
       const auto k = static_cast<std::size_t>(i);
@@ -66,7 +72,8 @@ class MultiClosedLoop {
 
   /// Per-joint logged signals; d_i is the effective disturbance q_i'' - f_i(x_i) - g_i u_i (what
   /// joint i's observer estimates: coupling, Coriolis, gravity, mismatch and tau_d).
-  [[nodiscard]] std::array<Signals, kN> signals(double t, const MState& x, const Held& held) const noexcept {
+  [[nodiscard]] std::array<Signals, kN> signals(double t, const MState& x,
+                                                const Held& held) const noexcept {
     const std::array<ControlSignals, kN> cs = control(t, x, held);
     Vec q, qd, u;
     split(x, q, qd);
@@ -129,8 +136,8 @@ class MultiClosedLoop {
     return e;
   }
   template <int... I>
-  static std::array<ObserverController<Model>, kN> make_ctrls(const P& p, const std::array<ControllerConfig, kN>& c,
-                                                             std::integer_sequence<int, I...>) {
+  static std::array<ObserverController<Model>, kN> make_ctrls(
+      const P& p, const std::array<ControllerConfig, kN>& c, std::integer_sequence<int, I...>) {
     return {ObserverController<Model>(c[static_cast<std::size_t>(I)], p.model(I))...};
   }
 
@@ -187,7 +194,8 @@ template <MultiPlant P, class Ref>
       st = check_sample(s[static_cast<std::size_t>(i)], x.data() + L::base(i), kNx, set.max_abs);
       if (!st.ok()) st.signal += "_" + std::to_string(i + 1);
     }
-    for (int i = 0; i < kN; ++i) res.logs[static_cast<std::size_t>(i)].push_back(s[static_cast<std::size_t>(i)]);
+    for (int i = 0; i < kN; ++i)
+      res.logs[static_cast<std::size_t>(i)].push_back(s[static_cast<std::size_t>(i)]);
     res.status = st;
     if (!st.ok()) return res;  // the bad sample is kept, as in simulate()
     if (k == n) break;
