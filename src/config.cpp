@@ -242,6 +242,16 @@ void read_expression_plant(Reader& r, RunConfig& c) {
   r.expr("plant.delta1", e.delta1, true, why + " (delta1 in t, x1, xhat2)");
   r.expr("plant.delta2", e.delta2, true, why + " (delta2 in t, x1, xhat2)");
   r.num("plant.eta", e.eta);
+  // Keys of the built-in manipulator have no meaning here: say where such numbers go.
+  for (const char* k : {"J", "B", "MGL", "d_dot_bound", "d_norm_gain", "d_sin_amp", "d_sin_freq",
+                        "disturbance_entry"}) {
+    const std::string key = std::string("plant.") + k;
+    if (const toml::node* n = r.find(key)) {
+      r.validator().fail(key, node_text(*n),
+                         "belongs to plant.model = \"manipulator\"; with \"expression\" name numbers in "
+                         "[constants] and use them in the expressions");
+    }
+  }
 }
 
 // ---- [reference] model = "expression": x1d, x2d, x2d_dot in t ----
