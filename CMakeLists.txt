@@ -35,6 +35,7 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
+pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)  # expression plants (Debian libmuparser-dev)
 
 add_library(fxsmc_warnings INTERFACE)
 target_compile_options(fxsmc_warnings INTERFACE
@@ -47,7 +48,7 @@ add_library(fxsmc::fxsmc ALIAS fxsmc)
 target_compile_features(fxsmc PUBLIC cxx_std_20)
 target_include_directories(fxsmc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_link_libraries(fxsmc PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-                      PRIVATE tomlplusplus::tomlplusplus PkgConfig::MATIO fxsmc_warnings)
+                      PRIVATE tomlplusplus::tomlplusplus PkgConfig::MATIO PkgConfig::MUPARSER fxsmc_warnings)
 target_compile_definitions(fxsmc PRIVATE FXSMC_VERSION="${PROJECT_VERSION}")
 # -fno-math-errno (docs/performance.md): libm calls stop setting errno, which fxsmc never reads.
 # Results are bit-identical (sqrt becomes the IEEE sqrtsd instruction, correctly rounded either

@@ -14,3 +14,7 @@ target_link_libraries(fxsmc_timed PRIVATE fxsmc CLI11::CLI11 fxsmc_warnings)
 add_library(libm_count MODULE libm_count.cpp)
 target_link_libraries(libm_count PRIVATE fxsmc_warnings ${CMAKE_DL_LIBS})
 set_target_properties(libm_count PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/lib)
+
+add_executable(bench_plants bench_plants.cpp)
+target_link_libraries(bench_plants PRIVATE fxsmc benchmark::benchmark fxsmc_warnings)
+target_compile_definitions(bench_plants PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

@@ -4,3 +4,7 @@ target_compile_definitions(reproduce_sec5 PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SO
 add_executable(realtime_loop realtime_loop.cpp)
 target_link_libraries(realtime_loop PRIVATE fxsmc fxsmc_warnings)
 target_compile_definitions(realtime_loop PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+add_executable(custom_plant custom_plant.cpp)
+target_link_libraries(custom_plant PRIVATE fxsmc fxsmc_warnings)
+add_test(NAME example_custom_plant COMMAND custom_plant)

@@ -16,14 +16,6 @@
 namespace fxsmc {
 namespace {
 
-/// The Signals member behind each timeseries_columns() entry, in the same order.
-constexpr std::array<double Signals::*, 24> kMembers = {
-    &Signals::t,      &Signals::x1,     &Signals::x2,      &Signals::x1d,     &Signals::x2d,
-    &Signals::xhat1,  &Signals::xhat11, &Signals::xhat2,   &Signals::d,       &Signals::dhat,
-    &Signals::dtilde, &Signals::u,      &Signals::u1,      &Signals::e1,      &Signals::e2,
-    &Signals::ehat1,  &Signals::ehat2,  &Signals::xtilde1, &Signals::xtilde2, &Signals::s1,
-    &Signals::s2,     &Signals::sigma,  &Signals::Z,       &Signals::xi};
-
 void write_var(mat_t* mat, const std::string& name, std::vector<double>& data,
                const std::string& file) {
   std::array<std::size_t, 2> dims = {data.size(), 1};
@@ -41,10 +33,7 @@ void write_var(mat_t* mat, const std::string& name, std::vector<double>& data,
 
 void write_timeseries_mat(const std::string& path, const std::vector<Signals>& log, int decimation,
                           bool oracle) {
-  static_assert(kMembers.size() == 24);
   const auto& cols = timeseries_columns();
-  if (cols.size() != kMembers.size())
-    throw std::logic_error("timeseries.mat: column table out of date");
   const std::size_t step = static_cast<std::size_t>(decimation);
   const std::size_t n = log.empty() ? 0 : (log.size() - 1) / step + 1;
   const std::string tmp = fmt::format("{}.tmp-{}", path, static_cast<long>(::getpid()));
@@ -54,7 +43,7 @@ void write_timeseries_mat(const std::string& path, const std::vector<Signals>& l
   try {
     std::vector<double> col(n);
     for (std::size_t c = 0; c < cols.size(); ++c) {
-      for (std::size_t k = 0; k < n; ++k) col[k] = log[k * step].*kMembers[c];
+      for (std::size_t k = 0; k < n; ++k) col[k] = log[k * step].*kSignalColumns[c].member;
       write_var(mat, cols[c], col, path);
     }
     if (oracle) {  // the same label the CSV carries as its ORACLE_DIAGNOSTIC column

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "fxsmc/sim/closed_loop.hpp"
 #include "support/compare.hpp"
 
 namespace fxsmc {
@@ -399,7 +400,7 @@ TEST(Mat, ReadsBackThroughMatioWithTheCsvValues) {
             " > /dev/null"),
       0);
   const auto csv = read_csv(out / "timeseries.csv");
-  ASSERT_EQ(csv.size(), 24u);
+  ASSERT_EQ(csv.size(), kSignalColumns.size());
   ASSERT_EQ(csv.at("t").size(), 501u);  // 1500 steps / 3 + 1
   mat_t* mat = Mat_Open((out / "timeseries.mat").string().c_str(), MAT_ACC_RDONLY);
   ASSERT_NE(mat, nullptr);
@@ -460,7 +461,7 @@ TEST(Mat, ReproduceWritesOneForEveryMethodAndScipyLoadsIt) {
       "    csv = numpy.loadtxt(d + '/timeseries.csv', delimiter=',', skiprows=1)\n"
       "    bad = [n for i, n in enumerate(names) if n not in m or m[n].shape != (csv.shape[0], 1)\n"
       "           or not numpy.array_equal(m[n][:, 0], csv[:, i])]\n"
-      "    if bad or len(names) != 24 or csv.shape[0] != 1501:\n"
+      "    if bad or len(names) != " + std::to_string(kSignalColumns.size()) + " or csv.shape[0] != 1501:\n"
       "        print(d, 'columns differing or missing:', bad, csv.shape)\n"
       "        rc = 1\n"
       "sys.exit(rc)\n";

@@ -72,11 +72,13 @@ def test_call_counts_d_only_in_the_plant():
     r = fxsmc.simulate("configs/paper/ffsmc.toml", ["simulation.t_final=0.01"], plant=p)
     steps, n = len(r) - 1, len(r)
     # Per RK4 stage: controller f, g, delta1, delta2 + plant f, g, d; per logged sample: the
-    # controller's 4 + d. d is called by the plant side only (the model has no d).
+    # controller's 4 + d; per sample, g once more for the eq. (8) check |g| > g_min.
+    # d is called by the plant side only (the model has no d).
     assert calls["d"] == 4 * steps + n
     assert calls["delta1"] == calls["delta2"] == 4 * steps + n
-    assert calls["f"] == calls["g"] == 8 * steps + n
-    assert sum(calls.values()) == 33 * steps + 5  # the "33 calls per step" of the docs
+    assert calls["f"] == 8 * steps + n
+    assert calls["g"] == 8 * steps + 2 * n
+    assert sum(calls.values()) == 33 * steps + 5 + n  # the "33 calls per step" of the docs
 
 
 def test_exceptions_from_callables_are_re_raised():

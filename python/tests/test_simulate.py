@@ -142,7 +142,13 @@ def test_reproduce_equals_the_cli_table2(tmp_path):
     rep = fxsmc.reproduce()
     assert rep.table2 == load_json(tmp_path / "rep" / "table2.json")
     for m in METHODS:
-        assert rep[m].metrics == load_json(tmp_path / "rep" / m / "metrics.json")
+        # The CLI's reproduce also writes timeseries.mat and records it as run.mat; the Python
+        # reproduce writes no files. Everything else must be identical.
+        cli = load_json(tmp_path / "rep" / m / "metrics.json")
+        ours = dict(rep[m].metrics)
+        cli["run"] = {k: v for k, v in cli["run"].items() if k != "mat"}
+        ours["run"] = {k: v for k, v in ours["run"].items() if k != "mat"}
+        assert ours == cli
     assert rep.table2["paper_as_printed"]["ffsmc"]["IAE_e1"] == 0.5550  # the paper's column, labelled
 
 

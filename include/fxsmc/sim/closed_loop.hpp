@@ -4,6 +4,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <optional>
 
 #include "fxsmc/control/controller.hpp"
@@ -29,6 +30,42 @@ struct Signals {
   double u_cmd{0};   ///< the controller's command before saturation (= u without [actuator])
   double x1_meas{0}; ///< the x1 the controller saw (= x1 without [measurement])
 };
+
+/// One logged column: its name in timeseries.csv / timeseries.mat and the Signals member.
+struct SignalColumn {
+  const char* name;
+  double Signals::*member;
+};
+/// The single table of logged columns, in file order (CSV, MAT and the bindings use it).
+inline constexpr std::array<SignalColumn, 26> kSignalColumns = {{
+    {"t", &Signals::t},
+    {"x1", &Signals::x1},
+    {"x2", &Signals::x2},
+    {"x1d", &Signals::x1d},
+    {"x2d", &Signals::x2d},
+    {"xhat1", &Signals::xhat1},
+    {"xhat11", &Signals::xhat11},
+    {"xhat2", &Signals::xhat2},
+    {"d", &Signals::d},
+    {"dhat", &Signals::dhat},
+    {"dtilde", &Signals::dtilde},
+    {"u", &Signals::u},
+    {"u1", &Signals::u1},
+    {"e1", &Signals::e1},
+    {"e2", &Signals::e2},
+    {"ehat1", &Signals::ehat1},
+    {"ehat2", &Signals::ehat2},
+    {"xtilde1", &Signals::xtilde1},
+    {"xtilde2", &Signals::xtilde2},
+    {"s1", &Signals::s1},
+    {"s2", &Signals::s2},
+    {"sigma", &Signals::sigma},
+    {"Z", &Signals::Z},
+    {"xi", &Signals::xi},
+    {"u_cmd", &Signals::u_cmd},
+    {"x1_meas", &Signals::x1_meas}}};
+static_assert(sizeof(Signals) == kSignalColumns.size() * sizeof(double),
+              "every Signals field needs its entry in kSignalColumns");
 
 [[nodiscard]] inline CtrlState ctrl_part(const State& x) { return x.segment<kNCtrl>(kNPlant); }
 

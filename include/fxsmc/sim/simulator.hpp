@@ -30,6 +30,9 @@ struct SimSettings {
   double max_abs{1e9};   ///< a state or output beyond this magnitude counts as diverged
   ControllerMode mode{ControllerMode::kContinuous};
   double sample_time{0.0};  ///< s, sampled mode only (a whole multiple of step); 0 = step
+  /// eq. (8) needs g(t,x1) != 0: |g| <= g_min at a step, or a sign change of g between two
+  /// steps, stops the run (status kGVanished; run() turns it into a ConfigError on plant.g).
+  double g_min{1e-6};
 };
 
 /// What the loop adds to the ideal one: Levant parameters (derivatives = levant), the x1 sensor
@@ -41,10 +44,12 @@ struct LoopExtras {
 };
 
 struct SimStatus {
-  enum class Reason { kOk, kNonFinite, kExceeded };
+  enum class Reason { kOk, kNonFinite, kExceeded, kGVanished };
   Reason reason{Reason::kOk};
   double t{0.0};           ///< time of the first bad sample
   std::string signal;      ///< the signal that went bad
+  double x1{0.0};          ///< kGVanished: x1 where g came too close to 0
+  double value{0.0};       ///< kGVanished: the value of g there
   [[nodiscard]] bool ok() const noexcept { return reason == Reason::kOk; }
   [[nodiscard]] std::string describe() const;
 };
@@ -66,6 +71,26 @@ struct SimResult {
 /// Continuous mode. With `ex.measurement` active, the sensor is sampled once per step and the
 /// held output is what the derivative source AND the controller see in every stage; the actuator
 /// saturates the u that drives the plant (the loop's own set_actuator is overridden by ex).
+/// eq. (8): g(t_k, x1_k) must stay away from 0. `g_prev` is g at the previous step (0 at the
+/// first). A non-finite x1 is left to check_sample (it reports the state that went bad).
+[[nodiscard]] inline SimStatus check_g(double t, double x1, double g, double g_prev, double g_min) {
+  SimStatus st;
+  if (!std::isfinite(x1)) return st;
+  const bool flipped = g_prev != 0.0 && ((g > 0.0) != (g_prev > 0.0));
+  if (!std::isfinite(g) || std::abs(g) <= g_min || flipped) {
+    st.reason = SimStatus::Reason::kGVanished;
+    st.t = t;
+    st.signal = "g";
+    st.x1 = x1;
+    st.value = g;
+  }
+  return st;
+}
+
+// GCC 12 reports a false -Wmaybe-uninitialized on the engaged std::optional<double> y_held
+// captured by the stage lambda (GCC bug 80635); the value is always initialised when read.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
 template <Plant P, class Ref>
 [[nodiscard]] SimResult simulate(const ClosedLoop<P, Ref>& loop_in, const State& x0,
                                  const SimSettings& set, const LoopExtras& ex = {}) {
@@ -83,6 +108,7 @@ template <Plant P, class Ref>
   Sensor sensor(ex.measurement);
   const bool sensed = ex.measurement.active();
   State x = x0;
+  double g_prev = 0.0;
   for (long k = 0; k <= n; ++k) {
     const double t = set.t0 + static_cast<double>(k) * h;  // t_k = t0 + k h
     // Sampled once per step, held over the stages (only measured x1 and the DO's own ∫p).
@@ -92,6 +118,10 @@ template <Plant P, class Ref>
                                            : bd.push(y, r.x2d, x[kNPlant + kPInt]);
     const std::optional<double> y_held = sensed ? std::optional<double>(y) : std::nullopt;
     const Signals s = loop.signals(t, x, held, y_held);
+    const double g = loop.plant().model().g(t, x[kX1]);
+    res.status = check_g(t, x[kX1], g, g_prev, set.g_min);
+    g_prev = g;
+    if (!res.status.ok()) return res;  // nothing logged at a step where eq. (8) fails
     res.status = check_sample(s, x.data(), kNx, set.max_abs);
     res.log.push_back(s);
     if (!res.status.ok()) return res;
@@ -101,5 +131,6 @@ template <Plant P, class Ref>
   }
   return res;
 }
+#pragma GCC diagnostic pop
 
 }  // namespace fxsmc
