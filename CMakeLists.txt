@@ -17,6 +17,11 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+
+# Optional MPI for `fxsmc sweep` under mpirun (OpenMPI from Debian): ON when MPI is found.
+find_package(MPI COMPONENTS CXX QUIET)
+option(FXSMC_WITH_MPI "Shard fxsmc sweep across MPI ranks" ${MPI_CXX_FOUND})
 
 add_library(fxsmc_warnings INTERFACE)
 target_compile_options(fxsmc_warnings INTERFACE
@@ -31,6 +36,15 @@ target_include_directories(fxsmc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/
 target_link_libraries(fxsmc PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
                       PRIVATE tomlplusplus::tomlplusplus fxsmc_warnings)
 target_compile_definitions(fxsmc PRIVATE FXSMC_VERSION="${PROJECT_VERSION}")
+target_link_libraries(fxsmc PUBLIC Threads::Threads)
+if(FXSMC_WITH_MPI)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "FXSMC_WITH_MPI=ON but no MPI was found (apt-get install libopenmpi-dev openmpi-bin)")
+  endif()
+  target_link_libraries(fxsmc PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(fxsmc PRIVATE FXSMC_HAVE_MPI=1)
+  find_program(FXSMC_MPIEXEC NAMES mpirun mpiexec)
+endif()
 
 file(GLOB FXSMC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(fxsmc_cli ${FXSMC_CLI_SOURCES})

@@ -23,5 +23,7 @@ Command add_simulate(CLI::App& app);
 Command add_reproduce(CLI::App& app);
 Command add_bounds(CLI::App& app);
 Command add_validate(CLI::App& app);
+Command add_sweep(CLI::App& app);
+Command add_settle(CLI::App& app);
 
 }  // namespace fxsmc::cli

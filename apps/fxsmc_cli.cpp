@@ -13,7 +13,7 @@ int main(int argc, char** argv) {
   CLI::App app{"fxsmc: fixed-time sliding-mode observer-based control (FFSMC / FTSMC / OFSMC)"};
   app.require_subcommand(1);
   const std::vector<Command> commands = {add_simulate(app), add_reproduce(app), add_bounds(app),
-                                         add_validate(app)};
+                                         add_validate(app), add_sweep(app), add_settle(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

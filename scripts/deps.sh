@@ -6,7 +6,8 @@ PKGS=(build-essential cmake make pkg-config
       libgtest-dev libgmock-dev googletest libbenchmark-dev
       libmatio-dev libmuparser-dev
       python3 python3-numpy python3-scipy python3-matplotlib
-      clang-format clang-tidy)
+      clang-format clang-tidy
+      libopenmpi-dev openmpi-bin)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

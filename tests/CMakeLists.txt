@@ -18,3 +18,10 @@ file(GLOB FXSMC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_
 foreach(src ${FXSMC_TEST_SOURCES})
   add_fxsmc_test(${src})
 endforeach()
+
+# The same sweep under `mpirun -n 2` must write a results.csv byte-identical to one process.
+if(FXSMC_WITH_MPI AND FXSMC_MPIEXEC)
+  add_test(NAME SweepMpi.TwoRanksMatchOneProcess
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep.sh $<TARGET_FILE:fxsmc_cli> ${FXSMC_MPIEXEC}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_small.toml)
+endif()

@@ -3,6 +3,7 @@
 /// section-5 bullets) and chattering indexes of u and d̂ (docs/interpretation.md#10).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <vector>
@@ -30,7 +31,37 @@ struct Metrics {
   double IAE_dtilde{0.0};
   /// Convergence times (s), nullopt when the error is outside tol at t_final.
   std::optional<double> conv_xtilde1, conv_xtilde2, conv_e1, conv_e2, conv_Z, conv_dtilde;
+  /// The surfaces of the proof (eq. 12-15), same rule and tolerance (fxsmc settle).
+  std::optional<double> conv_s1, conv_s2, conv_sigma, conv_xi;
   ChatterIndex chatter_u, chatter_dhat;
+};
+
+/// Streaming form of compute_metrics (the one implementation): add() every sample of a uniformly
+/// sampled run in time order, then finish(). Keeps O(1) state, plus the u and d̂ columns when the
+/// spectral chattering share is wanted (it needs an FFT over the steady part). With
+/// keep_spectrum = false, hf_share is NaN and tv_per_s is still exact.
+class MetricsAccumulator {
+ public:
+  MetricsAccumulator(double step, const MetricsSettings& ms, bool keep_spectrum = true);
+  /// Reserve room for n samples of the u and d̂ columns (no allocation inside add() then).
+  void reserve(std::size_t n);
+  void add(const Signals& s);
+  [[nodiscard]] Metrics finish() const;
+
+ private:
+  static constexpr std::size_t kNInt = 9;   // ISV_u and the 8 IAE integrands
+  static constexpr std::size_t kNConv = 10;  // signals with a convergence time
+  double h_;
+  MetricsSettings ms_;
+  bool keep_spectrum_;
+  std::size_t count_{0};
+  double t_first_{0.0}, t_last_{0.0};
+  std::array<double, kNInt> sum_{}, last_{};  // trapezoid: 0.5 f_0 + f_1 + ... + f_{N-2}; f_{N-1}
+  std::array<double, kNConv> conv_t_{};       // first time after the latest sample outside tol
+  std::array<bool, kNConv> outside_{};        // the latest sample was outside tol
+  long from_nominal_{0};                      // index of steady_from (used when < t_final)
+  std::array<double, 2> prev_{}, tv_all_{}, tv_from_{};  // u, d̂: streaming total variation
+  std::vector<double> u_, dhat_;              // only with keep_spectrum
 };
 
 /// Trapezoidal integrals over the logged samples (uniform step), eq. (29)-(30).

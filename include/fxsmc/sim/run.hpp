@@ -18,6 +18,16 @@ struct RunOutput {
 
 [[nodiscard]] RunOutput run(const RunConfig& cfg);
 
+/// What a sweep keeps of one run: the status and the metrics, streamed (no time series stored).
+struct RunSummary {
+  SimStatus status;
+  Metrics metrics;
+};
+
+/// The same run as run(cfg) through simulate_observe + MetricsAccumulator: the metrics equal
+/// run(cfg).metrics. keep_spectrum = false drops the chattering hf_share (NaN) and stores nothing.
+[[nodiscard]] RunSummary run_summary(const RunConfig& cfg, bool keep_spectrum = true);
+
 /// Metrics over the prefix t <= t_final of an existing run (Table 2 at several t_f).
 [[nodiscard]] Metrics metrics_up_to(const SimResult& sim, double t_final, const MetricsSettings& ms);
 

@@ -45,29 +45,40 @@ struct SimResult {
 /// Finds the first non-finite or oversized value among the logged signals and the state.
 [[nodiscard]] SimStatus check_sample(const Signals& s, const double* state, int n, double max_abs);
 
-template <Plant P, class Ref>
-[[nodiscard]] SimResult simulate(const ClosedLoop<P, Ref>& loop, const State& x0,
-                                 const SimSettings& set) {
-  SimResult res;
-  res.step = set.step;
+/// Observer form (odeint style): calls `observe(const Signals&)` once per step, t0 .. t_final
+/// or up to and including the first bad sample, and stores nothing. Returns the status.
+template <Plant P, class Ref, class Observer>
+SimStatus simulate_observe(const ClosedLoop<P, Ref>& loop, const State& x0, const SimSettings& set,
+                           Observer&& observe) {
   const long n = step_count(set);
   const double h = set.step;
-  res.log.reserve(static_cast<std::size_t>(n + 1));
   BackwardDifference bd(h);
   State x = x0;
+  SimStatus status;
   for (long k = 0; k <= n; ++k) {
     const double t = set.t0 + static_cast<double>(k) * h;  // t_k = t0 + k h
     // Sampled once per step, held over the stages (only measured x1 and the DO's own ∫p).
     const RefSample r = loop.reference()(t);
     const DerivativeEstimate held = bd.push(x[kX1], r.x2d, x[kNPlant + kPInt]);
     const Signals s = loop.signals(t, x, held);
-    res.status = check_sample(s, x.data(), kNx, set.max_abs);
-    res.log.push_back(s);
-    if (!res.status.ok()) return res;
+    status = check_sample(s, x.data(), kNx, set.max_abs);
+    observe(s);
+    if (!status.ok()) return status;
     if (k == n) break;
     const auto f = [&](double tt, const State& xx) { return loop.rhs(tt, xx, held); };
     x = set.integrator == Integrator::kRk4 ? rk4_step(f, t, x, h) : euler_step(f, t, x, h);
   }
+  return status;
+}
+
+/// Stores every sample in SimResult::log (the observer form with a logging observer).
+template <Plant P, class Ref>
+[[nodiscard]] SimResult simulate(const ClosedLoop<P, Ref>& loop, const State& x0,
+                                 const SimSettings& set) {
+  SimResult res;
+  res.step = set.step;
+  res.log.reserve(static_cast<std::size_t>(step_count(set) + 1));
+  res.status = simulate_observe(loop, x0, set, [&res](const Signals& s) { res.log.push_back(s); });
   return res;
 }
 

@@ -1,0 +1,116 @@
+// sweep: many runs from a TOML spec (fxsmc/sim/sweep.hpp), threads and optional MPI, resumable.
+#include <fmt/format.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <csignal>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include "commands.hpp"
+#include "fxsmc/sim/sweep.hpp"
+
+namespace fxsmc::cli {
+namespace {
+
+std::atomic<bool> g_stop{false};
+std::atomic<int> g_signal{0};
+static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
+
+extern "C" void on_stop_signal(int sig) {
+  g_signal.store(sig);
+  g_stop.store(true);
+}
+
+/// SIGINT/SIGTERM: finish the batch in flight, keep its rows, exit non-zero. A second signal
+/// kills at once (SA_RESETHAND); even then the partial file holds only whole rows.
+void install_stop_handlers() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+std::string hms(double s) {
+  const long t = std::lround(s);
+  return t >= 3600 ? fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60)
+                   : fmt::format("{}:{:02}", t / 60, t % 60);
+}
+
+struct MpiScope {
+  MpiScope() { (void)init_mpi_if_launched(nullptr, nullptr); }
+  ~MpiScope() { finalize_mpi(); }
+  MpiScope(const MpiScope&) = delete;
+  MpiScope& operator=(const MpiScope&) = delete;
+};
+
+struct SweepArgs {
+  std::string spec, out;
+  int threads{0};
+  bool resume{false}, force{false};
+};
+
+int cmd_sweep(const SweepArgs& a) {
+  const MpiScope mpi;
+  const SweepSpec spec = load_sweep_spec(a.spec);
+  SweepOptions o;
+  o.out = a.out;
+  o.threads = a.threads > 0 ? a.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  o.resume = a.resume;
+  o.force = a.force;
+  const bool tty = isatty(STDERR_FILENO) != 0;
+  long first_done = -1;
+  if (tty) {
+    o.progress = [&first_done](long done, long total, double secs) {
+      if (first_done < 0) first_done = done;
+      const double rate = secs > 0 ? static_cast<double>(done - first_done) / secs : 0.0;
+      const double frac = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
+      const int w = 30, fill = static_cast<int>(frac * w);
+      const std::string eta = rate > 0 ? hms(static_cast<double>(total - done) / rate) : "?";
+      fmt::print(stderr, "\r  [{}{}] {}/{} {:5.1f}%  {:.1f} runs/s  ETA {}   ", std::string(fill, '#'),
+                 std::string(w - fill, '.'), done, total, 100.0 * frac, rate, eta);
+      if (done == total) fmt::print(stderr, "\n");
+    };
+  }
+  install_stop_handlers();
+  const SweepSummary s = run_sweep(spec, o, g_stop);
+  if (!s.writer) return s.interrupted ? kExitError : kExitOk;
+  if (tty && s.interrupted) fmt::print(stderr, "\n");
+  const std::string where = s.ranks > 1 ? fmt::format("{} ranks x {} threads", s.ranks, o.threads)
+                                        : fmt::format("{} thread{}", o.threads, o.threads == 1 ? "" : "s");
+  const double rate = s.seconds > 0 ? static_cast<double>(s.computed) / s.seconds : 0.0;
+  if (s.interrupted) {
+    const int sig = g_signal.load();
+    fmt::print(stderr,
+               "fxsmc: sweep interrupted by {} after {} of {} runs ({} found done before, {} now); the finished "
+               "rows are in {}/results.partial.csv, results.csv was not written.\n"
+               "  continue with: fxsmc sweep {} --out {} --resume\n",
+               sig == SIGTERM ? "SIGTERM" : "SIGINT", s.done_before + s.computed, s.total, s.done_before,
+               s.computed, a.out, a.spec, a.out);
+    return 128 + (sig != 0 ? sig : SIGINT);
+  }
+  fmt::print("sweep {}: {} runs ({} ok, {} diverged, {} invalid); {} computed now{} in {:.2f} s on {} "
+             "({:.1f} runs/s)\n  wrote {}/results.csv\n",
+             a.spec, s.total, s.ok, s.diverged, s.invalid, s.computed,
+             s.done_before > 0 ? fmt::format(", {} resumed", s.done_before) : "", s.seconds, where, rate, a.out);
+  return kExitOk;
+}
+
+}  // namespace
+
+Command add_sweep(CLI::App& app) {
+  auto a = std::make_shared<SweepArgs>();
+  CLI::App* sub = app.add_subcommand("sweep", "Run a sweep spec (grid / random initial conditions and keys)");
+  sub->add_option("spec", a->spec, "Sweep spec (TOML), e.g. configs/sweeps/paper_ic.toml")->required();
+  sub->add_option("--out", a->out, "Output folder (results.csv, sweep.json)")->required();
+  sub->add_option("--threads", a->threads, "Worker threads per process (default: all cores)")
+      ->check(CLI::Range(1, 4096));
+  sub->add_flag("--resume", a->resume, "Continue an interrupted sweep in --out (skips finished runs)");
+  sub->add_flag("--force", a->force, "Start over in --out even if it holds other files or a sweep");
+  return {sub, [a] { return cmd_sweep(*a); }};
+}
+
+}  // namespace fxsmc::cli

@@ -1,0 +1,129 @@
+/// @file
+/// Sweeps: many runs of one (or a few) base configurations, each run set by `--set`-style
+/// overrides so that it is validated exactly like a normal run (io/config.hpp). A spec (TOML)
+/// names the base configuration(s), fixed overrides, a grid (Cartesian product of lists or
+/// ranges of any configuration key) and random keys (uniform within bounds, drawn from
+/// (seed, draw index) by a counter-based generator, never std::random_device). Run i is a pure
+/// function of (spec, i): results do not depend on the thread count or the MPI rank layout.
+///
+/// Output folder: results.csv (header + one row per run, in run-index order, written atomically
+/// when the sweep completes), results.partial.csv (finished rows appended in whole lines while
+/// running; what --resume reads) and sweep.json (the spec hash, run count, columns, complete?).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+namespace fxsmc {
+
+/// splitmix64 finaliser: a bijective mix of a 64-bit counter (Steele, Lea, Flood 2014).
+[[nodiscard]] std::uint64_t splitmix64(std::uint64_t x) noexcept;
+
+/// Uniform in [0, 1) from (seed, stream, draw): 53 random bits of splitmix64 of the counter.
+[[nodiscard]] double uniform01(std::uint64_t seed, std::uint64_t stream, std::uint64_t draw) noexcept;
+
+/// One base configuration: its path (as resolved) and its text (read once).
+struct SweepBase {
+  std::string label;  ///< as written in the spec (the `base` column when there are several)
+  std::string path;
+  std::string text;
+};
+
+/// One grid axis: a results column, the configuration keys it sets, and its levels. Each level
+/// gives one TOML value text per key, plus the cell written to results.csv.
+struct SweepAxis {
+  std::string name;
+  std::vector<std::string> keys;
+  std::vector<std::vector<std::string>> values;  ///< [level][key]
+  std::vector<std::string> labels;               ///< [level]
+};
+
+/// A numeric key drawn uniformly in [lo, hi].
+struct RandomKey {
+  std::string key;
+  double lo{0.0}, hi{0.0};
+};
+
+struct SweepSpec {
+  std::string source;               ///< the spec file
+  std::vector<SweepBase> bases;     ///< several bases form the first grid axis, column `base`
+  std::vector<std::string> sets;    ///< fixed overrides applied to every run (before the varied ones)
+  std::vector<SweepAxis> grid;      ///< Cartesian product, the last axis varies fastest
+  std::vector<RandomKey> random;
+  long draws{1};                    ///< random draws per grid point (`runs` in the spec)
+  std::uint64_t seed{0};
+  bool hf_share{true};              ///< false: chattering reports tv_per_s only (no FFT, no u/d̂ kept)
+  std::string hash;                 ///< FNV-1a 64 of the spec and base texts (hex)
+
+  /// grid points x draws. Run i = g draws + r: grid point g, random draw r (the same draws
+  /// at every grid point: common random numbers across, e.g., methods).
+  [[nodiscard]] long runs() const;
+};
+
+/// Reads and validates a spec; throws ConfigError (key, value, rule) on bad input. Paths in the
+/// spec are relative to the spec file. Every varied key is probed against the base configuration
+/// so that a misspelt key is a spec error, not 10 000 invalid runs.
+[[nodiscard]] SweepSpec load_sweep_spec(const std::string& path);
+[[nodiscard]] SweepSpec parse_sweep_spec(const std::string& text, const std::string& name,
+                                         const std::string& dir);
+
+/// The overrides and the varied cells of run i.
+struct RunPoint {
+  std::size_t base{0};
+  std::vector<std::string> overrides;
+  std::vector<std::string> cells;
+};
+[[nodiscard]] RunPoint run_point(const SweepSpec& spec, long i);
+
+/// results.csv columns: run, the varied columns, status, derivatives, t_end, metrics, times.
+[[nodiscard]] std::vector<std::string> sweep_columns(const SweepSpec& spec);
+
+/// Runs run i and formats its CSV row (no newline). Never throws for a bad or diverging run:
+/// status is "ok", "diverged at t = ... in SIGNAL (...)" or "invalid: MESSAGE".
+[[nodiscard]] std::string sweep_row(const SweepSpec& spec, long i);
+
+/// One CSV cell: quoted when it holds a comma, quote or newline.
+[[nodiscard]] std::string csv_cell(const std::string& s);
+
+/// Runs f(i) for i in [0, n) on `threads` std::threads (work shared by an atomic counter).
+void parallel_for(long n, int threads, const std::function<void(long)>& f);
+
+struct SweepOptions {
+  std::string out;
+  int threads{1};
+  bool resume{false};
+  bool force{false};
+  /// Called on the writing rank after each batch: (runs done, total, seconds since start).
+  std::function<void(long, long, double)> progress;
+};
+
+struct SweepSummary {
+  bool writer{true};      ///< false on MPI ranks other than 0 (they print nothing)
+  long total{0};
+  long done_before{0};    ///< finished rows found by --resume
+  long computed{0};       ///< runs computed now
+  long ok{0}, diverged{0}, invalid{0};  ///< over all rows (after the sweep)
+  bool interrupted{false};
+  bool complete{false};
+  double seconds{0.0};
+  int ranks{1};
+};
+
+/// Runs the sweep into opts.out (see the file comment). Stops taking new runs once *stop is
+/// true (finishes the batch in flight, keeps its rows). Throws ConfigError for an output folder it
+/// must not write into (non-empty and not a sweep, without --force; a different spec on --resume).
+/// Under MPI (built with FXSMC_WITH_MPI and launched by mpirun) runs are sharded across ranks
+/// and rank 0 writes; mpi_active() tells whether that is the case.
+[[nodiscard]] SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts,
+                                     const std::atomic<bool>& stop);
+
+/// Initialises MPI when the process was launched by mpirun (and fxsmc was built with MPI);
+/// returns true then. finalize_mpi() is a no-op otherwise.
+bool init_mpi_if_launched(int* argc, char*** argv);
+void finalize_mpi();
+[[nodiscard]] bool mpi_active();
+
+}  // namespace fxsmc

@@ -1,0 +1,192 @@
+// GCC 12 reports a false -Wrestrict inside std::string's operator+(const char*, string&&)
+// (GCC bug 105329); it must be disabled before the standard headers are included.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+#include "fxsmc/sim/settle.hpp"
+
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "fxsmc/core/error.hpp"
+#include "fxsmc/io/config.hpp"
+#include "fxsmc/sim/run.hpp"
+#include "fxsmc/sim/sweep.hpp"
+
+namespace fxsmc {
+namespace {
+
+std::string num(double v) {
+  if (std::isnan(v)) return "nan";
+  return fmt::format("{}", v);
+}
+
+std::string text_of(const toml::node& n) {
+  std::ostringstream os;
+  n.visit([&os](const auto& v) { os << v; });
+  return os.str();
+}
+
+}  // namespace
+
+SettleSpec load_settle_spec(const std::string& path) {
+  Validator v;
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    v.fail("(file)", "\"" + path + "\"", "cannot be opened for reading");
+    v.throw_if_any();
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  toml::table root;
+  try {
+    root = toml::parse(ss.str(), path);
+  } catch (const toml::parse_error& e) {
+    v.fail("(syntax)", fmt::format("line {}, column {}", e.source().begin.line, e.source().begin.column),
+           fmt::format("is not valid TOML: {}", e.description()));
+    v.set_where(path);
+    v.throw_if_any();
+  }
+  SettleSpec s;
+  s.source = path;
+  const std::filesystem::path dir = std::filesystem::path(path).parent_path();
+  for (const auto& [k, n] : root) {
+    const std::string key(k.str());
+    if (key != "methods" && key != "set" && key != "e1" && key != "e2_ratio" && key != "observer") {
+      v.fail(key, text_of(n), "is not a settle spec key (methods, set, e1, e2_ratio, observer)");
+    }
+  }
+  const toml::array* m = root["methods"].as_array();
+  if (m == nullptr || m->empty()) {
+    v.fail("methods", root.contains("methods") ? text_of(*root.get("methods")) : "(missing)",
+           "must be a non-empty array of configuration paths (relative to the spec)");
+  } else {
+    for (const toml::node& e : *m) {
+      if (!e.is_string()) {
+        v.fail("methods", text_of(e), "must be a configuration path (string)");
+        continue;
+      }
+      const std::string p = (dir / e.as_string()->get()).lexically_normal().string();
+      if (!std::filesystem::exists(p)) v.fail("methods", text_of(e), "names a file that does not exist");
+      s.methods.push_back(p);
+    }
+  }
+  if (const toml::array* a = root["set"].as_array()) {
+    for (const toml::node& e : *a) {
+      if (e.is_string()) s.sets.push_back(e.as_string()->get());
+      else v.fail("set", text_of(e), "must be a \"key=value\" string");
+    }
+  } else if (root.contains("set")) {
+    v.fail("set", text_of(*root.get("set")), "must be an array of \"key=value\" strings");
+  }
+  if (const toml::table* e1 = root["e1"].as_table()) {
+    const auto f = (*e1)["from"].value<double>(), t = (*e1)["to"].value<double>();
+    const auto n = (*e1)["num"].value<int64_t>();
+    if (!f || !(*f > 0.0) || !std::isfinite(*f)) v.fail("e1.from", f ? num(*f) : "(missing)", "must be a positive number");
+    if (!t || !(*t > (f ? *f : 0.0)) || !std::isfinite(*t)) {
+      v.fail("e1.to", t ? num(*t) : "(missing)", "must be a finite number greater than e1.from");
+    }
+    if (!n || *n < 2 || *n > 10000) v.fail("e1.num", n ? fmt::format("{}", *n) : "(missing)", "must be an integer from 2 to 10000");
+    if (f) s.e1_from = *f;
+    if (t) s.e1_to = *t;
+    if (n) s.num = static_cast<int>(*n);
+  } else if (root.contains("e1")) {
+    v.fail("e1", text_of(*root.get("e1")), "must be a table { from, to, num } (log spaced)");
+  }
+  if (const toml::node* r = root.get("e2_ratio")) {
+    const auto d = r->value<double>();
+    if (!d || !std::isfinite(*d)) v.fail("e2_ratio", text_of(*r), "must be a finite number");
+    else s.e2_ratio = *d;
+  }
+  if (const toml::node* o = root.get("observer")) {
+    const auto str = o->value<std::string>();
+    if (!str || (*str != "origin" && *str != "exact")) v.fail("observer", text_of(*o), "must be \"origin\" or \"exact\"");
+    else s.observer_exact = *str == "exact";
+  }
+  v.set_where(path);
+  v.throw_if_any();
+  for (const std::string& p : s.methods) (void)load_config(p, s.sets);  // each base must be valid
+  return s;
+}
+
+std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads) {
+  const long npts = spec.num;
+  std::vector<SettleRow> rows(spec.methods.size() * static_cast<std::size_t>(npts));
+  std::vector<RunConfig> bases;
+  for (const std::string& p : spec.methods) bases.push_back(load_config(p, spec.sets));
+  parallel_for(static_cast<long>(rows.size()), threads, [&](long idx) {
+    const std::size_t mi = static_cast<std::size_t>(idx / npts);
+    const long k = idx % npts;
+    const RunConfig& base = bases[mi];
+    SettleRow& row = rows[static_cast<std::size_t>(idx)];
+    const double f = static_cast<double>(k) / static_cast<double>(npts - 1);
+    const double E = k == npts - 1 ? spec.e1_to
+                                   : std::exp(std::log(spec.e1_from) + f * (std::log(spec.e1_to) - std::log(spec.e1_from)));
+    const RefSample r = base.reference(base.sim.t0);
+    row.config = spec.methods[mi];
+    row.method = std::string(to_string(base.controller.method));
+    row.e1_0 = E;
+    row.e2_0 = spec.e2_ratio * E;
+    row.x1_0 = r.x1d + row.e1_0;  // eq. (10): e1 = x1 - x1d
+    row.x2_0 = r.x2d + row.e2_0;
+    row.x0_norm = std::hypot(row.x1_0, row.x2_0);
+    row.bounds = compute_bounds(base.controller.method, base.controller.gains);
+    row.tol = base.metrics.convergence_tol;
+    std::vector<std::string> o = spec.sets;
+    o.push_back("initial.x1=" + num(row.x1_0));
+    o.push_back("initial.x2=" + num(row.x2_0));
+    if (spec.observer_exact) {
+      o.push_back("initial.xhat1=" + num(row.x1_0));
+      o.push_back("initial.xhat2=" + num(row.x2_0));
+      o.push_back("initial.xhat11=" + num(row.x2_0));
+    }
+    RunConfig cfg;
+    try {
+      cfg = load_config(spec.methods[mi], o);
+    } catch (const ConfigError& e) {
+      row.status = "invalid: " + std::string(e.what());
+      return;
+    }
+    const RunSummary s = run_summary(cfg, false);
+    row.status = s.status.describe();
+    row.t_final = s.metrics.t_final;
+    if (!s.status.ok()) return;  // times of a diverged run mean nothing: left empty
+    const Metrics& m = s.metrics;
+    row.T = {m.conv_e1, m.conv_xtilde1, m.conv_Z, m.conv_s1, m.conv_s2, m.conv_sigma, m.conv_xi};
+    double mx = 0.0;
+    bool all = true;
+    for (const auto& t : row.T) {
+      if (!t) all = false;
+      else mx = std::max(mx, *t);
+    }
+    if (all) row.T_all = mx;
+  });
+  return rows;
+}
+
+std::string settle_csv(const std::vector<SettleRow>& rows) {
+  std::string s = "method,config,e1_0,e2_0,x1_0,x2_0,x0_norm,status,t_end,tol";
+  for (const char* n : kSettleSignals) s += fmt::format(",T_{}", n);
+  s += ",T_all,bound_T_paper,bound_T_exact,bound_T1_paper,bound_T1_exact\n";
+  const auto opt = [](const std::optional<double>& x) { return x ? num(*x) : std::string(); };
+  for (const SettleRow& r : rows) {
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{}", r.method, csv_cell(r.config), num(r.e1_0), num(r.e2_0),
+                     num(r.x1_0), num(r.x2_0), num(r.x0_norm), csv_cell(r.status), num(r.t_final), num(r.tol));
+    for (const auto& t : r.T) s += "," + opt(t);
+    s += "," + opt(r.T_all);
+    if (r.bounds.applicable) {
+      s += fmt::format(",{},{},{},{}\n", num(r.bounds.T), num(r.bounds.T_exact), num(r.bounds.T1), num(r.bounds.T1_exact));
+    } else {
+      s += ",,,,\n";
+    }
+  }
+  return s;
+}
+
+}  // namespace fxsmc

@@ -1,0 +1,829 @@
+// GCC 12 reports a false -Wrestrict inside std::string's operator+(const char*, string&&)
+// (GCC bug 105329); it must be disabled before the standard headers are included.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+#include "fxsmc/sim/sweep.hpp"
+
+#include <fcntl.h>
+#include <fmt/format.h>
+#include <toml++/toml.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <mutex>
+#include <optional>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "fxsmc/core/error.hpp"
+#include "fxsmc/io/config.hpp"
+#include "fxsmc/io/output.hpp"
+#include "fxsmc/sim/run.hpp"
+
+#ifdef FXSMC_HAVE_MPI
+#include <mpi.h>
+#endif
+
+namespace fxsmc {
+
+std::uint64_t splitmix64(std::uint64_t x) noexcept {
+  x += 0x9E3779B97F4A7C15ULL;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ULL;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBULL;
+  return x ^ (x >> 31);
+}
+
+double uniform01(std::uint64_t seed, std::uint64_t stream, std::uint64_t draw) noexcept {
+  // Counter = mix(mix(seed) + stream) + draw: independent streams per random key.
+  const std::uint64_t key = splitmix64(splitmix64(seed) + stream);
+  const std::uint64_t bits = splitmix64(key + 0x632BE59BD9B4E019ULL * draw) >> 11;
+  return static_cast<double>(bits) * 0x1.0p-53;
+}
+
+namespace {
+
+constexpr const char* kResults = "results.csv";
+constexpr const char* kPartial = "results.partial.csv";
+constexpr const char* kMeta = "sweep.json";
+constexpr std::size_t kColumnsAfterStatus = 25;  // derivatives, t_end, 9 integrals, 10 times, 4 chattering
+
+std::string hex64(std::uint64_t v) { return fmt::format("{:016x}", v); }
+
+std::uint64_t fnv1a(std::uint64_t h, const std::string& s) {
+  for (unsigned char c : s) {
+    h ^= c;
+    h *= 0x100000001B3ULL;
+  }
+  return h;
+}
+
+/// Shortest round-trip form: the same double always prints the same text.
+std::string num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return fmt::format("{}", v);
+}
+
+std::string node_toml(const toml::node& n) {
+  if (n.is_string()) {
+    std::ostringstream os;
+    os << *n.as_string();  // toml++ quotes and escapes
+    return os.str();
+  }
+  if (n.is_integer()) return fmt::format("{}", n.as_integer()->get());
+  if (n.is_floating_point()) {
+    const double v = n.as_floating_point()->get();
+    std::string s = num(v);
+    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a TOML float
+    return s;
+  }
+  if (n.is_boolean()) return n.as_boolean()->get() ? "true" : "false";
+  if (n.is_array()) {
+    std::string s = "[";
+    const toml::array& a = *n.as_array();
+    for (std::size_t i = 0; i < a.size(); ++i) s += (i ? ", " : "") + node_toml(a[i]);
+    return s + "]";
+  }
+  std::ostringstream os;
+  n.visit([&os](const auto& v) { os << v; });
+  return os.str();
+}
+
+std::string node_label(const toml::node& n) {
+  return n.is_string() ? n.as_string()->get() : node_toml(n);
+}
+
+void read_text(const std::string& path, std::string& out, Validator& v, const std::string& key) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    v.fail(key, "\"" + path + "\"", "cannot be opened for reading");
+    return;
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  out = ss.str();
+}
+
+/// Flattens a table to dotted keys; a table holding `from` is a leaf (a range).
+void flatten_into(const toml::table& t, const std::string& prefix,
+                  std::vector<std::pair<std::string, const toml::node*>>& out);
+/// As written in the spec: toml++ iterates tables in key order, so sort by source position.
+void flatten(const toml::table& t, const std::string& prefix, std::vector<std::pair<std::string, const toml::node*>>& out) {
+  flatten_into(t, prefix, out);
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    const auto& x = a.second->source().begin;
+    const auto& y = b.second->source().begin;
+    return x.line != y.line ? x.line < y.line : x.column < y.column;
+  });
+}
+void flatten_into(const toml::table& t, const std::string& prefix,
+                  std::vector<std::pair<std::string, const toml::node*>>& out) {
+  for (const auto& [k, n] : t) {
+    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (n.is_table() && !n.as_table()->contains("from")) {
+      flatten_into(*n.as_table(), key, out);
+    } else {
+      out.emplace_back(key, &n);
+    }
+  }
+}
+
+std::optional<double> as_number(const toml::node* n) {
+  if (n == nullptr || !(n->is_integer() || n->is_floating_point())) return std::nullopt;
+  const double d = *n->value<double>();
+  if (!std::isfinite(d)) return std::nullopt;
+  return d;
+}
+
+SweepAxis grid_axis(const std::string& key, const toml::node& n, Validator& v) {
+  SweepAxis ax;
+  ax.name = key;
+  ax.keys = {key};
+  const std::string gk = "grid." + key;
+  if (const toml::array* a = n.as_array()) {
+    if (a->empty()) v.fail(gk, "[]", "must list at least one value");
+    for (const toml::node& e : *a) {
+      ax.values.push_back({node_toml(e)});
+      ax.labels.push_back(node_label(e));
+    }
+    return ax;
+  }
+  const toml::table* t = n.as_table();
+  if (t == nullptr) {
+    v.fail(gk, node_toml(n), "must be an array of values or a range { from, to, num, scale }");
+    return ax;
+  }
+  for (const auto& [k, _] : *t) {
+    const std::string s(k.str());
+    if (s != "from" && s != "to" && s != "num" && s != "scale") {
+      v.fail(gk + "." + s, "", "is not a range key (from, to, num, scale)");
+    }
+  }
+  const auto from = as_number(t->get("from"));
+  const auto to = as_number(t->get("to"));
+  const toml::node* numn = t->get("num");
+  std::string scale = "lin";
+  if (const toml::node* sc = t->get("scale")) {
+    if (!sc->is_string() || (sc->as_string()->get() != "lin" && sc->as_string()->get() != "log")) {
+      v.fail(gk + ".scale", node_toml(*sc), "must be \"lin\" or \"log\"");
+    } else {
+      scale = sc->as_string()->get();
+    }
+  }
+  if (!from) v.fail(gk + ".from", t->get("from") ? node_toml(*t->get("from")) : "(missing)", "must be a finite number");
+  if (!to) v.fail(gk + ".to", t->get("to") ? node_toml(*t->get("to")) : "(missing)", "must be a finite number");
+  long count = 0;
+  if (numn == nullptr || !numn->is_integer() || numn->as_integer()->get() < 1 ||
+      numn->as_integer()->get() > 100000000) {
+    v.fail(gk + ".num", numn ? node_toml(*numn) : "(missing)", "must be an integer from 1 to 1e8");
+  } else {
+    count = static_cast<long>(numn->as_integer()->get());
+  }
+  if (!from || !to || count == 0) return ax;
+  if (scale == "log" && !(*from > 0.0 && *to > 0.0)) {
+    v.fail(gk, node_toml(n), "with scale = \"log\" needs from > 0 and to > 0");
+    return ax;
+  }
+  for (long i = 0; i < count; ++i) {
+    const double f = count == 1 ? 0.0 : static_cast<double>(i) / static_cast<double>(count - 1);
+    double x = scale == "log" ? std::exp(std::log(*from) + f * (std::log(*to) - std::log(*from)))
+                              : *from + f * (*to - *from);
+    if (i == count - 1) x = *to;
+    if (i == 0) x = *from;
+    std::string s = num(x);
+    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
+    ax.values.push_back({s});
+    ax.labels.push_back(num(x));
+  }
+  return ax;
+}
+
+/// A parsed-and-checked configuration of run i's overrides (throws ConfigError).
+RunConfig config_of(const SweepSpec& spec, const RunPoint& p) {
+  const SweepBase& b = spec.bases[p.base];
+  return parse_config(b.text, b.path, p.overrides);
+}
+
+std::vector<std::string> split_csv(const std::string& line) {
+  std::vector<std::string> cells;
+  std::string cur;
+  bool quoted = false;
+  for (std::size_t i = 0; i < line.size(); ++i) {
+    const char c = line[i];
+    if (quoted) {
+      if (c == '"' && i + 1 < line.size() && line[i + 1] == '"') {
+        cur += '"';
+        ++i;
+      } else if (c == '"') {
+        quoted = false;
+      } else {
+        cur += c;
+      }
+    } else if (c == '"') {
+      quoted = true;
+    } else if (c == ',') {
+      cells.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  cells.push_back(cur);
+  return cells;
+}
+
+// ---- MPI (optional at configure time: FXSMC_WITH_MPI) ----
+struct Comm {
+  int rank{0}, size{1};
+#ifdef FXSMC_HAVE_MPI
+  bool mpi{false};
+#endif
+  [[nodiscard]] bool root() const { return rank == 0; }
+
+  void bcast_string(std::string& s) const {
+#ifdef FXSMC_HAVE_MPI
+    if (!mpi) return;
+    long n = static_cast<long>(s.size());
+    MPI_Bcast(&n, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+    s.resize(static_cast<std::size_t>(n));
+    if (n > 0) MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD);
+#else
+    (void)s;
+#endif
+  }
+  void bcast_longs(std::vector<long>& v) const {
+#ifdef FXSMC_HAVE_MPI
+    if (!mpi) return;
+    long n = static_cast<long>(v.size());
+    MPI_Bcast(&n, 1, MPI_LONG, 0, MPI_COMM_WORLD);
+    v.resize(static_cast<std::size_t>(n));
+    if (n > 0) MPI_Bcast(v.data(), static_cast<int>(n), MPI_LONG, 0, MPI_COMM_WORLD);
+#else
+    (void)v;
+#endif
+  }
+  /// Rows of every rank, concatenated per rank (rank 0 gets them; others get empty).
+  [[nodiscard]] std::vector<std::string> gather(const std::string& mine) const {
+#ifdef FXSMC_HAVE_MPI
+    if (mpi) {
+      int n = static_cast<int>(mine.size());
+      std::vector<int> sizes(static_cast<std::size_t>(size)), displs(static_cast<std::size_t>(size));
+      MPI_Gather(&n, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
+      std::string all;
+      if (root()) {
+        int acc = 0;
+        for (std::size_t r = 0; r < sizes.size(); ++r) {
+          displs[r] = acc;
+          acc += sizes[r];
+        }
+        all.resize(static_cast<std::size_t>(acc));
+      }
+      MPI_Gatherv(mine.data(), n, MPI_CHAR, all.data(), sizes.data(), displs.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+      std::vector<std::string> out;
+      if (root()) {
+        for (std::size_t r = 0; r < sizes.size(); ++r) {
+          out.push_back(all.substr(static_cast<std::size_t>(displs[r]), static_cast<std::size_t>(sizes[r])));
+        }
+      }
+      return out;
+    }
+#endif
+    return {mine};
+  }
+  [[nodiscard]] bool any(bool flag) const {
+#ifdef FXSMC_HAVE_MPI
+    if (mpi) {
+      int in = flag ? 1 : 0, out = 0;
+      MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
+      return out != 0;
+    }
+#endif
+    return flag;
+  }
+};
+
+Comm world() {
+  Comm c;
+#ifdef FXSMC_HAVE_MPI
+  if (mpi_active()) {
+    c.mpi = true;
+    MPI_Comm_rank(MPI_COMM_WORLD, &c.rank);
+    MPI_Comm_size(MPI_COMM_WORLD, &c.size);
+  }
+#endif
+  return c;
+}
+
+bool g_mpi_inited = false;
+
+enum class RowKind { kOk, kDiverged, kInvalid };
+
+RowKind kind_of_status(const std::string& s) {
+  if (s == "ok") return RowKind::kOk;
+  if (s.rfind("diverged", 0) == 0) return RowKind::kDiverged;
+  return RowKind::kInvalid;
+}
+
+void append_all(int fd, const std::string& data) {
+  std::size_t off = 0;
+  while (off < data.size()) {
+    const ssize_t w = ::write(fd, data.data() + off, data.size() - off);
+    if (w < 0) throw std::runtime_error(fmt::format("cannot append to {}", kPartial));
+    off += static_cast<std::size_t>(w);
+  }
+}
+
+}  // namespace
+
+long SweepSpec::runs() const {
+  long g = static_cast<long>(bases.size());
+  for (const SweepAxis& a : grid) g *= static_cast<long>(a.labels.size());
+  return g * draws;
+}
+
+SweepSpec parse_sweep_spec(const std::string& text, const std::string& name, const std::string& dir) {
+  Validator v;
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    v.fail("(syntax)", fmt::format("line {}, column {}", b.line, b.column),
+           fmt::format("is not valid TOML: {}", e.description()));
+    v.set_where(name);
+    v.throw_if_any();
+  }
+  SweepSpec spec;
+  spec.source = name;
+  static const std::vector<std::string> kTop = {"base", "set", "seed", "runs", "hf_share", "grid", "random"};
+  for (const auto& [k, n] : root) {
+    const std::string s(k.str());
+    if (std::find(kTop.begin(), kTop.end(), s) == kTop.end()) {
+      v.fail(s, node_toml(n), "is not a sweep spec key (base, set, seed, runs, hf_share, [grid], [random])");
+    }
+  }
+  // base: one path or several (then a `base` grid axis)
+  const toml::node* base = root.get("base");
+  std::vector<std::string> base_labels;
+  if (base == nullptr) {
+    v.fail("base", "(missing)", "must name the base configuration (a path relative to the spec)");
+  } else if (base->is_string()) {
+    base_labels.push_back(base->as_string()->get());
+  } else if (const toml::array* a = base->as_array(); a != nullptr && !a->empty()) {
+    for (const toml::node& e : *a) {
+      if (e.is_string()) base_labels.push_back(e.as_string()->get());
+      else v.fail("base", node_toml(*base), "must be a string or an array of strings");
+    }
+  } else {
+    v.fail("base", node_toml(*base), "must be a string or a non-empty array of strings");
+  }
+  for (const std::string& l : base_labels) {
+    SweepBase b;
+    b.label = l;
+    b.path = (std::filesystem::path(dir) / l).lexically_normal().string();
+    read_text(b.path, b.text, v, "base");
+    spec.bases.push_back(std::move(b));
+  }
+  if (const toml::node* s = root.get("set")) {
+    const toml::array* a = s->as_array();
+    if (a == nullptr) v.fail("set", node_toml(*s), "must be an array of \"key=value\" strings");
+    else for (const toml::node& e : *a) {
+      if (e.is_string()) spec.sets.push_back(e.as_string()->get());
+      else v.fail("set", node_toml(e), "must be a \"key=value\" string");
+    }
+  }
+  if (const toml::node* s = root.get("seed")) {
+    if (!s->is_integer() || s->as_integer()->get() < 0) v.fail("seed", node_toml(*s), "must be a non-negative integer");
+    else spec.seed = static_cast<std::uint64_t>(s->as_integer()->get());
+  }
+  if (const toml::node* s = root.get("hf_share")) {
+    if (!s->is_boolean()) v.fail("hf_share", node_toml(*s), "must be true or false");
+    else spec.hf_share = s->as_boolean()->get();
+  }
+  std::vector<std::string> varied;
+  if (const toml::node* r = root.get("random")) {
+    if (!r->is_table()) {
+      v.fail("random", node_toml(*r), "must be a table of key = [lo, hi]");
+    } else {
+      std::vector<std::pair<std::string, const toml::node*>> keys;
+      flatten(*r->as_table(), "", keys);
+      for (const auto& [k, n] : keys) {
+        const toml::array* a = n->as_array();
+        const auto lo = a && a->size() == 2 ? as_number(a->get(0)) : std::nullopt;
+        const auto hi = a && a->size() == 2 ? as_number(a->get(1)) : std::nullopt;
+        if (!lo || !hi || *lo > *hi) {
+          v.fail("random." + k, node_toml(*n), "must be [lo, hi] with finite numbers lo <= hi");
+          continue;
+        }
+        spec.random.push_back({k, *lo, *hi});
+        varied.push_back(k);
+      }
+    }
+  }
+  if (base_labels.size() > 1) {
+    SweepAxis ax;
+    ax.name = "base";
+    for (const std::string& l : base_labels) {
+      ax.values.push_back({});
+      ax.labels.push_back(l);
+    }
+    spec.grid.push_back(std::move(ax));
+  }
+  if (const toml::node* g = root.get("grid")) {
+    if (!g->is_table()) {
+      v.fail("grid", node_toml(*g), "must be a table of key = [values] or { from, to, num, scale }");
+    } else {
+      std::vector<std::pair<std::string, const toml::node*>> keys;
+      flatten(*g->as_table(), "", keys);
+      for (const auto& [k, n] : keys) {
+        spec.grid.push_back(grid_axis(k, *n, v));
+        varied.push_back(k);
+      }
+    }
+  }
+  if (const toml::node* r = root.get("runs")) {
+    if (!r->is_integer() || r->as_integer()->get() < 1 || r->as_integer()->get() > 100000000) {
+      v.fail("runs", node_toml(*r), "must be an integer from 1 to 1e8 (random draws per grid point)");
+    } else {
+      spec.draws = static_cast<long>(r->as_integer()->get());
+      if (spec.random.empty() && spec.draws != 1) {
+        v.fail("runs", node_toml(*r), "must be 1 (or absent) without a [random] table: the runs would be identical");
+      }
+    }
+  } else if (!spec.random.empty()) {
+    v.fail("runs", "(missing)", "must give the number of random draws when [random] is present");
+  }
+  for (std::size_t i = 0; i < varied.size(); ++i) {
+    for (std::size_t j = 0; j < i; ++j) {
+      if (varied[i] == varied[j]) v.fail(varied[i], "", "is varied twice (in [grid] and [random], or twice)");
+    }
+  }
+  v.set_where(name);
+  v.throw_if_any();
+  if (spec.runs() > 100000000) {
+    v.fail("runs", fmt::format("{}", spec.runs()), "gives more than 1e8 runs in all");
+    v.throw_if_any();
+  }
+  // The base configuration(s) with the fixed overrides must be valid on their own.
+  for (const SweepBase& b : spec.bases) (void)parse_config(b.text, b.path, spec.sets);
+  // Every varied key must be a configuration key (probe with its first value).
+  const auto probe = [&](const std::string& key, const std::string& value, const std::string& where) {
+    std::vector<std::string> o = spec.sets;
+    o.push_back(key + "=" + value);
+    try {
+      (void)parse_config(spec.bases.front().text, spec.bases.front().path, o);
+    } catch (const ConfigError& e) {
+      for (const Violation& x : e.violations()) {
+        if (x.key == key && x.rule.find("not a known") != std::string::npos) v.fail(where, value, x.rule);
+        if (x.key.rfind("--set", 0) == 0) v.fail(where, value, x.rule);
+      }
+    }
+  };
+  for (const RandomKey& r : spec.random) probe(r.key, num(r.lo), "random." + r.key);
+  for (const SweepAxis& a : spec.grid) {
+    if (a.keys.empty() || a.values.empty()) continue;
+    probe(a.keys[0], a.values[0][0], "grid." + a.keys[0]);
+  }
+  v.set_where(name);
+  v.throw_if_any();
+  std::uint64_t h = fnv1a(0xCBF29CE484222325ULL, text);
+  for (const SweepBase& b : spec.bases) h = fnv1a(fnv1a(h, b.label), b.text);
+  spec.hash = hex64(h);
+  return spec;
+}
+
+SweepSpec load_sweep_spec(const std::string& path) {
+  Validator v;
+  std::string text;
+  read_text(path, text, v, "(file)");
+  v.throw_if_any();
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return parse_sweep_spec(text, path, dir.empty() ? "." : dir);
+}
+
+RunPoint run_point(const SweepSpec& spec, long i) {
+  RunPoint p;
+  p.overrides = spec.sets;
+  long g = i / spec.draws;
+  const long r = i % spec.draws;
+  // Decode the grid point, last axis fastest.
+  std::vector<std::size_t> level(spec.grid.size());
+  for (std::size_t a = spec.grid.size(); a-- > 0;) {
+    const long n = static_cast<long>(spec.grid[a].labels.size());
+    level[a] = static_cast<std::size_t>(g % n);
+    g /= n;
+  }
+  for (std::size_t a = 0; a < spec.grid.size(); ++a) {
+    const SweepAxis& ax = spec.grid[a];
+    if (ax.name == "base" && ax.keys.empty() && a == 0 && spec.bases.size() > 1) p.base = level[a];
+    for (std::size_t k = 0; k < ax.keys.size(); ++k) p.overrides.push_back(ax.keys[k] + "=" + ax.values[level[a]][k]);
+    p.cells.push_back(ax.labels[level[a]]);
+  }
+  for (std::size_t k = 0; k < spec.random.size(); ++k) {
+    const RandomKey& rk = spec.random[k];
+    const double u = uniform01(spec.seed, k, static_cast<std::uint64_t>(r));
+    double x = rk.lo + (rk.hi - rk.lo) * u;
+    if (x > rk.hi) x = rk.hi;
+    const std::string s = num(x);
+    p.overrides.push_back(rk.key + "=" + s);
+    p.cells.push_back(s);
+  }
+  return p;
+}
+
+std::vector<std::string> sweep_columns(const SweepSpec& spec) {
+  std::vector<std::string> c = {"run"};
+  for (const SweepAxis& a : spec.grid) c.push_back(a.name);
+  for (const RandomKey& r : spec.random) c.push_back(r.key);
+  for (const char* s : {"status", "derivatives", "t_end", "ISV_u", "IAE_e1", "IAE_e2", "IAE_ehat1", "IAE_ehat2",
+                        "IAE_xtilde1", "IAE_xtilde2", "IAE_Z", "IAE_dtilde", "conv_xtilde1", "conv_xtilde2",
+                        "conv_e1", "conv_e2", "conv_Z", "conv_dtilde", "conv_s1", "conv_s2", "conv_sigma",
+                        "conv_xi", "tv_u", "hf_u", "tv_dhat", "hf_dhat"}) {
+    c.emplace_back(s);
+  }
+  return c;
+}
+
+std::string csv_cell(const std::string& s) {
+  if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c == '\n' || c == '\r' ? ' ' : c;
+  }
+  return q + "\"";
+}
+
+std::string sweep_row(const SweepSpec& spec, long i) {
+  const RunPoint p = run_point(spec, i);
+  std::string row = fmt::format("{}", i);
+  for (const std::string& c : p.cells) row += "," + csv_cell(c);
+  const std::size_t n_metric_cells = kColumnsAfterStatus;  // derivatives .. hf_dhat
+  RunConfig cfg;
+  try {
+    cfg = config_of(spec, p);
+  } catch (const ConfigError& e) {
+    std::string msg;
+    for (const Violation& x : e.violations()) {
+      // the base file name is the same on every row; keep key, value and rule
+      Violation y = x;
+      y.where.clear();
+      msg += (msg.empty() ? "" : "; ") + y.message();
+    }
+    row += "," + csv_cell("invalid: " + msg);
+    for (std::size_t k = 0; k < n_metric_cells; ++k) row += ",";
+    return row;
+  }
+  const RunSummary s = run_summary(cfg, spec.hf_share);
+  const Metrics& m = s.metrics;
+  const auto opt = [](const std::optional<double>& x) { return x ? num(*x) : std::string(); };
+  row += "," + csv_cell(s.status.describe());
+  row += fmt::format(",{}", to_string(cfg.controller.derivatives));
+  for (double x : {m.t_final, m.ISV_u, m.IAE_e1, m.IAE_e2, m.IAE_ehat1, m.IAE_ehat2, m.IAE_xtilde1, m.IAE_xtilde2,
+                   m.IAE_Z, m.IAE_dtilde}) {
+    row += "," + num(x);
+  }
+  for (const auto* c : {&m.conv_xtilde1, &m.conv_xtilde2, &m.conv_e1, &m.conv_e2, &m.conv_Z, &m.conv_dtilde,
+                        &m.conv_s1, &m.conv_s2, &m.conv_sigma, &m.conv_xi}) {
+    row += "," + opt(*c);
+  }
+  for (double x : {m.chatter_u.tv_per_s, m.chatter_u.hf_share, m.chatter_dhat.tv_per_s, m.chatter_dhat.hf_share}) {
+    row += "," + num(x);
+  }
+  return row;
+}
+
+void parallel_for(long n, int threads, const std::function<void(long)>& f) {
+  if (n <= 0) return;
+  const int t = std::max(1, std::min<int>(threads, static_cast<int>(std::min<long>(n, 1024))));
+  std::atomic<long> next{0};
+  std::exception_ptr err;
+  std::mutex err_m;
+  const auto worker = [&] {
+    for (long i = next.fetch_add(1); i < n; i = next.fetch_add(1)) {
+      try {
+        f(i);
+      } catch (...) {
+        const std::lock_guard<std::mutex> lock(err_m);
+        if (!err) err = std::current_exception();
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < t; ++k) pool.emplace_back(worker);
+  worker();
+  for (std::thread& th : pool) th.join();
+  if (err) std::rethrow_exception(err);
+}
+
+SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const std::atomic<bool>& stop) {
+  namespace fs = std::filesystem;
+  const auto t_start = std::chrono::steady_clock::now();
+  const Comm comm = world();
+  SweepSummary sum;
+  sum.writer = comm.root();
+  sum.ranks = comm.size;
+  sum.total = spec.runs();
+  const long total = sum.total;
+  const fs::path out(opts.out);
+  const std::vector<std::string> columns = sweep_columns(spec);
+  std::vector<std::string> rows(static_cast<std::size_t>(total));
+  std::vector<char> have(static_cast<std::size_t>(total), 0);
+  std::vector<long> pending;
+  std::string error;  // set on rank 0, broadcast: every rank stops the same way
+  int fd = -1;
+  const auto meta = [&](bool complete) {
+    nlohmann::json j = {{"fxsmc", "sweep"},        {"spec", spec.source}, {"spec_hash", spec.hash},
+                        {"runs", total},           {"columns", columns},  {"complete", complete},
+                        {"ok", sum.ok},            {"diverged", sum.diverged}, {"invalid", sum.invalid}};
+    atomic_write((out / kMeta).string(), j.dump(2) + "\n");
+  };
+  if (comm.root()) {
+    try {
+      const bool exists = fs::exists(out);
+      const bool has_meta = fs::exists(out / kMeta);
+      const bool nonempty = exists && fs::is_directory(out) && !fs::is_empty(out);
+      if (exists && !fs::is_directory(out)) {
+        error = "is a file, not a folder";
+      } else if (opts.force) {
+        for (const char* f : {kResults, kPartial, kMeta}) fs::remove(out / f);
+      } else if (opts.resume) {
+        if (has_meta) {
+          const nlohmann::json j = nlohmann::json::parse(std::ifstream(out / kMeta));
+          if (j.value("spec_hash", "") != spec.hash || j.value("runs", -1L) != total) {
+            error = fmt::format("holds a sweep of a different spec (hash {} there, {} now); "
+                                "use --force to start over", j.value("spec_hash", "?"), spec.hash);
+          }
+        } else if (nonempty) {
+          error = fmt::format("is not empty and holds no fxsmc sweep (no {}), so there is nothing to resume; "
+                              "use --force to write into it anyway", kMeta);
+        }
+      } else if (has_meta) {
+        error = "already holds a sweep; use --resume to continue it or --force to start over";
+      } else if (nonempty) {
+        error = "is not empty and holds no fxsmc sweep; use --force to write into it";
+      }
+      if (error.empty()) {
+        fs::create_directories(out);
+        // Finished rows of an earlier (interrupted) attempt: whole lines only.
+        const fs::path part = out / kPartial;
+        for (const fs::path& f : {out / kResults, part}) {
+          if (!opts.resume || !error.empty() || !fs::exists(f)) continue;
+          const bool is_results = f.filename() == kResults;
+          std::ifstream in(f, std::ios::binary);
+          std::stringstream ss;
+          ss << in.rdbuf();
+          const std::string data = ss.str();
+          const std::size_t keep = data.rfind('\n') == std::string::npos ? 0 : data.rfind('\n') + 1;
+          std::size_t pos = is_results ? data.find('\n') + 1 : 0;  // results.csv: skip the header
+          while (pos < keep) {
+            const std::size_t nl = data.find('\n', pos);
+            const std::string line = data.substr(pos, nl - pos);
+            pos = nl + 1;
+            char* end = nullptr;
+            const long idx = std::strtol(line.c_str(), &end, 10);
+            if (end == line.c_str() || *end != ',' || idx < 0 || idx >= total) {
+              error = fmt::format("has a line in {} that is not a row of this sweep (\"{}\"); use --force to "
+                                  "start over", f.filename().string(), line.substr(0, 60));
+              break;
+            }
+            if (have[static_cast<std::size_t>(idx)] == 0) {  // a duplicate can only repeat the same row
+              rows[static_cast<std::size_t>(idx)] = line;
+              have[static_cast<std::size_t>(idx)] = 1;
+              ++sum.done_before;
+            }
+          }
+          if (error.empty() && !is_results && keep != data.size()) fs::resize_file(part, keep);  // a torn last line
+        }
+      }
+      if (error.empty()) {
+        meta(false);
+        fd = ::open((out / kPartial).c_str(), O_WRONLY | O_APPEND | O_CREAT | O_CLOEXEC, 0644);
+        if (fd < 0) error = fmt::format("cannot open {} for appending", kPartial);
+      }
+    } catch (const std::exception& e) {
+      error = e.what();
+    }
+    for (long i = 0; i < total; ++i) {
+      if (have[static_cast<std::size_t>(i)] == 0) pending.push_back(i);
+    }
+  }
+  comm.bcast_string(error);
+  if (!error.empty()) {
+    if (fd >= 0) ::close(fd);
+    if (comm.root()) throw ConfigError({Violation{"--out", "\"" + opts.out + "\"", error, ""}});
+    sum.writer = false;
+    return sum;
+  }
+  comm.bcast_longs(pending);
+  const long batch_per_rank = std::max<long>(opts.threads * 32L, 32L);
+  const long batch = batch_per_rank * comm.size;
+  const long npend = static_cast<long>(pending.size());
+  if (comm.root() && opts.progress) opts.progress(sum.done_before, total, 0.0);
+  for (long pos = 0; pos < npend; pos += batch) {
+    const long end = std::min(npend, pos + batch);
+    // Round-robin within the batch: rank r takes positions pos + r, pos + r + size, ...
+    std::vector<long> mine;
+    for (long q = pos + comm.rank; q < end; q += comm.size) mine.push_back(pending[static_cast<std::size_t>(q)]);
+    std::vector<std::string> local(mine.size());
+    parallel_for(static_cast<long>(mine.size()), opts.threads,
+                 [&](long k) { local[static_cast<std::size_t>(k)] = sweep_row(spec, mine[static_cast<std::size_t>(k)]); });
+    std::string packed;
+    for (const std::string& r : local) packed += r + "\n";
+    const std::vector<std::string> all = comm.gather(packed);
+    if (comm.root()) {
+      // Unpack: rank r's k-th row is batch position pos + r + k size.
+      std::vector<std::string> lines(static_cast<std::size_t>(end - pos));
+      for (std::size_t r = 0; r < all.size(); ++r) {
+        std::size_t off = 0;
+        for (long q = pos + static_cast<long>(r); q < end; q += comm.size) {
+          const std::size_t nl = all[r].find('\n', off);
+          lines[static_cast<std::size_t>(q - pos)] = all[r].substr(off, nl - off);
+          off = nl + 1;
+        }
+      }
+      std::string chunk;
+      for (std::size_t k = 0; k < lines.size(); ++k) {
+        const long idx = pending[static_cast<std::size_t>(pos) + k];
+        rows[static_cast<std::size_t>(idx)] = lines[k];
+        have[static_cast<std::size_t>(idx)] = 1;
+        chunk += lines[k] + "\n";
+      }
+      append_all(fd, chunk);  // whole lines, in one write per batch
+      sum.computed += end - pos;
+      if (opts.progress) {
+        opts.progress(sum.done_before + sum.computed, total,
+                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
+      }
+    } else {
+      sum.computed += static_cast<long>(mine.size());
+    }
+    if (comm.any(stop.load()) && end < npend) {
+      sum.interrupted = true;
+      break;
+    }
+  }
+  sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+  if (!comm.root()) return sum;
+  ::close(fd);
+  const std::size_t status_col = columns.size() - kColumnsAfterStatus - 1;
+  for (long i = 0; i < total; ++i) {
+    if (have[static_cast<std::size_t>(i)] == 0) continue;
+    const std::vector<std::string> cells = split_csv(rows[static_cast<std::size_t>(i)]);
+    switch (kind_of_status(cells.size() > status_col ? cells[status_col] : "")) {
+      case RowKind::kOk: ++sum.ok; break;
+      case RowKind::kDiverged: ++sum.diverged; break;
+      case RowKind::kInvalid: ++sum.invalid; break;
+    }
+  }
+  if (sum.interrupted) {
+    meta(false);
+    return sum;
+  }
+  std::string csv;
+  for (std::size_t k = 0; k < columns.size(); ++k) csv += (k ? "," : "") + csv_cell(columns[k]);
+  csv += "\n";
+  for (const std::string& r : rows) csv += r + "\n";
+  atomic_write((out / kResults).string(), csv);
+  meta(true);
+  fs::remove(out / kPartial);  // every row is in results.csv now
+  sum.complete = true;
+  return sum;
+}
+
+bool init_mpi_if_launched(int* argc, char*** argv) {
+#ifdef FXSMC_HAVE_MPI
+  // Only under a launcher: a plain `fxsmc sweep` must not start an MPI singleton.
+  const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMIX_RANK") != nullptr ||
+                        std::getenv("PMI_SIZE") != nullptr;
+  if (!launched) return false;
+  int provided = 0;
+  MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
+  g_mpi_inited = true;
+  return true;
+#else
+  (void)argc;
+  (void)argv;
+  return false;
+#endif
+}
+
+void finalize_mpi() {
+#ifdef FXSMC_HAVE_MPI
+  if (g_mpi_inited) {
+    MPI_Finalize();
+    g_mpi_inited = false;
+  }
+#endif
+}
+
+bool mpi_active() { return g_mpi_inited; }
+
+}  // namespace fxsmc
