@@ -7,6 +7,7 @@
 #include <fmt/format.h>
 
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <optional>
 
@@ -59,6 +60,48 @@ std::string format_bounds(const RunConfig& cfg, const Bounds& b) {
   fmt::format_to(out, "  T (exact parts)            = {:14.6g} s\n", b.T_exact);
   fmt::format_to(out, "  Dominant factor: T1 is set by omega1 = {} = {:g}; see docs/interpretation.md#12.\n",
                  b.omega1_from, b.omega1);
+  // ---- Which factor dominates each bound ----
+  const Gains& g = cfg.controller.gains;
+  const double t1a = 1.0 / (b.rho1 * (1.0 - b.rho2)), t1b = 1.0 / (b.rho3 * (b.rho4 - 1.0));
+  fmt::format_to(out, "  What dominates each bound:\n");
+  fmt::format_to(out, "    T1 = 1/(rho1 (1-rho2)) + 1/(rho3 (rho4-1)) = {:.6g} + {:.6g} s: the {} term ({:.0f}%);\n",
+                 t1a, t1b, t1a >= t1b ? "rho1" : "rho3", 100.0 * std::max(t1a, t1b) / (t1a + t1b));
+  fmt::format_to(out, "      rho1 = omega1 = min(r1 = {:g}, c2 = {:g}, c3 = {:g}, iota1 = {:g}) = {} and\n"
+                      "      rho3 = 4^(1-beta2) omega2 = {:.4g} x min(r2 = {:g}, c4 = {:g}, c5 = {:g}, iota2 = {:g}) ({}):\n"
+                      "      the smallest gain inside omega1, omega2 (eq. 21) alone sets T1, scaled by\n"
+                      "      1/(1-rho2) = {:.3g} (beta1) and 1/(rho4-1) = {:.3g} (beta2).\n",
+                 g.r[0], g.c[1], g.c[2], g.iota[0], b.omega1_from, std::pow(4.0, 1.0 - g.beta2), g.r[1], g.c[3],
+                 g.c[4], g.iota[1], b.omega2_from, 1.0 / (1.0 - b.rho2), 1.0 / (b.rho4 - 1.0));
+  for (int j = 0; j < 4; ++j) {
+    const OddRatio pq = pq_ratio(g, j), mn = mn_ratio(g, j);
+    const double pa = (1.0 / g.a[j]) * mn.num / static_cast<double>(mn.num - mn.den);
+    const double pb = (1.0 / g.b[j]) * pq.den / static_cast<double>(pq.den - pq.num);
+    fmt::format_to(out,
+                   "    T2 term j={} (eq. 7 printed) = (1/a{}) m/(m-n) + (1/b{}) q/(q-p) = {:.4g} + {:.4g}: the factors"
+                   " m/(m-n) = {}/{} and q/(q-p) = {}/{} (exponents {}/{}, {}/{} near 1) dominate, not a, b\n",
+                   j + 1, j + 1, j + 1, pa, pb, mn.num, mn.num - mn.den, pq.den, pq.den - pq.num, pq.num, pq.den,
+                   mn.num, mn.den);
+  }
+  fmt::format_to(out, "    T = T1 + T2: T1 is {:.4g}% of T.\n", 100.0 * b.T1 / b.T);
+  // ---- eq. (7) against a direct integration of eq. (6) ----
+  fmt::format_to(out, "  eq. (7) against a direct integration of eq. (6) (settling time from y(0) -> inf, quadrature):\n");
+  fmt::format_to(out, "    {:<22}{:>16}{:>16}{:>18}  {}\n", "", "eq.(7) printed", "integral (6)", "printed/integral",
+                 "verdict");
+  for (int j = 0; j < 4; ++j) {
+    const OddRatio pq = pq_ratio(g, j), mn = mn_ratio(g, j);
+    const double quad = settling_time_quadrature(g.a[j], pq.value(), g.b[j], mn.value(), HUGE_VAL);
+    const double r = b.T2_terms[j] / quad;
+    const char* verdict = std::abs(r - 1.0) <= 1e-3 ? "agrees"
+                          : r > 1.0 ? "disagrees: eq. (7) over-estimates (an upper bound, not the sup)"
+                                    : "DISAGREES: eq. (7) is below the integral, so it is not a bound";
+    fmt::format_to(out, "    {:<22}{:>16.6g}{:>16.6g}{:>18.4g}  {}\n", kNames[j], b.T2_terms[j], quad, r, verdict);
+  }
+  fmt::format_to(out, "    eq. (7) pairs 1/alpha with m/(m-n), the exponent of the beta term; integrating (6) gives\n"
+                      "    the Lemma-3 form 1/(alpha (1-p/q)) + 1/(beta (m/n-1)) (column \"eq.(7) fixed\") as the bound,\n"
+                      "    and the closed form (\"exact sup\") as the least upper bound.\n");
+  const double t1q = settling_time_quadrature(b.rho1, b.rho2, b.rho3, b.rho4, HUGE_VAL);
+  fmt::format_to(out, "    T1: Lemma 3 = {:.6g} s, integral of V' = -rho1 V^rho2 - rho3 V^rho4 from V(0) -> inf = {:.6g} s\n",
+                 b.T1, t1q);
   return s;
 }
 

@@ -13,6 +13,31 @@ double exact_fixed_time_bound(double alpha, double a, double beta, double b) {
   return std::pow(k, 1.0 - a) / alpha * std::numbers::pi / (nu * std::sin(std::numbers::pi * (1.0 - a) / nu));
 }
 
+double settling_time_quadrature(double alpha, double a, double beta, double b, double y0) {
+  if (!(y0 > 0.0)) return 0.0;
+  // y = k e^s with alpha k^a = beta k^b: dy/(alpha y^a + beta y^b) = (k^(1-a)/alpha) g(s) ds,
+  // g(s) = 1 / (e^((a-1) s) + e^((b-1) s)): smooth, exponentially decaying both ways.
+  const double k = std::pow(alpha / beta, 1.0 / (b - a));
+  const double scale = std::pow(k, 1.0 - a) / alpha;
+  const double lo = -40.0 / (1.0 - a);  // e^(-40) below: left tail e^((1-a) lo)/(1-a)
+  const double hi = std::min(std::log(y0 / k), 40.0 / (b - 1.0));
+  const auto g = [a, b](double s) { return 1.0 / (std::exp((a - 1.0) * s) + std::exp((b - 1.0) * s)); };
+  double tails = std::exp((1.0 - a) * lo) / (1.0 - a);
+  if (std::isinf(y0) || hi < std::log(y0 / k)) tails += std::exp((1.0 - b) * hi) / (b - 1.0);
+  if (hi <= lo) return scale * std::exp((1.0 - a) * hi) / (1.0 - a);
+  const double ds = 1e-3 / std::max(1.0 - a, b - 1.0);
+  const long n = std::max(2L, static_cast<long>(std::ceil((hi - lo) / ds)));
+  const double h = (hi - lo) / static_cast<double>(n);
+  double acc = 0.5 * (g(lo) + g(hi));
+  for (long i = 1; i < n; ++i) acc += g(lo + static_cast<double>(i) * h);
+  // Euler-Maclaurin end correction: the cut at s = ln(y0/k) is not in the decaying tail.
+  const auto dg = [a, b, &g](double x) {
+    const double v = g(x);
+    return -v * v * ((a - 1.0) * std::exp((a - 1.0) * x) + (b - 1.0) * std::exp((b - 1.0) * x));
+  };
+  return scale * (acc * h - h * h / 12.0 * (dg(hi) - dg(lo)) + tails);
+}
+
 double lemma3_bound(double rho1, double rho2, double rho3, double rho4) {
   return 1.0 / (rho1 * (1.0 - rho2)) + 1.0 / (rho3 * (rho4 - 1.0));
 }

@@ -108,3 +108,21 @@ TEST(Bounds, PaperTable1Ffsmc) {
 
 }  // namespace
 }  // namespace fxsmc
+
+namespace fxsmc {
+namespace {
+
+TEST(Bounds, DirectIntegrationOfEq6MatchesTheClosedFormAndGrowsWithY0) {
+  // y' = -y^0.5 - y^1.5 from y0: T(y0) = 2 atan(sqrt(y0)) (substitute y = v^2), sup = pi.
+  for (double y0 : {0.01, 1.0, 100.0, 1e6}) {
+    EXPECT_NEAR(settling_time_quadrature(1, 0.5, 1, 1.5, y0), 2 * std::atan(std::sqrt(y0)), 1e-9) << y0;
+  }
+  EXPECT_NEAR(settling_time_quadrature(1, 0.5, 1, 1.5, HUGE_VAL), std::numbers::pi, 1e-9);
+  // Table 1 exponents (101/103, 105/103): the integral equals the closed-form sup
+  const double a = 101.0 / 103, b = 105.0 / 103;
+  EXPECT_NEAR(settling_time_quadrature(7, a, 7, b, HUGE_VAL) / exact_fixed_time_bound(7, a, 7, b), 1.0, 1e-8);
+  EXPECT_LT(settling_time_quadrature(7, a, 7, b, 1e3), settling_time_quadrature(7, a, 7, b, 1e6));
+}
+
+}  // namespace
+}  // namespace fxsmc

@@ -67,6 +67,7 @@ TEST(Sweep, StreamingMetricsEqualTheStoredLogMetrics) {
   EXPECT_EQ(a.IAE_Z, b.IAE_Z);
   EXPECT_EQ(a.conv_e1, b.conv_e1);
   EXPECT_EQ(a.chatter_u.hf_share, b.chatter_u.hf_share);
+  EXPECT_EQ(a.chatter_dhat.hf_share, b.chatter_dhat.hf_share);
   EXPECT_EQ(lean.metrics.ISV_u, a.ISV_u);
   EXPECT_EQ(lean.metrics.chatter_u.tv_per_s, a.chatter_u.tv_per_s);
   EXPECT_EQ(lean.metrics.chatter_dhat.tv_per_s, a.chatter_dhat.tv_per_s);

@@ -15,6 +15,11 @@ namespace fxsmc {
 ///   T* = k^(1-a)/alpha * pi / ((b-a) sin(pi (1-a)/(b-a))),  k = (alpha/beta)^(1/(b-a)).
 [[nodiscard]] double exact_fixed_time_bound(double alpha, double a, double beta, double b);
 
+/// Direct integration of eq. (6) (with y(0) = y0 > 0, the printed y(0) = 0 is a typo): the settling
+/// time T(y0) = integral over (0, y0) of dy / (alpha y^a + beta y^b), by the trapezoid rule in
+/// s = ln(y/k) (step 1e-3 / max(1-a, b-1), Euler-Maclaurin end correction, analytic tails). y0 = +inf gives the least upper bound.
+[[nodiscard]] double settling_time_quadrature(double alpha, double a, double beta, double b, double y0);
+
 /// Lemma 3: 1/(rho1 (1-rho2)) + 1/(rho3 (rho4-1)).
 [[nodiscard]] double lemma3_bound(double rho1, double rho2, double rho3, double rho4);
 

@@ -55,7 +55,9 @@ struct SweepSpec {
   std::vector<RandomKey> random;
   long draws{1};                    ///< random draws per grid point (`runs` in the spec)
   std::uint64_t seed{0};
-  bool hf_share{true};              ///< false: chattering reports tv_per_s only (no FFT, no u/d̂ kept)
+  /// Chattering hf_share needs an FFT of u and d̂ per run (O(n^2) for the prime n = 9001 samples of
+  /// the paper case: 25x the simulation); off by default, tv_per_s is always reported.
+  bool hf_share{false};
   std::string hash;                 ///< FNV-1a 64 of the spec and base texts (hex)
 
   /// grid points x draws. Run i = g draws + r: grid point g, random draw r (the same draws

@@ -1,0 +1,61 @@
+// Sweep throughput: runs of the 10 s paper case (FFSMC, Table 1, h = 1e-3) per second, as a
+// sweep computes them (run_summary: streamed metrics, no time series, no FFT), one row per run.
+#include <benchmark/benchmark.h>
+
+#include <string>
+
+#include "fxsmc/io/config.hpp"
+#include "fxsmc/sim/run.hpp"
+#include "fxsmc/sim/sweep.hpp"
+
+namespace {
+
+const std::string kPaper = std::string(FXSMC_SOURCE_DIR) + "/configs/paper/ffsmc.toml";
+
+/// One run of the 10 s paper case, streamed (what a sweep does per row, minus the formatting).
+void BM_SweepRunPaperCase10s(benchmark::State& st) {
+  const fxsmc::RunConfig cfg = fxsmc::load_config(kPaper);
+  for (auto _ : st) {
+    const fxsmc::RunSummary s = fxsmc::run_summary(cfg, false);
+    benchmark::DoNotOptimize(s.metrics.ISV_u);
+  }
+  st.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SweepRunPaperCase10s)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+/// The same with the chattering power share (FFT of 9001 samples of u and d̂).
+void BM_SweepRunPaperCase10sWithHfShare(benchmark::State& st) {
+  const fxsmc::RunConfig cfg = fxsmc::load_config(kPaper);
+  for (auto _ : st) {
+    const fxsmc::RunSummary s = fxsmc::run_summary(cfg, true);
+    benchmark::DoNotOptimize(s.metrics.chatter_u.hf_share);
+  }
+}
+BENCHMARK(BM_SweepRunPaperCase10sWithHfShare)->Unit(benchmark::kMillisecond)->Iterations(3);
+
+/// A whole sweep row (spec parsing of the overrides + validation + run + CSV formatting).
+void BM_SweepRowPaperIc(benchmark::State& st) {
+  const fxsmc::SweepSpec spec = fxsmc::load_sweep_spec(std::string(FXSMC_SOURCE_DIR) + "/configs/sweeps/paper_ic.toml");
+  long i = 0;
+  for (auto _ : st) benchmark::DoNotOptimize(fxsmc::sweep_row(spec, i++));
+  st.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SweepRowPaperIc)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+/// Two threads over the same row function (parallel_for), runs/s of wall time.
+void BM_SweepTwoThreads(benchmark::State& st) {
+  const fxsmc::SweepSpec spec = fxsmc::load_sweep_spec(std::string(FXSMC_SOURCE_DIR) + "/configs/sweeps/paper_ic.toml");
+  const long batch = 32;
+  long base = 0;
+  for (auto _ : st) {
+    fxsmc::parallel_for(batch, 2, [&](long k) { benchmark::DoNotOptimize(fxsmc::sweep_row(spec, base + k)); });
+    base += batch;
+  }
+  st.counters["runs_per_s"] =
+      benchmark::Counter(static_cast<double>(st.iterations() * batch), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_SweepTwoThreads)->Unit(benchmark::kMillisecond)->UseRealTime()->MinTime(2.0);
+
+}  // namespace
+
+BENCHMARK_MAIN();
