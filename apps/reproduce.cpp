@@ -76,11 +76,13 @@ std::string format_bounds(const RunConfig& cfg, const Bounds& b) {
     const OddRatio pq = pq_ratio(g, j), mn = mn_ratio(g, j);
     const double pa = (1.0 / g.a[j]) * mn.num / static_cast<double>(mn.num - mn.den);
     const double pb = (1.0 / g.b[j]) * pq.den / static_cast<double>(pq.den - pq.num);
+    const double fexp = std::max(mn.num / static_cast<double>(mn.num - mn.den), pq.den / static_cast<double>(pq.den - pq.num));
+    const double fgain = std::max(1.0 / g.a[j], 1.0 / g.b[j]);
     fmt::format_to(out,
-                   "    T2 term j={} (eq. 7 printed) = (1/a{}) m/(m-n) + (1/b{}) q/(q-p) = {:.4g} + {:.4g}: the factors"
-                   " m/(m-n) = {}/{} and q/(q-p) = {}/{} (exponents {}/{}, {}/{} near 1) dominate, not a, b\n",
-                   j + 1, j + 1, j + 1, pa, pb, mn.num, mn.num - mn.den, pq.den, pq.den - pq.num, pq.num, pq.den,
-                   mn.num, mn.den);
+                   "    T2 term j={} (eq. 7 printed) = (1/a{}) m/(m-n) + (1/b{}) q/(q-p) = {:.4g} + {:.4g}: exponent factors"
+                   " m/(m-n) = {}/{}, q/(q-p) = {}/{} vs gain factors 1/a = {:.3g}, 1/b = {:.3g}: the {} dominate\n",
+                   j + 1, j + 1, j + 1, pa, pb, mn.num, mn.num - mn.den, pq.den, pq.den - pq.num, 1.0 / g.a[j],
+                   1.0 / g.b[j], fexp >= fgain ? "exponents (p/q, m/n near 1)" : "gains a, b");
   }
   fmt::format_to(out, "    T = T1 + T2: T1 is {:.4g}% of T.\n", 100.0 * b.T1 / b.T);
   // ---- eq. (7) against a direct integration of eq. (6) ----
