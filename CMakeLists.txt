@@ -37,6 +37,12 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)  # expression plants (Debian libmuparser-dev)
 
+find_package(Threads REQUIRED)
+
+# Optional MPI for `fxsmc sweep` under mpirun (OpenMPI from Debian): ON when MPI is found.
+find_package(MPI COMPONENTS CXX QUIET)
+option(FXSMC_WITH_MPI "Shard fxsmc sweep across MPI ranks" ${MPI_CXX_FOUND})
+
 add_library(fxsmc_warnings INTERFACE)
 target_compile_options(fxsmc_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wold-style-cast -Wdouble-promotion -Wnon-virtual-dtor
@@ -55,6 +61,16 @@ target_compile_definitions(fxsmc PRIVATE FXSMC_VERSION="${PROJECT_VERSION}")
 # way); the compiler may then treat sin/pow as pure and share repeated calls. PUBLIC because the
 # controller is header-only and is compiled into every consumer. No -ffast-math.
 target_compile_options(fxsmc PUBLIC -fno-math-errno)
+
+target_link_libraries(fxsmc PUBLIC Threads::Threads)
+if(FXSMC_WITH_MPI)
+  if(NOT MPI_CXX_FOUND)
+    message(FATAL_ERROR "FXSMC_WITH_MPI=ON but no MPI was found (apt-get install libopenmpi-dev openmpi-bin)")
+  endif()
+  target_link_libraries(fxsmc PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(fxsmc PRIVATE FXSMC_HAVE_MPI=1)
+  find_program(FXSMC_MPIEXEC NAMES mpirun mpiexec)
+endif()
 
 file(GLOB FXSMC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(fxsmc_cli ${FXSMC_CLI_SOURCES})

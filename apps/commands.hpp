@@ -25,5 +25,7 @@ Command add_bounds(CLI::App& app);
 Command add_validate(CLI::App& app);
 Command add_plot(CLI::App& app);
 Command add_report(CLI::App& app);
+Command add_sweep(CLI::App& app);
+Command add_settle(CLI::App& app);
 
 }  // namespace fxsmc::cli

@@ -18,3 +18,8 @@ set_target_properties(libm_count PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY $
 add_executable(bench_plants bench_plants.cpp)
 target_link_libraries(bench_plants PRIVATE fxsmc benchmark::benchmark fxsmc_warnings)
 target_compile_definitions(bench_plants PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+
+add_executable(bench_sweep bench_sweep.cpp)
+target_link_libraries(bench_sweep PRIVATE fxsmc benchmark::benchmark fxsmc_warnings)
+target_compile_definitions(bench_sweep PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

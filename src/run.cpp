@@ -30,6 +30,26 @@ RunOutput run_loop(const P& plant, const Ref& ref, const RunConfig& cfg) {
   return out;
 }
 
+/// Streaming form of run_loop: samples go to the accumulator, none is stored (continuous mode;
+/// the sampled mode keeps its log and feeds it afterwards).
+template <Plant P, class Ref>
+RunSummary summarize_loop(const P& plant, const Ref& ref, const RunConfig& cfg, bool keep_spectrum) {
+  MetricsAccumulator acc(cfg.sim.step, cfg.metrics, keep_spectrum);
+  RunSummary out;
+  if (cfg.sim.mode == ControllerMode::kSampled) {
+    const SimResult r = simulate_sampled(plant, ref, cfg.controller, initial_state(cfg), cfg.sim, cfg.extras);
+    for (const Signals& s : r.log) acc.add(s);
+    out.status = r.status;
+  } else {
+    const ClosedLoop<P, Ref> loop(plant, ref, cfg.controller);
+    acc.reserve(static_cast<std::size_t>(step_count(cfg.sim) + 1));
+    out.status = simulate_observe(
+        loop, initial_state(cfg), cfg.sim, [&acc](const Signals& s) { acc.add(s); }, cfg.extras);
+  }
+  out.metrics = acc.finish();
+  return out;
+}
+
 /// eq. (8) broken during the run: a configuration error on plant.g (nothing is written).
 [[noreturn]] void throw_g_vanished(const RunConfig& cfg, const SimStatus& st) {
   const std::string value = cfg.plant_kind == PlantKind::kExpression
@@ -43,24 +63,29 @@ RunOutput run_loop(const P& plant, const Ref& ref, const RunConfig& cfg) {
   throw ConfigError({v});
 }
 
-/// Reference selection ([reference] model) for a given plant.
-template <Plant P>
-RunOutput with_reference(const P& plant, const RunConfig& cfg) {
-  if (cfg.reference_kind == ReferenceKind::kExpression) {
-    return run_loop(plant, make_expression_reference(cfg.expression_reference, cfg.sim.t0), cfg);
+/// Plant selection ([plant] model: the built-in manipulator of eq. (31)-(36), or an expression
+/// plant, docs/plants.md) and reference selection ([reference] model). Both are types: `f` is
+/// compiled for each pair and called as f(plant, reference).
+template <class F>
+auto with_plant_and_reference(const RunConfig& cfg, F&& f) {
+  const auto with_ref = [&](const auto& plant) {
+    if (cfg.reference_kind == ReferenceKind::kExpression) {
+      return f(plant, make_expression_reference(cfg.expression_reference, cfg.sim.t0));
+    }
+    return f(plant, cfg.reference);
+  };
+  if (cfg.plant_kind == PlantKind::kExpression) {
+    return with_ref(make_expression_plant(cfg.expression_plant, expression_probe(cfg)));
   }
-  return run_loop(plant, cfg.reference, cfg);
+  return with_ref(Manipulator(cfg.plant, cfg.controller.gains.c[0]));
 }
 
 }  // namespace
 
 RunOutput run(const RunConfig& cfg) {
   if (is_multi_joint(cfg)) throw std::invalid_argument("run(): a multi-joint configuration needs run_multi()");
-  // Plant selection ([plant] model): the built-in manipulator of eq. (31)-(36), or an expression
-  // plant (docs/plants.md). Both are types; run_loop is compiled for each.
-  RunOutput out = cfg.plant_kind == PlantKind::kExpression
-                      ? with_reference(make_expression_plant(cfg.expression_plant, expression_probe(cfg)), cfg)
-                      : with_reference(Manipulator(cfg.plant, cfg.controller.gains.c[0]), cfg);
+  RunOutput out = with_plant_and_reference(
+      cfg, [&cfg](const auto& plant, const auto& ref) { return run_loop(plant, ref, cfg); });
   if (out.sim.status.reason == SimStatus::Reason::kGVanished) throw_g_vanished(cfg, out.sim.status);
   return out;
 }
@@ -101,6 +126,13 @@ MultiRunOutput run_multi(const RunConfig& cfg) {
     out.nominal_inertia.push_back(arm.nominal_inertia(i));
   }
   return out;
+}
+
+RunSummary run_summary(const RunConfig& cfg, bool keep_spectrum) {
+  if (is_multi_joint(cfg)) throw std::invalid_argument("run_summary(): multi-joint configurations are not supported by sweeps");
+  return with_plant_and_reference(cfg, [&cfg, keep_spectrum](const auto& plant, const auto& ref) {
+    return summarize_loop(plant, ref, cfg, keep_spectrum);
+  });
 }
 
 Metrics metrics_up_to(const SimResult& sim, double t_final, const MetricsSettings& ms) {

@@ -39,6 +39,15 @@ struct MultiRunOutput {
 /// The single-joint view of joint i of a multi-joint configuration (its gains, initial state),
 /// as used for the per-joint output folders.
 [[nodiscard]] RunConfig joint_config(const RunConfig& cfg, int i);
+/// What a sweep keeps of one run: the status and the metrics, streamed (no time series stored).
+struct RunSummary {
+  SimStatus status;
+  Metrics metrics;
+};
+
+/// The same run as run(cfg) through simulate_observe + MetricsAccumulator: the metrics equal
+/// run(cfg).metrics. keep_spectrum = false drops the chattering hf_share (NaN) and stores nothing.
+[[nodiscard]] RunSummary run_summary(const RunConfig& cfg, bool keep_spectrum = true);
 
 /// Metrics over the prefix t <= t_final of an existing run (Table 2 at several t_f).
 [[nodiscard]] Metrics metrics_up_to(const SimResult& sim, double t_final, const MetricsSettings& ms);

@@ -68,9 +68,6 @@ struct SimResult {
 /// Finds the first non-finite or oversized value among the logged signals and the state.
 [[nodiscard]] SimStatus check_sample(const Signals& s, const double* state, int n, double max_abs);
 
-/// Continuous mode. With `ex.measurement` active, the sensor is sampled once per step and the
-/// held output is what the derivative source AND the controller see in every stage; the actuator
-/// saturates the u that drives the plant (the loop's own set_actuator is overridden by ex).
 /// eq. (8): g(t_k, x1_k) must stay away from 0. `g_prev` is g at the previous step (0 at the
 /// first). A non-finite x1 is left to check_sample (it reports the state that went bad).
 [[nodiscard]] inline SimStatus check_g(double t, double x1, double g, double g_prev, double g_min) {
@@ -91,16 +88,18 @@ struct SimResult {
 // captured by the stage lambda (GCC bug 80635); the value is always initialised when read.
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-template <Plant P, class Ref>
-[[nodiscard]] SimResult simulate(const ClosedLoop<P, Ref>& loop_in, const State& x0,
-                                 const SimSettings& set, const LoopExtras& ex = {}) {
+/// Continuous mode, observer form (odeint style): calls `observe(const Signals&)` once per step,
+/// t0 .. t_final or up to and including the first bad sample, and stores nothing. Returns the
+/// status. With `ex.measurement` active, the sensor is sampled once per step and the held output
+/// is what the derivative source AND the controller see in every stage; the actuator saturates
+/// the u that drives the plant (the loop's own set_actuator is overridden by ex).
+template <Plant P, class Ref, class Observer>
+SimStatus simulate_observe(const ClosedLoop<P, Ref>& loop_in, const State& x0, const SimSettings& set,
+                           Observer&& observe, const LoopExtras& ex = {}) {
   ClosedLoop<P, Ref> loop = loop_in;
   loop.set_actuator(ex.actuator);
-  SimResult res;
-  res.step = set.step;
   const long n = step_count(set);
   const double h = set.step;
-  res.log.reserve(static_cast<std::size_t>(n + 1));
   const bool levant = loop.controller().config().derivatives == DerivativeSource::kLevant;
   BackwardDifference bd(h);
   std::optional<LevantSource> lev;
@@ -109,6 +108,7 @@ template <Plant P, class Ref>
   const bool sensed = ex.measurement.active();
   State x = x0;
   double g_prev = 0.0;
+  SimStatus status;
   for (long k = 0; k <= n; ++k) {
     const double t = set.t0 + static_cast<double>(k) * h;  // t_k = t0 + k h
     // Sampled once per step, held over the stages (only measured x1 and the DO's own ∫p).
@@ -119,18 +119,30 @@ template <Plant P, class Ref>
     const std::optional<double> y_held = sensed ? std::optional<double>(y) : std::nullopt;
     const Signals s = loop.signals(t, x, held, y_held);
     const double g = loop.plant().model().g(t, x[kX1]);
-    res.status = check_g(t, x[kX1], g, g_prev, set.g_min);
+    status = check_g(t, x[kX1], g, g_prev, set.g_min);
     g_prev = g;
-    if (!res.status.ok()) return res;  // nothing logged at a step where eq. (8) fails
-    res.status = check_sample(s, x.data(), kNx, set.max_abs);
-    res.log.push_back(s);
-    if (!res.status.ok()) return res;
+    if (!status.ok()) return status;  // nothing logged at a step where eq. (8) fails
+    status = check_sample(s, x.data(), kNx, set.max_abs);
+    observe(s);
+    if (!status.ok()) return status;
     if (k == n) break;
     const auto f = [&](double tt, const State& xx) { return loop.rhs(tt, xx, held, y_held); };
     x = set.integrator == Integrator::kRk4 ? rk4_step(f, t, x, h) : euler_step(f, t, x, h);
   }
-  return res;
+  return status;
 }
 #pragma GCC diagnostic pop
+
+/// Stores every sample in SimResult::log (the observer form with a logging observer).
+template <Plant P, class Ref>
+[[nodiscard]] SimResult simulate(const ClosedLoop<P, Ref>& loop, const State& x0,
+                                 const SimSettings& set, const LoopExtras& ex = {}) {
+  SimResult res;
+  res.step = set.step;
+  res.log.reserve(static_cast<std::size_t>(step_count(set) + 1));
+  res.status = simulate_observe(
+      loop, x0, set, [&res](const Signals& s) { res.log.push_back(s); }, ex);
+  return res;
+}
 
 }  // namespace fxsmc
