@@ -17,17 +17,36 @@ std::optional<double> convergence_time(const std::vector<double>& t, const std::
   return t.front();
 }
 
+namespace {
+/// Largest m <= n whose prime factors are 2, 3 and 5 only. Eigen's (kiss) FFT is O(n^2) for a
+/// prime n (9001 samples took ~0.4 s); a 5-smooth length keeps it O(n log n).
+std::size_t fft_friendly_length(std::size_t n) {
+  for (std::size_t m = n; m > 1; --m) {
+    std::size_t r = m;
+    for (std::size_t f : {2u, 3u, 5u}) {
+      while (r % f == 0) r /= f;
+    }
+    if (r == 1) return m;
+  }
+  return n;
+}
+}  // namespace
+
 ChatterIndex chatter_index(const std::vector<double>& x, double step, double hf_cutoff_hz) {
   ChatterIndex c;
   if (x.size() < 4) return c;
   double tv = 0.0;
   for (std::size_t i = 1; i < x.size(); ++i) tv += std::abs(x[i] - x[i - 1]);
   c.tv_per_s = tv / (static_cast<double>(x.size() - 1) * step);
+  // The spectrum uses the last m samples, m = the largest 5-smooth length <= n (at most a few
+  // samples fewer; docs/interpretation.md#10).
+  const std::size_t m = fft_friendly_length(x.size());
+  const std::size_t off = x.size() - m;
   double mean = 0.0;
-  for (double v : x) mean += v;
-  mean /= static_cast<double>(x.size());
-  std::vector<double> y(x.size());
-  for (std::size_t i = 0; i < x.size(); ++i) y[i] = x[i] - mean;
+  for (std::size_t i = off; i < x.size(); ++i) mean += x[i];
+  mean /= static_cast<double>(m);
+  std::vector<double> y(m);
+  for (std::size_t i = 0; i < m; ++i) y[i] = x[off + i] - mean;
   Eigen::FFT<double> fft;
   std::vector<std::complex<double>> spec;
   fft.fwd(spec, y);
