@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "fxsmc/core/interrupt.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/sim/run.hpp"
@@ -27,12 +28,16 @@ void add_config_args(CLI::App* sub, ConfigArgs& a) {
 Command add_simulate(CLI::App& app) {
   auto a = std::make_shared<ConfigArgs>();
   auto out = std::make_shared<std::string>();
+  auto force = std::make_shared<bool>(false);
   CLI::App* sub = app.add_subcommand("simulate", "Run one configuration; write timeseries.csv and metrics.json");
   add_config_args(sub, *a);
   sub->add_option("--out", *out, "Output folder")->required();
-  return {sub, [a, out] {
+  sub->add_flag("--force", *force, "Write into a non-empty folder that is not an fxsmc output folder");
+  return {sub, [a, out, force] {
             const RunConfig cfg = load_config(a->config, a->sets);
+            prepare_output_dir(*out, *force);  // io/output.hpp: refuse foreign folders, mark ours
             const RunOutput r = run(cfg);
+            if (r.sim.status.interrupted()) throw Interrupted(interrupt_signal());
             write_run(*out, cfg, r);
             const Metrics& m = r.metrics;
             fmt::print("{} ({} derivatives{}), t_f = {:g} s, h = {:g} s: {}\n", to_string(cfg.controller.method),
@@ -43,8 +48,10 @@ Command add_simulate(CLI::App& app) {
                        m.ISV_u, m.IAE_e1, m.IAE_e2, m.IAE_xtilde1, m.IAE_Z);
             fmt::print("  wrote {}/timeseries.csv, {}/metrics.json\n", *out, *out);
             if (!r.sim.status.ok()) {
-              std::cerr << "fxsmc: " << r.sim.status.describe()
-                        << "; the time series up to then is kept and metrics.json says \"partial\": true\n";
+              std::cerr << fmt::format(
+                  "fxsmc: {}; the time series up to then is kept (its status column marks the bad last row) "
+                  "and every metric is partial (t <= {:g} s, metrics.json \"partial\": true)\n",
+                  r.sim.status.describe(), m.t_final);
               return kExitDiverged;
             }
             return kExitOk;

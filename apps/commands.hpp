@@ -13,6 +13,8 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitError = 1;     ///< runtime / I/O error
 inline constexpr int kExitBadInput = 2;  ///< configuration or command line breaks a rule
 inline constexpr int kExitDiverged = 3;  ///< a simulation diverged (partial output kept)
+/// Interrupted by SIGINT / SIGTERM (nothing new written): 128 + signal number, as shells do.
+[[nodiscard]] inline int exit_interrupted(int signo) { return 128 + signo; }
 
 struct Command {
   CLI::App* sub{nullptr};

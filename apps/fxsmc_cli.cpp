@@ -7,6 +7,8 @@
 
 #include "commands.hpp"
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/core/interrupt.hpp"
+#include "fxsmc/io/output.hpp"
 
 int main(int argc, char** argv) {
   using namespace fxsmc::cli;
@@ -20,10 +22,16 @@ int main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? kExitOk : kExitBadInput;
   }
+  fxsmc::install_interrupt_handlers();  // SIGINT/SIGTERM: stop cleanly, commit nothing new
   try {
     for (const Command& c : commands) {
       if (*c.sub) return c.run();
     }
+  } catch (const fxsmc::Interrupted& e) {
+    std::cerr << "fxsmc: " << e.what()
+              << "; no new output was written (the output folder keeps its previous complete "
+                 "files, if any)\n";
+    return exit_interrupted(e.signal());
   } catch (const fxsmc::ConfigError& e) {
     for (const auto& v : e.violations()) std::cerr << "fxsmc: error: " << v.message() << "\n";
     std::cerr << fmt::format("fxsmc: {} problem{} found; nothing was run or written\n",

@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <optional>
 
+#include "fxsmc/core/interrupt.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/io/paper.hpp"
 #include "fxsmc/sim/run.hpp"
@@ -69,8 +70,12 @@ int cmd_reproduce(const ReproduceOptions& o) {
   sets.push_back(fmt::format("simulation.t_final={}", o.t_final));
   std::array<RunConfig, 3> cfgs;
   for (std::size_t i = 0; i < 3; ++i) cfgs[i] = load_config(fmt::format("{}/{}.toml", dir, kMethods[i]), sets);
+  prepare_output_dir(o.out, o.force);  // io/output.hpp: refuse foreign folders, mark ours
   std::array<RunOutput, 3> res;
-  for (std::size_t i = 0; i < 3; ++i) res[i] = run(cfgs[i]);
+  for (std::size_t i = 0; i < 3; ++i) {
+    res[i] = run(cfgs[i]);
+    if (res[i].sim.status.interrupted()) throw Interrupted(interrupt_signal());
+  }
 
   // Compose everything, then write (nothing half-written if composing fails).
   nlohmann::json table2;
@@ -96,9 +101,11 @@ int cmd_reproduce(const ReproduceOptions& o) {
   }
   table2["paper_as_printed"] = paper_j;
 
-  std::filesystem::create_directories(o.out);
-  for (std::size_t i = 0; i < 3; ++i) write_run(o.out + "/" + kMethods[i], cfgs[i], res[i]);
-  atomic_write(o.out + "/table2.json", table2.dump(2) + "\n");
+  // All seven files committed together (previous complete set or the new one, never a mix).
+  FileSet files;
+  for (std::size_t i = 0; i < 3; ++i) stage_run(files, o.out + "/" + kMethods[i], cfgs[i], res[i]);
+  files.add(o.out + "/table2.json", table2.dump(2) + "\n");
+  files.commit();
 
   // ---- Table 2 ----
   fmt::print("Table 2 at t_f = {:g} s, h = {:g} s, {} integrator, derivatives = {}\n", o.t_final,
@@ -194,6 +201,7 @@ Command add_reproduce(CLI::App& app) {
   sub->add_option("--at", o->extra_tf, "Also report Table 2 at these t_f (s), e.g. --at 1 2 5");
   sub->add_option("--configs", o->config_dir, "Folder with ffsmc.toml, ftsmc.toml, ofsmc.toml");
   sub->add_option("--set", o->sets, "Override a key in all three configurations");
+  sub->add_flag("--force", o->force, "Write into a non-empty folder that is not an fxsmc output folder");
   return {sub, [o] { return cmd_reproduce(*o); }};
 }
 

@@ -15,6 +15,7 @@ struct ReproduceOptions {
   std::vector<double> extra_tf{1.0, 2.0, 5.0};
   std::string config_dir;
   std::vector<std::string> sets;
+  bool force{false};  ///< --force: write into a non-empty folder without the fxsmc marker
 };
 
 int cmd_reproduce(const ReproduceOptions& o);

@@ -4,6 +4,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -54,11 +55,15 @@ class Reader {
   void num(const std::string& key, double& out) {
     const toml::node* n = find(key);
     if (n == nullptr) return;
-    if (auto d = n->value<double>(); d && (n->is_floating_point() || n->is_integer())) {
-      out = *d;
-      if (!std::isfinite(out)) v_.fail(key, node_text(*n), "must be a finite number");
+    if (n->is_floating_point() || n->is_integer()) {
+      const double x = as_double(*n);
+      if (std::isfinite(x)) {
+        out = x;
+      } else {  // keep the default so the later rules do not repeat the complaint
+        v_.fail(key, node_text(*n), "must be a finite number");
+      }
     } else {
-      v_.fail(key, node_text(*n), "must be a number");
+      v_.fail(key, node_text(*n), "must be a number" + type_hint(*n));
     }
   }
 
@@ -66,7 +71,7 @@ class Reader {
     const toml::node* n = find(key);
     if (n == nullptr) return;
     if (!n->is_integer()) {
-      v_.fail(key, node_text(*n), "must be an integer");
+      v_.fail(key, node_text(*n), "must be an integer" + type_hint(*n));
       return;
     }
     const auto x = n->as_integer()->get();
@@ -83,7 +88,7 @@ class Reader {
     if (n == nullptr) return;
     const toml::array* a = n->as_array();
     if (a == nullptr) {
-      v_.fail(key, node_text(*n), fmt::format("must be an array of {} {}", N, kind<T>()));
+      v_.fail(key, node_text(*n), fmt::format("must be an array of {} {}{}", N, kind<T>(), type_hint(*n)));
       return;
     }
     if (a->size() != N) {
@@ -94,7 +99,7 @@ class Reader {
       const toml::node& e = (*a)[i];
       const std::string ek = fmt::format("{}[{}]", key, i);
       if constexpr (std::is_same_v<T, int>) {
-        if (!e.is_integer()) { v_.fail(ek, node_text(e), "must be an integer"); continue; }
+        if (!e.is_integer()) { v_.fail(ek, node_text(e), "must be an integer" + type_hint(e)); continue; }
         const auto x = e.as_integer()->get();
         if (x < -1000000000LL || x > 1000000000LL) {
           v_.fail(ek, node_text(e), "must be an integer of magnitude at most 1e9");
@@ -102,9 +107,16 @@ class Reader {
         }
         out[i] = static_cast<int>(x);
       } else {
-        if (!(e.is_floating_point() || e.is_integer())) { v_.fail(ek, node_text(e), "must be a number"); continue; }
-        out[i] = *e.value<double>();
-        if (!std::isfinite(out[i])) v_.fail(ek, node_text(e), "must be a finite number");
+        if (!(e.is_floating_point() || e.is_integer())) {
+          v_.fail(ek, node_text(e), "must be a number" + type_hint(e));
+          continue;
+        }
+        const double x = as_double(e);
+        if (std::isfinite(x)) {
+          out[i] = x;
+        } else {
+          v_.fail(ek, node_text(e), "must be a finite number");
+        }
       }
     }
   }
@@ -113,14 +125,12 @@ class Reader {
     const toml::node* n = find(key);
     if (n == nullptr) return false;
     if (!n->is_string()) {
-      v_.fail(key, node_text(*n), "must be a string");
+      v_.fail(key, node_text(*n), "must be a quoted string:" + one_of(allowed));
       return false;
     }
     const std::string s = n->as_string()->get();
     if (std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : " | ") + ("\"" + a + "\"");
-      v_.fail(key, node_text(*n), "must be one of " + list);
+      v_.fail(key, node_text(*n), "must be" + one_of(allowed));
       return false;
     }
     out = s;
@@ -136,6 +146,34 @@ class Reader {
   template <class T>
   static const char* kind() { return std::is_same_v<T, int> ? "integers" : "numbers"; }
 
+  /// A TOML integer or float as double (integers beyond 2^53 round to the nearest double).
+  static double as_double(const toml::node& n) {
+    return n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
+  }
+
+  /// What the user probably meant when a value has the wrong type.
+  static std::string type_hint(const toml::node& n) {
+    if (n.is_string()) {
+      const std::string& s = n.as_string()->get();
+      double d = 0.0;
+      std::istringstream is(s);
+      if (is >> d && is.eof()) return " (write it without quotes)";
+      return " (got a string)";
+    }
+    if (n.is_table()) return " (got a table; a [section] or dotted key has this name)";
+    if (n.is_array()) return " (got an array)";
+    if (n.is_boolean()) return " (got a boolean)";
+    if (n.is_date() || n.is_time() || n.is_date_time()) return " (got a date/time)";
+    if (n.is_floating_point()) return " (got a non-integer number)";
+    return "";
+  }
+
+  static std::string one_of(const std::vector<std::string>& allowed) {
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : " | ") + ("\"" + a + "\"");
+    return (allowed.size() == 1 ? " " : " one of ") + list;
+  }
+
   void walk(const toml::table& t, const std::string& prefix) {
     for (const auto& [k, n] : t) {
       const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
@@ -145,6 +183,13 @@ class Reader {
       });
       if (is_section) {
         walk(*n.as_table(), key);
+        continue;
+      }
+      const bool names_section = std::any_of(known_.begin(), known_.end(), [&](const std::string& s) {
+        return s.rfind(key + ".", 0) == 0;
+      });
+      if (names_section) {
+        v_.fail(key, node_text(n), fmt::format("must be a table (the section [{}]){}", key, type_hint(n)));
         continue;
       }
       std::set<std::string> candidates = known_;
@@ -277,21 +322,38 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
   r.check_unknown();
 }
 
+/// Upper bound on the number of steps of one run (the log is kept in memory).
+constexpr double kMaxSteps = 1e7;
+
 void validate_into(const RunConfig& c, Validator& v) {
   validate(c.controller.gains, v, "gains");
   const SimSettings& s = c.sim;
   v.require(s.step > 0.0, "simulation.step", s.step, "must be positive");
   v.require(s.t_final > s.t0, "simulation.t_final", s.t_final,
             fmt::format("must be greater than simulation.t0 = {}", s.t0));
+  v.require(s.t_final <= s.t0 || s.t_final > 0.0, "simulation.t_final", s.t_final, "must be positive (t_f > 0)");
   if (s.step > 0.0 && s.t_final > s.t0) {
     const double span = s.t_final - s.t0;
     v.require(s.step <= span, "simulation.step", s.step, fmt::format("must not exceed t_final - t0 = {}", span));
     const double n = std::round(span / s.step);
     v.require(std::abs(n * s.step - span) <= 1e-9 * span, "simulation.step", s.step,
               fmt::format("must divide t_final - t0 = {} into a whole number of steps", span));
-    v.require(n <= 1e8, "simulation.step", s.step, "gives more than 1e8 steps (t_final/step too large)");
+    // Every sample is kept in memory (about 200 bytes each): cap the run at 1e7 steps (~2 GB).
+    v.require(n <= kMaxSteps, "simulation.step", s.step,
+              fmt::format("gives {:.3g} steps over t_final - t0 = {}; at most {:g} are allowed", n, span,
+                          kMaxSteps));
   }
   v.require(s.max_abs > 0.0, "simulation.max_abs", s.max_abs, "must be positive");
+  // Initial conditions (eq. 34): finite (checked by the reader) and inside the divergence bound,
+  // or the run would stop at t0.
+  const InitialConditions& ic = c.initial;
+  for (const auto& [name, x] : {std::pair{"initial.x1", ic.x1}, std::pair{"initial.x2", ic.x2},
+                                std::pair{"initial.xhat1", ic.xhat1}, std::pair{"initial.xhat2", ic.xhat2},
+                                std::pair{"initial.h", ic.h}, std::pair{"initial.xhat11", ic.xhat11},
+                                std::pair{"initial.u1", ic.u1}}) {
+    v.require(std::abs(x) <= s.max_abs, name, x,
+              fmt::format("must not exceed simulation.max_abs = {} in magnitude", s.max_abs));
+  }
   const ManipulatorParams& p = c.plant;
   v.require(p.J > 0.0, "plant.J", p.J, "must be positive (g = 1/J must not vanish, eq. 8)");
   v.require(p.B >= 0.0, "plant.B", p.B, "must be non-negative");
@@ -302,11 +364,18 @@ void validate_into(const RunConfig& c, Validator& v) {
   v.require(c.metrics.convergence_tol > 0.0, "metrics.convergence_tol", c.metrics.convergence_tol, "must be positive");
   v.require(c.metrics.hf_cutoff_hz > 0.0, "metrics.hf_cutoff_hz", c.metrics.hf_cutoff_hz, "must be positive");
   v.require(c.metrics.steady_from >= 0.0, "metrics.steady_from", c.metrics.steady_from, "must be non-negative");
+  v.require(std::abs(c.reference.amplitude) <= s.max_abs, "reference.amplitude", c.reference.amplitude,
+            fmt::format("must not exceed simulation.max_abs = {} in magnitude", s.max_abs));
   v.require_int(c.output.decimation >= 1, "output.decimation", c.output.decimation, "must be at least 1");
 }
 
 RunConfig parse_table(toml::table root, const std::string& name, const std::vector<std::string>& overrides) {
   Validator v;
+  // An empty (or comment-only) file would silently run every default: refuse it.
+  if (root.empty()) {
+    v.fail("(file)", "(empty)", "has no settings; a configuration needs at least `method` "
+                                "(start from configs/paper/ffsmc.toml)");
+  }
   for (const auto& kv : overrides) apply_override(root, kv, v);
   RunConfig c;
   c.source = name;
@@ -317,11 +386,34 @@ RunConfig parse_table(toml::table root, const std::string& name, const std::vect
   return c;
 }
 
-[[noreturn]] void throw_parse_error(const toml::parse_error& e, const std::string& name) {
+/// A hint for the commonest TOML slip of a new user: an unquoted string value (method = ffsmc).
+std::string syntax_hint(const std::string& text, std::size_t line) {
+  std::istringstream is(text);
+  std::string l;
+  for (std::size_t i = 0; i < line && std::getline(is, l); ++i) {
+  }
+  const auto eq = l.find('=');
+  if (eq == std::string::npos) return "";
+  std::string value = l.substr(eq + 1);
+  if (const auto hash = value.find('#'); hash != std::string::npos) value.resize(hash);
+  const auto b = value.find_first_not_of(" \t");
+  const auto e = value.find_last_not_of(" \t\r");
+  if (b == std::string::npos) return " (the value is missing)";
+  value = value.substr(b, e - b + 1);
+  const bool word = std::isalpha(static_cast<unsigned char>(value[0])) != 0 &&
+                    std::all_of(value.begin(), value.end(), [](char ch) {
+                      return std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '-' || ch == '_';
+                    });
+  if (!word || value == "true" || value == "false" || value == "inf" || value == "nan") return "";
+  return fmt::format(" (strings need quotes: \"{}\")", value);
+}
+
+[[noreturn]] void throw_parse_error(const toml::parse_error& e, const std::string& name,
+                                    const std::string& text) {
   Validator v;
   const auto& b = e.source().begin;
   v.fail("(syntax)", fmt::format("line {}, column {}", b.line, b.column),
-         fmt::format("is not valid TOML: {}", e.description()));
+         fmt::format("is not valid TOML: {}{}", e.description(), syntax_hint(text, b.line)));
   v.set_where(name);
   v.throw_if_any();
   throw ConfigError({});
@@ -334,7 +426,7 @@ RunConfig parse_config(const std::string& text, const std::string& name, const s
   try {
     root = toml::parse(text, name);
   } catch (const toml::parse_error& e) {
-    throw_parse_error(e, name);
+    throw_parse_error(e, name, text);
   }
   return parse_table(std::move(root), name, overrides);
 }

@@ -42,7 +42,10 @@ void validate(const Gains& g, Validator& v, const std::string& prefix) {
     v.require_int(is_odd(g.n[j]), key("n", j), g.n[j], "must be odd (Remark 7)");
     v.require_int(g.p[j] > 0 && g.p[j] < g.q[j], key("p", j), g.p[j],
                   fmt::format("must satisfy 0 < p < q = {} (eq. 12)", g.q[j]));
-    v.require_int(g.n[j] > 0 && g.n[j] < g.m[j] && g.m[j] < 2 * g.n[j], key("m", j), g.m[j],
+    v.require_int(g.n[j] > 0, key("n", j), g.n[j], "must be positive (0 < n < m < 2n, eq. 12)");
+    // 2n in 64 bits: n may be as large as the reader allows (1e9).
+    const long long n2 = 2LL * g.n[j];
+    v.require_int(g.n[j] <= 0 || (g.n[j] < g.m[j] && g.m[j] < n2), key("m", j), g.m[j],
                   fmt::format("must satisfy 0 < n < m < 2n with n = {} (eq. 12)", g.n[j]));
   }
   v.require(g.beta1 > 0.0 && g.beta1 < 1.0, prefix + ".beta1", g.beta1, "must satisfy 0 < beta1 < 1 (eq. 13)");

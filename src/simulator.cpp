@@ -20,6 +20,7 @@ std::string SimStatus::describe() const {
     case Reason::kOk: return "ok";
     case Reason::kNonFinite: return fmt::format("diverged at t = {:.6g} s in {} (non-finite)", t, signal);
     case Reason::kExceeded: return fmt::format("diverged at t = {:.6g} s in {} (|value| > max_abs)", t, signal);
+    case Reason::kInterrupted: return fmt::format("interrupted by {} at t = {:.6g} s", signal, t);
   }
   return "?";
 }

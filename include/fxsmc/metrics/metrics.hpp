@@ -31,6 +31,9 @@ struct Metrics {
   /// Convergence times (s), nullopt when the error is outside tol at t_final.
   std::optional<double> conv_xtilde1, conv_xtilde2, conv_e1, conv_e2, conv_Z, conv_dtilde;
   ChatterIndex chatter_u, chatter_dhat;
+  /// The run diverged before t_final: every index covers [t0, t_final] only (the samples
+  /// before the bad one) and the convergence times are unknown (nullopt).
+  bool partial{false};
 };
 
 /// Trapezoidal integrals over the logged samples (uniform step), eq. (29)-(30).

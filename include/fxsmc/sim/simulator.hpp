@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "fxsmc/core/interrupt.hpp"
 #include "fxsmc/sim/closed_loop.hpp"
 #include "fxsmc/sim/rk4.hpp"
 
@@ -23,11 +24,16 @@ struct SimSettings {
 };
 
 struct SimStatus {
-  enum class Reason { kOk, kNonFinite, kExceeded };
+  /// kInterrupted: SIGINT/SIGTERM arrived (core/interrupt.hpp); the caller writes nothing.
+  enum class Reason { kOk, kNonFinite, kExceeded, kInterrupted };
   Reason reason{Reason::kOk};
   double t{0.0};           ///< time of the first bad sample
   std::string signal;      ///< the signal that went bad
   [[nodiscard]] bool ok() const noexcept { return reason == Reason::kOk; }
+  [[nodiscard]] bool diverged() const noexcept {
+    return reason == Reason::kNonFinite || reason == Reason::kExceeded;
+  }
+  [[nodiscard]] bool interrupted() const noexcept { return reason == Reason::kInterrupted; }
   [[nodiscard]] std::string describe() const;
 };
 
@@ -57,6 +63,10 @@ template <Plant P, class Ref>
   State x = x0;
   for (long k = 0; k <= n; ++k) {
     const double t = set.t0 + static_cast<double>(k) * h;  // t_k = t0 + k h
+    if ((k & 4095) == 0 && interrupt_requested()) {  // one relaxed load every 4096 steps
+      res.status = {SimStatus::Reason::kInterrupted, t, signal_name(interrupt_signal())};
+      return res;
+    }
     // Sampled once per step, held over the stages (only measured x1 and the DO's own ∫p).
     const RefSample r = loop.reference()(t);
     const DerivativeEstimate held = bd.push(x[kX1], r.x2d, x[kNPlant + kPInt]);
