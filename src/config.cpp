@@ -28,14 +28,67 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
+/// toml++ recurses once per dotted-key part (and so does destroying the nested tables): a key of
+/// tens of thousands of parts overflows the stack. No fxsmc key has more than 3 parts, so a line
+/// whose keys have more than kMaxKeyParts parts in total is refused before parsing. Dots inside
+/// strings, comments and numbers (digit.digit) do not count. Returns the 1-based line, or 0.
+constexpr std::size_t kMaxKeyParts = 128;
+std::size_t overly_dotted_line(const std::string& text) {
+  std::size_t line = 1, dots = 0;
+  char quote = 0;
+  bool comment = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    if (ch == '\n') {
+      ++line;
+      dots = 0;
+      comment = false;
+      quote = 0;  // only multi-line strings continue; they hold no keys, and this only counts
+      continue;
+    }
+    if (comment) continue;
+    if (quote != 0) {
+      if (ch == '\\' && quote == '"') ++i;
+      else if (ch == quote) quote = 0;
+      continue;
+    }
+    if (ch == '#') comment = true;
+    else if (ch == '"' || ch == '\'') quote = ch;
+    else if (ch == '.') {
+      const bool in_number = i > 0 && i + 1 < text.size() && std::isdigit(static_cast<unsigned char>(text[i - 1])) != 0 &&
+                             std::isdigit(static_cast<unsigned char>(text[i + 1])) != 0;
+      if (!in_number && ++dots >= kMaxKeyParts) return line;
+    }
+  }
+  return 0;
+}
+
+std::string node_text_full(const toml::node& n);
+
+/// The value as the messages show it, cut to a readable length.
 std::string node_text(const toml::node& n) {
+  constexpr std::size_t kMax = 80;
+  std::string s = node_text_full(n);
+  if (s.size() > kMax) {
+    s.resize(kMax);
+    s += n.is_array() ? fmt::format(" ... ] ({} elements)", n.as_array()->size()) : std::string(" ...");
+  }
+  return s;
+}
+
+std::string node_text_full(const toml::node& n) {
   std::ostringstream os;
   if (n.is_string()) {
     os << '"' << n.as_string()->get() << '"';
   } else if (n.is_table()) {
     os << "{table}";
-  } else if (n.is_array()) {
-    os << *n.as_array();
+  } else if (n.is_array()) {  // one line, "[ 7, 7, 30 ]" (stops early for long arrays)
+    const toml::array& a = *n.as_array();
+    std::string s = "[ ";
+    for (std::size_t i = 0; i < a.size() && s.size() <= 100; ++i) s += (i ? ", " : "") + node_text_full(a[i]);
+    os << s << (a.empty() ? "]" : " ]");
+  } else if (n.is_floating_point()) {
+    os << format_value(n.as_floating_point()->get());  // shortest round-trip form: 0.1, not 0.1000...01
   } else {
     n.visit([&](const auto& v) { os << v; });
   }
@@ -88,7 +141,10 @@ class Reader {
     if (n == nullptr) return;
     const toml::array* a = n->as_array();
     if (a == nullptr) {
-      v_.fail(key, node_text(*n), fmt::format("must be an array of {} {}{}", N, kind<T>(), type_hint(*n)));
+      const std::string hint = n->is_integer() || n->is_floating_point()
+                                   ? fmt::format(" (got a single value; write [v1, ..., v{}])", N)
+                                   : type_hint(*n);
+      v_.fail(key, node_text(*n), fmt::format("must be an array of {} {}{}", N, kind<T>(), hint));
       return;
     }
     if (a->size() != N) {
@@ -164,7 +220,6 @@ class Reader {
     if (n.is_array()) return " (got an array)";
     if (n.is_boolean()) return " (got a boolean)";
     if (n.is_date() || n.is_time() || n.is_date_time()) return " (got a date/time)";
-    if (n.is_floating_point()) return " (got a non-integer number)";
     return "";
   }
 
@@ -223,6 +278,12 @@ void apply_override(toml::table& root, const std::string& kv, Validator& v) {
   }
   std::string key = kv.substr(0, eq);
   std::string value = kv.substr(eq + 1);
+  if (overly_dotted_line(key) != 0 || overly_dotted_line(value) != 0 ||
+      value.find('\n') != std::string::npos) {
+    v.fail("--set " + key.substr(0, 60), "(value)",
+           fmt::format("must be one line with keys of at most {} dotted parts", kMaxKeyParts));
+    return;
+  }
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value);
@@ -422,6 +483,13 @@ std::string syntax_hint(const std::string& text, std::size_t line) {
 }  // namespace
 
 RunConfig parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
+  if (const std::size_t line = overly_dotted_line(text); line != 0) {
+    Validator v;
+    v.fail("(syntax)", fmt::format("line {}", line),
+           fmt::format("has a key of more than {} dotted parts (fxsmc keys have at most 3)", kMaxKeyParts));
+    v.set_where(name);
+    v.throw_if_any();
+  }
   toml::table root;
   try {
     root = toml::parse(text, name);
