@@ -2,7 +2,9 @@
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 OUT ?= results/paper
 
-.PHONY: deps build test reproduce lint asan clean
+FUZZ_SECONDS ?= 60
+
+.PHONY: deps build test reproduce lint asan fuzz clean
 
 deps:
 	./scripts/deps.sh
@@ -17,7 +19,7 @@ test: build
 reproduce: build
 	./build/bin/fxsmc reproduce --out $(OUT)
 
-lint:
+lint: build
 	./scripts/lint.sh
 
 asan: deps
@@ -25,5 +27,11 @@ asan: deps
 	cmake --build --preset asan-ubsan -j $(JOBS)
 	ctest --preset asan-ubsan -j $(JOBS)
 
+# libFuzzer over the configuration parser for FUZZ_SECONDS (clang; crashes land in build-fuzz/crashes).
+fuzz: deps
+	cmake --preset fuzz
+	cmake --build --preset fuzz -j $(JOBS)
+	./scripts/fuzz.sh $(FUZZ_SECONDS)
+
 clean:
-	rm -rf build build-dev build-asan
+	rm -rf build build-dev build-asan build-fuzz

@@ -1,0 +1,39 @@
+#!/usr/bin/env bash
+# Lint step of CI (.ci/run): clang-format (no changes allowed) on every C++ file, then clang-tidy
+# (.clang-tidy, clang-tidy 14) on src/ and apps/ using build/compile_commands.json.
+#   scripts/lint.sh            both
+#   scripts/lint.sh format     clang-format only
+#   scripts/lint.sh tidy       clang-tidy only
+# Fix formatting with: clang-format -i $(git ls-files '*.cpp' '*.hpp')
+set -euo pipefail
+cd "$(dirname "$0")/.."
+what="${1:-all}"
+JOBS="${JOBS:-$(nproc 2>/dev/null || echo 2)}"
+FORMAT="${CLANG_FORMAT:-clang-format}"
+TIDY="${CLANG_TIDY:-clang-tidy}"
+BUILD="${BUILD_DIR:-build}"
+
+mapfile -t all_files < <(find include src apps tests bench examples fuzz -type f \( -name '*.cpp' -o -name '*.hpp' \) 2>/dev/null | sort)
+rc=0
+if [ "$what" = all ] || [ "$what" = format ]; then
+  echo "lint: clang-format --dry-run -Werror on ${#all_files[@]} files"
+  if ! "$FORMAT" --dry-run -Werror "${all_files[@]}"; then
+    echo "lint: formatting differs; run: clang-format -i \$(git ls-files '*.cpp' '*.hpp')" >&2
+    rc=1
+  fi
+fi
+if [ "$what" = all ] || [ "$what" = tidy ]; then
+  if [ ! -f "$BUILD/compile_commands.json" ]; then
+    echo "lint: $BUILD/compile_commands.json missing (cmake --preset release first)" >&2
+    exit 1
+  fi
+  mapfile -t tidy_files < <(find src apps -type f -name '*.cpp' | sort)
+  echo "lint: clang-tidy on ${#tidy_files[@]} files ($JOBS in parallel)"
+  if ! printf '%s\n' "${tidy_files[@]}" |
+      xargs -P "$JOBS" -n 1 "$TIDY" -p "$BUILD" --quiet 2>/dev/null; then
+    echo "lint: clang-tidy found problems (see above)" >&2
+    rc=1
+  fi
+fi
+[ $rc -eq 0 ] && echo "lint: ok"
+exit $rc
