@@ -49,7 +49,7 @@ ChatterIndex chatter_index(const std::vector<double>& x, double step, double hf_
   Eigen::FFT<double> fft;
   std::vector<std::complex<double>> spec;
   fft.fwd(spec, y);
-  const double n = static_cast<double>(y.size());
+  const auto n = static_cast<double>(y.size());
   double total = 0.0, high = 0.0;
   for (std::size_t k = 1; k <= y.size() / 2; ++k) {
     const double f = static_cast<double>(k) / (n * step);

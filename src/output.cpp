@@ -16,7 +16,7 @@ namespace fxsmc {
 namespace {
 /// Writes `content` next to `path` under a temporary name; returns that name.
 std::string write_temporary(const std::string& path, const std::string& content) {
-  const std::string tmp = fmt::format("{}.tmp-{}", path, static_cast<long>(::getpid()));
+  std::string tmp = fmt::format("{}.tmp-{}", path, static_cast<long>(::getpid()));
   std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
   if (!out) throw std::runtime_error("cannot write " + tmp);
   out.write(content.data(), static_cast<std::streamsize>(content.size()));
@@ -78,7 +78,7 @@ std::string timeseries_csv(const std::vector<Signals>& log, int decimation, bool
     if (diverged) out += k + 1 == log.size() ? ",diverged" : ",ok";
     out += '\n';
   };
-  const std::size_t stride = static_cast<std::size_t>(decimation);
+  const auto stride = static_cast<std::size_t>(decimation);
   for (std::size_t k = 0; k < log.size(); k += stride) row(k);
   // A partial series always ends with the bad sample, whatever the decimation.
   if (diverged && !log.empty() && (log.size() - 1) % stride != 0) row(log.size() - 1);
