@@ -2,6 +2,7 @@
 // is caught here, printed as one line per problem, and mapped to an exit code, see commands.hpp).
 #include <fmt/format.h>
 
+#include <cstdio>
 #include <iostream>
 #include <vector>
 
@@ -10,7 +11,8 @@
 #include "fxsmc/core/interrupt.hpp"
 #include "fxsmc/io/output.hpp"
 
-int main(int argc, char** argv) {
+namespace {
+int run_main(int argc, char** argv) {
   using namespace fxsmc::cli;
   CLI::App app{"fxsmc: fixed-time sliding-mode observer-based control (FFSMC / FTSMC / OFSMC)"};
   app.require_subcommand(1);
@@ -42,4 +44,14 @@ int main(int argc, char** argv) {
     return kExitError;
   }
   return kExitError;
+}
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run_main(argc, argv);
+  } catch (...) {  // run_main handles every error; this only guards building the CLI itself
+    std::fputs("fxsmc: error: unexpected failure while starting\n", stderr);
+    return fxsmc::cli::kExitError;
+  }
 }

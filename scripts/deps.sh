@@ -6,7 +6,7 @@ PKGS=(build-essential cmake make pkg-config
       libgtest-dev libgmock-dev googletest libbenchmark-dev
       libmatio-dev libmuparser-dev
       python3 python3-numpy python3-scipy python3-matplotlib
-      clang-format clang-tidy)
+      clang-format clang-tidy clang libclang-rt-14-dev)  # clang + runtime: libFuzzer (make fuzz)
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
