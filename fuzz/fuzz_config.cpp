@@ -18,8 +18,8 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const std::string tag = "#--set ";
   for (std::size_t at = 0; text.compare(at, tag.size(), tag) == 0;) {
     const std::size_t end = text.find('\n', at);
-    sets.push_back(text.substr(at + tag.size(), end == std::string::npos ? std::string::npos
-                                                                         : end - at - tag.size()));
+    sets.push_back(text.substr(
+        at + tag.size(), end == std::string::npos ? std::string::npos : end - at - tag.size()));
     if (end == std::string::npos) break;
     at = end + 1;
   }

@@ -30,9 +30,12 @@ void request_interrupt(int signo) noexcept { g_signal.store(signo, std::memory_o
 
 const char* signal_name(int signo) noexcept {
   switch (signo) {
-    case SIGINT: return "SIGINT";
-    case SIGTERM: return "SIGTERM";
-    default: return "a signal";
+    case SIGINT:
+      return "SIGINT";
+    case SIGTERM:
+      return "SIGTERM";
+    default:
+      return "a signal";
   }
 }
 

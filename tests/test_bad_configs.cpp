@@ -49,7 +49,8 @@ fs::path out_dir(const std::string& name) {
 void expect_rejected(const Outcome& o, const std::string& file, const std::string& expect) {
   EXPECT_TRUE(o.exited) << "crashed: " << o.describe();
   EXPECT_EQ(o.code, 2) << o.describe();
-  EXPECT_NE(o.err.find(file + ": "), std::string::npos) << "message does not name the file\n" << o.err;
+  EXPECT_NE(o.err.find(file + ": "), std::string::npos) << "message does not name the file\n"
+                                                        << o.err;
   EXPECT_NE(o.err.find(expect), std::string::npos) << "expected \"" << expect << "\" in\n" << o.err;
   EXPECT_NE(o.err.find("nothing was run or written"), std::string::npos) << o.err;
 }
@@ -65,7 +66,8 @@ TEST_P(BadConfig, ValidateAndSimulateRejectItWithItsMessage) {
 
   const fs::path out = out_dir(GetParam());
   fs::remove_all(out);
-  expect_rejected(run_cli({kCli, "simulate", file.string(), "--out", out.string()}), file.string(), expect);
+  expect_rejected(run_cli({kCli, "simulate", file.string(), "--out", out.string()}), file.string(),
+                  expect);
   EXPECT_FALSE(fs::exists(out)) << "an output folder was created for a rejected configuration";
 }
 
@@ -84,23 +86,28 @@ TEST(BadConfigCorpus, ValidateAndSimulatePrintTheSameErrors) {
 }
 
 TEST(BadConfigCorpus, ZeroByteFileIsRejected) {
-  const fs::path file = fs::temp_directory_path() / ("fxsmc_empty_" + std::to_string(::getpid()) + ".toml");
+  const fs::path file =
+      fs::temp_directory_path() / ("fxsmc_empty_" + std::to_string(::getpid()) + ".toml");
   { std::ofstream(file, std::ios::binary | std::ios::trunc); }
   ASSERT_EQ(fs::file_size(file), 0u);
-  expect_rejected(run_cli({kCli, "validate", file.string()}), file.string(), "(file) = (empty) has no settings");
+  expect_rejected(run_cli({kCli, "validate", file.string()}), file.string(),
+                  "(file) = (empty) has no settings");
   fs::remove(file);
 }
 
 TEST(BadConfigCorpus, AllViolationsOfOneFileAreReportedTogether) {
-  const fs::path file = fs::temp_directory_path() / ("fxsmc_many_" + std::to_string(::getpid()) + ".toml");
+  const fs::path file =
+      fs::temp_directory_path() / ("fxsmc_many_" + std::to_string(::getpid()) + ".toml");
   {
-    std::ofstream(file) << "method = \"ffsmc\"\n[simulation]\nstep = 0\n[gains]\np = [100, 101, 101, 101]\n"
-                           "beta1 = 2\nalpha = 1\n";
+    std::ofstream(file)
+        << "method = \"ffsmc\"\n[simulation]\nstep = 0\n[gains]\np = [100, 101, 101, 101]\n"
+           "beta1 = 2\nalpha = 1\n";
   }
   const Outcome o = run_cli({kCli, "validate", file.string()});
   EXPECT_EQ(o.code, 2) << o.describe();
-  for (const char* m : {"simulation.step = 0 must be positive", "gains.p[0] = 100 must be odd",
-                        "gains.beta1 = 2 must satisfy 0 < beta1 < 1", "gains.alpha = 1 is not a known key"}) {
+  for (const char* m :
+       {"simulation.step = 0 must be positive", "gains.p[0] = 100 must be odd",
+        "gains.beta1 = 2 must satisfy 0 < beta1 < 1", "gains.alpha = 1 is not a known key"}) {
     EXPECT_NE(o.err.find(m), std::string::npos) << m << "\n" << o.err;
   }
   EXPECT_NE(o.err.find("4 problems found"), std::string::npos) << o.err;
@@ -129,8 +136,10 @@ INSTANTIATE_TEST_SUITE_P(
                       BadSet{"gains.a.x=1", "descends into \"a\", which is not a table"},
                       BadSet{"gains..a=1", "has an empty key component"},
                       BadSet{"simulation.step=fast", "simulation.step = \"fast\" must be a number"},
-                      BadSet{"simulation.t_final=1e999", "simulation.t_final = \"1e999\" must be a number"},
-                      BadSet{"gain.a=[1,2,3,4]", "gain = {table} is not a known section (did you mean \"gains\"?)"}));
+                      BadSet{"simulation.t_final=1e999",
+                             "simulation.t_final = \"1e999\" must be a number"},
+                      BadSet{"gain.a=[1,2,3,4]",
+                             "gain = {table} is not a known section (did you mean \"gains\"?)"}));
 
 }  // namespace
 }  // namespace fxsmc

@@ -20,11 +20,13 @@ namespace fs = std::filesystem;
 
 std::vector<std::string> inputs() {
   std::vector<std::string> files;
-  for (const char* dir : {"tests/data/fuzz_regressions", "fuzz/corpus/config", "tests/data/bad_configs"}) {
+  for (const char* dir :
+       {"tests/data/fuzz_regressions", "fuzz/corpus/config", "tests/data/bad_configs"}) {
     const fs::path d = fs::path(FXSMC_SOURCE_DIR) / dir;
     if (!fs::exists(d)) continue;
     for (const auto& e : fs::directory_iterator(d)) {
-      if (e.is_regular_file() && e.path().extension() != ".md") files.push_back(fs::relative(e.path(), FXSMC_SOURCE_DIR).string());
+      if (e.is_regular_file() && e.path().extension() != ".md")
+        files.push_back(fs::relative(e.path(), FXSMC_SOURCE_DIR).string());
     }
   }
   std::sort(files.begin(), files.end());
@@ -37,7 +39,8 @@ void harness(const std::string& text) {
   const std::string tag = "#--set ";
   for (std::size_t at = 0; text.compare(at, tag.size(), tag) == 0;) {
     const std::size_t end = text.find('\n', at);
-    sets.push_back(text.substr(at + tag.size(), end == std::string::npos ? std::string::npos : end - at - tag.size()));
+    sets.push_back(text.substr(
+        at + tag.size(), end == std::string::npos ? std::string::npos : end - at - tag.size()));
     if (end == std::string::npos) break;
     at = end + 1;
   }

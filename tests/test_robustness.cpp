@@ -35,7 +35,8 @@ const std::string kFfsmc = kSrc + "/configs/paper/ffsmc.toml";
 const std::string kUnstable = kSrc + "/configs/examples/unstable.toml";
 
 fs::path temp(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("fxsmc_rob_" + name + "_" + std::to_string(::getpid()));
+  const fs::path p =
+      fs::temp_directory_path() / ("fxsmc_rob_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
 }
@@ -85,18 +86,20 @@ TEST(Divergence, UnstableConfigStopsWithStatusAndKeepsAMarkedPartialSeries) {
   EXPECT_EQ(m["status"], "diverged");
   EXPECT_TRUE(m["partial"].get<bool>());
   EXPECT_EQ(m["diverged"]["signal"], signal);
-  EXPECT_NEAR(m["diverged"]["t"].get<double>(), t_bad, 1e-5 * std::max(1.0, t_bad));  // printed with 6 digits
+  EXPECT_NEAR(m["diverged"]["t"].get<double>(), t_bad,
+              1e-5 * std::max(1.0, t_bad));  // printed with 6 digits
   for (const auto& [k, v] : m["convergence"].items()) EXPECT_TRUE(v.is_null()) << k;
 
   // The series: the contract columns plus `status`; every row "ok" but the last, "diverged".
   const Csv csv = read_csv(out / "timeseries.csv");
-  for (const char* c : {"t", "x1", "x2", "x1d", "x2d", "xhat1", "xhat2", "d", "dhat", "u", "e1", "e2", "s1", "s2",
-                        "sigma", "Z", "xi"}) {
+  for (const char* c : {"t", "x1", "x2", "x1d", "x2d", "xhat1", "xhat2", "d", "dhat", "u", "e1",
+                        "e2", "s1", "s2", "sigma", "Z", "xi"}) {
     EXPECT_LT(csv.col(c), csv.header.size()) << c;
   }
   ASSERT_EQ(csv.header.back(), "status");
   ASSERT_GE(csv.rows.size(), 3u);
-  for (std::size_t i = 0; i + 1 < csv.rows.size(); ++i) ASSERT_EQ(csv.rows[i].back(), "ok") << "row " << i;
+  for (std::size_t i = 0; i + 1 < csv.rows.size(); ++i)
+    ASSERT_EQ(csv.rows[i].back(), "ok") << "row " << i;
   EXPECT_EQ(csv.rows.back().back(), "diverged");
   const std::size_t ct = csv.col("t");
   EXPECT_DOUBLE_EQ(std::stod(csv.rows.back()[ct]), m["diverged"]["t"].get<double>());
@@ -161,9 +164,11 @@ TEST(OutputFolder, RefusesANonEmptyForeignFolderUnlessForced) {
   const fs::path out = temp("foreign");
   fs::create_directories(out);
   { std::ofstream(out / "thesis.tex") << "precious\n"; }
-  const Outcome o = run_cli({kCli, "simulate", kFfsmc, "--out", out.string(), "--set", "simulation.t_final=0.1"});
+  const Outcome o =
+      run_cli({kCli, "simulate", kFfsmc, "--out", out.string(), "--set", "simulation.t_final=0.1"});
   EXPECT_EQ(o.code, 2) << o.describe();
-  EXPECT_NE(o.err.find("--out = \"" + out.string() + "\" is a non-empty folder that is not an fxsmc output folder"),
+  EXPECT_NE(o.err.find("--out = \"" + out.string() +
+                       "\" is a non-empty folder that is not an fxsmc output folder"),
             std::string::npos)
       << o.err;
   EXPECT_NE(o.err.find("--force"), std::string::npos) << o.err;
@@ -175,8 +180,8 @@ TEST(OutputFolder, RefusesANonEmptyForeignFolderUnlessForced) {
   EXPECT_EQ(r.code, 2) << r.describe();
   EXPECT_FALSE(fs::exists(out / "table2.json"));
 
-  const Outcome f =
-      run_cli({kCli, "simulate", kFfsmc, "--out", out.string(), "--force", "--set", "simulation.t_final=0.1"});
+  const Outcome f = run_cli({kCli, "simulate", kFfsmc, "--out", out.string(), "--force", "--set",
+                             "simulation.t_final=0.1"});
   EXPECT_EQ(f.code, 0) << f.describe();
   EXPECT_TRUE(fs::exists(out / "timeseries.csv"));
   EXPECT_TRUE(fs::exists(out / kOutputMarker));
@@ -187,9 +192,13 @@ TEST(OutputFolder, RefusesANonEmptyForeignFolderUnlessForced) {
 TEST(OutputFolder, OverwritesItsOwnOutputAndAcceptsAnEmptyFolder) {
   const fs::path out = temp("own");
   fs::create_directories(out);  // empty: fine
-  ASSERT_EQ(run_cli({kCli, "simulate", kFfsmc, "--out", out.string(), "--set", "simulation.t_final=0.1"}).code, 0);
+  ASSERT_EQ(
+      run_cli({kCli, "simulate", kFfsmc, "--out", out.string(), "--set", "simulation.t_final=0.1"})
+          .code,
+      0);
   EXPECT_TRUE(is_fxsmc_output_dir(out.string()));
-  const Outcome again = run_cli({kCli, "simulate", kFfsmc, "--out", out.string(), "--set", "simulation.t_final=0.2"});
+  const Outcome again =
+      run_cli({kCli, "simulate", kFfsmc, "--out", out.string(), "--set", "simulation.t_final=0.2"});
   EXPECT_EQ(again.code, 0) << again.describe();
   EXPECT_EQ(read_csv(out / "timeseries.csv").rows.size(), 201u);  // t = 0 .. 0.2 at h = 1e-3
   for (const auto& e : fs::directory_iterator(out)) {
@@ -201,8 +210,9 @@ TEST(OutputFolder, OverwritesItsOwnOutputAndAcceptsAnEmptyFolder) {
 TEST(OutputFolder, RejectsAFileAsOutputFolder) {
   const fs::path out = temp("file");
   { std::ofstream(out) << "x"; }
-  EXPECT_THAT([&] { prepare_output_dir(out.string(), true); },
-              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("exists and is not a folder")));
+  EXPECT_THAT(
+      [&] { prepare_output_dir(out.string(), true); },
+      ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("exists and is not a folder")));
   fs::remove(out);
 }
 
@@ -230,15 +240,19 @@ TEST(Interrupt, RequestStopsTheSimulationAndCommitsNothing) {
   fs::remove_all(out);
 }
 
-/// Starts a long simulation into `out`, signals it after it has surely started, returns how it ended.
+/// Starts a long simulation into `out`, signals it after it has surely started, returns how it
+/// ended.
 Outcome interrupt_long_run(const fs::path& out, int signo) {
-  const std::string err = (fs::temp_directory_path() / ("fxsmc_int_" + std::to_string(::getpid()))).string();
+  const std::string err =
+      (fs::temp_directory_path() / ("fxsmc_int_" + std::to_string(::getpid()))).string();
   // 3e6 steps: many seconds in any build; the simulator polls the flag every 4096 steps.
-  const pid_t pid = test::spawn({kCli, "simulate", kFfsmc, "--out", out.string(), "--set", "simulation.t_final=3000",
-                                 "--set", "output.decimation=1000"},
+  const pid_t pid = test::spawn({kCli, "simulate", kFfsmc, "--out", out.string(), "--set",
+                                 "simulation.t_final=3000", "--set", "output.decimation=1000"},
                                 err);
-  EXPECT_TRUE(test::wait_until_catches(pid, signo, std::chrono::seconds(30))) << "no handler installed";
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // let the run start (either way is valid)
+  EXPECT_TRUE(test::wait_until_catches(pid, signo, std::chrono::seconds(30)))
+      << "no handler installed";
+  std::this_thread::sleep_for(
+      std::chrono::milliseconds(200));  // let the run start (either way is valid)
   ::kill(pid, signo);
   return test::wait_for(pid, err);
 }
@@ -257,7 +271,10 @@ TEST(Interrupt, SigintLeavesNoFilesInAFreshFolder) {
 
 TEST(Interrupt, SigtermKeepsThePreviousCompleteFiles) {
   const fs::path out = temp("sigterm");
-  ASSERT_EQ(run_cli({kCli, "simulate", kFfsmc, "--out", out.string(), "--set", "simulation.t_final=0.5"}).code, 0);
+  ASSERT_EQ(
+      run_cli({kCli, "simulate", kFfsmc, "--out", out.string(), "--set", "simulation.t_final=0.5"})
+          .code,
+      0);
   const std::string csv = slurp((out / "timeseries.csv").string());
   const std::string js = slurp((out / "metrics.json").string());
   const Outcome o = interrupt_long_run(out, SIGTERM);
@@ -273,7 +290,8 @@ TEST(Interrupt, SigtermKeepsThePreviousCompleteFiles) {
 std::vector<std::pair<std::string, std::string>> tree(const fs::path& dir) {
   std::vector<std::pair<std::string, std::string>> files;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.is_regular_file()) files.emplace_back(fs::relative(e.path(), dir).string(), slurp(e.path().string()));
+    if (e.is_regular_file())
+      files.emplace_back(fs::relative(e.path(), dir).string(), slurp(e.path().string()));
   }
   std::sort(files.begin(), files.end());
   return files;
@@ -282,7 +300,10 @@ std::vector<std::pair<std::string, std::string>> tree(const fs::path& dir) {
 TEST(Determinism, SimulateTwiceGivesByteIdenticalFiles) {
   const fs::path a = temp("det_a"), b = temp("det_b");
   for (const auto& d : {a, b}) {
-    ASSERT_EQ(run_cli({kCli, "simulate", kFfsmc, "--out", d.string(), "--set", "simulation.t_final=2"}).code, 0);
+    ASSERT_EQ(
+        run_cli({kCli, "simulate", kFfsmc, "--out", d.string(), "--set", "simulation.t_final=2"})
+            .code,
+        0);
   }
   const auto ta = tree(a), tb = tree(b);
   ASSERT_EQ(ta.size(), 3u);  // timeseries.csv, metrics.json, marker

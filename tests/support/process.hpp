@@ -77,8 +77,8 @@ inline bool wait_until_catches(pid_t pid, int signo, std::chrono::milliseconds t
 
 /// Runs to completion.
 inline Outcome run_cli(const std::vector<std::string>& args) {
-  const std::string err = std::filesystem::temp_directory_path() /
-                          ("fxsmc_err_" + std::to_string(::getpid()) + ".txt");
+  const std::string err =
+      std::filesystem::temp_directory_path() / ("fxsmc_err_" + std::to_string(::getpid()) + ".txt");
   return wait_for(spawn(args, err), err);
 }
 
