@@ -5,6 +5,7 @@ option(FXSMC_BUILD_TESTS "Build the GoogleTest suite" ${PROJECT_IS_TOP_LEVEL})
 option(FXSMC_BUILD_BENCH "Build the Google Benchmark programs" ${PROJECT_IS_TOP_LEVEL})
 option(FXSMC_BUILD_EXAMPLES "Build the examples" ${PROJECT_IS_TOP_LEVEL})
 option(FXSMC_WERROR "Treat warnings as errors" OFF)
+option(FXSMC_BUILD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; preset fuzz)" OFF)
 
 # Python bindings (python/): on by default when pybind11 and Python's headers are found
 # (`make deps` installs them). The target interpreter is Debian's /usr/bin/python3 unless
@@ -94,4 +95,7 @@ if(FXSMC_BUILD_PYTHON)
 endif()
 if(FXSMC_BUILD_EXAMPLES)
   add_subdirectory(examples)
+endif()
+if(FXSMC_BUILD_FUZZ)
+  add_subdirectory(fuzz)
 endif()

@@ -4,8 +4,9 @@ OUT ?= results/paper
 
 BENCH_OUT ?= results/bench
 BENCH_ARGS ?=
+FUZZ_SECONDS ?= 60
 
-.PHONY: deps build test reproduce docs bench bench-deps lint asan clean
+.PHONY: deps build test reproduce docs bench bench-deps lint asan fuzz clean
 
 deps:
 	./scripts/deps.sh
@@ -33,7 +34,7 @@ bench: build bench-deps
 docs: reproduce
 	./build/bin/fxsmc report $(OUT) --update docs/reproduction.md
 
-lint:
+lint: build
 	./scripts/lint.sh
 
 asan: deps
@@ -41,5 +42,11 @@ asan: deps
 	cmake --build --preset asan-ubsan -j $(JOBS)
 	ctest --preset asan-ubsan -j $(JOBS)
 
+# libFuzzer over the configuration parser for FUZZ_SECONDS (clang; crashes land in build-fuzz/crashes).
+fuzz: deps
+	cmake --preset fuzz
+	cmake --build --preset fuzz -j $(JOBS)
+	./scripts/fuzz.sh $(FUZZ_SECONDS)
+
 clean:
-	rm -rf build build-dev build-asan
+	rm -rf build build-dev build-asan build-fuzz

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "fxsmc/core/interrupt.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/sim/run.hpp"
@@ -51,15 +52,19 @@ Command add_simulate(CLI::App& app) {
   auto a = std::make_shared<ConfigArgs>();
   auto out = std::make_shared<std::string>();
   auto mat = std::make_shared<bool>(false);
+  auto force = std::make_shared<bool>(false);
   CLI::App* sub = app.add_subcommand("simulate", "Run one configuration; write timeseries.csv and metrics.json");
   add_config_args(sub, *a);
   sub->add_option("--out", *out, "Output folder")->required();
   sub->add_flag("--mat", *mat, "Also write timeseries.mat (MATLAB; same as output.mat = true)");
-  return {sub, [a, out, mat] {
+  sub->add_flag("--force", *force, "Write into a non-empty folder that is not an fxsmc output folder");
+  return {sub, [a, out, mat, force] {
             RunConfig cfg = load_config(a->config, a->sets);
             if (*mat) cfg.output.mat = true;
+            prepare_output_dir(*out, *force);  // io/output.hpp: refuse foreign folders, mark ours
             if (is_multi_joint(cfg)) return simulate_multi_joint(cfg, *out);
             const RunOutput r = run(cfg);
+            if (r.sim.status.interrupted()) throw Interrupted(interrupt_signal());
             write_run(*out, cfg, r);
             const Metrics& m = r.metrics;
             fmt::print("{} ({} derivatives{}), t_f = {:g} s, h = {:g} s: {}\n", to_string(cfg.controller.method),
@@ -71,8 +76,10 @@ Command add_simulate(CLI::App& app) {
             fmt::print("  wrote {}/timeseries.csv, {}/metrics.json{}\n", *out, *out,
                        cfg.output.mat ? fmt::format(", {}/timeseries.mat", *out) : "");
             if (!r.sim.status.ok()) {
-              std::cerr << "fxsmc: " << r.sim.status.describe()
-                        << "; the time series up to then is kept and metrics.json says \"partial\": true\n";
+              std::cerr << fmt::format(
+                  "fxsmc: {}; the time series up to then is kept (its status column marks the bad last row) "
+                  "and every metric is partial (t <= {:g} s, metrics.json \"partial\": true)\n",
+                  r.sim.status.describe(), m.t_final);
               return kExitDiverged;
             }
             return kExitOk;

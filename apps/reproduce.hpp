@@ -17,6 +17,7 @@ struct ReproduceOptions {
   std::vector<std::string> sets;
   bool mat{true};      ///< write */timeseries.mat (MATLAB) besides the CSV
   bool figures{true};  ///< draw figures/fig3..fig9 (matplotlib); report.md is always written
+  bool force{false};   ///< --force: write into a non-empty folder without the fxsmc marker
 };
 
 int cmd_reproduce(const ReproduceOptions& o);

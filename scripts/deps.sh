@@ -7,7 +7,7 @@ PKGS=(build-essential cmake make pkg-config
       libgtest-dev libgmock-dev googletest libbenchmark-dev
       libmatio-dev libmuparser-dev
       python3 python3-numpy python3-scipy python3-matplotlib
-      clang-format clang-tidy
+      clang-format clang-tidy clang libclang-rt-14-dev  # clang + runtime: libFuzzer (make fuzz)
       libopenmpi-dev openmpi-bin)
 # `make bench` only (scripts/deps.sh --bench): the Octave peer of bench/peers/. Not needed by
 # `make test`.

@@ -28,14 +28,67 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   return prev[b.size()];
 }
 
+/// toml++ recurses once per dotted-key part (and so does destroying the nested tables): a key of
+/// tens of thousands of parts overflows the stack. No fxsmc key has more than 3 parts, so a line
+/// whose keys have more than kMaxKeyParts parts in total is refused before parsing. Dots inside
+/// strings, comments and numbers (digit.digit) do not count. Returns the 1-based line, or 0.
+constexpr std::size_t kMaxKeyParts = 128;
+std::size_t overly_dotted_line(const std::string& text) {
+  std::size_t line = 1, dots = 0;
+  char quote = 0;
+  bool comment = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char ch = text[i];
+    if (ch == '\n') {
+      ++line;
+      dots = 0;
+      comment = false;
+      quote = 0;  // only multi-line strings continue; they hold no keys, and this only counts
+      continue;
+    }
+    if (comment) continue;
+    if (quote != 0) {
+      if (ch == '\\' && quote == '"') ++i;
+      else if (ch == quote) quote = 0;
+      continue;
+    }
+    if (ch == '#') comment = true;
+    else if (ch == '"' || ch == '\'') quote = ch;
+    else if (ch == '.') {
+      const bool in_number = i > 0 && i + 1 < text.size() && std::isdigit(static_cast<unsigned char>(text[i - 1])) != 0 &&
+                             std::isdigit(static_cast<unsigned char>(text[i + 1])) != 0;
+      if (!in_number && ++dots >= kMaxKeyParts) return line;
+    }
+  }
+  return 0;
+}
+
+std::string node_text_full(const toml::node& n);
+
+/// The value as the messages show it, cut to a readable length.
 std::string node_text(const toml::node& n) {
+  constexpr std::size_t kMax = 80;
+  std::string s = node_text_full(n);
+  if (s.size() > kMax) {
+    s.resize(kMax);
+    s += n.is_array() ? fmt::format(" ... ] ({} elements)", n.as_array()->size()) : std::string(" ...");
+  }
+  return s;
+}
+
+std::string node_text_full(const toml::node& n) {
   std::ostringstream os;
   if (n.is_string()) {
     os << '"' << n.as_string()->get() << '"';
   } else if (n.is_table()) {
     os << "{table}";
-  } else if (n.is_array()) {
-    os << *n.as_array();
+  } else if (n.is_array()) {  // one line, "[ 7, 7, 30 ]" (stops early for long arrays)
+    const toml::array& a = *n.as_array();
+    std::string s = "[ ";
+    for (std::size_t i = 0; i < a.size() && s.size() <= 100; ++i) s += (i ? ", " : "") + node_text_full(a[i]);
+    os << s << (a.empty() ? "]" : " ]");
+  } else if (n.is_floating_point()) {
+    os << format_value(n.as_floating_point()->get());  // shortest round-trip form: 0.1, not 0.1000...01
   } else {
     n.visit([&](const auto& v) { os << v; });
   }
@@ -55,11 +108,15 @@ class Reader {
   void num(const std::string& key, double& out) {
     const toml::node* n = find(key);
     if (n == nullptr) return;
-    if (auto d = n->value<double>(); d && (n->is_floating_point() || n->is_integer())) {
-      out = *d;
-      if (!std::isfinite(out)) v_.fail(key, node_text(*n), "must be a finite number");
+    if (n->is_floating_point() || n->is_integer()) {
+      const double x = as_double(*n);
+      if (std::isfinite(x)) {
+        out = x;
+      } else {  // keep the default so the later rules do not repeat the complaint
+        v_.fail(key, node_text(*n), "must be a finite number");
+      }
     } else {
-      v_.fail(key, node_text(*n), "must be a number");
+      v_.fail(key, node_text(*n), "must be a number" + type_hint(*n));
     }
   }
 
@@ -67,7 +124,7 @@ class Reader {
     const toml::node* n = find(key);
     if (n == nullptr) return;
     if (!n->is_integer()) {
-      v_.fail(key, node_text(*n), "must be an integer");
+      v_.fail(key, node_text(*n), "must be an integer" + type_hint(*n));
       return;
     }
     const auto x = n->as_integer()->get();
@@ -94,7 +151,10 @@ class Reader {
     if (n == nullptr) return;
     const toml::array* a = n->as_array();
     if (a == nullptr) {
-      v_.fail(key, node_text(*n), fmt::format("must be an array of {} {}", N, kind<T>()));
+      const std::string hint = n->is_integer() || n->is_floating_point()
+                                   ? fmt::format(" (got a single value; write [v1, ..., v{}])", N)
+                                   : type_hint(*n);
+      v_.fail(key, node_text(*n), fmt::format("must be an array of {} {}{}", N, kind<T>(), hint));
       return;
     }
     if (a->size() != N) {
@@ -105,7 +165,7 @@ class Reader {
       const toml::node& e = (*a)[i];
       const std::string ek = fmt::format("{}[{}]", key, i);
       if constexpr (std::is_same_v<T, int>) {
-        if (!e.is_integer()) { v_.fail(ek, node_text(e), "must be an integer"); continue; }
+        if (!e.is_integer()) { v_.fail(ek, node_text(e), "must be an integer" + type_hint(e)); continue; }
         const auto x = e.as_integer()->get();
         if (x < -1000000000LL || x > 1000000000LL) {
           v_.fail(ek, node_text(e), "must be an integer of magnitude at most 1e9");
@@ -113,9 +173,16 @@ class Reader {
         }
         out[i] = static_cast<int>(x);
       } else {
-        if (!(e.is_floating_point() || e.is_integer())) { v_.fail(ek, node_text(e), "must be a number"); continue; }
-        out[i] = *e.value<double>();
-        if (!std::isfinite(out[i])) v_.fail(ek, node_text(e), "must be a finite number");
+        if (!(e.is_floating_point() || e.is_integer())) {
+          v_.fail(ek, node_text(e), "must be a number" + type_hint(e));
+          continue;
+        }
+        const double x = as_double(e);
+        if (std::isfinite(x)) {
+          out[i] = x;
+        } else {
+          v_.fail(ek, node_text(e), "must be a finite number");
+        }
       }
     }
   }
@@ -124,14 +191,12 @@ class Reader {
     const toml::node* n = find(key);
     if (n == nullptr) return false;
     if (!n->is_string()) {
-      v_.fail(key, node_text(*n), "must be a string");
+      v_.fail(key, node_text(*n), "must be a quoted string:" + one_of(allowed));
       return false;
     }
     const std::string s = n->as_string()->get();
     if (std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : " | ") + ("\"" + a + "\"");
-      v_.fail(key, node_text(*n), "must be one of " + list);
+      v_.fail(key, node_text(*n), "must be" + one_of(allowed));
       return false;
     }
     out = s;
@@ -166,6 +231,33 @@ class Reader {
   template <class T>
   static const char* kind() { return std::is_same_v<T, int> ? "integers" : "numbers"; }
 
+  /// A TOML integer or float as double (integers beyond 2^53 round to the nearest double).
+  static double as_double(const toml::node& n) {
+    return n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
+  }
+
+  /// What the user probably meant when a value has the wrong type.
+  static std::string type_hint(const toml::node& n) {
+    if (n.is_string()) {
+      const std::string& s = n.as_string()->get();
+      double d = 0.0;
+      std::istringstream is(s);
+      if (is >> d && is.eof()) return " (write it without quotes)";
+      return " (got a string)";
+    }
+    if (n.is_table()) return " (got a table; a [section] or dotted key has this name)";
+    if (n.is_array()) return " (got an array)";
+    if (n.is_boolean()) return " (got a boolean)";
+    if (n.is_date() || n.is_time() || n.is_date_time()) return " (got a date/time)";
+    return "";
+  }
+
+  static std::string one_of(const std::vector<std::string>& allowed) {
+    std::string list;
+    for (const auto& a : allowed) list += (list.empty() ? "" : " | ") + ("\"" + a + "\"");
+    return (allowed.size() == 1 ? " " : " one of ") + list;
+  }
+
   void walk(const toml::table& t, const std::string& prefix) {
     for (const auto& [k, n] : t) {
       const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
@@ -175,6 +267,13 @@ class Reader {
       });
       if (is_section) {
         walk(*n.as_table(), key);
+        continue;
+      }
+      const bool names_section = std::any_of(known_.begin(), known_.end(), [&](const std::string& s) {
+        return s.rfind(key + ".", 0) == 0;
+      });
+      if (names_section) {
+        v_.fail(key, node_text(n), fmt::format("must be a table (the section [{}]){}", key, type_hint(n)));
         continue;
       }
       std::set<std::string> candidates = known_;
@@ -208,6 +307,12 @@ void apply_override(toml::table& root, const std::string& kv, Validator& v) {
   }
   std::string key = kv.substr(0, eq);
   std::string value = kv.substr(eq + 1);
+  if (overly_dotted_line(key) != 0 || overly_dotted_line(value) != 0 ||
+      value.find('\n') != std::string::npos) {
+    v.fail("--set " + key.substr(0, 60), "(value)",
+           fmt::format("must be one line with keys of at most {} dotted parts", kMaxKeyParts));
+    return;
+  }
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value);
@@ -551,21 +656,38 @@ void validate_two_link(const RunConfig& c, Validator& v) {
   v.require(p.gravity >= 0.0, "plant.gravity", p.gravity, "must be non-negative (m/s^2)");
 }
 
+/// Upper bound on the number of steps of one run (the log is kept in memory).
+constexpr double kMaxSteps = 1e7;
+
 void validate_into(const RunConfig& c, Validator& v) {
   validate(c.controller.gains, v, "gains");
   const SimSettings& s = c.sim;
   v.require(s.step > 0.0, "simulation.step", s.step, "must be positive");
   v.require(s.t_final > s.t0, "simulation.t_final", s.t_final,
             fmt::format("must be greater than simulation.t0 = {}", s.t0));
+  v.require(s.t_final <= s.t0 || s.t_final > 0.0, "simulation.t_final", s.t_final, "must be positive (t_f > 0)");
   if (s.step > 0.0 && s.t_final > s.t0) {
     const double span = s.t_final - s.t0;
     v.require(s.step <= span, "simulation.step", s.step, fmt::format("must not exceed t_final - t0 = {}", span));
     const double n = std::round(span / s.step);
     v.require(std::abs(n * s.step - span) <= 1e-9 * span, "simulation.step", s.step,
               fmt::format("must divide t_final - t0 = {} into a whole number of steps", span));
-    v.require(n <= 1e8, "simulation.step", s.step, "gives more than 1e8 steps (t_final/step too large)");
+    // Every sample is kept in memory (about 200 bytes each): cap the run at 1e7 steps (~2 GB).
+    v.require(n <= kMaxSteps, "simulation.step", s.step,
+              fmt::format("gives {:.3g} steps over t_final - t0 = {}; at most {:g} are allowed", n, span,
+                          kMaxSteps));
   }
   v.require(s.max_abs > 0.0, "simulation.max_abs", s.max_abs, "must be positive");
+  // Initial conditions (eq. 34): finite (checked by the reader) and inside the divergence bound,
+  // or the run would stop at t0.
+  const InitialConditions& ic = c.initial;
+  for (const auto& [name, x] : {std::pair{"initial.x1", ic.x1}, std::pair{"initial.x2", ic.x2},
+                                std::pair{"initial.xhat1", ic.xhat1}, std::pair{"initial.xhat2", ic.xhat2},
+                                std::pair{"initial.h", ic.h}, std::pair{"initial.xhat11", ic.xhat11},
+                                std::pair{"initial.u1", ic.u1}}) {
+    v.require(std::abs(x) <= s.max_abs, name, x,
+              fmt::format("must not exceed simulation.max_abs = {} in magnitude", s.max_abs));
+  }
   const ManipulatorParams& p = c.plant;
   v.require(p.J > 0.0, "plant.J", p.J, "must be positive (g = 1/J must not vanish, eq. 8)");
   v.require(p.B >= 0.0, "plant.B", p.B, "must be non-negative");
@@ -576,6 +698,8 @@ void validate_into(const RunConfig& c, Validator& v) {
   v.require(c.metrics.convergence_tol > 0.0, "metrics.convergence_tol", c.metrics.convergence_tol, "must be positive");
   v.require(c.metrics.hf_cutoff_hz > 0.0, "metrics.hf_cutoff_hz", c.metrics.hf_cutoff_hz, "must be positive");
   v.require(c.metrics.steady_from >= 0.0, "metrics.steady_from", c.metrics.steady_from, "must be non-negative");
+  v.require(std::abs(c.reference.amplitude) <= s.max_abs, "reference.amplitude", c.reference.amplitude,
+            fmt::format("must not exceed simulation.max_abs = {} in magnitude", s.max_abs));
   v.require_int(c.output.decimation >= 1, "output.decimation", c.output.decimation, "must be at least 1");
   // Issue 8: sampled mode, [levant], [measurement], [actuator].
   if (s.mode == ControllerMode::kSampled) {
@@ -608,6 +732,11 @@ void validate_into(const RunConfig& c, Validator& v) {
 
 RunConfig parse_table(toml::table root, const std::string& name, const std::vector<std::string>& overrides) {
   Validator v;
+  // An empty (or comment-only) file would silently run every default: refuse it.
+  if (root.empty()) {
+    v.fail("(file)", "(empty)", "has no settings; a configuration needs at least `method` "
+                                "(start from configs/paper/ffsmc.toml)");
+  }
   for (const auto& kv : overrides) apply_override(root, kv, v);
   RunConfig c;
   c.source = name;
@@ -618,11 +747,34 @@ RunConfig parse_table(toml::table root, const std::string& name, const std::vect
   return c;
 }
 
-[[noreturn]] void throw_parse_error(const toml::parse_error& e, const std::string& name) {
+/// A hint for the commonest TOML slip of a new user: an unquoted string value (method = ffsmc).
+std::string syntax_hint(const std::string& text, std::size_t line) {
+  std::istringstream is(text);
+  std::string l;
+  for (std::size_t i = 0; i < line && std::getline(is, l); ++i) {
+  }
+  const auto eq = l.find('=');
+  if (eq == std::string::npos) return "";
+  std::string value = l.substr(eq + 1);
+  if (const auto hash = value.find('#'); hash != std::string::npos) value.resize(hash);
+  const auto b = value.find_first_not_of(" \t");
+  const auto e = value.find_last_not_of(" \t\r");
+  if (b == std::string::npos) return " (the value is missing)";
+  value = value.substr(b, e - b + 1);
+  const bool word = std::isalpha(static_cast<unsigned char>(value[0])) != 0 &&
+                    std::all_of(value.begin(), value.end(), [](char ch) {
+                      return std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '-' || ch == '_';
+                    });
+  if (!word || value == "true" || value == "false" || value == "inf" || value == "nan") return "";
+  return fmt::format(" (strings need quotes: \"{}\")", value);
+}
+
+[[noreturn]] void throw_parse_error(const toml::parse_error& e, const std::string& name,
+                                    const std::string& text) {
   Validator v;
   const auto& b = e.source().begin;
   v.fail("(syntax)", fmt::format("line {}, column {}", b.line, b.column),
-         fmt::format("is not valid TOML: {}", e.description()));
+         fmt::format("is not valid TOML: {}{}", e.description(), syntax_hint(text, b.line)));
   v.set_where(name);
   v.throw_if_any();
   throw ConfigError({});
@@ -631,11 +783,18 @@ RunConfig parse_table(toml::table root, const std::string& name, const std::vect
 }  // namespace
 
 RunConfig parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
+  if (const std::size_t line = overly_dotted_line(text); line != 0) {
+    Validator v;
+    v.fail("(syntax)", fmt::format("line {}", line),
+           fmt::format("has a key of more than {} dotted parts (fxsmc keys have at most 3)", kMaxKeyParts));
+    v.set_where(name);
+    v.throw_if_any();
+  }
   toml::table root;
   try {
     root = toml::parse(text, name);
   } catch (const toml::parse_error& e) {
-    throw_parse_error(e, name);
+    throw_parse_error(e, name, text);
   }
   return parse_table(std::move(root), name, overrides);
 }

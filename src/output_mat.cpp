@@ -2,6 +2,8 @@
 // readable by MATLAB load() and scipy.io.loadmat. Written to a temporary name and renamed.
 #include <fmt/format.h>
 #include <matio.h>
+#include <sstream>
+#include <fstream>
 #include <unistd.h>
 
 #include <array>
@@ -65,6 +67,21 @@ void write_timeseries_mat(const std::string& path, const std::vector<Signals>& l
     std::remove(tmp.c_str());
     throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmp, path, ec.message()));
   }
+}
+
+std::string timeseries_mat_bytes(const std::vector<Signals>& log, int decimation, bool oracle) {
+  namespace fs = std::filesystem;
+  const fs::path tmp = fs::temp_directory_path() /
+                       fmt::format("fxsmc-mat-{}-{}.mat", static_cast<long>(::getpid()),
+                                   static_cast<const void*>(&log));
+  write_timeseries_mat(tmp.string(), log, decimation, oracle);
+  std::ifstream in(tmp, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  std::error_code ec;
+  fs::remove(tmp, ec);
+  if (!in && !in.eof()) throw std::runtime_error("cannot read back " + tmp.string());
+  return ss.str();
 }
 
 }  // namespace fxsmc

@@ -160,16 +160,17 @@ TEST(Sweep, InvalidAndDivergedRunsAreRecordedNotFatal) {
   {
     std::ofstream(d / "spec.toml") << "base = \"" << kSrc << "/configs/paper/ffsmc.toml\"\n"
                                    << "set = [\"simulation.t_final=1\"]\n[grid]\n"
-                                   << "\"gains.beta1\" = [0.5, 1.5]\n\"simulation.max_abs\" = [1e9, 1.0]\n";
+                                   << "\"gains.beta1\" = [0.5, 1.5]\n\"simulation.max_abs\" = [1e9, 50.0]\n";
   }
   ASSERT_EQ(shell(kCli + " sweep " + (d / "spec.toml").string() + " --out " + (d / "o").string() + " > /dev/null"), 0);
   const std::string r = slurp((d / "o" / "results.csv").string());
   EXPECT_EQ(count_lines(r), 5);
   EXPECT_NE(r.find("\n0,0.5,1000000000.0,ok,"), std::string::npos) << r;
-  EXPECT_NE(r.find("\n1,0.5,1.0,diverged at t = "), std::string::npos) << r;
+  // max_abs = 50 is exceeded by the start-up u(0) = -188 N m: diverged at t = 0 in u
+  EXPECT_NE(r.find("\n1,0.5,50.0,diverged at t = "), std::string::npos) << r;
   // beta1 = 1.5 breaks 0 < beta1 < 1: both of its runs are invalid, with the key and the rule
   EXPECT_NE(r.find("\n2,1.5,1000000000.0,invalid: gains.beta1 = 1.5"), std::string::npos) << r;
-  EXPECT_NE(r.find("\n3,1.5,1.0,invalid: gains.beta1 = 1.5"), std::string::npos) << r;
+  EXPECT_NE(r.find("\n3,1.5,50.0,invalid: gains.beta1 = 1.5"), std::string::npos) << r;
   fs::remove_all(d);
 }
 

@@ -27,7 +27,8 @@ namespace py = pybind11;
 /// validation messages are identical.
 class Config {
  public:
-  Config() : Config(std::string(), "<python>", {}) {}
+  /// All defaults: the paper's FFSMC case (an empty TOML text is refused by the loader).
+  Config() : Config("method = \"ffsmc\"\n", "<python>", {}) {}
   Config(std::string text, std::string name, std::vector<std::string> overrides);
   /// Reads `path` (a file that cannot be opened raises the same message as the CLI).
   static Config from_file(const std::string& path, const std::vector<std::string>& overrides);

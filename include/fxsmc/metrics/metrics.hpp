@@ -34,6 +34,9 @@ struct Metrics {
   /// The surfaces of the proof (eq. 12-15), same rule and tolerance (fxsmc settle).
   std::optional<double> conv_s1, conv_s2, conv_sigma, conv_xi;
   ChatterIndex chatter_u, chatter_dhat;
+  /// The run diverged before t_final: every index covers [t0, t_final] only (the samples
+  /// before the bad one) and the convergence times are unknown (nullopt).
+  bool partial{false};
 };
 
 /// Streaming form of compute_metrics (the one implementation): add() every sample of a uniformly

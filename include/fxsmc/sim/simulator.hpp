@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fxsmc/control/levant.hpp"
+#include "fxsmc/core/interrupt.hpp"
 #include "fxsmc/sim/closed_loop.hpp"
 #include "fxsmc/sim/measurement.hpp"
 #include "fxsmc/sim/rk4.hpp"
@@ -44,13 +45,19 @@ struct LoopExtras {
 };
 
 struct SimStatus {
-  enum class Reason { kOk, kNonFinite, kExceeded, kGVanished };
+  /// kGVanished: eq. (8) broken (|g| <= g_min); kInterrupted: SIGINT/SIGTERM arrived
+  /// (core/interrupt.hpp), the caller writes nothing.
+  enum class Reason { kOk, kNonFinite, kExceeded, kGVanished, kInterrupted };
   Reason reason{Reason::kOk};
   double t{0.0};           ///< time of the first bad sample
   std::string signal;      ///< the signal that went bad
   double x1{0.0};          ///< kGVanished: x1 where g came too close to 0
   double value{0.0};       ///< kGVanished: the value of g there
   [[nodiscard]] bool ok() const noexcept { return reason == Reason::kOk; }
+  [[nodiscard]] bool diverged() const noexcept {
+    return reason == Reason::kNonFinite || reason == Reason::kExceeded;
+  }
+  [[nodiscard]] bool interrupted() const noexcept { return reason == Reason::kInterrupted; }
   [[nodiscard]] std::string describe() const;
 };
 
@@ -111,6 +118,10 @@ SimStatus simulate_observe(const ClosedLoop<P, Ref>& loop_in, const State& x0, c
   SimStatus status;
   for (long k = 0; k <= n; ++k) {
     const double t = set.t0 + static_cast<double>(k) * h;  // t_k = t0 + k h
+    if ((k & 4095) == 0 && interrupt_requested()) {  // one relaxed load every 4096 steps
+      status = {SimStatus::Reason::kInterrupted, t, signal_name(interrupt_signal())};
+      return status;
+    }
     // Sampled once per step, held over the stages (only measured x1 and the DO's own ∫p).
     const RefSample r = loop.reference()(t);
     const double y = sensor.sample(x[kX1]);
