@@ -21,7 +21,8 @@ struct ConfigArgs {
 };
 void add_config_args(CLI::App* sub, ConfigArgs& a) {
   sub->add_option("config", a.config, "TOML configuration")->required();
-  sub->add_option("--set", a.sets, "Override a key: --set simulation.t_final=20 (TOML value syntax)");
+  sub->add_option("--set", a.sets,
+                  "Override a key: --set simulation.t_final=20 (TOML value syntax)");
 }
 /// plant.model = "two-link": one controller per joint; per-joint columns, metrics and folders.
 int simulate_multi_joint(const RunConfig& cfg, const std::string& out) {
@@ -29,16 +30,19 @@ int simulate_multi_joint(const RunConfig& cfg, const std::string& out) {
   write_multi_run(out, cfg, r);
   fmt::print("{} per joint ({} derivatives{}), two-link arm, {} joints, h = {:g} s: {}\n",
              to_string(cfg.controller.method), to_string(cfg.controller.derivatives),
-             cfg.controller.derivatives == DerivativeSource::kOracle ? ", ORACLE DIAGNOSTIC" : "", r.metrics.size(),
-             cfg.sim.step, r.sim.status.describe());
+             cfg.controller.derivatives == DerivativeSource::kOracle ? ", ORACLE DIAGNOSTIC" : "",
+             r.metrics.size(), cfg.sim.step, r.sim.status.describe());
   for (std::size_t i = 0; i < r.metrics.size(); ++i) {
     const Metrics& m = r.metrics[i];
-    fmt::print("  joint {}: t_f = {:g} s  ISV_u = {:.6g}  IAE_e1 = {:.6g}  IAE_e2 = {:.6g}  IAE_xtilde1 = {:.6g}  "
-               "IAE_Z = {:.6g}  e1 settles at {}\n",
-               i + 1, m.t_final, m.ISV_u, m.IAE_e1, m.IAE_e2, m.IAE_xtilde1, m.IAE_Z,
-               m.conv_e1 ? fmt::format("{:.3f} s", *m.conv_e1) : "never");
+    fmt::print(
+        "  joint {}: t_f = {:g} s  ISV_u = {:.6g}  IAE_e1 = {:.6g}  IAE_e2 = {:.6g}  IAE_xtilde1 = "
+        "{:.6g}  "
+        "IAE_Z = {:.6g}  e1 settles at {}\n",
+        i + 1, m.t_final, m.ISV_u, m.IAE_e1, m.IAE_e2, m.IAE_xtilde1, m.IAE_Z,
+        m.conv_e1 ? fmt::format("{:.3f} s", *m.conv_e1) : "never");
   }
-  fmt::print("  wrote {0}/timeseries.csv, {0}/metrics.json, {0}/joint1..{1}/\n", out, r.metrics.size());
+  fmt::print("  wrote {0}/timeseries.csv, {0}/metrics.json, {0}/joint1..{1}/\n", out,
+             r.metrics.size());
   if (!r.sim.status.ok()) {
     std::cerr << "fxsmc: " << r.sim.status.describe()
               << "; the time series up to then is kept and metrics.json says \"partial\": true\n";
@@ -53,11 +57,13 @@ Command add_simulate(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto mat = std::make_shared<bool>(false);
   auto force = std::make_shared<bool>(false);
-  CLI::App* sub = app.add_subcommand("simulate", "Run one configuration; write timeseries.csv and metrics.json");
+  CLI::App* sub = app.add_subcommand(
+      "simulate", "Run one configuration; write timeseries.csv and metrics.json");
   add_config_args(sub, *a);
   sub->add_option("--out", *out, "Output folder")->required();
   sub->add_flag("--mat", *mat, "Also write timeseries.mat (MATLAB; same as output.mat = true)");
-  sub->add_flag("--force", *force, "Write into a non-empty folder that is not an fxsmc output folder");
+  sub->add_flag("--force", *force,
+                "Write into a non-empty folder that is not an fxsmc output folder");
   return {sub, [a, out, mat, force] {
             RunConfig cfg = load_config(a->config, a->sets);
             if (*mat) cfg.output.mat = true;
@@ -67,17 +73,22 @@ Command add_simulate(CLI::App& app) {
             if (r.sim.status.interrupted()) throw Interrupted(interrupt_signal());
             write_run(*out, cfg, r);
             const Metrics& m = r.metrics;
-            fmt::print("{} ({} derivatives{}), t_f = {:g} s, h = {:g} s: {}\n", to_string(cfg.controller.method),
-                       to_string(cfg.controller.derivatives),
-                       cfg.controller.derivatives == DerivativeSource::kOracle ? ", ORACLE DIAGNOSTIC" : "",
+            fmt::print("{} ({} derivatives{}), t_f = {:g} s, h = {:g} s: {}\n",
+                       to_string(cfg.controller.method), to_string(cfg.controller.derivatives),
+                       cfg.controller.derivatives == DerivativeSource::kOracle
+                           ? ", ORACLE DIAGNOSTIC"
+                           : "",
                        m.t_final, cfg.sim.step, r.sim.status.describe());
-            fmt::print("  ISV_u = {:.6g}  IAE_e1 = {:.6g}  IAE_e2 = {:.6g}  IAE_xtilde1 = {:.6g}  IAE_Z = {:.6g}\n",
-                       m.ISV_u, m.IAE_e1, m.IAE_e2, m.IAE_xtilde1, m.IAE_Z);
+            fmt::print(
+                "  ISV_u = {:.6g}  IAE_e1 = {:.6g}  IAE_e2 = {:.6g}  IAE_xtilde1 = {:.6g}  IAE_Z = "
+                "{:.6g}\n",
+                m.ISV_u, m.IAE_e1, m.IAE_e2, m.IAE_xtilde1, m.IAE_Z);
             fmt::print("  wrote {}/timeseries.csv, {}/metrics.json{}\n", *out, *out,
                        cfg.output.mat ? fmt::format(", {}/timeseries.mat", *out) : "");
             if (!r.sim.status.ok()) {
               std::cerr << fmt::format(
-                  "fxsmc: {}; the time series up to then is kept (its status column marks the bad last row) "
+                  "fxsmc: {}; the time series up to then is kept (its status column marks the bad "
+                  "last row) "
                   "and every metric is partial (t <= {:g} s, metrics.json \"partial\": true)\n",
                   r.sim.status.describe(), m.t_final);
               return kExitDiverged;
@@ -88,18 +99,21 @@ Command add_simulate(CLI::App& app) {
 
 Command add_bounds(CLI::App& app) {
   auto a = std::make_shared<ConfigArgs>();
-  CLI::App* sub = app.add_subcommand("bounds", "Print the settling-time bounds T1, T2, T and their parts");
+  CLI::App* sub =
+      app.add_subcommand("bounds", "Print the settling-time bounds T1, T2, T and their parts");
   add_config_args(sub, *a);
   return {sub, [a] {
             const RunConfig cfg = load_config(a->config, a->sets);
-            fmt::print("{}", format_bounds(cfg, compute_bounds(cfg.controller.method, cfg.controller.gains)));
+            fmt::print("{}", format_bounds(
+                                 cfg, compute_bounds(cfg.controller.method, cfg.controller.gains)));
             return kExitOk;
           }};
 }
 
 Command add_validate(CLI::App& app) {
   auto a = std::make_shared<ConfigArgs>();
-  CLI::App* sub = app.add_subcommand("validate", "Check a configuration and explain every violation");
+  CLI::App* sub =
+      app.add_subcommand("validate", "Check a configuration and explain every violation");
   add_config_args(sub, *a);
   return {sub, [a] {
             const RunConfig cfg = load_config(a->config, a->sets);

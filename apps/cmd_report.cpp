@@ -375,7 +375,8 @@ std::string figures_block(const Input& in, const std::string& fig_abs, const std
   }
   if (shown == 0) {
     fmt::format_to(o,
-                   "The figures were not drawn (no `{}/fig3.png`: `--no-figures` was given or matplotlib was not available). "
+                   "The figures were not drawn (no `{}/fig3.png`: `--no-figures` was given or "
+                   "matplotlib was not available). "
                    "Draw them with "
                    "`fxsmc plot {}` and regenerate this report with `fxsmc report {}`.\n",
                    fig_abs, in.dir, in.dir);

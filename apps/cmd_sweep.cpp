@@ -58,7 +58,8 @@ int cmd_sweep(const SweepArgs& a) {
   const SweepSpec spec = load_sweep_spec(a.spec);
   SweepOptions o;
   o.out = a.out;
-  o.threads = a.threads > 0 ? a.threads : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  o.threads = a.threads > 0 ? a.threads
+                            : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   o.resume = a.resume;
   o.force = a.force;
   const bool tty = isatty(STDERR_FILENO) != 0;
@@ -70,8 +71,9 @@ int cmd_sweep(const SweepArgs& a) {
       const double frac = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
       const int w = 30, fill = static_cast<int>(frac * w);
       const std::string eta = rate > 0 ? hms(static_cast<double>(total - done) / rate) : "?";
-      fmt::print(stderr, "\r  [{}{}] {}/{} {:5.1f}%  {:.1f} runs/s  ETA {}   ", std::string(fill, '#'),
-                 std::string(w - fill, '.'), done, total, 100.0 * frac, rate, eta);
+      fmt::print(stderr, "\r  [{}{}] {}/{} {:5.1f}%  {:.1f} runs/s  ETA {}   ",
+                 std::string(fill, '#'), std::string(w - fill, '.'), done, total, 100.0 * frac,
+                 rate, eta);
       if (done == total) fmt::print(stderr, "\n");
     };
   }
@@ -79,23 +81,27 @@ int cmd_sweep(const SweepArgs& a) {
   const SweepSummary s = run_sweep(spec, o, g_stop);
   if (!s.writer) return s.interrupted ? kExitError : kExitOk;
   if (tty && s.interrupted) fmt::print(stderr, "\n");
-  const std::string where = s.ranks > 1 ? fmt::format("{} ranks x {} threads", s.ranks, o.threads)
-                                        : fmt::format("{} thread{}", o.threads, o.threads == 1 ? "" : "s");
+  const std::string where = s.ranks > 1
+                                ? fmt::format("{} ranks x {} threads", s.ranks, o.threads)
+                                : fmt::format("{} thread{}", o.threads, o.threads == 1 ? "" : "s");
   const double rate = s.seconds > 0 ? static_cast<double>(s.computed) / s.seconds : 0.0;
   if (s.interrupted) {
     const int sig = g_signal.load();
     fmt::print(stderr,
-               "fxsmc: sweep interrupted by {} after {} of {} runs ({} found done before, {} now); the finished "
+               "fxsmc: sweep interrupted by {} after {} of {} runs ({} found done before, {} now); "
+               "the finished "
                "rows are in {}/results.partial.csv, results.csv was not written.\n"
                "  continue with: fxsmc sweep {} --out {} --resume\n",
-               sig == SIGTERM ? "SIGTERM" : "SIGINT", s.done_before + s.computed, s.total, s.done_before,
-               s.computed, a.out, a.spec, a.out);
+               sig == SIGTERM ? "SIGTERM" : "SIGINT", s.done_before + s.computed, s.total,
+               s.done_before, s.computed, a.out, a.spec, a.out);
     return 128 + (sig != 0 ? sig : SIGINT);
   }
-  fmt::print("sweep {}: {} runs ({} ok, {} diverged, {} invalid); {} computed now{} in {:.2f} s on {} "
-             "({:.1f} runs/s)\n  wrote {}/results.csv\n",
-             a.spec, s.total, s.ok, s.diverged, s.invalid, s.computed,
-             s.done_before > 0 ? fmt::format(", {} resumed", s.done_before) : "", s.seconds, where, rate, a.out);
+  fmt::print(
+      "sweep {}: {} runs ({} ok, {} diverged, {} invalid); {} computed now{} in {:.2f} s on {} "
+      "({:.1f} runs/s)\n  wrote {}/results.csv\n",
+      a.spec, s.total, s.ok, s.diverged, s.invalid, s.computed,
+      s.done_before > 0 ? fmt::format(", {} resumed", s.done_before) : "", s.seconds, where, rate,
+      a.out);
   return kExitOk;
 }
 
@@ -103,12 +109,15 @@ int cmd_sweep(const SweepArgs& a) {
 
 Command add_sweep(CLI::App& app) {
   auto a = std::make_shared<SweepArgs>();
-  CLI::App* sub = app.add_subcommand("sweep", "Run a sweep spec (grid / random initial conditions and keys)");
-  sub->add_option("spec", a->spec, "Sweep spec (TOML), e.g. configs/sweeps/paper_ic.toml")->required();
+  CLI::App* sub =
+      app.add_subcommand("sweep", "Run a sweep spec (grid / random initial conditions and keys)");
+  sub->add_option("spec", a->spec, "Sweep spec (TOML), e.g. configs/sweeps/paper_ic.toml")
+      ->required();
   sub->add_option("--out", a->out, "Output folder (results.csv, sweep.json)")->required();
   sub->add_option("--threads", a->threads, "Worker threads per process (default: all cores)")
       ->check(CLI::Range(1, 4096));
-  sub->add_flag("--resume", a->resume, "Continue an interrupted sweep in --out (skips finished runs)");
+  sub->add_flag("--resume", a->resume,
+                "Continue an interrupted sweep in --out (skips finished runs)");
   sub->add_flag("--force", a->force, "Start over in --out even if it holds other files or a sweep");
   return {sub, [a] { return cmd_sweep(*a); }};
 }

@@ -21,7 +21,9 @@
 namespace fxsmc::cli {
 namespace {
 
-std::string opt_s(const std::optional<double>& v) { return v ? fmt::format("{:.3f}", *v) : "never"; }
+std::string opt_s(const std::optional<double>& v) {
+  return v ? fmt::format("{:.3f}", *v) : "never";
+}
 
 std::string ratio_s(double ours, double paper) { return fmt::format("{:.3g}", ours / paper); }
 
@@ -37,22 +39,30 @@ std::string find_paper_configs(const std::string& hint) {
 std::string format_bounds(const RunConfig& cfg, const Bounds& b) {
   std::string s;
   auto out = std::back_inserter(s);
-  fmt::format_to(out, "Settling-time bounds for {} ({})\n", to_string(cfg.controller.method), cfg.source);
+  fmt::format_to(out, "Settling-time bounds for {} ({})\n", to_string(cfg.controller.method),
+                 cfg.source);
   if (!b.applicable) {
-    fmt::format_to(out, "  finite-time method (eq. 25-28): Lemma 3 / eq. (7) do not apply; the settling\n"
-                        "  time depends on the initial conditions, so no fixed-time bound exists.\n");
+    fmt::format_to(
+        out,
+        "  finite-time method (eq. 25-28): Lemma 3 / eq. (7) do not apply; the settling\n"
+        "  time depends on the initial conditions, so no fixed-time bound exists.\n");
     return s;
   }
   fmt::format_to(out, "  Theorem 3, phase 1 (Lemma 3, eq. 22): V' <= -rho1 V^rho2 - rho3 V^rho4\n");
-  fmt::format_to(out, "    omega1 = min(r1, c2, c3, iota1) = {:g}  (set by {})\n", b.omega1, b.omega1_from);
-  fmt::format_to(out, "    omega2 = min(r2, c4, c5, iota2) = {:g}  (set by {})\n", b.omega2, b.omega2_from);
-  fmt::format_to(out, "    rho1 = {:g}, rho2 = {:g}, rho3 = 4^(1-beta2) omega2 = {:g}, rho4 = {:g}\n", b.rho1,
-                 b.rho2, b.rho3, b.rho4);
+  fmt::format_to(out, "    omega1 = min(r1, c2, c3, iota1) = {:g}  (set by {})\n", b.omega1,
+                 b.omega1_from);
+  fmt::format_to(out, "    omega2 = min(r2, c4, c5, iota2) = {:g}  (set by {})\n", b.omega2,
+                 b.omega2_from);
+  fmt::format_to(out,
+                 "    rho1 = {:g}, rho2 = {:g}, rho3 = 4^(1-beta2) omega2 = {:g}, rho4 = {:g}\n",
+                 b.rho1, b.rho2, b.rho3, b.rho4);
   fmt::format_to(out, "    T1 (paper, Lemma 3)      = {:14.6g} s\n", b.T1);
   fmt::format_to(out, "    T1 (exact sup, closed form) = {:11.6g} s\n", b.T1_exact);
   fmt::format_to(out, "  Phase 2 (eq. 23-24, Lemma 4 / eq. 7): per surface j\n");
-  static constexpr std::array<const char*, 4> kNames = {"j=1 e1 (after s1=0)", "j=2 s1", "j=3 xtilde1", "j=4 Z"};
-  fmt::format_to(out, "    {:<22}{:>16}{:>16}{:>16}\n", "", "eq.(7) printed", "eq.(7) fixed", "exact sup");
+  static constexpr std::array<const char*, 4> kNames = {"j=1 e1 (after s1=0)", "j=2 s1",
+                                                        "j=3 xtilde1", "j=4 Z"};
+  fmt::format_to(out, "    {:<22}{:>16}{:>16}{:>16}\n", "", "eq.(7) printed", "eq.(7) fixed",
+                 "exact sup");
   for (int j = 0; j < 4; ++j) {
     fmt::format_to(out, "    {:<22}{:>16.6g}{:>16.6g}{:>16.6g}\n", kNames[j], b.T2_terms[j],
                    b.T2_terms_corrected[j], b.T2_terms_exact[j]);
@@ -61,51 +71,70 @@ std::string format_bounds(const RunConfig& cfg, const Bounds& b) {
   fmt::format_to(out, "    T2 (exact, max(s1+e1, xtilde1, Z)) = {:g} s\n", b.T2_exact_cascade);
   fmt::format_to(out, "  T = T1 + T2 (paper)        = {:14.6g} s\n", b.T);
   fmt::format_to(out, "  T (exact parts)            = {:14.6g} s\n", b.T_exact);
-  fmt::format_to(out, "  Dominant factor: T1 is set by omega1 = {} = {:g}; see docs/interpretation.md#12.\n",
-                 b.omega1_from, b.omega1);
+  fmt::format_to(
+      out, "  Dominant factor: T1 is set by omega1 = {} = {:g}; see docs/interpretation.md#12.\n",
+      b.omega1_from, b.omega1);
   // ---- Which factor dominates each bound ----
   const Gains& g = cfg.controller.gains;
   const double t1a = 1.0 / (b.rho1 * (1.0 - b.rho2)), t1b = 1.0 / (b.rho3 * (b.rho4 - 1.0));
   fmt::format_to(out, "  What dominates each bound:\n");
-  fmt::format_to(out, "    T1 = 1/(rho1 (1-rho2)) + 1/(rho3 (rho4-1)) = {:.6g} + {:.6g} s: the {} term ({:.0f}%);\n",
+  fmt::format_to(out,
+                 "    T1 = 1/(rho1 (1-rho2)) + 1/(rho3 (rho4-1)) = {:.6g} + {:.6g} s: the {} term "
+                 "({:.0f}%);\n",
                  t1a, t1b, t1a >= t1b ? "rho1" : "rho3", 100.0 * std::max(t1a, t1b) / (t1a + t1b));
-  fmt::format_to(out, "      rho1 = omega1 = min(r1 = {:g}, c2 = {:g}, c3 = {:g}, iota1 = {:g}) = {} and\n"
-                      "      rho3 = 4^(1-beta2) omega2 = {:.4g} x min(r2 = {:g}, c4 = {:g}, c5 = {:g}, iota2 = {:g}) ({}):\n"
-                      "      the smallest gain inside omega1, omega2 (eq. 21) alone sets T1, scaled by\n"
-                      "      1/(1-rho2) = {:.3g} (beta1) and 1/(rho4-1) = {:.3g} (beta2).\n",
-                 g.r[0], g.c[1], g.c[2], g.iota[0], b.omega1_from, std::pow(4.0, 1.0 - g.beta2), g.r[1], g.c[3],
-                 g.c[4], g.iota[1], b.omega2_from, 1.0 / (1.0 - b.rho2), 1.0 / (b.rho4 - 1.0));
+  fmt::format_to(
+      out,
+      "      rho1 = omega1 = min(r1 = {:g}, c2 = {:g}, c3 = {:g}, iota1 = {:g}) = {} and\n"
+      "      rho3 = 4^(1-beta2) omega2 = {:.4g} x min(r2 = {:g}, c4 = {:g}, c5 = {:g}, iota2 = "
+      "{:g}) ({}):\n"
+      "      the smallest gain inside omega1, omega2 (eq. 21) alone sets T1, scaled by\n"
+      "      1/(1-rho2) = {:.3g} (beta1) and 1/(rho4-1) = {:.3g} (beta2).\n",
+      g.r[0], g.c[1], g.c[2], g.iota[0], b.omega1_from, std::pow(4.0, 1.0 - g.beta2), g.r[1],
+      g.c[3], g.c[4], g.iota[1], b.omega2_from, 1.0 / (1.0 - b.rho2), 1.0 / (b.rho4 - 1.0));
   for (int j = 0; j < 4; ++j) {
     const OddRatio pq = pq_ratio(g, j), mn = mn_ratio(g, j);
     const double pa = (1.0 / g.a[j]) * mn.num / static_cast<double>(mn.num - mn.den);
     const double pb = (1.0 / g.b[j]) * pq.den / static_cast<double>(pq.den - pq.num);
-    const double fexp = std::max(mn.num / static_cast<double>(mn.num - mn.den), pq.den / static_cast<double>(pq.den - pq.num));
+    const double fexp = std::max(mn.num / static_cast<double>(mn.num - mn.den),
+                                 pq.den / static_cast<double>(pq.den - pq.num));
     const double fgain = std::max(1.0 / g.a[j], 1.0 / g.b[j]);
     fmt::format_to(out,
-                   "    T2 term j={} (eq. 7 printed) = (1/a{}) m/(m-n) + (1/b{}) q/(q-p) = {:.4g} + {:.4g}: exponent factors"
-                   " m/(m-n) = {}/{}, q/(q-p) = {}/{} vs gain factors 1/a = {:.3g}, 1/b = {:.3g}: the {} dominate\n",
-                   j + 1, j + 1, j + 1, pa, pb, mn.num, mn.num - mn.den, pq.den, pq.den - pq.num, 1.0 / g.a[j],
-                   1.0 / g.b[j], fexp >= fgain ? "exponents (p/q, m/n near 1)" : "gains a, b");
+                   "    T2 term j={} (eq. 7 printed) = (1/a{}) m/(m-n) + (1/b{}) q/(q-p) = {:.4g} "
+                   "+ {:.4g}: exponent factors"
+                   " m/(m-n) = {}/{}, q/(q-p) = {}/{} vs gain factors 1/a = {:.3g}, 1/b = {:.3g}: "
+                   "the {} dominate\n",
+                   j + 1, j + 1, j + 1, pa, pb, mn.num, mn.num - mn.den, pq.den, pq.den - pq.num,
+                   1.0 / g.a[j], 1.0 / g.b[j],
+                   fexp >= fgain ? "exponents (p/q, m/n near 1)" : "gains a, b");
   }
   fmt::format_to(out, "    T = T1 + T2: T1 is {:.4g}% of T.\n", 100.0 * b.T1 / b.T);
   // ---- eq. (7) against a direct integration of eq. (6) ----
-  fmt::format_to(out, "  eq. (7) against a direct integration of eq. (6) (settling time from y(0) -> inf, quadrature):\n");
-  fmt::format_to(out, "    {:<22}{:>16}{:>16}{:>18}  {}\n", "", "eq.(7) printed", "integral (6)", "printed/integral",
-                 "verdict");
+  fmt::format_to(out,
+                 "  eq. (7) against a direct integration of eq. (6) (settling time from y(0) -> "
+                 "inf, quadrature):\n");
+  fmt::format_to(out, "    {:<22}{:>16}{:>16}{:>18}  {}\n", "", "eq.(7) printed", "integral (6)",
+                 "printed/integral", "verdict");
   for (int j = 0; j < 4; ++j) {
     const OddRatio pq = pq_ratio(g, j), mn = mn_ratio(g, j);
     const double quad = settling_time_quadrature(g.a[j], pq.value(), g.b[j], mn.value(), HUGE_VAL);
     const double r = b.T2_terms[j] / quad;
     const char* verdict = std::abs(r - 1.0) <= 1e-3 ? "agrees"
-                          : r > 1.0 ? "disagrees: eq. (7) over-estimates (an upper bound, not the sup)"
-                                    : "DISAGREES: eq. (7) is below the integral, so it is not a bound";
-    fmt::format_to(out, "    {:<22}{:>16.6g}{:>16.6g}{:>18.4g}  {}\n", kNames[j], b.T2_terms[j], quad, r, verdict);
+                          : r > 1.0
+                              ? "disagrees: eq. (7) over-estimates (an upper bound, not the sup)"
+                              : "DISAGREES: eq. (7) is below the integral, so it is not a bound";
+    fmt::format_to(out, "    {:<22}{:>16.6g}{:>16.6g}{:>18.4g}  {}\n", kNames[j], b.T2_terms[j],
+                   quad, r, verdict);
   }
-  fmt::format_to(out, "    eq. (7) pairs 1/alpha with m/(m-n), the exponent of the beta term; integrating (6) gives\n"
-                      "    the Lemma-3 form 1/(alpha (1-p/q)) + 1/(beta (m/n-1)) (column \"eq.(7) fixed\") as the bound,\n"
-                      "    and the closed form (\"exact sup\") as the least upper bound.\n");
+  fmt::format_to(out,
+                 "    eq. (7) pairs 1/alpha with m/(m-n), the exponent of the beta term; "
+                 "integrating (6) gives\n"
+                 "    the Lemma-3 form 1/(alpha (1-p/q)) + 1/(beta (m/n-1)) (column \"eq.(7) "
+                 "fixed\") as the bound,\n"
+                 "    and the closed form (\"exact sup\") as the least upper bound.\n");
   const double t1q = settling_time_quadrature(b.rho1, b.rho2, b.rho3, b.rho4, HUGE_VAL);
-  fmt::format_to(out, "    T1: Lemma 3 = {:.6g} s, integral of V' = -rho1 V^rho2 - rho3 V^rho4 from V(0) -> inf = {:.6g} s\n",
+  fmt::format_to(out,
+                 "    T1: Lemma 3 = {:.6g} s, integral of V' = -rho1 V^rho2 - rho3 V^rho4 from "
+                 "V(0) -> inf = {:.6g} s\n",
                  b.T1, t1q);
   return s;
 }
@@ -144,10 +173,14 @@ int cmd_reproduce(const ReproduceOptions& o) {
   table2["by_t_final"] = by_tf;
   nlohmann::json paper_j;
   for (const auto& c : paper::kTable2) {
-    paper_j[std::string(c.method)] = {{"ISV_u_printed_row_x1e6", c.ISV_u_printed}, {"IAE_e1", c.IAE_e1},
-                                      {"IAE_e2", c.IAE_e2}, {"IAE_ehat1", c.IAE_ehat1},
-                                      {"IAE_ehat2", c.IAE_ehat2}, {"IAE_xtilde1", c.IAE_xtilde1},
-                                      {"IAE_xtilde2", c.IAE_xtilde2}, {"IAE_Z", c.IAE_Z}};
+    paper_j[std::string(c.method)] = {{"ISV_u_printed_row_x1e6", c.ISV_u_printed},
+                                      {"IAE_e1", c.IAE_e1},
+                                      {"IAE_e2", c.IAE_e2},
+                                      {"IAE_ehat1", c.IAE_ehat1},
+                                      {"IAE_ehat2", c.IAE_ehat2},
+                                      {"IAE_xtilde1", c.IAE_xtilde1},
+                                      {"IAE_xtilde2", c.IAE_xtilde2},
+                                      {"IAE_Z", c.IAE_Z}};
   }
   table2["paper_as_printed"] = paper_j;
 
@@ -159,10 +192,12 @@ int cmd_reproduce(const ReproduceOptions& o) {
 
   // ---- Table 2 ----
   fmt::print("Table 2 at t_f = {:g} s, h = {:g} s, {} integrator, derivatives = {}\n", o.t_final,
-             cfgs[0].sim.step, to_string(cfgs[0].sim.integrator), to_string(cfgs[0].controller.derivatives));
+             cfgs[0].sim.step, to_string(cfgs[0].sim.integrator),
+             to_string(cfgs[0].controller.derivatives));
   fmt::print("  (paper = the value printed in the paper's Table 2; ratio = ours / paper)\n");
   fmt::print("{:<14}", "index");
-  for (const char* m : kMethods) fmt::print("| {:>11} {:>11} {:>8} ", fmt::format("{} ours", m), "paper", "ratio");
+  for (const char* m : kMethods)
+    fmt::print("| {:>11} {:>11} {:>8} ", fmt::format("{} ours", m), "paper", "ratio");
   fmt::print("\n");
   const auto row = [&](const char* name, auto get_ours, auto get_paper) {
     fmt::print("{:<14}", name);
@@ -172,55 +207,82 @@ int cmd_reproduce(const ReproduceOptions& o) {
     }
     fmt::print("\n");
   };
-  row("ISV_u", [](const Metrics& m) { return m.ISV_u; },
+  row(
+      "ISV_u", [](const Metrics& m) { return m.ISV_u; },
       [](const paper::Table2Column& c) { return c.ISV_u_printed; });
-  row("IAE_e1", [](const Metrics& m) { return m.IAE_e1; }, [](const paper::Table2Column& c) { return c.IAE_e1; });
-  row("IAE_e2", [](const Metrics& m) { return m.IAE_e2; }, [](const paper::Table2Column& c) { return c.IAE_e2; });
-  row("IAE_ehat1", [](const Metrics& m) { return m.IAE_ehat1; },
+  row(
+      "IAE_e1", [](const Metrics& m) { return m.IAE_e1; },
+      [](const paper::Table2Column& c) { return c.IAE_e1; });
+  row(
+      "IAE_e2", [](const Metrics& m) { return m.IAE_e2; },
+      [](const paper::Table2Column& c) { return c.IAE_e2; });
+  row(
+      "IAE_ehat1", [](const Metrics& m) { return m.IAE_ehat1; },
       [](const paper::Table2Column& c) { return c.IAE_ehat1; });
-  row("IAE_ehat2", [](const Metrics& m) { return m.IAE_ehat2; },
+  row(
+      "IAE_ehat2", [](const Metrics& m) { return m.IAE_ehat2; },
       [](const paper::Table2Column& c) { return c.IAE_ehat2; });
-  row("IAE_xtilde1", [](const Metrics& m) { return m.IAE_xtilde1; },
+  row(
+      "IAE_xtilde1", [](const Metrics& m) { return m.IAE_xtilde1; },
       [](const paper::Table2Column& c) { return c.IAE_xtilde1; });
-  row("IAE_xtilde2", [](const Metrics& m) { return m.IAE_xtilde2; },
+  row(
+      "IAE_xtilde2", [](const Metrics& m) { return m.IAE_xtilde2; },
       [](const paper::Table2Column& c) { return c.IAE_xtilde2; });
-  row("IAE_Z", [](const Metrics& m) { return m.IAE_Z; }, [](const paper::Table2Column& c) { return c.IAE_Z; });
-  fmt::print("  ISV_u: the paper's row is labelled \"ISV_u x 10^6\"; its printed number is shown as is.\n");
-  fmt::print("  ISV_u ratio OFSMC / FFSMC: ours {:.4g}, paper {:.4g}\n\n", res[2].metrics.ISV_u / res[0].metrics.ISV_u,
+  row(
+      "IAE_Z", [](const Metrics& m) { return m.IAE_Z; },
+      [](const paper::Table2Column& c) { return c.IAE_Z; });
+  fmt::print(
+      "  ISV_u: the paper's row is labelled \"ISV_u x 10^6\"; its printed number is shown as "
+      "is.\n");
+  fmt::print("  ISV_u ratio OFSMC / FFSMC: ours {:.4g}, paper {:.4g}\n\n",
+             res[2].metrics.ISV_u / res[0].metrics.ISV_u,
              paper::kTable2[2].ISV_u_printed / paper::kTable2[0].ISV_u_printed);
 
   // ---- Convergence times ----
-  fmt::print("Convergence times (s): first time after which |error| <= {:g} for good; paper = Section 5 bullets\n",
-             cfgs[0].metrics.convergence_tol);
+  fmt::print(
+      "Convergence times (s): first time after which |error| <= {:g} for good; paper = Section 5 "
+      "bullets\n",
+      cfgs[0].metrics.convergence_tol);
   fmt::print("{:<14}", "signal");
   for (const char* m : kMethods) fmt::print("| {:>11} {:>8} ", fmt::format("{} ours", m), "paper");
   fmt::print("\n");
   const auto crow = [&](const char* name, auto get_ours, auto get_paper) {
     fmt::print("{:<14}", name);
     for (std::size_t i = 0; i < 3; ++i) {
-      fmt::print("| {:>11} {:>8.2f} ", opt_s(get_ours(res[i].metrics)), get_paper(paper::kConvergence[i]));
+      fmt::print("| {:>11} {:>8.2f} ", opt_s(get_ours(res[i].metrics)),
+                 get_paper(paper::kConvergence[i]));
     }
     fmt::print("\n");
   };
-  crow("xhat1->x1", [](const Metrics& m) { return m.conv_xtilde1; },
-       [](const paper::ConvergenceColumn& c) { return c.xhat1_to_x1; });
-  crow("xhat2->x2", [](const Metrics& m) { return m.conv_xtilde2; },
-       [](const paper::ConvergenceColumn& c) { return c.xhat2_to_x2; });
-  crow("e1->0", [](const Metrics& m) { return m.conv_e1; }, [](const paper::ConvergenceColumn& c) { return c.e1; });
-  crow("e2->0", [](const Metrics& m) { return m.conv_e2; }, [](const paper::ConvergenceColumn& c) { return c.e2; });
-  crow("dhat->d", [](const Metrics& m) { return m.conv_dtilde; },
-       [](const paper::ConvergenceColumn& c) { return c.dhat_to_d; });
-  crow("Z->0", [](const Metrics& m) { return m.conv_Z; },
-       [](const paper::ConvergenceColumn& c) { return c.dhat_to_d; });
+  crow(
+      "xhat1->x1", [](const Metrics& m) { return m.conv_xtilde1; },
+      [](const paper::ConvergenceColumn& c) { return c.xhat1_to_x1; });
+  crow(
+      "xhat2->x2", [](const Metrics& m) { return m.conv_xtilde2; },
+      [](const paper::ConvergenceColumn& c) { return c.xhat2_to_x2; });
+  crow(
+      "e1->0", [](const Metrics& m) { return m.conv_e1; },
+      [](const paper::ConvergenceColumn& c) { return c.e1; });
+  crow(
+      "e2->0", [](const Metrics& m) { return m.conv_e2; },
+      [](const paper::ConvergenceColumn& c) { return c.e2; });
+  crow(
+      "dhat->d", [](const Metrics& m) { return m.conv_dtilde; },
+      [](const paper::ConvergenceColumn& c) { return c.dhat_to_d; });
+  crow(
+      "Z->0", [](const Metrics& m) { return m.conv_Z; },
+      [](const paper::ConvergenceColumn& c) { return c.dhat_to_d; });
   fmt::print("  \"never\": still outside the tolerance at t_f (see docs/reproduction.md).\n\n");
 
   // ---- Chattering ----
-  fmt::print("Chattering (t >= {:g} s): total variation per second / share of power above {:g} Hz\n",
-             cfgs[0].metrics.steady_from, cfgs[0].metrics.hf_cutoff_hz);
+  fmt::print(
+      "Chattering (t >= {:g} s): total variation per second / share of power above {:g} Hz\n",
+      cfgs[0].metrics.steady_from, cfgs[0].metrics.hf_cutoff_hz);
   for (std::size_t i = 0; i < 3; ++i) {
     const auto& m = res[i].metrics;
-    fmt::print("  {}: u {:.4g} /s, {:.3g}   dhat {:.4g} /s, {:.3g}\n", kMethods[i], m.chatter_u.tv_per_s,
-               m.chatter_u.hf_share, m.chatter_dhat.tv_per_s, m.chatter_dhat.hf_share);
+    fmt::print("  {}: u {:.4g} /s, {:.3g}   dhat {:.4g} /s, {:.3g}\n", kMethods[i],
+               m.chatter_u.tv_per_s, m.chatter_u.hf_share, m.chatter_dhat.tv_per_s,
+               m.chatter_dhat.hf_share);
   }
   fmt::print("\nBounds (paper's formulas / exact): ");
   for (std::size_t i = 0; i < 3; ++i) {
@@ -239,8 +301,9 @@ int cmd_reproduce(const ReproduceOptions& o) {
       rc = 3;
     }
   }
-  fmt::print("Wrote {}/table2.json and {}/{{ffsmc,ftsmc,ofsmc}}/ (timeseries.csv, metrics.json{})\n", o.out,
-             o.out, o.mat ? ", timeseries.mat" : "");
+  fmt::print(
+      "Wrote {}/table2.json and {}/{{ffsmc,ftsmc,ofsmc}}/ (timeseries.csv, metrics.json{})\n",
+      o.out, o.out, o.mat ? ", timeseries.mat" : "");
 
   // ---- Figures (matplotlib) and report.md; a missing matplotlib leaves the data and says how ----
   if (o.figures) {
@@ -249,7 +312,9 @@ int cmd_reproduce(const ReproduceOptions& o) {
     const PlotResult pr = run_plot(po);
     if (pr.rc != kExitOk) {
       fmt::print(stderr, "fxsmc: figures not drawn: {}\n", pr.message);
-      fmt::print(stderr, "fxsmc: the data and report.md are complete without them (exit status unchanged)\n");
+      fmt::print(
+          stderr,
+          "fxsmc: the data and report.md are complete without them (exit status unchanged)\n");
     }
   }
   fmt::print("Wrote {}\n", write_report(o.out));
@@ -258,7 +323,8 @@ int cmd_reproduce(const ReproduceOptions& o) {
 
 Command add_reproduce(CLI::App& app) {
   auto o = std::make_shared<ReproduceOptions>();
-  CLI::App* sub = app.add_subcommand("reproduce", "Re-run the paper's Section 5 (FFSMC, FTSMC, OFSMC)");
+  CLI::App* sub =
+      app.add_subcommand("reproduce", "Re-run the paper's Section 5 (FFSMC, FTSMC, OFSMC)");
   sub->add_option("--out", o->out, "Output folder")->required();
   sub->add_option("--tf", o->t_final, "Final time t_f in s (the paper does not state it)");
   sub->add_option("--at", o->extra_tf, "Also report Table 2 at these t_f (s), e.g. --at 1 2 5");
@@ -266,7 +332,8 @@ Command add_reproduce(CLI::App& app) {
   sub->add_option("--set", o->sets, "Override a key in all three configurations");
   sub->add_flag("!--no-mat", o->mat, "Do not write */timeseries.mat");
   sub->add_flag("!--no-figures", o->figures, "Do not draw figures/ (report.md is still written)");
-  sub->add_flag("--force", o->force, "Write into a non-empty folder that is not an fxsmc output folder");
+  sub->add_flag("--force", o->force,
+                "Write into a non-empty folder that is not an fxsmc output folder");
   return {sub, [o] { return cmd_reproduce(*o); }};
 }
 

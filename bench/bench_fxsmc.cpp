@@ -22,7 +22,8 @@ fxsmc::RunConfig paper(const char* m) {
 void BM_Rhs(benchmark::State& st) {
   const fxsmc::RunConfig cfg = paper("ffsmc");
   const fxsmc::Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
-  const fxsmc::ClosedLoop<fxsmc::Manipulator, fxsmc::SinusoidReference> loop(plant, cfg.reference, cfg.controller);
+  const fxsmc::ClosedLoop<fxsmc::Manipulator, fxsmc::SinusoidReference> loop(plant, cfg.reference,
+                                                                             cfg.controller);
   fxsmc::State x = fxsmc::initial_state(cfg);
   x[fxsmc::kX1] = 1.1;
   const fxsmc::DerivativeEstimate est{-0.5, -1.0, 0.0, 0.1};
@@ -55,12 +56,13 @@ BENCHMARK(BM_ControllerEval);
 void BM_Rk4Step(benchmark::State& st) {
   const fxsmc::RunConfig cfg = paper("ffsmc");
   const fxsmc::Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
-  const fxsmc::ClosedLoop<fxsmc::Manipulator, fxsmc::SinusoidReference> loop(plant, cfg.reference, cfg.controller);
+  const fxsmc::ClosedLoop<fxsmc::Manipulator, fxsmc::SinusoidReference> loop(plant, cfg.reference,
+                                                                             cfg.controller);
   fxsmc::State x = fxsmc::initial_state(cfg);
   const fxsmc::DerivativeEstimate est{-0.5, -1.0, 0.0, 0.1};
   for (auto _ : st) {
-    fxsmc::State y = fxsmc::rk4_step([&](double tt, const fxsmc::State& xx) { return loop.rhs(tt, xx, est); },
-                                     0.3, x, 1e-3);
+    fxsmc::State y = fxsmc::rk4_step(
+        [&](double tt, const fxsmc::State& xx) { return loop.rhs(tt, xx, est); }, 0.3, x, 1e-3);
     benchmark::DoNotOptimize(y);
   }
 }
@@ -80,7 +82,8 @@ BENCHMARK_CAPTURE(BM_PaperRun, ofsmc_10s, "ofsmc")->Unit(benchmark::kMillisecond
 void BM_Simulate10s(benchmark::State& st) {
   const fxsmc::RunConfig cfg = paper("ffsmc");
   const fxsmc::Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
-  const fxsmc::ClosedLoop<fxsmc::Manipulator, fxsmc::SinusoidReference> loop(plant, cfg.reference, cfg.controller);
+  const fxsmc::ClosedLoop<fxsmc::Manipulator, fxsmc::SinusoidReference> loop(plant, cfg.reference,
+                                                                             cfg.controller);
   for (auto _ : st) {
     fxsmc::SimResult r = fxsmc::simulate(loop, fxsmc::initial_state(cfg), cfg.sim);
     benchmark::DoNotOptimize(r.log.back().u);
@@ -94,7 +97,8 @@ BENCHMARK(BM_Simulate10s)->Unit(benchmark::kMillisecond);
 void BM_SweepThroughput(benchmark::State& st) {
   const fxsmc::RunConfig cfg = paper("ffsmc");
   const fxsmc::Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
-  const fxsmc::ClosedLoop<fxsmc::Manipulator, fxsmc::SinusoidReference> loop(plant, cfg.reference, cfg.controller);
+  const fxsmc::ClosedLoop<fxsmc::Manipulator, fxsmc::SinusoidReference> loop(plant, cfg.reference,
+                                                                             cfg.controller);
   fxsmc::State x0 = fxsmc::initial_state(cfg);
   x0[fxsmc::kX1] += 1e-3 * st.thread_index();
   for (auto _ : st) {
@@ -168,7 +172,9 @@ void BM_Libm_log(benchmark::State& st) {
 // (AVX2) and 8 (AVX-512) lanes, per element, with its largest deviation from scalar pow in ulp.
 extern "C" __m256d _ZGVdN4vv_pow(__m256d, __m256d);  // NOLINT: glibc libmvec ABI name
 extern "C" __m512d _ZGVeN8vv_pow(__m512d, __m512d);  // NOLINT
-double ulp_diff(double a, double b) { return std::abs(a - b) / (std::nextafter(std::abs(b), INFINITY) - std::abs(b)); }
+double ulp_diff(double a, double b) {
+  return std::abs(a - b) / (std::nextafter(std::abs(b), INFINITY) - std::abs(b));
+}
 __attribute__((target("avx2,fma"))) void BM_Libmvec_pow4(benchmark::State& st) {
   if (!__builtin_cpu_supports("avx2")) {
     st.SkipWithError("no AVX2");
@@ -178,14 +184,16 @@ __attribute__((target("avx2,fma"))) void BM_Libmvec_pow4(benchmark::State& st) {
   const __m256d e = _mm256_set1_pd(101.0 / 103.0);
   for (auto _ : st) {
     __m256d acc = _mm256_setzero_pd();
-    for (std::size_t i = 0; i < kN; i += 4) acc = _mm256_add_pd(acc, _ZGVdN4vv_pow(_mm256_loadu_pd(&a[i]), e));
+    for (std::size_t i = 0; i < kN; i += 4)
+      acc = _mm256_add_pd(acc, _ZGVdN4vv_pow(_mm256_loadu_pd(&a[i]), e));
     benchmark::DoNotOptimize(acc);
   }
   double worst = 0.0;
   for (std::size_t i = 0; i < kN; i += 4) {
     alignas(32) double r[4];
     _mm256_store_pd(r, _ZGVdN4vv_pow(_mm256_loadu_pd(&a[i]), e));
-    for (std::size_t l = 0; l < 4; ++l) worst = std::max(worst, ulp_diff(r[l], std::pow(a[i + l], 101.0 / 103.0)));
+    for (std::size_t l = 0; l < 4; ++l)
+      worst = std::max(worst, ulp_diff(r[l], std::pow(a[i + l], 101.0 / 103.0)));
   }
   st.counters["max_ulp_vs_scalar"] = worst;
   st.SetItemsProcessed(st.iterations() * static_cast<long>(kN));
@@ -199,7 +207,8 @@ __attribute__((target("avx512f"))) void BM_Libmvec_pow8(benchmark::State& st) {
   const __m512d e = _mm512_set1_pd(101.0 / 103.0);
   for (auto _ : st) {
     __m512d acc = _mm512_setzero_pd();
-    for (std::size_t i = 0; i < kN; i += 8) acc = _mm512_add_pd(acc, _ZGVeN8vv_pow(_mm512_loadu_pd(&a[i]), e));
+    for (std::size_t i = 0; i < kN; i += 8)
+      acc = _mm512_add_pd(acc, _ZGVeN8vv_pow(_mm512_loadu_pd(&a[i]), e));
     benchmark::DoNotOptimize(acc);
   }
   st.SetItemsProcessed(st.iterations() * static_cast<long>(kN));

@@ -19,7 +19,8 @@ void BM_SweepRunPaperCase10s(benchmark::State& st) {
     const fxsmc::RunSummary s = fxsmc::run_summary(cfg, false);
     benchmark::DoNotOptimize(s.metrics.ISV_u);
   }
-  st.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+  st.counters["runs_per_s"] =
+      benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SweepRunPaperCase10s)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
@@ -35,20 +36,24 @@ BENCHMARK(BM_SweepRunPaperCase10sWithHfShare)->Unit(benchmark::kMillisecond)->It
 
 /// A whole sweep row (spec parsing of the overrides + validation + run + CSV formatting).
 void BM_SweepRowPaperIc(benchmark::State& st) {
-  const fxsmc::SweepSpec spec = fxsmc::load_sweep_spec(std::string(FXSMC_SOURCE_DIR) + "/configs/sweeps/paper_ic.toml");
+  const fxsmc::SweepSpec spec =
+      fxsmc::load_sweep_spec(std::string(FXSMC_SOURCE_DIR) + "/configs/sweeps/paper_ic.toml");
   long i = 0;
   for (auto _ : st) benchmark::DoNotOptimize(fxsmc::sweep_row(spec, i++));
-  st.counters["runs_per_s"] = benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
+  st.counters["runs_per_s"] =
+      benchmark::Counter(static_cast<double>(st.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_SweepRowPaperIc)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 /// Two threads over the same row function (parallel_for), runs/s of wall time.
 void BM_SweepTwoThreads(benchmark::State& st) {
-  const fxsmc::SweepSpec spec = fxsmc::load_sweep_spec(std::string(FXSMC_SOURCE_DIR) + "/configs/sweeps/paper_ic.toml");
+  const fxsmc::SweepSpec spec =
+      fxsmc::load_sweep_spec(std::string(FXSMC_SOURCE_DIR) + "/configs/sweeps/paper_ic.toml");
   const long batch = 32;
   long base = 0;
   for (auto _ : st) {
-    fxsmc::parallel_for(batch, 2, [&](long k) { benchmark::DoNotOptimize(fxsmc::sweep_row(spec, base + k)); });
+    fxsmc::parallel_for(
+        batch, 2, [&](long k) { benchmark::DoNotOptimize(fxsmc::sweep_row(spec, base + k)); });
     base += batch;
   }
   st.counters["runs_per_s"] =

@@ -23,7 +23,9 @@
 namespace {
 
 using Clock = std::chrono::steady_clock;
-double seconds(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double>(b - a).count(); }
+double seconds(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
 /// CPU time of this process (s): robust to other jobs sharing the cores.
 double cpu_now() {
   timespec ts{};
@@ -32,9 +34,15 @@ double cpu_now() {
 }
 
 nlohmann::json table2(const fxsmc::Metrics& m) {
-  return {{"ISV_u", m.ISV_u},         {"IAE_e1", m.IAE_e1},           {"IAE_e2", m.IAE_e2},
-          {"IAE_ehat1", m.IAE_ehat1}, {"IAE_ehat2", m.IAE_ehat2},     {"IAE_xtilde1", m.IAE_xtilde1},
-          {"IAE_xtilde2", m.IAE_xtilde2}, {"IAE_Z", m.IAE_Z},         {"IAE_dtilde", m.IAE_dtilde}};
+  return {{"ISV_u", m.ISV_u},
+          {"IAE_e1", m.IAE_e1},
+          {"IAE_e2", m.IAE_e2},
+          {"IAE_ehat1", m.IAE_ehat1},
+          {"IAE_ehat2", m.IAE_ehat2},
+          {"IAE_xtilde1", m.IAE_xtilde1},
+          {"IAE_xtilde2", m.IAE_xtilde2},
+          {"IAE_Z", m.IAE_Z},
+          {"IAE_dtilde", m.IAE_dtilde}};
 }
 
 int timed(const fxsmc::RunConfig& cfg, int reps) {
@@ -60,7 +68,7 @@ int timed(const fxsmc::RunConfig& cfg, int reps) {
       return 3;
     }
   }
-  const nlohmann::json out = {{"peer", "fxsmc"},      {"metrics", table2(m)}, {"sim_s", sim_s},
+  const nlohmann::json out = {{"peer", "fxsmc"},        {"metrics", table2(m)},   {"sim_s", sim_s},
                               {"sim_cpu_s", sim_cpu_s}, {"metrics_s", metrics_s}, {"steps", steps}};
   std::cout << out.dump() << "\n";
   return 0;
@@ -89,9 +97,13 @@ int throughput(const fxsmc::RunConfig& cfg, int threads, int runs) {
   const double cpu = cpu_now() - c0;  // all threads; runs/cpu is what each core delivers
   int n_ok = 0;
   for (int v : ok) n_ok += v;
-  const nlohmann::json out = {{"threads", threads}, {"runs", runs},          {"runs_ok", n_ok},
-                              {"wall_s", wall},     {"runs_per_s", runs / wall},
-                              {"cpu_s", cpu},       {"runs_per_cpu_s", runs / cpu}};
+  const nlohmann::json out = {{"threads", threads},
+                              {"runs", runs},
+                              {"runs_ok", n_ok},
+                              {"wall_s", wall},
+                              {"runs_per_s", runs / wall},
+                              {"cpu_s", cpu},
+                              {"runs_per_cpu_s", runs / cpu}};
   std::cout << out.dump() << "\n";
   return n_ok == runs ? 0 : 3;
 }

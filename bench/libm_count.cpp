@@ -9,8 +9,9 @@ namespace {
 struct Counts {
   long pow = 0, exp = 0, log = 0, sin = 0, cos = 0, sincos = 0, hypot = 0;
   ~Counts() {
-    std::fprintf(stderr, "libm_count: pow %ld exp %ld log %ld sin %ld cos %ld sincos %ld hypot %ld\n", pow, exp,
-                 log, sin, cos, sincos, hypot);
+    std::fprintf(stderr,
+                 "libm_count: pow %ld exp %ld log %ld sin %ld cos %ld sincos %ld hypot %ld\n", pow,
+                 exp, log, sin, cos, sincos, hypot);
   }
 };
 Counts g_n;

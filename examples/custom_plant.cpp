@@ -33,7 +33,9 @@ int main() {
   x0[fxsmc::kX1] = -0.2;  // heading starts 0.5 rad off the reference 0.3 cos(0.5 t)
   const fxsmc::SimResult r = fxsmc::simulate(loop, x0, {0.0, 20.0, 1e-3});
   const fxsmc::Metrics m = fxsmc::compute_metrics(r.log, 1e-3, {});
-  fmt::print("ship heading, FFSMC (Table 1 gains): {}, IAE_e1 = {:.4g}, ISV_u = {:.4g}, |e1(20 s)| = {:.2e} rad\n",
-             r.status.describe(), m.IAE_e1, m.ISV_u, std::abs(r.log.back().e1));
+  fmt::print(
+      "ship heading, FFSMC (Table 1 gains): {}, IAE_e1 = {:.4g}, ISV_u = {:.4g}, |e1(20 s)| = "
+      "{:.2e} rad\n",
+      r.status.describe(), m.IAE_e1, m.ISV_u, std::abs(r.log.back().e1));
   return r.status.ok() && std::abs(r.log.back().e1) < 1e-3 ? 0 : 1;
 }

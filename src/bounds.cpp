@@ -10,7 +10,8 @@ namespace fxsmc {
 double exact_fixed_time_bound(double alpha, double a, double beta, double b) {
   const double nu = b - a;
   const double k = std::pow(alpha / beta, 1.0 / nu);
-  return std::pow(k, 1.0 - a) / alpha * std::numbers::pi / (nu * std::sin(std::numbers::pi * (1.0 - a) / nu));
+  return std::pow(k, 1.0 - a) / alpha * std::numbers::pi /
+         (nu * std::sin(std::numbers::pi * (1.0 - a) / nu));
 }
 
 double settling_time_quadrature(double alpha, double a, double beta, double b, double y0) {
@@ -21,7 +22,9 @@ double settling_time_quadrature(double alpha, double a, double beta, double b, d
   const double scale = std::pow(k, 1.0 - a) / alpha;
   const double lo = -40.0 / (1.0 - a);  // e^(-40) below: left tail e^((1-a) lo)/(1-a)
   const double hi = std::min(std::log(y0 / k), 40.0 / (b - 1.0));
-  const auto g = [a, b](double s) { return 1.0 / (std::exp((a - 1.0) * s) + std::exp((b - 1.0) * s)); };
+  const auto g = [a, b](double s) {
+    return 1.0 / (std::exp((a - 1.0) * s) + std::exp((b - 1.0) * s));
+  };
   double tails = std::exp((1.0 - a) * lo) / (1.0 - a);
   if (std::isinf(y0) || hi < std::log(y0 / k)) tails += std::exp((1.0 - b) * hi) / (b - 1.0);
   if (hi <= lo) return scale * std::exp((1.0 - a) * hi) / (1.0 - a);
@@ -56,7 +59,8 @@ Bounds compute_bounds(Method method, const Gains& g) {
   b.applicable = traits_of(method).fixed_time;
   const auto argmin = [](std::initializer_list<std::pair<const char*, double>> xs) {
     auto best = *xs.begin();
-    for (const auto& x : xs) if (x.second < best.second) best = x;
+    for (const auto& x : xs)
+      if (x.second < best.second) best = x;
     return best;
   };
   // eq. (21): omega1 = min(r1, c2, c3, iota1), omega2 = min(r2, c4, c5, iota2)
@@ -81,8 +85,8 @@ Bounds compute_bounds(Method method, const Gains& g) {
   }
   b.T2 = b.T2_terms[0] + b.T2_terms[1] + b.T2_terms[2] + b.T2_terms[3];
   // e1 settles after s1 (cascade j=2 then j=1); x̃1 (j=3) and Z (j=4) settle in parallel.
-  b.T2_exact_cascade = std::max({b.T2_terms_exact[1] + b.T2_terms_exact[0], b.T2_terms_exact[2],
-                                 b.T2_terms_exact[3]});
+  b.T2_exact_cascade = std::max(
+      {b.T2_terms_exact[1] + b.T2_terms_exact[0], b.T2_terms_exact[2], b.T2_terms_exact[3]});
   b.T = b.T1 + b.T2;
   b.T_exact = b.T1_exact + b.T2_exact_cascade;
   return b;

@@ -21,7 +21,8 @@ std::size_t edit_distance(const std::string& a, const std::string& b) {
   for (std::size_t i = 1; i <= a.size(); ++i) {
     cur[0] = i;
     for (std::size_t j = 1; j <= b.size(); ++j) {
-      cur[j] = std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
+      cur[j] =
+          std::min({prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (a[i - 1] == b[j - 1] ? 0 : 1)});
     }
     std::swap(prev, cur);
   }
@@ -48,14 +49,19 @@ std::size_t overly_dotted_line(const std::string& text) {
     }
     if (comment) continue;
     if (quote != 0) {
-      if (ch == '\\' && quote == '"') ++i;
-      else if (ch == quote) quote = 0;
+      if (ch == '\\' && quote == '"')
+        ++i;
+      else if (ch == quote)
+        quote = 0;
       continue;
     }
-    if (ch == '#') comment = true;
-    else if (ch == '"' || ch == '\'') quote = ch;
+    if (ch == '#')
+      comment = true;
+    else if (ch == '"' || ch == '\'')
+      quote = ch;
     else if (ch == '.') {
-      const bool in_number = i > 0 && i + 1 < text.size() && std::isdigit(static_cast<unsigned char>(text[i - 1])) != 0 &&
+      const bool in_number = i > 0 && i + 1 < text.size() &&
+                             std::isdigit(static_cast<unsigned char>(text[i - 1])) != 0 &&
                              std::isdigit(static_cast<unsigned char>(text[i + 1])) != 0;
       if (!in_number && ++dots >= kMaxKeyParts) return line;
     }
@@ -71,7 +77,8 @@ std::string node_text(const toml::node& n) {
   std::string s = node_text_full(n);
   if (s.size() > kMax) {
     s.resize(kMax);
-    s += n.is_array() ? fmt::format(" ... ] ({} elements)", n.as_array()->size()) : std::string(" ...");
+    s += n.is_array() ? fmt::format(" ... ] ({} elements)", n.as_array()->size())
+                      : std::string(" ...");
   }
   return s;
 }
@@ -85,10 +92,12 @@ std::string node_text_full(const toml::node& n) {
   } else if (n.is_array()) {  // one line, "[ 7, 7, 30 ]" (stops early for long arrays)
     const toml::array& a = *n.as_array();
     std::string s = "[ ";
-    for (std::size_t i = 0; i < a.size() && s.size() <= 100; ++i) s += (i ? ", " : "") + node_text_full(a[i]);
+    for (std::size_t i = 0; i < a.size() && s.size() <= 100; ++i)
+      s += (i ? ", " : "") + node_text_full(a[i]);
     os << s << (a.empty() ? "]" : " ]");
   } else if (n.is_floating_point()) {
-    os << format_value(n.as_floating_point()->get());  // shortest round-trip form: 0.1, not 0.1000...01
+    os << format_value(
+        n.as_floating_point()->get());  // shortest round-trip form: 0.1, not 0.1000...01
   } else {
     n.visit([&](const auto& v) { os << v; });
   }
@@ -158,14 +167,18 @@ class Reader {
       return;
     }
     if (a->size() != N) {
-      v_.fail(key, node_text(*n), fmt::format("must have exactly {} elements (has {})", N, a->size()));
+      v_.fail(key, node_text(*n),
+              fmt::format("must have exactly {} elements (has {})", N, a->size()));
       return;
     }
     for (std::size_t i = 0; i < N; ++i) {
       const toml::node& e = (*a)[i];
       const std::string ek = fmt::format("{}[{}]", key, i);
       if constexpr (std::is_same_v<T, int>) {
-        if (!e.is_integer()) { v_.fail(ek, node_text(e), "must be an integer" + type_hint(e)); continue; }
+        if (!e.is_integer()) {
+          v_.fail(ek, node_text(e), "must be an integer" + type_hint(e));
+          continue;
+        }
         const auto x = e.as_integer()->get();
         if (x < -1000000000LL || x > 1000000000LL) {
           v_.fail(ek, node_text(e), "must be an integer of magnitude at most 1e9");
@@ -223,17 +236,18 @@ class Reader {
   [[nodiscard]] Validator& validator() noexcept { return v_; }
 
   /// Unknown keys -> errors with a "did you mean" suggestion.
-  void check_unknown() {
-    walk(root_, "");
-  }
+  void check_unknown() { walk(root_, ""); }
 
  private:
   template <class T>
-  static const char* kind() { return std::is_same_v<T, int> ? "integers" : "numbers"; }
+  static const char* kind() {
+    return std::is_same_v<T, int> ? "integers" : "numbers";
+  }
 
   /// A TOML integer or float as double (integers beyond 2^53 round to the nearest double).
   static double as_double(const toml::node& n) {
-    return n.is_integer() ? static_cast<double>(n.as_integer()->get()) : n.as_floating_point()->get();
+    return n.is_integer() ? static_cast<double>(n.as_integer()->get())
+                          : n.as_floating_point()->get();
   }
 
   /// What the user probably meant when a value has the wrong type.
@@ -260,20 +274,23 @@ class Reader {
 
   void walk(const toml::table& t, const std::string& prefix) {
     for (const auto& [k, n] : t) {
-      const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+      const std::string key =
+          prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
       if (known_.count(key) != 0) continue;
-      const bool is_section = n.is_table() && std::any_of(known_.begin(), known_.end(), [&](const std::string& s) {
-        return s.rfind(key + ".", 0) == 0;
-      });
+      const bool is_section =
+          n.is_table() && std::any_of(known_.begin(), known_.end(), [&](const std::string& s) {
+            return s.rfind(key + ".", 0) == 0;
+          });
       if (is_section) {
         walk(*n.as_table(), key);
         continue;
       }
-      const bool names_section = std::any_of(known_.begin(), known_.end(), [&](const std::string& s) {
-        return s.rfind(key + ".", 0) == 0;
-      });
+      const bool names_section =
+          std::any_of(known_.begin(), known_.end(),
+                      [&](const std::string& s) { return s.rfind(key + ".", 0) == 0; });
       if (names_section) {
-        v_.fail(key, node_text(n), fmt::format("must be a table (the section [{}]){}", key, type_hint(n)));
+        v_.fail(key, node_text(n),
+                fmt::format("must be a table (the section [{}]){}", key, type_hint(n)));
         continue;
       }
       std::set<std::string> candidates = known_;
@@ -286,11 +303,16 @@ class Reader {
       std::size_t best_d = 1000;
       for (const auto& s : candidates) {
         const std::size_t d = edit_distance(key, s);
-        if (d < best_d) { best_d = d; best = s; }
+        if (d < best_d) {
+          best_d = d;
+          best = s;
+        }
       }
       const std::string hint = best_d <= std::max<std::size_t>(3, key.size() / 2)
-                                   ? fmt::format(" (did you mean \"{}\"?)", best) : "";
-      v_.fail(key, node_text(n), (n.is_table() ? "is not a known section" : "is not a known key") + hint);
+                                   ? fmt::format(" (did you mean \"{}\"?)", best)
+                                   : "";
+      v_.fail(key, node_text(n),
+              (n.is_table() ? "is not a known section" : "is not a known key") + hint);
     }
   }
 
@@ -323,7 +345,8 @@ void apply_override(toml::table& root, const std::string& kv, Validator& v) {
   std::size_t start = 0;
   while (true) {
     const auto dot = key.find('.', start);
-    const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const std::string part =
+        key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     if (part.empty()) {
       v.fail("--set " + key, value, "has an empty key component");
       return;
@@ -362,9 +385,10 @@ void read_expression_plant(Reader& r, RunConfig& c) {
                         "disturbance_entry"}) {
     const std::string key = std::string("plant.") + k;
     if (const toml::node* n = r.find(key)) {
-      r.validator().fail(key, node_text(*n),
-                         "belongs to plant.model = \"manipulator\"; with \"expression\" name numbers in "
-                         "[constants] and use them in the expressions");
+      r.validator().fail(
+          key, node_text(*n),
+          "belongs to plant.model = \"manipulator\"; with \"expression\" name numbers in "
+          "[constants] and use them in the expressions");
     }
   }
 }
@@ -390,15 +414,16 @@ void read_constants(Reader& r, RunConfig& c) {
     return;
   }
   static const std::set<std::string> kReserved = {
-      "t", "x1", "x2", "xhat2", "_pi", "_e", "sin", "cos", "tan", "asin", "acos", "atan", "atan2", "sinh", "cosh",
-      "tanh", "asinh", "acosh", "atanh", "log2", "log10", "log", "ln", "exp", "sqrt", "sign", "rint", "abs",
-      "sum", "avg", "min", "max"};
+      "t",    "x1",    "x2",   "xhat2", "_pi",  "_e",    "sin",   "cos",   "tan",  "asin",  "acos",
+      "atan", "atan2", "sinh", "cosh",  "tanh", "asinh", "acosh", "atanh", "log2", "log10", "log",
+      "ln",   "exp",   "sqrt", "sign",  "rint", "abs",   "sum",   "avg",   "min",  "max"};
   ExprConstants cs;
   for (const auto& [k, node] : *t) {
     const std::string name(k.str());
     const std::string key = "constants." + name;
     (void)r.find(key);
-    const bool ident = !name.empty() && (std::isalpha(static_cast<unsigned char>(name[0])) != 0 || name[0] == '_') &&
+    const bool ident = !name.empty() &&
+                       (std::isalpha(static_cast<unsigned char>(name[0])) != 0 || name[0] == '_') &&
                        std::all_of(name.begin(), name.end(), [](char ch) {
                          return std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '_';
                        });
@@ -407,7 +432,8 @@ void read_constants(Reader& r, RunConfig& c) {
       continue;
     }
     if (kReserved.count(name) != 0) {
-      v.fail(key, node_text(node), "uses a reserved name (a variable or a built-in function/constant)");
+      v.fail(key, node_text(node),
+             "uses a reserved name (a variable or a built-in function/constant)");
       continue;
     }
     const auto d = node.value<double>();
@@ -459,13 +485,17 @@ void read_two_link(Reader& r, RunConfig& c) {
   std::array<double, 2> amp{}, om{}, ph{}, off{};
   for (std::size_t i = 0; i < 2; ++i) {
     const SinusoidReference& s = c.two_link.reference[i];
-    amp[i] = s.amplitude; om[i] = s.omega; ph[i] = s.phase; off[i] = s.offset;
+    amp[i] = s.amplitude;
+    om[i] = s.omega;
+    ph[i] = s.phase;
+    off[i] = s.offset;
   }
   r.arr("reference.amplitude", amp);
   r.arr("reference.omega", om);
   r.arr("reference.phase", ph);
   r.arr("reference.offset", off);
-  for (std::size_t i = 0; i < 2; ++i) c.two_link.reference[i] = SinusoidReference{amp[i], om[i], ph[i], off[i]};
+  for (std::size_t i = 0; i < 2; ++i)
+    c.two_link.reference[i] = SinusoidReference{amp[i], om[i], ph[i], off[i]};
 }
 
 // ---- [initial] for two-link: arrays [joint1, joint2] ----
@@ -473,8 +503,12 @@ void read_two_link_initial(Reader& r, RunConfig& c) {
   auto& ic = c.two_link.initial;
   std::array<double, 2> x1{}, x2{}, xh1{}, xh2{}, h{}, xh11{}, u1{};
   for (std::size_t i = 0; i < 2; ++i) {
-    x1[i] = ic[i].x1; x2[i] = ic[i].x2; xh1[i] = ic[i].xhat1; xh2[i] = ic[i].xhat2;
-    h[i] = ic[i].h; u1[i] = ic[i].u1;
+    x1[i] = ic[i].x1;
+    x2[i] = ic[i].x2;
+    xh1[i] = ic[i].xhat1;
+    xh2[i] = ic[i].xhat2;
+    h[i] = ic[i].h;
+    u1[i] = ic[i].u1;
   }
   r.arr("initial.x1", x1);
   r.arr("initial.x2", x2);
@@ -486,7 +520,8 @@ void read_two_link_initial(Reader& r, RunConfig& c) {
   r.arr("initial.xhat11", xh11);
   if (!xh11_given) xh11 = xh2;
   r.arr("initial.u1", u1);
-  for (std::size_t i = 0; i < 2; ++i) ic[i] = InitialConditions{x1[i], x2[i], xh1[i], xh2[i], h[i], xh11[i], u1[i]};
+  for (std::size_t i = 0; i < 2; ++i)
+    ic[i] = InitialConditions{x1[i], x2[i], xh1[i], xh2[i], h[i], xh11[i], u1[i]};
 }
 
 void read_all(const toml::table& root, RunConfig& c, Validator& v) {
@@ -498,7 +533,8 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
   r.num("simulation.t_final", c.sim.t_final);
   r.num("simulation.step", c.sim.step);
   r.num("simulation.max_abs", c.sim.max_abs);
-  if (r.str("simulation.integrator", s, {"rk4", "euler"})) (void)parse_integrator(s, c.sim.integrator);
+  if (r.str("simulation.integrator", s, {"rk4", "euler"}))
+    (void)parse_integrator(s, c.sim.integrator);
   if (r.str("simulation.derivatives", s, {"backward-difference", "observer", "oracle", "levant"})) {
     (void)parse_derivative_source(s, c.controller.derivatives);
   }
@@ -524,8 +560,9 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
   r.num("gains.singularity_eps", g.singularity_eps);
   // [plant] model selects which keys [plant], [reference] and [initial] take.
   if (r.str("plant.model", s, {"manipulator", "expression", "two-link"})) {
-    c.plant_kind = s == "expression" ? PlantKind::kExpression
-                                     : (s == "two-link" ? PlantKind::kTwoLink : PlantKind::kManipulator);
+    c.plant_kind = s == "expression"
+                       ? PlantKind::kExpression
+                       : (s == "two-link" ? PlantKind::kTwoLink : PlantKind::kManipulator);
   }
   r.num("plant.g_min", c.sim.g_min);  // every model: |g| <= g_min stops the run (eq. 8)
   if (c.plant_kind == PlantKind::kManipulator) {
@@ -614,7 +651,8 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
 // ---- expression plant / reference: compile, probe at the initial conditions, g away from 0 ----
 void validate_expressions(const RunConfig& c, Validator& v) {
   if (c.plant_kind == PlantKind::kExpression) {
-    v.require(c.expression_plant.eta > 0.0, "plant.eta", c.expression_plant.eta, "must be positive (Assumption 1)");
+    v.require(c.expression_plant.eta > 0.0, "plant.eta", c.expression_plant.eta,
+              "must be positive (Assumption 1)");
     const ExprProbe p = expression_probe(c);
     const std::size_t before = v.violations().size();
     const ExpressionPlant plant = make_expression_plant(c.expression_plant, p, v);
@@ -622,8 +660,10 @@ void validate_expressions(const RunConfig& c, Validator& v) {
       const double g = plant.model().g(p.t, p.x1);
       if (std::abs(g) <= c.sim.g_min) {
         v.fail("plant.g", "\"" + c.expression_plant.g + "\"",
-               fmt::format("is {} at t = {}, x1 = {} (the initial conditions); |g| must exceed plant.g_min = {} "
-                           "(eq. 8: g invertible)", g, p.t, p.x1, c.sim.g_min));
+               fmt::format("is {} at t = {}, x1 = {} (the initial conditions); |g| must exceed "
+                           "plant.g_min = {} "
+                           "(eq. 8: g invertible)",
+                           g, p.t, p.x1, c.sim.g_min));
       }
     }
   }
@@ -643,11 +683,13 @@ void validate_two_link(const RunConfig& c, Validator& v) {
     v.require(p.lc[i] >= 0.0 && p.lc[i] <= p.l[i], key("lc"), p.lc[i],
               fmt::format("must lie in [0, plant.l[{}] = {}] (m)", i, p.l[i]));
     v.require(p.I[i] >= 0.0, key("I"), p.I[i], "must be non-negative (kg m^2)");
-    v.require(p.m[i] <= 0.0 || p.I[i] < 0.0 || p.m[i] * p.lc[i] * p.lc[i] + p.I[i] > 0.0, key("I"), p.I[i],
-              "and m lc^2 must not both be 0 (the link needs inertia about its joint)");
-    v.require(p.damping[i] >= 0.0, key("damping"), p.damping[i], "must be non-negative (N m s/rad)");
+    v.require(p.m[i] <= 0.0 || p.I[i] < 0.0 || p.m[i] * p.lc[i] * p.lc[i] + p.I[i] > 0.0, key("I"),
+              p.I[i], "and m lc^2 must not both be 0 (the link needs inertia about its joint)");
+    v.require(p.damping[i] >= 0.0, key("damping"), p.damping[i],
+              "must be non-negative (N m s/rad)");
     v.require(p.eta[i] > 0.0, key("eta"), p.eta[i], "must be positive (Assumption 1)");
-    v.require(p.d_dot_bound[i] >= 0.0, key("d_dot_bound"), p.d_dot_bound[i], "must be non-negative (eq. 36)");
+    v.require(p.d_dot_bound[i] >= 0.0, key("d_dot_bound"), p.d_dot_bound[i],
+              "must be non-negative (eq. 36)");
     v.require(p.d_sin_freq[i] >= 0.0, key("d_sin_freq"), p.d_sin_freq[i], "must be non-negative");
     v.require(c.two_link.reference[i].omega >= 0.0, fmt::format("reference.omega[{}]", i),
               c.two_link.reference[i].omega, "must be non-negative");
@@ -665,26 +707,29 @@ void validate_into(const RunConfig& c, Validator& v) {
   v.require(s.step > 0.0, "simulation.step", s.step, "must be positive");
   v.require(s.t_final > s.t0, "simulation.t_final", s.t_final,
             fmt::format("must be greater than simulation.t0 = {}", s.t0));
-  v.require(s.t_final <= s.t0 || s.t_final > 0.0, "simulation.t_final", s.t_final, "must be positive (t_f > 0)");
+  v.require(s.t_final <= s.t0 || s.t_final > 0.0, "simulation.t_final", s.t_final,
+            "must be positive (t_f > 0)");
   if (s.step > 0.0 && s.t_final > s.t0) {
     const double span = s.t_final - s.t0;
-    v.require(s.step <= span, "simulation.step", s.step, fmt::format("must not exceed t_final - t0 = {}", span));
+    v.require(s.step <= span, "simulation.step", s.step,
+              fmt::format("must not exceed t_final - t0 = {}", span));
     const double n = std::round(span / s.step);
     v.require(std::abs(n * s.step - span) <= 1e-9 * span, "simulation.step", s.step,
               fmt::format("must divide t_final - t0 = {} into a whole number of steps", span));
     // Every sample is kept in memory (about 200 bytes each): cap the run at 1e7 steps (~2 GB).
     v.require(n <= kMaxSteps, "simulation.step", s.step,
-              fmt::format("gives {:.3g} steps over t_final - t0 = {}; at most {:g} are allowed", n, span,
-                          kMaxSteps));
+              fmt::format("gives {:.3g} steps over t_final - t0 = {}; at most {:g} are allowed", n,
+                          span, kMaxSteps));
   }
   v.require(s.max_abs > 0.0, "simulation.max_abs", s.max_abs, "must be positive");
   // Initial conditions (eq. 34): finite (checked by the reader) and inside the divergence bound,
   // or the run would stop at t0.
   const InitialConditions& ic = c.initial;
-  for (const auto& [name, x] : {std::pair{"initial.x1", ic.x1}, std::pair{"initial.x2", ic.x2},
-                                std::pair{"initial.xhat1", ic.xhat1}, std::pair{"initial.xhat2", ic.xhat2},
-                                std::pair{"initial.h", ic.h}, std::pair{"initial.xhat11", ic.xhat11},
-                                std::pair{"initial.u1", ic.u1}}) {
+  for (const auto& [name, x] :
+       {std::pair{"initial.x1", ic.x1}, std::pair{"initial.x2", ic.x2},
+        std::pair{"initial.xhat1", ic.xhat1}, std::pair{"initial.xhat2", ic.xhat2},
+        std::pair{"initial.h", ic.h}, std::pair{"initial.xhat11", ic.xhat11},
+        std::pair{"initial.u1", ic.u1}}) {
     v.require(std::abs(x) <= s.max_abs, name, x,
               fmt::format("must not exceed simulation.max_abs = {} in magnitude", s.max_abs));
   }
@@ -692,27 +737,36 @@ void validate_into(const RunConfig& c, Validator& v) {
   v.require(p.J > 0.0, "plant.J", p.J, "must be positive (g = 1/J must not vanish, eq. 8)");
   v.require(p.B >= 0.0, "plant.B", p.B, "must be non-negative");
   v.require(p.eta > 0.0, "plant.eta", p.eta, "must be positive (Assumption 1)");
-  v.require(p.d_dot_bound >= 0.0, "plant.d_dot_bound", p.d_dot_bound, "must be non-negative (eq. 36)");
+  v.require(p.d_dot_bound >= 0.0, "plant.d_dot_bound", p.d_dot_bound,
+            "must be non-negative (eq. 36)");
   v.require(p.d_sin_freq >= 0.0, "plant.d_sin_freq", p.d_sin_freq, "must be non-negative");
   v.require(c.reference.omega >= 0.0, "reference.omega", c.reference.omega, "must be non-negative");
-  v.require(c.metrics.convergence_tol > 0.0, "metrics.convergence_tol", c.metrics.convergence_tol, "must be positive");
-  v.require(c.metrics.hf_cutoff_hz > 0.0, "metrics.hf_cutoff_hz", c.metrics.hf_cutoff_hz, "must be positive");
-  v.require(c.metrics.steady_from >= 0.0, "metrics.steady_from", c.metrics.steady_from, "must be non-negative");
-  v.require(std::abs(c.reference.amplitude) <= s.max_abs, "reference.amplitude", c.reference.amplitude,
+  v.require(c.metrics.convergence_tol > 0.0, "metrics.convergence_tol", c.metrics.convergence_tol,
+            "must be positive");
+  v.require(c.metrics.hf_cutoff_hz > 0.0, "metrics.hf_cutoff_hz", c.metrics.hf_cutoff_hz,
+            "must be positive");
+  v.require(c.metrics.steady_from >= 0.0, "metrics.steady_from", c.metrics.steady_from,
+            "must be non-negative");
+  v.require(std::abs(c.reference.amplitude) <= s.max_abs, "reference.amplitude",
+            c.reference.amplitude,
             fmt::format("must not exceed simulation.max_abs = {} in magnitude", s.max_abs));
-  v.require_int(c.output.decimation >= 1, "output.decimation", c.output.decimation, "must be at least 1");
+  v.require_int(c.output.decimation >= 1, "output.decimation", c.output.decimation,
+                "must be at least 1");
   // Issue 8: sampled mode, [levant], [measurement], [actuator].
   if (s.mode == ControllerMode::kSampled) {
     const double ts = s.sample_time == 0.0 ? s.step : s.sample_time;
     v.require(ts > 0.0, "simulation.sample_time", s.sample_time, "must be positive (s)");
     if (ts > 0.0 && s.step > 0.0) {
       const double m = std::round(ts / s.step);
-      v.require(m >= 1.0 && std::abs(m * s.step - ts) <= 1e-9 * ts, "simulation.sample_time", s.sample_time,
-                fmt::format("must be a whole multiple of simulation.step = {}", format_value(s.step)));
+      v.require(
+          m >= 1.0 && std::abs(m * s.step - ts) <= 1e-9 * ts, "simulation.sample_time",
+          s.sample_time,
+          fmt::format("must be a whole multiple of simulation.step = {}", format_value(s.step)));
     }
     if (c.controller.derivatives == DerivativeSource::kOracle) {
       v.fail("simulation.derivatives", "\"oracle\"",
-             "is not allowed with simulation.controller_mode = \"sampled\" (the deployable controller never reads x2 or d)");
+             "is not allowed with simulation.controller_mode = \"sampled\" (the deployable "
+             "controller never reads x2 or d)");
     }
   } else {
     v.require(s.sample_time == 0.0, "simulation.sample_time", s.sample_time,
@@ -730,12 +784,14 @@ void validate_into(const RunConfig& c, Validator& v) {
   validate_two_link(c, v);
 }
 
-RunConfig parse_table(toml::table root, const std::string& name, const std::vector<std::string>& overrides) {
+RunConfig parse_table(toml::table root, const std::string& name,
+                      const std::vector<std::string>& overrides) {
   Validator v;
   // An empty (or comment-only) file would silently run every default: refuse it.
   if (root.empty()) {
-    v.fail("(file)", "(empty)", "has no settings; a configuration needs at least `method` "
-                                "(start from configs/paper/ffsmc.toml)");
+    v.fail("(file)", "(empty)",
+           "has no settings; a configuration needs at least `method` "
+           "(start from configs/paper/ffsmc.toml)");
   }
   for (const auto& kv : overrides) apply_override(root, kv, v);
   RunConfig c;
@@ -761,10 +817,11 @@ std::string syntax_hint(const std::string& text, std::size_t line) {
   const auto e = value.find_last_not_of(" \t\r");
   if (b == std::string::npos) return " (the value is missing)";
   value = value.substr(b, e - b + 1);
-  const bool word = std::isalpha(static_cast<unsigned char>(value[0])) != 0 &&
-                    std::all_of(value.begin(), value.end(), [](char ch) {
-                      return std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '-' || ch == '_';
-                    });
+  const bool word =
+      std::isalpha(static_cast<unsigned char>(value[0])) != 0 &&
+      std::all_of(value.begin(), value.end(), [](char ch) {
+        return std::isalnum(static_cast<unsigned char>(ch)) != 0 || ch == '-' || ch == '_';
+      });
   if (!word || value == "true" || value == "false" || value == "inf" || value == "nan") return "";
   return fmt::format(" (strings need quotes: \"{}\")", value);
 }
@@ -782,11 +839,13 @@ std::string syntax_hint(const std::string& text, std::size_t line) {
 
 }  // namespace
 
-RunConfig parse_config(const std::string& text, const std::string& name, const std::vector<std::string>& overrides) {
+RunConfig parse_config(const std::string& text, const std::string& name,
+                       const std::vector<std::string>& overrides) {
   if (const std::size_t line = overly_dotted_line(text); line != 0) {
     Validator v;
     v.fail("(syntax)", fmt::format("line {}", line),
-           fmt::format("has a key of more than {} dotted parts (fxsmc keys have at most 3)", kMaxKeyParts));
+           fmt::format("has a key of more than {} dotted parts (fxsmc keys have at most 3)",
+                       kMaxKeyParts));
     v.set_where(name);
     v.throw_if_any();
   }

@@ -73,10 +73,10 @@ void MetricsAccumulator::reserve(std::size_t n) {
 
 void MetricsAccumulator::add(const Signals& s) {
   // eq. (30) and (29): integrands in the order of Metrics
-  const std::array<double, kNInt> f = {s.u * s.u,           std::abs(s.e1),      std::abs(s.e2),
-                                       std::abs(s.ehat1),   std::abs(s.ehat2),   std::abs(s.xtilde1),
-                                       std::abs(s.xtilde2), std::abs(s.Z),       std::abs(s.dtilde)};
-  const std::array<double, kNConv> c = {s.xtilde1, s.xtilde2, s.e1, s.e2, s.Z,
+  const std::array<double, kNInt> f = {s.u * s.u,           std::abs(s.e1),    std::abs(s.e2),
+                                       std::abs(s.ehat1),   std::abs(s.ehat2), std::abs(s.xtilde1),
+                                       std::abs(s.xtilde2), std::abs(s.Z),     std::abs(s.dtilde)};
+  const std::array<double, kNConv> c = {s.xtilde1, s.xtilde2, s.e1, s.e2,    s.Z,
                                         s.dtilde,  s.s1,      s.s2, s.sigma, s.xi};
   const std::array<double, 2> ch = {s.u, s.dhat};
   if (count_ == 0) {
@@ -142,11 +142,13 @@ Metrics MetricsAccumulator::finish() const {
   m.conv_sigma = conv[8];
   m.conv_xi = conv[9];
   // Chattering over t >= steady_from when steady_from < t_final, else over the whole run.
-  const std::size_t from =
-      ms_.steady_from < m.t_final && from_nominal_ > 0 ? static_cast<std::size_t>(from_nominal_) : 0;
+  const std::size_t from = ms_.steady_from < m.t_final && from_nominal_ > 0
+                               ? static_cast<std::size_t>(from_nominal_)
+                               : 0;
   if (keep_spectrum_) {
     const auto tail = [from](const std::vector<double>& v) {
-      return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(std::min(from, v.size())), v.end());
+      return std::vector<double>(v.begin() + static_cast<std::ptrdiff_t>(std::min(from, v.size())),
+                                 v.end());
     };
     m.chatter_u = chatter_index(tail(u_), h_, ms_.hf_cutoff_hz);
     m.chatter_dhat = chatter_index(tail(dhat_), h_, ms_.hf_cutoff_hz);

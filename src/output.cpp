@@ -2,11 +2,11 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
-#include <unistd.h>
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/core/interrupt.hpp"
@@ -87,8 +87,12 @@ std::string timeseries_csv(const std::vector<Signals>& log, int decimation, bool
 }
 
 namespace {
-nlohmann::json opt(const std::optional<double>& v) { return v ? nlohmann::json(*v) : nlohmann::json(nullptr); }
-nlohmann::json chatter(const ChatterIndex& c) { return {{"tv_per_s", c.tv_per_s}, {"hf_share", c.hf_share}}; }
+nlohmann::json opt(const std::optional<double>& v) {
+  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+}
+nlohmann::json chatter(const ChatterIndex& c) {
+  return {{"tv_per_s", c.tv_per_s}, {"hf_share", c.hf_share}};
+}
 }  // namespace
 
 nlohmann::json metrics_json(const Metrics& m) {
@@ -103,9 +107,12 @@ nlohmann::json metrics_json(const Metrics& m) {
   j["IAE_xtilde2"] = m.IAE_xtilde2;
   j["IAE_Z"] = m.IAE_Z;
   j["IAE_dtilde"] = m.IAE_dtilde;
-  j["convergence"] = {{"xhat1_to_x1", opt(m.conv_xtilde1)}, {"xhat2_to_x2", opt(m.conv_xtilde2)},
-                      {"e1", opt(m.conv_e1)},           {"e2", opt(m.conv_e2)},
-                      {"Z", opt(m.conv_Z)},             {"dhat_to_d", opt(m.conv_dtilde)}};
+  j["convergence"] = {{"xhat1_to_x1", opt(m.conv_xtilde1)},
+                      {"xhat2_to_x2", opt(m.conv_xtilde2)},
+                      {"e1", opt(m.conv_e1)},
+                      {"e2", opt(m.conv_e2)},
+                      {"Z", opt(m.conv_Z)},
+                      {"dhat_to_d", opt(m.conv_dtilde)}};
   j["chattering"] = {{"u", chatter(m.chatter_u)}, {"dhat", chatter(m.chatter_dhat)}};
   j["partial"] = m.partial;  // true: the run diverged, every index above covers [t0, t_final] only
   return j;
@@ -117,7 +124,8 @@ nlohmann::json bounds_json(const Bounds& b) {
     j["T1"] = nullptr;
     j["T2"] = nullptr;
     j["T"] = nullptr;
-    j["note"] = "finite-time method (eq. 25-28): no fixed-time bound; settling time depends on x(0)";
+    j["note"] =
+        "finite-time method (eq. 25-28): no fixed-time bound; settling time depends on x(0)";
     return j;
   }
   j["T1"] = b.T1;
@@ -143,7 +151,8 @@ nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out) {
   const bool oracle = cfg.controller.derivatives == DerivativeSource::kOracle;
   j["status"] = out.sim.status.ok() ? "ok" : "diverged";
   if (!out.sim.status.ok()) {
-    j["diverged"] = {{"t", out.sim.status.t}, {"signal", out.sim.status.signal},
+    j["diverged"] = {{"t", out.sim.status.t},
+                     {"signal", out.sim.status.signal},
                      {"message", out.sim.status.describe()}};
     j["partial"] = true;
     j["partial_note"] = fmt::format(
@@ -172,13 +181,18 @@ nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out) {
   }
   if (cfg.controller.derivatives == DerivativeSource::kLevant) {
     const LevantParams& lp = cfg.extras.levant;
-    j["run"]["levant"] = {{"order", lp.order}, {"lipschitz", lp.lipschitz}, {"lipschitz_q", lp.lipschitz_q},
+    j["run"]["levant"] = {{"order", lp.order},
+                          {"lipschitz", lp.lipschitz},
+                          {"lipschitz_q", lp.lipschitz_q},
                           {"discretisation", std::string(to_string(lp.discretisation))}};
   }
   const MeasurementParams& mp = cfg.extras.measurement;
-  j["run"]["measurement"] = {{"noise", std::string(to_string(mp.noise))}, {"noise_std", mp.noise_std},
-                             {"noise_bound", mp.noise_bound}, {"seed", mp.seed},
-                             {"counts_per_rev", mp.counts_per_rev}, {"delay_samples", mp.delay_samples}};
+  j["run"]["measurement"] = {{"noise", std::string(to_string(mp.noise))},
+                             {"noise_std", mp.noise_std},
+                             {"noise_bound", mp.noise_bound},
+                             {"seed", mp.seed},
+                             {"counts_per_rev", mp.counts_per_rev},
+                             {"delay_samples", mp.delay_samples}};
   j["run"]["actuator"] = {{"u_max", cfg.extras.actuator.u_max}};
   if (oracle) {
     j["ORACLE_DIAGNOSTIC"] =
@@ -187,21 +201,26 @@ nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out) {
   // Expression plants / references: record what was simulated (docs/plants.md).
   if (cfg.plant_kind == PlantKind::kExpression) {
     const ExpressionPlantSpec& e = cfg.expression_plant;
-    j["plant"] = {{"model", "expression"}, {"f", e.f}, {"g", e.g}, {"d", e.d}, {"delta1", e.delta1},
-                  {"delta2", e.delta2}, {"eta", e.eta}, {"g_min", cfg.sim.g_min}, {"constants", e.constants}};
+    j["plant"] = {
+        {"model", "expression"},   {"f", e.f},           {"g", e.g},     {"d", e.d},
+        {"delta1", e.delta1},      {"delta2", e.delta2}, {"eta", e.eta}, {"g_min", cfg.sim.g_min},
+        {"constants", e.constants}};
   }
   if (cfg.reference_kind == ReferenceKind::kExpression) {
     const ExpressionReferenceSpec& r = cfg.expression_reference;
-    j["reference"] = {{"model", "expression"}, {"x1d", r.x1d}, {"x2d", r.x2d}, {"x2d_dot", r.x2d_dot}};
+    j["reference"] = {
+        {"model", "expression"}, {"x1d", r.x1d}, {"x2d", r.x2d}, {"x2d_dot", r.x2d_dot}};
   }
   return j;
 }
 
 void stage_run(FileSet& files, const std::string& dir, const RunConfig& cfg, const RunOutput& out) {
   const bool oracle = cfg.controller.derivatives == DerivativeSource::kOracle;
-  files.add(dir + "/timeseries.csv", timeseries_csv(out.sim.log, cfg.output.decimation, oracle, out.sim.status));
+  files.add(dir + "/timeseries.csv",
+            timeseries_csv(out.sim.log, cfg.output.decimation, oracle, out.sim.status));
   if (cfg.output.mat) {
-    files.add(dir + "/timeseries.mat", timeseries_mat_bytes(out.sim.log, cfg.output.decimation, oracle));
+    files.add(dir + "/timeseries.mat",
+              timeseries_mat_bytes(out.sim.log, cfg.output.decimation, oracle));
   }
   files.add(dir + "/metrics.json", run_json(cfg, out).dump(2) + "\n");
 }
@@ -248,7 +267,8 @@ void FileSet::commit() {
     fs::rename(tmps[i], files_[i].first, ec);
     if (ec) {
       for (std::size_t k = i; k < tmps.size(); ++k) std::remove(tmps[k].c_str());
-      throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", tmps[i], files_[i].first, ec.message()));
+      throw std::runtime_error(
+          fmt::format("cannot rename {} to {}: {}", tmps[i], files_[i].first, ec.message()));
     }
   }
   files_.clear();
@@ -282,9 +302,10 @@ void prepare_output_dir(const std::string& dir, bool force) {
     if (!fs::is_directory(st)) refuse("exists and is not a folder");
     const bool empty = fs::is_empty(dir, ec);
     if (!empty && !is_fxsmc_output_dir(dir) && !force) {
-      refuse(fmt::format("is a non-empty folder that is not an fxsmc output folder (no {} file); "
-                         "choose another folder or pass --force to write into it",
-                         kOutputMarker));
+      refuse(
+          fmt::format("is a non-empty folder that is not an fxsmc output folder (no {} file); "
+                      "choose another folder or pass --force to write into it",
+                      kOutputMarker));
     }
   }
   // Nothing is created here: FileSet::commit creates and marks the folder with the first files,
@@ -322,9 +343,11 @@ std::string multi_csv(const MultiRunOutput& out, int decimation, bool oracle) {
     fmt::format_to(std::back_inserter(csv), "{}", out.sim.logs[0][k].t);
     for (std::size_t j = 0; j < nj; ++j) {
       const Signals& s = out.sim.logs[j][k];
-      fmt::format_to(std::back_inserter(csv), ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}",
-                     s.x1, s.x2, s.x1d, s.x2d, s.xhat1, s.xhat11, s.xhat2, s.d, s.dhat, s.dtilde, s.u, s.u1, s.e1,
-                     s.e2, s.ehat1, s.ehat2, s.xtilde1, s.xtilde2, s.s1, s.s2, s.sigma, s.Z, s.xi);
+      fmt::format_to(std::back_inserter(csv),
+                     ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", s.x1,
+                     s.x2, s.x1d, s.x2d, s.xhat1, s.xhat11, s.xhat2, s.d, s.dhat, s.dtilde, s.u,
+                     s.u1, s.e1, s.e2, s.ehat1, s.ehat2, s.xtilde1, s.xtilde2, s.s1, s.s2, s.sigma,
+                     s.Z, s.xi);
     }
     if (oracle) csv += ",1";
     csv += '\n';
@@ -333,12 +356,18 @@ std::string multi_csv(const MultiRunOutput& out, int decimation, bool oracle) {
 }
 
 nlohmann::json two_link_json(const TwoLinkParams& p) {
-  return {{"m", p.m},           {"l", p.l},
-          {"lc", p.lc},         {"I", p.I},
-          {"damping", p.damping}, {"gravity", p.gravity},
-          {"nominal_q2", p.nominal_q2}, {"eta", p.eta},
-          {"d_dot_bound", p.d_dot_bound}, {"d_norm_gain", p.d_norm_gain},
-          {"d_sin_amp", p.d_sin_amp}, {"d_sin_freq", p.d_sin_freq}};
+  return {{"m", p.m},
+          {"l", p.l},
+          {"lc", p.lc},
+          {"I", p.I},
+          {"damping", p.damping},
+          {"gravity", p.gravity},
+          {"nominal_q2", p.nominal_q2},
+          {"eta", p.eta},
+          {"d_dot_bound", p.d_dot_bound},
+          {"d_norm_gain", p.d_norm_gain},
+          {"d_sin_amp", p.d_sin_amp},
+          {"d_sin_freq", p.d_sin_freq}};
 }
 
 }  // namespace
@@ -359,10 +388,11 @@ void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRu
     jm["joint"] = i + 1;
     jm["bounds"] = bounds_json(jo.bounds);
     const double jbar = out.nominal_inertia[static_cast<std::size_t>(i)];
-    const nlohmann::json nominal = {{"Jbar", jbar},
-                                    {"g", 1.0 / jbar},
-                                    {"theta1", -cfg.two_link.params.damping[static_cast<std::size_t>(i)] / jbar},
-                                    {"note", "f_i = theta1 x2, g_i = 1/Jbar_i, Jbar_i = 1/[M(qbar)^-1]_ii"}};
+    const nlohmann::json nominal = {
+        {"Jbar", jbar},
+        {"g", 1.0 / jbar},
+        {"theta1", -cfg.two_link.params.damping[static_cast<std::size_t>(i)] / jbar},
+        {"note", "f_i = theta1 x2, g_i = 1/Jbar_i, Jbar_i = 1/[M(qbar)^-1]_ii"}};
     jm["nominal_model"] = nominal;
     joints.push_back(jm);
     nlohmann::json single = run_json(jc, jo);  // exactly the single-joint format, plus labels
@@ -370,7 +400,8 @@ void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRu
     single["plant"] = "two-link";
     single["nominal_model"] = nominal;
     const std::string sub = fmt::format("{}/joint{}", dir, i + 1);
-    files.emplace_back(sub + "/timeseries.csv", timeseries_csv(jo.sim.log, cfg.output.decimation, oracle));
+    files.emplace_back(sub + "/timeseries.csv",
+                       timeseries_csv(jo.sim.log, cfg.output.decimation, oracle));
     files.emplace_back(sub + "/metrics.json", single.dump(2) + "\n");
   }
   top["joints"] = joints;

@@ -2,9 +2,9 @@
 // readable by MATLAB load() and scipy.io.loadmat. Written to a temporary name and renamed.
 #include <fmt/format.h>
 #include <matio.h>
-#include <sstream>
-#include <fstream>
 #include <unistd.h>
+#include <fstream>
+#include <sstream>
 
 #include <array>
 #include <cstdio>
@@ -71,9 +71,9 @@ void write_timeseries_mat(const std::string& path, const std::vector<Signals>& l
 
 std::string timeseries_mat_bytes(const std::vector<Signals>& log, int decimation, bool oracle) {
   namespace fs = std::filesystem;
-  const fs::path tmp = fs::temp_directory_path() /
-                       fmt::format("fxsmc-mat-{}-{}.mat", static_cast<long>(::getpid()),
-                                   static_cast<const void*>(&log));
+  const fs::path tmp =
+      fs::temp_directory_path() / fmt::format("fxsmc-mat-{}-{}.mat", static_cast<long>(::getpid()),
+                                              static_cast<const void*>(&log));
   write_timeseries_mat(tmp.string(), log, decimation, oracle);
   std::ifstream in(tmp, std::ios::binary);
   std::ostringstream ss;

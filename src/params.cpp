@@ -1,7 +1,7 @@
 #include "fxsmc/control/params.hpp"
 
-#include <cmath>
 #include <fmt/format.h>
+#include <cmath>
 
 #include "fxsmc/core/error.hpp"
 
@@ -9,25 +9,40 @@ namespace fxsmc {
 
 std::string_view to_string(Method m) noexcept {
   switch (m) {
-    case Method::kFfsmc: return "ffsmc";
-    case Method::kFtsmc: return "ftsmc";
-    case Method::kOfsmc: return "ofsmc";
+    case Method::kFfsmc:
+      return "ffsmc";
+    case Method::kFtsmc:
+      return "ftsmc";
+    case Method::kOfsmc:
+      return "ofsmc";
   }
   return "?";
 }
 
 bool parse_method(std::string_view s, Method& out) noexcept {
-  if (s == "ffsmc") { out = Method::kFfsmc; return true; }
-  if (s == "ftsmc") { out = Method::kFtsmc; return true; }
-  if (s == "ofsmc") { out = Method::kOfsmc; return true; }
+  if (s == "ffsmc") {
+    out = Method::kFfsmc;
+    return true;
+  }
+  if (s == "ftsmc") {
+    out = Method::kFtsmc;
+    return true;
+  }
+  if (s == "ofsmc") {
+    out = Method::kOfsmc;
+    return true;
+  }
   return false;
 }
 
 void validate(const Gains& g, Validator& v, const std::string& prefix) {
-  const auto key = [&](const char* name, int i) { return fmt::format("{}.{}[{}]", prefix, name, i); };
+  const auto key = [&](const char* name, int i) {
+    return fmt::format("{}.{}[{}]", prefix, name, i);
+  };
   const auto positive = [&](const char* name, auto const& arr) {
     for (int i = 0; i < static_cast<int>(arr.size()); ++i) {
-      v.require(std::isfinite(arr[i]) && arr[i] > 0.0, key(name, i), arr[i], "must be positive and finite");
+      v.require(std::isfinite(arr[i]) && arr[i] > 0.0, key(name, i), arr[i],
+                "must be positive and finite");
     }
   };
   positive("a", g.a);
@@ -48,10 +63,13 @@ void validate(const Gains& g, Validator& v, const std::string& prefix) {
     v.require_int(g.n[j] <= 0 || (g.n[j] < g.m[j] && g.m[j] < n2), key("m", j), g.m[j],
                   fmt::format("must satisfy 0 < n < m < 2n with n = {} (eq. 12)", g.n[j]));
   }
-  v.require(g.beta1 > 0.0 && g.beta1 < 1.0, prefix + ".beta1", g.beta1, "must satisfy 0 < beta1 < 1 (eq. 13)");
-  v.require(std::isfinite(g.beta2) && g.beta2 > 1.0, prefix + ".beta2", g.beta2, "must satisfy beta2 > 1 (eq. 13)");
+  v.require(g.beta1 > 0.0 && g.beta1 < 1.0, prefix + ".beta1", g.beta1,
+            "must satisfy 0 < beta1 < 1 (eq. 13)");
+  v.require(std::isfinite(g.beta2) && g.beta2 > 1.0, prefix + ".beta2", g.beta2,
+            "must satisfy beta2 > 1 (eq. 13)");
   v.require(std::isfinite(g.singularity_eps) && g.singularity_eps > 0.0 && g.singularity_eps < 1e-2,
-            prefix + ".singularity_eps", g.singularity_eps, "must satisfy 0 < singularity_eps < 1e-2");
+            prefix + ".singularity_eps", g.singularity_eps,
+            "must satisfy 0 < singularity_eps < 1e-2");
 }
 
 }  // namespace fxsmc

@@ -33,11 +33,13 @@ RunOutput run_loop(const P& plant, const Ref& ref, const RunConfig& cfg) {
 /// Streaming form of run_loop: samples go to the accumulator, none is stored (continuous mode;
 /// the sampled mode keeps its log and feeds it afterwards).
 template <Plant P, class Ref>
-RunSummary summarize_loop(const P& plant, const Ref& ref, const RunConfig& cfg, bool keep_spectrum) {
+RunSummary summarize_loop(const P& plant, const Ref& ref, const RunConfig& cfg,
+                          bool keep_spectrum) {
   MetricsAccumulator acc(cfg.sim.step, cfg.metrics, keep_spectrum);
   RunSummary out;
   if (cfg.sim.mode == ControllerMode::kSampled) {
-    const SimResult r = simulate_sampled(plant, ref, cfg.controller, initial_state(cfg), cfg.sim, cfg.extras);
+    const SimResult r =
+        simulate_sampled(plant, ref, cfg.controller, initial_state(cfg), cfg.sim, cfg.extras);
     for (const Signals& s : r.log) acc.add(s);
     out.status = r.status;
   } else {
@@ -56,7 +58,8 @@ RunSummary summarize_loop(const P& plant, const Ref& ref, const RunConfig& cfg, 
                                 ? "\"" + cfg.expression_plant.g + "\""
                                 : format_value(st.value);
   Violation v{"plant.g", value,
-              fmt::format("reached g = {:.6g} at t = {:.6g} s, x1 = {:.6g}; |g| must stay above plant.g_min = {} and "
+              fmt::format("reached g = {:.6g} at t = {:.6g} s, x1 = {:.6g}; |g| must stay above "
+                          "plant.g_min = {} and "
                           "keep its sign (eq. 8: g invertible). The run was stopped at that step",
                           st.value, st.t, st.x1, format_value(cfg.sim.g_min)),
               cfg.source};
@@ -83,7 +86,8 @@ auto with_plant_and_reference(const RunConfig& cfg, F&& f) {
 }  // namespace
 
 RunOutput run(const RunConfig& cfg) {
-  if (is_multi_joint(cfg)) throw std::invalid_argument("run(): a multi-joint configuration needs run_multi()");
+  if (is_multi_joint(cfg))
+    throw std::invalid_argument("run(): a multi-joint configuration needs run_multi()");
   RunOutput out = with_plant_and_reference(
       cfg, [&cfg](const auto& plant, const auto& ref) { return run_loop(plant, ref, cfg); });
   if (out.sim.status.reason == SimStatus::Reason::kGVanished) throw_g_vanished(cfg, out.sim.status);
@@ -101,7 +105,8 @@ RunConfig joint_config(const RunConfig& cfg, int i) {
 }
 
 MultiRunOutput run_multi(const RunConfig& cfg) {
-  if (!is_multi_joint(cfg)) throw std::invalid_argument("run_multi(): not a multi-joint configuration");
+  if (!is_multi_joint(cfg))
+    throw std::invalid_argument("run_multi(): not a multi-joint configuration");
   constexpr int kN = TwoLinkArm::kJoints;
   // One controller per joint: the joint's gains, the common method and derivative source.
   std::array<ControllerConfig, kN> cc;
@@ -110,12 +115,14 @@ MultiRunOutput run_multi(const RunConfig& cfg) {
     cc[static_cast<std::size_t>(i)].gains = cfg.two_link.gains[static_cast<std::size_t>(i)];
   }
   // c1 of each joint enters that joint's delta2 (eq. 36).
-  const TwoLinkArm arm(cfg.two_link.params, {cfg.two_link.gains[0].c[0], cfg.two_link.gains[1].c[0]});
+  const TwoLinkArm arm(cfg.two_link.params,
+                       {cfg.two_link.gains[0].c[0], cfg.two_link.gains[1].c[0]});
   using Loop = MultiClosedLoop<TwoLinkArm, SinusoidReference>;
   const Loop loop(arm, cfg.two_link.reference, cc);
   Loop::MState x0;
   for (int i = 0; i < kN; ++i) {
-    x0.segment<kNx>(Loop::base(i)) = initial_state(cfg.two_link.initial[static_cast<std::size_t>(i)]);
+    x0.segment<kNx>(Loop::base(i)) =
+        initial_state(cfg.two_link.initial[static_cast<std::size_t>(i)]);
   }
   MultiRunOutput out;
   out.sim = simulate_multi(loop, x0, cfg.sim);
@@ -129,7 +136,9 @@ MultiRunOutput run_multi(const RunConfig& cfg) {
 }
 
 RunSummary run_summary(const RunConfig& cfg, bool keep_spectrum) {
-  if (is_multi_joint(cfg)) throw std::invalid_argument("run_summary(): multi-joint configurations are not supported by sweeps");
+  if (is_multi_joint(cfg))
+    throw std::invalid_argument(
+        "run_summary(): multi-joint configurations are not supported by sweeps");
   return with_plant_and_reference(cfg, [&cfg, keep_spectrum](const auto& plant, const auto& ref) {
     return summarize_loop(plant, ref, cfg, keep_spectrum);
   });
@@ -141,11 +150,13 @@ namespace {
 Metrics metrics_of_prefix(const SimResult& sim, std::size_t n, const MetricsSettings& ms) {
   const bool partial = sim.status.diverged() && n >= sim.log.size();
   if (partial) n = sim.log.size() - 1;  // drop the bad sample (it may be inf / NaN)
-  const std::vector<Signals> prefix(sim.log.begin(), sim.log.begin() + static_cast<std::ptrdiff_t>(n));
+  const std::vector<Signals> prefix(sim.log.begin(),
+                                    sim.log.begin() + static_cast<std::ptrdiff_t>(n));
   Metrics m = compute_metrics(prefix, sim.step, ms);
   if (partial) {
     m.partial = true;
-    m.conv_xtilde1 = m.conv_xtilde2 = m.conv_e1 = m.conv_e2 = m.conv_Z = m.conv_dtilde = std::nullopt;
+    m.conv_xtilde1 = m.conv_xtilde2 = m.conv_e1 = m.conv_e2 = m.conv_Z = m.conv_dtilde =
+        std::nullopt;
   }
   return m;
 }

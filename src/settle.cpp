@@ -48,7 +48,8 @@ SettleSpec load_settle_spec(const std::string& path) {
   try {
     root = toml::parse(ss.str(), path);
   } catch (const toml::parse_error& e) {
-    v.fail("(syntax)", fmt::format("line {}, column {}", e.source().begin.line, e.source().begin.column),
+    v.fail("(syntax)",
+           fmt::format("line {}, column {}", e.source().begin.line, e.source().begin.column),
            fmt::format("is not valid TOML: {}", e.description()));
     v.set_where(path);
     v.throw_if_any();
@@ -73,14 +74,17 @@ SettleSpec load_settle_spec(const std::string& path) {
         continue;
       }
       const std::string p = (dir / e.as_string()->get()).lexically_normal().string();
-      if (!std::filesystem::exists(p)) v.fail("methods", text_of(e), "names a file that does not exist");
+      if (!std::filesystem::exists(p))
+        v.fail("methods", text_of(e), "names a file that does not exist");
       s.methods.push_back(p);
     }
   }
   if (const toml::array* a = root["set"].as_array()) {
     for (const toml::node& e : *a) {
-      if (e.is_string()) s.sets.push_back(e.as_string()->get());
-      else v.fail("set", text_of(e), "must be a \"key=value\" string");
+      if (e.is_string())
+        s.sets.push_back(e.as_string()->get());
+      else
+        v.fail("set", text_of(e), "must be a \"key=value\" string");
     }
   } else if (root.contains("set")) {
     v.fail("set", text_of(*root.get("set")), "must be an array of \"key=value\" strings");
@@ -88,11 +92,14 @@ SettleSpec load_settle_spec(const std::string& path) {
   if (const toml::table* e1 = root["e1"].as_table()) {
     const auto f = (*e1)["from"].value<double>(), t = (*e1)["to"].value<double>();
     const auto n = (*e1)["num"].value<int64_t>();
-    if (!f || !(*f > 0.0) || !std::isfinite(*f)) v.fail("e1.from", f ? num(*f) : "(missing)", "must be a positive number");
+    if (!f || !(*f > 0.0) || !std::isfinite(*f))
+      v.fail("e1.from", f ? num(*f) : "(missing)", "must be a positive number");
     if (!t || !(*t > (f ? *f : 0.0)) || !std::isfinite(*t)) {
       v.fail("e1.to", t ? num(*t) : "(missing)", "must be a finite number greater than e1.from");
     }
-    if (!n || *n < 2 || *n > 10000) v.fail("e1.num", n ? fmt::format("{}", *n) : "(missing)", "must be an integer from 2 to 10000");
+    if (!n || *n < 2 || *n > 10000)
+      v.fail("e1.num", n ? fmt::format("{}", *n) : "(missing)",
+             "must be an integer from 2 to 10000");
     if (f) s.e1_from = *f;
     if (t) s.e1_to = *t;
     if (n) s.num = static_cast<int>(*n);
@@ -101,13 +108,17 @@ SettleSpec load_settle_spec(const std::string& path) {
   }
   if (const toml::node* r = root.get("e2_ratio")) {
     const auto d = r->value<double>();
-    if (!d || !std::isfinite(*d)) v.fail("e2_ratio", text_of(*r), "must be a finite number");
-    else s.e2_ratio = *d;
+    if (!d || !std::isfinite(*d))
+      v.fail("e2_ratio", text_of(*r), "must be a finite number");
+    else
+      s.e2_ratio = *d;
   }
   if (const toml::node* o = root.get("observer")) {
     const auto str = o->value<std::string>();
-    if (!str || (*str != "origin" && *str != "exact")) v.fail("observer", text_of(*o), "must be \"origin\" or \"exact\"");
-    else s.observer_exact = *str == "exact";
+    if (!str || (*str != "origin" && *str != "exact"))
+      v.fail("observer", text_of(*o), "must be \"origin\" or \"exact\"");
+    else
+      s.observer_exact = *str == "exact";
   }
   v.set_where(path);
   v.throw_if_any();
@@ -127,7 +138,8 @@ std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads) {
     SettleRow& row = rows[static_cast<std::size_t>(idx)];
     const double f = static_cast<double>(k) / static_cast<double>(npts - 1);
     const double E = k == npts - 1 ? spec.e1_to
-                                   : std::exp(std::log(spec.e1_from) + f * (std::log(spec.e1_to) - std::log(spec.e1_from)));
+                                   : std::exp(std::log(spec.e1_from) +
+                                              f * (std::log(spec.e1_to) - std::log(spec.e1_from)));
     const RefSample r = base.reference(base.sim.t0);
     row.config = spec.methods[mi];
     row.method = std::string(to_string(base.controller.method));
@@ -162,8 +174,10 @@ std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads) {
     double mx = 0.0;
     bool all = true;
     for (const auto& t : row.T) {
-      if (!t) all = false;
-      else mx = std::max(mx, *t);
+      if (!t)
+        all = false;
+      else
+        mx = std::max(mx, *t);
     }
     if (all) row.T_all = mx;
   });
@@ -176,12 +190,14 @@ std::string settle_csv(const std::vector<SettleRow>& rows) {
   s += ",T_all,bound_T_paper,bound_T_exact,bound_T1_paper,bound_T1_exact\n";
   const auto opt = [](const std::optional<double>& x) { return x ? num(*x) : std::string(); };
   for (const SettleRow& r : rows) {
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{}", r.method, csv_cell(r.config), num(r.e1_0), num(r.e2_0),
-                     num(r.x1_0), num(r.x2_0), num(r.x0_norm), csv_cell(r.status), num(r.t_final), num(r.tol));
+    s += fmt::format("{},{},{},{},{},{},{},{},{},{}", r.method, csv_cell(r.config), num(r.e1_0),
+                     num(r.e2_0), num(r.x1_0), num(r.x2_0), num(r.x0_norm), csv_cell(r.status),
+                     num(r.t_final), num(r.tol));
     for (const auto& t : r.T) s += "," + opt(t);
     s += "," + opt(r.T_all);
     if (r.bounds.applicable) {
-      s += fmt::format(",{},{},{},{}\n", num(r.bounds.T), num(r.bounds.T_exact), num(r.bounds.T1), num(r.bounds.T1_exact));
+      s += fmt::format(",{},{},{},{}\n", num(r.bounds.T), num(r.bounds.T_exact), num(r.bounds.T1),
+                       num(r.bounds.T1_exact));
     } else {
       s += ",,,,\n";
     }

@@ -17,8 +17,8 @@
 #include <filesystem>
 #include <fstream>
 #include <mutex>
-#include <optional>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -52,7 +52,8 @@ namespace {
 constexpr const char* kResults = "results.csv";
 constexpr const char* kPartial = "results.partial.csv";
 constexpr const char* kMeta = "sweep.json";
-constexpr std::size_t kColumnsAfterStatus = 25;  // derivatives, t_end, 9 integrals, 10 times, 4 chattering
+constexpr std::size_t kColumnsAfterStatus =
+    25;  // derivatives, t_end, 9 integrals, 10 times, 4 chattering
 
 std::string hex64(std::uint64_t v) { return fmt::format("{:016x}", v); }
 
@@ -115,7 +116,8 @@ void read_text(const std::string& path, std::string& out, Validator& v, const st
 void flatten_into(const toml::table& t, const std::string& prefix,
                   std::vector<std::pair<std::string, const toml::node*>>& out);
 /// As written in the spec: toml++ iterates tables in key order, so sort by source position.
-void flatten(const toml::table& t, const std::string& prefix, std::vector<std::pair<std::string, const toml::node*>>& out) {
+void flatten(const toml::table& t, const std::string& prefix,
+             std::vector<std::pair<std::string, const toml::node*>>& out) {
   flatten_into(t, prefix, out);
   std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
     const auto& x = a.second->source().begin;
@@ -126,7 +128,8 @@ void flatten(const toml::table& t, const std::string& prefix, std::vector<std::p
 void flatten_into(const toml::table& t, const std::string& prefix,
                   std::vector<std::pair<std::string, const toml::node*>>& out) {
   for (const auto& [k, n] : t) {
-    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (n.is_table() && !n.as_table()->contains("from")) {
       flatten_into(*n.as_table(), key, out);
     } else {
@@ -177,8 +180,12 @@ SweepAxis grid_axis(const std::string& key, const toml::node& n, Validator& v) {
       scale = sc->as_string()->get();
     }
   }
-  if (!from) v.fail(gk + ".from", t->get("from") ? node_toml(*t->get("from")) : "(missing)", "must be a finite number");
-  if (!to) v.fail(gk + ".to", t->get("to") ? node_toml(*t->get("to")) : "(missing)", "must be a finite number");
+  if (!from)
+    v.fail(gk + ".from", t->get("from") ? node_toml(*t->get("from")) : "(missing)",
+           "must be a finite number");
+  if (!to)
+    v.fail(gk + ".to", t->get("to") ? node_toml(*t->get("to")) : "(missing)",
+           "must be a finite number");
   long count = 0;
   if (numn == nullptr || !numn->is_integer() || numn->as_integer()->get() < 1 ||
       numn->as_integer()->get() > 100000000) {
@@ -274,7 +281,8 @@ struct Comm {
 #ifdef FXSMC_HAVE_MPI
     if (mpi) {
       int n = static_cast<int>(mine.size());
-      std::vector<int> sizes(static_cast<std::size_t>(size)), displs(static_cast<std::size_t>(size));
+      std::vector<int> sizes(static_cast<std::size_t>(size)),
+          displs(static_cast<std::size_t>(size));
       MPI_Gather(&n, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
       std::string all;
       if (root()) {
@@ -285,11 +293,13 @@ struct Comm {
         }
         all.resize(static_cast<std::size_t>(acc));
       }
-      MPI_Gatherv(mine.data(), n, MPI_CHAR, all.data(), sizes.data(), displs.data(), MPI_CHAR, 0, MPI_COMM_WORLD);
+      MPI_Gatherv(mine.data(), n, MPI_CHAR, all.data(), sizes.data(), displs.data(), MPI_CHAR, 0,
+                  MPI_COMM_WORLD);
       std::vector<std::string> out;
       if (root()) {
         for (std::size_t r = 0; r < sizes.size(); ++r) {
-          out.push_back(all.substr(static_cast<std::size_t>(displs[r]), static_cast<std::size_t>(sizes[r])));
+          out.push_back(
+              all.substr(static_cast<std::size_t>(displs[r]), static_cast<std::size_t>(sizes[r])));
         }
       }
       return out;
@@ -348,7 +358,8 @@ long SweepSpec::runs() const {
   return g * draws;
 }
 
-SweepSpec parse_sweep_spec(const std::string& text, const std::string& name, const std::string& dir) {
+SweepSpec parse_sweep_spec(const std::string& text, const std::string& name,
+                           const std::string& dir) {
   Validator v;
   toml::table root;
   try {
@@ -362,11 +373,13 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name, con
   }
   SweepSpec spec;
   spec.source = name;
-  static const std::vector<std::string> kTop = {"base", "set", "seed", "runs", "hf_share", "grid", "random"};
+  static const std::vector<std::string> kTop = {"base",     "set",  "seed",  "runs",
+                                                "hf_share", "grid", "random"};
   for (const auto& [k, n] : root) {
     const std::string s(k.str());
     if (std::find(kTop.begin(), kTop.end(), s) == kTop.end()) {
-      v.fail(s, node_toml(n), "is not a sweep spec key (base, set, seed, runs, hf_share, [grid], [random])");
+      v.fail(s, node_toml(n),
+             "is not a sweep spec key (base, set, seed, runs, hf_share, [grid], [random])");
     }
   }
   // base: one path or several (then a `base` grid axis)
@@ -378,8 +391,10 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name, con
     base_labels.push_back(base->as_string()->get());
   } else if (const toml::array* a = base->as_array(); a != nullptr && !a->empty()) {
     for (const toml::node& e : *a) {
-      if (e.is_string()) base_labels.push_back(e.as_string()->get());
-      else v.fail("base", node_toml(*base), "must be a string or an array of strings");
+      if (e.is_string())
+        base_labels.push_back(e.as_string()->get());
+      else
+        v.fail("base", node_toml(*base), "must be a string or an array of strings");
     }
   } else {
     v.fail("base", node_toml(*base), "must be a string or a non-empty array of strings");
@@ -393,19 +408,27 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name, con
   }
   if (const toml::node* s = root.get("set")) {
     const toml::array* a = s->as_array();
-    if (a == nullptr) v.fail("set", node_toml(*s), "must be an array of \"key=value\" strings");
-    else for (const toml::node& e : *a) {
-      if (e.is_string()) spec.sets.push_back(e.as_string()->get());
-      else v.fail("set", node_toml(e), "must be a \"key=value\" string");
-    }
+    if (a == nullptr)
+      v.fail("set", node_toml(*s), "must be an array of \"key=value\" strings");
+    else
+      for (const toml::node& e : *a) {
+        if (e.is_string())
+          spec.sets.push_back(e.as_string()->get());
+        else
+          v.fail("set", node_toml(e), "must be a \"key=value\" string");
+      }
   }
   if (const toml::node* s = root.get("seed")) {
-    if (!s->is_integer() || s->as_integer()->get() < 0) v.fail("seed", node_toml(*s), "must be a non-negative integer");
-    else spec.seed = static_cast<std::uint64_t>(s->as_integer()->get());
+    if (!s->is_integer() || s->as_integer()->get() < 0)
+      v.fail("seed", node_toml(*s), "must be a non-negative integer");
+    else
+      spec.seed = static_cast<std::uint64_t>(s->as_integer()->get());
   }
   if (const toml::node* s = root.get("hf_share")) {
-    if (!s->is_boolean()) v.fail("hf_share", node_toml(*s), "must be true or false");
-    else spec.hf_share = s->as_boolean()->get();
+    if (!s->is_boolean())
+      v.fail("hf_share", node_toml(*s), "must be true or false");
+    else
+      spec.hf_share = s->as_boolean()->get();
   }
   std::vector<std::string> varied;
   if (const toml::node* r = root.get("random")) {
@@ -438,7 +461,8 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name, con
   }
   if (const toml::node* g = root.get("grid")) {
     if (!g->is_table()) {
-      v.fail("grid", node_toml(*g), "must be a table of key = [values] or { from, to, num, scale }");
+      v.fail("grid", node_toml(*g),
+             "must be a table of key = [values] or { from, to, num, scale }");
     } else {
       std::vector<std::pair<std::string, const toml::node*>> keys;
       flatten(*g->as_table(), "", keys);
@@ -450,11 +474,13 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name, con
   }
   if (const toml::node* r = root.get("runs")) {
     if (!r->is_integer() || r->as_integer()->get() < 1 || r->as_integer()->get() > 100000000) {
-      v.fail("runs", node_toml(*r), "must be an integer from 1 to 1e8 (random draws per grid point)");
+      v.fail("runs", node_toml(*r),
+             "must be an integer from 1 to 1e8 (random draws per grid point)");
     } else {
       spec.draws = static_cast<long>(r->as_integer()->get());
       if (spec.random.empty() && spec.draws != 1) {
-        v.fail("runs", node_toml(*r), "must be 1 (or absent) without a [random] table: the runs would be identical");
+        v.fail("runs", node_toml(*r),
+               "must be 1 (or absent) without a [random] table: the runs would be identical");
       }
     }
   } else if (!spec.random.empty()) {
@@ -462,7 +488,8 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name, con
   }
   for (std::size_t i = 0; i < varied.size(); ++i) {
     for (std::size_t j = 0; j < i; ++j) {
-      if (varied[i] == varied[j]) v.fail(varied[i], "", "is varied twice (in [grid] and [random], or twice)");
+      if (varied[i] == varied[j])
+        v.fail(varied[i], "", "is varied twice (in [grid] and [random], or twice)");
     }
   }
   v.set_where(name);
@@ -474,14 +501,16 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name, con
   // The base configuration(s) with the fixed overrides must be valid on their own.
   for (const SweepBase& b : spec.bases) (void)parse_config(b.text, b.path, spec.sets);
   // Every varied key must be a configuration key (probe with its first value).
-  const auto probe = [&](const std::string& key, const std::string& value, const std::string& where) {
+  const auto probe = [&](const std::string& key, const std::string& value,
+                         const std::string& where) {
     std::vector<std::string> o = spec.sets;
     o.push_back(key + "=" + value);
     try {
       (void)parse_config(spec.bases.front().text, spec.bases.front().path, o);
     } catch (const ConfigError& e) {
       for (const Violation& x : e.violations()) {
-        if (x.key == key && x.rule.find("not a known") != std::string::npos) v.fail(where, value, x.rule);
+        if (x.key == key && x.rule.find("not a known") != std::string::npos)
+          v.fail(where, value, x.rule);
         if (x.key.rfind("--set", 0) == 0) v.fail(where, value, x.rule);
       }
     }
@@ -523,7 +552,8 @@ RunPoint run_point(const SweepSpec& spec, long i) {
   for (std::size_t a = 0; a < spec.grid.size(); ++a) {
     const SweepAxis& ax = spec.grid[a];
     if (ax.name == "base" && ax.keys.empty() && a == 0 && spec.bases.size() > 1) p.base = level[a];
-    for (std::size_t k = 0; k < ax.keys.size(); ++k) p.overrides.push_back(ax.keys[k] + "=" + ax.values[level[a]][k]);
+    for (std::size_t k = 0; k < ax.keys.size(); ++k)
+      p.overrides.push_back(ax.keys[k] + "=" + ax.values[level[a]][k]);
     p.cells.push_back(ax.labels[level[a]]);
   }
   for (std::size_t k = 0; k < spec.random.size(); ++k) {
@@ -542,10 +572,12 @@ std::vector<std::string> sweep_columns(const SweepSpec& spec) {
   std::vector<std::string> c = {"run"};
   for (const SweepAxis& a : spec.grid) c.push_back(a.name);
   for (const RandomKey& r : spec.random) c.push_back(r.key);
-  for (const char* s : {"status", "derivatives", "t_end", "ISV_u", "IAE_e1", "IAE_e2", "IAE_ehat1", "IAE_ehat2",
-                        "IAE_xtilde1", "IAE_xtilde2", "IAE_Z", "IAE_dtilde", "conv_xtilde1", "conv_xtilde2",
-                        "conv_e1", "conv_e2", "conv_Z", "conv_dtilde", "conv_s1", "conv_s2", "conv_sigma",
-                        "conv_xi", "tv_u", "hf_u", "tv_dhat", "hf_dhat"}) {
+  for (const char* s :
+       {"status",       "derivatives",  "t_end",       "ISV_u",       "IAE_e1", "IAE_e2",
+        "IAE_ehat1",    "IAE_ehat2",    "IAE_xtilde1", "IAE_xtilde2", "IAE_Z",  "IAE_dtilde",
+        "conv_xtilde1", "conv_xtilde2", "conv_e1",     "conv_e2",     "conv_Z", "conv_dtilde",
+        "conv_s1",      "conv_s2",      "conv_sigma",  "conv_xi",     "tv_u",   "hf_u",
+        "tv_dhat",      "hf_dhat"}) {
     c.emplace_back(s);
   }
   return c;
@@ -586,15 +618,16 @@ std::string sweep_row(const SweepSpec& spec, long i) {
   const auto opt = [](const std::optional<double>& x) { return x ? num(*x) : std::string(); };
   row += "," + csv_cell(s.status.describe());
   row += fmt::format(",{}", to_string(cfg.controller.derivatives));
-  for (double x : {m.t_final, m.ISV_u, m.IAE_e1, m.IAE_e2, m.IAE_ehat1, m.IAE_ehat2, m.IAE_xtilde1, m.IAE_xtilde2,
-                   m.IAE_Z, m.IAE_dtilde}) {
+  for (double x : {m.t_final, m.ISV_u, m.IAE_e1, m.IAE_e2, m.IAE_ehat1, m.IAE_ehat2, m.IAE_xtilde1,
+                   m.IAE_xtilde2, m.IAE_Z, m.IAE_dtilde}) {
     row += "," + num(x);
   }
-  for (const auto* c : {&m.conv_xtilde1, &m.conv_xtilde2, &m.conv_e1, &m.conv_e2, &m.conv_Z, &m.conv_dtilde,
-                        &m.conv_s1, &m.conv_s2, &m.conv_sigma, &m.conv_xi}) {
+  for (const auto* c : {&m.conv_xtilde1, &m.conv_xtilde2, &m.conv_e1, &m.conv_e2, &m.conv_Z,
+                        &m.conv_dtilde, &m.conv_s1, &m.conv_s2, &m.conv_sigma, &m.conv_xi}) {
     row += "," + opt(*c);
   }
-  for (double x : {m.chatter_u.tv_per_s, m.chatter_u.hf_share, m.chatter_dhat.tv_per_s, m.chatter_dhat.hf_share}) {
+  for (double x : {m.chatter_u.tv_per_s, m.chatter_u.hf_share, m.chatter_dhat.tv_per_s,
+                   m.chatter_dhat.hf_share}) {
     row += "," + num(x);
   }
   return row;
@@ -623,7 +656,8 @@ void parallel_for(long n, int threads, const std::function<void(long)>& f) {
   if (err) std::rethrow_exception(err);
 }
 
-SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const std::atomic<bool>& stop) {
+SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts,
+                       const std::atomic<bool>& stop) {
   namespace fs = std::filesystem;
   const auto t_start = std::chrono::steady_clock::now();
   const Comm comm = world();
@@ -640,9 +674,9 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const st
   std::string error;  // set on rank 0, broadcast: every rank stops the same way
   int fd = -1;
   const auto meta = [&](bool complete) {
-    nlohmann::json j = {{"fxsmc", "sweep"},        {"spec", spec.source}, {"spec_hash", spec.hash},
-                        {"runs", total},           {"columns", columns},  {"complete", complete},
-                        {"ok", sum.ok},            {"diverged", sum.diverged}, {"invalid", sum.invalid}};
+    nlohmann::json j = {{"fxsmc", "sweep"}, {"spec", spec.source},      {"spec_hash", spec.hash},
+                        {"runs", total},    {"columns", columns},       {"complete", complete},
+                        {"ok", sum.ok},     {"diverged", sum.diverged}, {"invalid", sum.invalid}};
     atomic_write((out / kMeta).string(), j.dump(2) + "\n");
   };
   if (comm.root()) {
@@ -658,12 +692,16 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const st
         if (has_meta) {
           const nlohmann::json j = nlohmann::json::parse(std::ifstream(out / kMeta));
           if (j.value("spec_hash", "") != spec.hash || j.value("runs", -1L) != total) {
-            error = fmt::format("holds a sweep of a different spec (hash {} there, {} now); "
-                                "use --force to start over", j.value("spec_hash", "?"), spec.hash);
+            error = fmt::format(
+                "holds a sweep of a different spec (hash {} there, {} now); "
+                "use --force to start over",
+                j.value("spec_hash", "?"), spec.hash);
           }
         } else if (nonempty) {
-          error = fmt::format("is not empty and holds no fxsmc sweep (no {}), so there is nothing to resume; "
-                              "use --force to write into it anyway", kMeta);
+          error = fmt::format(
+              "is not empty and holds no fxsmc sweep (no {}), so there is nothing to resume; "
+              "use --force to write into it anyway",
+              kMeta);
         }
       } else if (has_meta) {
         error = "already holds a sweep; use --resume to continue it or --force to start over";
@@ -690,17 +728,21 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const st
             char* end = nullptr;
             const long idx = std::strtol(line.c_str(), &end, 10);
             if (end == line.c_str() || *end != ',' || idx < 0 || idx >= total) {
-              error = fmt::format("has a line in {} that is not a row of this sweep (\"{}\"); use --force to "
-                                  "start over", f.filename().string(), line.substr(0, 60));
+              error = fmt::format(
+                  "has a line in {} that is not a row of this sweep (\"{}\"); use --force to "
+                  "start over",
+                  f.filename().string(), line.substr(0, 60));
               break;
             }
-            if (have[static_cast<std::size_t>(idx)] == 0) {  // a duplicate can only repeat the same row
+            if (have[static_cast<std::size_t>(idx)] ==
+                0) {  // a duplicate can only repeat the same row
               rows[static_cast<std::size_t>(idx)] = line;
               have[static_cast<std::size_t>(idx)] = 1;
               ++sum.done_before;
             }
           }
-          if (error.empty() && !is_results && keep != data.size()) fs::resize_file(part, keep);  // a torn last line
+          if (error.empty() && !is_results && keep != data.size())
+            fs::resize_file(part, keep);  // a torn last line
         }
       }
       if (error.empty()) {
@@ -731,10 +773,12 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const st
     const long end = std::min(npend, pos + batch);
     // Round-robin within the batch: rank r takes positions pos + r, pos + r + size, ...
     std::vector<long> mine;
-    for (long q = pos + comm.rank; q < end; q += comm.size) mine.push_back(pending[static_cast<std::size_t>(q)]);
+    for (long q = pos + comm.rank; q < end; q += comm.size)
+      mine.push_back(pending[static_cast<std::size_t>(q)]);
     std::vector<std::string> local(mine.size());
-    parallel_for(static_cast<long>(mine.size()), opts.threads,
-                 [&](long k) { local[static_cast<std::size_t>(k)] = sweep_row(spec, mine[static_cast<std::size_t>(k)]); });
+    parallel_for(static_cast<long>(mine.size()), opts.threads, [&](long k) {
+      local[static_cast<std::size_t>(k)] = sweep_row(spec, mine[static_cast<std::size_t>(k)]);
+    });
     std::string packed;
     for (const std::string& r : local) packed += r + "\n";
     const std::vector<std::string> all = comm.gather(packed);
@@ -759,8 +803,9 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const st
       append_all(fd, chunk);  // whole lines, in one write per batch
       sum.computed += end - pos;
       if (opts.progress) {
-        opts.progress(sum.done_before + sum.computed, total,
-                      std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
+        opts.progress(
+            sum.done_before + sum.computed, total,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count());
       }
     } else {
       sum.computed += static_cast<long>(mine.size());
@@ -778,9 +823,15 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const st
     if (have[static_cast<std::size_t>(i)] == 0) continue;
     const std::vector<std::string> cells = split_csv(rows[static_cast<std::size_t>(i)]);
     switch (kind_of_status(cells.size() > status_col ? cells[status_col] : "")) {
-      case RowKind::kOk: ++sum.ok; break;
-      case RowKind::kDiverged: ++sum.diverged; break;
-      case RowKind::kInvalid: ++sum.invalid; break;
+      case RowKind::kOk:
+        ++sum.ok;
+        break;
+      case RowKind::kDiverged:
+        ++sum.diverged;
+        break;
+      case RowKind::kInvalid:
+        ++sum.invalid;
+        break;
     }
   }
   if (sum.interrupted) {
@@ -801,8 +852,8 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const st
 bool init_mpi_if_launched(int* argc, char*** argv) {
 #ifdef FXSMC_HAVE_MPI
   // Only under a launcher: a plain `fxsmc sweep` must not start an MPI singleton.
-  const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr || std::getenv("PMIX_RANK") != nullptr ||
-                        std::getenv("PMI_SIZE") != nullptr;
+  const bool launched = std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr ||
+                        std::getenv("PMIX_RANK") != nullptr || std::getenv("PMI_SIZE") != nullptr;
   if (!launched) return false;
   int provided = 0;
   MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);

@@ -17,7 +17,9 @@ using V1 = Eigen::Matrix<double, 1, 1>;
 // Settling time of y' = -alpha y^a - beta y^b from y0, simulated with RK4 on an adaptive step
 // h_k = min(h_max, 0.02 |y| / |y'|) (the system is stiff for large |y|); stops at |y| <= tol.
 double settle(double alpha, double a, double beta, double b, double y0, double h_max, double tol) {
-  const auto f = [&](double, const V1& y) { return V1(-alpha * sig(y[0], a) - beta * sig(y[0], b)); };
+  const auto f = [&](double, const V1& y) {
+    return V1(-alpha * sig(y[0], a) - beta * sig(y[0], b));
+  };
   V1 y(y0);
   double t = 0;
   while (std::abs(y[0]) > tol) {
@@ -47,11 +49,14 @@ TEST(Bounds, ExactBoundMatchesQuadrature) {
       const double w = (i == 0 || i == n) ? 1 : (i % 2 ? 4 : 2);
       acc += w * g;
     }
-    const double tails = std::exp((1 - a) * -L) / (alpha * (1 - a)) + std::exp((1 - b) * L) / (beta * (b - 1));
+    const double tails =
+        std::exp((1 - a) * -L) / (alpha * (1 - a)) + std::exp((1 - b) * L) / (beta * (b - 1));
     return acc * hs / 3 + tails;
   };
-  for (const auto& [al, a, be, b] : {std::array<double, 4>{1, 0.5, 1, 1.5}, {7, 101.0 / 103, 7, 105.0 / 103},
-                                     {0.3, 0.2, 2.0, 3.0}, {1e-4, 0.5, 8.7e-5, 1.1}}) {
+  for (const auto& [al, a, be, b] : {std::array<double, 4>{1, 0.5, 1, 1.5},
+                                     {7, 101.0 / 103, 7, 105.0 / 103},
+                                     {0.3, 0.2, 2.0, 3.0},
+                                     {1e-4, 0.5, 8.7e-5, 1.1}}) {
     const double exact = exact_fixed_time_bound(al, a, be, b);
     // relative 1e-6: Simpson error (h_s = 3e-3) and the tail approximation are far below it
     EXPECT_NEAR(quad(al, a, be, b) / exact, 1.0, 1e-6) << al << " " << a << " " << be << " " << b;
@@ -132,12 +137,14 @@ namespace {
 TEST(Bounds, DirectIntegrationOfEq6MatchesTheClosedFormAndGrowsWithY0) {
   // y' = -y^0.5 - y^1.5 from y0: T(y0) = 2 atan(sqrt(y0)) (substitute y = v^2), sup = pi.
   for (double y0 : {0.01, 1.0, 100.0, 1e6}) {
-    EXPECT_NEAR(settling_time_quadrature(1, 0.5, 1, 1.5, y0), 2 * std::atan(std::sqrt(y0)), 1e-9) << y0;
+    EXPECT_NEAR(settling_time_quadrature(1, 0.5, 1, 1.5, y0), 2 * std::atan(std::sqrt(y0)), 1e-9)
+        << y0;
   }
   EXPECT_NEAR(settling_time_quadrature(1, 0.5, 1, 1.5, HUGE_VAL), std::numbers::pi, 1e-9);
   // Table 1 exponents (101/103, 105/103): the integral equals the closed-form sup
   const double a = 101.0 / 103, b = 105.0 / 103;
-  EXPECT_NEAR(settling_time_quadrature(7, a, 7, b, HUGE_VAL) / exact_fixed_time_bound(7, a, 7, b), 1.0, 1e-8);
+  EXPECT_NEAR(settling_time_quadrature(7, a, 7, b, HUGE_VAL) / exact_fixed_time_bound(7, a, 7, b),
+              1.0, 1e-8);
   EXPECT_LT(settling_time_quadrature(7, a, 7, b, 1e3), settling_time_quadrature(7, a, 7, b, 1e6));
 }
 

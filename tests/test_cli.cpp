@@ -22,7 +22,8 @@ const std::string kCli = FXSMC_CLI;
 const std::string kSrc = FXSMC_SOURCE_DIR;
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("fxsmc_cli_" + name + "_" + std::to_string(::getpid()));
+  const fs::path p =
+      fs::temp_directory_path() / ("fxsmc_cli_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
 }
@@ -34,12 +35,13 @@ TEST(Cli, SimulateWritesTimeseriesAndMetrics) {
             0);
   const std::string csv = slurp((out / "timeseries.csv").string());
   EXPECT_EQ(csv.substr(0, csv.find('\n')),
-            "t,x1,x2,x1d,x2d,xhat1,xhat11,xhat2,d,dhat,dtilde,u,u1,e1,e2,ehat1,ehat2,xtilde1,xtilde2,s1,s2,"
+            "t,x1,x2,x1d,x2d,xhat1,xhat11,xhat2,d,dhat,dtilde,u,u1,e1,e2,ehat1,ehat2,xtilde1,"
+            "xtilde2,s1,s2,"
             "sigma,Z,xi,u_cmd,x1_meas");
   EXPECT_EQ(std::count(csv.begin(), csv.end(), '\n'), 2002);  // header + 2001 samples
   const auto m = nlohmann::json::parse(slurp((out / "metrics.json").string()));
-  for (const char* k : {"ISV_u", "IAE_e1", "IAE_e2", "IAE_ehat1", "IAE_ehat2", "IAE_xtilde1", "IAE_xtilde2",
-                        "IAE_Z", "convergence", "bounds"}) {
+  for (const char* k : {"ISV_u", "IAE_e1", "IAE_e2", "IAE_ehat1", "IAE_ehat2", "IAE_xtilde1",
+                        "IAE_xtilde2", "IAE_Z", "convergence", "bounds"}) {
     EXPECT_TRUE(m.contains(k)) << k;
   }
   EXPECT_TRUE(m["bounds"].contains("T1"));
@@ -52,7 +54,8 @@ TEST(Cli, InvalidConfigExitsTwoAndWritesNothing) {
   const fs::path cfg = fs::temp_directory_path() / "fxsmc_bad_cfg.toml";
   { std::ofstream(cfg) << "method = \"ffsmc\"\n[gains]\np = [100, 101, 101, 101]\n"; }
   EXPECT_EQ(shell(kCli + " validate " + cfg.string() + " 2> /dev/null"), 2);
-  EXPECT_EQ(shell(kCli + " simulate " + cfg.string() + " --out " + out.string() + " 2> " + out.string() + ".err"),
+  EXPECT_EQ(shell(kCli + " simulate " + cfg.string() + " --out " + out.string() + " 2> " +
+                  out.string() + ".err"),
             2);
   EXPECT_FALSE(fs::exists(out));
   EXPECT_NE(slurp(out.string() + ".err").find("gains.p[0] = 100 must be odd"), std::string::npos);
@@ -62,9 +65,10 @@ TEST(Cli, InvalidConfigExitsTwoAndWritesNothing) {
 
 TEST(Cli, DivergedRunExitsThreeAndKeepsPartialOutput) {
   const fs::path out = temp_dir("div");
-  EXPECT_EQ(shell(kCli + " simulate " + kSrc + "/configs/paper/ofsmc.toml --out " + out.string() +
-                  " --set simulation.integrator='\"euler\"' --set simulation.step=0.05 > /dev/null 2>&1"),
-            3);
+  EXPECT_EQ(
+      shell(kCli + " simulate " + kSrc + "/configs/paper/ofsmc.toml --out " + out.string() +
+            " --set simulation.integrator='\"euler\"' --set simulation.step=0.05 > /dev/null 2>&1"),
+      3);
   const auto m = nlohmann::json::parse(slurp((out / "metrics.json").string()));
   EXPECT_EQ(m["status"], "diverged");
   EXPECT_TRUE(m["partial"].get<bool>());
@@ -73,8 +77,8 @@ TEST(Cli, DivergedRunExitsThreeAndKeepsPartialOutput) {
 
 TEST(Cli, ReproduceWritesTable2AndPrintsBothTables) {
   const fs::path out = temp_dir("rep");
-  ASSERT_EQ(shell("cd " + kSrc + " && " + kCli + " reproduce --out " + out.string() + " --tf 2 --no-figures > " +
-                  out.string() + ".log"),
+  ASSERT_EQ(shell("cd " + kSrc + " && " + kCli + " reproduce --out " + out.string() +
+                  " --tf 2 --no-figures > " + out.string() + ".log"),
             0);
   const std::string log = slurp(out.string() + ".log");
   EXPECT_NE(log.find("Table 2"), std::string::npos);

@@ -11,12 +11,14 @@ namespace fxsmc {
 namespace {
 
 RunConfig paper(const std::string& m, std::vector<std::string> sets = {}) {
-  return load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/paper/" + m + ".toml", std::move(sets));
+  return load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/paper/" + m + ".toml",
+                     std::move(sets));
 }
 
 double max_abs_after(const std::vector<Signals>& log, double t0, double Signals::*f) {
   double m = 0;
-  for (const auto& s : log) if (s.t >= t0) m = std::max(m, std::abs(s.*f));
+  for (const auto& s : log)
+    if (s.t >= t0) m = std::max(m, std::abs(s.*f));
   return m;
 }
 

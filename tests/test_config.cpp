@@ -32,7 +32,8 @@ TEST(Config, PaperFilesHoldTable1) {
 }
 
 TEST(Config, OverridesApply) {
-  const RunConfig c = load_config(kPaper, {"gains.a=[1,2,3,4]", "simulation.t_final=20", "method=ftsmc"});
+  const RunConfig c =
+      load_config(kPaper, {"gains.a=[1,2,3,4]", "simulation.t_final=20", "method=ftsmc"});
   EXPECT_EQ(c.controller.gains.a, (std::array<double, 4>{1, 2, 3, 4}));
   EXPECT_DOUBLE_EQ(c.sim.t_final, 20.0);
   EXPECT_EQ(c.controller.method, Method::kFtsmc);
@@ -46,41 +47,44 @@ class InvalidParameter : public ::testing::TestWithParam<Bad> {};
 
 TEST_P(InvalidParameter, GivesAClearErrorNamingTheKey) {
   const Bad b = GetParam();
-  EXPECT_THAT([&] { (void)load_config(kPaper, {b.set}); }, ThrowsMessage<ConfigError>(HasSubstr(b.expect)));
+  EXPECT_THAT([&] { (void)load_config(kPaper, {b.set}); },
+              ThrowsMessage<ConfigError>(HasSubstr(b.expect)));
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Rules, InvalidParameter,
-    ::testing::Values(Bad{"gains.p=[100,101,101,101]", "gains.p[0] = 100 must be odd"},
-                      Bad{"gains.q=[103,103,103,102]", "gains.q[3] = 102 must be odd"},
-                      Bad{"gains.p=[105,101,101,101]", "gains.p[0] = 105 must satisfy 0 < p < q"},
-                      Bad{"gains.m=[211,105,105,105]", "gains.m[0] = 211 must satisfy 0 < n < m < 2n"},
-                      Bad{"gains.m=[101,105,105,105]", "gains.m[0] = 101 must satisfy 0 < n < m < 2n"},
-                      Bad{"gains.beta1=1.0", "gains.beta1 = 1 must satisfy 0 < beta1 < 1"},
-                      Bad{"gains.beta1=0", "gains.beta1 = 0 must satisfy 0 < beta1 < 1"},
-                      Bad{"gains.beta2=1.0", "gains.beta2 = 1 must satisfy beta2 > 1"},
-                      Bad{"gains.a=[7,0,30,10]", "gains.a[1] = 0 must be positive"},
-                      Bad{"gains.b=[7,7,-1,10]", "gains.b[2] = -1 must be positive"},
-                      Bad{"gains.c=[1,1,1,1,0]", "gains.c[4] = 0 must be positive"},
-                      Bad{"gains.iota=[0.1,-0.1]", "gains.iota[1] = -0.1 must be positive"},
-                      Bad{"gains.r=[0,0.1]", "gains.r[0] = 0 must be positive"},
-                      Bad{"gains.a=[7,7,30]", "gains.a = [ 7, 7, 30 ] must have exactly 4 elements"},
-                      Bad{"simulation.step=0", "simulation.step = 0 must be positive"},
-                      Bad{"simulation.step=-0.001", "simulation.step = -0.001 must be positive"},
-                      Bad{"simulation.step=0.0007", "must divide t_final - t0"},
-                      Bad{"simulation.t_final=0", "simulation.t_final = 0 must be greater than"},
-                      Bad{"simulation.integrator=\"ode45\"", "must be one of \"rk4\" | \"euler\""},
-                      Bad{"simulation.derivatives=\"magic\"", "must be one of \"backward-difference\""},
-                      Bad{"plant.eta=0", "plant.eta = 0 must be positive"},
-                      Bad{"plant.J=0", "plant.J = 0 must be positive"},
-                      Bad{"method=\"pid\"", "method = \"pid\" must be one of"},
-                      Bad{"gains.beta1=\"half\"", "gains.beta1 = \"half\" must be a number"},
-                      Bad{"gains.p=[101.5,101,101,101]", "gains.p[0] = 101.5 must be an integer"},
-                      Bad{"initial.x1=nan", "initial.x1 = nan must be a finite number"},
-                      Bad{"gains.alpha=3", "gains.alpha = 3 is not a known key (did you mean \"gains.a\"?)"}),
+    ::testing::Values(
+        Bad{"gains.p=[100,101,101,101]", "gains.p[0] = 100 must be odd"},
+        Bad{"gains.q=[103,103,103,102]", "gains.q[3] = 102 must be odd"},
+        Bad{"gains.p=[105,101,101,101]", "gains.p[0] = 105 must satisfy 0 < p < q"},
+        Bad{"gains.m=[211,105,105,105]", "gains.m[0] = 211 must satisfy 0 < n < m < 2n"},
+        Bad{"gains.m=[101,105,105,105]", "gains.m[0] = 101 must satisfy 0 < n < m < 2n"},
+        Bad{"gains.beta1=1.0", "gains.beta1 = 1 must satisfy 0 < beta1 < 1"},
+        Bad{"gains.beta1=0", "gains.beta1 = 0 must satisfy 0 < beta1 < 1"},
+        Bad{"gains.beta2=1.0", "gains.beta2 = 1 must satisfy beta2 > 1"},
+        Bad{"gains.a=[7,0,30,10]", "gains.a[1] = 0 must be positive"},
+        Bad{"gains.b=[7,7,-1,10]", "gains.b[2] = -1 must be positive"},
+        Bad{"gains.c=[1,1,1,1,0]", "gains.c[4] = 0 must be positive"},
+        Bad{"gains.iota=[0.1,-0.1]", "gains.iota[1] = -0.1 must be positive"},
+        Bad{"gains.r=[0,0.1]", "gains.r[0] = 0 must be positive"},
+        Bad{"gains.a=[7,7,30]", "gains.a = [ 7, 7, 30 ] must have exactly 4 elements"},
+        Bad{"simulation.step=0", "simulation.step = 0 must be positive"},
+        Bad{"simulation.step=-0.001", "simulation.step = -0.001 must be positive"},
+        Bad{"simulation.step=0.0007", "must divide t_final - t0"},
+        Bad{"simulation.t_final=0", "simulation.t_final = 0 must be greater than"},
+        Bad{"simulation.integrator=\"ode45\"", "must be one of \"rk4\" | \"euler\""},
+        Bad{"simulation.derivatives=\"magic\"", "must be one of \"backward-difference\""},
+        Bad{"plant.eta=0", "plant.eta = 0 must be positive"},
+        Bad{"plant.J=0", "plant.J = 0 must be positive"},
+        Bad{"method=\"pid\"", "method = \"pid\" must be one of"},
+        Bad{"gains.beta1=\"half\"", "gains.beta1 = \"half\" must be a number"},
+        Bad{"gains.p=[101.5,101,101,101]", "gains.p[0] = 101.5 must be an integer"},
+        Bad{"initial.x1=nan", "initial.x1 = nan must be a finite number"},
+        Bad{"gains.alpha=3", "gains.alpha = 3 is not a known key (did you mean \"gains.a\"?)"}),
     [](const ::testing::TestParamInfo<Bad>& i) {
       std::string n = i.param.set.substr(0, i.param.set.find('='));
-      for (char& ch : n) if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
+      for (char& ch : n)
+        if (!std::isalnum(static_cast<unsigned char>(ch))) ch = '_';
       return n + "_" + std::to_string(i.index);
     });
 

@@ -55,22 +55,26 @@ Hand by_hand(const Point& p, double a[4], double b[4], double iota[2], double r[
   const double xh1_dot = -AB3 + p.xh11;
   const double sigma = xh1_dot - x1dot + AB3;
   const double q = e1d - p.P, Z = p.h - q, xi = Z + p.Xi;
-  const double h1 = -(r[0] * std::pow(std::abs(xi), b1) + F * r[1] * std::pow(std::abs(xi), b2)) * sgn(xi);
+  const double h1 =
+      -(r[0] * std::pow(std::abs(xi), b1) + F * r[1] * std::pow(std::abs(xi), b2)) * sgn(xi);
   const double AB4 = a[3] * rp(Z, 101, 103) + F * b[3] * rp(Z, 105, 103);
   const double qdot = observer ? -c1 * p.xh2 : p.q_dot;
   const double dhat = h1 - AB4 + qdot;
   const double fh = th1 * p.xh2 + th2 * std::sin(p.x1);
   const double d1 = std::abs(th1) * (std::abs(p.xh2) + eta);
   const double d2 = std::abs(th1) * (std::abs(c1 * p.xh2) + d1 + 1.1);
-  const double usw = direct ? -(d1 + iota[0] * std::pow(std::abs(s1), b1) + iota[1] * std::pow(std::abs(s1), b2)) * sgn(s1)
-                            : p.u1;
+  const double usw =
+      direct ? -(d1 + iota[0] * std::pow(std::abs(s1), b1) + iota[1] * std::pow(std::abs(s1), b2)) *
+                   sgn(s1)
+             : p.u1;
   const double u = 1.0 * (-fh + x2dd - dA1 - AB2 - dhat + usw);
   const double xh2_dot = -c1 * p.xh2 + fh + u;
   const double e1dd = observer ? xh2_dot - x2dd : p.x1_ddot - x2dd;
   const double s2 = e1dd + dA1 + AB2;
   const double w = std::abs(p.xh2) + eta;
-  const double Q = -2 * (std::abs(dhat) + d1) - std::abs(c1 * p.xh2) - c2 * std::pow(std::abs(sigma), b1) -
-                   c3 * std::pow(w, b1) - F * (c4 * std::pow(std::abs(sigma), b2) + c5 * std::pow(w, b2));
+  const double Q = -2 * (std::abs(dhat) + d1) - std::abs(c1 * p.xh2) -
+                   c2 * std::pow(std::abs(sigma), b1) - c3 * std::pow(w, b1) -
+                   F * (c4 * std::pow(std::abs(sigma), b2) + c5 * std::pow(w, b2));
   Hand hnd{};
   hnd.u = u;
   hnd.dhat = dhat;
@@ -83,7 +87,9 @@ Hand by_hand(const Point& p, double a[4], double b[4], double iota[2], double r[
   hnd.xh11_dot = Q * sgn(sigma) + fh + u;
   hnd.xh2_dot = xh2_dot;
   hnd.u1_dot = direct ? 0.0
-                      : (-d2 - iota[0] * std::pow(std::abs(s2), b1) - F * iota[1] * std::pow(std::abs(s2), b2)) * sgn(s2);
+                      : (-d2 - iota[0] * std::pow(std::abs(s2), b1) -
+                         F * iota[1] * std::pow(std::abs(s2), b2)) *
+                            sgn(s2);
   hnd.h_dot = dhat;
   hnd.P_dot = fh + u - x2dd;
   hnd.Xi_dot = AB4;
@@ -103,10 +109,28 @@ TEST_P(LawsByHand, MatchEquations) {
   cfg.method = c.method;
   cfg.derivatives = c.src;
   double a[4] = {}, b[4] = {}, iota[2] = {}, r[2] = {};
-  if (c.method == Method::kFfsmc) { double A[4] = {7, 7, 30, 10}; std::copy(A, A + 4, a); std::copy(A, A + 4, b); iota[0] = iota[1] = r[0] = r[1] = 0.1; }
-  if (c.method == Method::kFtsmc) { double A[4] = {14, 14, 30, 10}; std::copy(A, A + 4, a); std::copy(A, A + 4, b); iota[0] = iota[1] = r[0] = r[1] = 0.1; }
-  if (c.method == Method::kOfsmc) { double A[4] = {35, 35, 30, 10}; std::copy(A, A + 4, a); std::copy(A, A + 4, b); iota[0] = iota[1] = r[0] = r[1] = 1.0; }
-  for (int j = 0; j < 4; ++j) { cfg.gains.a[j] = a[j]; cfg.gains.b[j] = b[j]; }
+  if (c.method == Method::kFfsmc) {
+    double A[4] = {7, 7, 30, 10};
+    std::copy(A, A + 4, a);
+    std::copy(A, A + 4, b);
+    iota[0] = iota[1] = r[0] = r[1] = 0.1;
+  }
+  if (c.method == Method::kFtsmc) {
+    double A[4] = {14, 14, 30, 10};
+    std::copy(A, A + 4, a);
+    std::copy(A, A + 4, b);
+    iota[0] = iota[1] = r[0] = r[1] = 0.1;
+  }
+  if (c.method == Method::kOfsmc) {
+    double A[4] = {35, 35, 30, 10};
+    std::copy(A, A + 4, a);
+    std::copy(A, A + 4, b);
+    iota[0] = iota[1] = r[0] = r[1] = 1.0;
+  }
+  for (int j = 0; j < 4; ++j) {
+    cfg.gains.a[j] = a[j];
+    cfg.gains.b[j] = b[j];
+  }
   cfg.gains.iota = {iota[0], iota[1]};
   cfg.gains.r = {r[0], r[1]};
   const ManipulatorModel model(ManipulatorParams{}, cfg.gains.c[0]);
@@ -120,8 +144,9 @@ TEST_P(LawsByHand, MatchEquations) {
   est.q_dot = p.q_dot;
   const RefSample ref{std::cos(p.t), -std::sin(p.t), -std::cos(p.t)};
   const ControlSignals o = ctrl.evaluate(Measurement{p.t, p.x1}, ref, cs, est);
-  const Hand hh = by_hand(p, a, b, iota, r, traits_of(c.method).fixed_time,
-                          !traits_of(c.method).integrated_switching, c.src == DerivativeSource::kObserver);
+  const Hand hh =
+      by_hand(p, a, b, iota, r, traits_of(c.method).fixed_time,
+              !traits_of(c.method).integrated_switching, c.src == DerivativeSource::kObserver);
   EXPECT_TRUE(near(o.u, hh.u, kRel, Tol::kRel)) << "u, eq. (13)";
   EXPECT_TRUE(near(o.dhat, hh.dhat, kRel, Tol::kRel)) << "dhat, eq. (15)";
   EXPECT_TRUE(near(o.s1, hh.s1, kRel, Tol::kRel)) << "s1, eq. (12)";
@@ -147,7 +172,8 @@ INSTANTIATE_TEST_SUITE_P(
                       Case{Method::kFtsmc, DerivativeSource::kObserver},
                       Case{Method::kOfsmc, DerivativeSource::kObserver}),
     [](const ::testing::TestParamInfo<Case>& i) {
-      std::string n = std::string(to_string(i.param.method)) + "_" + std::string(to_string(i.param.src));
+      std::string n =
+          std::string(to_string(i.param.method)) + "_" + std::string(to_string(i.param.src));
       std::replace(n.begin(), n.end(), '-', '_');
       return n;
     });
@@ -155,9 +181,13 @@ INSTANTIATE_TEST_SUITE_P(
 // The controller's inputs cannot carry the true x2 or d: the measurement holds t and x1 only,
 // and the model it is built from has no disturbance member.
 template <class M>
-concept HasDisturbance = requires(const M& m) { m.d(0.0, 0.0, 0.0); };
+concept HasDisturbance = requires(const M& m) {
+  m.d(0.0, 0.0, 0.0);
+};
 template <class M>
-concept HasAccel = requires(const M& m) { m.accel(0.0, 0.0, 0.0, 0.0); };
+concept HasAccel = requires(const M& m) {
+  m.accel(0.0, 0.0, 0.0, 0.0);
+};
 
 TEST(ControllerInterface, CannotReceiveTrueStateOrDisturbance) {
   static_assert(sizeof(Measurement) == 2 * sizeof(double), "Measurement must hold only t and x1");
@@ -168,7 +198,8 @@ TEST(ControllerInterface, CannotReceiveTrueStateOrDisturbance) {
   static_assert(std::is_invocable_v<decltype(&Ctrl::evaluate), const Ctrl&, Measurement, RefSample,
                                     CtrlState, DerivativeEstimate>);
   // The model type held by the controller is the designer's model, not the plant.
-  static_assert(std::is_same_v<std::remove_cvref_t<decltype(std::declval<Ctrl>().model())>, ManipulatorModel>);
+  static_assert(std::is_same_v<std::remove_cvref_t<decltype(std::declval<Ctrl>().model())>,
+                               ManipulatorModel>);
   SUCCEED();
 }
 
@@ -178,15 +209,15 @@ TEST(BackwardDifference, StartUpRuleAndExactnessOnQuadratic) {
   BackwardDifference bd(h);
   const auto x = [](double t) { return 1 + 2 * t + 3 * t * t; };
   const DerivativeEstimate e0 = bd.push(x(0), 0.0, 0.0);
-  EXPECT_EQ(e0.x1_dot, 0.0);   // no history: 0 (start-up rule)
+  EXPECT_EQ(e0.x1_dot, 0.0);  // no history: 0 (start-up rule)
   EXPECT_EQ(e0.x1_ddot, 0.0);
   const DerivativeEstimate e1 = bd.push(x(h), 0.0, 0.0);
   EXPECT_NEAR(e1.x1_dot, 2 + 3 * h, 1e-9);  // (x(h) - x(0))/h; round-off ~ eps/h
   EXPECT_EQ(e1.x1_ddot, 0.0);
   EXPECT_EQ(e1.q_dot, 0.0);
   const DerivativeEstimate e2 = bd.push(x(2 * h), 0.0, 0.0);
-  EXPECT_NEAR(e2.x1_ddot, 6.0, 1e-6);       // round-off ~ eps/h^2
-  EXPECT_NEAR(e2.q_dot, 6.0, 1e-6);         // q = x1' - x2d - P with x2d = P = 0
+  EXPECT_NEAR(e2.x1_ddot, 6.0, 1e-6);  // round-off ~ eps/h^2
+  EXPECT_NEAR(e2.q_dot, 6.0, 1e-6);    // q = x1' - x2d - P with x2d = P = 0
 }
 
 }  // namespace

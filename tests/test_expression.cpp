@@ -222,7 +222,8 @@ TEST(ExpressionConfig, MissingKeysConstantsAndForeignKeys) {
   } catch (const ConfigError& e) {
     const std::string m = messages(e);
     EXPECT_NE(m.find("plant.g = (missing) is required"), std::string::npos) << m;
-    EXPECT_NE(m.find("plant.J = 2 belongs to plant.model = \"manipulator\""), std::string::npos) << m;
+    EXPECT_NE(m.find("plant.J = 2 belongs to plant.model = \"manipulator\""), std::string::npos)
+        << m;
     EXPECT_NE(m.find("constants.sin = 1 uses a reserved name"), std::string::npos) << m;
     EXPECT_NE(m.find("constants.2k = 1 has a name that is not an identifier"), std::string::npos)
         << m;

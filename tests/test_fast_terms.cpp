@@ -16,9 +16,13 @@
 namespace fxsmc {
 namespace {
 
-double tol(double rho) { return 1e-14 + 1e-15 * (rho == 0.0 ? 0.0 : std::abs(std::log(std::abs(rho)))); }
+double tol(double rho) {
+  return 1e-14 + 1e-15 * (rho == 0.0 ? 0.0 : std::abs(std::log(std::abs(rho))));
+}
 
-double rp(double x, double e) { return x == 0.0 ? 0.0 : (x > 0 ? std::pow(x, e) : -std::pow(-x, e)); }
+double rp(double x, double e) {
+  return x == 0.0 ? 0.0 : (x > 0 ? std::pow(x, e) : -std::pow(-x, e));
+}
 
 void expect_rel(double got, double want, const char* what, double rho) {
   if (std::isinf(want)) {  // overflow in both
@@ -26,12 +30,13 @@ void expect_rel(double got, double want, const char* what, double rho) {
     return;
   }
   const double scale = std::max(std::abs(want), 1e-300);
-  EXPECT_LE(std::abs(got - want) / scale, tol(rho)) << what << " at rho = " << rho << ": " << got << " vs " << want;
+  EXPECT_LE(std::abs(got - want) / scale, tol(rho))
+      << what << " at rho = " << rho << ": " << got << " vs " << want;
 }
 
 std::vector<double> bases() {
-  std::vector<double> v{0.0, 1e-310, 1e-200, 1e-12, 9.99e-10, 1e-9, 1.01e-9, 3e-6, 0.37, 1.0,
-                        2.5, 17.0, 1e3, 1e100, 1e200};
+  std::vector<double> v{0.0,  1e-310, 1e-200, 1e-12, 9.99e-10, 1e-9,  1.01e-9, 3e-6,
+                        0.37, 1.0,    2.5,    17.0,  1e3,      1e100, 1e200};
   const std::size_t n = v.size();
   for (std::size_t i = 1; i < n; ++i) v.push_back(-v[i]);
   return v;
@@ -52,7 +57,7 @@ void check_surfaces(const Exps& e, bool fixed_time) {
   for (int j = 0; j < 4; ++j) {
     const double a = g.a[j], b = fixed_time ? g.b[j] : 0.0, eps = g.singularity_eps;
     for (double rho : bases()) {
-      const double ab = a * rp(rho, pq) + b * rp(rho, mn);                            // eq. (12)
+      const double ab = a * rp(rho, pq) + b * rp(rho, mn);                              // eq. (12)
       const double slope = a * pq * std::pow(std::max(std::abs(rho), eps), pq - 1.0) +  // eq. (13)
                            (rho == 0.0 ? 0.0 : b * mn * std::pow(std::abs(rho), mn - 1.0));
       const Surfaces::Terms t = s.terms(j, rho);

@@ -461,7 +461,9 @@ TEST(Mat, ReproduceWritesOneForEveryMethodAndScipyLoadsIt) {
       "    csv = numpy.loadtxt(d + '/timeseries.csv', delimiter=',', skiprows=1)\n"
       "    bad = [n for i, n in enumerate(names) if n not in m or m[n].shape != (csv.shape[0], 1)\n"
       "           or not numpy.array_equal(m[n][:, 0], csv[:, i])]\n"
-      "    if bad or len(names) != " + std::to_string(kSignalColumns.size()) + " or csv.shape[0] != 1501:\n"
+      "    if bad or len(names) != " +
+      std::to_string(kSignalColumns.size()) +
+      " or csv.shape[0] != 1501:\n"
       "        print(d, 'columns differing or missing:', bad, csv.shape)\n"
       "        rc = 1\n"
       "sys.exit(rc)\n";

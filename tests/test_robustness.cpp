@@ -332,7 +332,8 @@ TEST(Determinism, ReproduceTwiceGivesByteIdenticalFiles) {
     std::string xa = ta[i].second, xb = tb[i].second;
     if (ta[i].first == "report.md") {
       for (auto [s, d] : {std::pair{&xa, a.string()}, std::pair{&xb, b.string()}}) {
-        for (std::size_t p = s->find(d); p != std::string::npos; p = s->find(d, p)) s->replace(p, d.size(), "DIR");
+        for (std::size_t p = s->find(d); p != std::string::npos; p = s->find(d, p))
+          s->replace(p, d.size(), "DIR");
       }
     }
     EXPECT_TRUE(xa == xb) << ta[i].first << " differs between two runs";

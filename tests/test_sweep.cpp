@@ -27,12 +27,15 @@ const std::string kCli = FXSMC_CLI;
 const std::string kSrc = FXSMC_SOURCE_DIR;
 
 fs::path temp_dir(const std::string& name) {
-  const fs::path p = fs::temp_directory_path() / ("fxsmc_sweep_" + name + "_" + std::to_string(::getpid()));
+  const fs::path p =
+      fs::temp_directory_path() / ("fxsmc_sweep_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(p);
   return p;
 }
 
-long count_lines(const std::string& s) { return static_cast<long>(std::count(s.begin(), s.end(), '\n')); }
+long count_lines(const std::string& s) {
+  return static_cast<long>(std::count(s.begin(), s.end(), '\n'));
+}
 
 TEST(Sweep, Splitmix64MatchesTheReferenceSequence) {
   // Vigna's splitmix64.c seeded with 0: the first outputs are the mix of k * 0x9E3779B97F4A7C15.
@@ -51,8 +54,8 @@ TEST(Sweep, UniformDrawsAreInRangeDeterministicAndRoughlyUniform) {
     mean += u / n;
   }
   EXPECT_NEAR(mean, 0.5, 4.0 * std::sqrt(1.0 / 12.0 / n));  // 4 sigma of the sample mean
-  EXPECT_NE(uniform01(42, 1, 0), uniform01(42, 2, 0));   // streams differ
-  EXPECT_NE(uniform01(42, 1, 0), uniform01(43, 1, 0));   // seeds differ
+  EXPECT_NE(uniform01(42, 1, 0), uniform01(42, 2, 0));      // streams differ
+  EXPECT_NE(uniform01(42, 1, 0), uniform01(43, 1, 0));      // seeds differ
 }
 
 TEST(Sweep, StreamingMetricsEqualTheStoredLogMetrics) {
@@ -84,7 +87,8 @@ TEST(Sweep, StreamingMetricsEqualTheStoredLogMetrics) {
   // Trapezoid by hand over the stored log (an independent sum).
   double isv = 0.0;
   for (std::size_t k = 0; k + 1 < full.sim.log.size(); ++k) {
-    isv += 0.5 * (full.sim.log[k].u * full.sim.log[k].u + full.sim.log[k + 1].u * full.sim.log[k + 1].u);
+    isv += 0.5 *
+           (full.sim.log[k].u * full.sim.log[k].u + full.sim.log[k + 1].u * full.sim.log[k + 1].u);
   }
   EXPECT_NEAR(b.ISV_u, isv * cfg.sim.step, 1e-12 * std::abs(isv * cfg.sim.step));
 }
@@ -124,23 +128,30 @@ TEST(Sweep, BadSpecsNameKeyValueAndRule) {
     }
     return std::string("(no error)");
   };
-  EXPECT_NE(message("base = \"configs/paper/ffsmc.toml\"\nrnus = 3\n").find("rnus"), std::string::npos);
-  EXPECT_NE(message("base = \"nope.toml\"\n").find("cannot be opened"), std::string::npos);
-  EXPECT_NE(message("base = \"configs/paper/ffsmc.toml\"\nruns = 5\n[random]\n\"initial.x1\" = [2.0, 1.0]\n")
-                .find("random.initial.x1"),
+  EXPECT_NE(message("base = \"configs/paper/ffsmc.toml\"\nrnus = 3\n").find("rnus"),
             std::string::npos);
+  EXPECT_NE(message("base = \"nope.toml\"\n").find("cannot be opened"), std::string::npos);
+  EXPECT_NE(
+      message(
+          "base = \"configs/paper/ffsmc.toml\"\nruns = 5\n[random]\n\"initial.x1\" = [2.0, 1.0]\n")
+          .find("random.initial.x1"),
+      std::string::npos);
   // a misspelt configuration key is a spec error, not N invalid runs
-  const std::string typo = message("base = \"configs/paper/ffsmc.toml\"\n[grid]\n\"initial.x3\" = [1.0]\n");
+  const std::string typo =
+      message("base = \"configs/paper/ffsmc.toml\"\n[grid]\n\"initial.x3\" = [1.0]\n");
   EXPECT_NE(typo.find("grid.initial.x3"), std::string::npos) << typo;
   EXPECT_NE(typo.find("did you mean"), std::string::npos) << typo;
-  EXPECT_NE(message("base = \"configs/paper/ffsmc.toml\"\nruns = 4\n").find("without a [random]"), std::string::npos);
+  EXPECT_NE(message("base = \"configs/paper/ffsmc.toml\"\nruns = 4\n").find("without a [random]"),
+            std::string::npos);
 }
 
 TEST(Sweep, OneAndTwoThreadsGiveByteIdenticalResults) {
   const fs::path a = temp_dir("t1"), b = temp_dir("t2");
   const std::string spec = kSrc + "/tests/data/sweep_small.toml";
-  ASSERT_EQ(shell(kCli + " sweep " + spec + " --out " + a.string() + " --threads 1 > /dev/null"), 0);
-  ASSERT_EQ(shell(kCli + " sweep " + spec + " --out " + b.string() + " --threads 2 > /dev/null"), 0);
+  ASSERT_EQ(shell(kCli + " sweep " + spec + " --out " + a.string() + " --threads 1 > /dev/null"),
+            0);
+  ASSERT_EQ(shell(kCli + " sweep " + spec + " --out " + b.string() + " --threads 2 > /dev/null"),
+            0);
   const std::string ra = slurp((a / "results.csv").string());
   EXPECT_EQ(ra, slurp((b / "results.csv").string()));
   EXPECT_EQ(count_lines(ra), 41);  // header + 40 runs
@@ -149,7 +160,8 @@ TEST(Sweep, OneAndTwoThreadsGiveByteIdenticalResults) {
   std::istringstream in(ra);
   std::string line;
   std::getline(in, line);
-  for (long i = 0; std::getline(in, line); ++i) EXPECT_EQ(line.substr(0, line.find(',')), std::to_string(i));
+  for (long i = 0; std::getline(in, line); ++i)
+    EXPECT_EQ(line.substr(0, line.find(',')), std::to_string(i));
   fs::remove_all(a);
   fs::remove_all(b);
 }
@@ -158,11 +170,14 @@ TEST(Sweep, InvalidAndDivergedRunsAreRecordedNotFatal) {
   const fs::path d = temp_dir("bad");
   fs::create_directories(d);
   {
-    std::ofstream(d / "spec.toml") << "base = \"" << kSrc << "/configs/paper/ffsmc.toml\"\n"
-                                   << "set = [\"simulation.t_final=1\"]\n[grid]\n"
-                                   << "\"gains.beta1\" = [0.5, 1.5]\n\"simulation.max_abs\" = [1e9, 50.0]\n";
+    std::ofstream(d / "spec.toml")
+        << "base = \"" << kSrc << "/configs/paper/ffsmc.toml\"\n"
+        << "set = [\"simulation.t_final=1\"]\n[grid]\n"
+        << "\"gains.beta1\" = [0.5, 1.5]\n\"simulation.max_abs\" = [1e9, 50.0]\n";
   }
-  ASSERT_EQ(shell(kCli + " sweep " + (d / "spec.toml").string() + " --out " + (d / "o").string() + " > /dev/null"), 0);
+  ASSERT_EQ(shell(kCli + " sweep " + (d / "spec.toml").string() + " --out " + (d / "o").string() +
+                  " > /dev/null"),
+            0);
   const std::string r = slurp((d / "o" / "results.csv").string());
   EXPECT_EQ(count_lines(r), 5);
   EXPECT_NE(r.find("\n0,0.5,1000000000.0,ok,"), std::string::npos) << r;
@@ -179,17 +194,22 @@ TEST(Sweep, RefusesForeignOrFinishedFoldersAndChangedSpecs) {
   const std::string spec = kSrc + "/tests/data/sweep_small.toml";
   fs::create_directories(d / "foreign");
   std::ofstream(d / "foreign" / "notes.txt") << "mine\n";
-  EXPECT_EQ(shell(kCli + " sweep " + spec + " --out " + (d / "foreign").string() + " > /dev/null 2>&1"), 2);
+  EXPECT_EQ(
+      shell(kCli + " sweep " + spec + " --out " + (d / "foreign").string() + " > /dev/null 2>&1"),
+      2);
   EXPECT_EQ(slurp((d / "foreign" / "notes.txt").string()), "mine\n");
   EXPECT_FALSE(fs::exists(d / "foreign" / "results.csv"));
   ASSERT_EQ(shell(kCli + " sweep " + spec + " --out " + (d / "s").string() + " > /dev/null"), 0);
-  EXPECT_EQ(shell(kCli + " sweep " + spec + " --out " + (d / "s").string() + " > /dev/null 2>&1"), 2);
-  EXPECT_EQ(shell(kCli + " sweep " + kSrc + "/tests/data/sweep_resume.toml --out " + (d / "s").string() +
-                  " --resume > /dev/null 2>&1"),
+  EXPECT_EQ(shell(kCli + " sweep " + spec + " --out " + (d / "s").string() + " > /dev/null 2>&1"),
+            2);
+  EXPECT_EQ(shell(kCli + " sweep " + kSrc + "/tests/data/sweep_resume.toml --out " +
+                  (d / "s").string() + " --resume > /dev/null 2>&1"),
             2);
   // --resume of a complete sweep computes nothing and rewrites the same file
   const std::string before = slurp((d / "s" / "results.csv").string());
-  ASSERT_EQ(shell(kCli + " sweep " + spec + " --out " + (d / "s").string() + " --resume > " + (d / "log").string()), 0);
+  ASSERT_EQ(shell(kCli + " sweep " + spec + " --out " + (d / "s").string() + " --resume > " +
+                  (d / "log").string()),
+            0);
   EXPECT_NE(slurp((d / "log").string()).find("0 computed now, 40 resumed"), std::string::npos);
   EXPECT_EQ(slurp((d / "s" / "results.csv").string()), before);
   fs::remove_all(d);
@@ -197,39 +217,45 @@ TEST(Sweep, RefusesForeignOrFinishedFoldersAndChangedSpecs) {
 
 /// Starts the sweep in the background, waits until the first batch is on disk, sends `sig`.
 int interrupted_sweep(const fs::path& out, const std::string& sig, const fs::path& log) {
-  const std::string cmd =
-      "( " + kCli + " sweep " + kSrc + "/tests/data/sweep_resume.toml --out " + out.string() + " --threads 1 > " +
-      log.string() + " 2>&1 & pid=$!; for i in $(seq 1 3000); do [ -s " + (out / "results.partial.csv").string() +
-      " ] && break; sleep 0.005; done; kill -" + sig + " $pid; wait $pid )";
+  const std::string cmd = "( " + kCli + " sweep " + kSrc + "/tests/data/sweep_resume.toml --out " +
+                          out.string() + " --threads 1 > " + log.string() +
+                          " 2>&1 & pid=$!; for i in $(seq 1 3000); do [ -s " +
+                          (out / "results.partial.csv").string() +
+                          " ] && break; sleep 0.005; done; kill -" + sig + " $pid; wait $pid )";
   return shell(cmd);
 }
 
 TEST(Sweep, KilledOrTerminatedSweepResumesToTheUninterruptedResult) {
   const fs::path ref = temp_dir("ref");
   const std::string spec = kSrc + "/tests/data/sweep_resume.toml";
-  ASSERT_EQ(shell(kCli + " sweep " + spec + " --out " + ref.string() + " --threads 2 > /dev/null"), 0);
+  ASSERT_EQ(shell(kCli + " sweep " + spec + " --out " + ref.string() + " --threads 2 > /dev/null"),
+            0);
   const std::string want = slurp((ref / "results.csv").string());
   ASSERT_EQ(count_lines(want), 161);
   EXPECT_NE(want.find(",diverged at t = "), std::string::npos);  // max_abs = 50 level
   for (const std::string sig : {"TERM", "KILL"}) {
     const fs::path out = temp_dir("int_" + sig), log = temp_dir("log_" + sig);
     const int rc = interrupted_sweep(out, sig, log);
-    ASSERT_FALSE(fs::exists(out / "results.csv")) << sig << ": the sweep finished before the signal";
+    ASSERT_FALSE(fs::exists(out / "results.csv"))
+        << sig << ": the sweep finished before the signal";
     const std::string partial = slurp((out / "results.partial.csv").string());
     const long done = count_lines(partial);
     EXPECT_GT(done, 0);
     EXPECT_LT(done, 160);
     if (sig == "TERM") {
       EXPECT_EQ(rc, 128 + 15);
-      EXPECT_NE(slurp(log.string()).find("interrupted by SIGTERM"), std::string::npos) << slurp(log.string());
+      EXPECT_NE(slurp(log.string()).find("interrupted by SIGTERM"), std::string::npos)
+          << slurp(log.string());
       EXPECT_NE(slurp(log.string()).find("--resume"), std::string::npos);
     } else {
       // a torn last line, as a kill -9 in the middle of a write could leave, is dropped on resume
       std::ofstream(out / "results.partial.csv", std::ios::app) << "159,-0.5,0.1,o";
     }
-    ASSERT_EQ(shell(kCli + " sweep " + spec + " --out " + out.string() + " --threads 2 --resume > " + log.string()),
+    ASSERT_EQ(shell(kCli + " sweep " + spec + " --out " + out.string() +
+                    " --threads 2 --resume > " + log.string()),
               0);
-    EXPECT_NE(slurp(log.string()).find(std::to_string(done) + " resumed"), std::string::npos) << slurp(log.string());
+    EXPECT_NE(slurp(log.string()).find(std::to_string(done) + " resumed"), std::string::npos)
+        << slurp(log.string());
     EXPECT_EQ(slurp((out / "results.csv").string()), want) << sig;
     fs::remove_all(out);
     fs::remove(log);

@@ -115,7 +115,7 @@ TEST(TranscendentalCount, FfsmcEvaluationIsEightPowOneSin) {
 TEST(TranscendentalCount, GenericExponentsFallBackToOnePowPerTerm) {
   RunConfig cfg = paper("ffsmc");
   cfg.controller.gains.m = {107, 107, 107, 107};  // p/q + m/n = 208/103: not an integer
-  cfg.controller.gains.beta1 = 0.6;                // not 1/2: no sqrt
+  cfg.controller.gains.beta1 = 0.6;               // not 1/2: no sqrt
   const Counts n = count_evaluate(cfg);
   // 4 surface bases x (p/q, m/n) + 4 beta bases x (beta1, beta2); the e1 slopes by division
   EXPECT_EQ(n.pow, 4 * 2 + 4 * 2);
@@ -136,7 +136,8 @@ TEST(TranscendentalCount, Rk4StepOfThePaperLoop) {
   State x = initial_state(cfg);
   x[kX1] = 1.1;
   g_n = {};
-  const State y = rk4_step([&](double tt, const State& xx) { return loop.rhs(tt, xx, kEst); }, 0.3, x, 1e-3);
+  const State y =
+      rk4_step([&](double tt, const State& xx) { return loop.rhs(tt, xx, kEst); }, 0.3, x, 1e-3);
   const Counts n = g_n;
   EXPECT_TRUE(y.allFinite());
   EXPECT_EQ(n.pow, 4 * 8);  // the controller's 8 per stage; plant and reference use none
@@ -144,8 +145,8 @@ TEST(TranscendentalCount, Rk4StepOfThePaperLoop) {
   // (or one sincos), hypot and sin(10 t) of d (eq. 35): 6. The compiler may share some.
   EXPECT_LE(n.others(), 4 * 6);
   EXPECT_GE(n.hypot, 4);
-  std::printf("one RK4 step: pow %ld, sin %ld, cos %ld, sincos %ld, hypot %ld, exp %ld, log %ld\n", n.pow,
-              n.sin, n.cos, n.sincos, n.hypot, n.exp, n.log);
+  std::printf("one RK4 step: pow %ld, sin %ld, cos %ld, sincos %ld, hypot %ld, exp %ld, log %ld\n",
+              n.pow, n.sin, n.cos, n.sincos, n.hypot, n.exp, n.log);
 }
 
 }  // namespace

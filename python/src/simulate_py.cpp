@@ -60,7 +60,8 @@ constexpr Column kColumns[] = {
     FXSMC_COL(u1, "switching-integrator state u1, eq. (13)"),
     FXSMC_COL(dtilde, "d̂ - d (rad/s^2)"),
     FXSMC_COL(u_cmd, "control command before actuator saturation (N m)"),
-    FXSMC_COL(x1_meas, "the x1 the controller saw (after [measurement] noise/quantisation/delay) (rad)"),
+    FXSMC_COL(x1_meas,
+              "the x1 the controller saw (after [measurement] noise/quantisation/delay) (rad)"),
 };
 
 #undef FXSMC_COL

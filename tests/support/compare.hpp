@@ -13,13 +13,15 @@ namespace fxsmc::test {
 
 enum class Tol { kAbs, kRel };
 
-inline ::testing::AssertionResult near(double actual, double expected, double tol, Tol kind = Tol::kAbs) {
-  const double err = kind == Tol::kAbs ? std::abs(actual - expected)
-                                       : std::abs(actual - expected) / std::max(std::abs(expected), 1e-300);
+inline ::testing::AssertionResult near(double actual, double expected, double tol,
+                                       Tol kind = Tol::kAbs) {
+  const double err = kind == Tol::kAbs
+                         ? std::abs(actual - expected)
+                         : std::abs(actual - expected) / std::max(std::abs(expected), 1e-300);
   if (err <= tol) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "actual " << actual << " vs expected " << expected << ": "
-                                       << (kind == Tol::kAbs ? "abs" : "rel") << " error " << err
-                                       << " > " << tol;
+  return ::testing::AssertionFailure()
+         << "actual " << actual << " vs expected " << expected << ": "
+         << (kind == Tol::kAbs ? "abs" : "rel") << " error " << err << " > " << tol;
 }
 
 /// Runs a shell command, returns its exit status (0..255).

@@ -66,7 +66,8 @@ class ObserverController {
 
   /// Evaluates the laws. `est` is ignored by the observer derivative source.
   [[nodiscard]] ControlSignals evaluate(const Measurement& y, const RefSample& ref,
-                                        const CtrlState& c, const DerivativeEstimate& est) const noexcept {
+                                        const CtrlState& c,
+                                        const DerivativeEstimate& est) const noexcept {
     const Gains& g = cfg_.gains;
     const bool ft = tr_.fixed_time;
     const double t = y.t, x1 = y.x1;
@@ -80,23 +81,24 @@ class ObserverController {
     ControlSignals o;
     // NOTE(interp-7): x1' is replaced by x̂2 (observer) or by the source's estimate.
     o.x1_dot_est = obs ? xh2 : est.x1_dot;
-    o.e1 = x1 - ref.x1d;                    // eq. (10)
-    o.e1_dot = o.x1_dot_est - ref.x2d;      // e1' = x1' - x2d
+    o.e1 = x1 - ref.x1d;                              // eq. (10)
+    o.e1_dot = o.x1_dot_est - ref.x2d;                // e1' = x1' - x2d
     const Surfaces::Terms t1 = surf_.terms(0, o.e1);  // one |e1| evaluation for A1, B1, Ȧ1, Ḃ1
-    o.s1 = o.e1_dot + t1.ab;                // eq. (12): s1 = e1' + A1(e1) + B1(e1)
-    const double dab1 = t1.slope * o.e1_dot;  // Ȧ1 + Ḃ1 = (a1 (p/q)|e1|^(p/q-1) + b1 (m/n)|e1|^(m/n-1)) e1'
-    const double ab2 = surf_.AB(1, o.s1);   // A2(s1) + B2(s1)
+    o.s1 = o.e1_dot + t1.ab;                          // eq. (12): s1 = e1' + A1(e1) + B1(e1)
+    const double dab1 =
+        t1.slope * o.e1_dot;  // Ȧ1 + Ḃ1 = (a1 (p/q)|e1|^(p/q-1) + b1 (m/n)|e1|^(m/n-1)) e1'
+    const double ab2 = surf_.AB(1, o.s1);  // A2(s1) + B2(s1)
 
     // State observer, first line of eq. (14), and sigma of eq. (12).
-    const double xt1 = xh1 - x1;                              // x̃1 = x̂1 - x1, eq. (10)
+    const double xt1 = xh1 - x1;  // x̃1 = x̂1 - x1, eq. (10)
     const double ab3 = surf_.AB(2, xt1);
-    const double xh1_dot = -ab3 + xh11;                       // eq. (14)
-    o.sigma = (xh1_dot - o.x1_dot_est) + ab3;                 // eq. (12): σ = x̃1' + A3 + B3
+    const double xh1_dot = -ab3 + xh11;        // eq. (14)
+    o.sigma = (xh1_dot - o.x1_dot_est) + ab3;  // eq. (12): σ = x̃1' + A3 + B3
 
     // Disturbance observer, eq. (15).
-    o.q = o.e1_dot - c[kPInt];                                // q = e1' - ∫p dt
-    o.Z = c[kH] - o.q;                                        // Z = h - q
-    o.xi = o.Z + c[kXiInt];                                   // ξ = Z + ∫(A4 + B4) dt
+    o.q = o.e1_dot - c[kPInt];  // q = e1' - ∫p dt
+    o.Z = c[kH] - o.q;          // Z = h - q
+    o.xi = o.Z + c[kXiInt];     // ξ = Z + ∫(A4 + B4) dt
     const double ab4 = surf_.AB(3, o.Z);
     const double h1 = do_h1(g, ft, o.xi);
     // NOTE(interp-7): with the observer source q' = (x̂2' - x2d') - p = -c1 x̂2: the u terms cancel
@@ -118,31 +120,30 @@ class ObserverController {
     o.u = (-f_hat + ref.x2d_dot - dab1 - ab2 - o.dhat + u_sw) / gg;
     const double gu = gg * o.u;
 
-    const double xh2_dot = so_xh2_dot(g, xh2, f_hat, gu);     // eq. (14)
+    const double xh2_dot = so_xh2_dot(g, xh2, f_hat, gu);  // eq. (14)
     // e1'' for s2: observer -> x̂2' - x2d'; held/oracle -> estimate (+ oracle's u term).
-    o.e1_ddot = obs ? xh2_dot - ref.x2d_dot
-                    : est.x1_ddot + est.x1_ddot_per_u * o.u - ref.x2d_dot;
-    o.s2 = (o.e1_ddot + dab1) + ab2;                          // eq. (12): s2 = s1' + A2 + B2
+    o.e1_ddot = obs ? xh2_dot - ref.x2d_dot : est.x1_ddot + est.x1_ddot_per_u * o.u - ref.x2d_dot;
+    o.s2 = (o.e1_ddot + dab1) + ab2;  // eq. (12): s2 = s1' + A2 + B2
 
     const double Q = so_gain_Q(g, ft, o.sigma, xh2, o.dhat, d1, model_.eta());
-    o.rate[kXh1] = xh1_dot;                                   // eq. (14)
-    o.rate[kXh11] = Q * sign(o.sigma) + f_hat + gu;           // eq. (14)
-    o.rate[kXh2] = xh2_dot;                                   // eq. (14)
+    o.rate[kXh1] = xh1_dot;                          // eq. (14)
+    o.rate[kXh11] = Q * sign(o.sigma) + f_hat + gu;  // eq. (14)
+    o.rate[kXh2] = xh2_dot;                          // eq. (14)
     if (tr_.integrated_switching) {
       double k = d2;
       if (ft) {
         const PowPair ps2 = abs_pow_pair(o.s2, g.beta1, g.beta2);
-        k += g.iota[0] * ps2.lo + g.iota[1] * ps2.hi;         // eq. (13)
+        k += g.iota[0] * ps2.lo + g.iota[1] * ps2.hi;  // eq. (13)
       } else {
-        k += g.iota[0] * abs_pow(o.s2, g.beta1);              // eq. (26)
+        k += g.iota[0] * abs_pow(o.s2, g.beta1);  // eq. (26)
       }
-      o.rate[kU1] = -k * sign(o.s2);                          // u1' = (-δ2 - ι1|s2|^β1 - ι2|s2|^β2) sign(s2)
+      o.rate[kU1] = -k * sign(o.s2);  // u1' = (-δ2 - ι1|s2|^β1 - ι2|s2|^β2) sign(s2)
     } else {
       o.rate[kU1] = 0.0;
     }
-    o.rate[kH] = o.dhat;                                      // h' = d̂, eq. (15)
-    o.rate[kPInt] = f_hat + gu - ref.x2d_dot;                 // p = f(t,x̂) + g u - x2d'
-    o.rate[kXiInt] = ab4;                                     // (A4 + B4)(Z)
+    o.rate[kH] = o.dhat;                       // h' = d̂, eq. (15)
+    o.rate[kPInt] = f_hat + gu - ref.x2d_dot;  // p = f(t,x̂) + g u - x2d'
+    o.rate[kXiInt] = ab4;                      // (A4 + B4)(Z)
     return o;
   }
 

@@ -14,7 +14,7 @@ enum class DerivativeSource {
   kBackwardDifference,  ///< differences of the sampled x1, once per step, held over RK4 stages
   kObserver,            ///< unknowns replaced by the observers' estimates only
   kOracle,              ///< DIAGNOSTIC: true x2, x2' (reads the plant; not a realisable controller)
-  kLevant,              ///< Levant's robust exact differentiator of the sampled x1 (control/levant.hpp)
+  kLevant,  ///< Levant's robust exact differentiator of the sampled x1 (control/levant.hpp)
 };
 
 [[nodiscard]] std::string_view to_string(DerivativeSource s) noexcept;
@@ -46,10 +46,10 @@ class BackwardDifference {
     const double q_prev = q0_;
     ++count_;
     DerivativeEstimate e{};
-    if (count_ >= 2) e.x1_dot = (y0_ - y1_) * inv_h_;                              // x1'(t_k)
-    if (count_ >= 3) e.x1_ddot = (y0_ - 2.0 * y1_ + y2_) * inv_h_ * inv_h_;         // x1''
-    q0_ = (e.x1_dot - x2d) - p_int;                                                // q = e1' - ∫p
-    if (count_ >= 3) e.q_dot = (q0_ - q_prev) * inv_h_;                            // q'(t_k)
+    if (count_ >= 2) e.x1_dot = (y0_ - y1_) * inv_h_;                        // x1'(t_k)
+    if (count_ >= 3) e.x1_ddot = (y0_ - 2.0 * y1_ + y2_) * inv_h_ * inv_h_;  // x1''
+    q0_ = (e.x1_dot - x2d) - p_int;                                          // q = e1' - ∫p
+    if (count_ >= 3) e.q_dot = (q0_ - q_prev) * inv_h_;                      // q'(t_k)
     return e;
   }
   [[nodiscard]] long samples() const noexcept { return count_; }

@@ -17,15 +17,18 @@ enum class Method { kFfsmc, kFtsmc, kOfsmc };
 
 /// The options that distinguish the three methods.
 struct MethodTraits {
-  bool fixed_time{true};       ///< B_j(.) and the |.|^beta2 terms present (eq. 12-15 vs 25-28)
+  bool fixed_time{true};            ///< B_j(.) and the |.|^beta2 terms present (eq. 12-15 vs 25-28)
   bool integrated_switching{true};  ///< sign() enters u through u1' (eq. 13) vs directly (Remark 5)
 };
 
 [[nodiscard]] constexpr MethodTraits traits_of(Method m) noexcept {
   switch (m) {
-    case Method::kFfsmc: return {true, true};
-    case Method::kFtsmc: return {false, true};
-    case Method::kOfsmc: return {true, false};
+    case Method::kFfsmc:
+      return {true, true};
+    case Method::kFtsmc:
+      return {false, true};
+    case Method::kOfsmc:
+      return {true, false};
   }
   return {};
 }
@@ -45,8 +48,8 @@ struct Gains {
   std::array<double, 2> iota{0.1, 0.1};      ///< iota_1, iota_2 of eq. (13) ("t_i" in Table 1)
   std::array<double, 2> r{0.1, 0.1};         ///< r_1, r_2 of eq. (15)
   std::array<double, 5> c{1e-4, 1e-4, 1e-4, 1e-4, 1e-4};  ///< c_1..c_5 of eq. (14) ("c_v")
-  double beta1{0.5};                         ///< 0 < beta1 < 1
-  double beta2{1.1};                         ///< beta2 > 1
+  double beta1{0.5};                                      ///< 0 < beta1 < 1
+  double beta2{1.1};                                      ///< beta2 > 1
   /// Lower clamp on |e1| inside dA1/dt = a1 (p/q) |e1|^(p/q-1) e1' (negative exponent).
   /// NOTE(interp-9): a named, validated guard, not a bare literal.
   double singularity_eps{1e-9};

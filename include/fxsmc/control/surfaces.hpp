@@ -1,6 +1,7 @@
 /// @file
-/// The surface terms of eq. (12) / (25):  A_j(rho) = a_j rho^(p_j/q_j),  B_j(rho) = b_j rho^(m_j/n_j)
-/// (odd roots, i.e. sig^(p/q), Remark 5), and their time derivatives used in eq. (13) / (26):
+/// The surface terms of eq. (12) / (25):  A_j(rho) = a_j rho^(p_j/q_j),  B_j(rho) = b_j
+/// rho^(m_j/n_j) (odd roots, i.e. sig^(p/q), Remark 5), and their time derivatives used in eq. (13)
+/// / (26):
 ///   d/dt A_j(rho) = a_j (p_j/q_j) |rho|^(p_j/q_j - 1) rho',   d/dt B_j likewise.
 #pragma once
 
@@ -45,10 +46,10 @@ class Surfaces {
   [[nodiscard]] Terms terms(int j, double rho) const noexcept {
     const double x = std::abs(rho);
     if (x == 0.0) return {0.0, a_[j] * pq_[j] * eps_pow_[j]};
-    const double pa = std::pow(x, pq_[j]);                          // |rho|^(p/q)
-    const double da = x >= eps_ ? pa / x : eps_pow_[j];             // max(|rho|, eps)^(p/q-1)
+    const double pa = std::pow(x, pq_[j]);               // |rho|^(p/q)
+    const double da = x >= eps_ ? pa / x : eps_pow_[j];  // max(|rho|, eps)^(p/q-1)
     if (!fixed_time_) return {sign(rho) * a_[j] * pa, a_[j] * pq_[j] * da};
-    const double pb = pow_mn(j, x, pa);                             // |rho|^(m/n)
+    const double pb = pow_mn(j, x, pa);  // |rho|^(m/n)
     const bool pb_normal =
         pb >= std::numeric_limits<double>::min() && pb <= std::numeric_limits<double>::max();
     const double db = pb_normal ? pb / x : std::pow(x, mn_[j] - 1.0);  // |rho|^(m/n-1)

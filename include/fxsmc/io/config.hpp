@@ -18,8 +18,8 @@ namespace fxsmc {
 
 /// eq. (34); x̂11(0) and u1(0) are not given by the paper (docs/interpretation.md#8).
 struct InitialConditions {
-  double x1{2.0};      ///< rad
-  double x2{-1.0};     ///< rad/s
+  double x1{2.0};   ///< rad
+  double x2{-1.0};  ///< rad/s
   double xhat1{0.0};
   double xhat2{0.0};
   double h{0.0};
@@ -70,7 +70,8 @@ struct RunConfig {
 
 /// Loads `path`, applies `overrides` ("key=value", value in TOML syntax), validates.
 /// Throws ConfigError (every violation) on bad input; messages start with the file name.
-[[nodiscard]] RunConfig load_config(const std::string& path, const std::vector<std::string>& overrides = {});
+[[nodiscard]] RunConfig load_config(const std::string& path,
+                                    const std::vector<std::string>& overrides = {});
 
 /// Same, from TOML text (tests, fuzzing). `name` labels the messages.
 [[nodiscard]] RunConfig parse_config(const std::string& text, const std::string& name,

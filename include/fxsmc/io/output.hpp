@@ -1,6 +1,7 @@
 /// @file
-/// Output files: timeseries.csv, metrics.json, optionally timeseries.mat (and table2.json for reproduce). Every file is
-/// written to a temporary name in the same folder and renamed when complete.
+/// Output files: timeseries.csv, metrics.json, optionally timeseries.mat (and table2.json for
+/// reproduce). Every file is written to a temporary name in the same folder and renamed when
+/// complete.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -22,20 +23,23 @@ void atomic_write(const std::string& path, const std::string& content);
 
 /// A diverged run (status.diverged()) gets one more column, `status`: "ok" on every row and
 /// "diverged" on the last row, the first bad sample (always written, whatever the decimation).
-[[nodiscard]] std::string timeseries_csv(const std::vector<Signals>& log, int decimation, bool oracle,
-                                         const SimStatus& status = {});
+[[nodiscard]] std::string timeseries_csv(const std::vector<Signals>& log, int decimation,
+                                         bool oracle, const SimStatus& status = {});
 
 [[nodiscard]] nlohmann::json metrics_json(const Metrics& m);
 [[nodiscard]] nlohmann::json bounds_json(const Bounds& b);
 
-/// metrics.json: the Table 2 keys at top level, convergence, bounds, chattering, status, run settings.
+/// metrics.json: the Table 2 keys at top level, convergence, bounds, chattering, status, run
+/// settings.
 [[nodiscard]] nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out);
 
 /// timeseries.mat (MAT v5, libmatio): one double column vector named after each CSV column, the
 /// same samples as timeseries.csv (every `decimation`-th); ORACLE_DIAGNOSTIC = 1s when oracle.
-void write_timeseries_mat(const std::string& path, const std::vector<Signals>& log, int decimation, bool oracle);
+void write_timeseries_mat(const std::string& path, const std::vector<Signals>& log, int decimation,
+                          bool oracle);
 /// The bytes of that file (written through a temporary file), for a FileSet.
-[[nodiscard]] std::string timeseries_mat_bytes(const std::vector<Signals>& log, int decimation, bool oracle);
+[[nodiscard]] std::string timeseries_mat_bytes(const std::vector<Signals>& log, int decimation,
+                                               bool oracle);
 
 // ---- Output folders (policy shared by every command that writes files) ----
 //

@@ -19,8 +19,8 @@ struct MetricsSettings {
 };
 
 struct ChatterIndex {
-  double tv_per_s{0.0};     ///< total variation per second, sum |x_{k+1} - x_k| / T
-  double hf_share{0.0};     ///< share of (mean-removed) power above hf_cutoff_hz, in [0, 1]
+  double tv_per_s{0.0};  ///< total variation per second, sum |x_{k+1} - x_k| / T
+  double hf_share{0.0};  ///< share of (mean-removed) power above hf_cutoff_hz, in [0, 1]
 };
 
 struct Metrics {
@@ -52,7 +52,7 @@ class MetricsAccumulator {
   [[nodiscard]] Metrics finish() const;
 
  private:
-  static constexpr std::size_t kNInt = 9;   // ISV_u and the 8 IAE integrands
+  static constexpr std::size_t kNInt = 9;    // ISV_u and the 8 IAE integrands
   static constexpr std::size_t kNConv = 10;  // signals with a convergence time
   double h_;
   MetricsSettings ms_;
@@ -64,7 +64,7 @@ class MetricsAccumulator {
   std::array<bool, kNConv> outside_{};        // the latest sample was outside tol
   long from_nominal_{0};                      // index of steady_from (used when < t_final)
   std::array<double, 2> prev_{}, tv_all_{}, tv_from_{};  // u, d̂: streaming total variation
-  std::vector<double> u_, dhat_;              // only with keep_spectrum
+  std::vector<double> u_, dhat_;                         // only with keep_spectrum
 };
 
 /// Trapezoidal integrals over the logged samples (uniform step), eq. (29)-(30).
@@ -77,6 +77,7 @@ class MetricsAccumulator {
                                                      const std::vector<double>& x, double tol);
 
 /// Chattering index of a uniformly sampled signal (see MetricsSettings).
-[[nodiscard]] ChatterIndex chatter_index(const std::vector<double>& x, double step, double hf_cutoff_hz);
+[[nodiscard]] ChatterIndex chatter_index(const std::vector<double>& x, double step,
+                                         double hf_cutoff_hz);
 
 }  // namespace fxsmc

@@ -14,8 +14,8 @@ namespace fxsmc {
 /// h1 of eq. (15) / (28).
 [[nodiscard]] inline double do_h1(const Gains& g, bool fixed_time, double xi) noexcept {
   if (!fixed_time) return -(g.r[0] * abs_pow(xi, g.beta1)) * sign(xi);  // eq. (28)
-  const PowPair p = abs_pow_pair(xi, g.beta1, g.beta2);                  // one |xi| for both
-  return -(g.r[0] * p.lo + g.r[1] * p.hi) * sign(xi);                    // eq. (15)
+  const PowPair p = abs_pow_pair(xi, g.beta1, g.beta2);                 // one |xi| for both
+  return -(g.r[0] * p.lo + g.r[1] * p.hi) * sign(xi);                   // eq. (15)
 }
 
 /// d̂ = h1 - A4(Z) - B4(Z) + q̇ (eq. 15); ab4 = A4(Z) + B4(Z).

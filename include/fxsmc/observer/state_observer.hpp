@@ -34,7 +34,8 @@ namespace fxsmc {
 }
 
 /// x̂̇2 = -c1 x̂2 + f(t,x̂) + g u (eq. 14, last line)
-[[nodiscard]] inline double so_xh2_dot(const Gains& g, double xh2, double f_hat, double gu) noexcept {
+[[nodiscard]] inline double so_xh2_dot(const Gains& g, double xh2, double f_hat,
+                                       double gu) noexcept {
   return -g.c[0] * xh2 + f_hat + gu;
 }
 

@@ -15,7 +15,7 @@ concept NominalModel = requires(const M& m, double t, double x1, double x2) {
   { m.g(t, x1) } -> std::convertible_to<double>;           // g(t, x1), invertible
   { m.delta1(t, x1, x2) } -> std::convertible_to<double>;  // Assumption 2, in x̂2
   { m.delta2(t, x1, x2) } -> std::convertible_to<double>;
-  { m.eta() } -> std::convertible_to<double>;              // Assumption 1
+  { m.eta() } -> std::convertible_to<double>;  // Assumption 1
 };
 
 /// A simulated plant: its model plus the truth.

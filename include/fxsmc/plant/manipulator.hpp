@@ -18,14 +18,14 @@ enum class DisturbanceEntry { kEq33, kEq31 };
 
 /// eq. (32), (35), (36). SI units.
 struct ManipulatorParams {
-  double J{1.0};             ///< rotation inertia, kg m^2, eq. (32)
-  double B{2.0};             ///< damping, N m s/rad (printed "Ns/m"), eq. (32)
-  double MGL{10.0};          ///< M G L, kg m^2/s^2 (= N m), eq. (32)
-  double eta{1.0};           ///< bound on |x2|, rad/s, Assumption 1 / Table 1
-  double d_dot_bound{1.1};   ///< bound on |d'(t,x)| used in delta2, eq. (36); NOTE(interp-5)
-  double d_norm_gain{0.1};   ///< d = d_norm_gain ||x|| + ..., eq. (35)
-  double d_sin_amp{0.1};     ///< ... + d_sin_amp sin(d_sin_freq t), eq. (35)
-  double d_sin_freq{10.0};   ///< rad/s, eq. (35)
+  double J{1.0};            ///< rotation inertia, kg m^2, eq. (32)
+  double B{2.0};            ///< damping, N m s/rad (printed "Ns/m"), eq. (32)
+  double MGL{10.0};         ///< M G L, kg m^2/s^2 (= N m), eq. (32)
+  double eta{1.0};          ///< bound on |x2|, rad/s, Assumption 1 / Table 1
+  double d_dot_bound{1.1};  ///< bound on |d'(t,x)| used in delta2, eq. (36); NOTE(interp-5)
+  double d_norm_gain{0.1};  ///< d = d_norm_gain ||x|| + ..., eq. (35)
+  double d_sin_amp{0.1};    ///< ... + d_sin_amp sin(d_sin_freq t), eq. (35)
+  double d_sin_freq{10.0};  ///< rad/s, eq. (35)
   DisturbanceEntry entry{DisturbanceEntry::kEq33};
 };
 
@@ -34,8 +34,12 @@ class ManipulatorModel {
  public:
   ManipulatorModel() = default;
   ManipulatorModel(const ManipulatorParams& p, double c1)
-      : theta1_(-p.B / p.J), theta2_(-p.MGL / p.J), inv_j_(1.0 / p.J), eta_(p.eta),
-        d_dot_bound_(p.d_dot_bound), c1_(c1) {}
+      : theta1_(-p.B / p.J),
+        theta2_(-p.MGL / p.J),
+        inv_j_(1.0 / p.J),
+        eta_(p.eta),
+        d_dot_bound_(p.d_dot_bound),
+        c1_(c1) {}
 
   /// f(t,x) = theta1 x2 + theta2 sin(x1) (eq. 33); f(t, xhat) is the same with x2 := xhat2.
   [[nodiscard]] double f(double /*t*/, double x1, double x2) const noexcept {

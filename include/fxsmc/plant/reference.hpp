@@ -8,8 +8,8 @@ namespace fxsmc {
 
 /// One sample of the desired trajectory (eq. 10: x2d = d/dt x1d).
 struct RefSample {
-  double x1d{0.0};     ///< rad
-  double x2d{0.0};     ///< rad/s
+  double x1d{0.0};      ///< rad
+  double x2d{0.0};      ///< rad/s
   double x2d_dot{0.0};  ///< rad/s^2
 };
 

@@ -26,9 +26,9 @@ struct Signals {
   double t{0}, x1{0}, x2{0}, x1d{0}, x2d{0}, xhat1{0}, xhat11{0}, xhat2{0}, d{0}, dhat{0}, u{0};
   double e1{0}, e2{0}, ehat1{0}, ehat2{0}, xtilde1{0}, xtilde2{0};
   double s1{0}, s2{0}, sigma{0}, Z{0}, xi{0}, u1{0};
-  double dtilde{0};  ///< d̂ - d (the disturbance estimation error itself)
-  double u_cmd{0};   ///< the controller's command before saturation (= u without [actuator])
-  double x1_meas{0}; ///< the x1 the controller saw (= x1 without [measurement])
+  double dtilde{0};   ///< d̂ - d (the disturbance estimation error itself)
+  double u_cmd{0};    ///< the controller's command before saturation (= u without [actuator])
+  double x1_meas{0};  ///< the x1 the controller saw (= x1 without [measurement])
 };
 
 /// One logged column: its name in timeseries.csv / timeseries.mat and the Signals member.
@@ -37,33 +37,32 @@ struct SignalColumn {
   double Signals::*member;
 };
 /// The single table of logged columns, in file order (CSV, MAT and the bindings use it).
-inline constexpr std::array<SignalColumn, 26> kSignalColumns = {{
-    {"t", &Signals::t},
-    {"x1", &Signals::x1},
-    {"x2", &Signals::x2},
-    {"x1d", &Signals::x1d},
-    {"x2d", &Signals::x2d},
-    {"xhat1", &Signals::xhat1},
-    {"xhat11", &Signals::xhat11},
-    {"xhat2", &Signals::xhat2},
-    {"d", &Signals::d},
-    {"dhat", &Signals::dhat},
-    {"dtilde", &Signals::dtilde},
-    {"u", &Signals::u},
-    {"u1", &Signals::u1},
-    {"e1", &Signals::e1},
-    {"e2", &Signals::e2},
-    {"ehat1", &Signals::ehat1},
-    {"ehat2", &Signals::ehat2},
-    {"xtilde1", &Signals::xtilde1},
-    {"xtilde2", &Signals::xtilde2},
-    {"s1", &Signals::s1},
-    {"s2", &Signals::s2},
-    {"sigma", &Signals::sigma},
-    {"Z", &Signals::Z},
-    {"xi", &Signals::xi},
-    {"u_cmd", &Signals::u_cmd},
-    {"x1_meas", &Signals::x1_meas}}};
+inline constexpr std::array<SignalColumn, 26> kSignalColumns = {{{"t", &Signals::t},
+                                                                 {"x1", &Signals::x1},
+                                                                 {"x2", &Signals::x2},
+                                                                 {"x1d", &Signals::x1d},
+                                                                 {"x2d", &Signals::x2d},
+                                                                 {"xhat1", &Signals::xhat1},
+                                                                 {"xhat11", &Signals::xhat11},
+                                                                 {"xhat2", &Signals::xhat2},
+                                                                 {"d", &Signals::d},
+                                                                 {"dhat", &Signals::dhat},
+                                                                 {"dtilde", &Signals::dtilde},
+                                                                 {"u", &Signals::u},
+                                                                 {"u1", &Signals::u1},
+                                                                 {"e1", &Signals::e1},
+                                                                 {"e2", &Signals::e2},
+                                                                 {"ehat1", &Signals::ehat1},
+                                                                 {"ehat2", &Signals::ehat2},
+                                                                 {"xtilde1", &Signals::xtilde1},
+                                                                 {"xtilde2", &Signals::xtilde2},
+                                                                 {"s1", &Signals::s1},
+                                                                 {"s2", &Signals::s2},
+                                                                 {"sigma", &Signals::sigma},
+                                                                 {"Z", &Signals::Z},
+                                                                 {"xi", &Signals::xi},
+                                                                 {"u_cmd", &Signals::u_cmd},
+                                                                 {"x1_meas", &Signals::x1_meas}}};
 static_assert(sizeof(Signals) == kSignalColumns.size() * sizeof(double),
               "every Signals field needs its entry in kSignalColumns");
 
@@ -113,7 +112,7 @@ class ClosedLoop {
                           std::optional<double> y_held = std::nullopt) const noexcept {
     const ControlSignals cs = control(t, x, held, y_held);
     State dx;
-    dx[kX1] = x[kX2];                                          // eq. (33): x1' = x2
+    dx[kX1] = x[kX2];                                             // eq. (33): x1' = x2
     dx[kX2] = plant_.accel(t, x[kX1], x[kX2], act_.apply(cs.u));  // x2' = f + g sat(u) + d
     dx.template segment<kNCtrl>(kNPlant) = cs.rate;
     return dx;
@@ -138,7 +137,7 @@ class ClosedLoop {
     s.u = act_.apply(cs.u);  // the applied u
     s.u_cmd = cs.u;
     s.x1_meas = y_held.value_or(s.x1);
-    s.e1 = s.x1 - r.x1d;        // eq. (10)
+    s.e1 = s.x1 - r.x1d;  // eq. (10)
     s.e2 = s.x2 - r.x2d;
     s.ehat1 = s.xhat1 - r.x1d;
     s.ehat2 = s.xhat2 - r.x2d;

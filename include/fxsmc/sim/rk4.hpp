@@ -14,7 +14,7 @@ enum class Integrator { kRk4, kEuler };
 /// One classical RK4 step of x' = f(t, x).
 template <class F, class V>
 [[nodiscard]] V rk4_step(const F& f, double t, const V& x, double h) {
-  const V k1 = f(t, x);                          // k1 = f(t, x)
+  const V k1 = f(t, x);                                // k1 = f(t, x)
   const V k2 = f(t + 0.5 * h, V(x + (0.5 * h) * k1));  // k2 = f(t + h/2, x + h/2 k1)
   const V k3 = f(t + 0.5 * h, V(x + (0.5 * h) * k2));  // k3 = f(t + h/2, x + h/2 k2)
   const V k4 = f(t + h, V(x + h * k3));                // k4 = f(t + h, x + h k3)

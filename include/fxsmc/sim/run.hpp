@@ -25,8 +25,8 @@ struct RunOutput {
 /// A multi-joint run (plant.model = "two-link"): one result per joint.
 struct MultiRunOutput {
   MultiSimResult sim;
-  std::vector<Metrics> metrics;  ///< per joint
-  std::vector<Bounds> bounds;    ///< per joint (each joint's gains)
+  std::vector<Metrics> metrics;         ///< per joint
+  std::vector<Bounds> bounds;           ///< per joint (each joint's gains)
   std::vector<double> nominal_inertia;  ///< Jbar_i of the nominal model, kg m^2
 };
 [[nodiscard]] MultiRunOutput run_multi(const RunConfig& cfg);
@@ -53,6 +53,7 @@ struct RunSummary {
 [[nodiscard]] Metrics metrics_of(const SimResult& sim, const MetricsSettings& ms);
 
 /// Metrics over the prefix t <= t_final of an existing run (Table 2 at several t_f).
-[[nodiscard]] Metrics metrics_up_to(const SimResult& sim, double t_final, const MetricsSettings& ms);
+[[nodiscard]] Metrics metrics_up_to(const SimResult& sim, double t_final,
+                                    const MetricsSettings& ms);
 
 }  // namespace fxsmc

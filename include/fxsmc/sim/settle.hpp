@@ -21,20 +21,21 @@ struct SettleSpec {
   std::vector<std::string> sets;     ///< overrides applied to every run
   double e1_from{1e-2}, e1_to{1e3};  ///< |e1(0)| range, log spaced
   int num{11};
-  double e2_ratio{0.0};              ///< e2(0) = e2_ratio e1(0)
-  bool observer_exact{false};        ///< false: x̂(0) = 0 (eq. 34); true: x̂(0) = x(0)
+  double e2_ratio{0.0};        ///< e2(0) = e2_ratio e1(0)
+  bool observer_exact{false};  ///< false: x̂(0) = 0 (eq. 34); true: x̂(0) = x(0)
 };
 
 /// Throws ConfigError (key, value, rule); paths relative to the spec file.
 [[nodiscard]] SettleSpec load_settle_spec(const std::string& path);
 
-inline constexpr std::array<const char*, 7> kSettleSignals = {"e1", "xtilde1", "Z", "s1", "s2", "sigma", "xi"};
+inline constexpr std::array<const char*, 7> kSettleSignals = {"e1", "xtilde1", "Z", "s1",
+                                                              "s2", "sigma",   "xi"};
 
 struct SettleRow {
-  std::string method;      ///< ffsmc / ftsmc / ofsmc (+ the config path in `config`)
+  std::string method;  ///< ffsmc / ftsmc / ofsmc (+ the config path in `config`)
   std::string config;
   double e1_0{0}, e2_0{0}, x1_0{0}, x2_0{0}, x0_norm{0};
-  std::string status;      ///< ok / diverged at t = ... / invalid: ...
+  std::string status;  ///< ok / diverged at t = ... / invalid: ...
   double t_final{0};
   std::array<std::optional<double>, 7> T{};  ///< settling times in kSettleSignals order
   std::optional<double> T_all;               ///< max of the seven (none if one never settles)

@@ -28,7 +28,7 @@ struct SimSettings {
   double t_final{10.0};  ///< s
   double step{1e-3};     ///< s (the paper: ode4, 0.001)
   Integrator integrator{Integrator::kRk4};
-  double max_abs{1e9};   ///< a state or output beyond this magnitude counts as diverged
+  double max_abs{1e9};  ///< a state or output beyond this magnitude counts as diverged
   ControllerMode mode{ControllerMode::kContinuous};
   double sample_time{0.0};  ///< s, sampled mode only (a whole multiple of step); 0 = step
   /// eq. (8) needs g(t,x1) != 0: |g| <= g_min at a step, or a sign change of g between two
@@ -49,10 +49,10 @@ struct SimStatus {
   /// (core/interrupt.hpp), the caller writes nothing.
   enum class Reason { kOk, kNonFinite, kExceeded, kGVanished, kInterrupted };
   Reason reason{Reason::kOk};
-  double t{0.0};           ///< time of the first bad sample
-  std::string signal;      ///< the signal that went bad
-  double x1{0.0};          ///< kGVanished: x1 where g came too close to 0
-  double value{0.0};       ///< kGVanished: the value of g there
+  double t{0.0};       ///< time of the first bad sample
+  std::string signal;  ///< the signal that went bad
+  double x1{0.0};      ///< kGVanished: x1 where g came too close to 0
+  double value{0.0};   ///< kGVanished: the value of g there
   [[nodiscard]] bool ok() const noexcept { return reason == Reason::kOk; }
   [[nodiscard]] bool diverged() const noexcept {
     return reason == Reason::kNonFinite || reason == Reason::kExceeded;
@@ -101,8 +101,8 @@ struct SimResult {
 /// is what the derivative source AND the controller see in every stage; the actuator saturates
 /// the u that drives the plant (the loop's own set_actuator is overridden by ex).
 template <Plant P, class Ref, class Observer>
-SimStatus simulate_observe(const ClosedLoop<P, Ref>& loop_in, const State& x0, const SimSettings& set,
-                           Observer&& observe, const LoopExtras& ex = {}) {
+SimStatus simulate_observe(const ClosedLoop<P, Ref>& loop_in, const State& x0,
+                           const SimSettings& set, Observer&& observe, const LoopExtras& ex = {}) {
   ClosedLoop<P, Ref> loop = loop_in;
   loop.set_actuator(ex.actuator);
   const long n = step_count(set);
@@ -118,15 +118,15 @@ SimStatus simulate_observe(const ClosedLoop<P, Ref>& loop_in, const State& x0, c
   SimStatus status;
   for (long k = 0; k <= n; ++k) {
     const double t = set.t0 + static_cast<double>(k) * h;  // t_k = t0 + k h
-    if ((k & 4095) == 0 && interrupt_requested()) {  // one relaxed load every 4096 steps
+    if ((k & 4095) == 0 && interrupt_requested()) {        // one relaxed load every 4096 steps
       status = {SimStatus::Reason::kInterrupted, t, signal_name(interrupt_signal())};
       return status;
     }
     // Sampled once per step, held over the stages (only measured x1 and the DO's own ∫p).
     const RefSample r = loop.reference()(t);
     const double y = sensor.sample(x[kX1]);
-    const DerivativeEstimate held = levant ? lev->push(y, r.x1d, x[kNPlant + kPInt])
-                                           : bd.push(y, r.x2d, x[kNPlant + kPInt]);
+    const DerivativeEstimate held =
+        levant ? lev->push(y, r.x1d, x[kNPlant + kPInt]) : bd.push(y, r.x2d, x[kNPlant + kPInt]);
     const std::optional<double> y_held = sensed ? std::optional<double>(y) : std::nullopt;
     const Signals s = loop.signals(t, x, held, y_held);
     const double g = loop.plant().model().g(t, x[kX1]);

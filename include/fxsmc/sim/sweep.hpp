@@ -23,7 +23,8 @@ namespace fxsmc {
 [[nodiscard]] std::uint64_t splitmix64(std::uint64_t x) noexcept;
 
 /// Uniform in [0, 1) from (seed, stream, draw): 53 random bits of splitmix64 of the counter.
-[[nodiscard]] double uniform01(std::uint64_t seed, std::uint64_t stream, std::uint64_t draw) noexcept;
+[[nodiscard]] double uniform01(std::uint64_t seed, std::uint64_t stream,
+                               std::uint64_t draw) noexcept;
 
 /// One base configuration: its path (as resolved) and its text (read once).
 struct SweepBase {
@@ -48,17 +49,17 @@ struct RandomKey {
 };
 
 struct SweepSpec {
-  std::string source;               ///< the spec file
-  std::vector<SweepBase> bases;     ///< several bases form the first grid axis, column `base`
-  std::vector<std::string> sets;    ///< fixed overrides applied to every run (before the varied ones)
-  std::vector<SweepAxis> grid;      ///< Cartesian product, the last axis varies fastest
+  std::string source;             ///< the spec file
+  std::vector<SweepBase> bases;   ///< several bases form the first grid axis, column `base`
+  std::vector<std::string> sets;  ///< fixed overrides applied to every run (before the varied ones)
+  std::vector<SweepAxis> grid;    ///< Cartesian product, the last axis varies fastest
   std::vector<RandomKey> random;
-  long draws{1};                    ///< random draws per grid point (`runs` in the spec)
+  long draws{1};  ///< random draws per grid point (`runs` in the spec)
   std::uint64_t seed{0};
   /// Chattering hf_share needs an FFT of u and d̂ per run (O(n^2) for the prime n = 9001 samples of
   /// the paper case: 25x the simulation); off by default, tv_per_s is always reported.
   bool hf_share{false};
-  std::string hash;                 ///< FNV-1a 64 of the spec and base texts (hex)
+  std::string hash;  ///< FNV-1a 64 of the spec and base texts (hex)
 
   /// grid points x draws. Run i = g draws + r: grid point g, random draw r (the same draws
   /// at every grid point: common random numbers across, e.g., methods).
@@ -103,10 +104,10 @@ struct SweepOptions {
 };
 
 struct SweepSummary {
-  bool writer{true};      ///< false on MPI ranks other than 0 (they print nothing)
+  bool writer{true};  ///< false on MPI ranks other than 0 (they print nothing)
   long total{0};
-  long done_before{0};    ///< finished rows found by --resume
-  long computed{0};       ///< runs computed now
+  long done_before{0};                  ///< finished rows found by --resume
+  long computed{0};                     ///< runs computed now
   long ok{0}, diverged{0}, invalid{0};  ///< over all rows (after the sweep)
   bool interrupted{false};
   bool complete{false};
