@@ -29,7 +29,7 @@ std::string find_plot_script() {
   namespace fs = std::filesystem;
   const char* p = std::getenv("FXSMC_PLOT_SCRIPT");
   if (p != nullptr && *p != '\0') return p;
-  const std::string src = std::string(FXSMC_SOURCE_DIR) + "/scripts/fxsmc_plot.py";
+  std::string src = std::string(FXSMC_SOURCE_DIR) + "/scripts/fxsmc_plot.py";
   if (fs::exists(src)) return src;
   return "scripts/fxsmc_plot.py";
 }
@@ -73,6 +73,7 @@ PlotResult run_plot(const PlotOptions& o) {
   args.emplace_back("--");
   for (const auto& d : o.dirs) args.push_back(d);
   std::vector<char*> argv;
+  argv.reserve(args.size() + 1);
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
   std::cout.flush();

@@ -81,7 +81,7 @@ std::string str(const json& j, const std::string& path, const std::string& file)
 std::string g5(double v) { return fmt::format("{:.5g}", v); }
 std::string g5(const std::optional<double>& v) { return v ? g5(*v) : "never"; }
 
-struct Input {
+struct Input {  // NOLINT(bugprone-exception-escape): a false positive on the defaulted members (json)
   std::string dir;
   std::string table2_file;
   json table2;
@@ -206,7 +206,7 @@ std::string table2_block(const Input& in) {
         for (const Index& ix : kIndexes) {
           fmt::format_to(
               o, " {} |",
-              g5(num(rowj, fmt::format("{}/{}", kMethods[i], ix.key), f + " by_t_final/" + tf)));
+              g5(num(rowj, fmt::format("{}/{}", kMethods[i], ix.key), fmt::format("{} by_t_final/{}", f, tf))));
         }
         fmt::format_to(o, "\n");
       }
@@ -480,7 +480,7 @@ std::string update_generated(const std::string& text, const ReportBlocks& blocks
 std::string write_report(const std::string& dir) {
   const std::string fig = dir + "/figures";
   const std::string text = full_report(dir, report_blocks(dir, fig, "figures", true));
-  const std::string path = dir + "/report.md";
+  std::string path = dir + "/report.md";
   atomic_write(path, text);
   return path;
 }

@@ -110,7 +110,7 @@ Expr compile(const std::string& section, const std::string& key, const std::stri
              const ExprConstants& cs, Validator& v, bool& ok) {
   const auto& vars = expr_vars(key);
   try {
-    return Expr(text, vars, cs);
+    return {text, vars, cs};
   } catch (const std::invalid_argument& e) {
     v.fail(section + "." + key, "\"" + text + "\"",
            fmt::format("is not a valid expression in ({}) with constants ({}): {}", var_list(vars),

@@ -52,7 +52,7 @@ LevantDifferentiator::LevantDifferentiator(const LevantParams& p, double tau)
   validate(p, v, "levant");
   v.require(tau > 0.0 && std::isfinite(tau), "levant sample period", tau, "must be positive");
   v.throw_if_any();
-  const double np1 = static_cast<double>(n_ + 1);
+  const auto np1 = static_cast<double>(n_ + 1);
   for (int i = 0; i <= n_; ++i) {
     const auto iu = static_cast<std::size_t>(i);
     gain_[iu] = coefficient(n_, i) * std::pow(p.lipschitz, static_cast<double>(i + 1) / np1);

@@ -53,6 +53,7 @@ void atomic_write(const std::string& path, const std::string& content) {
 const std::vector<std::string>& timeseries_columns() {
   static const std::vector<std::string> cols = [] {
     std::vector<std::string> c;
+    c.reserve(kSignalColumns.size());
     for (const SignalColumn& col : kSignalColumns) c.emplace_back(col.name);
     return c;
   }();

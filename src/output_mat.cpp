@@ -36,7 +36,7 @@ void write_var(mat_t* mat, const std::string& name, std::vector<double>& data,
 void write_timeseries_mat(const std::string& path, const std::vector<Signals>& log, int decimation,
                           bool oracle) {
   const auto& cols = timeseries_columns();
-  const std::size_t step = static_cast<std::size_t>(decimation);
+  const auto step = static_cast<std::size_t>(decimation);
   const std::size_t n = log.empty() ? 0 : (log.size() - 1) / step + 1;
   const std::string tmp = fmt::format("{}.tmp-{}", path, static_cast<long>(::getpid()));
   mat_t* mat = Mat_CreateVer(

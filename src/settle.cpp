@@ -132,7 +132,7 @@ std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads) {
   std::vector<RunConfig> bases;
   for (const std::string& p : spec.methods) bases.push_back(load_config(p, spec.sets));
   parallel_for(static_cast<long>(rows.size()), threads, [&](long idx) {
-    const std::size_t mi = static_cast<std::size_t>(idx / npts);
+    const auto mi = static_cast<std::size_t>(idx / npts);
     const long k = idx % npts;
     const RunConfig& base = bases[mi];
     SettleRow& row = rows[static_cast<std::size_t>(idx)];

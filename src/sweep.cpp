@@ -166,7 +166,7 @@ SweepAxis grid_axis(const std::string& key, const toml::node& n, Validator& v) {
   for (const auto& [k, _] : *t) {
     const std::string s(k.str());
     if (s != "from" && s != "to" && s != "num" && s != "scale") {
-      v.fail(gk + "." + s, "", "is not a range key (from, to, num, scale)");
+      v.fail(fmt::format("{}.{}", gk, s), "", "is not a range key (from, to, num, scale)");
     }
   }
   const auto from = as_number(t->get("from"));
@@ -454,7 +454,7 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name,
     SweepAxis ax;
     ax.name = "base";
     for (const std::string& l : base_labels) {
-      ax.values.push_back({});
+      ax.values.emplace_back();
       ax.labels.push_back(l);
     }
     spec.grid.push_back(std::move(ax));

@@ -93,8 +93,10 @@ struct SimResult {
 
 // GCC 12 reports a false -Wmaybe-uninitialized on the engaged std::optional<double> y_held
 // captured by the stage lambda (GCC bug 80635); the value is always initialised when read.
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+#endif
 /// Continuous mode, observer form (odeint style): calls `observe(const Signals&)` once per step,
 /// t0 .. t_final or up to and including the first bad sample, and stores nothing. Returns the
 /// status. With `ex.measurement` active, the sensor is sampled once per step and the held output
@@ -142,7 +144,9 @@ SimStatus simulate_observe(const ClosedLoop<P, Ref>& loop_in, const State& x0,
   }
   return status;
 }
+#if defined(__GNUC__) && !defined(__clang__)
 #pragma GCC diagnostic pop
+#endif
 
 /// Stores every sample in SimResult::log (the observer form with a logging observer).
 template <Plant P, class Ref>
