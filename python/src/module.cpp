@@ -9,4 +9,5 @@ PYBIND11_MODULE(_fxsmc, m) {
   fxsmc::py_bind::bind_config(m);
   fxsmc::py_bind::bind_simulate(m);
   fxsmc::py_bind::bind_bounds(m);
+  fxsmc::py_bind::bind_controller(m);
 }
