@@ -113,7 +113,15 @@ class Run:
 
 
 def is_run(path):
-    return os.path.isfile(os.path.join(path, "timeseries.csv"))
+    """A single-joint run folder; a multi-joint folder (metrics.json has "joint_count") is not:
+    its joint1/, joint2/ sub-folders are the runs."""
+    if not os.path.isfile(os.path.join(path, "timeseries.csv")):
+        return False
+    try:
+        with open(os.path.join(path, "metrics.json")) as f:
+            return "joint_count" not in json.load(f)
+    except (OSError, ValueError):
+        return True
 
 
 def find_runs(root):

@@ -344,11 +344,9 @@ std::string multi_csv(const MultiRunOutput& out, int decimation, bool oracle) {
     fmt::format_to(std::back_inserter(csv), "{}", out.sim.logs[0][k].t);
     for (std::size_t j = 0; j < nj; ++j) {
       const Signals& s = out.sim.logs[j][k];
-      fmt::format_to(std::back_inserter(csv),
-                     ",{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}", s.x1,
-                     s.x2, s.x1d, s.x2d, s.xhat1, s.xhat11, s.xhat2, s.d, s.dhat, s.dtilde, s.u,
-                     s.u1, s.e1, s.e2, s.ehat1, s.ehat2, s.xtilde1, s.xtilde2, s.s1, s.s2, s.sigma,
-                     s.Z, s.xi);
+      for (std::size_t c = 1; c < kSignalColumns.size(); ++c) {  // the same columns as the header
+        fmt::format_to(std::back_inserter(csv), ",{}", s.*kSignalColumns[c].member);
+      }
     }
     if (oracle) csv += ",1";
     csv += '\n';

@@ -2,7 +2,9 @@
 // energy computed here from the link geometry; one controller per joint tracks both joints;
 // per-joint output in the single-joint format.
 #include <gtest/gtest.h>
+
 #include <unistd.h>
+#include <algorithm>
 
 #include <cmath>
 #include <filesystem>
@@ -160,6 +162,16 @@ TEST(TwoLinkCli, WritesCombinedAndPerJointOutput) {
   const std::string header = csv.substr(0, csv.find('\n'));
   EXPECT_EQ(header.rfind("t,x1_1,x2_1,", 0), 0u);
   EXPECT_NE(header.find(",xi_2"), std::string::npos);
+  // every row has exactly as many values as the header has columns
+  const auto commas = [](const std::string& line) {
+    return std::count(line.begin(), line.end(), ',');
+  };
+  std::size_t rows = 0;
+  for (std::size_t p = csv.find('\n') + 1; p < csv.size(); p = csv.find('\n', p) + 1, ++rows) {
+    const std::string line = csv.substr(p, csv.find('\n', p) - p);
+    ASSERT_EQ(commas(line), commas(header)) << "row " << rows;
+  }
+  EXPECT_EQ(rows, 2001u);
   const auto m = nlohmann::json::parse(slurp((out / "metrics.json").string()));
   ASSERT_EQ(m["joints"].size(), 2u);
   const auto j2 = nlohmann::json::parse(slurp((out / "joint2" / "metrics.json").string()));

@@ -40,8 +40,8 @@ u = ctrl.update(t, x1) every sample_time seconds (0: simulation.sample_time, els
 It sees the measured x1 only; its internal states are integrated by forward Euler at the sample
 time (docs/robustness.md). Invalid parameters raise fxsmc.ConfigError with the CLI's messages.
 )doc")
-      .def(py::init([](const Config& c, double ts) { return make_controller(c, ts); }), py::arg("config"),
-           py::arg("sample_time") = 0.0)
+      .def(py::init([](const Config& c, double ts) { return make_controller(c, ts); }),
+           py::arg("config"), py::arg("sample_time") = 0.0)
       .def("update", &Ctrl::update, py::arg("t"), py::arg("x1"),
            "One sample: time t (s) and measured x1 (rad) -> control u (N m), to hold until t + Ts.")
       .def_property_readonly(
@@ -53,8 +53,8 @@ time (docs/robustness.md). Invalid parameters raise fxsmc.ConfigError with the C
                             py::arg("Z") = s.Z, py::arg("e1") = s.e1);
           },
           "Signals of the last update (u, dhat, s1, s2, sigma, xi, Z, e1).")
-      .def_property_readonly("sample_time", [](const Ctrl& c) { return c.config().sample_time; },
-                             "Ts in s.");
+      .def_property_readonly(
+          "sample_time", [](const Ctrl& c) { return c.config().sample_time; }, "Ts in s.");
 }
 
 }  // namespace fxsmc::py_bind
