@@ -81,7 +81,8 @@ std::string str(const json& j, const std::string& path, const std::string& file)
 std::string g5(double v) { return fmt::format("{:.5g}", v); }
 std::string g5(const std::optional<double>& v) { return v ? g5(*v) : "never"; }
 
-struct Input {  // NOLINT(bugprone-exception-escape): a false positive on the defaulted members (json)
+struct Input {  // NOLINT(bugprone-exception-escape): a false positive on the defaulted members
+                // (json)
   std::string dir;
   std::string table2_file;
   json table2;
@@ -204,9 +205,9 @@ std::string table2_block(const Input& in) {
       for (std::size_t i = 0; i < 3; ++i) {
         fmt::format_to(o, "| {} | {} |", tf, kUpper[i]);
         for (const Index& ix : kIndexes) {
-          fmt::format_to(
-              o, " {} |",
-              g5(num(rowj, fmt::format("{}/{}", kMethods[i], ix.key), fmt::format("{} by_t_final/{}", f, tf))));
+          fmt::format_to(o, " {} |",
+                         g5(num(rowj, fmt::format("{}/{}", kMethods[i], ix.key),
+                                fmt::format("{} by_t_final/{}", f, tf))));
         }
         fmt::format_to(o, "\n");
       }
