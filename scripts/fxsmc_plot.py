@@ -358,9 +358,16 @@ def main(argv):
         return EXIT_BAD_INPUT
     wins = windows(runs, a.start, a.steady)
     os.makedirs(a.out, exist_ok=True)
-    n = 0
-    for name in names:
-        n += len(draw(name, runs, wins, a.out, a.dpi, formats))
+    # Figures are independent: draw them in parallel worker processes (fork; one per core), the
+    # drawing dominates the run time. Each worker writes its own files; the order is irrelevant.
+    jobs = [(name, runs, wins, a.out, a.dpi, formats) for name in names]
+    workers = min(len(jobs), os.cpu_count() or 1)
+    if workers > 1:
+        import multiprocessing
+        with multiprocessing.get_context("fork").Pool(workers) as pool:
+            n = sum(len(files) for files in pool.starmap(draw, jobs))
+    else:
+        n = sum(len(draw(*job)) for job in jobs)
     print(f"fxsmc_plot: wrote {n} files ({', '.join(names[:1] + (['...', names[-1]] if len(names) > 1 else []))}"
           f" as {'/'.join(formats)}) to {a.out} for {len(runs)} run(s): "
           f"{', '.join(r.display for r in runs)}")
