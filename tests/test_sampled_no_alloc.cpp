@@ -13,18 +13,9 @@
 #include "fxsmc/sim/measurement.hpp"
 #include "fxsmc/sim/rk4.hpp"
 
-#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#include "support/alloc_counter.hpp"
 
-namespace {
-std::atomic<long> g_allocs{0};
-}  // namespace
-void* operator new(std::size_t n) {
-  ++g_allocs;
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+using fxsmc::test::g_allocs;
 
 namespace fxsmc {
 namespace {
