@@ -47,6 +47,20 @@ def run(fx, method, sets, tmp):
     return row
 
 
+def saturation_runs(fx, m, tmp, data):
+    """u_max x (paper's laws | anti-windup) for the reproduction reading and levant with noise."""
+    for umax in UMAX:
+        for aw in ((False, True) if umax > 0 else (False,)):
+            for src, std in (("backward-difference", 0.0), ("levant", 1e-4)):
+                sets = [f'simulation.derivatives="{src}"', f"actuator.u_max={umax}"]
+                if aw:
+                    sets.append("actuator.anti_windup=true")
+                r = run(fx, m, sets + noise_sets(std), tmp)
+                data["saturation"].append({"method": m, "source": src, "noise_std": std, "u_max": umax,
+                                           "anti_windup": aw, **r})
+                print("saturation", m, src, umax, aw, r, flush=True)
+
+
 def noise_sets(std):
     return [] if std == 0 else ['measurement.noise="gaussian"', f"measurement.noise_std={std}",
                                 f"measurement.seed={SEED}"]
@@ -56,12 +70,24 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--fx", default=os.path.join(ROOT, "build", "bin", "fxsmc"))
     ap.add_argument("--quick", action="store_true", help="fewer points (smoke test)")
+    ap.add_argument("--only-saturation", action="store_true",
+                    help="re-run the saturation table only; the other tables come from docs/robustness_data.json")
     ap.add_argument("--from-json", action="store_true",
                     help="no runs: rebuild the tables and the figure from docs/robustness_data.json")
     a = ap.parse_args()
     docs = os.path.join(ROOT, "docs")
     if a.from_json:
         data = json.load(open(os.path.join(docs, "robustness_data.json")))
+        write_tables(data, os.path.join(docs, "robustness.md"))
+        plot(data, os.path.join(docs, "figures", "robustness.png"))
+        return
+    if a.only_saturation:
+        data = json.load(open(os.path.join(docs, "robustness_data.json")))
+        data["saturation"] = []
+        with tempfile.TemporaryDirectory() as tmp:
+            for m in METHODS:
+                saturation_runs(a.fx, m, tmp, data)
+        json.dump(data, open(os.path.join(docs, "robustness_data.json"), "w"), indent=1)
         write_tables(data, os.path.join(docs, "robustness.md"))
         plot(data, os.path.join(docs, "figures", "robustness.png"))
         return
@@ -88,12 +114,7 @@ def main():
                     r = run(a.fx, m, [f'simulation.derivatives="{src}"'] + sets, tmp)
                     data["sensor"].append({"method": m, "source": src, "sensor": name, **r})
                     print("sensor", m, src, name, r, flush=True)
-            for umax in UMAX:
-                for src, std in (("backward-difference", 0.0), ("levant", 1e-4)):
-                    r = run(a.fx, m, [f'simulation.derivatives="{src}"', f"actuator.u_max={umax}"]
-                            + noise_sets(std), tmp)
-                    data["saturation"].append({"method": m, "source": src, "noise_std": std, "u_max": umax, **r})
-                    print("saturation", m, src, umax, r, flush=True)
+            saturation_runs(a.fx, m, tmp, data)
     json.dump(data, open(os.path.join(docs, "robustness_data.json"), "w"), indent=1)
     write_tables(data, os.path.join(docs, "robustness.md"))
     plot(data, os.path.join(docs, "figures", "robustness.png"))
@@ -141,10 +162,13 @@ def write_tables(data, path):
                  f"{fmt(r, 'IAE_e2')} | {fmt(r, 'tv_u')} |")
     L.append("")
     L.append("### Actuator saturation (continuous mode; u_max = 0: none)\n")
-    L.append("| method | source, noise | u_max | ISV_u | IAE_e1 | IAE_e2 | tv_u |")
-    L.append("|---|---|---|---|---|---|---|")
+    L.append("`anti-windup`: `actuator.anti_windup = true` (observers fed sat(u), conditional u1 "
+             "integration; not in the paper). \n")
+    L.append("| method | source, noise | u_max | anti-windup | ISV_u | IAE_e1 | IAE_e2 | tv_u |")
+    L.append("|---|---|---|---|---|---|---|---|")
     for r in data["saturation"]:
-        L.append(f"| {r['method']} | {r['source']}, {r['noise_std']:g} | {r['u_max']:g} | {fmt(r, 'ISV_u')} | "
+        aw = "yes" if r.get("anti_windup") else "no"
+        L.append(f"| {r['method']} | {r['source']}, {r['noise_std']:g} | {r['u_max']:g} | {aw} | {fmt(r, 'ISV_u')} | "
                  f"{fmt(r, 'IAE_e1')} | {fmt(r, 'IAE_e2')} | {fmt(r, 'tv_u')} |")
     L.append("")
     text = open(path).read()

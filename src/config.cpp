@@ -642,6 +642,9 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
   r.integer("measurement.delay_samples", c.extras.measurement.delay_samples);
   // [actuator] (issue 8): saturation |u| <= u_max; 0 or absent = off.
   r.num("actuator.u_max", c.extras.actuator.u_max);
+  // anti_windup = true: the observers see sat(u) and u1 integrates conditionally (not the paper's).
+  r.boolean("actuator.anti_windup", c.extras.actuator.anti_windup);
+  c.controller.u_limit = c.extras.actuator.anti_windup ? c.extras.actuator.u_max : 0.0;
   // [output] MATLAB file: output.mat = true also writes timeseries.mat (libmatio, MAT v5, one
   // double column vector per CSV column; MATLAB load() and scipy.io.loadmat read it).
   r.boolean("output.mat", c.output.mat);

@@ -53,6 +53,10 @@ void validate(const MeasurementParams& p, Validator& v) {
 
 void validate(const ActuatorParams& p, Validator& v) {
   v.require(p.u_max >= 0.0, "actuator.u_max", p.u_max, "must be non-negative (0 = no saturation)");
+  if (p.anti_windup && !(p.u_max > 0.0)) {
+    v.fail("actuator.anti_windup", "true",
+           "needs a positive actuator.u_max (there is no limit to wind up against)");
+  }
 }
 
 }  // namespace fxsmc

@@ -194,7 +194,8 @@ nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out) {
                              {"seed", mp.seed},
                              {"counts_per_rev", mp.counts_per_rev},
                              {"delay_samples", mp.delay_samples}};
-  j["run"]["actuator"] = {{"u_max", cfg.extras.actuator.u_max}};
+  j["run"]["actuator"] = {{"u_max", cfg.extras.actuator.u_max},
+                          {"anti_windup", cfg.extras.actuator.anti_windup}};
   if (oracle) {
     j["ORACLE_DIAGNOSTIC"] =
         "derivatives = oracle reads the true x2 and d: not a realisable controller";

@@ -1,6 +1,11 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# One precompiled header for every test (gtest, nlohmann, the library's config/run headers and
+# with them Eigen and fmt), built with the first test and reused by the others: CI compiles the
+# tests twice (release and ASan), and these headers dominated each test's compile time.
+set(FXSMC_TEST_PCH_FROM "")
+
 # One executable per test_*.cpp; every TEST is discovered as its own CTest test.
 function(add_fxsmc_test src)
   get_filename_component(name ${src} NAME_WE)
@@ -12,6 +17,14 @@ function(add_fxsmc_test src)
     FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FXSMC_CLI="$<TARGET_FILE:fxsmc_cli>")
   add_dependencies(${name} fxsmc_cli)
+  if(FXSMC_TEST_PCH_FROM)
+    target_precompile_headers(${name} REUSE_FROM ${FXSMC_TEST_PCH_FROM})
+  else()
+    target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <algorithm> <cmath> <filesystem>
+                              <fstream> <string> <vector> <nlohmann/json.hpp>
+                              [["fxsmc/io/config.hpp"]] [["fxsmc/sim/run.hpp"]])
+    set(FXSMC_TEST_PCH_FROM ${name} PARENT_SCOPE)
+  endif()
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
 endfunction()
 
@@ -25,4 +38,8 @@ if(FXSMC_WITH_MPI AND FXSMC_MPIEXEC)
   add_test(NAME SweepMpi.TwoRanksMatchOneProcess
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_sweep.sh $<TARGET_FILE:fxsmc_cli> ${FXSMC_MPIEXEC}
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_small.toml)
+  # OpenMPI's MCA plugins leak at MPI_Finalize (not ours; OpenMPI ships its own suppressions): in
+  # the ASan build LeakSanitizer would fail this test on them. ASan's other checks stay on.
+  set_tests_properties(SweepMpi.TwoRanksMatchOneProcess PROPERTIES
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()

@@ -121,6 +121,52 @@ TEST(ClosedLoop, SaturationLimitsTheAppliedUInBothModes) {
   }
 }
 
+TEST(ClosedLoop, AntiWindupKeepsSaturatedRunsBounded) {
+  // The paper's laws wind up under saturation (docs/robustness.md, finding 6); with
+  // actuator.anti_windup = true the observers see sat(u) and every method completes.
+  for (const char* m : {"ffsmc", "ftsmc", "ofsmc"}) {
+    for (const char* mode : {"continuous", "sampled"}) {
+      const std::vector<std::string> base = {
+          std::string("simulation.controller_mode=\"") + mode + "\"", "actuator.u_max=20"};
+      const RunOutput bare = run(paper(m, base));
+      EXPECT_FALSE(bare.sim.status.ok()) << m << " " << mode << ": expected to wind up";
+      std::vector<std::string> aw = base;
+      aw.emplace_back("actuator.anti_windup=true");
+      const RunOutput r = run(paper(m, aw));
+      ASSERT_TRUE(r.sim.status.ok()) << m << " " << mode << ": " << r.sim.status.describe();
+      double umax = 0;
+      for (const Signals& s : r.sim.log) umax = std::max(umax, std::abs(s.u));
+      EXPECT_LE(umax, 20.0) << m << " " << mode;
+      // Tracking after the start: |e1| small over the last 5 s (unsaturated FFSMC: ~1e-3 rad).
+      double e1 = 0;
+      for (const Signals& s : r.sim.log)
+        if (s.t >= 5.0) e1 = std::max(e1, std::abs(s.e1));
+      EXPECT_LT(e1, 0.05) << m << " " << mode;
+    }
+  }
+}
+
+TEST(ClosedLoop, AntiWindupIsInertWithoutSaturation) {
+  // A limit that is never reached changes nothing: bit-identical metrics.
+  const RunOutput a = run(paper("ffsmc", {"actuator.u_max=1e6"}));
+  const RunOutput b = run(paper("ffsmc", {"actuator.u_max=1e6", "actuator.anti_windup=true"}));
+  ASSERT_TRUE(a.sim.status.ok());
+  EXPECT_EQ(a.metrics.ISV_u, b.metrics.ISV_u);
+  EXPECT_EQ(a.metrics.IAE_e1, b.metrics.IAE_e1);
+}
+
+TEST(Actuator, AntiWindupNeedsALimit) {
+  try {
+    (void)paper("ffsmc", {"actuator.anti_windup=true"});
+    FAIL() << "expected ConfigError";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(
+        std::string(e.what()).find("actuator.anti_windup = true needs a positive actuator.u_max"),
+        std::string::npos)
+        << e.what();
+  }
+}
+
 TEST(ClosedLoop, NoiseReachesTheControllerOnlyThroughX1Meas) {
   // Continuous mode: with noise the controller's x1 is the held measurement; the plant's x1 is not.
   const RunOutput r =

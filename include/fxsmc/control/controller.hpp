@@ -9,6 +9,8 @@
 /// this at compile time).
 #pragma once
 
+#include <algorithm>
+
 #include <Eigen/Core>
 
 #include "fxsmc/control/derivatives.hpp"
@@ -53,6 +55,12 @@ struct ControllerConfig {
   Method method{Method::kFfsmc};
   Gains gains{};
   DerivativeSource derivatives{DerivativeSource::kBackwardDifference};
+  /// Anti-windup ([actuator] anti_windup = true): the actuator limit |u| <= u_limit the laws are
+  /// told about. 0 (default) = the paper's laws as printed: the observers integrate the command.
+  /// > 0: the state observer (eq. 14) and ∫p (eq. 15) use the applied sat(u), and u1 (eq. 13)
+  /// stops integrating while the command is saturated and u1' pushes it further out
+  /// (conditional integration). Not in the paper; see docs/robustness.md.
+  double u_limit{0.0};
 };
 
 template <NominalModel Model>
@@ -118,11 +126,14 @@ class ObserverController {
     }
     // eq. (13): u = g^-1 (-f(t,x̂) + x2d' - Ȧ1 - Ḃ1 - A2(s1) - B2(s1) - d̂ + u1)
     o.u = (-f_hat + ref.x2d_dot - dab1 - ab2 - o.dhat + u_sw) / gg;
-    const double gu = gg * o.u;
+    // The input the plant receives: the command, or sat(u) under anti-windup (u_limit > 0).
+    const bool aw = cfg_.u_limit > 0.0;
+    const double u_in = aw ? std::clamp(o.u, -cfg_.u_limit, cfg_.u_limit) : o.u;
+    const double gu = gg * u_in;
 
     const double xh2_dot = so_xh2_dot(g, xh2, f_hat, gu);  // eq. (14)
     // e1'' for s2: observer -> x̂2' - x2d'; held/oracle -> estimate (+ oracle's u term).
-    o.e1_ddot = obs ? xh2_dot - ref.x2d_dot : est.x1_ddot + est.x1_ddot_per_u * o.u - ref.x2d_dot;
+    o.e1_ddot = obs ? xh2_dot - ref.x2d_dot : est.x1_ddot + est.x1_ddot_per_u * u_in - ref.x2d_dot;
     o.s2 = (o.e1_ddot + dab1) + ab2;  // eq. (12): s2 = s1' + A2 + B2
 
     const double Q = so_gain_Q(g, ft, o.sigma, xh2, o.dhat, d1, model_.eta());
@@ -138,6 +149,8 @@ class ObserverController {
         k += g.iota[0] * abs_pow(o.s2, g.beta1);  // eq. (26)
       }
       o.rate[kU1] = -k * sign(o.s2);  // u1' = (-δ2 - ι1|s2|^β1 - ι2|s2|^β2) sign(s2)
+      // Anti-windup: u1 enters u as u1/g; hold it while it would drive a saturated u further out.
+      if (aw && u_in != o.u && o.rate[kU1] * o.u / gg > 0.0) o.rate[kU1] = 0.0;
     } else {
       o.rate[kU1] = 0.0;
     }

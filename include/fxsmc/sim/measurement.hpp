@@ -49,7 +49,8 @@ struct MeasurementParams {
 
 /// [actuator]: |u| <= u_max; u_max = 0 means no saturation.
 struct ActuatorParams {
-  double u_max{0.0};  ///< N m
+  double u_max{0.0};        ///< N m
+  bool anti_windup{false};  ///< tell the laws about u_max (ControllerConfig::u_limit)
   [[nodiscard]] double apply(double u) const noexcept {
     return u_max > 0.0 ? std::clamp(u, -u_max, u_max) : u;
   }
