@@ -192,6 +192,24 @@ def windows(runs, start_len, steady_len):
     return start, (ts, te)
 
 
+def envelope(t, y, bins):
+    """Min/max decimation for a panel about `bins` pixels wide: each bin of samples keeps its
+    first/last-in-time minimum and maximum, so the drawn envelope (peaks, chattering band) is
+    the one the full series would draw at that width, with far fewer vertices to render."""
+    n = t.size
+    per = n // bins
+    if per < 4:
+        return t, y
+    m = per * bins
+    tb, yb = t[:m].reshape(bins, per), y[:m].reshape(bins, per)
+    lo, hi = yb.argmin(axis=1), yb.argmax(axis=1)
+    first, second = np.minimum(lo, hi), np.maximum(lo, hi)
+    rows = np.arange(bins)
+    tt = np.stack([tb[rows, first], tb[rows, second]], axis=1).ravel()
+    yy = np.stack([yb[rows, first], yb[rows, second]], axis=1).ravel()
+    return np.concatenate([tt, t[m:]]), np.concatenate([yy, y[m:]])
+
+
 def limits(arrays, margin=0.06):
     lo = min(float(np.min(a)) for a in arrays if a.size)
     hi = max(float(np.max(a)) for a in arrays if a.size)
@@ -254,19 +272,22 @@ def draw(name, runs, wins, out_dir, dpi, formats):
                 m = np.ones_like(t, dtype=bool) if spans[ci] is None else (t >= spans[ci][0]) & (t <= spans[ci][1])
                 if not m.any():
                     continue
+                # the whole-run panel is ~600 px wide at dpi 100: draw its min/max envelope
+                bins = int(6.5 * dpi) if ci == 0 else 0
                 for col, role, legend in series:
                     y = r.col[col][m]
+                    tp, yp = envelope(t[m], y, bins) if bins else (t[m], y)
                     if role == "ref":
                         if ref_drawn:
                             continue
                         ref_drawn = True
-                        h, = ax.plot(t[m], y, color="black", lw=1.0, ls=(0, (4, 2)), alpha=0.8, zorder=4)
+                        h, = ax.plot(tp, yp, color="black", lw=1.0, ls=(0, (4, 2)), alpha=0.8, zorder=4)
                         ref_handles.setdefault(legend, h)
                     elif role == "est":
-                        h, = ax.plot(t[m], y, color=r.color, lw=0.9, ls=":", alpha=0.95, zorder=3)
+                        h, = ax.plot(tp, yp, color=r.color, lw=0.9, ls=":", alpha=0.95, zorder=3)
                         key = f"{legend} {r.display}"
                     else:
-                        h, = ax.plot(t[m], y, color=r.color, lw=r.lw, ls=r.style, zorder=r.z)
+                        h, = ax.plot(tp, yp, color=r.color, lw=r.lw, ls=r.style, zorder=r.z)
                         key = f"{legend} {r.display}" if len(series) > 1 else r.display
                     if role != "ref" and ri == 0 and ci == 0 and key not in [k for k, _ in run_handles[r.label]]:
                         run_handles[r.label].append((key, h))
@@ -323,6 +344,13 @@ def draw(name, runs, wins, out_dir, dpi, formats):
     return written
 
 
+_SHARED = []  # [runs, windows, out_dir, dpi, formats], set by main() before the workers fork
+
+
+def draw_shared(name):
+    return draw(name, *_SHARED)
+
+
 def main(argv):
     ap = argparse.ArgumentParser(description="Draw the paper's Figs 3-9 from fxsmc run folders.")
     ap.add_argument("dirs", nargs="+", help="run folder(s), or folder(s) whose sub-folders are runs")
@@ -360,14 +388,16 @@ def main(argv):
     os.makedirs(a.out, exist_ok=True)
     # Figures are independent: draw them in parallel worker processes (fork; one per core), the
     # drawing dominates the run time. Each worker writes its own files; the order is irrelevant.
-    jobs = [(name, runs, wins, a.out, a.dpi, formats) for name in names]
-    workers = min(len(jobs), os.cpu_count() or 1)
+    # The forked workers inherit the loaded runs (_SHARED): only the figure name is sent to them,
+    # not megabytes of pickled series.
+    _SHARED[:] = [runs, wins, a.out, a.dpi, formats]
+    workers = min(len(names), os.cpu_count() or 1)
     if workers > 1:
         import multiprocessing
         with multiprocessing.get_context("fork").Pool(workers) as pool:
-            n = sum(len(files) for files in pool.starmap(draw, jobs))
+            n = sum(len(files) for files in pool.map(draw_shared, names, chunksize=1))
     else:
-        n = sum(len(draw(*job)) for job in jobs)
+        n = sum(len(draw_shared(name)) for name in names)
     print(f"fxsmc_plot: wrote {n} files ({', '.join(names[:1] + (['...', names[-1]] if len(names) > 1 else []))}"
           f" as {'/'.join(formats)}) to {a.out} for {len(runs)} run(s): "
           f"{', '.join(r.display for r in runs)}")

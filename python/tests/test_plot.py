@@ -32,3 +32,28 @@ def test_paper_figures_layout_and_data(tmp_path):
     cmp = fxsmc.plot.compare(rs["FFSMC"], signals=("e1", "dhat", "u"))
     assert len(cmp.axes) == 3 and cmp.axes[0].get_lines()[0].get_label() == "FFSMC"
     plt.close("all")
+
+
+def test_cli_plot_envelope_keeps_every_bins_extremes():
+    """scripts/fxsmc_plot.py draws the whole-run panel as a min/max envelope: each bin keeps its
+    minimum and maximum (in time order), so peaks and the chattering band are not thinned away."""
+    import importlib.util
+    import pathlib
+
+    path = pathlib.Path(__file__).resolve().parents[2] / "scripts" / "fxsmc_plot.py"
+    spec = importlib.util.spec_from_file_location("fxsmc_plot_script", path)
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    t = np.linspace(0.0, 10.0, 10001)
+    y = np.sin(t) + 0.5 * np.sign(np.sin(2000.0 * t))  # a chattering signal
+    y[1234] = 7.0  # an isolated spike
+    tt, yy = mod.envelope(t, y, 650)
+    assert len(tt) < len(t) / 5
+    assert np.all(np.diff(tt) >= 0.0)  # still a function of time
+    assert yy.max() == 7.0 and yy.min() == y.min()
+    per = len(t) // 650
+    for b in (0, 100, 649):  # every bin's extremes are kept
+        seg = y[b * per:(b + 1) * per]
+        assert seg.max() in yy[2 * b:2 * b + 2] and seg.min() in yy[2 * b:2 * b + 2]
+    short_t, short_y = mod.envelope(t[:100], y[:100], 650)  # fewer than 4 samples a bin: as is
+    np.testing.assert_array_equal(short_y, y[:100])
