@@ -699,6 +699,17 @@ void validate_two_link(const RunConfig& c, Validator& v) {
     validate(c.two_link.gains[i], v, fmt::format("joint{}.gains", i + 1));
   }
   v.require(p.gravity >= 0.0, "plant.gravity", p.gravity, "must be non-negative (m/s^2)");
+  // The multi-joint loop (sim/multi_loop.hpp) is continuous-mode with an ideal sensor and
+  // actuator and backward-difference / observer / oracle sources: refuse, never ignore, the rest.
+  const std::string why = "is not supported with plant.model = \"two-link\" (single-joint only)";
+  if (c.sim.mode == ControllerMode::kSampled)
+    v.fail("simulation.controller_mode", "\"sampled\"", why);
+  if (c.controller.derivatives == DerivativeSource::kLevant)
+    v.fail("simulation.derivatives", "\"levant\"", why);
+  if (c.extras.measurement.active()) v.fail("[measurement]", "(a noise, encoder or delay)", why);
+  if (c.extras.actuator.u_max > 0.0) {
+    v.fail("actuator.u_max", format_value(c.extras.actuator.u_max), why);
+  }
 }
 
 /// Upper bound on the number of steps of one run (the log is kept in memory).

@@ -10,6 +10,8 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
@@ -136,6 +138,30 @@ TEST(TwoLink, PerJointGainsOverrideTheCommonTable) {
                ConfigError);
   EXPECT_THROW((void)parse_config("[plant]\nmodel = \"two-link\"\n[initial]\nx1 = 0.5\n", "t"),
                ConfigError);
+}
+
+TEST(TwoLink, RefusesSingleJointOnlyOptionsInsteadOfIgnoringThem) {
+  // The multi-joint loop has no sampled mode, Levant source, sensor or actuator model: each is an
+  // error naming the key, never silently dropped.
+  const std::string base = std::string(FXSMC_SOURCE_DIR) + "/configs/examples/two_link.toml";
+  const auto message = [&](const std::string& set) {
+    try {
+      (void)load_config(base, {set});
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(accepted)");
+  };
+  for (const auto& [set, key] : std::vector<std::pair<std::string, std::string>>{
+           {"simulation.controller_mode=\"sampled\"", "simulation.controller_mode"},
+           {"simulation.derivatives=\"levant\"", "simulation.derivatives"},
+           {"measurement.counts_per_rev=4096", "[measurement]"},
+           {"actuator.u_max=5", "actuator.u_max"}}) {
+    const std::string m = message(set);
+    EXPECT_NE(m.find(key), std::string::npos) << set << ": " << m;
+    EXPECT_NE(m.find("is not supported with plant.model = \"two-link\""), std::string::npos)
+        << set << ": " << m;
+  }
 }
 
 TEST(TwoLinkCli, WritesCombinedAndPerJointOutput) {
