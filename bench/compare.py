@@ -105,7 +105,7 @@ def counts(build):
 
 def counts_real(build, cfg):
     """libm calls per simulated step of the real fxsmc_timed binary (LD_PRELOAD counter): one
-    1 s simulation (1000 steps: RK4 + the logged evaluation + the held derivatives), no metrics."""
+    1 s simulation (1000 steps: RK4 whose first stage is the logged evaluation, + the held derivatives), no metrics."""
     env = dict(os.environ, LD_PRELOAD=f"{build}/lib/libm_count.so")
     p = subprocess.run([f"{build}/bin/fxsmc_timed", cfg, "--throughput", "--threads", "1", "--runs", "1",
                         "--set", "simulation.t_final=1.0"], cwd=ROOT, capture_output=True, text=True, env=env)
@@ -276,7 +276,7 @@ def main():
           + ", ".join(f"{k} {v:.1f}" for k, v in cost.items()))
     print(f"transcendental floor {fl:.0f} ns/step -> RK4 step is {step / fl:.2f}x the floor "
           f"(literal code path: {fl_lit:.0f} ns floor)")
-    print(f"real binary, per simulated step (RK4 + logged evaluation): "
+    print(f"real binary, per simulated step (RK4, k1 = the logged evaluation): "
           + ", ".join(f"{k} {v:g}" for k, v in real.items() if v)
           + f"; floor {fl_sim:.0f} ns, measured {sim_step:.0f} ns ({sim_step / fl_sim:.2f}x)")
     for k in ["BM_Libmvec_pow4", "BM_Libmvec_pow8"]:

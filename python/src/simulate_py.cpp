@@ -228,8 +228,9 @@ d(t, x1, x2) -> float        the true disturbance (rad/s^2): the simulator's tru
 delta1(t, x1, xhat2) -> float, delta2(t, x1, xhat2) -> float   the bounds of Assumption 2
 eta: float                   the bound |x2| <= eta of Assumption 1 (rad/s)
 
-All arguments are floats (t in s, x1 in rad, x2 in rad/s). This is slow: each step makes 33 Python
-calls (4 RK4 stages x 7, plus 5 for the logged sample; docs/python.md gives the measured cost). An exception raised by a
+All arguments are floats (t in s, x1 in rad, x2 in rad/s). This is slow: each step makes 30 Python
+calls (4 RK4 stages x 7, the first shared with the logged sample, plus d for the log and g for the
+eq. (8) check; docs/python.md gives the measured cost). An exception raised by a
 callable stops the run and is re-raised by fxsmc.simulate.)doc")
       .def(py::init([](py::object f, py::object g, py::object d, py::object delta1,
                        py::object delta2, double eta) {

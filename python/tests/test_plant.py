@@ -71,14 +71,16 @@ def test_call_counts_d_only_in_the_plant():
                     counted("delta2", delta2), ETA)
     r = fxsmc.simulate("configs/paper/ffsmc.toml", ["simulation.t_final=0.01"], plant=p)
     steps, n = len(r) - 1, len(r)
-    # Per RK4 stage: controller f, g, delta1, delta2 + plant f, g, d; per logged sample: the
-    # controller's 4 + d; per sample, g once more for the eq. (8) check |g| > g_min.
+    # Per sample (n): one evaluation that is both the log and RK4's k1 (controller f, g, delta1,
+    # delta2 + plant f, g, d), d once more for the logged true d, and g for the eq. (8) check
+    # |g| > g_min. Per step: RK4 stages 2-4, each controller 4 + plant 3.
     # d is called by the plant side only (the model has no d).
-    assert calls["d"] == 4 * steps + n
-    assert calls["delta1"] == calls["delta2"] == 4 * steps + n
-    assert calls["f"] == 8 * steps + n
-    assert calls["g"] == 8 * steps + 2 * n
-    assert sum(calls.values()) == 33 * steps + 5 + n  # the "33 calls per step" of the docs
+    assert calls["d"] == 3 * steps + 2 * n
+    assert calls["delta1"] == calls["delta2"] == 3 * steps + n
+    assert calls["f"] == 6 * steps + 2 * n
+    assert calls["g"] == 6 * steps + 3 * n
+    assert sum(calls.values()) == 21 * steps + 9 * n  # the "30 calls per step" of the docs
+    assert 21 * steps + 9 * n == 30 * steps + 9
 
 
 def test_exceptions_from_callables_are_re_raised():

@@ -110,7 +110,29 @@ class ClosedLoop {
   /// X' = F(t, X): the plant is the only place that reads the true x2 and d.
   [[nodiscard]] State rhs(double t, const State& x, const DerivativeEstimate& held,
                           std::optional<double> y_held = std::nullopt) const noexcept {
+    return rhs_from(t, x, control(t, x, held, y_held));
+  }
+
+  /// The logged signals at (t, x), from the same evaluation that drives the plant.
+  [[nodiscard]] Signals signals(double t, const State& x, const DerivativeEstimate& held,
+                                std::optional<double> y_held = std::nullopt) const noexcept {
+    return signals_from(t, x, control(t, x, held, y_held), y_held);
+  }
+
+  /// Both from one controller evaluation: the simulator's logged sample and RK4's first stage
+  /// k1 (bit-identical to signals() and rhs() called separately).
+  struct Evaluation {
+    Signals signals;
+    State rate;
+  };
+  [[nodiscard]] Evaluation evaluate(double t, const State& x, const DerivativeEstimate& held,
+                                    std::optional<double> y_held = std::nullopt) const noexcept {
     const ControlSignals cs = control(t, x, held, y_held);
+    return {signals_from(t, x, cs, y_held), rhs_from(t, x, cs)};
+  }
+
+ private:
+  [[nodiscard]] State rhs_from(double t, const State& x, const ControlSignals& cs) const noexcept {
     State dx;
     dx[kX1] = x[kX2];                                             // eq. (33): x1' = x2
     dx[kX2] = plant_.accel(t, x[kX1], x[kX2], act_.apply(cs.u));  // x2' = f + g sat(u) + d
@@ -118,10 +140,8 @@ class ClosedLoop {
     return dx;
   }
 
-  /// The logged signals at (t, x), from the same evaluation that drives the plant.
-  [[nodiscard]] Signals signals(double t, const State& x, const DerivativeEstimate& held,
-                                std::optional<double> y_held = std::nullopt) const noexcept {
-    const ControlSignals cs = control(t, x, held, y_held);
+  [[nodiscard]] Signals signals_from(double t, const State& x, const ControlSignals& cs,
+                                     std::optional<double> y_held) const noexcept {
     const RefSample r = ref_(t);
     Signals s;
     s.t = t;
@@ -153,7 +173,6 @@ class ClosedLoop {
     return s;
   }
 
- private:
   P plant_;
   Ref ref_;
   ObserverController<Model> ctrl_;

@@ -11,14 +11,20 @@ enum class Integrator { kRk4, kEuler };
 [[nodiscard]] std::string_view to_string(Integrator i) noexcept;
 [[nodiscard]] bool parse_integrator(std::string_view s, Integrator& out) noexcept;
 
-/// One classical RK4 step of x' = f(t, x).
+/// One classical RK4 step of x' = f(t, x) whose first stage k1 = f(t, x) the caller already has
+/// (the simulator evaluates it once for the log and for the step).
 template <class F, class V>
-[[nodiscard]] V rk4_step(const F& f, double t, const V& x, double h) {
-  const V k1 = f(t, x);                                // k1 = f(t, x)
+[[nodiscard]] V rk4_step_from(const F& f, double t, const V& x, double h, const V& k1) {
   const V k2 = f(t + 0.5 * h, V(x + (0.5 * h) * k1));  // k2 = f(t + h/2, x + h/2 k1)
   const V k3 = f(t + 0.5 * h, V(x + (0.5 * h) * k2));  // k3 = f(t + h/2, x + h/2 k2)
   const V k4 = f(t + h, V(x + h * k3));                // k4 = f(t + h, x + h k3)
   return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
+/// One classical RK4 step of x' = f(t, x).
+template <class F, class V>
+[[nodiscard]] V rk4_step(const F& f, double t, const V& x, double h) {
+  return rk4_step_from(f, t, x, h, V(f(t, x)));  // k1 = f(t, x)
 }
 
 /// One forward-Euler step (ode1).

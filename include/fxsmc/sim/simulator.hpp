@@ -130,7 +130,8 @@ SimStatus simulate_observe(const ClosedLoop<P, Ref>& loop_in, const State& x0,
     const DerivativeEstimate held =
         levant ? lev->push(y, r.x1d, x[kNPlant + kPInt]) : bd.push(y, r.x2d, x[kNPlant + kPInt]);
     const std::optional<double> y_held = sensed ? std::optional<double>(y) : std::nullopt;
-    const Signals s = loop.signals(t, x, held, y_held);
+    const auto ev = loop.evaluate(t, x, held, y_held);  // the log sample and RK4's k1
+    const Signals& s = ev.signals;
     const double g = loop.plant().model().g(t, x[kX1]);
     status = check_g(t, x[kX1], g, g_prev, set.g_min);
     g_prev = g;
@@ -140,7 +141,8 @@ SimStatus simulate_observe(const ClosedLoop<P, Ref>& loop_in, const State& x0,
     if (!status.ok()) return status;
     if (k == n) break;
     const auto f = [&](double tt, const State& xx) { return loop.rhs(tt, xx, held, y_held); };
-    x = set.integrator == Integrator::kRk4 ? rk4_step(f, t, x, h) : euler_step(f, t, x, h);
+    x = set.integrator == Integrator::kRk4 ? rk4_step_from(f, t, x, h, ev.rate)
+                                           : State(x + h * ev.rate);  // ode1: x + h f(t, x)
   }
   return status;
 }
