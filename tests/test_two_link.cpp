@@ -114,6 +114,13 @@ TEST(TwoLink, BothJointsTrackFromNonZeroInitialError) {
       if (s.t >= 2.0) worst = std::max(worst, std::abs(s.e1));
     }
     EXPECT_LT(worst, 1e-3) << "joint " << j + 1;
+    // Ideal sensor and actuator: the command is the applied u, the measured x1 the true one
+    // (these columns were once left at 0 in multi-joint output).
+    for (const Signals& s : log) {
+      ASSERT_EQ(s.u_cmd, s.u) << "joint " << j + 1 << " t = " << s.t;
+      ASSERT_EQ(s.x1_meas, s.x1) << "joint " << j + 1 << " t = " << s.t;
+    }
+    EXPECT_NE(log[100].u, 0.0);
     ASSERT_TRUE(r.metrics[j].conv_e1.has_value());
     EXPECT_LT(*r.metrics[j].conv_e1, 2.0);
   }

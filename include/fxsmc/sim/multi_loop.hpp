@@ -56,36 +56,38 @@ class MultiClosedLoop {
   }
 
   [[nodiscard]] MState rhs(double t, const MState& x, const Held& held) const noexcept {
-    const std::array<ControlSignals, kN> cs = control(t, x, held);
-    Vec q, qd, u;
-    split(x, q, qd);
-    for (int i = 0; i < kN; ++i) u[i] = cs[static_cast<std::size_t>(i)].u;
-    const Vec qdd = plant_.accel(t, q, qd, u);  // the coupled truth
-    MState dx;
-    for (int i = 0; i < kN; ++i) {
-      dx[base(i) + kX1] = qd[i];
-      dx[base(i) + kX2] = qdd[i];
-      dx.template segment<kNCtrl>(base(i) + kNPlant) = cs[static_cast<std::size_t>(i)].rate;
-    }
-    return dx;
+    return evaluate(t, x, held).rate;
   }
 
   /// Per-joint logged signals; d_i is the effective disturbance q_i'' - f_i(x_i) - g_i u_i (what
   /// joint i's observer estimates: coupling, Coriolis, gravity, mismatch and tau_d).
   [[nodiscard]] std::array<Signals, kN> signals(double t, const MState& x,
                                                 const Held& held) const noexcept {
+    return evaluate(t, x, held).signals;
+  }
+
+  /// Both from one evaluation of the controllers and the coupled plant: the simulator's logged
+  /// sample and RK4's first stage k1.
+  struct Evaluation {
+    std::array<Signals, kN> signals;
+    MState rate;
+  };
+  [[nodiscard]] Evaluation evaluate(double t, const MState& x, const Held& held) const noexcept {
     const std::array<ControlSignals, kN> cs = control(t, x, held);
     Vec q, qd, u;
     split(x, q, qd);
     for (int i = 0; i < kN; ++i) u[i] = cs[static_cast<std::size_t>(i)].u;
-    const Vec qdd = plant_.accel(t, q, qd, u);
-    std::array<Signals, kN> out;
+    const Vec qdd = plant_.accel(t, q, qd, u);  // the coupled truth
+    Evaluation e;
     for (int i = 0; i < kN; ++i) {
       const auto k = static_cast<std::size_t>(i);
+      e.rate[base(i) + kX1] = qd[i];
+      e.rate[base(i) + kX2] = qdd[i];
+      e.rate.template segment<kNCtrl>(base(i) + kNPlant) = cs[k].rate;
       const Model& m = plant_.model(i);
       const RefSample r = refs_[k](t);
       const int b = base(i) + kNPlant;
-      Signals& s = out[k];
+      Signals& s = e.signals[k];
       s.t = t;
       s.x1 = q[i];
       s.x2 = qd[i];
@@ -97,6 +99,8 @@ class MultiClosedLoop {
       s.d = qdd[i] - m.f(t, q[i], qd[i]) - m.g(t, q[i]) * u[i];
       s.dhat = cs[k].dhat;
       s.u = cs[k].u;
+      s.u_cmd = cs[k].u;    // no actuator model for several joints: the command is applied
+      s.x1_meas = q[i];     // ideal sensor
       s.e1 = s.x1 - r.x1d;  // eq. (10)
       s.e2 = s.x2 - r.x2d;
       s.ehat1 = s.xhat1 - r.x1d;
@@ -111,7 +115,7 @@ class MultiClosedLoop {
       s.u1 = x[b + kU1];
       s.dtilde = s.dhat - s.d;
     }
-    return out;
+    return e;
   }
 
  private:
@@ -176,7 +180,8 @@ template <MultiPlant P, class Ref>
       const RefSample r = loop.reference(i)(t);
       held[j] = bd[j].push(x[L::base(i) + kX1], r.x2d, x[L::base(i) + kNPlant + kPInt]);
     }
-    const std::array<Signals, kN> s = loop.signals(t, x, held);
+    const auto ev = loop.evaluate(t, x, held);  // the log samples and RK4's k1
+    const std::array<Signals, kN>& s = ev.signals;
     SimStatus st;
     for (int i = 0; i < kN && st.ok(); ++i) {  // eq. (8) per joint: nothing logged at such a step
       const auto j = static_cast<std::size_t>(i);
@@ -200,7 +205,8 @@ template <MultiPlant P, class Ref>
     if (!st.ok()) return res;  // the bad sample is kept, as in simulate()
     if (k == n) break;
     const auto f = [&](double tt, const typename L::MState& xx) { return loop.rhs(tt, xx, held); };
-    x = set.integrator == Integrator::kRk4 ? rk4_step(f, t, x, h) : euler_step(f, t, x, h);
+    x = set.integrator == Integrator::kRk4 ? rk4_step_from(f, t, x, h, ev.rate)
+                                           : typename L::MState(x + h * ev.rate);  // ode1
   }
   return res;
 }
