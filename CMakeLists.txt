@@ -49,7 +49,7 @@ target_compile_options(fxsmc_warnings INTERFACE
   -Wall -Wextra -Wpedantic -Wshadow -Wold-style-cast -Wdouble-promotion -Wnon-virtual-dtor
   $<$<BOOL:${FXSMC_WERROR}>:-Werror>)
 
-file(GLOB FXSMC_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+file(GLOB_RECURSE FXSMC_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 add_library(fxsmc ${FXSMC_SOURCES})
 add_library(fxsmc::fxsmc ALIAS fxsmc)
 target_compile_features(fxsmc PUBLIC cxx_std_20)

@@ -7,10 +7,10 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "fxsmc/core/interrupt.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/study/run.hpp"
+#include "interrupt.hpp"
 #include "reproduce.hpp"
 
 namespace fxsmc::cli {
@@ -26,8 +26,9 @@ void add_config_args(CLI::App* sub, ConfigArgs& a) {
 }
 /// plant.model = "two-link": one controller per joint; per-joint columns, metrics and folders.
 int simulate_multi_joint(const RunConfig& cfg, const std::string& out) {
-  const MultiRunOutput r = run_multi(cfg);
-  write_multi_run(out, cfg, r);
+  const MultiRunOutput r = run_multi(cfg, &cli_stop());
+  if (r.sim.status.interrupted()) throw Interrupted(cli_stop().signal());
+  write_multi_run(out, cfg, r, &cli_stop());
   fmt::print("{} per joint ({} derivatives{}), two-link arm, {} joints, h = {:g} s: {}\n",
              to_string(cfg.controller.method), to_string(cfg.controller.derivatives),
              cfg.controller.derivatives == DerivativeSource::kOracle ? ", ORACLE DIAGNOSTIC" : "",
@@ -69,9 +70,9 @@ Command add_simulate(CLI::App& app) {
             if (*mat) cfg.output.mat = true;
             prepare_output_dir(*out, *force);  // io/output.hpp: refuse foreign folders, mark ours
             if (is_multi_joint(cfg)) return simulate_multi_joint(cfg, *out);
-            const RunOutput r = run(cfg);
-            if (r.sim.status.interrupted()) throw Interrupted(interrupt_signal());
-            write_run(*out, cfg, r);
+            const RunOutput r = run(cfg, &cli_stop());
+            if (r.sim.status.interrupted()) throw Interrupted(cli_stop().signal());
+            write_run(*out, cfg, r, &cli_stop());
             const Metrics& m = r.metrics;
             fmt::print("{} ({} derivatives{}), t_f = {:g} s, h = {:g} s: {}\n",
                        to_string(cfg.controller.method), to_string(cfg.controller.derivatives),

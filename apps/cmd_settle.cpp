@@ -9,7 +9,7 @@
 
 #include "commands.hpp"
 #include "fxsmc/io/output.hpp"
-#include "fxsmc/sim/settle.hpp"
+#include "fxsmc/study/settle.hpp"
 
 namespace fxsmc::cli {
 namespace {

@@ -1,38 +1,18 @@
-// sweep: many runs from a TOML spec (fxsmc/sim/sweep.hpp), threads and optional MPI, resumable.
+// sweep: many runs from a TOML spec (fxsmc/study/sweep.hpp), threads and optional MPI, resumable.
 #include <fmt/format.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <csignal>
 #include <memory>
 #include <string>
 #include <thread>
 
 #include "commands.hpp"
-#include "fxsmc/sim/sweep.hpp"
+#include "fxsmc/study/sweep.hpp"
+#include "interrupt.hpp"
 
 namespace fxsmc::cli {
 namespace {
-
-std::atomic<bool> g_stop{false};
-std::atomic<int> g_signal{0};
-static_assert(std::atomic<bool>::is_always_lock_free && std::atomic<int>::is_always_lock_free);
-
-extern "C" void on_stop_signal(int sig) {
-  g_signal.store(sig);
-  g_stop.store(true);
-}
-
-/// SIGINT/SIGTERM: finish the batch in flight, keep its rows, exit non-zero. A second signal
-/// kills at once (SA_RESETHAND); even then the partial file holds only whole rows.
-void install_stop_handlers() {
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
 
 std::string hms(double s) {
   const long t = std::lround(s);
@@ -77,8 +57,9 @@ int cmd_sweep(const SweepArgs& a) {
       if (done == total) fmt::print(stderr, "\n");
     };
   }
-  install_stop_handlers();
-  const SweepSummary s = run_sweep(spec, o, g_stop);
+  // SIGINT/SIGTERM: finish the batch in flight, keep its rows, exit non-zero. A second signal
+  // kills at once; even then the partial file holds only whole rows.
+  const SweepSummary s = run_sweep(spec, o, &cli_stop());
   if (!s.writer) return s.interrupted ? kExitError : kExitOk;
   if (tty && s.interrupted) fmt::print(stderr, "\n");
   const std::string where = s.ranks > 1
@@ -86,7 +67,7 @@ int cmd_sweep(const SweepArgs& a) {
                                 : fmt::format("{} thread{}", o.threads, o.threads == 1 ? "" : "s");
   const double rate = s.seconds > 0 ? static_cast<double>(s.computed) / s.seconds : 0.0;
   if (s.interrupted) {
-    const int sig = g_signal.load();
+    const int sig = cli_stop().signal();
     fmt::print(stderr,
                "fxsmc: sweep interrupted by {} after {} of {} runs ({} found done before, {} now); "
                "the finished "

@@ -8,8 +8,8 @@
 
 #include "commands.hpp"
 #include "fxsmc/core/error.hpp"
-#include "fxsmc/core/interrupt.hpp"
 #include "fxsmc/io/output.hpp"
+#include "interrupt.hpp"
 
 namespace {
 int run_main(int argc, char** argv) {
@@ -25,7 +25,7 @@ int run_main(int argc, char** argv) {
     const int rc = app.exit(e);
     return rc == 0 ? kExitOk : kExitBadInput;
   }
-  fxsmc::install_interrupt_handlers();  // SIGINT/SIGTERM: stop cleanly, commit nothing new
+  fxsmc::cli::install_interrupt_handlers();  // SIGINT/SIGTERM: stop cleanly, commit nothing new
   try {
     for (const Command& c : commands) {
       if (*c.sub) return c.run();

@@ -3,6 +3,7 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "interrupt.hpp"
 
 #include <fmt/format.h>
 
@@ -11,10 +12,9 @@
 #include <filesystem>
 #include <optional>
 
-#include "fxsmc/core/interrupt.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/io/paper.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/study/run.hpp"
 #include "plot.hpp"
 #include "report.hpp"
 
@@ -152,8 +152,8 @@ int cmd_reproduce(const ReproduceOptions& o) {
   prepare_output_dir(o.out, o.force);  // io/output.hpp: refuse foreign folders, mark ours
   std::array<RunOutput, 3> res;
   for (std::size_t i = 0; i < 3; ++i) {
-    res[i] = run(cfgs[i]);
-    if (res[i].sim.status.interrupted()) throw Interrupted(interrupt_signal());
+    res[i] = run(cfgs[i], &cli_stop());
+    if (res[i].sim.status.interrupted()) throw Interrupted(cli_stop().signal());
   }
 
   // Compose everything, then write (nothing half-written if composing fails).
@@ -188,7 +188,7 @@ int cmd_reproduce(const ReproduceOptions& o) {
   FileSet files;
   for (std::size_t i = 0; i < 3; ++i) stage_run(files, o.out + "/" + kMethods[i], cfgs[i], res[i]);
   files.add(o.out + "/table2.json", table2.dump(2) + "\n");
-  files.commit();
+  files.commit(&cli_stop());
 
   // ---- Table 2 ----
   fmt::print("Table 2 at t_f = {:g} s, h = {:g} s, {} integrator, derivatives = {}\n", o.t_final,

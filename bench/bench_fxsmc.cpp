@@ -11,7 +11,7 @@
 #include <random>
 
 #include "fxsmc/io/config.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/study/run.hpp"
 
 namespace {
 

@@ -4,7 +4,7 @@
 #include <benchmark/benchmark.h>
 
 #include "fxsmc/io/config.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/study/run.hpp"
 
 namespace {
 

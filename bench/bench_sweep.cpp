@@ -5,8 +5,8 @@
 #include <string>
 
 #include "fxsmc/io/config.hpp"
-#include "fxsmc/sim/run.hpp"
-#include "fxsmc/sim/sweep.hpp"
+#include "fxsmc/study/run.hpp"
+#include "fxsmc/study/sweep.hpp"
 
 namespace {
 

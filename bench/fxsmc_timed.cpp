@@ -18,7 +18,7 @@
 #include <vector>
 
 #include "fxsmc/io/config.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/study/run.hpp"
 
 namespace {
 

@@ -6,7 +6,7 @@
 #include <cstdlib>
 
 #include "fxsmc/io/config.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/study/run.hpp"
 
 int main(int argc, char** argv) {
   const std::string path =

@@ -10,7 +10,7 @@
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/study/run.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const std::string text(reinterpret_cast<const char*>(data), size);

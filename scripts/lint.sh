@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Lint step of CI (.ci/run): clang-format (no changes allowed) on every C++ file, then clang-tidy
+# Lint step of CI (.ci/run): the layering check of #include lines, clang-format (no changes allowed) on every C++ file, then clang-tidy
 # (.clang-tidy, clang-tidy 14) on src/ and apps/ using build/compile_commands.json.
 #   scripts/lint.sh            both
+#   scripts/lint.sh layers     the include-layering check only (scripts/check_layers.py)
 #   scripts/lint.sh format     clang-format only
 #   scripts/lint.sh tidy       clang-tidy only
 # Fix formatting with: clang-format -i $(git ls-files '*.cpp' '*.hpp')
@@ -15,6 +16,10 @@ BUILD="${BUILD_DIR:-build}"
 
 mapfile -t all_files < <(find include src apps tests bench examples fuzz -type f \( -name '*.cpp' -o -name '*.hpp' \) 2>/dev/null | sort)
 rc=0
+if [ "$what" = all ] || [ "$what" = layers ]; then
+  # Arrows run one way: core <- plant/control/observer <- sim <- metrics <- io <- study.
+  /usr/bin/python3 scripts/check_layers.py || rc=1
+fi
 if [ "$what" = all ] || [ "$what" = format ]; then
   echo "lint: clang-format --dry-run -Werror on ${#all_files[@]} files"
   if ! "$FORMAT" --dry-run -Werror "${all_files[@]}"; then

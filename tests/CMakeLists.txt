@@ -22,7 +22,7 @@ function(add_fxsmc_test src)
   else()
     target_precompile_headers(${name} PRIVATE <gtest/gtest.h> <algorithm> <cmath> <filesystem>
                               <fstream> <string> <vector> <nlohmann/json.hpp>
-                              [["fxsmc/io/config.hpp"]] [["fxsmc/sim/run.hpp"]])
+                              [["fxsmc/io/config.hpp"]] [["fxsmc/study/run.hpp"]])
     set(FXSMC_TEST_PCH_FROM ${name} PARENT_SCOPE)
   endif()
   gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)

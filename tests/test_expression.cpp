@@ -13,7 +13,7 @@
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/study/run.hpp"
 #include "support/compare.hpp"
 
 namespace fxsmc {

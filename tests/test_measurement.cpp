@@ -9,7 +9,7 @@
 
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/sim/measurement.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/study/run.hpp"
 #include "support/compare.hpp"
 
 namespace fxsmc {

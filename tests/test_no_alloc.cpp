@@ -1,5 +1,6 @@
-// The simulation inner loop (RHS + RK4 step) performs no heap allocation: operator new is
-// replaced for this test binary and counted around the loop.
+// The engine's inner loop (sim/engine.hpp: sample, evaluate, checks, RK4 step, sinks) performs no
+// heap allocation for any system it drives: operator new is replaced for this test binary and
+// counted around drive(). The systems and sinks are built (and allocate) before the count.
 #include <gtest/gtest.h>
 
 #include <atomic>
@@ -9,7 +10,8 @@
 #include <vector>
 
 #include "fxsmc/io/config.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/sim/multi_loop.hpp"
+#include "fxsmc/study/run.hpp"
 
 #include "support/alloc_counter.hpp"
 
@@ -18,20 +20,76 @@ using fxsmc::test::g_allocs;
 namespace fxsmc {
 namespace {
 
-TEST(ClosedLoop, InnerLoopDoesNotAllocate) {
-  const RunConfig cfg = load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/paper/ffsmc.toml");
-  const Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
-  const ClosedLoop<Manipulator, SinusoidReference> loop(plant, cfg.reference, cfg.controller);
-  State x = initial_state(cfg);
-  BackwardDifference bd(1e-3);
-  const long before = g_allocs.load();
-  for (int k = 0; k < 1000; ++k) {
-    const double t = k * 1e-3;
-    const DerivativeEstimate held = bd.push(x[kX1], -std::sin(t), x[kNPlant + kPInt]);
-    x = rk4_step([&](double tt, const State& xx) { return loop.rhs(tt, xx, held); }, t, x, 1e-3);
+/// Counts the samples it is handed and stores nothing.
+template <int N>
+struct CountingSink {
+  long samples{0};
+  bool ended{false};
+  void add(int /*lane*/, const std::array<Signals, N>& s, bool good) {
+    if (good && std::isfinite(s[0].u)) ++samples;
   }
+  void end(int /*lane*/, const SimStatus& /*st*/) { ended = true; }
+};
+
+template <class Sys>
+void expect_no_allocation(Sys& sys, const typename Sys::StateVec& x0, const SimSettings& set) {
+  CountingSink<Sys::kJoints> sink;
+  MetricsSink<Sys::kJoints> met(1, set.step, MetricsSettings{}, true,
+                                static_cast<std::size_t>(step_count(set) + 1));
+  const long before = g_allocs.load();
+  const auto st = drive(sys, x0, set, nullptr, sink, met);
   EXPECT_EQ(g_allocs.load() - before, 0);
-  EXPECT_TRUE(x.allFinite());
+  EXPECT_TRUE(st[0].ok()) << st[0].describe();
+  EXPECT_EQ(sink.samples, step_count(set) + 1);
+  EXPECT_TRUE(sink.ended);
+}
+
+SimSettings one_second(const RunConfig& cfg) {
+  SimSettings s = cfg.sim;
+  s.t_final = 1.0;
+  return s;
+}
+
+TEST(Engine, ContinuousLoopDoesNotAllocate) {
+  const RunConfig cfg = load_config(FXSMC_SOURCE_DIR "/configs/paper/ffsmc.toml");
+  const Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
+  ContinuousSystem<Manipulator, SinusoidReference> sys(
+      ClosedLoop<Manipulator, SinusoidReference>(plant, cfg.reference, cfg.controller),
+      cfg.sim.step, cfg.extras);
+  expect_no_allocation(sys, initial_state(cfg), one_second(cfg));
+}
+
+TEST(Engine, SampledLoopWithLevantAndSensorDoesNotAllocate) {
+  const RunConfig cfg =
+      load_config(FXSMC_SOURCE_DIR "/configs/robustness/ffsmc_levant_sampled.toml");
+  const Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
+  const State x0 = initial_state(cfg);
+  SampledSystem<Manipulator, SinusoidReference> sys(plant, cfg.reference, cfg.controller,
+                                                    ctrl_part(x0), cfg.sim, cfg.extras);
+  expect_no_allocation(sys, Eigen::Vector2d(x0[kX1], x0[kX2]), one_second(cfg));
+}
+
+TEST(Engine, ExpressionPlantLoopDoesNotAllocate) {
+  const RunConfig cfg =
+      load_config(FXSMC_SOURCE_DIR "/configs/examples/manipulator_expression.toml");
+  const ExpressionPlant plant = make_expression_plant(cfg.expression_plant, expression_probe(cfg));
+  const ExpressionReference ref = make_expression_reference(cfg.expression_reference, 0.0);
+  ContinuousSystem<ExpressionPlant, ExpressionReference> sys(
+      ClosedLoop<ExpressionPlant, ExpressionReference>(plant, ref, cfg.controller), cfg.sim.step,
+      cfg.extras);
+  expect_no_allocation(sys, initial_state(cfg), one_second(cfg));
+}
+
+TEST(Engine, TwoLinkLoopDoesNotAllocate) {
+  const RunConfig cfg = load_config(FXSMC_SOURCE_DIR "/configs/examples/two_link.toml");
+  const TwoLinkArm arm(cfg.two_link.params, {1e-4, 1e-4});
+  using Sys = MultiSystem<TwoLinkArm, SinusoidReference>;
+  Sys sys(Sys::Loop(arm, cfg.two_link.reference, {cfg.controller, cfg.controller}), cfg.sim.step);
+  Sys::StateVec x = Sys::StateVec::Zero();
+  for (int i = 0; i < 2; ++i)
+    x.segment<kNx>(Sys::Loop::base(i)) =
+        initial_state(cfg.two_link.initial[static_cast<std::size_t>(i)]);
+  expect_no_allocation(sys, x, one_second(cfg));
 }
 
 TEST(NoAlloc, CounterSeesAllocations) {

@@ -14,10 +14,10 @@
 #include <vector>
 
 #include "fxsmc/core/error.hpp"
-#include "fxsmc/core/interrupt.hpp"
+#include "fxsmc/core/stop.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/study/run.hpp"
 #include "support/compare.hpp"
 #include "support/process.hpp"
 
@@ -220,8 +220,9 @@ TEST(OutputFolder, RejectsAFileAsOutputFolder) {
 
 TEST(Interrupt, RequestStopsTheSimulationAndCommitsNothing) {
   const RunConfig cfg = load_config(kFfsmc, {"simulation.t_final=1"});
-  request_interrupt(SIGINT);
-  const RunOutput r = run(cfg);
+  StopSource stop;
+  stop.request(SIGINT);
+  const RunOutput r = run(cfg, &stop);
   EXPECT_TRUE(r.sim.status.interrupted());
   EXPECT_THAT(r.sim.status.describe(), ::testing::HasSubstr("interrupted by SIGINT"));
   const fs::path out = temp("commit");
@@ -230,8 +231,7 @@ TEST(Interrupt, RequestStopsTheSimulationAndCommitsNothing) {
   FileSet files;
   files.add((out / "metrics.json").string(), "new\n");
   files.add((out / "timeseries.csv").string(), "new\n");
-  EXPECT_THROW(files.commit(), Interrupted);
-  request_interrupt(0);
+  EXPECT_THROW(files.commit(&stop), Interrupted);
   EXPECT_EQ(slurp((out / "metrics.json").string()), "old\n");
   EXPECT_FALSE(fs::exists(out / "timeseries.csv"));
   for (const auto& e : fs::directory_iterator(out)) {

@@ -7,7 +7,7 @@
 
 #include "fxsmc/control/sampled_controller.hpp"
 #include "fxsmc/io/config.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/study/run.hpp"
 #include "support/compare.hpp"
 
 namespace fxsmc {

@@ -1,6 +1,6 @@
 // Sweep engine: counter-based randoms, spec parsing, streaming metrics = stored-log metrics,
 // thread-count independence, recorded failures, interrupt (SIGTERM, kill -9) and --resume.
-#include "fxsmc/sim/sweep.hpp"
+#include "fxsmc/study/sweep.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -13,7 +13,7 @@
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/study/run.hpp"
 #include "support/compare.hpp"
 
 namespace fxsmc {

@@ -15,7 +15,7 @@
 #include <cmath>
 
 #include "fxsmc/io/config.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/study/run.hpp"
 
 namespace {
 struct Counts {

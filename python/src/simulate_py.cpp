@@ -2,6 +2,7 @@
 // the plant), fxsmc.reproduce (the three runs of Section 5 and the Table 2 dict).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstddef>
@@ -10,6 +11,7 @@
 #include <limits>
 #include <memory>
 #include <type_traits>
+#include <vector>
 
 #include "bindings.hpp"
 #include "fxsmc/io/output.hpp"
@@ -31,49 +33,24 @@ struct Column {
   std::size_t offset;
   const char* doc;
 };
-#define FXSMC_COL(f, doc) \
-  Column { #f, offsetof(Signals, f), doc }
-// In the struct's memory order (the 2-D `table` view has these columns).
-constexpr Column kColumns[] = {
-    FXSMC_COL(t, "time t_k = t0 + k h (s)"),
-    FXSMC_COL(x1, "plant angle x1 (rad), eq. (33)"),
-    FXSMC_COL(x2, "plant angular velocity x2 (rad/s), true state (never seen by the controller)"),
-    FXSMC_COL(x1d, "reference x1d (rad), eq. (35)"),
-    FXSMC_COL(x2d, "reference x2d (rad/s)"),
-    FXSMC_COL(xhat1, "state-observer estimate x̂1 (rad), eq. (14)"),
-    FXSMC_COL(xhat11, "observer state x̂11 (rad/s), eq. (14)"),
-    FXSMC_COL(xhat2, "state-observer estimate x̂2 (rad/s), eq. (14)"),
-    FXSMC_COL(d, "true disturbance d as it enters x2' (rad/s^2), eq. (35)"),
-    FXSMC_COL(dhat, "disturbance estimate d̂ (rad/s^2), eq. (15)"),
-    FXSMC_COL(u, "control u (N m), eq. (13)"),
-    FXSMC_COL(e1, "tracking error e1 = x1 - x1d (rad), eq. (10)"),
-    FXSMC_COL(e2, "tracking error e2 = x2 - x2d (rad/s)"),
-    FXSMC_COL(ehat1, "x̂1 - x1d (rad)"),
-    FXSMC_COL(ehat2, "x̂2 - x2d (rad/s)"),
-    FXSMC_COL(xtilde1, "estimation error x̃1 = x̂1 - x1 (rad)"),
-    FXSMC_COL(xtilde2, "estimation error x̃2 = x̂2 - x2 (rad/s)"),
-    FXSMC_COL(s1, "sliding surface s1, eq. (12)"),
-    FXSMC_COL(s2, "sliding surface s2, eq. (12)"),
-    FXSMC_COL(sigma, "observer surface sigma, eq. (14)"),
-    FXSMC_COL(Z, "disturbance-observer error surface Z, eq. (15)"),
-    FXSMC_COL(xi, "observer surface xi, eq. (15)"),
-    FXSMC_COL(u1, "switching-integrator state u1, eq. (13)"),
-    FXSMC_COL(dtilde, "d̂ - d (rad/s^2)"),
-    FXSMC_COL(u_cmd, "control command before actuator saturation (N m)"),
-    FXSMC_COL(x1_meas,
-              "the x1 the controller saw (after [measurement] noise/quantisation/delay) (rad)"),
-};
-
-#undef FXSMC_COL
-static_assert(std::size(kColumns) == kNSignals,
-              "every Signals field needs its entry in kColumns (name, offset, doc)");
-constexpr bool in_memory_order() {
-  for (std::size_t i = 0; i < kNSignals; ++i) {
-    if (kColumns[i].offset != i * sizeof(double)) return false;
-  }
-  return true;
+/// kSignalColumns (sim/signals.hpp) in the struct's memory order (the 2-D `table` view has these
+/// columns), with each field's byte offset.
+const std::vector<Column>& columns() {
+  static const std::vector<Column> cols = [] {
+    std::vector<Column> c;
+    const Signals probe{};
+    const auto* base = reinterpret_cast<const char*>(&probe);
+    for (const SignalColumn& k : kSignalColumns) {
+      const auto off =
+          static_cast<std::size_t>(reinterpret_cast<const char*>(&(probe.*k.member)) - base);
+      c.push_back({k.name, off, k.doc});
+    }
+    std::sort(c.begin(), c.end(),
+              [](const Column& x, const Column& y) { return x.offset < y.offset; });
+    return c;
+  }();
+  return cols;
 }
-static_assert(in_memory_order(), "kColumns must list the Signals fields in declaration order");
 
 py::array view(const py::object& self, std::size_t offset, bool two_d) {
   const Result& r = self.cast<const Result&>();
@@ -165,15 +142,24 @@ concept ExposesD = requires(const M& m) {
 };
 static_assert(!ExposesD<PyModel>, "the model (the controller's view) must not expose d");
 
-/// The same steps as fxsmc::run's run_loop, for the Python plant (src/run.cpp).
+/// fxsmc::run's composition (study/run.hpp) with the Python plant: every mode, [measurement],
+/// [actuator] and reference the configuration asks for. An exception raised by a callable wins
+/// over what its NaN did to the run.
 RunOutput run_python_plant(const PyPlant& plant, const RunConfig& cfg) {
-  const ClosedLoop<PyPlant, SinusoidReference> loop(plant, cfg.reference, cfg.controller);
-  RunOutput out;
-  out.sim = simulate(loop, initial_state(cfg), cfg.sim);
-  if (plant.callables()->error) std::rethrow_exception(plant.callables()->error);
-  out.metrics = compute_metrics(out.sim.log, cfg.sim.step, cfg.metrics);
-  out.bounds = compute_bounds(cfg.controller.method, cfg.controller.gains);
-  return out;
+  if (is_multi_joint(cfg)) {
+    throw ConfigError({Violation{"plant.model", "\"two-link\"",
+                                 "fxsmc.Plant is one joint (x1, x2); a multi-joint configuration "
+                                 "cannot take it (leave plant= out to run the two-link arm)",
+                                 cfg.source}});
+  }
+  try {
+    RunOutput out = run_with_plant(plant, cfg);
+    if (plant.callables()->error) std::rethrow_exception(plant.callables()->error);
+    return out;
+  } catch (const ConfigError&) {
+    if (plant.callables()->error) std::rethrow_exception(plant.callables()->error);
+    throw;
+  }
 }
 
 Config as_config(const py::object& cfg_or_path, const std::vector<std::string>& overrides) {
@@ -265,9 +251,10 @@ callable stops the run and is re-raised by fxsmc.simulate.)doc")
   auto result_cls = py::class_<Result>(m, "Result", R"doc(
 The outcome of one run. Every signal is a read-only NumPy view (float64, shape (n,)) into the
 C++ log: no copy is made, the view keeps the Result alive, and all columns of one Result share
-one buffer (stride 192 bytes = one logged row of 24 doubles). `table` is the whole log as a
-(n, 24) view with columns in the order of `names`. np.array(result.x1) makes an owned copy.)doc");
-  for (const Column& c : kColumns) {
+one buffer (the stride is one logged row, len(names) doubles). `table` is the whole log as an
+(n, len(names)) view with columns in the order of `names`. np.array(result.x1) makes an owned
+copy.)doc");
+  for (const Column& c : columns()) {
     const std::size_t off = c.offset;
     result_cls.def_property_readonly(
         c.name, [off](const py::object& self) { return view(self, off, false); },
@@ -276,19 +263,19 @@ one buffer (stride 192 bytes = one logged row of 24 doubles). `table` is the who
   result_cls
       .def_property_readonly(
           "table", [](const py::object& self) { return view(self, 0, true); },
-          "The whole log, float64 view of shape (n, 24), columns as `names`.")
+          "The whole log, float64 view of shape (n, len(names)), columns as `names`.")
       .def_property_readonly_static(
           "names",
           [](const py::object&) {
             py::tuple t(kNSignals);
-            for (std::size_t i = 0; i < kNSignals; ++i) t[i] = kColumns[i].name;
+            for (std::size_t i = 0; i < kNSignals; ++i) t[i] = columns()[i].name;
             return t;
           },
           "Column names of `table`, in order.")
       .def(
           "__getitem__",
           [](const py::object& self, const std::string& name) {
-            for (const Column& c : kColumns) {
+            for (const Column& c : columns()) {
               if (name == c.name) return view(self, c.offset, false);
             }
             throw py::key_error(fmt::format("no signal '{}'", name));

@@ -52,7 +52,6 @@ class BackwardDifference {
     if (count_ >= 3) e.q_dot = (q0_ - q_prev) * inv_h_;                      // q'(t_k)
     return e;
   }
-  [[nodiscard]] long samples() const noexcept { return count_; }
 
  private:
   double inv_h_;

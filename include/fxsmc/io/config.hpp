@@ -12,7 +12,8 @@
 #include "fxsmc/plant/manipulator.hpp"
 #include "fxsmc/plant/reference.hpp"
 #include "fxsmc/plant/two_link.hpp"
-#include "fxsmc/sim/simulator.hpp"
+#include "fxsmc/sim/closed_loop.hpp"
+#include "fxsmc/sim/engine.hpp"
 
 namespace fxsmc {
 
@@ -84,6 +85,15 @@ void validate(const RunConfig& cfg);
 [[nodiscard]] State initial_state(const RunConfig& cfg);
 /// The same for one set of initial conditions (one joint).
 [[nodiscard]] State initial_state(const InitialConditions& i);
+
+/// True when cfg describes several joints (plant.model = "two-link").
+[[nodiscard]] inline bool is_multi_joint(const RunConfig& cfg) noexcept {
+  return cfg.plant_kind == PlantKind::kTwoLink;
+}
+
+/// The single-joint view of joint i of a multi-joint configuration (its gains, initial state,
+/// reference), as used for the per-joint output folders.
+[[nodiscard]] RunConfig joint_config(const RunConfig& cfg, int i);
 
 /// Where an expression plant is probed at load: t0 and the initial conditions.
 [[nodiscard]] ExprProbe expression_probe(const RunConfig& cfg);

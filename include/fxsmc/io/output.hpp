@@ -10,8 +10,9 @@
 #include <utility>
 #include <vector>
 
+#include "fxsmc/core/stop.hpp"
 #include "fxsmc/io/config.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/metrics/run_result.hpp"
 
 namespace fxsmc {
 
@@ -51,8 +52,8 @@ void write_timeseries_mat(const std::string& path, const std::vector<Signals>& l
 //   3. composes every file in memory, adds them to one FileSet and calls commit(): all files are
 //      written to temporary names first and renamed only then, so an interruption leaves either
 //      the previous complete files or the new complete set;
-//   4. polls interrupt_requested() (core/interrupt.hpp) in long loops; commit() throws
-//      Interrupted if a signal came before the renames (main() prints it, exit 128 + signo).
+//   4. passes its StopSource (core/stop.hpp) to long loops; commit(stop) throws
+//      Interrupted if a stop was requested before the renames (main() prints it, exit 128 + signo).
 
 /// Written into every fxsmc output folder; a folder holding it may be overwritten.
 inline constexpr const char* kOutputMarker = ".fxsmc-output";
@@ -81,7 +82,7 @@ class Interrupted : public std::runtime_error {
 class FileSet {
  public:
   void add(std::string path, std::string content);
-  void commit();
+  void commit(const StopSource* stop = nullptr);
 
  private:
   std::vector<std::pair<std::string, std::string>> files_;
@@ -91,13 +92,15 @@ class FileSet {
 void stage_run(FileSet& files, const std::string& dir, const RunConfig& cfg, const RunOutput& out);
 
 /// Writes DIR/timeseries.csv and DIR/metrics.json (and .mat) together (creating and marking DIR).
-void write_run(const std::string& dir, const RunConfig& cfg, const RunOutput& out);
+void write_run(const std::string& dir, const RunConfig& cfg, const RunOutput& out,
+               const StopSource* stop = nullptr);
 
 /// Multi-joint output: DIR/timeseries.csv (t, then every single-joint column with suffix _1, _2,
 /// ...), DIR/metrics.json ("joints": one metrics object per joint), and DIR/jointN/ holding
 /// timeseries.csv + metrics.json in exactly the single-joint format. Everything is formatted
 /// before the first file is written.
-void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRunOutput& out);
+void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRunOutput& out,
+                     const StopSource* stop = nullptr);
 
 /// The single-joint RunOutput of joint i (0-based) of a multi-joint run.
 [[nodiscard]] RunOutput joint_output(const MultiRunOutput& out, int i);

@@ -8,7 +8,9 @@
 #include <string>
 #include <vector>
 
-#include "fxsmc/sim/closed_loop.hpp"
+#include "fxsmc/sim/engine.hpp"
+#include "fxsmc/sim/signals.hpp"
+#include "fxsmc/sim/simulator.hpp"
 
 namespace fxsmc {
 
@@ -65,6 +67,50 @@ class MetricsAccumulator {
   long from_nominal_{0};                      // index of steady_from (used when < t_final)
   std::array<double, 2> prev_{}, tv_all_{}, tv_from_{};  // u, d̂: streaming total variation
   std::vector<double> u_, dhat_;                         // only with keep_spectrum
+};
+
+/// The partial-run rule, the one place it is written: a run that stopped on a bad value
+/// (status.diverged()) has metrics over the samples before the bad one (the caller never adds the
+/// bad one) and is marked partial, without convergence times.
+[[nodiscard]] Metrics finish_run(const MetricsAccumulator& acc, const SimStatus& status);
+
+/// Metrics of a stored run under the same rule (the bad last sample of a diverged run is left
+/// out).
+[[nodiscard]] Metrics metrics_of(const SimResult& sim, const MetricsSettings& ms);
+
+/// The same over the prefix t <= t_final of a stored run (Table 2 at several t_f).
+[[nodiscard]] Metrics metrics_up_to(const SimResult& sim, double t_final,
+                                    const MetricsSettings& ms);
+
+/// The engine's metric sink (sim/engine.hpp): one accumulator per lane and joint; bad samples
+/// are skipped, the lane's status is kept for finish_run.
+template <int N>
+class MetricsSink {
+ public:
+  MetricsSink(int lanes, double step, const MetricsSettings& ms, bool keep_spectrum,
+              std::size_t reserve = 0)
+      : status_(static_cast<std::size_t>(lanes)) {
+    acc_.reserve(static_cast<std::size_t>(lanes) * static_cast<std::size_t>(N));
+    for (std::size_t i = 0; i < static_cast<std::size_t>(lanes * N); ++i) {
+      acc_.emplace_back(step, ms, keep_spectrum);
+      acc_.back().reserve(reserve);
+    }
+  }
+  void add(int lane, const std::array<Signals, N>& s, bool good) {
+    if (!good) return;
+    for (int i = 0; i < N; ++i) acc_[index(lane, i)].add(s[static_cast<std::size_t>(i)]);
+  }
+  void end(int lane, const SimStatus& status) { status_[static_cast<std::size_t>(lane)] = status; }
+  [[nodiscard]] Metrics metrics(int lane, int joint) const {
+    return finish_run(acc_[index(lane, joint)], status_[static_cast<std::size_t>(lane)]);
+  }
+
+ private:
+  [[nodiscard]] static std::size_t index(int lane, int joint) noexcept {
+    return static_cast<std::size_t>(lane * N + joint);
+  }
+  std::vector<MetricsAccumulator> acc_;
+  std::vector<SimStatus> status_;
 };
 
 /// Trapezoidal integrals over the logged samples (uniform step), eq. (29)-(30).

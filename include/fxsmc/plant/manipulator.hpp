@@ -56,8 +56,6 @@ class ManipulatorModel {
     return std::abs(theta1_) * (std::abs(c1_ * xh2) + delta1(t, x1, xh2) + d_dot_bound_);
   }
   [[nodiscard]] double eta() const noexcept { return eta_; }
-  [[nodiscard]] double theta1() const noexcept { return theta1_; }
-  [[nodiscard]] double theta2() const noexcept { return theta2_; }
 
  private:
   double theta1_{-2.0};

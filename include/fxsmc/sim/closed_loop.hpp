@@ -9,9 +9,12 @@
 
 #include "fxsmc/control/controller.hpp"
 #include "fxsmc/control/derivatives.hpp"
+#include "fxsmc/control/levant.hpp"
 #include "fxsmc/plant/concepts.hpp"
 #include "fxsmc/plant/reference.hpp"
+#include "fxsmc/sim/engine.hpp"
 #include "fxsmc/sim/measurement.hpp"
+#include "fxsmc/sim/signals.hpp"
 
 namespace fxsmc {
 
@@ -20,51 +23,6 @@ inline constexpr int kX2 = 1;  ///< x2 (rad/s)
 inline constexpr int kNPlant = 2;
 inline constexpr int kNx = kNPlant + kNCtrl;
 using State = Eigen::Matrix<double, kNx, 1>;
-
-/// Signals logged at each step (the Table 2 quantities and the surfaces).
-struct Signals {
-  double t{0}, x1{0}, x2{0}, x1d{0}, x2d{0}, xhat1{0}, xhat11{0}, xhat2{0}, d{0}, dhat{0}, u{0};
-  double e1{0}, e2{0}, ehat1{0}, ehat2{0}, xtilde1{0}, xtilde2{0};
-  double s1{0}, s2{0}, sigma{0}, Z{0}, xi{0}, u1{0};
-  double dtilde{0};   ///< d̂ - d (the disturbance estimation error itself)
-  double u_cmd{0};    ///< the controller's command before saturation (= u without [actuator])
-  double x1_meas{0};  ///< the x1 the controller saw (= x1 without [measurement])
-};
-
-/// One logged column: its name in timeseries.csv / timeseries.mat and the Signals member.
-struct SignalColumn {
-  const char* name;
-  double Signals::*member;
-};
-/// The single table of logged columns, in file order (CSV, MAT and the bindings use it).
-inline constexpr std::array<SignalColumn, 26> kSignalColumns = {{{"t", &Signals::t},
-                                                                 {"x1", &Signals::x1},
-                                                                 {"x2", &Signals::x2},
-                                                                 {"x1d", &Signals::x1d},
-                                                                 {"x2d", &Signals::x2d},
-                                                                 {"xhat1", &Signals::xhat1},
-                                                                 {"xhat11", &Signals::xhat11},
-                                                                 {"xhat2", &Signals::xhat2},
-                                                                 {"d", &Signals::d},
-                                                                 {"dhat", &Signals::dhat},
-                                                                 {"dtilde", &Signals::dtilde},
-                                                                 {"u", &Signals::u},
-                                                                 {"u1", &Signals::u1},
-                                                                 {"e1", &Signals::e1},
-                                                                 {"e2", &Signals::e2},
-                                                                 {"ehat1", &Signals::ehat1},
-                                                                 {"ehat2", &Signals::ehat2},
-                                                                 {"xtilde1", &Signals::xtilde1},
-                                                                 {"xtilde2", &Signals::xtilde2},
-                                                                 {"s1", &Signals::s1},
-                                                                 {"s2", &Signals::s2},
-                                                                 {"sigma", &Signals::sigma},
-                                                                 {"Z", &Signals::Z},
-                                                                 {"xi", &Signals::xi},
-                                                                 {"u_cmd", &Signals::u_cmd},
-                                                                 {"x1_meas", &Signals::x1_meas}}};
-static_assert(sizeof(Signals) == kSignalColumns.size() * sizeof(double),
-              "every Signals field needs its entry in kSignalColumns");
 
 [[nodiscard]] inline CtrlState ctrl_part(const State& x) { return x.segment<kNCtrl>(kNPlant); }
 
@@ -113,14 +71,8 @@ class ClosedLoop {
     return rhs_from(t, x, control(t, x, held, y_held));
   }
 
-  /// The logged signals at (t, x), from the same evaluation that drives the plant.
-  [[nodiscard]] Signals signals(double t, const State& x, const DerivativeEstimate& held,
-                                std::optional<double> y_held = std::nullopt) const noexcept {
-    return signals_from(t, x, control(t, x, held, y_held), y_held);
-  }
-
   /// Both from one controller evaluation: the simulator's logged sample and RK4's first stage
-  /// k1 (bit-identical to signals() and rhs() called separately).
+  /// k1 (bit-identical to rhs()).
   struct Evaluation {
     Signals signals;
     State rate;
@@ -142,41 +94,96 @@ class ClosedLoop {
 
   [[nodiscard]] Signals signals_from(double t, const State& x, const ControlSignals& cs,
                                      std::optional<double> y_held) const noexcept {
-    const RefSample r = ref_(t);
-    Signals s;
-    s.t = t;
-    s.x1 = x[kX1];
-    s.x2 = x[kX2];
-    s.x1d = r.x1d;
-    s.x2d = r.x2d;
-    s.xhat1 = x[kNPlant + kXh1];
-    s.xhat11 = x[kNPlant + kXh11];
-    s.xhat2 = x[kNPlant + kXh2];
-    s.d = plant_.d_effective(t, s.x1, s.x2);
-    s.dhat = cs.dhat;
-    s.u = act_.apply(cs.u);  // the applied u
-    s.u_cmd = cs.u;
-    s.x1_meas = y_held.value_or(s.x1);
-    s.e1 = s.x1 - r.x1d;  // eq. (10)
-    s.e2 = s.x2 - r.x2d;
-    s.ehat1 = s.xhat1 - r.x1d;
-    s.ehat2 = s.xhat2 - r.x2d;
-    s.xtilde1 = s.xhat1 - s.x1;
-    s.xtilde2 = s.xhat2 - s.x2;
-    s.s1 = cs.s1;
-    s.s2 = cs.s2;
-    s.sigma = cs.sigma;
-    s.Z = cs.Z;
-    s.xi = cs.xi;
-    s.u1 = x[kNPlant + kU1];
-    s.dtilde = s.dhat - s.d;
-    return s;
+    const double x1 = x[kX1], x2 = x[kX2];
+    return make_signals(t, x1, x2, ref_(t), ctrl_part(x), plant_.d_effective(t, x1, x2), cs,
+                        act_.apply(cs.u), cs.u, y_held.value_or(x1));
   }
 
   P plant_;
   Ref ref_;
   ObserverController<Model> ctrl_;
   ActuatorParams act_{};
+};
+
+/// What the loop adds to the ideal one: Levant parameters (derivatives = levant), the x1 sensor
+/// and the actuator. All defaults are the ideal loop.
+struct LoopExtras {
+  LevantParams levant{};
+  MeasurementParams measurement{};
+  ActuatorParams actuator{};
+};
+
+/// The states and outputs of one joint that the engine checks (sim/engine.hpp, step 4), in
+/// report order: the 9 states of the single-joint layout, then u, d̂, s1, s2, σ, ξ.
+template <class F>
+void for_each_checked_joint(int joint, const Signals& s, const double* state, F&& f) {
+  static constexpr std::array<const char*, kNx> kStateNames = {
+      "x1", "x2", "xhat1", "xhat11", "xhat2", "u1", "h", "int_p", "int_A4B4"};
+  for (std::size_t i = 0; i < kStateNames.size(); ++i) f(joint, kStateNames[i], state[i]);
+  f(joint, "u", s.u);
+  f(joint, "dhat", s.dhat);
+  f(joint, "s1", s.s1);
+  f(joint, "s2", s.s2);
+  f(joint, "sigma", s.sigma);
+  f(joint, "xi", s.xi);
+}
+
+/// The continuous-mode system of the engine (controller_mode = "continuous"): the derivative
+/// source is sampled once per step and held over the RK4 stages; the controller is evaluated in
+/// every stage (Simulink parity). With a [measurement] model the sensor output is sampled once
+/// per step and is what the derivative source AND the controller see; the actuator saturates the
+/// u that drives the plant.
+template <Plant P, class Ref>
+class ContinuousSystem {
+ public:
+  using Value = double;
+  using StateVec = State;
+  static constexpr int kJoints = 1;
+  using Evaluation = LoopEvaluation<double, 1, State>;
+
+  ContinuousSystem(const ClosedLoop<P, Ref>& loop, double step, const LoopExtras& ex)
+      : loop_(loop),
+        bd_(step),
+        sensor_(ex.measurement),
+        sensed_(ex.measurement.active()),
+        levant_(loop.controller().config().derivatives == DerivativeSource::kLevant) {
+    loop_.set_actuator(ex.actuator);
+    if (levant_) lev_.emplace(ex.levant, step);
+  }
+
+  /// Held over step k: only the measured x1 and the DO's own ∫p enter.
+  void sample(long /*k*/, double t, const State& x) {
+    const RefSample r = loop_.reference()(t);
+    const double y = sensor_.sample(x[kX1]);
+    held_ =
+        levant_ ? lev_->push(y, r.x1d, x[kNPlant + kPInt]) : bd_.push(y, r.x2d, x[kNPlant + kPInt]);
+    y_held_ = sensed_ ? std::optional<double>(y) : std::nullopt;
+  }
+  [[nodiscard]] Evaluation evaluate(double t, const State& x) const noexcept {
+    auto ev = loop_.evaluate(t, x, held_, y_held_);
+    return {{ev.signals}, ev.rate};
+  }
+  [[nodiscard]] State rate(double t, const State& x) const noexcept {
+    return loop_.rhs(t, x, held_, y_held_);
+  }
+  [[nodiscard]] double g(int /*joint*/, double t, const State& x) const noexcept {
+    return loop_.plant().model().g(t, x[kX1]);
+  }
+  [[nodiscard]] static double x1(int /*joint*/, const State& x) noexcept { return x[kX1]; }
+  template <class F>
+  void for_each_checked(const Evaluation& ev, const State& x, F&& f) const {
+    for_each_checked_joint(0, ev.signals[0], x.data(), f);
+  }
+
+ private:
+  ClosedLoop<P, Ref> loop_;
+  BackwardDifference bd_;
+  std::optional<LevantSource> lev_;
+  Sensor sensor_;
+  bool sensed_;
+  bool levant_;
+  DerivativeEstimate held_{};
+  std::optional<double> y_held_;
 };
 
 }  // namespace fxsmc

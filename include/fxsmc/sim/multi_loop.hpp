@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fxsmc/plant/two_link.hpp"
+#include "fxsmc/sim/signals.hpp"
 #include "fxsmc/sim/simulator.hpp"
 
 namespace fxsmc {
@@ -59,15 +60,9 @@ class MultiClosedLoop {
     return evaluate(t, x, held).rate;
   }
 
-  /// Per-joint logged signals; d_i is the effective disturbance q_i'' - f_i(x_i) - g_i u_i (what
+  /// One evaluation of the controllers and the coupled plant: the logged per-joint samples and
+  /// the state derivative. d_i is the effective disturbance q_i'' - f_i(x_i) - g_i u_i (what
   /// joint i's observer estimates: coupling, Coriolis, gravity, mismatch and tau_d).
-  [[nodiscard]] std::array<Signals, kN> signals(double t, const MState& x,
-                                                const Held& held) const noexcept {
-    return evaluate(t, x, held).signals;
-  }
-
-  /// Both from one evaluation of the controllers and the coupled plant: the simulator's logged
-  /// sample and RK4's first stage k1.
   struct Evaluation {
     std::array<Signals, kN> signals;
     MState rate;
@@ -85,35 +80,11 @@ class MultiClosedLoop {
       e.rate[base(i) + kX2] = qdd[i];
       e.rate.template segment<kNCtrl>(base(i) + kNPlant) = cs[k].rate;
       const Model& m = plant_.model(i);
-      const RefSample r = refs_[k](t);
-      const int b = base(i) + kNPlant;
-      Signals& s = e.signals[k];
-      s.t = t;
-      s.x1 = q[i];
-      s.x2 = qd[i];
-      s.x1d = r.x1d;
-      s.x2d = r.x2d;
-      s.xhat1 = x[b + kXh1];
-      s.xhat11 = x[b + kXh11];
-      s.xhat2 = x[b + kXh2];
-      s.d = qdd[i] - m.f(t, q[i], qd[i]) - m.g(t, q[i]) * u[i];
-      s.dhat = cs[k].dhat;
-      s.u = cs[k].u;
-      s.u_cmd = cs[k].u;    // no actuator model for several joints: the command is applied
-      s.x1_meas = q[i];     // ideal sensor
-      s.e1 = s.x1 - r.x1d;  // eq. (10)
-      s.e2 = s.x2 - r.x2d;
-      s.ehat1 = s.xhat1 - r.x1d;
-      s.ehat2 = s.xhat2 - r.x2d;
-      s.xtilde1 = s.xhat1 - s.x1;
-      s.xtilde2 = s.xhat2 - s.x2;
-      s.s1 = cs[k].s1;
-      s.s2 = cs[k].s2;
-      s.sigma = cs[k].sigma;
-      s.Z = cs[k].Z;
-      s.xi = cs[k].xi;
-      s.u1 = x[b + kU1];
-      s.dtilde = s.dhat - s.d;
+      const double d = qdd[i] - m.f(t, q[i], qd[i]) - m.g(t, q[i]) * u[i];
+      // No actuator or sensor model for several joints: the command is applied, q_i is measured.
+      e.signals[k] =
+          make_signals(t, q[i], qd[i], refs_[k](t), x.template segment<kNCtrl>(base(i) + kNPlant),
+                       d, cs[k], u[i], u[i], q[i]);
     }
     return e;
   }
@@ -150,6 +121,53 @@ class MultiClosedLoop {
   std::array<ObserverController<Model>, kN> ctrl_;
 };
 
+/// The N-joint system of the engine: held backward differences per joint (continuous mode).
+template <MultiPlant P, class Ref>
+class MultiSystem {
+ public:
+  using Loop = MultiClosedLoop<P, Ref>;
+  using Value = double;
+  using StateVec = typename Loop::MState;
+  static constexpr int kJoints = Loop::kN;
+  using Evaluation = LoopEvaluation<double, kJoints, StateVec>;
+
+  MultiSystem(const Loop& loop, double step)
+      : loop_(loop), bd_(static_cast<std::size_t>(kJoints), BackwardDifference(step)) {}
+
+  void sample(long /*k*/, double t, const StateVec& x) {
+    for (int i = 0; i < kJoints; ++i) {
+      const auto j = static_cast<std::size_t>(i);
+      const RefSample r = loop_.reference(i)(t);
+      held_[j] = bd_[j].push(x[Loop::base(i) + kX1], r.x2d, x[Loop::base(i) + kNPlant + kPInt]);
+    }
+  }
+  [[nodiscard]] Evaluation evaluate(double t, const StateVec& x) const noexcept {
+    auto ev = loop_.evaluate(t, x, held_);
+    return {ev.signals, ev.rate};
+  }
+  [[nodiscard]] StateVec rate(double t, const StateVec& x) const noexcept {
+    return loop_.rhs(t, x, held_);
+  }
+  [[nodiscard]] double g(int joint, double t, const StateVec& x) const noexcept {
+    return loop_.plant().model(joint).g(t, x1(joint, x));
+  }
+  [[nodiscard]] static double x1(int joint, const StateVec& x) noexcept {
+    return x[Loop::base(joint) + kX1];
+  }
+  template <class F>
+  void for_each_checked(const Evaluation& ev, const StateVec& x, F&& f) const {
+    for (int i = 0; i < kJoints; ++i) {
+      for_each_checked_joint(i, ev.signals[static_cast<std::size_t>(i)], x.data() + Loop::base(i),
+                             f);
+    }
+  }
+
+ private:
+  Loop loop_;
+  std::vector<BackwardDifference> bd_;  // allocated once, at construction
+  typename Loop::Held held_{};
+};
+
 /// Result of a multi-joint run: one log per joint (the single-joint Signals), one status.
 struct MultiSimResult {
   std::vector<std::vector<Signals>> logs;  ///< logs[i] is joint i+1
@@ -157,57 +175,19 @@ struct MultiSimResult {
   double step{1e-3};
 };
 
+/// Drives the N-joint loop from x0 and stores every sample of every joint.
 template <MultiPlant P, class Ref>
 [[nodiscard]] MultiSimResult simulate_multi(const MultiClosedLoop<P, Ref>& loop,
                                             const typename MultiClosedLoop<P, Ref>::MState& x0,
-                                            const SimSettings& set) {
-  using L = MultiClosedLoop<P, Ref>;
-  constexpr int kN = L::kN;
+                                            const SimSettings& set,
+                                            const StopSource* stop = nullptr) {
+  MultiSystem<P, Ref> sys(loop, set.step);
+  constexpr int kN = MultiSystem<P, Ref>::kJoints;
+  LogSink<kN> log(1, static_cast<std::size_t>(step_count(set) + 1));
   MultiSimResult res;
   res.step = set.step;
-  res.logs.resize(kN);
-  const long n = step_count(set);
-  const double h = set.step;
-  for (auto& l : res.logs) l.reserve(static_cast<std::size_t>(n + 1));
-  std::vector<BackwardDifference> bd(kN, BackwardDifference(h));
-  std::array<double, kN> g_prev{};
-  typename L::MState x = x0;
-  for (long k = 0; k <= n; ++k) {
-    const double t = set.t0 + static_cast<double>(k) * h;  // t_k = t0 + k h
-    typename L::Held held;
-    for (int i = 0; i < kN; ++i) {
-      const auto j = static_cast<std::size_t>(i);
-      const RefSample r = loop.reference(i)(t);
-      held[j] = bd[j].push(x[L::base(i) + kX1], r.x2d, x[L::base(i) + kNPlant + kPInt]);
-    }
-    const auto ev = loop.evaluate(t, x, held);  // the log samples and RK4's k1
-    const std::array<Signals, kN>& s = ev.signals;
-    SimStatus st;
-    for (int i = 0; i < kN && st.ok(); ++i) {  // eq. (8) per joint: nothing logged at such a step
-      const auto j = static_cast<std::size_t>(i);
-      const double x1 = x[L::base(i) + kX1];
-      const double g = loop.plant().model(i).g(t, x1);
-      st = check_g(t, x1, g, g_prev[j], set.g_min);
-      g_prev[j] = g;
-      if (!st.ok()) st.signal += "_" + std::to_string(i + 1);
-    }
-    if (!st.ok()) {
-      res.status = st;
-      return res;
-    }
-    for (int i = 0; i < kN && st.ok(); ++i) {
-      st = check_sample(s[static_cast<std::size_t>(i)], x.data() + L::base(i), kNx, set.max_abs);
-      if (!st.ok()) st.signal += "_" + std::to_string(i + 1);
-    }
-    for (int i = 0; i < kN; ++i)
-      res.logs[static_cast<std::size_t>(i)].push_back(s[static_cast<std::size_t>(i)]);
-    res.status = st;
-    if (!st.ok()) return res;  // the bad sample is kept, as in simulate()
-    if (k == n) break;
-    const auto f = [&](double tt, const typename L::MState& xx) { return loop.rhs(tt, xx, held); };
-    x = set.integrator == Integrator::kRk4 ? rk4_step_from(f, t, x, h, ev.rate)
-                                           : typename L::MState(x + h * ev.rate);  // ode1
-  }
+  res.status = drive(sys, x0, set, stop, log)[0];
+  for (int i = 0; i < kN; ++i) res.logs.push_back(std::move(log.log(0, i)));
   return res;
 }
 

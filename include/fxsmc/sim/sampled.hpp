@@ -19,76 +19,82 @@ namespace fxsmc {
   return s.sample_time > 0.0 ? std::max(1L, std::lround(s.sample_time / s.step)) : 1L;
 }
 
+/// The sampled-data system of the engine: the plant state (x1, x2) is integrated; the controller
+/// is the deployable SampledController, updated in sample() every M steps.
+template <Plant P, class Ref>
+class SampledSystem {
+ public:
+  using Value = double;
+  using StateVec = Eigen::Vector2d;
+  static constexpr int kJoints = 1;
+  using Evaluation = LoopEvaluation<double, 1, StateVec>;
+
+  SampledSystem(const P& plant, const Ref& ref, const ControllerConfig& cc,
+                const CtrlState& initial, const SimSettings& set, const LoopExtras& ex)
+      : plant_(plant),
+        ref_(ref),
+        ctrl_(config_of(cc, initial, set, ex), plant.model(), ref),
+        sensor_(ex.measurement),
+        actuator_(ex.actuator),
+        m_(samples_per_period(set)) {}
+
+  /// Every M-th step: the sensor samples x1, the controller computes u, the actuator saturates
+  /// it; u is held until the next sample (zero-order hold).
+  void sample(long k, double t, const StateVec& x) {
+    if (k % m_ != 0) return;
+    y_ = sensor_.sample(x[0]);
+    u_cmd_ = ctrl_.update(t, y_);
+    u_ = actuator_.apply(u_cmd_);
+  }
+  /// Plant quantities at t, controller quantities held from the last sample.
+  [[nodiscard]] Evaluation evaluate(double t, const StateVec& x) const noexcept {
+    const double x1 = x[0], x2 = x[1];
+    return {{make_signals(t, x1, x2, ref_(t), ctrl_.state_used(), plant_.d_effective(t, x1, x2),
+                          ctrl_.last(), u_, u_cmd_, y_)},
+            rate(t, x)};
+  }
+  [[nodiscard]] StateVec rate(double t, const StateVec& z) const noexcept {
+    return {z[1], plant_.accel(t, z[0], z[1], u_)};  // eq. (8), u held
+  }
+  [[nodiscard]] double g(int /*joint*/, double t, const StateVec& x) const noexcept {
+    return plant_.model().g(t, x[0]);
+  }
+  [[nodiscard]] static double x1(int /*joint*/, const StateVec& x) noexcept { return x[0]; }
+  /// The plant state and the controller's state after its latest update.
+  template <class F>
+  void for_each_checked(const Evaluation& ev, const StateVec& x, F&& f) const {
+    State full;
+    full << x, ctrl_.state();
+    for_each_checked_joint(0, ev.signals[0], full.data(), f);
+  }
+
+ private:
+  static SampledControllerConfig config_of(const ControllerConfig& cc, const CtrlState& initial,
+                                           const SimSettings& set, const LoopExtras& ex) {
+    SampledControllerConfig scfg;
+    scfg.controller = cc;
+    scfg.sample_time = static_cast<double>(samples_per_period(set)) * set.step;
+    scfg.levant = ex.levant;
+    scfg.initial = initial;
+    return scfg;
+  }
+
+  P plant_;
+  Ref ref_;
+  SampledController<typename P::Model, Ref> ctrl_;
+  Sensor sensor_;
+  ActuatorParams actuator_;
+  long m_;
+  double u_cmd_{0.0}, u_{0.0}, y_{0.0};
+};
+
+/// The sampled-data loop from x0 (plant part and the controller's initial state), stored.
 template <Plant P, class Ref>
 [[nodiscard]] SimResult simulate_sampled(const P& plant, const Ref& ref, const ControllerConfig& cc,
                                          const State& x0, const SimSettings& set,
-                                         const LoopExtras& ex) {
-  const long M = samples_per_period(set);
-  const double h = set.step;
-  SampledControllerConfig scfg;
-  scfg.controller = cc;
-  scfg.sample_time = static_cast<double>(M) * h;
-  scfg.levant = ex.levant;
-  scfg.initial = ctrl_part(x0);
-  SampledController<typename P::Model, Ref> ctrl(scfg, plant.model(), ref);
-  Sensor sensor(ex.measurement);
-
-  SimResult res;
-  res.step = h;
-  const long n = step_count(set);
-  res.log.reserve(static_cast<std::size_t>(n + 1));
-  Eigen::Vector2d xp(x0[kX1], x0[kX2]);
-  double u_cmd = 0.0, u = 0.0, y = 0.0;
-  const auto plant_rhs = [&](double tt, const Eigen::Vector2d& z) {
-    return Eigen::Vector2d(z[1], plant.accel(tt, z[0], z[1], u));  // eq. (8), u held
-  };
-  for (long k = 0; k <= n; ++k) {
-    const double t = set.t0 + static_cast<double>(k) * h;  // t_k = t0 + k h
-    if (k % M == 0) {
-      y = sensor.sample(xp[0]);
-      u_cmd = ctrl.update(t, y);
-      u = ex.actuator.apply(u_cmd);
-    }
-    const ControlSignals& cs = ctrl.last();
-    const CtrlState& c = ctrl.state_used();
-    const RefSample r = ref(t);
-    Signals s;
-    s.t = t;
-    s.x1 = xp[0];
-    s.x2 = xp[1];
-    s.x1d = r.x1d;
-    s.x2d = r.x2d;
-    s.xhat1 = c[kXh1];
-    s.xhat11 = c[kXh11];
-    s.xhat2 = c[kXh2];
-    s.d = plant.d_effective(t, s.x1, s.x2);
-    s.dhat = cs.dhat;
-    s.u = u;
-    s.u_cmd = u_cmd;
-    s.x1_meas = y;
-    s.e1 = s.x1 - r.x1d;  // eq. (10)
-    s.e2 = s.x2 - r.x2d;
-    s.ehat1 = s.xhat1 - r.x1d;
-    s.ehat2 = s.xhat2 - r.x2d;
-    s.xtilde1 = s.xhat1 - s.x1;
-    s.xtilde2 = s.xhat2 - s.x2;
-    s.s1 = cs.s1;
-    s.s2 = cs.s2;
-    s.sigma = cs.sigma;
-    s.Z = cs.Z;
-    s.xi = cs.xi;
-    s.u1 = c[kU1];
-    s.dtilde = s.dhat - s.d;
-    State full;
-    full << xp, ctrl.state();
-    res.status = check_sample(s, full.data(), kNx, set.max_abs);
-    res.log.push_back(s);
-    if (!res.status.ok()) return res;
-    if (k == n) break;
-    xp = set.integrator == Integrator::kRk4 ? rk4_step(plant_rhs, t, xp, h)
-                                            : euler_step(plant_rhs, t, xp, h);
-  }
-  return res;
+                                         const LoopExtras& ex, const StopSource* stop = nullptr) {
+  SampledSystem<P, Ref> sys(plant, ref, cc, ctrl_part(x0), set, ex);
+  return simulate_system(sys, Eigen::Vector2d(x0[kX1], x0[kX2]), set, stop);
 }
 
 }  // namespace fxsmc

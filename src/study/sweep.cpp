@@ -3,7 +3,7 @@
 #if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
 #pragma GCC diagnostic ignored "-Wrestrict"
 #endif
-#include "fxsmc/sim/sweep.hpp"
+#include "fxsmc/study/sweep.hpp"
 
 #include <fcntl.h>
 #include <fmt/format.h>
@@ -25,7 +25,7 @@
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
-#include "fxsmc/sim/run.hpp"
+#include "fxsmc/study/run.hpp"
 
 #ifdef FXSMC_HAVE_MPI
 #include <mpi.h>
@@ -656,8 +656,7 @@ void parallel_for(long n, int threads, const std::function<void(long)>& f) {
   if (err) std::rethrow_exception(err);
 }
 
-SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts,
-                       const std::atomic<bool>& stop) {
+SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const StopSource* stop) {
   namespace fs = std::filesystem;
   const auto t_start = std::chrono::steady_clock::now();
   const Comm comm = world();
@@ -810,7 +809,7 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts,
     } else {
       sum.computed += static_cast<long>(mine.size());
     }
-    if (comm.any(stop.load()) && end < npend) {
+    if (comm.any(stop_requested(stop)) && end < npend) {
       sum.interrupted = true;
       break;
     }

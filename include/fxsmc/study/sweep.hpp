@@ -11,11 +11,12 @@
 /// running; what --resume reads) and sweep.json (the spec hash, run count, columns, complete?).
 #pragma once
 
-#include <atomic>
 #include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
+
+#include "fxsmc/core/stop.hpp"
 
 namespace fxsmc {
 
@@ -115,13 +116,13 @@ struct SweepSummary {
   int ranks{1};
 };
 
-/// Runs the sweep into opts.out (see the file comment). Stops taking new runs once *stop is
-/// true (finishes the batch in flight, keeps its rows). Throws ConfigError for an output folder it
-/// must not write into (non-empty and not a sweep, without --force; a different spec on --resume).
-/// Under MPI (built with FXSMC_WITH_MPI and launched by mpirun) runs are sharded across ranks
-/// and rank 0 writes; mpi_active() tells whether that is the case.
+/// Runs the sweep into opts.out (see the file comment). Stops taking new runs once a stop is
+/// requested (finishes the batch in flight, keeps its rows). Throws ConfigError for an output
+/// folder it must not write into (non-empty and not a sweep, without --force; a different spec on
+/// --resume). Under MPI (built with FXSMC_WITH_MPI and launched by mpirun) runs are sharded across
+/// ranks and rank 0 writes; mpi_active() tells whether that is the case.
 [[nodiscard]] SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts,
-                                     const std::atomic<bool>& stop);
+                                     const StopSource* stop = nullptr);
 
 /// Initialises MPI when the process was launched by mpirun (and fxsmc was built with MPI);
 /// returns true then. finalize_mpi() is a no-op otherwise.

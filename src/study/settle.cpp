@@ -3,7 +3,7 @@
 #if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
 #pragma GCC diagnostic ignored "-Wrestrict"
 #endif
-#include "fxsmc/sim/settle.hpp"
+#include "fxsmc/study/settle.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -16,8 +16,8 @@
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
-#include "fxsmc/sim/run.hpp"
-#include "fxsmc/sim/sweep.hpp"
+#include "fxsmc/study/run.hpp"
+#include "fxsmc/study/sweep.hpp"
 
 namespace fxsmc {
 namespace {

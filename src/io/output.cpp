@@ -9,7 +9,6 @@
 #include <stdexcept>
 
 #include "fxsmc/core/error.hpp"
-#include "fxsmc/core/interrupt.hpp"
 
 namespace fxsmc {
 
@@ -227,11 +226,12 @@ void stage_run(FileSet& files, const std::string& dir, const RunConfig& cfg, con
   files.add(dir + "/metrics.json", run_json(cfg, out).dump(2) + "\n");
 }
 
-void write_run(const std::string& dir, const RunConfig& cfg, const RunOutput& out) {
+void write_run(const std::string& dir, const RunConfig& cfg, const RunOutput& out,
+               const StopSource* stop) {
   // Build everything first, then write: nothing half-written on a formatting error.
   FileSet files;
   stage_run(files, dir, cfg, out);
-  files.commit();
+  files.commit(stop);
 }
 
 // ---- Output folders, staged writes ----
@@ -240,7 +240,7 @@ void FileSet::add(std::string path, std::string content) {
   files_.emplace_back(std::move(path), std::move(content));
 }
 
-void FileSet::commit() {
+void FileSet::commit(const StopSource* stop) {
   namespace fs = std::filesystem;
   std::vector<std::string> tmps;
   const auto discard = [&] {
@@ -259,9 +259,9 @@ void FileSet::commit() {
     discard();
     throw;
   }
-  if (interrupt_requested()) {  // nothing renamed yet: the previous files stay as they were
+  if (stop_requested(stop)) {  // nothing renamed yet: the previous files stay as they were
     discard();
-    throw Interrupted(interrupt_signal());
+    throw Interrupted(stop->signal());
   }
   // Renames only from here on (a signal merely sets the flag, so they all happen).
   for (std::size_t i = 0; i < files_.size(); ++i) {
@@ -372,7 +372,8 @@ nlohmann::json two_link_json(const TwoLinkParams& p) {
 
 }  // namespace
 
-void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRunOutput& out) {
+void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRunOutput& out,
+                     const StopSource* stop) {
   const bool oracle = cfg.controller.derivatives == DerivativeSource::kOracle;
   const int nj = static_cast<int>(out.sim.logs.size());
   // Combined metrics.json: run-level keys as in the single-joint file, per-joint objects.
@@ -415,7 +416,7 @@ void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRu
   // Committed together (creates and marks DIR and DIR/jointN), as stage_run's files are.
   FileSet set;
   for (auto& [path, content] : files) set.add(std::move(path), std::move(content));
-  set.commit();
+  set.commit(stop);
 }
 
 }  // namespace fxsmc

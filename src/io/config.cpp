@@ -909,4 +909,14 @@ State initial_state(const InitialConditions& i) {
   return x;
 }
 
+RunConfig joint_config(const RunConfig& cfg, int i) {
+  const auto k = static_cast<std::size_t>(i);
+  RunConfig j = cfg;
+  j.controller.gains = cfg.two_link.gains[k];
+  j.initial = cfg.two_link.initial[k];
+  j.reference = cfg.two_link.reference[k];
+  j.reference_kind = ReferenceKind::kPaper;
+  return j;
+}
+
 }  // namespace fxsmc

@@ -1,9 +1,6 @@
-#include "fxsmc/sim/simulator.hpp"
-
 #include <fmt/format.h>
 
-#include <array>
-#include <utility>
+#include "fxsmc/sim/engine.hpp"
 
 namespace fxsmc {
 
@@ -43,32 +40,6 @@ std::string SimStatus::describe() const {
       return fmt::format("interrupted by {} at t = {:.6g} s", signal, t);
   }
   return "?";
-}
-
-SimStatus check_sample(const Signals& s, const double* state, int n, double max_abs) {
-  static constexpr std::array<const char*, 9> kStateNames = {
-      "x1", "x2", "xhat1", "xhat11", "xhat2", "u1", "h", "int_p", "int_A4B4"};
-  const std::array<std::pair<const char*, double>, 6> outs = {
-      {{"u", s.u}, {"dhat", s.dhat}, {"s1", s.s1}, {"s2", s.s2}, {"sigma", s.sigma}, {"xi", s.xi}}};
-  SimStatus st;
-  const auto bad = [&](const char* name, double v) {
-    if (!std::isfinite(v)) {
-      st = {SimStatus::Reason::kNonFinite, s.t, name};
-      return true;
-    }
-    if (std::abs(v) > max_abs) {
-      st = {SimStatus::Reason::kExceeded, s.t, name};
-      return true;
-    }
-    return false;
-  };
-  for (int i = 0; i < n; ++i) {
-    if (bad(kStateNames[static_cast<std::size_t>(i)], state[i])) return st;
-  }
-  for (const auto& [name, v] : outs) {
-    if (bad(name, v)) return st;
-  }
-  return st;
 }
 
 }  // namespace fxsmc

@@ -112,7 +112,12 @@ void MetricsAccumulator::add(const Signals& s) {
 
 Metrics MetricsAccumulator::finish() const {
   Metrics m;
-  if (count_ == 0) return m;
+  if (count_ == 0) {
+    if (!keep_spectrum_) {
+      m.chatter_u.hf_share = m.chatter_dhat.hf_share = std::numeric_limits<double>::quiet_NaN();
+    }
+    return m;
+  }
   m.t_final = t_last_;
   std::array<double, kNInt> I{};
   if (count_ >= 2) {
@@ -170,6 +175,38 @@ Metrics compute_metrics(const std::vector<Signals>& log, double h, const Metrics
   acc.reserve(log.size());
   for (const Signals& s : log) acc.add(s);
   return acc.finish();
+}
+
+Metrics finish_run(const MetricsAccumulator& acc, const SimStatus& status) {
+  Metrics m = acc.finish();
+  if (status.diverged()) {
+    m.partial = true;
+    m.conv_xtilde1 = m.conv_xtilde2 = m.conv_e1 = m.conv_e2 = m.conv_Z = m.conv_dtilde =
+        std::nullopt;
+  }
+  return m;
+}
+
+namespace {
+/// Metrics of log[0, n) of a stored run; a diverged run's bad last sample never enters.
+Metrics metrics_of_prefix(const SimResult& sim, std::size_t n, const MetricsSettings& ms) {
+  const bool stopped_inside = sim.status.diverged() && n >= sim.log.size();
+  if (stopped_inside) n = sim.log.size() - 1;  // the bad sample (it may be inf / NaN)
+  MetricsAccumulator acc(sim.step, ms);
+  acc.reserve(n);
+  for (std::size_t i = 0; i < n; ++i) acc.add(sim.log[i]);
+  return finish_run(acc, stopped_inside ? sim.status : SimStatus{});
+}
+}  // namespace
+
+Metrics metrics_of(const SimResult& sim, const MetricsSettings& ms) {
+  return metrics_of_prefix(sim, sim.log.size(), ms);
+}
+
+Metrics metrics_up_to(const SimResult& sim, double t_final, const MetricsSettings& ms) {
+  std::size_t n = 0;
+  while (n < sim.log.size() && sim.log[n].t <= t_final + 0.5 * sim.step) ++n;
+  return metrics_of_prefix(sim, n, ms);
 }
 
 }  // namespace fxsmc

@@ -1,0 +1,246 @@
+/// @file
+/// The one fixed-step loop engine. Every simulation in fxsmc (continuous single joint, N joints,
+/// the sampled-data controller, a Python plant) is a LoopSystem driven by drive(): this is the only
+/// place where time advances. Per step k the driver
+///   1. computes t_k = t0 + k h (time_at; never accumulated) and polls the stop request,
+///   2. lets the system sample what is held over the step (sensor, derivative sources, the
+///      sampled controller's update): sample(k, t, x),
+///   3. evaluates the system once: the logged samples (one Signals per joint) and RK4's k1,
+///   4. checks eq. (8) (|g| > g_min, no sign change) per joint, then every state and output for
+///      a non-finite value or |value| > max_abs,
+///   5. hands the sample to every sink (flagged bad when step 4 failed) and
+///   6. advances the state by RK4 (or Euler), stage times from stage_times().
+/// The partial-run rule is the sinks' (metrics/sinks.hpp): a bad sample is logged (the CSV status
+/// column marks it) but never enters a metric; a run that stopped early is marked partial.
+///
+/// Values may be a batch of runs (Lanes<V>::kWidth lanes): each lane has its own status and
+/// stops on its own; the others go on. Sinks receive plain double Signals per lane.
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <concepts>
+#include <string>
+#include <string_view>
+
+#include "fxsmc/core/stop.hpp"
+#include "fxsmc/sim/measurement.hpp"
+#include "fxsmc/sim/rk4.hpp"
+#include "fxsmc/sim/signals.hpp"
+
+namespace fxsmc {
+
+/// simulation.controller_mode: "continuous" (controller in every RK4 stage, Simulink parity) or
+/// "sampled" (SampledController at simulation.sample_time, u held in between; sim/sampled.hpp).
+enum class ControllerMode { kContinuous, kSampled };
+[[nodiscard]] std::string_view to_string(ControllerMode m) noexcept;
+
+struct SimSettings {
+  double t0{0.0};
+  double t_final{10.0};  ///< s
+  double step{1e-3};     ///< s (the paper: ode4, 0.001)
+  Integrator integrator{Integrator::kRk4};
+  double max_abs{1e9};  ///< a state or output beyond this magnitude counts as diverged
+  ControllerMode mode{ControllerMode::kContinuous};
+  double sample_time{0.0};  ///< s, sampled mode only (a whole multiple of step); 0 = step
+  /// eq. (8) needs g(t,x1) != 0: |g| <= g_min at a step, or a sign change of g between two
+  /// steps, stops the run (status kGVanished; the study layer turns it into a ConfigError).
+  double g_min{1e-6};
+};
+
+struct SimStatus {
+  /// kGVanished: eq. (8) broken (|g| <= g_min); kInterrupted: a stop was requested (the caller
+  /// writes nothing).
+  enum class Reason { kOk, kNonFinite, kExceeded, kGVanished, kInterrupted };
+  Reason reason{Reason::kOk};
+  double t{0.0};       ///< time of the first bad sample
+  std::string signal;  ///< the signal that went bad
+  double x1{0.0};      ///< kGVanished: x1 where g came too close to 0
+  double value{0.0};   ///< kGVanished: the value of g there
+  [[nodiscard]] bool ok() const noexcept { return reason == Reason::kOk; }
+  [[nodiscard]] bool diverged() const noexcept {
+    return reason == Reason::kNonFinite || reason == Reason::kExceeded;
+  }
+  [[nodiscard]] bool interrupted() const noexcept { return reason == Reason::kInterrupted; }
+  [[nodiscard]] std::string describe() const;
+};
+
+/// Number of steps; |n h - span| <= 1e-9 span is checked at validation (io/config.cpp).
+[[nodiscard]] inline long step_count(const SimSettings& s) {
+  return std::lround((s.t_final - s.t0) / s.step);
+}
+
+/// The canonical time grid: t_k = t0 + k h.
+[[nodiscard]] inline double time_at(const SimSettings& s, long k) noexcept {
+  return s.t0 + static_cast<double>(k) * s.step;
+}
+
+/// eq. (8): g(t_k, x1_k) must stay away from 0. `g_prev` is g at the previous step (0 at the
+/// first). A non-finite x1 is left to the value check (it reports the state that went bad).
+[[nodiscard]] inline SimStatus check_g(double t, double x1, double g, double g_prev, double g_min) {
+  SimStatus st;
+  if (!std::isfinite(x1)) return st;
+  const bool flipped = g_prev != 0.0 && ((g > 0.0) != (g_prev > 0.0));
+  if (!std::isfinite(g) || std::abs(g) <= g_min || flipped) {
+    st.reason = SimStatus::Reason::kGVanished;
+    st.t = t;
+    st.signal = "g";
+    st.x1 = x1;
+    st.value = g;
+  }
+  return st;
+}
+
+/// The value rule of step 4: kNonFinite or kExceeded naming `name`, or ok.
+[[nodiscard]] inline bool value_bad(double v, double max_abs) noexcept {
+  return !std::isfinite(v) || std::abs(v) > max_abs;
+}
+
+/// One evaluation of a system: the logged sample of every joint and the state derivative.
+template <class V, int N, class StateVec>
+struct LoopEvaluation {
+  std::array<BasicSignals<V>, N> signals;
+  StateVec rate;
+};
+
+/// A closed-loop system the engine can drive. `Value` is double or a batch; `StateVec` supports
+/// x + a * y with a double a (Eigen vectors do). sample() is the only mutating call: it updates
+/// what is held over step k. evaluate() and rate() are pure in (t, x) within a step.
+/// for_each_checked(ev, x, f) calls f(joint, name, value) for every state and output that step 4
+/// checks, in report order; g(i, t, x) and x1(i, x) give joint i's g(t, x1) of eq. (8).
+template <class S>
+concept LoopSystem = requires(S& s, const S& cs, long k, double t, const typename S::StateVec& x,
+                              const typename S::Evaluation& ev) {
+  typename S::Value;
+  typename S::StateVec;
+  requires S::kJoints >= 1;
+  s.sample(k, t, x);
+  { cs.evaluate(t, x) } -> std::same_as<typename S::Evaluation>;
+  { cs.rate(t, x) } -> std::convertible_to<typename S::StateVec>;
+  { cs.g(0, t, x) } -> std::convertible_to<typename S::Value>;
+  { cs.x1(0, x) } -> std::convertible_to<typename S::Value>;
+  cs.for_each_checked(ev, x, [](int, const char*, const typename S::Value&) {});
+};
+
+/// The stage times of step k of the canonical grid: t_k, the midpoint and t_{k+1}.
+struct StageTimes {
+  double t, mid, next;
+};
+[[nodiscard]] inline StageTimes stage_times(double t, double h) noexcept {
+  return {t, t + 0.5 * h, t + h};  // as rk4_step_from
+}
+
+namespace detail {
+inline std::string joint_name(const char* name, int joint, int joints) {
+  std::string s = name;
+  if (joints > 1) s += "_" + std::to_string(joint + 1);
+  return s;
+}
+}  // namespace detail
+
+/// Drives `sys` from x0 over set.t0 .. set.t_final, handing every sample to every sink:
+///   sink.add(lane, const std::array<Signals, kJoints>&, bool good)  -- each step
+///   sink.end(lane, const SimStatus&)                                 -- once, when the lane stops
+/// Returns one status per lane. A stop request (polled every 4096 steps) ends every live lane
+/// with kInterrupted; a lane that fails eq. (8) ends without that sample; a lane with a bad value
+/// ends after that sample (flagged bad).
+template <LoopSystem S, class... Sinks>
+std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S::StateVec x,
+                                                              const SimSettings& set,
+                                                              const StopSource* stop,
+                                                              Sinks&... sinks) {
+  using V = typename S::Value;
+  using X = typename S::StateVec;
+  constexpr int kW = Lanes<V>::kWidth;
+  constexpr int kN = S::kJoints;
+  std::array<SimStatus, kW> status{};
+  std::array<bool, kW> alive{};
+  alive.fill(true);
+  int n_alive = kW;
+  std::array<std::array<double, kN>, kW> g_prev{};
+  const auto finish = [&](int w, SimStatus st) {
+    status[static_cast<std::size_t>(w)] = std::move(st);
+    alive[static_cast<std::size_t>(w)] = false;
+    --n_alive;
+    (sinks.end(w, status[static_cast<std::size_t>(w)]), ...);
+  };
+  const long n = step_count(set);
+  const double h = set.step;
+  for (long k = 0; k <= n; ++k) {
+    const double t = time_at(set, k);
+    if ((k & 4095) == 0 && stop_requested(stop)) {  // one relaxed load every 4096 steps
+      for (int w = 0; w < kW; ++w) {
+        if (alive[static_cast<std::size_t>(w)]) {
+          finish(w, {SimStatus::Reason::kInterrupted, t, signal_name(stop->signal())});
+        }
+      }
+      return status;
+    }
+    sys.sample(k, t, x);
+    const typename S::Evaluation ev = sys.evaluate(t, x);
+    for (int w = 0; w < kW; ++w) {
+      const auto wi = static_cast<std::size_t>(w);
+      if (!alive[wi]) continue;
+      SimStatus st;
+      for (int i = 0; i < kN && st.ok(); ++i) {  // eq. (8) per joint: nothing logged at such a step
+        const auto j = static_cast<std::size_t>(i);
+        const double x1 = Lanes<V>::get(sys.x1(i, x), w);
+        const double g = Lanes<V>::get(sys.g(i, t, x), w);
+        st = check_g(t, x1, g, g_prev[wi][j], set.g_min);
+        g_prev[wi][j] = g;
+        if (!st.ok()) st.signal = detail::joint_name("g", i, kN);
+      }
+      if (!st.ok()) {
+        finish(w, std::move(st));
+        continue;
+      }
+      bool bad = false;
+      sys.for_each_checked(ev, x, [&](int joint, const char* name, const V& value) {
+        if (bad) return;
+        const double v = Lanes<V>::get(value, w);
+        if (!value_bad(v, set.max_abs)) return;
+        bad = true;
+        st = {std::isfinite(v) ? SimStatus::Reason::kExceeded : SimStatus::Reason::kNonFinite, t,
+              detail::joint_name(name, joint, kN)};
+      });
+      std::array<Signals, kN> s;
+      for (int i = 0; i < kN; ++i) s[static_cast<std::size_t>(i)] = lane_of(ev.signals[i], w);
+      (sinks.add(w, s, !bad), ...);
+      if (bad) finish(w, std::move(st));
+    }
+    if (n_alive == 0) return status;
+    if (k == n) break;
+    const auto f = [&sys](double tt, const X& xx) { return X(sys.rate(tt, xx)); };
+    x = set.integrator == Integrator::kRk4 ? rk4_step_from(f, t, x, h, ev.rate)
+                                           : X(x + h * ev.rate);  // ode1: x + h f(t, x)
+  }
+  for (int w = 0; w < kW; ++w) {
+    if (alive[static_cast<std::size_t>(w)]) finish(w, SimStatus{});
+  }
+  return status;
+}
+
+/// A sink that stores every sample of every lane and joint: logs[lane][joint].
+template <int N>
+class LogSink {
+ public:
+  explicit LogSink(int lanes = 1, std::size_t reserve = 0)
+      : logs_(static_cast<std::size_t>(lanes)) {
+    for (auto& l : logs_) {
+      for (auto& j : l) j.reserve(reserve);
+    }
+  }
+  void add(int lane, const std::array<Signals, N>& s, bool /*good*/) {
+    auto& l = logs_[static_cast<std::size_t>(lane)];
+    for (std::size_t i = 0; i < static_cast<std::size_t>(N); ++i) l[i].push_back(s[i]);
+  }
+  void end(int /*lane*/, const SimStatus& /*status*/) noexcept {}
+  [[nodiscard]] std::vector<Signals>& log(int lane, int joint) {
+    return logs_[static_cast<std::size_t>(lane)][static_cast<std::size_t>(joint)];
+  }
+
+ private:
+  std::vector<std::array<std::vector<Signals>, static_cast<std::size_t>(N)>> logs_;
+};
+
+}  // namespace fxsmc

@@ -1,0 +1,109 @@
+#include "fxsmc/study/run.hpp"
+
+#include <fmt/format.h>
+
+#include <stdexcept>
+
+#include "fxsmc/core/error.hpp"
+#include "fxsmc/sim/multi_loop.hpp"
+
+namespace fxsmc {
+
+void throw_g_vanished(const RunConfig& cfg, const SimStatus& st) {
+  const std::string value = cfg.plant_kind == PlantKind::kExpression
+                                ? "\"" + cfg.expression_plant.g + "\""
+                                : format_value(st.value);
+  Violation v{"plant.g", value,
+              fmt::format("reached g = {:.6g} at t = {:.6g} s, x1 = {:.6g}; |g| must stay above "
+                          "plant.g_min = {} and "
+                          "keep its sign (eq. 8: g invertible). The run was stopped at that step",
+                          st.value, st.t, st.x1, format_value(cfg.sim.g_min)),
+              cfg.source};
+  throw ConfigError({v});
+}
+
+namespace {
+
+/// The built-in single-joint plant of cfg ([plant] model: the manipulator of eq. (31)-(36), or an
+/// expression plant, docs/plants.md), handed to f.
+template <class F>
+auto with_builtin_plant(const RunConfig& cfg, F&& f) {
+  if (cfg.plant_kind == PlantKind::kExpression) {
+    return f(make_expression_plant(cfg.expression_plant, expression_probe(cfg)));
+  }
+  return f(Manipulator(cfg.plant, cfg.controller.gains.c[0]));
+}
+
+using TwoLinkSystem = MultiSystem<TwoLinkArm, SinusoidReference>;
+constexpr int kTwoLinkJoints = TwoLinkSystem::kJoints;
+
+/// The two-link arm of cfg, one controller per joint (the joint's gains, the common method and
+/// derivative source), driven into `sinks`.
+template <class... Sinks>
+SimStatus drive_two_link(const RunConfig& cfg, const StopSource* stop, Sinks&... sinks) {
+  std::array<ControllerConfig, kTwoLinkJoints> cc;
+  for (std::size_t i = 0; i < cc.size(); ++i) {
+    cc[i] = cfg.controller;
+    cc[i].gains = cfg.two_link.gains[i];
+  }
+  // c1 of each joint enters that joint's delta2 (eq. 36).
+  const TwoLinkArm arm(cfg.two_link.params,
+                       {cfg.two_link.gains[0].c[0], cfg.two_link.gains[1].c[0]});
+  using Loop = TwoLinkSystem::Loop;
+  TwoLinkSystem sys(Loop(arm, cfg.two_link.reference, cc), cfg.sim.step);
+  Loop::MState x0;
+  for (int i = 0; i < kTwoLinkJoints; ++i) {
+    x0.segment<kNx>(Loop::base(i)) =
+        initial_state(cfg.two_link.initial[static_cast<std::size_t>(i)]);
+  }
+  return drive(sys, x0, cfg.sim, stop, sinks...)[0];
+}
+
+}  // namespace
+
+RunOutput run(const RunConfig& cfg, const StopSource* stop) {
+  if (is_multi_joint(cfg))
+    throw std::invalid_argument("run(): a multi-joint configuration needs run_multi()");
+  return with_builtin_plant(cfg,
+                            [&](const auto& plant) { return run_with_plant(plant, cfg, stop); });
+}
+
+MultiRunOutput run_multi(const RunConfig& cfg, const StopSource* stop) {
+  if (!is_multi_joint(cfg))
+    throw std::invalid_argument("run_multi(): not a multi-joint configuration");
+  const auto n = static_cast<std::size_t>(step_count(cfg.sim) + 1);
+  LogSink<kTwoLinkJoints> log(1, n);
+  MetricsSink<kTwoLinkJoints> met(1, cfg.sim.step, cfg.metrics, true, n);
+  MultiRunOutput out;
+  out.sim.step = cfg.sim.step;
+  out.sim.status = drive_two_link(cfg, stop, log, met);
+  const TwoLinkArm arm(cfg.two_link.params,
+                       {cfg.two_link.gains[0].c[0], cfg.two_link.gains[1].c[0]});
+  for (int i = 0; i < kTwoLinkJoints; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    out.sim.logs.push_back(std::move(log.log(0, i)));
+    out.metrics.push_back(met.metrics(0, i));
+    out.bounds.push_back(compute_bounds(cfg.controller.method, cfg.two_link.gains[k]));
+    out.nominal_inertia.push_back(arm.nominal_inertia(i));
+  }
+  return out;
+}
+
+RunSummary run_summary(const RunConfig& cfg, bool keep_spectrum, const StopSource* stop) {
+  const auto n = keep_spectrum ? static_cast<std::size_t>(step_count(cfg.sim) + 1) : 0;
+  RunSummary out;
+  if (is_multi_joint(cfg)) {
+    MetricsSink<kTwoLinkJoints> met(1, cfg.sim.step, cfg.metrics, keep_spectrum, n);
+    out.status = drive_two_link(cfg, stop, met);
+    for (int i = 0; i < kTwoLinkJoints; ++i) out.joints.push_back(met.metrics(0, i));
+  } else {
+    MetricsSink<1> met(1, cfg.sim.step, cfg.metrics, keep_spectrum, n);
+    out.status = with_builtin_plant(
+        cfg, [&](const auto& plant) { return drive_config(plant, cfg, stop, met); });
+    out.joints.push_back(met.metrics(0, 0));
+  }
+  out.metrics = out.joints.front();
+  return out;
+}
+
+}  // namespace fxsmc
