@@ -70,9 +70,7 @@ Command add_simulate(CLI::App& app) {
             if (*mat) cfg.output.mat = true;
             prepare_output_dir(*out, *force);  // io/output.hpp: refuse foreign folders, mark ours
             if (is_multi_joint(cfg)) return simulate_multi_joint(cfg, *out);
-            const RunOutput r = run(cfg, &cli_stop());
-            if (r.sim.status.interrupted()) throw Interrupted(cli_stop().signal());
-            write_run(*out, cfg, r, &cli_stop());
+            const RunOutput r = run_to_folder(cfg, *out, &cli_stop());
             const Metrics& m = r.metrics;
             fmt::print("{} ({} derivatives{}), t_f = {:g} s, h = {:g} s: {}\n",
                        to_string(cfg.controller.method), to_string(cfg.controller.derivatives),

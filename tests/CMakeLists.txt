@@ -43,3 +43,8 @@ if(FXSMC_WITH_MPI AND FXSMC_MPIEXEC)
   set_tests_properties(SweepMpi.TwoRanksMatchOneProcess PROPERTIES
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
+
+# The include-layering check (scripts/check_layers.py, run by make lint) passes on the tree and
+# fails on a wrong-way include.
+add_test(NAME Layers.WrongWayIncludeFails
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.sh ${PROJECT_SOURCE_DIR})

@@ -240,6 +240,14 @@ void FileSet::add(std::string path, std::string content) {
   files_.emplace_back(std::move(path), std::move(content));
 }
 
+void FileSet::add_file(std::string path, std::string temporary) {
+  written_.emplace_back(std::move(path), std::move(temporary));
+}
+
+FileSet::~FileSet() {
+  for (const auto& w : written_) std::remove(w.second.c_str());
+}
+
 void FileSet::commit(const StopSource* stop) {
   namespace fs = std::filesystem;
   std::vector<std::string> tmps;
@@ -264,16 +272,122 @@ void FileSet::commit(const StopSource* stop) {
     throw Interrupted(stop->signal());
   }
   // Renames only from here on (a signal merely sets the flag, so they all happen).
-  for (std::size_t i = 0; i < files_.size(); ++i) {
+  std::vector<std::pair<std::string, std::string>> renames;  // (temporary, path)
+  for (std::size_t i = 0; i < files_.size(); ++i) renames.emplace_back(tmps[i], files_[i].first);
+  for (const auto& [path, tmp] : written_) {
+    const fs::path dir = fs::path(path).parent_path();
+    if (!dir.empty()) mark_output_dir(dir.string());
+    renames.emplace_back(tmp, path);
+  }
+  for (std::size_t i = 0; i < renames.size(); ++i) {
     std::error_code ec;
-    fs::rename(tmps[i], files_[i].first, ec);
+    fs::rename(renames[i].first, renames[i].second, ec);
     if (ec) {
-      for (std::size_t k = i; k < tmps.size(); ++k) std::remove(tmps[k].c_str());
-      throw std::runtime_error(
-          fmt::format("cannot rename {} to {}: {}", tmps[i], files_[i].first, ec.message()));
+      for (std::size_t k = i; k < renames.size(); ++k) std::remove(renames[k].first.c_str());
+      written_.clear();
+      throw std::runtime_error(fmt::format("cannot rename {} to {}: {}", renames[i].first,
+                                           renames[i].second, ec.message()));
     }
   }
   files_.clear();
+  written_.clear();
+}
+
+// ---- Streaming sinks ----
+
+CsvStreamSink::CsvStreamSink(std::string path, int every, bool oracle)
+    : path_(std::move(path)), every_(every), oracle_(oracle) {
+  namespace fs = std::filesystem;
+  const fs::path dir = fs::path(path_).parent_path();
+  for (fs::path d = dir; !d.empty() && !fs::exists(d); d = d.parent_path()) {
+    created_.push_back(d.string());
+  }
+  if (!dir.empty()) fs::create_directories(dir);
+  tmp_ = fmt::format("{}.tmp-{}", path_, static_cast<long>(::getpid()));
+  file_ = std::fopen(tmp_.c_str(), "wb");
+  if (file_ == nullptr) throw std::runtime_error("cannot write " + tmp_);
+  buf_.reserve(1 << 17);
+  const auto& cols = timeseries_columns();
+  for (std::size_t i = 0; i < cols.size(); ++i) buf_ += (i ? "," : "") + cols[i];
+  if (oracle_) buf_ += ",ORACLE_DIAGNOSTIC";
+  buf_ += '\n';
+}
+
+CsvStreamSink::~CsvStreamSink() {
+  if (file_ != nullptr) std::fclose(file_);
+  if (!tmp_.empty()) std::remove(tmp_.c_str());
+  std::error_code ec;
+  for (const std::string& d : created_) std::filesystem::remove(d, ec);  // only if empty
+}
+
+void CsvStreamSink::flush() {
+  if (!buf_.empty() && std::fwrite(buf_.data(), 1, buf_.size(), file_) != buf_.size()) {
+    throw std::runtime_error("error while writing " + tmp_);
+  }
+  buf_.clear();
+}
+
+void CsvStreamSink::add(int /*lane*/, const std::array<Signals, 1>& s, bool good) {
+  const long k = k_++;
+  if (k % every_ != 0 && good) return;  // the bad last sample is always written
+  for (std::size_t i = 0; i < kSignalColumns.size(); ++i) {
+    if (i != 0) buf_ += ',';
+    fmt::format_to(std::back_inserter(buf_), "{}", s[0].*kSignalColumns[i].member);
+  }
+  if (oracle_) buf_ += ",1";
+  buf_ += '\n';
+  if (buf_.size() >= (1U << 16)) flush();
+}
+
+void CsvStreamSink::end(int /*lane*/, const SimStatus& status) { diverged_ = status.diverged(); }
+
+void CsvStreamSink::stage(FileSet& files) {
+  flush();
+  const bool ok = std::fflush(file_) == 0;
+  std::fclose(file_);
+  file_ = nullptr;
+  if (!ok) throw std::runtime_error("error while writing " + tmp_);
+  if (diverged_) {
+    // A partial series: one more column, "ok" on every row and "diverged" on the last (the bad
+    // sample). Rewritten line by line into a second temporary file.
+    const std::string tmp2 = tmp_ + "s";
+    {
+      std::ifstream in(tmp_, std::ios::binary);
+      std::ofstream out(tmp2, std::ios::binary | std::ios::trunc);
+      if (!in || !out) throw std::runtime_error("cannot rewrite " + tmp_);
+      std::string line, next;
+      std::getline(in, line);
+      out << line << ",status\n";
+      bool have = static_cast<bool>(std::getline(in, line));
+      while (have) {
+        have = static_cast<bool>(std::getline(in, next));
+        out << line << (have ? ",ok\n" : ",diverged\n");
+        line.swap(next);
+      }
+      out.flush();
+      if (!out) {
+        std::remove(tmp2.c_str());
+        throw std::runtime_error("error while writing " + tmp2);
+      }
+    }
+    std::remove(tmp_.c_str());
+    tmp_ = tmp2;
+  }
+  files.add_file(path_, tmp_);
+  tmp_.clear();
+  created_.clear();  // the FileSet marks and keeps the folder
+}
+
+MatColumnsSink::MatColumnsSink(int every, std::size_t reserve_rows) : every_(every) {
+  rows_.reserve(reserve_rows);
+}
+
+void MatColumnsSink::add(int /*lane*/, const std::array<Signals, 1>& s, bool /*good*/) {
+  if (every_ > 0 && k_++ % every_ == 0) rows_.push_back(s[0]);  // the samples of log[k * every]
+}
+
+std::string MatColumnsSink::bytes(bool oracle) const {
+  return timeseries_mat_bytes(rows_, 1, oracle);
 }
 
 Interrupted::Interrupted(int signo)

@@ -89,6 +89,32 @@ MultiRunOutput run_multi(const RunConfig& cfg, const StopSource* stop) {
   return out;
 }
 
+RunOutput run_to_folder(const RunConfig& cfg, const std::string& dir, const StopSource* stop) {
+  if (is_multi_joint(cfg))
+    throw std::invalid_argument("run_to_folder(): a multi-joint configuration needs run_multi()");
+  const bool oracle = cfg.controller.derivatives == DerivativeSource::kOracle;
+  const int every = cfg.output.decimation;
+  const auto n = static_cast<std::size_t>(step_count(cfg.sim) + 1);
+  MetricsSink<1> met(1, cfg.sim.step, cfg.metrics, true, n);
+  CsvStreamSink csv(dir + "/timeseries.csv", every, oracle);
+  MatColumnsSink mat(cfg.output.mat ? every : 0,
+                     cfg.output.mat ? n / static_cast<std::size_t>(every) + 1 : 0);
+  RunOutput out;
+  out.sim.step = cfg.sim.step;
+  out.sim.status = with_builtin_plant(
+      cfg, [&](const auto& plant) { return drive_config(plant, cfg, stop, met, csv, mat); });
+  if (out.sim.status.interrupted()) throw Interrupted(stop != nullptr ? stop->signal() : 0);
+  if (out.sim.status.reason == SimStatus::Reason::kGVanished) throw_g_vanished(cfg, out.sim.status);
+  out.metrics = met.metrics(0, 0);
+  out.bounds = compute_bounds(cfg.controller.method, cfg.controller.gains);
+  FileSet files;
+  csv.stage(files);
+  if (cfg.output.mat) files.add(dir + "/timeseries.mat", mat.bytes(oracle));
+  files.add(dir + "/metrics.json", run_json(cfg, out).dump(2) + "\n");
+  files.commit(stop);
+  return out;
+}
+
 RunSummary run_summary(const RunConfig& cfg, bool keep_spectrum, const StopSource* stop) {
   const auto n = keep_spectrum ? static_cast<std::size_t>(step_count(cfg.sim) + 1) : 0;
   RunSummary out;

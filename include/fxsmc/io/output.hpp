@@ -4,6 +4,8 @@
 /// complete.
 #pragma once
 
+#include <array>
+#include <cstdio>
 #include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
@@ -81,11 +83,67 @@ class Interrupted : public std::runtime_error {
 /// interruption was requested) all are renamed into place. Parent folders are created and marked.
 class FileSet {
  public:
+  FileSet() = default;
+  FileSet(const FileSet&) = delete;
+  FileSet& operator=(const FileSet&) = delete;
+  /// Removes the temporary files handed over by add_file that were never committed.
+  ~FileSet();
   void add(std::string path, std::string content);
+  /// A file already written (streamed) to `temporary`, in the folder of `path`: renamed to `path`
+  /// with the others; removed if the set is never committed.
+  void add_file(std::string path, std::string temporary);
   void commit(const StopSource* stop = nullptr);
 
  private:
   std::vector<std::pair<std::string, std::string>> files_;
+  std::vector<std::pair<std::string, std::string>> written_;  // (path, temporary)
+};
+
+/// An engine sink (sim/engine.hpp) streaming timeseries.csv: every `every`-th sample, and the bad
+/// last sample of a diverged run whatever `every` is, is formatted and appended to a temporary
+/// file next to `path` as the run goes (a buffer of 64 KiB; memory does not grow with the run).
+/// The folder of `path` is created at construction; the temporary file (and the folders this
+/// sink created, when left empty) is removed unless stage() handed it to a FileSet.
+/// A diverged run's file gets the `status` column (one streaming pass over the temporary file).
+class CsvStreamSink {
+ public:
+  CsvStreamSink(std::string path, int every, bool oracle);
+  CsvStreamSink(const CsvStreamSink&) = delete;
+  CsvStreamSink& operator=(const CsvStreamSink&) = delete;
+  ~CsvStreamSink();
+  void add(int lane, const std::array<Signals, 1>& s, bool good);
+  void end(int lane, const SimStatus& status);
+  /// Completes the file and adds it to `files` (which renames it into place on commit).
+  void stage(FileSet& files);
+
+ private:
+  void flush();
+  std::string path_, tmp_;
+  std::vector<std::string> created_;  // folders made here, innermost last
+  std::FILE* file_{nullptr};
+  std::string buf_;
+  long every_;
+  bool oracle_;
+  long k_{0};
+  bool diverged_{false};
+};
+
+/// An engine sink keeping the rows timeseries.mat holds (every `every`-th sample), column by
+/// column: MAT 5 cannot be appended to, so --mat costs 8 bytes per column and kept row in memory
+/// (208 B per row; a 2000 s run at h = 1 ms keeps 2e6 rows = 416 MB unless output.every thins it).
+class MatColumnsSink {
+ public:
+  /// every = 0: keeps nothing (no --mat).
+  MatColumnsSink(int every, std::size_t reserve_rows);
+  void add(int lane, const std::array<Signals, 1>& s, bool good);
+  void end(int /*lane*/, const SimStatus& /*status*/) noexcept {}
+  /// The bytes of timeseries.mat.
+  [[nodiscard]] std::string bytes(bool oracle) const;
+
+ private:
+  long every_;
+  long k_{0};
+  std::vector<Signals> rows_;
 };
 
 /// Adds DIR/timeseries.csv, DIR/metrics.json (and DIR/timeseries.mat when cfg.output.mat).

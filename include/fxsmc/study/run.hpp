@@ -12,6 +12,7 @@
 #include "fxsmc/control/bounds.hpp"
 #include "fxsmc/core/stop.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/io/output.hpp"
 #include "fxsmc/metrics/metrics.hpp"
 #include "fxsmc/metrics/run_result.hpp"
 #include "fxsmc/sim/closed_loop.hpp"
@@ -69,6 +70,14 @@ template <Plant P>
 
 /// A multi-joint run (plant.model = "two-link"): one result per joint.
 [[nodiscard]] MultiRunOutput run_multi(const RunConfig& cfg, const StopSource* stop = nullptr);
+
+/// `fxsmc simulate`: the run of cfg (single joint) streamed into DIR: timeseries.csv as the run
+/// goes (io/output.hpp CsvStreamSink, memory independent of the run's length), metrics.json and,
+/// with cfg.output.mat, timeseries.mat, committed together. Returns the status, metrics and
+/// bounds; sim.log stays empty. Throws Interrupted on a stop request and ConfigError when eq. (8)
+/// fails; nothing is written then.
+[[nodiscard]] RunOutput run_to_folder(const RunConfig& cfg, const std::string& dir,
+                                      const StopSource* stop = nullptr);
 
 /// The same run as run(cfg) / run_multi(cfg), streamed: status and metrics (per joint), nothing
 /// stored. keep_spectrum = false drops the chattering hf_share (NaN).
