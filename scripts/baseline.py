@@ -74,6 +74,18 @@ def bits(s: str):
     return struct.pack("<d", v)
 
 
+REL = []  # (relative difference, where) of every differing pair of finite numbers
+
+
+def note_rel(x: str, y: str, where: str):
+    try:
+        a, b = float(x), float(y)
+    except ValueError:
+        return
+    if math.isfinite(a) and math.isfinite(b) and a != b:
+        REL.append((abs(a - b) / max(abs(a), abs(b)), where))
+
+
 def cmp_csv(a: Path, b: Path, diffs):
     la = a.read_text().splitlines()
     lb = b.read_text().splitlines()
@@ -93,9 +105,9 @@ def cmp_csv(a: Path, b: Path, diffs):
         va, vb = ra.split(","), rb.split(",")
         for c in common:
             if bits(va[ia[c]]) != bits(vb[ib[c]]):
-                diffs.append(f"{b}: row {r} column {c}: {va[ia[c]]} -> {vb[ib[c]]}")
-                if len(diffs) > 20:
-                    return
+                note_rel(va[ia[c]], vb[ib[c]], f"{b.name} {c}")
+                if len(diffs) <= 20:
+                    diffs.append(f"{b}: row {r} column {c}: {va[ia[c]]} -> {vb[ib[c]]}")
 
 
 def cmp_json(x, y, where, diffs, growth):
@@ -119,6 +131,8 @@ def cmp_json(x, y, where, diffs, growth):
         if not (isinstance(x, (int, float)) and isinstance(y, (int, float))) or bits(
                 repr(float(x))) != bits(repr(float(y))):
             diffs.append(f"{where}: {x!r} -> {y!r}")
+            if isinstance(x, (int, float)) and isinstance(y, (int, float)):
+                note_rel(repr(float(x)), repr(float(y)), where)
     elif x != y:
         diffs.append(f"{where}: {x!r} -> {y!r}")
 
@@ -157,6 +171,14 @@ def compare(old: Path, new: Path, growth) -> int:
     for rel in sorted(files_b - set(files_a)):
         print(f"NEW  {rel}")
     print(f"{len(files_a)} files compared, {bad} differ")
+    if REL:
+        worst = max(REL)
+        metric = [r for r in REL if ".json" in r[1] or "results.csv" in r[1]]
+        print(f"{len(REL)} numbers differ; largest relative difference {worst[0]:.3g} ({worst[1]})")
+        if metric:
+            w = max(metric)
+            print(f"  in metrics (metrics.json, sweep results): {len(metric)} numbers, largest "
+                  f"{w[0]:.3g} ({w[1]})")
     return 1 if bad else 0
 
 

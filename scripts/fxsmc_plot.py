@@ -229,7 +229,7 @@ FIGURES = {
     "fig4": ("Fig. 4: angular velocity x$_2$, its estimate $\\hat{x}_2$ and reference x$_{2d}$",
              [("x$_2$, $\\hat{x}_2$, x$_{2d}$ [rad/s]", [("x2", "main", "x$_2$"), ("xhat2", "est", "$\\hat{x}_2$"),
                                                       ("x2d", "ref", "x$_{2d}$ (reference)")])]),
-    "fig5": ("Fig. 5: state estimation errors $\\tilde{x}_1 = x_1 - \\hat{x}_1$, $\\tilde{x}_2 = x_2 - \\hat{x}_2$",
+    "fig5": ("Fig. 5: state estimation errors $\\tilde{x}_1 = \\hat{x}_1 - x_1$, $\\tilde{x}_2 = \\hat{x}_2 - x_2$ (as logged)",
              [("$\\tilde{x}_1$ [rad]", [("xtilde1", "main", "$\\tilde{x}_1$")]),
               ("$\\tilde{x}_2$ [rad/s]", [("xtilde2", "main", "$\\tilde{x}_2$")])]),
     "fig6": ("Fig. 6: tracking errors e$_1$, e$_2$",

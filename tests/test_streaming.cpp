@@ -32,6 +32,7 @@ fs::path fresh(const std::string& name) {
 }
 
 struct Case {
+  const char* name;
   const char* config;
   std::vector<std::string> sets;
 };
@@ -41,7 +42,8 @@ class StreamedCsv : public ::testing::TestWithParam<Case> {};
 TEST_P(StreamedCsv, EqualsTheCsvOfTheStoredLog) {
   const RunConfig cfg =
       load_config(std::string(FXSMC_SOURCE_DIR) + "/" + GetParam().config, GetParam().sets);
-  const fs::path out = fresh("csv") / "nested" / "run";
+  const std::string tag = std::string("csv-") + GetParam().name;
+  const fs::path out = fresh(tag) / "nested" / "run";
   const RunOutput streamed = run_to_folder(cfg, out.string());
   const RunOutput stored = run(cfg);
   const bool oracle = cfg.controller.derivatives == DerivativeSource::kOracle;
@@ -53,17 +55,20 @@ TEST_P(StreamedCsv, EqualsTheCsvOfTheStoredLog) {
   for (const auto& e : fs::directory_iterator(out)) {
     EXPECT_EQ(e.path().string().find(".tmp-"), std::string::npos) << e.path();
   }
-  fs::remove_all(fresh("csv"));
+  fs::remove_all(fresh(tag));
 }
 
 INSTANTIATE_TEST_SUITE_P(
     Configs, StreamedCsv,
-    ::testing::Values(Case{"configs/paper/ffsmc.toml", {"simulation.t_final=1"}},
-                      // every 7th row, and the bad last row (t = 0.24 s is not on that stride)
-                      Case{"configs/examples/unstable.toml", {"output.decimation=7"}},
-                      Case{"configs/examples/unstable.toml", {}},
-                      Case{"configs/robustness/ffsmc_levant_sampled.toml",
-                           {"simulation.t_final=0.5", "output.decimation=3"}}));
+    ::testing::Values(
+        Case{"paper", "configs/paper/ffsmc.toml", {"simulation.t_final=1"}},
+        // every 7th row, and the bad last row (t = 0.24 s is not on that stride)
+        Case{"diverged_every7", "configs/examples/unstable.toml", {"output.decimation=7"}},
+        Case{"diverged", "configs/examples/unstable.toml", {}},
+        Case{"sampled_every3",
+             "configs/robustness/ffsmc_levant_sampled.toml",
+             {"simulation.t_final=0.5", "output.decimation=3"}}),
+    [](const ::testing::TestParamInfo<Case>& i) { return std::string(i.param.name); });
 
 TEST(StreamedCsv, StopRequestLeavesNoFolder) {
   const RunConfig cfg =

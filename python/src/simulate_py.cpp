@@ -191,7 +191,7 @@ plant      None: the plant chosen by the configuration (the built-in manipulator
            initial state and simulation settings, and its [plant] section is not used.
 
 Returns a Result: NumPy views of the log (result.t, result.x1, ... shape (n,), n = t_final/step
-+ 1 samples; result.table shape (n, 24)), result.metrics (dict, the keys and values of
++ 1 samples; result.table shape (n, len(result.names))), result.metrics (dict, the keys and values of
 metrics.json) and result.status. SI units throughout (s, rad, rad/s, N m).
 
 A diverging run is not an exception: it returns the samples computed so far, with

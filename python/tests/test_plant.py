@@ -104,3 +104,20 @@ def test_plant_arguments_are_checked():
         fxsmc.simulate("configs/paper/ffsmc.toml", plant=f)
     with pytest.raises(ValueError, match="eta"):
         fxsmc.Plant(f, g, d, delta1, delta2, 0.0)
+
+
+def test_python_plant_runs_sampled_mode_sensor_and_actuator():
+    """The Python plant goes through the same composition as the built-in plants: the sampled
+    controller, the [measurement] sensor and the [actuator] limit all apply (they used to be
+    ignored silently)."""
+    cfg = "configs/robustness/ffsmc_levant_sampled.toml"
+    ov = ["simulation.t_final=1", "actuator.u_max=20.0", "actuator.anti_windup=true"]
+    ref = fxsmc.simulate(cfg, ov)
+    py = fxsmc.simulate(cfg, ov, plant=MANIPULATOR)
+    assert py.metrics["run"]["controller_mode"] == "sampled"
+    # 1e-4 rad of sensor noise reaches the controller, the applied u is limited
+    assert np.max(np.abs(py.x1_meas - py.x1)) > 1e-5
+    assert np.max(np.abs(py.u)) <= 20.0 < np.max(np.abs(py.u_cmd))
+    # sqrt vs std::hypot in d differ in the last ulp (see above); the sampled loop keeps it small
+    for k in KEYS:
+        assert py.metrics[k] == pytest.approx(ref.metrics[k], rel=1e-6), k

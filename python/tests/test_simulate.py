@@ -49,8 +49,8 @@ def test_shapes_and_column_mapping():
     r = fxsmc.simulate(cfg)
     n = 3001  # t_final / step + 1 samples
     assert len(r) == n
-    ncol = len(r.names)  # 24: one per double of the C++ Signals row
-    assert r.table.shape == (n, ncol) and len(set(r.names)) == ncol >= 24
+    ncol = len(r.names)  # 26: one per double of the C++ Signals row
+    assert r.table.shape == (n, ncol) and len(set(r.names)) == ncol == 26
     for name in r.names:
         a = r[name]
         assert a.shape == (n,) and a.dtype == np.float64
@@ -76,7 +76,7 @@ def test_views_do_not_copy_and_keep_the_result_alive():
         assert a.flags.owndata is False
         assert a.flags.writeable is False
         assert a.base is r
-    # One buffer: each column shares bytes with the (n, 24) table; two columns interleave in it
+    # One buffer: each column shares bytes with the (n, 26) table; two columns interleave in it
     # (their byte ranges overlap, their elements are distinct).
     assert np.shares_memory(x1, tab) and np.shares_memory(u, tab)
     assert np.may_share_memory(x1, u) and not np.shares_memory(x1, u)

@@ -9,7 +9,7 @@
 ///   4. checks eq. (8) (|g| > g_min, no sign change) per joint, then every state and output for
 ///      a non-finite value or |value| > max_abs,
 ///   5. hands the sample to every sink (flagged bad when step 4 failed) and
-///   6. advances the state by RK4 (or Euler), stage times from stage_times().
+///   6. advances the state by RK4 (or Euler), stage times from stage_times() (the canonical grid).
 /// The partial-run rule is the sinks' (metrics/sinks.hpp): a bad sample is logged (the CSV status
 /// column marks it) but never enters a metric; a run that stopped early is marked partial.
 ///
@@ -122,12 +122,11 @@ concept LoopSystem = requires(S& s, const S& cs, long k, double t, const typenam
   cs.for_each_checked(ev, x, [](int, const char*, const typename S::Value&) {});
 };
 
-/// The stage times of step k of the canonical grid: t_k, the midpoint and t_{k+1}.
-struct StageTimes {
-  double t, mid, next;
-};
-[[nodiscard]] inline StageTimes stage_times(double t, double h) noexcept {
-  return {t, t + 0.5 * h, t + h};  // as rk4_step_from
+/// The canonical grid's stage times of step k: t_k = t0 + k h, t0 + (k + 1/2) h and
+/// t_{k+1} = t0 + (k + 1) h, each computed from k (never t_k + h), so RK4's last stage and the
+/// next step share one time value, bit for bit.
+[[nodiscard]] inline StageTimes stage_times(const SimSettings& s, long k) noexcept {
+  return {time_at(s, k), s.t0 + (static_cast<double>(k) + 0.5) * s.step, time_at(s, k + 1)};
 }
 
 namespace detail {
@@ -211,7 +210,7 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
     if (n_alive == 0) return status;
     if (k == n) break;
     const auto f = [&sys](double tt, const X& xx) { return X(sys.rate(tt, xx)); };
-    x = set.integrator == Integrator::kRk4 ? rk4_step_from(f, t, x, h, ev.rate)
+    x = set.integrator == Integrator::kRk4 ? rk4_step_at(f, stage_times(set, k), x, h, ev.rate)
                                            : X(x + h * ev.rate);  // ode1: x + h f(t, x)
   }
   for (int w = 0; w < kW; ++w) {

@@ -11,14 +11,26 @@ enum class Integrator { kRk4, kEuler };
 [[nodiscard]] std::string_view to_string(Integrator i) noexcept;
 [[nodiscard]] bool parse_integrator(std::string_view s, Integrator& out) noexcept;
 
+/// The stage times of one step on a fixed grid: t_k, the midpoint t_k + h/2 and t_{k+1}.
+struct StageTimes {
+  double t, mid, next;
+};
+
+/// One classical RK4 step with the stage times given (the engine's canonical grid: stage 4's
+/// time is bit-identical to the next step's t, so time-only terms can be shared).
+template <class F, class V>
+[[nodiscard]] V rk4_step_at(const F& f, const StageTimes& ts, const V& x, double h, const V& k1) {
+  const V k2 = f(ts.mid, V(x + (0.5 * h) * k1));  // k2 = f(t + h/2, x + h/2 k1)
+  const V k3 = f(ts.mid, V(x + (0.5 * h) * k2));  // k3 = f(t + h/2, x + h/2 k2)
+  const V k4 = f(ts.next, V(x + h * k3));         // k4 = f(t + h, x + h k3)
+  return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+}
+
 /// One classical RK4 step of x' = f(t, x) whose first stage k1 = f(t, x) the caller already has
 /// (the simulator evaluates it once for the log and for the step).
 template <class F, class V>
 [[nodiscard]] V rk4_step_from(const F& f, double t, const V& x, double h, const V& k1) {
-  const V k2 = f(t + 0.5 * h, V(x + (0.5 * h) * k1));  // k2 = f(t + h/2, x + h/2 k1)
-  const V k3 = f(t + 0.5 * h, V(x + (0.5 * h) * k2));  // k3 = f(t + h/2, x + h/2 k2)
-  const V k4 = f(t + h, V(x + h * k3));                // k4 = f(t + h, x + h k3)
-  return x + (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+  return rk4_step_at(f, StageTimes{t, t + 0.5 * h, t + h}, x, h, k1);
 }
 
 /// One classical RK4 step of x' = f(t, x).
