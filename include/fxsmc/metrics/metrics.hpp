@@ -91,7 +91,8 @@ class MetricsSink {
               std::size_t reserve = 0)
       : status_(static_cast<std::size_t>(lanes)) {
     acc_.reserve(static_cast<std::size_t>(lanes) * static_cast<std::size_t>(N));
-    for (std::size_t i = 0; i < static_cast<std::size_t>(lanes * N); ++i) {
+    for (std::size_t i = 0; i < static_cast<std::size_t>(lanes) * static_cast<std::size_t>(N);
+         ++i) {
       acc_.emplace_back(step, ms, keep_spectrum);
       acc_.back().reserve(reserve);
     }
@@ -107,7 +108,8 @@ class MetricsSink {
 
  private:
   [[nodiscard]] static std::size_t index(int lane, int joint) noexcept {
-    return static_cast<std::size_t>(lane * N + joint);
+    return static_cast<std::size_t>(lane) * static_cast<std::size_t>(N) +
+           static_cast<std::size_t>(joint);
   }
   std::vector<MetricsAccumulator> acc_;
   std::vector<SimStatus> status_;

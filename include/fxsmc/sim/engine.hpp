@@ -157,8 +157,8 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
   alive.fill(true);
   int n_alive = kW;
   std::array<std::array<double, kN>, kW> g_prev{};
-  const auto finish = [&](int w, SimStatus st) {
-    status[static_cast<std::size_t>(w)] = std::move(st);
+  const auto finish = [&](int w, const SimStatus& st) {
+    status[static_cast<std::size_t>(w)] = st;
     alive[static_cast<std::size_t>(w)] = false;
     --n_alive;
     (sinks.end(w, status[static_cast<std::size_t>(w)]), ...);
@@ -190,7 +190,7 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
         if (!st.ok()) st.signal = detail::joint_name("g", i, kN);
       }
       if (!st.ok()) {
-        finish(w, std::move(st));
+        finish(w, st);
         continue;
       }
       bool bad = false;
@@ -205,7 +205,7 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
       std::array<Signals, kN> s;
       for (int i = 0; i < kN; ++i) s[static_cast<std::size_t>(i)] = lane_of(ev.signals[i], w);
       (sinks.add(w, s, !bad), ...);
-      if (bad) finish(w, std::move(st));
+      if (bad) finish(w, st);
     }
     if (n_alive == 0) return status;
     if (k == n) break;
