@@ -135,9 +135,25 @@ INSTANTIATE_TEST_SUITE_P(
                       BadSet{"=3", "must have the form key=value"},
                       BadSet{"gains.a.x=1", "descends into \"a\", which is not a table"},
                       BadSet{"gains..a=1", "has an empty key component"},
-                      BadSet{"simulation.step=fast", "simulation.step = \"fast\" must be a number"},
+                      // A malformed value is an error of --set, not a string in the file.
+                      BadSet{"simulation.step=fast",
+                             "--set simulation.step = fast is not a valid value: simulation.step "
+                             "takes a finite number"},
                       BadSet{"simulation.t_final=1e999",
-                             "simulation.t_final = \"1e999\" must be a number"},
+                             "--set simulation.t_final = 1e999 is not a valid value: "
+                             "simulation.t_final takes a finite number"},
+                      BadSet{"gains.a=[7,7,30",
+                             "--set gains.a = [7,7,30 is not a valid value: gains.a takes an "
+                             "array of 4 finite numbers (Error while parsing array"},
+                      BadSet{"gains.a[4]=1",
+                             "--set gains.a[4] = 1 is out of range: gains.a has 4 elements "
+                             "(indices 0 to 3)"},
+                      BadSet{"gains.beta1[0]=1",
+                             "--set gains.beta1[0] = 1 addresses an element, but gains.beta1 is "
+                             "not an array (it takes a finite number)"},
+                      BadSet{"gains.a[x]=1",
+                             "--set gains.a[x] = 1 has an index that is not a non-negative "
+                             "integer"},
                       BadSet{"gain.a=[1,2,3,4]",
                              "gain = {table} is not a known section (did you mean \"gains\"?)"}));
 

@@ -25,6 +25,16 @@ bool parse_levant_discretisation(std::string_view s, LevantDiscretisation& out) 
   return false;
 }
 
+void require_levant_order(int order, Validator& v) {
+  v.require_int(order >= 2, "levant.order", order,
+                "must be at least 2 for simulation.derivatives = \"levant\" (s2 needs x1'')");
+}
+
+void validate_controller_levant(const LevantParams& p, Validator& v) {
+  validate(p, v, "levant");
+  require_levant_order(p.order, v);
+}
+
 void validate(const LevantParams& p, Validator& v, const std::string& prefix) {
   v.require_int(
       p.order >= 1 && p.order <= kLevantMaxOrder, prefix + ".order", p.order,

@@ -13,9 +13,7 @@ void validate(const SampledControllerConfig& c, Validator& v) {
            "is not allowed for the sampled controller (the oracle reads the true x2 and d)");
   }
   if (c.controller.derivatives == DerivativeSource::kLevant) {
-    validate(c.levant, v, "levant");
-    v.require_int(c.levant.order >= 2, "levant.order", c.levant.order,
-                  "must be at least 2 for simulation.derivatives = \"levant\" (s2 needs x1'')");
+    validate_controller_levant(c.levant, v);
   }
   for (int i = 0; i < kNCtrl; ++i) {
     v.require(std::isfinite(c.initial[i]), fmt::format("initial controller state [{}]", i),

@@ -8,9 +8,11 @@
 #include <cmath>
 #include <fstream>
 #include <set>
+#include <span>
 #include <sstream>
 
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/io/schema.hpp"
 
 namespace fxsmc {
 namespace {
@@ -154,8 +156,9 @@ class Reader {
     out = n->as_boolean()->get();
   }
 
-  template <class T, std::size_t N>
-  void arr(const std::string& key, std::array<T, N>& out) {
+  template <class T>
+  void arr(const std::string& key, std::span<T> out) {
+    const std::size_t N = out.size();
     const toml::node* n = find(key);
     if (n == nullptr) return;
     const toml::array* a = n->as_array();
@@ -200,7 +203,7 @@ class Reader {
     }
   }
 
-  bool str(const std::string& key, std::string& out, const std::vector<std::string>& allowed) {
+  bool str(const std::string& key, std::string& out, std::span<const std::string_view> allowed) {
     const toml::node* n = find(key);
     if (n == nullptr) return false;
     if (!n->is_string()) {
@@ -208,7 +211,7 @@ class Reader {
       return false;
     }
     const std::string s = n->as_string()->get();
-    if (std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
+    if (std::find(allowed.begin(), allowed.end(), std::string_view(s)) == allowed.end()) {
       v_.fail(key, node_text(*n), "must be" + one_of(allowed));
       return false;
     }
@@ -266,9 +269,9 @@ class Reader {
     return "";
   }
 
-  static std::string one_of(const std::vector<std::string>& allowed) {
+  static std::string one_of(std::span<const std::string_view> allowed) {
     std::string list;
-    for (const auto& a : allowed) list += (list.empty() ? "" : " | ") + ("\"" + a + "\"");
+    for (const auto& a : allowed) list += fmt::format("{}\"{}\"", list.empty() ? "" : " | ", a);
     return (allowed.size() == 1 ? " " : " one of ") + list;
   }
 
@@ -321,6 +324,138 @@ class Reader {
   std::set<std::string> known_;
 };
 
+void read_all(const toml::table& root, RunConfig& c, Validator& v);
+
+/// What a key takes, for the messages of --set ("4 floats").
+std::string type_words(const ConfigKey& k) {
+  switch (k.type) {
+    case KeyType::kFloat:
+      return "a finite number";
+    case KeyType::kInt:
+      return "an integer";
+    case KeyType::kBool:
+      return "true or false";
+    case KeyType::kFloatArray:
+      return fmt::format("an array of {} finite numbers", k.length);
+    case KeyType::kIntArray:
+      return fmt::format("an array of {} integers", k.length);
+    case KeyType::kConstants:
+      return "a table";
+    case KeyType::kEnum:
+    case KeyType::kExpression:
+      break;
+  }
+  return "a string";
+}
+
+toml::array to_toml(const KeyValue& x) {
+  toml::array a;
+  if (const auto* d = std::get_if<std::vector<double>>(&x)) {
+    for (const double e : *d) a.push_back(e);
+  } else if (const auto* i = std::get_if<std::vector<int>>(&x)) {
+    for (const int e : *i) a.push_back(static_cast<std::int64_t>(e));
+  }
+  return a;
+}
+
+/// The table that holds the last part of `key` (its sections created as needed), or nullptr
+/// after reporting why there is none.
+toml::table* parent_table(toml::table& root, const std::string& key, const std::string& shown,
+                          const std::string& value, Validator& v, std::string& leaf) {
+  toml::table* t = &root;
+  std::size_t start = 0;
+  while (true) {
+    const auto dot = key.find('.', start);
+    const std::string part =
+        key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (part.empty()) {
+      v.fail("--set " + shown, value, "has an empty key component");
+      return nullptr;
+    }
+    if (dot == std::string::npos) {
+      leaf = part;
+      return t;
+    }
+    toml::node* child = t->get(part);
+    if (child == nullptr) {
+      t->insert(part, toml::table{});
+      child = t->get(part);
+    }
+    if (!child->is_table()) {
+      v.fail("--set " + shown, value, "descends into \"" + part + "\", which is not a table");
+      return nullptr;
+    }
+    t = child->as_table();
+    start = dot + 1;
+  }
+}
+
+/// `--set key[i]=value`: element i of an array key. An array the file does not give starts as
+/// the value the configuration has so far (its default, e.g. the method's Table 1 column).
+void apply_element_override(toml::table& root, const std::string& key, std::size_t open,
+                            const std::string& value, Validator& v) {
+  const std::string base = key.substr(0, open);
+  const std::string digits = key.substr(open + 1, key.size() - open - 2);
+  const bool numeric = !digits.empty() && digits.size() <= 9 &&
+                       std::all_of(digits.begin(), digits.end(), [](char ch) {
+                         return std::isdigit(static_cast<unsigned char>(ch)) != 0;
+                       });
+  if (!numeric) {
+    v.fail("--set " + key, value, "has an index that is not a non-negative integer");
+    return;
+  }
+  const auto index = static_cast<std::size_t>(std::stoul(digits));
+  RunConfig so_far;  // the configuration as read so far: the key's scope and current value
+  Validator ignored;
+  read_all(root, so_far, ignored);
+  const ConfigKey* k = find_key(base, so_far);
+  if (k == nullptr) {
+    v.fail("--set " + key, value,
+           fmt::format("addresses an element of {}, which is not a "
+                       "known key",
+                       base));
+    return;
+  }
+  if (k->type != KeyType::kFloatArray && k->type != KeyType::kIntArray) {
+    v.fail("--set " + key, value,
+           fmt::format("addresses an element, but {} is not an array (it takes {})", base,
+                       type_words(*k)));
+    return;
+  }
+  if (index >= k->length) {
+    v.fail("--set " + key, value,
+           fmt::format("is out of range: {} has {} elements (indices 0 to {})", base, k->length,
+                       k->length - 1));
+    return;
+  }
+  toml::table parsed;
+  try {
+    parsed = toml::parse("v = " + value);
+  } catch (const toml::parse_error& e) {
+    v.fail("--set " + key, value,
+           fmt::format("is not a valid value: an element of {} takes {}", base,
+                       k->type == KeyType::kIntArray ? "an integer" : "a finite number"));
+    (void)e;
+    return;
+  }
+  std::string leaf;
+  toml::table* t = parent_table(root, base, key, value, v, leaf);
+  if (t == nullptr) return;
+  toml::node* n = t->get(leaf);
+  if (n == nullptr) {
+    t->insert(leaf, to_toml(k->get(so_far)));
+    n = t->get(leaf);
+  }
+  toml::array* a = n->as_array();
+  if (a == nullptr || a->size() != k->length) {
+    v.fail("--set " + key, value,
+           fmt::format("cannot set an element: {} = {} is not {}", base, node_text(*n),
+                       type_words(*k)));
+    return;
+  }
+  a->replace(a->begin() + static_cast<std::ptrdiff_t>(index), *parsed.get("v"));
+}
+
 void apply_override(toml::table& root, const std::string& kv, Validator& v) {
   const auto eq = kv.find('=');
   if (eq == std::string::npos || eq == 0) {
@@ -335,72 +470,30 @@ void apply_override(toml::table& root, const std::string& kv, Validator& v) {
            fmt::format("must be one line with keys of at most {} dotted parts", kMaxKeyParts));
     return;
   }
+  if (const auto open = key.find('['); open != std::string::npos && key.back() == ']') {
+    apply_element_override(root, key, open, value, v);
+    return;
+  }
   toml::table parsed;
   try {
     parsed = toml::parse("v = " + value);
-  } catch (const toml::parse_error&) {
-    parsed = toml::table{{"v", value}};  // a bare word is a string: --set method=ftsmc
-  }
-  toml::table* t = &root;
-  std::size_t start = 0;
-  while (true) {
-    const auto dot = key.find('.', start);
-    const std::string part =
-        key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
-    if (part.empty()) {
-      v.fail("--set " + key, value, "has an empty key component");
+  } catch (const toml::parse_error& e) {
+    // A bare word is a string (--set method=ftsmc) for string keys and unknown keys (so that the
+    // unknown-key message names the key); for any other key a malformed value is an error here.
+    const ConfigKey* k = find_key(key);
+    if (k != nullptr && k->type != KeyType::kEnum && k->type != KeyType::kExpression) {
+      // toml++'s description helps for arrays ("end-of-file" of an unclosed one) only.
+      const std::string why =
+          value.find('[') != std::string::npos ? fmt::format(" ({})", e.description()) : "";
+      v.fail("--set " + key, value,
+             fmt::format("is not a valid value: {} takes {}{}", key, type_words(*k), why));
       return;
     }
-    if (dot == std::string::npos) {
-      t->insert_or_assign(part, *parsed.get("v"));
-      return;
-    }
-    toml::node* child = t->get(part);
-    if (child == nullptr) {
-      t->insert(part, toml::table{});
-      child = t->get(part);
-    }
-    if (!child->is_table()) {
-      v.fail("--set " + key, value, "descends into \"" + part + "\", which is not a table");
-      return;
-    }
-    t = child->as_table();
-    start = dot + 1;
+    parsed = toml::table{{"v", value}};
   }
-}
-
-// ---- [plant] model = "expression": f, g, d, delta1, delta2 (strings), eta (docs/plants.md) ----
-void read_expression_plant(Reader& r, RunConfig& c) {
-  if (c.plant_kind != PlantKind::kExpression) return;
-  ExpressionPlantSpec& e = c.expression_plant;
-  const std::string why = "when plant.model = \"expression\"";
-  r.expr("plant.f", e.f, true, why + " (f in t, x1, x2)");
-  r.expr("plant.g", e.g, true, why + " (g in t, x1)");
-  r.expr("plant.d", e.d, true, why + " (d in t, x1, x2)");
-  r.expr("plant.delta1", e.delta1, true, why + " (delta1 in t, x1, xhat2)");
-  r.expr("plant.delta2", e.delta2, true, why + " (delta2 in t, x1, xhat2)");
-  r.num("plant.eta", e.eta);
-  // Keys of the built-in manipulator have no meaning here: say where such numbers go.
-  for (const char* k : {"J", "B", "MGL", "d_dot_bound", "d_norm_gain", "d_sin_amp", "d_sin_freq",
-                        "disturbance_entry"}) {
-    const std::string key = std::string("plant.") + k;
-    if (const toml::node* n = r.find(key)) {
-      r.validator().fail(
-          key, node_text(*n),
-          "belongs to plant.model = \"manipulator\"; with \"expression\" name numbers in "
-          "[constants] and use them in the expressions");
-    }
-  }
-}
-
-// ---- [reference] model = "expression": x1d, x2d, x2d_dot in t ----
-void read_expression_reference(Reader& r, RunConfig& c) {
-  if (c.reference_kind != ReferenceKind::kExpression) return;
-  ExpressionReferenceSpec& e = c.expression_reference;
-  const std::string why = "when reference.model = \"expression\" (in t)";
-  r.expr("reference.x1d", e.x1d, true, why);
-  r.expr("reference.x2d", e.x2d, true, why);
-  r.expr("reference.x2d_dot", e.x2d_dot, true, why);
+  std::string leaf;
+  toml::table* t = parent_table(root, key, key, value, v, leaf);
+  if (t != nullptr) t->insert_or_assign(leaf, *parsed.get("v"));
 }
 
 // ---- [constants]: name = number, usable in every expression ----
@@ -447,207 +540,103 @@ void read_constants(Reader& r, RunConfig& c) {
   c.expression_reference.constants = cs;
 }
 
-// ---- [plant] model = "two-link": arm parameters (arrays per link), per-joint gains ----
-void read_two_link(Reader& r, RunConfig& c) {
-  if (c.plant_kind != PlantKind::kTwoLink) return;
-  TwoLinkParams& p = c.two_link.params;
-  r.arr("plant.m", p.m);
-  r.arr("plant.l", p.l);
-  r.arr("plant.lc", p.lc);
-  r.arr("plant.I", p.I);
-  r.arr("plant.damping", p.damping);
-  r.num("plant.gravity", p.gravity);
-  r.num("plant.nominal_q2", p.nominal_q2);
-  r.arr("plant.eta", p.eta);
-  r.arr("plant.d_dot_bound", p.d_dot_bound);
-  r.arr("plant.d_norm_gain", p.d_norm_gain);
-  r.arr("plant.d_sin_amp", p.d_sin_amp);
-  r.arr("plant.d_sin_freq", p.d_sin_freq);
-  // [jointN.gains]: the [gains] table (Table 1 by default) with per-joint overrides.
-  for (std::size_t i = 0; i < 2; ++i) {
-    Gains& g = c.two_link.gains[i];
-    g = c.controller.gains;
-    const std::string pre = fmt::format("joint{}.gains.", i + 1);
-    r.arr(pre + "a", g.a);
-    r.arr(pre + "b", g.b);
-    r.arr(pre + "p", g.p);
-    r.arr(pre + "q", g.q);
-    r.arr(pre + "m", g.m);
-    r.arr(pre + "n", g.n);
-    r.arr(pre + "iota", g.iota);
-    r.arr(pre + "r", g.r);
-    r.arr(pre + "c", g.c);
-    r.num(pre + "beta1", g.beta1);
-    r.num(pre + "beta2", g.beta2);
-    r.num(pre + "singularity_eps", g.singularity_eps);
+// Keys of the built-in manipulator have no meaning with plant.model = "expression": say where
+// such numbers go.
+void check_manipulator_keys_unused(Reader& r) {
+  for (const char* k : {"J", "B", "MGL", "d_dot_bound", "d_norm_gain", "d_sin_amp", "d_sin_freq",
+                        "disturbance_entry"}) {
+    const std::string key = std::string("plant.") + k;
+    if (const toml::node* n = r.find(key)) {
+      r.validator().fail(
+          key, node_text(*n),
+          "belongs to plant.model = \"manipulator\"; with \"expression\" name numbers in "
+          "[constants] and use them in the expressions");
+    }
   }
-  // [reference] model = "sinusoid": per joint q_id = offset + amplitude cos(omega t + phase).
-  std::array<double, 2> amp{}, om{}, ph{}, off{};
-  for (std::size_t i = 0; i < 2; ++i) {
-    const SinusoidReference& s = c.two_link.reference[i];
-    amp[i] = s.amplitude;
-    om[i] = s.omega;
-    ph[i] = s.phase;
-    off[i] = s.offset;
-  }
-  r.arr("reference.amplitude", amp);
-  r.arr("reference.omega", om);
-  r.arr("reference.phase", ph);
-  r.arr("reference.offset", off);
-  for (std::size_t i = 0; i < 2; ++i)
-    c.two_link.reference[i] = SinusoidReference{amp[i], om[i], ph[i], off[i]};
 }
 
-// ---- [initial] for two-link: arrays [joint1, joint2] ----
-void read_two_link_initial(Reader& r, RunConfig& c) {
-  auto& ic = c.two_link.initial;
-  std::array<double, 2> x1{}, x2{}, xh1{}, xh2{}, h{}, xh11{}, u1{};
-  for (std::size_t i = 0; i < 2; ++i) {
-    x1[i] = ic[i].x1;
-    x2[i] = ic[i].x2;
-    xh1[i] = ic[i].xhat1;
-    xh2[i] = ic[i].xhat2;
-    h[i] = ic[i].h;
-    u1[i] = ic[i].u1;
+/// Reads one key of the table (io/schema.hpp) into c; absent keys keep their default.
+void read_key(Reader& r, const ConfigKey& k, RunConfig& c) {
+  const std::string name(k.name);
+  if (!k.follows.empty() && r.find(name) == nullptr) {  // absent: the value of the followed key
+    (void)k.set(c, find_key(k.follows, c)->get(c));
+    return;
   }
-  r.arr("initial.x1", x1);
-  r.arr("initial.x2", x2);
-  r.arr("initial.xhat1", xh1);
-  r.arr("initial.xhat2", xh2);
-  r.arr("initial.h", h);
-  const bool xh11_given = r.find("initial.xhat11") != nullptr;
-  xh11 = xh2;
-  r.arr("initial.xhat11", xh11);
-  if (!xh11_given) xh11 = xh2;
-  r.arr("initial.u1", u1);
-  for (std::size_t i = 0; i < 2; ++i)
-    ic[i] = InitialConditions{x1[i], x2[i], xh1[i], xh2[i], h[i], xh11[i], u1[i]};
+  const auto store = [&](const KeyValue& x) {
+    if (const std::string_view rule = k.set(c, x); !rule.empty()) {
+      r.validator().fail(name, node_text(*r.find(name)), std::string(rule));
+    }
+  };
+  switch (k.type) {
+    case KeyType::kFloat: {
+      auto x = std::get<double>(k.get(c));
+      r.num(name, x);
+      store(x);
+      break;
+    }
+    case KeyType::kInt: {
+      auto x = std::get<int>(k.get(c));
+      if (r.find(name) == nullptr) break;
+      const std::size_t before = r.validator().violations().size();
+      r.integer(name, x);
+      if (r.validator().violations().size() == before) store(x);
+      break;
+    }
+    case KeyType::kBool: {
+      auto x = std::get<bool>(k.get(c));
+      r.boolean(name, x);
+      store(x);
+      break;
+    }
+    case KeyType::kEnum: {
+      std::string s;
+      if (r.str(name, s, k.choices)) store(s);
+      break;
+    }
+    case KeyType::kFloatArray: {
+      auto x = std::get<std::vector<double>>(k.get(c));
+      r.arr(name, std::span<double>(x));
+      store(x);
+      break;
+    }
+    case KeyType::kIntArray: {
+      auto x = std::get<std::vector<int>>(k.get(c));
+      r.arr(name, std::span<int>(x));
+      store(x);
+      break;
+    }
+    case KeyType::kExpression: {
+      auto x = std::get<std::string>(k.get(c));
+      r.expr(name, x, !k.required.empty(), std::string(k.required));
+      store(x);
+      break;
+    }
+    case KeyType::kConstants:
+      read_constants(r, c);
+      break;
+  }
 }
 
 void read_all(const toml::table& root, RunConfig& c, Validator& v) {
   Reader r(root, v);
-  std::string s;
-  if (r.str("method", s, {"ffsmc", "ftsmc", "ofsmc"})) (void)parse_method(s, c.controller.method);
-  // [simulation]
-  r.num("simulation.t0", c.sim.t0);
-  r.num("simulation.t_final", c.sim.t_final);
-  r.num("simulation.step", c.sim.step);
-  r.num("simulation.max_abs", c.sim.max_abs);
-  if (r.str("simulation.integrator", s, {"rk4", "euler"}))
-    (void)parse_integrator(s, c.sim.integrator);
-  if (r.str("simulation.derivatives", s, {"backward-difference", "observer", "oracle", "levant"})) {
-    (void)parse_derivative_source(s, c.controller.derivatives);
-  }
-  // Simulation mode (issue 8): "continuous" (default, Simulink parity) or "sampled" at
-  // simulation.sample_time (a whole multiple of simulation.step; default = step).
-  if (r.str("simulation.controller_mode", s, {"continuous", "sampled"})) {
-    c.sim.mode = s == "sampled" ? ControllerMode::kSampled : ControllerMode::kContinuous;
-  }
-  r.num("simulation.sample_time", c.sim.sample_time);
-  // [gains]
-  Gains& g = c.controller.gains;
-  r.arr("gains.a", g.a);
-  r.arr("gains.b", g.b);
-  r.arr("gains.p", g.p);
-  r.arr("gains.q", g.q);
-  r.arr("gains.m", g.m);
-  r.arr("gains.n", g.n);
-  r.arr("gains.iota", g.iota);
-  r.arr("gains.r", g.r);
-  r.arr("gains.c", g.c);
-  r.num("gains.beta1", g.beta1);
-  r.num("gains.beta2", g.beta2);
-  r.num("gains.singularity_eps", g.singularity_eps);
-  // [plant] model selects which keys [plant], [reference] and [initial] take.
-  if (r.str("plant.model", s, {"manipulator", "expression", "two-link"})) {
-    c.plant_kind = s == "expression"
-                       ? PlantKind::kExpression
-                       : (s == "two-link" ? PlantKind::kTwoLink : PlantKind::kManipulator);
-  }
-  r.num("plant.g_min", c.sim.g_min);  // every model: |g| <= g_min stops the run (eq. 8)
-  if (c.plant_kind == PlantKind::kManipulator) {
-    // [plant] model = "manipulator": eq. (31)-(36).
-    r.num("plant.J", c.plant.J);
-    r.num("plant.B", c.plant.B);
-    r.num("plant.MGL", c.plant.MGL);
-    r.num("plant.eta", c.plant.eta);
-    r.num("plant.d_dot_bound", c.plant.d_dot_bound);
-    r.num("plant.d_norm_gain", c.plant.d_norm_gain);
-    r.num("plant.d_sin_amp", c.plant.d_sin_amp);
-    r.num("plant.d_sin_freq", c.plant.d_sin_freq);
-    if (r.str("plant.disturbance_entry", s, {"eq33", "eq31"})) {
-      c.plant.entry = s == "eq33" ? DisturbanceEntry::kEq33 : DisturbanceEntry::kEq31;
+  for (const ConfigKey& k : config_keys()) {
+    if (!applies(k, c)) continue;
+    if (!k.alias_of.empty() && r.find(std::string(k.alias_of)) != nullptr) {
+      if (const toml::node* n = r.find(std::string(k.name))) {
+        v.fail(std::string(k.name), node_text(*n),
+               fmt::format("and {} name the same setting: give one of them", k.alias_of));
+        continue;
+      }
+    }
+    read_key(r, k, c);
+    // A config without [gains] runs its method's column of Table 1.
+    if (k.name == "method") c.controller.gains = table1_gains(c.controller.method);
+    if (k.name == "plant.eta" && c.plant_kind == PlantKind::kExpression) {
+      check_manipulator_keys_unused(r);
     }
   }
-  read_expression_plant(r, c);
-  read_two_link(r, c);
-  read_constants(r, c);
-  // [reference]
-  if (c.plant_kind == PlantKind::kTwoLink) {
-    r.str("reference.model", s, {"sinusoid"});
-  } else if (r.str("reference.model", s, {"paper", "expression"})) {
-    c.reference_kind = s == "expression" ? ReferenceKind::kExpression : ReferenceKind::kPaper;
-  }
-  if (c.plant_kind != PlantKind::kTwoLink && c.reference_kind == ReferenceKind::kPaper) {
-    r.num("reference.amplitude", c.reference.amplitude);
-    r.num("reference.omega", c.reference.omega);
-    r.num("reference.phase", c.reference.phase);
-  }
-  read_expression_reference(r, c);
-  if (c.plant_kind == PlantKind::kTwoLink) {
-    read_two_link_initial(r, c);
-  } else {
-    // [initial]
-    bool xhat11_given = false;
-    r.num("initial.x1", c.initial.x1);
-    r.num("initial.x2", c.initial.x2);
-    r.num("initial.xhat1", c.initial.xhat1);
-    r.num("initial.xhat2", c.initial.xhat2);
-    r.num("initial.h", c.initial.h);
-    if (r.find("initial.xhat11") != nullptr) xhat11_given = true;
-    r.num("initial.xhat11", c.initial.xhat11);
-    r.num("initial.u1", c.initial.u1);
-    if (!xhat11_given) c.initial.xhat11 = c.initial.xhat2;
-  }
-  // [metrics]
-  r.num("metrics.convergence_tol", c.metrics.convergence_tol);
-  r.num("metrics.hf_cutoff_hz", c.metrics.hf_cutoff_hz);
-  r.num("metrics.steady_from", c.metrics.steady_from);
-  // [output]
-  r.integer("output.decimation", c.output.decimation);
-  // [levant] (issue 8): Levant's robust exact differentiator, simulation.derivatives = "levant".
-  r.integer("levant.order", c.extras.levant.order);
-  r.num("levant.lipschitz", c.extras.levant.lipschitz);
-  r.num("levant.lipschitz_q", c.extras.levant.lipschitz_q);
-  if (r.str("levant.discretisation", s, {"homogeneous", "euler"})) {
-    (void)parse_levant_discretisation(s, c.extras.levant.discretisation);
-  }
-  // [measurement] (issue 8): the x1 sensor; all off by default.
-  if (r.str("measurement.noise", s, {"none", "gaussian", "uniform"})) {
-    (void)parse_noise_kind(s, c.extras.measurement.noise);
-  }
-  r.num("measurement.noise_std", c.extras.measurement.noise_std);
-  r.num("measurement.noise_bound", c.extras.measurement.noise_bound);
-  {
-    int seed = 1;
-    if (r.find("measurement.seed") != nullptr) {
-      r.integer("measurement.seed", seed);
-      v.require_int(seed >= 0, "measurement.seed", seed, "must be non-negative");
-      c.extras.measurement.seed = static_cast<std::uint64_t>(seed < 0 ? 0 : seed);
-    }
-    int cpr = 0;
-    r.integer("measurement.counts_per_rev", cpr);
-    c.extras.measurement.counts_per_rev = cpr;
-  }
-  r.integer("measurement.delay_samples", c.extras.measurement.delay_samples);
-  // [actuator] (issue 8): saturation |u| <= u_max; 0 or absent = off.
-  r.num("actuator.u_max", c.extras.actuator.u_max);
-  // anti_windup = true: the observers see sat(u) and u1 integrates conditionally (not the paper's).
-  r.boolean("actuator.anti_windup", c.extras.actuator.anti_windup);
+  // anti_windup = true: the laws are told about the actuator limit (not the paper's).
   c.controller.u_limit = c.extras.actuator.anti_windup ? c.extras.actuator.u_max : 0.0;
-  // [output] MATLAB file: output.mat = true also writes timeseries.mat (libmatio, MAT v5, one
-  // double column vector per CSV column; MATLAB load() and scipy.io.loadmat read it).
-  r.boolean("output.mat", c.output.mat);
   r.check_unknown();
 }
 
@@ -787,9 +776,7 @@ void validate_into(const RunConfig& c, Validator& v) {
               "is only used with simulation.controller_mode = \"sampled\"");
   }
   if (c.controller.derivatives == DerivativeSource::kLevant) {
-    validate(c.extras.levant, v, "levant");
-    v.require_int(c.extras.levant.order >= 2, "levant.order", c.extras.levant.order,
-                  "must be at least 2 for simulation.derivatives = \"levant\" (s2 needs x1'')");
+    validate_controller_levant(c.extras.levant, v);
   }
   validate(c.extras.measurement, v);
   validate(c.extras.actuator, v);

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/io/schema.hpp"
 
 namespace fxsmc {
 
@@ -145,6 +146,19 @@ nlohmann::json bounds_json(const Bounds& b) {
   return j;
 }
 
+namespace {
+/// Adds the keys of `from` that `into` lacks (recursively); existing keys keep their values.
+void add_missing(nlohmann::json& into, const nlohmann::json& from) {
+  for (const auto& [k, x] : from.items()) {
+    if (!into.contains(k)) {
+      into[k] = x;
+    } else if (into[k].is_object() && x.is_object()) {
+      add_missing(into[k], x);
+    }
+  }
+}
+}  // namespace
+
 nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out) {
   nlohmann::json j = metrics_json(out.metrics);
   j["bounds"] = bounds_json(out.bounds);
@@ -195,6 +209,8 @@ nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out) {
                              {"delay_samples", mp.delay_samples}};
   j["run"]["actuator"] = {{"u_max", cfg.extras.actuator.u_max},
                           {"anti_windup", cfg.extras.actuator.anti_windup}};
+  // Every configuration key with the value used, defaults included (io/schema.hpp).
+  add_missing(j["run"], config_echo(cfg));
   if (oracle) {
     j["ORACLE_DIAGNOSTIC"] =
         "derivatives = oracle reads the true x2 and d: not a realisable controller";

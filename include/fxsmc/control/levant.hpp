@@ -55,6 +55,11 @@ inline constexpr int kLevantMaxOrder = 5;
 
 /// Rules: 1 <= order <= 5 (the coefficient table), lipschitz > 0. `prefix` names the section.
 void validate(const LevantParams& p, Validator& v, const std::string& prefix);
+/// The rule of simulation.derivatives = "levant": order >= 2, since s2 needs x1''.
+/// The one place it is checked (loader, sampled controller, LevantSource).
+void require_levant_order(int order, Validator& v);
+/// validate(p, v, "levant") plus require_levant_order: the controller's differentiator.
+void validate_controller_levant(const LevantParams& p, Validator& v);
 
 class LevantDifferentiator {
  public:
@@ -156,8 +161,7 @@ class LevantSource {
  private:
   static const LevantParams& checked(const LevantParams& p) {
     Validator v;
-    v.require_int(p.order >= 2, "levant.order", p.order,
-                  "must be at least 2 for simulation.derivatives = \"levant\" (s2 needs x1'')");
+    require_levant_order(p.order, v);
     v.throw_if_any();
     return p;
   }

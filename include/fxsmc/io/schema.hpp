@@ -1,0 +1,91 @@
+/// @file
+/// The configuration keys, declared once: type, unit, default, rule (with its equation) and help
+/// of every TOML key, with an accessor into RunConfig. The same table drives the TOML reader
+/// (io/config.cpp), `--set` (element addressing `gains.a[0]=8`), the configuration echo in
+/// metrics.json ("run"), Python's Config.get/set and the reference page docs/config.md.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <span>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "fxsmc/io/config.hpp"
+
+namespace fxsmc {
+
+/// One value of a key: a TOML scalar, a fixed-length array or an expression / enum name.
+using KeyValue =
+    std::variant<double, int, bool, std::string, std::vector<double>, std::vector<int>>;
+
+enum class KeyType {
+  kFloat,
+  kInt,
+  kBool,
+  kEnum,        ///< a quoted name out of ConfigKey::choices
+  kFloatArray,  ///< exactly ConfigKey::length numbers
+  kIntArray,    ///< exactly ConfigKey::length integers
+  kExpression,  ///< a string holding an expression (docs/plants.md)
+  kConstants,   ///< the [constants] table: name = number
+};
+
+/// Which configurations a key belongs to: plant.model and reference.model select the keys of
+/// [plant], [reference] and [initial].
+enum class KeyScope {
+  kAll,
+  kManipulator,          ///< plant.model = "manipulator"
+  kExpressionPlant,      ///< plant.model = "expression"
+  kTwoLink,              ///< plant.model = "two-link" (arrays [joint1, joint2])
+  kSingleJoint,          ///< plant.model = "manipulator" or "expression"
+  kPaperReference,       ///< single joint, reference.model = "paper"
+  kExpressionReference,  ///< reference.model = "expression"
+};
+
+struct ConfigKey {
+  std::string_view name{};  ///< the dotted TOML key, e.g. "gains.a"
+  KeyType type{KeyType::kFloat};
+  std::size_t length{0};  ///< array keys: the number of elements
+  KeyScope scope{KeyScope::kAll};
+  std::string_view unit{};
+  std::string_view rule{};  ///< what validate() requires, with the equation it comes from
+  std::string_view help{};
+  std::span<const std::string_view> choices{};  ///< kEnum: the accepted names, message order
+  std::string_view follows{};   ///< absent: this key takes that key's value (xhat11 = xhat2)
+  std::string_view required{};  ///< non-empty: absence is an error "is required <required>"
+  std::string_view alias_of{};  ///< non-empty: another name of that key (never both given)
+  KeyValue (*get)(const RunConfig&){nullptr};
+  /// Stores a value of this key's type; returns the rule it breaks, or "" when stored.
+  std::string_view (*set)(RunConfig&, const KeyValue&){nullptr};
+};
+
+/// Every key, in reading order (plant.model before the [plant] keys it selects).
+[[nodiscard]] std::span<const ConfigKey> config_keys();
+/// True when `k` belongs to configurations like `c` (its plant.model / reference.model).
+[[nodiscard]] bool applies(const ConfigKey& k, const RunConfig& c) noexcept;
+/// The key called `name` that applies to `c`, or nullptr.
+[[nodiscard]] const ConfigKey* find_key(std::string_view name, const RunConfig& c) noexcept;
+/// Some key called `name` (any scope), or nullptr.
+[[nodiscard]] const ConfigKey* find_key(std::string_view name) noexcept;
+
+/// Table 1 of the paper, the column of method `m` (the default [gains] of that method).
+[[nodiscard]] Gains table1_gains(Method m) noexcept;
+/// A RunConfig with every default of method `m` (its Table 1 gains).
+[[nodiscard]] RunConfig default_config(Method m);
+
+/// The enum names (message order) and their parsers; to_string of each enum gives the same names.
+[[nodiscard]] std::string_view to_string(PlantKind k) noexcept;
+[[nodiscard]] std::string_view to_string(ReferenceKind k) noexcept;
+[[nodiscard]] std::string_view to_string(DisturbanceEntry e) noexcept;
+
+/// The value as JSON (numbers, booleans, strings, arrays; [constants] as an object).
+[[nodiscard]] nlohmann::json to_json(const KeyValue& v);
+/// The configuration echo: every key that applies to `c`, nested by section, with its value.
+[[nodiscard]] nlohmann::json config_echo(const RunConfig& c);
+/// docs/config.md: the reference page of every key, generated from the table.
+[[nodiscard]] std::string config_reference_markdown();
+
+}  // namespace fxsmc
