@@ -1,4 +1,4 @@
-// simulate, bounds, validate.
+// simulate, bounds, validate, config-reference.
 #include <fmt/format.h>
 
 #include <iostream>
@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
+#include "fxsmc/io/schema.hpp"
 #include "fxsmc/study/run.hpp"
 #include "interrupt.hpp"
 #include "reproduce.hpp"
@@ -121,6 +122,15 @@ Command add_validate(CLI::App& app) {
             fmt::print("{}: valid ({}, {} derivatives, {}, h = {:g} s, t_f = {:g} s)\n", a->config,
                        to_string(cfg.controller.method), to_string(cfg.controller.derivatives),
                        to_string(cfg.sim.integrator), cfg.sim.step, cfg.sim.t_final);
+            return kExitOk;
+          }};
+}
+
+Command add_config_reference(CLI::App& app) {
+  CLI::App* sub = app.add_subcommand(
+      "config-reference", "Print the reference of every configuration key (docs/config.md)");
+  return {sub, [] {
+            fmt::print("{}", config_reference_markdown());
             return kExitOk;
           }};
 }

@@ -29,5 +29,6 @@ Command add_plot(CLI::App& app);
 Command add_report(CLI::App& app);
 Command add_sweep(CLI::App& app);
 Command add_settle(CLI::App& app);
+Command add_config_reference(CLI::App& app);
 
 }  // namespace fxsmc::cli

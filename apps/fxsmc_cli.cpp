@@ -16,9 +16,10 @@ int run_main(int argc, char** argv) {
   using namespace fxsmc::cli;
   CLI::App app{"fxsmc: fixed-time sliding-mode observer-based control (FFSMC / FTSMC / OFSMC)"};
   app.require_subcommand(1);
-  const std::vector<Command> commands = {add_simulate(app), add_reproduce(app), add_bounds(app),
-                                         add_validate(app), add_plot(app),      add_report(app),
-                                         add_sweep(app),    add_settle(app)};
+  const std::vector<Command> commands = {
+      add_simulate(app), add_reproduce(app), add_bounds(app),
+      add_validate(app), add_plot(app),      add_report(app),
+      add_sweep(app),    add_settle(app),    add_config_reference(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

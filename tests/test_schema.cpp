@@ -1,0 +1,186 @@
+// The configuration key table (io/schema.hpp): one table behind the reader, --set (element
+// addressing), the metrics.json echo and docs/config.md; method-dependent defaults (Table 1);
+// the levant.order rule said once.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "fxsmc/control/sampled_controller.hpp"
+#include "fxsmc/core/error.hpp"
+#include "fxsmc/io/config.hpp"
+#include "fxsmc/io/output.hpp"
+#include "fxsmc/io/schema.hpp"
+#include "fxsmc/study/run.hpp"
+#include "support/process.hpp"
+
+namespace fxsmc {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string slurp_file(const fs::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
+}
+
+std::vector<std::string> messages(const std::string& text, const std::vector<std::string>& o) {
+  try {
+    (void)parse_config(text, "t.toml", o);
+  } catch (const ConfigError& e) {
+    std::vector<std::string> m;
+    for (const Violation& v : e.violations()) m.push_back(v.message());
+    return m;
+  }
+  return {};
+}
+
+const std::string kFfsmc = "method = \"ffsmc\"\n";
+
+TEST(ConfigReference, DocsConfigMdIsTheGeneratedText) {
+  const fs::path out = fs::temp_directory_path() / ("fxsmc_cfgref_" + std::to_string(::getpid()));
+  const std::string cmd = std::string(FXSMC_CLI) + " config-reference > " + out.string();
+  ASSERT_EQ(std::system(cmd.c_str()), 0);
+  const std::string generated = slurp_file(out);
+  fs::remove(out);
+  EXPECT_EQ(generated, config_reference_markdown());
+  EXPECT_EQ(slurp_file(fs::path(FXSMC_SOURCE_DIR) / "docs/config.md"), generated)
+      << "docs/config.md is stale: regenerate it with `build/bin/fxsmc config-reference > "
+         "docs/config.md`";
+}
+
+TEST(ConfigSchema, EveryKeyHasAnAccessorAndEnumsTheirNames) {
+  const RunConfig d = default_config(Method::kFfsmc);
+  for (const ConfigKey& k : config_keys()) {
+    ASSERT_NE(k.get, nullptr) << k.name;
+    ASSERT_NE(k.set, nullptr) << k.name;
+    EXPECT_FALSE(k.help.empty()) << k.name;
+    if (k.type == KeyType::kEnum) {
+      EXPECT_FALSE(k.choices.empty()) << k.name;
+    }
+    if (k.type == KeyType::kFloatArray || k.type == KeyType::kIntArray) {
+      EXPECT_GT(k.length, 0U) << k.name;
+    }
+    if (!k.follows.empty()) {
+      EXPECT_NE(find_key(k.follows), nullptr) << k.name;
+    }
+  }
+  // Round trip: setting a key to what it holds changes nothing.
+  RunConfig c = d;
+  for (const ConfigKey& k : config_keys()) {
+    if (applies(k, c)) {
+      EXPECT_TRUE(k.set(c, k.get(c)).empty()) << k.name;
+    }
+  }
+  EXPECT_EQ(config_echo(c), config_echo(d));
+}
+
+TEST(ConfigSchema, ElementAddressingChangesOneElement) {
+  const RunConfig c = parse_config(kFfsmc, "t.toml", {"gains.a[0]=8"});
+  EXPECT_EQ(c.controller.gains.a, (std::array<double, 4>{8, 7, 30, 10}));
+  // The same on an array the file gives, and on an integer array.
+  const RunConfig f = parse_config(kFfsmc + "[gains]\na = [1, 2, 3, 4]\n", "t.toml",
+                                   {"gains.a[3]=9", "gains.p[1]=99"});
+  EXPECT_EQ(f.controller.gains.a, (std::array<double, 4>{1, 2, 3, 9}));
+  EXPECT_EQ(f.controller.gains.p, (std::array<int, 4>{101, 99, 101, 101}));
+  // Element of the method's default column (Table 1, OFSMC).
+  const RunConfig o = parse_config("method = \"ofsmc\"\n", "t.toml", {"gains.a[1]=36"});
+  EXPECT_EQ(o.controller.gains.a, (std::array<double, 4>{35, 36, 30, 10}));
+}
+
+TEST(ConfigSchema, ElementAddressingErrorsNameKeyAndLength) {
+  EXPECT_EQ(messages(kFfsmc, {"gains.a[4]=1"}),
+            std::vector<std::string>{"t.toml: --set gains.a[4] = 1 is out of range: gains.a has "
+                                     "4 elements (indices 0 to 3)"});
+  EXPECT_EQ(messages(kFfsmc, {"gains.beta1[0]=1"}),
+            std::vector<std::string>{"t.toml: --set gains.beta1[0] = 1 addresses an element, "
+                                     "but gains.beta1 is not an array (it takes a finite "
+                                     "number)"});
+  EXPECT_EQ(messages(kFfsmc, {"gains.a[0]=[1"}),
+            std::vector<std::string>{"t.toml: --set gains.a[0] = [1 is not a valid value: an "
+                                     "element of gains.a takes a finite number"});
+}
+
+TEST(ConfigSchema, MalformedSetValueIsAnErrorOfSet) {
+  const auto m = messages(kFfsmc, {"gains.a=[7,7,30"});
+  ASSERT_EQ(m.size(), 1U);
+  EXPECT_EQ(m[0].rfind("t.toml: --set gains.a = [7,7,30 is not a valid value: gains.a takes an "
+                       "array of 4 finite numbers (",
+                       0),
+            0U)
+      << m[0];
+  // Bare words stay strings for string keys: --set method=ftsmc.
+  EXPECT_EQ(parse_config(kFfsmc, "t.toml", {"method=ftsmc"}).controller.method, Method::kFtsmc);
+}
+
+TEST(ConfigSchema, OutputEveryAndItsAliasDecimation) {
+  EXPECT_EQ(parse_config(kFfsmc + "[output]\nevery = 4\n", "t.toml").output.decimation, 4);
+  EXPECT_EQ(parse_config(kFfsmc + "[output]\ndecimation = 3\n", "t.toml").output.decimation, 3);
+  EXPECT_EQ(messages(kFfsmc + "[output]\nevery = 4\ndecimation = 4\n", {}),
+            std::vector<std::string>{"t.toml: output.decimation = 4 and output.every name the "
+                                     "same setting: give one of them"});
+}
+
+TEST(ConfigSchema, ConfigWithoutGainsRunsItsMethodsTable1Column) {
+  for (const Method m : {Method::kFfsmc, Method::kFtsmc, Method::kOfsmc}) {
+    const std::string name(to_string(m));
+    const RunConfig paper =
+        load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/paper/" + name + ".toml");
+    const RunConfig bare = parse_config("method = \"" + name + "\"\n", "t.toml");
+    EXPECT_EQ(config_echo(bare)["gains"], config_echo(paper)["gains"]) << name;
+  }
+  const RunConfig o = parse_config("method = \"ofsmc\"\n[simulation]\nt_final = 0.05\n", "t.toml");
+  EXPECT_EQ(o.controller.gains.a, (std::array<double, 4>{35, 35, 30, 10}));
+  EXPECT_EQ(o.controller.gains.iota, (std::array<double, 2>{1, 1}));
+  const RunOutput out = run(o);
+  const nlohmann::json j = run_json(o, out);
+  EXPECT_EQ(j["run"]["gains"]["a"], nlohmann::json({35.0, 35.0, 30.0, 10.0}));
+  EXPECT_EQ(j["run"]["gains"]["r"], nlohmann::json({1.0, 1.0}));
+  EXPECT_EQ(j["run"]["method"], "ofsmc");
+}
+
+TEST(ConfigSchema, EchoKeepsTheOldKeysAndAddsEveryKey) {
+  const RunConfig c = parse_config(kFfsmc + "[simulation]\nt_final = 0.05\n", "t.toml");
+  const nlohmann::json r = run_json(c, run(c))["run"];
+  for (const char* k : {"method", "derivatives", "integrator", "controller_mode", "step", "t_final",
+                        "decimation", "mat", "measurement", "actuator", "config"})
+    EXPECT_TRUE(r.contains(k)) << k;
+  EXPECT_EQ(r["simulation"]["t_final"], 0.05);
+  EXPECT_EQ(r["output"]["every"], 1);
+  EXPECT_EQ(r["initial"]["xhat11"], 0.0);
+  EXPECT_EQ(r["plant"]["model"], "manipulator");
+}
+
+TEST(ConfigSchema, LevantOrderRuleIsOneMessageEverywhere) {
+  const std::string text = kFfsmc +
+                           "[simulation]\nderivatives = \"levant\"\n"
+                           "controller_mode = \"sampled\"\n[levant]\norder = 1\n";
+  const std::string rule =
+      "levant.order = 1 must be at least 2 for simulation.derivatives = \"levant\" (s2 needs "
+      "x1'')";
+  EXPECT_EQ(messages(text, {}), std::vector<std::string>{"t.toml: " + rule});
+  SampledControllerConfig sc;
+  sc.controller.derivatives = DerivativeSource::kLevant;
+  sc.levant.order = 1;
+  Validator v;
+  validate(sc, v);
+  ASSERT_EQ(v.violations().size(), 1U);
+  EXPECT_EQ(v.violations()[0].message(), rule);
+  // The CLI's validate prints the loader's message.
+  const fs::path file =
+      fs::temp_directory_path() / ("fxsmc_lev_" + std::to_string(::getpid()) + ".toml");
+  std::ofstream(file) << text;
+  const test::Outcome o = test::run_cli({FXSMC_CLI, "validate", file.string()});
+  fs::remove(file);
+  EXPECT_EQ(o.code, 2);
+  EXPECT_NE(o.err.find(file.string() + ": " + rule), std::string::npos) << o.err;
+}
+
+}  // namespace
+}  // namespace fxsmc
