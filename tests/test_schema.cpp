@@ -16,6 +16,7 @@
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/io/schema.hpp"
 #include "fxsmc/study/run.hpp"
+#include "fxsmc/study/sweep.hpp"
 #include "support/process.hpp"
 
 namespace fxsmc {
@@ -180,6 +181,23 @@ TEST(ConfigSchema, LevantOrderRuleIsOneMessageEverywhere) {
   fs::remove(file);
   EXPECT_EQ(o.code, 2);
   EXPECT_NE(o.err.find(file.string() + ": " + rule), std::string::npos) << o.err;
+}
+
+TEST(ConfigSchema, SweepGridAddressesElements) {
+  const std::string base = "base = \"" + std::string(FXSMC_SOURCE_DIR) +
+                           "/configs/paper/ffsmc.toml\"\n[grid]\n";
+  const SweepSpec s = parse_sweep_spec(base + "\"gains.a[0]\" = [7, 8]\n", "s.toml", ".");
+  ASSERT_EQ(s.grid.size(), 1U);
+  EXPECT_EQ(s.grid[0].keys, std::vector<std::string>{"gains.a[0]"});
+  try {
+    (void)parse_sweep_spec(base + "\"gains.a[4]\" = [7, 8]\n", "s.toml", ".");
+    ADD_FAILURE() << "gains.a[4] accepted";
+  } catch (const ConfigError& e) {
+    ASSERT_EQ(e.violations().size(), 1U);
+    EXPECT_EQ(e.violations()[0].message(),
+              "s.toml: grid.gains.a[4] = 7 is out of range: gains.a has 4 elements (indices 0 "
+              "to 3)");
+  }
 }
 
 }  // namespace

@@ -58,13 +58,9 @@ def _config_set(self, key, value):
 
 
 def _config_get(self, key):
-    """The effective value under a TOML key (defaults included), e.g. cfg.get('gains.a')."""
-    node = self.to_dict()
-    for part in key.split("."):
-        if not isinstance(node, dict) or part not in node:
-            raise KeyError(key)
-        node = node[part]
-    return node
+    """The effective value under a TOML key (defaults included), e.g. cfg.get('gains.a') or one
+    element cfg.get('gains.a[0]'); read from the same key table as the TOML reader."""
+    return self._get(key)
 
 
 Config.set = _config_set

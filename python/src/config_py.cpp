@@ -1,12 +1,15 @@
 // fxsmc.Config, fxsmc.load_config, fxsmc.ConfigError.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <fstream>
+#include <optional>
 #include <sstream>
 #include <utility>
 
 #include "bindings.hpp"
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/io/schema.hpp"
 
 namespace fxsmc::py_bind {
 
@@ -40,79 +43,40 @@ Config Config::with_overrides(const std::vector<std::string>& more) const {
 
 namespace {
 
-template <std::size_t N, class T>
-py::list list_of(const std::array<T, N>& a) {
-  py::list l;
-  for (const T& x : a) l.append(x);
-  return l;
+/// The effective values under the same keys as the TOML file (defaults included): the
+/// configuration echo of metrics.json "run" (io/schema.hpp), nested by section.
+py::dict to_dict(const RunConfig& c) {
+  nlohmann::json j = config_echo(c);
+  return to_py(j).cast<py::dict>();
 }
 
-/// The effective values under the same keys as the TOML file (defaults included).
-py::dict to_dict(const RunConfig& c) {
-  py::dict d;
-  d["method"] = std::string(to_string(c.controller.method));
-  py::dict sim;
-  sim["t0"] = c.sim.t0;
-  sim["t_final"] = c.sim.t_final;
-  sim["step"] = c.sim.step;
-  sim["max_abs"] = c.sim.max_abs;
-  sim["integrator"] = std::string(to_string(c.sim.integrator));
-  sim["derivatives"] = std::string(to_string(c.controller.derivatives));
-  sim["controller_mode"] = "continuous";
-  d["simulation"] = sim;
-  const Gains& g = c.controller.gains;
-  py::dict gains;
-  gains["a"] = list_of(g.a);
-  gains["b"] = list_of(g.b);
-  gains["p"] = list_of(g.p);
-  gains["q"] = list_of(g.q);
-  gains["m"] = list_of(g.m);
-  gains["n"] = list_of(g.n);
-  gains["iota"] = list_of(g.iota);
-  gains["r"] = list_of(g.r);
-  gains["c"] = list_of(g.c);
-  gains["beta1"] = g.beta1;
-  gains["beta2"] = g.beta2;
-  gains["singularity_eps"] = g.singularity_eps;
-  d["gains"] = gains;
-  const ManipulatorParams& p = c.plant;
-  py::dict plant;
-  plant["model"] = "manipulator";
-  plant["J"] = p.J;
-  plant["B"] = p.B;
-  plant["MGL"] = p.MGL;
-  plant["eta"] = p.eta;
-  plant["d_dot_bound"] = p.d_dot_bound;
-  plant["d_norm_gain"] = p.d_norm_gain;
-  plant["d_sin_amp"] = p.d_sin_amp;
-  plant["d_sin_freq"] = p.d_sin_freq;
-  plant["disturbance_entry"] = p.entry == DisturbanceEntry::kEq33 ? "eq33" : "eq31";
-  d["plant"] = plant;
-  py::dict ref;
-  ref["model"] = "paper";
-  ref["amplitude"] = c.reference.amplitude;
-  ref["omega"] = c.reference.omega;
-  ref["phase"] = c.reference.phase;
-  d["reference"] = ref;
-  const InitialConditions& i = c.initial;
-  py::dict ini;
-  ini["x1"] = i.x1;
-  ini["x2"] = i.x2;
-  ini["xhat1"] = i.xhat1;
-  ini["xhat2"] = i.xhat2;
-  ini["h"] = i.h;
-  ini["xhat11"] = i.xhat11;
-  ini["u1"] = i.u1;
-  d["initial"] = ini;
-  py::dict met;
-  met["convergence_tol"] = c.metrics.convergence_tol;
-  met["hf_cutoff_hz"] = c.metrics.hf_cutoff_hz;
-  met["steady_from"] = c.metrics.steady_from;
-  d["metrics"] = met;
-  py::dict out;
-  out["decimation"] = c.output.decimation;
-  d["output"] = out;
-  return d;
+/// Config.get(key): the value used under a TOML key, or one element ("gains.a[0]").
+py::object get_key(const RunConfig& c, const std::string& key) {
+  std::string name = key;
+  std::optional<std::size_t> index;
+  if (const auto open = key.find('['); open != std::string::npos && key.back() == ']') {
+    name = key.substr(0, open);
+    const std::string digits = key.substr(open + 1, key.size() - open - 2);
+    if (digits.empty() || digits.size() > 9 ||
+        digits.find_first_not_of("0123456789") != std::string::npos) {
+      throw py::key_error(key);
+    }
+    index = std::stoul(digits);
+  }
+  const ConfigKey* k = find_key(name, c);
+  if (k == nullptr) {  // a section: its keys as a dict
+    const nlohmann::json echo = config_echo(c);
+    std::string pointer = "/" + name;
+    std::replace(pointer.begin(), pointer.end(), '.', '/');
+    const nlohmann::json::json_pointer p(pointer);
+    if (index || !echo.contains(p) || !echo[p].is_object()) throw py::key_error(key);
+    return to_py(echo[p]);
+  }
+  const nlohmann::json v =
+      k->type == KeyType::kConstants ? config_echo(c)["constants"] : to_json(k->get(c));
+  if (!index) return to_py(v);
+  if (!v.is_array() || *index >= v.size()) throw py::key_error(key);
+  return to_py(v[*index]);
 }
 
 }  // namespace
@@ -163,7 +127,14 @@ the CLI's message, leaving the configuration unchanged. Units are SI (s, rad, ra
            "A copy with more 'key=value' overrides applied.")
       .def(
           "to_dict", [](const Config& c) { return to_dict(c.run_config()); },
-          "The effective values (defaults included) as a nested dict under the TOML keys.")
+          "The effective values (defaults included) as a nested dict under the TOML keys (the "
+          "configuration echo of metrics.json \"run\").")
+      .def(
+          "_get",
+          [](const Config& c, const std::string& key) { return get_key(c.run_config(), key); },
+          py::arg("key"),
+          "The value used under a TOML key (defaults included), e.g. 'gains.a' or 'gains.a[0]'; "
+          "a section name gives a dict. KeyError for an unknown key.")
       .def(py::pickle(  // (text, name, overrides): re-validated on load, e.g. for multiprocessing
           [](const Config& c) { return py::make_tuple(c.text(), c.name(), c.overrides()); },
           [](const py::tuple& t) {

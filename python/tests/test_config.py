@@ -114,3 +114,49 @@ def test_config_pickles_and_copies_by_value():
     assert back.to_dict() == cfg.to_dict() and back.overrides == cfg.overrides and back.source == cfg.source
     c2 = copy.copy(cfg).set("simulation.t_final", 4)
     assert cfg.t_final == 3.0 and c2.t_final == 4.0
+
+
+@pytest.mark.parametrize("path, key, value", [
+    ("configs/robustness/ffsmc_levant_sampled.toml", "simulation.controller_mode", "sampled"),
+    ("configs/examples/manipulator_expression.toml", "plant.model", "expression"),
+    ("configs/examples/two_link.toml", "plant.model", "two-link"),
+])
+def test_get_reports_the_configured_model_and_mode(path, key, value):
+    # Config.get used to answer "continuous" / "manipulator" / "paper" whatever the file said.
+    cfg = fxsmc.load_config(path)
+    with open(path, "rb") as f:
+        raw = tomllib.load(f)
+    section, leaf = key.split(".")
+    assert raw[section][leaf] == value
+    assert cfg.get(key) == value
+    assert cfg.to_dict()[section][leaf] == value
+
+
+def test_get_reference_model_and_elements():
+    cfg = fxsmc.load_config("configs/examples/user_pendulum.toml")
+    with open("configs/examples/user_pendulum.toml", "rb") as f:
+        raw = tomllib.load(f)
+    assert cfg.get("reference.model") == raw.get("reference", {}).get("model", "paper")
+    paper = fxsmc.load_config("configs/paper/ffsmc.toml")
+    assert paper.get("gains.a[2]") == 30.0
+    assert paper.set("gains.a[0]", 8).get("gains.a") == [8.0, 7.0, 30.0, 10.0]
+    with pytest.raises(KeyError):
+        paper.get("gains.a[4]")
+    with pytest.raises(KeyError):
+        paper.get("gains.alpha")
+
+
+def test_method_default_gains_are_table1():
+    cfg = fxsmc.Config.from_toml('method = "ofsmc"\n')
+    assert cfg.get("gains.a") == [35.0, 35.0, 30.0, 10.0]
+    assert cfg.get("gains.iota") == [1.0, 1.0]
+
+
+def test_levant_order_rule_is_the_cli_message():
+    text = ('method = "ffsmc"\n[simulation]\nderivatives = "levant"\ncontroller_mode = "sampled"\n'
+            "[levant]\norder = 1\n")
+    with pytest.raises(fxsmc.ConfigError) as e:
+        fxsmc.Config.from_toml(text, "t.toml")
+    assert e.value.violations == [
+        "t.toml: levant.order = 1 must be at least 2 for simulation.derivatives = \"levant\" "
+        "(s2 needs x1'')"]
