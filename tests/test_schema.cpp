@@ -184,8 +184,8 @@ TEST(ConfigSchema, LevantOrderRuleIsOneMessageEverywhere) {
 }
 
 TEST(ConfigSchema, SweepGridAddressesElements) {
-  const std::string base = "base = \"" + std::string(FXSMC_SOURCE_DIR) +
-                           "/configs/paper/ffsmc.toml\"\n[grid]\n";
+  const std::string base =
+      "base = \"" + std::string(FXSMC_SOURCE_DIR) + "/configs/paper/ffsmc.toml\"\n[grid]\n";
   const SweepSpec s = parse_sweep_spec(base + "\"gains.a[0]\" = [7, 8]\n", "s.toml", ".");
   ASSERT_EQ(s.grid.size(), 1U);
   EXPECT_EQ(s.grid[0].keys, std::vector<std::string>{"gains.a[0]"});

@@ -148,6 +148,8 @@ def test_reproduce_equals_the_cli_table2(tmp_path):
         ours = dict(rep[m].metrics)
         cli["run"] = {k: v for k, v in cli["run"].items() if k != "mat"}
         ours["run"] = {k: v for k, v in ours["run"].items() if k != "mat"}
+        for run in (cli["run"], ours["run"]):  # the same flag in the full echo, [output] mat
+            run["output"].pop("mat")
         assert ours == cli
     assert rep.table2["paper_as_printed"]["ffsmc"]["IAE_e1"] == 0.5550  # the paper's column, labelled
 

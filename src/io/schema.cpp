@@ -93,6 +93,8 @@ const std::string& text(const KeyValue& v) { return std::get<std::string>(v); }
 
 }  // namespace
 
+// The macros paste member paths (c.path), which cannot be parenthesised.
+// NOLINTBEGIN(bugprone-macro-parentheses)
 // Accessors: FXSMC_KEY_<type>(member path of RunConfig) expands to `.get = ..., .set = ...`.
 #define FXSMC_KEY_SCALAR(T, path)                                  \
   .get = [](const RunConfig& c) -> KeyValue { return c.path; },    \
@@ -263,6 +265,8 @@ using T = KeyType;
     .help = "|e1| floor inside dA1/dt (interp-9, not in the paper)",                          \
     .follows = FXSMC_FOLLOWS(follow, "singularity_eps"), FXSMC_KEY_F(g.singularity_eps)       \
   }
+
+// NOLINTEND(bugprone-macro-parentheses)
 
 const std::array kKeys{
     ConfigKey{.name = "method",
