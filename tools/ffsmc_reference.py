@@ -15,6 +15,8 @@ import tomllib
 
 TABLE1 = dict(a=[7, 7, 30, 10], b=[7, 7, 30, 10], p=[101] * 4, q=[103] * 4, m=[105] * 4, n=[103] * 4,
               iota=[0.1, 0.1], r=[0.1, 0.1], c=[1e-4] * 5, beta1=0.5, beta2=1.1, singularity_eps=1e-9)
+# Table 1 has a column per method: a config without [gains] runs its method's column.
+TABLE1_BY_METHOD = dict(ffsmc=TABLE1, ftsmc=dict(TABLE1, a=[14, 14, 30, 10], b=[14, 14, 30, 10]))
 
 FUNCS = {k: getattr(math, k) for k in ("sin", "cos", "tan", "asin", "acos", "atan", "sinh", "cosh", "tanh",
                                         "asinh", "acosh", "atanh", "exp", "sqrt", "log2", "log10")}
@@ -57,7 +59,7 @@ def main():
     if method not in ("ffsmc", "ftsmc"):
         sys.exit("only ffsmc / ftsmc are re-implemented here")
     ft = method == "ffsmc"  # fixed-time terms B_j and beta2 (eq. 12-15) vs eq. (25)-(28)
-    G = dict(TABLE1)
+    G = dict(TABLE1_BY_METHOD[method])
     G.update(cfg.get("gains", {}))
     sim = cfg.get("simulation", {})
     if sim.get("derivatives", "backward-difference") != "backward-difference":
