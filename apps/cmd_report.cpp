@@ -18,6 +18,7 @@
 #include "commands.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/io/paper.hpp"
+#include "fxsmc/metrics/metric_table.hpp"
 #include "report.hpp"
 
 namespace fxsmc::cli {
@@ -144,22 +145,6 @@ std::string settings_block(const Input& in) {
   return s;
 }
 
-struct Index {
-  const char* key;
-  const char* label;
-  double paper::Table2Column::*paper;
-};
-constexpr std::array<Index, 8> kIndexes = {{
-    {"ISV_u", "ISV_u (eq. 30)", &paper::Table2Column::ISV_u_printed},
-    {"IAE_e1", "IAE e1 (eq. 29)", &paper::Table2Column::IAE_e1},
-    {"IAE_e2", "IAE e2", &paper::Table2Column::IAE_e2},
-    {"IAE_ehat1", "IAE ê1", &paper::Table2Column::IAE_ehat1},
-    {"IAE_ehat2", "IAE ê2", &paper::Table2Column::IAE_ehat2},
-    {"IAE_xtilde1", "IAE x̃1", &paper::Table2Column::IAE_xtilde1},
-    {"IAE_xtilde2", "IAE x̃2", &paper::Table2Column::IAE_xtilde2},
-    {"IAE_Z", "IAE Z", &paper::Table2Column::IAE_Z},
-}};
-
 std::string table2_block(const Input& in) {
   std::string s;
   auto o = std::back_inserter(s);
@@ -174,11 +159,12 @@ std::string table2_block(const Input& in) {
   fmt::format_to(o, "\n|---|");
   for (std::size_t i = 0; i < 3; ++i) fmt::format_to(o, "---:|---:|---:|");
   fmt::format_to(o, "\n");
-  for (const Index& ix : kIndexes) {
-    fmt::format_to(o, "| {} |", ix.label);
+  for (const MetricDef* ix : table2_metrics()) {
+    fmt::format_to(o, "| {} |", ix->label);
     for (std::size_t i = 0; i < 3; ++i) {
-      const double ours = num(in.table2, fmt::format("{}/{}", kMethods[i], ix.key), f);
-      const double pap = paper::kTable2[i].*ix.paper;
+      const double ours = num(in.table2, fmt::format("{}/{}", kMethods[i], ix->json), f);
+      const double pap =
+          paper::kTable2[i].*paper::kTable2Rows.at(static_cast<std::size_t>(ix->table2_row)).value;
       fmt::format_to(o, " {} | {} | {} |", g5(ours), g5(pap), g5(ours / pap));
     }
     fmt::format_to(o, "\n");
@@ -197,16 +183,16 @@ std::string table2_block(const Input& in) {
         o,
         "\nThe paper does not state t_f; the same indexes of our runs integrated up to other t_f "
         "(`table2.json` \"by_t_final\"):\n\n| t_f [s] | method |");
-    for (const Index& ix : kIndexes) fmt::format_to(o, " {} |", ix.key);
+    for (const MetricDef* ix : table2_metrics()) fmt::format_to(o, " {} |", ix->json);
     fmt::format_to(o, "\n|---:|---|");
-    for (std::size_t k = 0; k < kIndexes.size(); ++k) fmt::format_to(o, "---:|");
+    for (std::size_t k = 0; k < table2_metrics().size(); ++k) fmt::format_to(o, "---:|");
     fmt::format_to(o, "\n");
     for (const auto& [tf, rowj] : by.items()) {
       for (std::size_t i = 0; i < 3; ++i) {
         fmt::format_to(o, "| {} | {} |", tf, kUpper[i]);
-        for (const Index& ix : kIndexes) {
+        for (const MetricDef* ix : table2_metrics()) {
           fmt::format_to(o, " {} |",
-                         g5(num(rowj, fmt::format("{}/{}", kMethods[i], ix.key),
+                         g5(num(rowj, fmt::format("{}/{}", kMethods[i], ix->json),
                                 fmt::format("{} by_t_final/{}", f, tf))));
         }
         fmt::format_to(o, "\n");
@@ -230,26 +216,12 @@ std::string convergence_block(const Input& in) {
   fmt::format_to(o, "\n|---|");
   for (std::size_t i = 0; i < 3; ++i) fmt::format_to(o, "---:|---:|");
   fmt::format_to(o, "\n");
-  struct Row {
-    const char* label;
-    const char* key;
-    double paper::ConvergenceColumn::*paper;
-  };
-  static constexpr std::array<Row, 6> kRows = {{
-      {"x̂1 → x1 (x̃1)", "xhat1_to_x1", &paper::ConvergenceColumn::xhat1_to_x1},
-      {"x̂2 → x2 (x̃2)", "xhat2_to_x2", &paper::ConvergenceColumn::xhat2_to_x2},
-      {"e1 → 0 (x̂1 → x1 → x1d)", "e1", &paper::ConvergenceColumn::e1},
-      {"e2 → 0 (x̂2 → x2 → x2d)", "e2", &paper::ConvergenceColumn::e2},
-      {"d̂ → d", "dhat_to_d", &paper::ConvergenceColumn::dhat_to_d},
-      {"Z → 0 (paper: the d̂ → d bullet, \"i.e. Z = 0\")", "Z",
-       &paper::ConvergenceColumn::dhat_to_d},
-  }};
-  for (const Row& r : kRows) {
-    fmt::format_to(o, "| {} |", r.label);
+  for (const MetricDef* r : section5_metrics()) {
+    fmt::format_to(o, "| {} |", r->label);
+    const auto bullet = paper::kConvergenceBullets.at(static_cast<std::size_t>(r->section5_bullet));
     for (std::size_t i = 0; i < 3; ++i) {
-      fmt::format_to(o, " {} | {} |",
-                     g5(opt_num(in.m[i], fmt::format("convergence/{}", r.key), in.files[i])),
-                     g5(paper::kConvergence[i].*r.paper));
+      fmt::format_to(o, " {} | {} |", g5(opt_num(in.m[i], std::string(r->json), in.files[i])),
+                     g5(paper::kConvergence[i].*bullet));
     }
     fmt::format_to(o, "\n");
   }

@@ -24,8 +24,6 @@ import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 PY = "/usr/bin/python3"
-METRICS = ["ISV_u", "IAE_e1", "IAE_e2", "IAE_ehat1", "IAE_ehat2", "IAE_xtilde1", "IAE_xtilde2",
-           "IAE_Z", "IAE_dtilde"]
 # Agreement tolerances (relative, per metric). The loops do the same operations as fxsmc on the
 # same libm, so they agree to round-off (observed ~1e-14); 1e-9 leaves room for the few-ulp
 # differences of the optimised controller growing through 10^4 steps. solve_ivp integrates each
@@ -46,10 +44,11 @@ def run_json(cmd, timeout=3600):
 
 
 def check(name, got, ref):
-    worst = max(abs(got[k] - ref[k]) / abs(ref[k]) for k in METRICS)
+    # ref: fxsmc_timed's "metrics", the integral indexes of include/fxsmc/metrics/metric_table.hpp
+    worst = max(abs(got[k] - ref[k]) / abs(ref[k]) for k in ref)
     ok = worst <= TOL[name]
     if not ok:
-        bad = {k: (got[k], ref[k]) for k in METRICS if abs(got[k] - ref[k]) / abs(ref[k]) > TOL[name]}
+        bad = {k: (got[k], ref[k]) for k in ref if abs(got[k] - ref[k]) / abs(ref[k]) > TOL[name]}
         print(f"bench: {name} DISAGREES with fxsmc (worst rel {worst:.3g} > {TOL[name]:g}): {bad}")
     return ok, worst
 

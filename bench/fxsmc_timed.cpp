@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/study/run.hpp"
 
 namespace {
@@ -33,16 +34,13 @@ double cpu_now() {
   return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
 }
 
+/// The integral indexes (eq. 29-30) of metrics/metric_table.hpp, the ones the peers compute.
 nlohmann::json table2(const fxsmc::Metrics& m) {
-  return {{"ISV_u", m.ISV_u},
-          {"IAE_e1", m.IAE_e1},
-          {"IAE_e2", m.IAE_e2},
-          {"IAE_ehat1", m.IAE_ehat1},
-          {"IAE_ehat2", m.IAE_ehat2},
-          {"IAE_xtilde1", m.IAE_xtilde1},
-          {"IAE_xtilde2", m.IAE_xtilde2},
-          {"IAE_Z", m.IAE_Z},
-          {"IAE_dtilde", m.IAE_dtilde}};
+  nlohmann::json j;
+  for (const fxsmc::MetricDef& d : fxsmc::kMetricTable) {
+    if (d.kind == fxsmc::MetricKind::kIntegral) j[std::string(d.name)] = d.get(m).value_or(0.0);
+  }
+  return j;
 }
 
 int timed(const fxsmc::RunConfig& cfg, int reps) {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/metrics/metric_table.hpp"
 
 namespace fxsmc {
 
@@ -86,34 +87,16 @@ std::string timeseries_csv(const std::vector<Signals>& log, int decimation, bool
   return out;
 }
 
-namespace {
-nlohmann::json opt(const std::optional<double>& v) {
-  return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-}
-nlohmann::json chatter(const ChatterIndex& c) {
-  return {{"tv_per_s", c.tv_per_s}, {"hf_share", c.hf_share}};
-}
-}  // namespace
-
 nlohmann::json metrics_json(const Metrics& m) {
+  // Every index of metrics/metric_table.hpp that has a metrics.json path, nested by '/'.
   nlohmann::json j;
-  j["t_final"] = m.t_final;
-  j["ISV_u"] = m.ISV_u;
-  j["IAE_e1"] = m.IAE_e1;
-  j["IAE_e2"] = m.IAE_e2;
-  j["IAE_ehat1"] = m.IAE_ehat1;
-  j["IAE_ehat2"] = m.IAE_ehat2;
-  j["IAE_xtilde1"] = m.IAE_xtilde1;
-  j["IAE_xtilde2"] = m.IAE_xtilde2;
-  j["IAE_Z"] = m.IAE_Z;
-  j["IAE_dtilde"] = m.IAE_dtilde;
-  j["convergence"] = {{"xhat1_to_x1", opt(m.conv_xtilde1)},
-                      {"xhat2_to_x2", opt(m.conv_xtilde2)},
-                      {"e1", opt(m.conv_e1)},
-                      {"e2", opt(m.conv_e2)},
-                      {"Z", opt(m.conv_Z)},
-                      {"dhat_to_d", opt(m.conv_dtilde)}};
-  j["chattering"] = {{"u", chatter(m.chatter_u)}, {"dhat", chatter(m.chatter_dhat)}};
+  for (const MetricDef& d : kMetricTable) {
+    if (d.json.empty()) continue;
+    const std::optional<double> v = d.get(m);
+    std::string path(1, '/');
+    path += d.json;
+    j[nlohmann::json::json_pointer(path)] = v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  }
   j["partial"] = m.partial;  // true: the run diverged, every index above covers [t0, t_final] only
   return j;
 }

@@ -21,6 +21,23 @@ inline constexpr std::array<Table2Column, 3> kTable2 = {{
     {"ofsmc", 1.8411e5, 0.5256, 3.9949, 3.4218, 3.8411, 3.8621, 0.3754, 4.9613},
 }};
 
+/// Table 2's rows in the paper's order (metrics/metric_table.hpp MetricDef::table2_row indexes
+/// this): the key under table2.json "paper_as_printed" and the printed number.
+struct Table2Row {
+  std::string_view key;
+  double Table2Column::*value;
+};
+inline constexpr std::array<Table2Row, 8> kTable2Rows = {{
+    {"ISV_u_printed_row_x1e6", &Table2Column::ISV_u_printed},
+    {"IAE_e1", &Table2Column::IAE_e1},
+    {"IAE_e2", &Table2Column::IAE_e2},
+    {"IAE_ehat1", &Table2Column::IAE_ehat1},
+    {"IAE_ehat2", &Table2Column::IAE_ehat2},
+    {"IAE_xtilde1", &Table2Column::IAE_xtilde1},
+    {"IAE_xtilde2", &Table2Column::IAE_xtilde2},
+    {"IAE_Z", &Table2Column::IAE_Z},
+}};
+
 /// Section 5 bullets: approximate convergence times (s) read off the paper's figures.
 struct ConvergenceColumn {
   std::string_view method;
@@ -31,5 +48,10 @@ inline constexpr std::array<ConvergenceColumn, 3> kConvergence = {{
     {"ftsmc", 0.2, 0.3, 0.5, 0.4, 0.9},
     {"ofsmc", 0.4, 0.35, 0.8, 0.6, 0.9},
 }};
+
+/// The bullets in order (MetricDef::section5_bullet indexes this).
+inline constexpr std::array<double ConvergenceColumn::*, 5> kConvergenceBullets = {
+    &ConvergenceColumn::xhat1_to_x1, &ConvergenceColumn::xhat2_to_x2, &ConvergenceColumn::e1,
+    &ConvergenceColumn::e2, &ConvergenceColumn::dhat_to_d};
 
 }  // namespace fxsmc::paper
