@@ -61,6 +61,8 @@ SimStatus drive_two_link(const RunConfig& cfg, const StopSource* stop, Sinks&...
 
 }  // namespace
 
+int joint_count(const RunConfig& cfg) noexcept { return is_multi_joint(cfg) ? kTwoLinkJoints : 1; }
+
 RunOutput run(const RunConfig& cfg, const StopSource* stop) {
   if (is_multi_joint(cfg))
     throw std::invalid_argument("run(): a multi-joint configuration needs run_multi()");

@@ -25,6 +25,7 @@
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
+#include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/study/run.hpp"
 
 #ifdef FXSMC_HAVE_MPI
@@ -52,8 +53,6 @@ namespace {
 constexpr const char* kResults = "results.csv";
 constexpr const char* kPartial = "results.partial.csv";
 constexpr const char* kMeta = "sweep.json";
-constexpr std::size_t kColumnsAfterStatus =
-    25;  // derivatives, t_end, 9 integrals, 10 times, 4 chattering
 
 std::string hex64(std::uint64_t v) { return fmt::format("{:016x}", v); }
 
@@ -568,17 +567,29 @@ RunPoint run_point(const SweepSpec& spec, long i) {
   return p;
 }
 
+int sweep_joints(const SweepSpec& spec) {
+  int n = 1;
+  for (const SweepBase& b : spec.bases) {
+    try {
+      n = std::max(n, joint_count(parse_config(b.text, b.path, spec.sets)));
+    } catch (const ConfigError&) {
+      // an invalid base gives invalid rows; it has no joints to add columns for
+    }
+  }
+  return n;
+}
+
 std::vector<std::string> sweep_columns(const SweepSpec& spec) {
   std::vector<std::string> c = {"run"};
   for (const SweepAxis& a : spec.grid) c.push_back(a.name);
   for (const RandomKey& r : spec.random) c.push_back(r.key);
-  for (const char* s :
-       {"status",       "derivatives",  "t_end",       "ISV_u",       "IAE_e1", "IAE_e2",
-        "IAE_ehat1",    "IAE_ehat2",    "IAE_xtilde1", "IAE_xtilde2", "IAE_Z",  "IAE_dtilde",
-        "conv_xtilde1", "conv_xtilde2", "conv_e1",     "conv_e2",     "conv_Z", "conv_dtilde",
-        "conv_s1",      "conv_s2",      "conv_sigma",  "conv_xi",     "tv_u",   "hf_u",
-        "tv_dhat",      "hf_dhat"}) {
-    c.emplace_back(s);
+  c.emplace_back("status");
+  c.emplace_back("derivatives");
+  const int joints = sweep_joints(spec);
+  for (int j = 0; j < joints; ++j) {
+    for (const MetricDef& d : kMetricTable) {
+      c.push_back(joints == 1 ? std::string(d.name) : fmt::format("{}_{}", d.name, j + 1));
+    }
   }
   return c;
 }
@@ -597,7 +608,7 @@ std::string sweep_row(const SweepSpec& spec, long i) {
   const RunPoint p = run_point(spec, i);
   std::string row = fmt::format("{}", i);
   for (const std::string& c : p.cells) row += "," + csv_cell(c);
-  const std::size_t n_metric_cells = kColumnsAfterStatus;  // derivatives .. hf_dhat
+  const auto joints = static_cast<std::size_t>(sweep_joints(spec));
   RunConfig cfg;
   try {
     cfg = config_of(spec, p);
@@ -610,25 +621,19 @@ std::string sweep_row(const SweepSpec& spec, long i) {
       msg += (msg.empty() ? "" : "; ") + y.message();
     }
     row += "," + csv_cell("invalid: " + msg);
-    for (std::size_t k = 0; k < n_metric_cells; ++k) row += ",";
+    row.append(1 + joints * kMetricTable.size(), ',');  // derivatives and every metric cell empty
     return row;
   }
   const RunSummary s = run_summary(cfg, spec.hf_share);
-  const Metrics& m = s.metrics;
-  const auto opt = [](const std::optional<double>& x) { return x ? num(*x) : std::string(); };
   row += "," + csv_cell(s.status.describe());
   row += fmt::format(",{}", to_string(cfg.controller.derivatives));
-  for (double x : {m.t_final, m.ISV_u, m.IAE_e1, m.IAE_e2, m.IAE_ehat1, m.IAE_ehat2, m.IAE_xtilde1,
-                   m.IAE_xtilde2, m.IAE_Z, m.IAE_dtilde}) {
-    row += "," + num(x);
-  }
-  for (const auto* c : {&m.conv_xtilde1, &m.conv_xtilde2, &m.conv_e1, &m.conv_e2, &m.conv_Z,
-                        &m.conv_dtilde, &m.conv_s1, &m.conv_s2, &m.conv_sigma, &m.conv_xi}) {
-    row += "," + opt(*c);
-  }
-  for (double x : {m.chatter_u.tv_per_s, m.chatter_u.hf_share, m.chatter_dhat.tv_per_s,
-                   m.chatter_dhat.hf_share}) {
-    row += "," + num(x);
+  for (std::size_t j = 0; j < joints; ++j) {
+    for (const MetricDef& d : kMetricTable) {
+      row += ',';
+      if (j >= s.joints.size()) continue;  // a single-joint base in a sweep with a two-link one
+      const std::optional<double> v = d.get(s.joints[j]);
+      if (v) row += num(*v);
+    }
   }
   return row;
 }
@@ -817,7 +822,7 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const St
   sum.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
   if (!comm.root()) return sum;
   ::close(fd);
-  const std::size_t status_col = columns.size() - kColumnsAfterStatus - 1;
+  const std::size_t status_col = 1 + spec.grid.size() + spec.random.size();  // run, varied, status
   for (long i = 0; i < total; ++i) {
     if (have[static_cast<std::size_t>(i)] == 0) continue;
     const std::vector<std::string> cells = split_csv(rows[static_cast<std::size_t>(i)]);

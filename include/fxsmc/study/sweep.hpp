@@ -82,7 +82,12 @@ struct RunPoint {
 };
 [[nodiscard]] RunPoint run_point(const SweepSpec& spec, long i);
 
-/// results.csv columns: run, the varied columns, status, derivatives, t_end, metrics, times.
+/// Joints of the widest base (with the spec's fixed overrides): 2 when a base is a two-link arm.
+[[nodiscard]] int sweep_joints(const SweepSpec& spec);
+
+/// results.csv columns: run, the varied columns, status, derivatives, then every index of
+/// metrics/metric_table.hpp (t_end, integrals, times, chattering). With several joints, the
+/// indexes of joint 1 suffixed _1, then joint 2's suffixed _2 (as the two-link timeseries.csv).
 [[nodiscard]] std::vector<std::string> sweep_columns(const SweepSpec& spec);
 
 /// Runs run i and formats its CSV row (no newline). Never throws for a bad or diverging run:
