@@ -10,24 +10,14 @@
 #include <array>
 #include <cmath>
 #include <filesystem>
-#include <optional>
 
 #include "fxsmc/io/output.hpp"
-#include "fxsmc/io/paper.hpp"
+#include "fxsmc/study/reproduce.hpp"
 #include "fxsmc/study/run.hpp"
 #include "plot.hpp"
 #include "report.hpp"
 
 namespace fxsmc::cli {
-namespace {
-
-std::string opt_s(const std::optional<double>& v) {
-  return v ? fmt::format("{:.3f}", *v) : "never";
-}
-
-std::string ratio_s(double ours, double paper) { return fmt::format("{:.3g}", ours / paper); }
-
-}  // namespace
 
 std::string find_paper_configs(const std::string& hint) {
   namespace fs = std::filesystem;
@@ -140,164 +130,33 @@ std::string format_bounds(const RunConfig& cfg, const Bounds& b) {
 }
 
 int cmd_reproduce(const ReproduceOptions& o) {
-  const std::string dir = find_paper_configs(o.config_dir);
-  static constexpr std::array<const char*, 3> kMethods = {"ffsmc", "ftsmc", "ofsmc"};
-  std::vector<std::string> sets = o.sets;
-  sets.push_back(fmt::format("simulation.t_final={}", o.t_final));
-  std::array<RunConfig, 3> cfgs;
-  for (std::size_t i = 0; i < 3; ++i) {
-    cfgs[i] = load_config(fmt::format("{}/{}.toml", dir, kMethods[i]), sets);
-    if (o.mat) cfgs[i].output.mat = true;
+  ReproduceSettings rs;
+  rs.config_dir = find_paper_configs(o.config_dir);
+  rs.t_final = o.t_final;
+  rs.at = o.extra_tf;
+  rs.sets = o.sets;
+  std::array<RunConfig, 3> cfgs = reproduce_configs(rs);
+  if (o.mat) {
+    for (RunConfig& c : cfgs) c.output.mat = true;
   }
   prepare_output_dir(o.out, o.force);  // io/output.hpp: refuse foreign folders, mark ours
-  std::array<RunOutput, 3> res;
-  for (std::size_t i = 0; i < 3; ++i) {
-    res[i] = run(cfgs[i], &cli_stop());
-    if (res[i].sim.status.interrupted()) throw Interrupted(cli_stop().signal());
-  }
+  const ReproduceRuns runs = run_reproduce(cfgs, &cli_stop());
+  if (runs.interrupted) throw Interrupted(cli_stop().signal());
+  const std::array<RunOutput, 3>& res = runs.runs;
 
   // Compose everything, then write (nothing half-written if composing fails).
-  nlohmann::json table2;
-  for (std::size_t i = 0; i < 3; ++i) table2[kMethods[i]] = metrics_json(res[i].metrics);
-  table2["t_final"] = o.t_final;
-  table2["derivatives"] = std::string(to_string(cfgs[0].controller.derivatives));
-  nlohmann::json by_tf = nlohmann::json::object();
-  for (double tf : o.extra_tf) {
-    if (tf <= 0.0 || tf > o.t_final) continue;
-    nlohmann::json row;
-    for (std::size_t i = 0; i < 3; ++i) {
-      row[kMethods[i]] = metrics_json(metrics_up_to(res[i].sim, tf, cfgs[i].metrics));
-    }
-    by_tf[fmt::format("{:g}", tf)] = row;
-  }
-  table2["by_t_final"] = by_tf;
-  nlohmann::json paper_j;
-  for (const auto& c : paper::kTable2) {
-    paper_j[std::string(c.method)] = {{"ISV_u_printed_row_x1e6", c.ISV_u_printed},
-                                      {"IAE_e1", c.IAE_e1},
-                                      {"IAE_e2", c.IAE_e2},
-                                      {"IAE_ehat1", c.IAE_ehat1},
-                                      {"IAE_ehat2", c.IAE_ehat2},
-                                      {"IAE_xtilde1", c.IAE_xtilde1},
-                                      {"IAE_xtilde2", c.IAE_xtilde2},
-                                      {"IAE_Z", c.IAE_Z}};
-  }
-  table2["paper_as_printed"] = paper_j;
-
+  const nlohmann::json table2 = table2_json(rs, cfgs, res);
   // All seven files committed together (previous complete set or the new one, never a mix).
   FileSet files;
-  for (std::size_t i = 0; i < 3; ++i) stage_run(files, o.out + "/" + kMethods[i], cfgs[i], res[i]);
+  for (std::size_t i = 0; i < 3; ++i)
+    stage_run(files, o.out + "/" + kPaperMethods[i], cfgs[i], res[i]);
   files.add(o.out + "/table2.json", table2.dump(2) + "\n");
   files.commit(&cli_stop());
-
-  // ---- Table 2 ----
-  fmt::print("Table 2 at t_f = {:g} s, h = {:g} s, {} integrator, derivatives = {}\n", o.t_final,
-             cfgs[0].sim.step, to_string(cfgs[0].sim.integrator),
-             to_string(cfgs[0].controller.derivatives));
-  fmt::print("  (paper = the value printed in the paper's Table 2; ratio = ours / paper)\n");
-  fmt::print("{:<14}", "index");
-  for (const char* m : kMethods)
-    fmt::print("| {:>11} {:>11} {:>8} ", fmt::format("{} ours", m), "paper", "ratio");
-  fmt::print("\n");
-  const auto row = [&](const char* name, auto get_ours, auto get_paper) {
-    fmt::print("{:<14}", name);
-    for (std::size_t i = 0; i < 3; ++i) {
-      const double a = get_ours(res[i].metrics), b = get_paper(paper::kTable2[i]);
-      fmt::print("| {:>11.5g} {:>11.5g} {:>8} ", a, b, ratio_s(a, b));
-    }
-    fmt::print("\n");
-  };
-  row(
-      "ISV_u", [](const Metrics& m) { return m.ISV_u; },
-      [](const paper::Table2Column& c) { return c.ISV_u_printed; });
-  row(
-      "IAE_e1", [](const Metrics& m) { return m.IAE_e1; },
-      [](const paper::Table2Column& c) { return c.IAE_e1; });
-  row(
-      "IAE_e2", [](const Metrics& m) { return m.IAE_e2; },
-      [](const paper::Table2Column& c) { return c.IAE_e2; });
-  row(
-      "IAE_ehat1", [](const Metrics& m) { return m.IAE_ehat1; },
-      [](const paper::Table2Column& c) { return c.IAE_ehat1; });
-  row(
-      "IAE_ehat2", [](const Metrics& m) { return m.IAE_ehat2; },
-      [](const paper::Table2Column& c) { return c.IAE_ehat2; });
-  row(
-      "IAE_xtilde1", [](const Metrics& m) { return m.IAE_xtilde1; },
-      [](const paper::Table2Column& c) { return c.IAE_xtilde1; });
-  row(
-      "IAE_xtilde2", [](const Metrics& m) { return m.IAE_xtilde2; },
-      [](const paper::Table2Column& c) { return c.IAE_xtilde2; });
-  row(
-      "IAE_Z", [](const Metrics& m) { return m.IAE_Z; },
-      [](const paper::Table2Column& c) { return c.IAE_Z; });
-  fmt::print(
-      "  ISV_u: the paper's row is labelled \"ISV_u x 10^6\"; its printed number is shown as "
-      "is.\n");
-  fmt::print("  ISV_u ratio OFSMC / FFSMC: ours {:.4g}, paper {:.4g}\n\n",
-             res[2].metrics.ISV_u / res[0].metrics.ISV_u,
-             paper::kTable2[2].ISV_u_printed / paper::kTable2[0].ISV_u_printed);
-
-  // ---- Convergence times ----
-  fmt::print(
-      "Convergence times (s): first time after which |error| <= {:g} for good; paper = Section 5 "
-      "bullets\n",
-      cfgs[0].metrics.convergence_tol);
-  fmt::print("{:<14}", "signal");
-  for (const char* m : kMethods) fmt::print("| {:>11} {:>8} ", fmt::format("{} ours", m), "paper");
-  fmt::print("\n");
-  const auto crow = [&](const char* name, auto get_ours, auto get_paper) {
-    fmt::print("{:<14}", name);
-    for (std::size_t i = 0; i < 3; ++i) {
-      fmt::print("| {:>11} {:>8.2f} ", opt_s(get_ours(res[i].metrics)),
-                 get_paper(paper::kConvergence[i]));
-    }
-    fmt::print("\n");
-  };
-  crow(
-      "xhat1->x1", [](const Metrics& m) { return m.conv_xtilde1; },
-      [](const paper::ConvergenceColumn& c) { return c.xhat1_to_x1; });
-  crow(
-      "xhat2->x2", [](const Metrics& m) { return m.conv_xtilde2; },
-      [](const paper::ConvergenceColumn& c) { return c.xhat2_to_x2; });
-  crow(
-      "e1->0", [](const Metrics& m) { return m.conv_e1; },
-      [](const paper::ConvergenceColumn& c) { return c.e1; });
-  crow(
-      "e2->0", [](const Metrics& m) { return m.conv_e2; },
-      [](const paper::ConvergenceColumn& c) { return c.e2; });
-  crow(
-      "dhat->d", [](const Metrics& m) { return m.conv_dtilde; },
-      [](const paper::ConvergenceColumn& c) { return c.dhat_to_d; });
-  crow(
-      "Z->0", [](const Metrics& m) { return m.conv_Z; },
-      [](const paper::ConvergenceColumn& c) { return c.dhat_to_d; });
-  fmt::print("  \"never\": still outside the tolerance at t_f (see docs/reproduction.md).\n\n");
-
-  // ---- Chattering ----
-  fmt::print(
-      "Chattering (t >= {:g} s): total variation per second / share of power above {:g} Hz\n",
-      cfgs[0].metrics.steady_from, cfgs[0].metrics.hf_cutoff_hz);
-  for (std::size_t i = 0; i < 3; ++i) {
-    const auto& m = res[i].metrics;
-    fmt::print("  {}: u {:.4g} /s, {:.3g}   dhat {:.4g} /s, {:.3g}\n", kMethods[i],
-               m.chatter_u.tv_per_s, m.chatter_u.hf_share, m.chatter_dhat.tv_per_s,
-               m.chatter_dhat.hf_share);
-  }
-  fmt::print("\nBounds (paper's formulas / exact): ");
-  for (std::size_t i = 0; i < 3; ++i) {
-    const Bounds& b = res[i].bounds;
-    if (b.applicable) {
-      fmt::print("{}: T = {:.6g} s / {:.6g} s; ", kMethods[i], b.T, b.T_exact);
-    } else {
-      fmt::print("{}: none (finite-time); ", kMethods[i]);
-    }
-  }
-  fmt::print("\n");
+  fmt::print("{}", reproduce_text(rs, cfgs, res));
   int rc = 0;
   for (std::size_t i = 0; i < 3; ++i) {
     if (!res[i].sim.status.ok()) {
-      fmt::print(stderr, "fxsmc: {}: {}\n", kMethods[i], res[i].sim.status.describe());
+      fmt::print(stderr, "fxsmc: {}: {}\n", kPaperMethods[i], res[i].sim.status.describe());
       rc = 3;
     }
   }

@@ -12,10 +12,12 @@ import os as _os
 import warnings as _warnings
 
 from . import _fxsmc
-from ._fxsmc import Config, ConfigError, Controller, Plant, Result, __version__, exact_fixed_time_bound, load_config
+from ._fxsmc import (Config, ConfigError, Controller, Plant, Result, __version__, exact_fixed_time_bound, load_config,
+                     metric_table)
 
 __all__ = ["Config", "ConfigError", "Controller", "DivergenceWarning", "Plant", "Result", "Reproduction", "bounds",
-           "exact_fixed_time_bound", "load_config", "paper_config", "reproduce", "simulate", "toml_value"]
+           "exact_fixed_time_bound", "load_config", "metric_table", "paper_config", "reproduce", "simulate",
+           "toml_value"]
 
 PAPER_METHODS = ("ffsmc", "ftsmc", "ofsmc")
 

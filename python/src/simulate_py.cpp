@@ -15,8 +15,9 @@
 
 #include "bindings.hpp"
 #include "fxsmc/io/output.hpp"
-#include "fxsmc/io/paper.hpp"
+#include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/plant/concepts.hpp"
+#include "fxsmc/study/reproduce.hpp"
 
 namespace fxsmc::py_bind {
 namespace {
@@ -331,51 +332,54 @@ copy.)doc");
       py::arg("plant") = py::none(), kSimulateDoc);
 
   m.def(
+      "metric_table",
+      [] {
+        py::list out;
+        for (const MetricDef& d : kMetricTable) {
+          static constexpr std::array<const char*, 4> kKinds = {"time", "integral", "convergence",
+                                                                "chattering"};
+          py::dict e;
+          e["name"] = std::string(d.name);
+          e["kind"] = kKinds.at(static_cast<std::size_t>(d.kind));
+          e["json"] = d.json.empty() ? py::object(py::none()) : py::str(std::string(d.json));
+          e["equation"] = std::string(d.equation);
+          e["unit"] = std::string(d.unit);
+          e["paper_table2_row"] =
+              d.table2_row < 0 ? py::object(py::none()) : py::int_(d.table2_row);
+          out.append(e);
+        }
+        return out;
+      },
+      "The indexes of Section 5 (include/fxsmc/metrics/metric_table.hpp), in the sweep CSV's "
+      "order: name (CSV column), kind, json (path in result.metrics, '/'-separated; None: CSV "
+      "only), equation, unit, paper_table2_row (row of the paper's Table 2, or None).");
+
+  m.def(
       "_reproduce",
       [](const std::string& dir, double t_final, const std::vector<double>& at,
          const std::vector<std::string>& sets) {
-        // The same composition as the CLI's `reproduce` (apps/reproduce.cpp) -> table2.json.
-        static constexpr std::array<const char*, 3> kMethods = {"ffsmc", "ftsmc", "ofsmc"};
-        std::vector<std::string> o = sets;
-        o.push_back(fmt::format("simulation.t_final={}", t_final));
+        // The composition of the CLI's `reproduce` (study/reproduce.hpp) -> table2.json.
+        ReproduceSettings rs;
+        rs.config_dir = dir;
+        rs.t_final = t_final;
+        rs.at = at;
+        rs.sets = sets;
+        const std::vector<std::string> o = reproduce_overrides(rs);
         std::vector<Result> res;
-        for (const char* name : kMethods)
-          res.push_back(
-              {Config::from_file(fmt::format("{}/{}.toml", dir, name), o), {}, "manipulator"});
+        std::array<RunConfig, 3> cfgs;
+        for (std::size_t i = 0; i < kPaperMethods.size(); ++i) {
+          res.push_back({Config::from_file(paper_config_path(rs, i), o), {}, "manipulator"});
+          cfgs[i] = res[i].config.run_config();
+        }
+        ReproduceRuns runs;
         {
           py::gil_scoped_release nogil;
-          for (Result& r : res) r.out = run(r.config.run_config());
+          runs = run_reproduce(cfgs);
         }
-        nlohmann::json table2;
-        for (std::size_t i = 0; i < 3; ++i) table2[kMethods[i]] = metrics_json(res[i].out.metrics);
-        table2["t_final"] = t_final;
-        table2["derivatives"] =
-            std::string(to_string(res[0].config.run_config().controller.derivatives));
-        nlohmann::json by_tf = nlohmann::json::object();
-        for (double tf : at) {
-          if (tf <= 0.0 || tf > t_final) continue;
-          nlohmann::json row;
-          for (std::size_t i = 0; i < 3; ++i) {
-            row[kMethods[i]] =
-                metrics_json(metrics_up_to(res[i].out.sim, tf, res[i].config.run_config().metrics));
-          }
-          by_tf[fmt::format("{:g}", tf)] = row;
-        }
-        table2["by_t_final"] = by_tf;
-        nlohmann::json paper_j;  // the paper's printed numbers, labelled as the paper's
-        for (const auto& c : paper::kTable2) {
-          paper_j[std::string(c.method)] = {{"ISV_u_printed_row_x1e6", c.ISV_u_printed},
-                                            {"IAE_e1", c.IAE_e1},
-                                            {"IAE_e2", c.IAE_e2},
-                                            {"IAE_ehat1", c.IAE_ehat1},
-                                            {"IAE_ehat2", c.IAE_ehat2},
-                                            {"IAE_xtilde1", c.IAE_xtilde1},
-                                            {"IAE_xtilde2", c.IAE_xtilde2},
-                                            {"IAE_Z", c.IAE_Z}};
-        }
-        table2["paper_as_printed"] = paper_j;
+        const nlohmann::json table2 = table2_json(rs, cfgs, runs.runs);
+        for (std::size_t i = 0; i < 3; ++i) res[i].out = std::move(runs.runs[i]);
         py::dict results;
-        for (std::size_t i = 0; i < 3; ++i) results[kMethods[i]] = py::cast(std::move(res[i]));
+        for (std::size_t i = 0; i < 3; ++i) results[kPaperMethods[i]] = py::cast(std::move(res[i]));
         return py::make_tuple(to_py(table2), results);
       },
       py::arg("config_dir"), py::arg("t_final"), py::arg("at"), py::arg("overrides"));
