@@ -77,7 +77,10 @@ file(GLOB FXSMC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(fxsmc_cli ${FXSMC_CLI_SOURCES})
 set_target_properties(fxsmc_cli PROPERTIES OUTPUT_NAME fxsmc)
 target_link_libraries(fxsmc_cli PRIVATE fxsmc CLI11::CLI11 fxsmc_warnings)
-target_compile_definitions(fxsmc_cli PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+set(FXSMC_DEFAULT_PYTHON "/usr/bin/python3" CACHE STRING
+    "Interpreter for the plotting scripts when FXSMC_PYTHON is unset and no python3 is on PATH")
+target_compile_definitions(fxsmc_cli PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             FXSMC_DEFAULT_PYTHON="${FXSMC_DEFAULT_PYTHON}")
 
 if(FXSMC_BUILD_TESTS)
   enable_testing()

@@ -20,9 +20,71 @@ extern char** environ;
 
 namespace fxsmc::cli {
 
+namespace {
+
+/// `name` if it holds a '/', else the first executable PATH/name; empty when there is none.
+std::string on_path(const std::string& name) {
+  if (name.find('/') != std::string::npos) return name;
+  const char* path = std::getenv("PATH");
+  std::string dirs = path != nullptr ? path : "";
+  std::size_t pos = 0;
+  while (pos <= dirs.size()) {
+    const std::size_t end = std::min(dirs.find(':', pos), dirs.size());
+    const std::string dir = end > pos ? dirs.substr(pos, end - pos) : std::string(".");
+    const std::string cand = dir + "/" + name;
+    if (::access(cand.c_str(), X_OK) == 0 && !std::filesystem::is_directory(cand)) return cand;
+    pos = end + 1;
+  }
+  return {};
+}
+
+}  // namespace
+
 std::string plot_python() {
   const char* p = std::getenv("FXSMC_PYTHON");
-  return p != nullptr && *p != '\0' ? p : "/usr/bin/python3";
+  if (p != nullptr && *p != '\0') {
+    const std::string found = on_path(p);
+    return found.empty() ? std::string(p) : found;
+  }
+  const std::string found = on_path("python3");
+  return found.empty() ? std::string(FXSMC_DEFAULT_PYTHON) : found;
+}
+
+ScriptResult run_script(const std::string& script, const std::vector<std::string>& args) {
+  ScriptResult r;
+  r.python = plot_python();
+  if (::access(r.python.c_str(), X_OK) != 0) {
+    r.error = fmt::format("{} is not an executable Python ({})", r.python, std::strerror(errno));
+    return r;
+  }
+  std::vector<std::string> all = {r.python, script};
+  all.insert(all.end(), args.begin(), args.end());
+  std::vector<char*> argv;
+  argv.reserve(all.size() + 1);
+  for (auto& a : all) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  std::cout.flush();
+  std::fflush(stdout);
+  pid_t pid = 0;
+  const int err = ::posix_spawn(&pid, r.python.c_str(), nullptr, nullptr, argv.data(), environ);
+  if (err != 0) {
+    r.error = fmt::format("cannot start {}: {}", r.python, std::strerror(err));
+    return r;
+  }
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0) {
+    if (errno != EINTR) {
+      r.error = fmt::format("waiting for {}: {}", r.python, std::strerror(errno));
+      return r;
+    }
+  }
+  if (!WIFEXITED(status)) {
+    r.error = fmt::format("{} {} was killed (signal)", r.python, script);
+    return r;
+  }
+  r.started = true;
+  r.status = WEXITSTATUS(status);
+  return r;
 }
 
 std::string find_plot_script() {
@@ -50,18 +112,12 @@ std::string how_to(const PlotOptions& o) {
 
 PlotResult run_plot(const PlotOptions& o) {
   namespace fs = std::filesystem;
-  const std::string py = plot_python();
   const std::string script = find_plot_script();
   if (!fs::exists(script)) {
     return {kExitError,
             fmt::format("plot script {} not found (set FXSMC_PLOT_SCRIPT); {}", script, how_to(o))};
   }
-  if (::access(py.c_str(), X_OK) != 0) {
-    return {kExitError, fmt::format("{} is not an executable Python ({}); {}", py,
-                                    std::strerror(errno), how_to(o))};
-  }
-  std::vector<std::string> args = {py,          script,   "--dpi", std::to_string(o.dpi),
-                                   "--formats", o.formats};
+  std::vector<std::string> args = {"--dpi", std::to_string(o.dpi), "--formats", o.formats};
   if (!o.out.empty()) {
     args.emplace_back("--out");
     args.push_back(o.out);
@@ -72,32 +128,18 @@ PlotResult run_plot(const PlotOptions& o) {
   }
   args.emplace_back("--");
   for (const auto& d : o.dirs) args.push_back(d);
-  std::vector<char*> argv;
-  argv.reserve(args.size() + 1);
-  for (auto& a : args) argv.push_back(a.data());
-  argv.push_back(nullptr);
-  std::cout.flush();
-  std::fflush(stdout);
-  pid_t pid = 0;
-  const int err = ::posix_spawn(&pid, py.c_str(), nullptr, nullptr, argv.data(), environ);
-  if (err != 0)
-    return {kExitError, fmt::format("cannot start {}: {}; {}", py, std::strerror(err), how_to(o))};
-  int status = 0;
-  while (::waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR)
-      return {kExitError, fmt::format("waiting for {}: {}", py, std::strerror(errno))};
-  }
-  if (!WIFEXITED(status)) return {kExitError, fmt::format("{} {} was killed (signal)", py, script)};
-  switch (WEXITSTATUS(status)) {
+  const ScriptResult r = run_script(script, args);
+  if (!r.started) return {kExitError, fmt::format("{}; {}", r.error, how_to(o))};
+  switch (r.status) {
     case 0:
       return {kExitOk, {}};
     case 2:
       return {kExitBadInput, fmt::format("{} rejected its input (see above)", script)};
     case 4:
-      return {kExitError, fmt::format("numpy/matplotlib missing for {}; {}", py, how_to(o))};
+      return {kExitError, fmt::format("numpy/matplotlib missing for {}; {}", r.python, how_to(o))};
     default:
-      return {kExitError, fmt::format("{} {} failed with exit status {} (see above); {}", py,
-                                      script, WEXITSTATUS(status), how_to(o))};
+      return {kExitError, fmt::format("{} {} failed with exit status {} (see above); {}", r.python,
+                                      script, r.status, how_to(o))};
   }
 }
 

@@ -1,7 +1,7 @@
 // settle: settling time against the initial error, per method, beside the bounds; CSV + figure.
 #include <fmt/format.h>
 
-#include <cstdlib>
+#include <algorithm>
 #include <filesystem>
 #include <memory>
 #include <string>
@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/study/settle.hpp"
+#include "plot.hpp"
 
 namespace fxsmc::cli {
 namespace {
@@ -19,12 +20,6 @@ struct SettleArgs {
   int threads{0};
   bool plot{true};
 };
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
 
 std::string opt_s(const std::optional<double>& v) {
   return v ? fmt::format("{:.3f}", *v) : "never";
@@ -46,20 +41,25 @@ int cmd_settle(const SettleArgs& a) {
   fmt::print("{:<6} {:>10} {:>9}", "method", "|e1(0)|", "|x(0)|");
   for (const char* n : kSettleSignals) fmt::print(" {:>8}", n);
   fmt::print(" {:>8}  {}\n", "all", "status");
+  // A joint of a multi-joint plant (two-link) is labelled METHOD.JOINT.
+  const auto label = [](const SettleRow& r) {
+    return r.joint > 0 ? fmt::format("{}.{}", r.method, r.joint) : r.method;
+  };
   for (const SettleRow& r : rows) {
-    fmt::print("{:<6} {:>10.4g} {:>9.4g}", r.method, r.e1_0, r.x0_norm);
+    fmt::print("{:<6} {:>10.4g} {:>9.4g}", label(r), r.e1_0, r.x0_norm);
     for (const auto& t : r.T) fmt::print(" {:>8}", r.status == "ok" ? opt_s(t) : "-");
     fmt::print(" {:>8}  {}\n", r.status == "ok" ? opt_s(r.T_all) : "-", r.status);
   }
-  std::string last_method;
+  std::vector<std::string> done;
   for (const SettleRow& r : rows) {
-    if (r.method == last_method) continue;
-    last_method = r.method;
+    const std::string m = label(r);
+    if (std::find(done.begin(), done.end(), m) != done.end()) continue;
+    done.push_back(m);
     if (r.bounds.applicable) {
-      fmt::print("  bounds {}: T (paper, T1 + T2) = {:.6g} s, T (exact parts) = {:.6g} s\n",
-                 r.method, r.bounds.T, r.bounds.T_exact);
+      fmt::print("  bounds {}: T (paper, T1 + T2) = {:.6g} s, T (exact parts) = {:.6g} s\n", m,
+                 r.bounds.T, r.bounds.T_exact);
     } else {
-      fmt::print("  bounds {}: none (finite-time method)\n", r.method);
+      fmt::print("  bounds {}: none (finite-time method)\n", m);
     }
   }
   fmt::print("wrote {}\n", csv);
@@ -68,11 +68,12 @@ int cmd_settle(const SettleArgs& a) {
                                  ? std::string("scripts/plot_settle.py")
                                  : std::string(FXSMC_SOURCE_DIR) + "/scripts/plot_settle.py";
   const std::string stem = (fs::path(a.out) / "settle").string();
-  const std::string cmd = fmt::format("/usr/bin/python3 {} {} {}", shell_quote(script),
-                                      shell_quote(csv), shell_quote(stem));
-  if (std::system(cmd.c_str()) != 0) {
-    fmt::print(stderr, "fxsmc: error: the figure could not be drawn ({}); {} is complete\n", cmd,
-               csv);
+  const ScriptResult r = run_script(script, {csv, stem});
+  if (!r.started || r.status != 0) {
+    fmt::print(stderr,
+               "fxsmc: error: the figure could not be drawn ({} {} {} {}: {}); {} is complete\n",
+               r.python, script, csv, stem,
+               r.started ? fmt::format("exit status {}", r.status) : r.error, csv);
     return kExitError;
   }
   fmt::print("wrote {}.png, {}.svg\n", stem, stem);

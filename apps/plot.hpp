@@ -1,4 +1,5 @@
-// `fxsmc plot`: draws Figs 3-9 by running scripts/fxsmc_plot.py (matplotlib) with /usr/bin/python3.
+// `fxsmc plot`: draws Figs 3-9 by running scripts/fxsmc_plot.py (matplotlib); run_script() is the
+// one way every command starts a plotting script (fxsmc_plot.py, plot_settle.py).
 #pragma once
 
 #include <string>
@@ -19,11 +20,22 @@ struct PlotResult {
   std::string message;  ///< why it failed and how to get the figures (empty when rc == 0)
 };
 
-/// The interpreter: $FXSMC_PYTHON, else /usr/bin/python3 (Debian's, with matplotlib).
+/// The interpreter: $FXSMC_PYTHON if set (a path, or a name looked up on PATH), else python3 on
+/// PATH, else the compile-time default FXSMC_DEFAULT_PYTHON (a CMake cache variable).
 std::string plot_python();
+
+struct ScriptResult {
+  bool started{false};  ///< the interpreter ran and exited normally
+  int status{-1};       ///< its exit status (when started)
+  std::string python;   ///< the interpreter used
+  std::string error;    ///< why it did not start or did not exit normally (empty otherwise)
+};
+/// Runs plot_python() SCRIPT ARGS... (posix_spawn, argument vector: no shell, no quoting) and
+/// waits for it. Never throws.
+ScriptResult run_script(const std::string& script, const std::vector<std::string>& args);
 /// The script: $FXSMC_PLOT_SCRIPT, else the source tree's scripts/fxsmc_plot.py, else ./scripts/.
 std::string find_plot_script();
-/// Runs the script (posix_spawn, argument vector: no shell, no quoting). Never throws.
+/// Runs the script with run_script(). Never throws.
 PlotResult run_plot(const PlotOptions& o);
 
 }  // namespace fxsmc::cli
