@@ -16,10 +16,12 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 rows = list(csv.DictReader(open(sys.argv[1])))
 stem = sys.argv[2]
+for r in rows:  # a joint of a multi-joint plant (column "joint") is its own curve, METHOD.JOINT
+    r["curve"] = f"{r['method']}.{r['joint']}" if r.get("joint") else r["method"]
 methods = []
 for r in rows:
-    if r["method"] not in methods:
-        methods.append(r["method"])
+    if r["curve"] not in methods:
+        methods.append(r["curve"])
 colors = {"ffsmc": "tab:blue", "ftsmc": "tab:red", "ofsmc": "tab:green"}
 t_end = max(float(r["t_end"]) for r in rows if r["t_end"] not in ("", "nan"))
 fig, axes = plt.subplots(1, 4, figsize=(16, 4.4), sharey=True)
@@ -32,7 +34,7 @@ def settled(r, col):
 for ax, col, title in ((axes[0], "T_e1", "e1 (tracking error)"), (axes[1], "T_xtilde1", "x~1 (state observer)"),
                        (axes[2], "T_Z", "Z (disturbance observer)"), (axes[3], "T_xi", "xi (DO surface)")):
     for m in methods:
-        mr = [r for r in rows if r["method"] == m]
+        mr = [r for r in rows if r["curve"] == m]
         x = [float(r["e1_0"]) for r in mr if settled(r, col)]
         y = [max(float(r[col]), 1e-4) for r in mr if settled(r, col)]
         c = colors.get(m, None)
@@ -43,7 +45,7 @@ for ax, col, title in ((axes[0], "T_e1", "e1 (tracking error)"), (axes[1], "T_xt
                     color=c, ms=7, label=f"{m.upper()}: not settled by t_f")
     drawn = set()
     for m in methods:
-        r0 = next(r for r in rows if r["method"] == m)
+        r0 = next(r for r in rows if r["curve"] == m)
         if r0["bound_T_paper"] == "":
             continue
         for key, style, name in (("bound_T_paper", "--", "paper T = T1 + T2"), ("bound_T_exact", ":", "exact T")):

@@ -126,73 +126,112 @@ SettleSpec load_settle_spec(const std::string& path) {
   return s;
 }
 
+namespace {
+
+/// "[a, b]" (TOML array) for several joints, "a" for one.
+std::string value_of(const std::vector<double>& v) {
+  if (v.size() == 1) return num(v[0]);
+  std::string s = "[";
+  for (std::size_t j = 0; j < v.size(); ++j) s += (j ? ", " : "") + num(v[j]);
+  return s + "]";
+}
+
+}  // namespace
+
 std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads) {
   const long npts = spec.num;
-  std::vector<SettleRow> rows(spec.methods.size() * static_cast<std::size_t>(npts));
   std::vector<RunConfig> bases;
   for (const std::string& p : spec.methods) bases.push_back(load_config(p, spec.sets));
-  parallel_for(static_cast<long>(rows.size()), threads, [&](long idx) {
+  // Rows method-major, E ascending, then joint (a multi-joint run gives one row per joint).
+  std::vector<std::size_t> first_row;
+  std::size_t nrows = 0;
+  for (const RunConfig& b : bases) {
+    first_row.push_back(nrows);
+    nrows += static_cast<std::size_t>(npts) * static_cast<std::size_t>(joint_count(b));
+  }
+  std::vector<SettleRow> rows(nrows);
+  parallel_for(static_cast<long>(bases.size()) * npts, threads, [&](long idx) {
     const auto mi = static_cast<std::size_t>(idx / npts);
     const long k = idx % npts;
     const RunConfig& base = bases[mi];
-    SettleRow& row = rows[static_cast<std::size_t>(idx)];
+    const bool multi = is_multi_joint(base);
+    const auto nj = static_cast<std::size_t>(joint_count(base));
     const double f = static_cast<double>(k) / static_cast<double>(npts - 1);
     const double E = k == npts - 1 ? spec.e1_to
                                    : std::exp(std::log(spec.e1_from) +
                                               f * (std::log(spec.e1_to) - std::log(spec.e1_from)));
-    const RefSample r = base.reference(base.sim.t0);
-    row.config = spec.methods[mi];
-    row.method = std::string(to_string(base.controller.method));
-    row.e1_0 = E;
-    row.e2_0 = spec.e2_ratio * E;
-    row.x1_0 = r.x1d + row.e1_0;  // eq. (10): e1 = x1 - x1d
-    row.x2_0 = r.x2d + row.e2_0;
-    row.x0_norm = std::hypot(row.x1_0, row.x2_0);
-    row.bounds = compute_bounds(base.controller.method, base.controller.gains);
-    row.tol = base.metrics.convergence_tol;
+    // Every joint starts at e1(0) = E, e2(0) = e2_ratio E from its own reference (eq. 10).
+    std::vector<double> x1(nj), x2(nj);
+    SettleRow* row = &rows[first_row[mi] + static_cast<std::size_t>(k) * nj];
+    for (std::size_t j = 0; j < nj; ++j) {
+      const RefSample r =
+          multi ? base.two_link.reference[j](base.sim.t0) : base.reference(base.sim.t0);
+      SettleRow& rj = row[j];
+      rj.config = spec.methods[mi];
+      rj.method = std::string(to_string(base.controller.method));
+      rj.joint = multi ? static_cast<int>(j) + 1 : 0;
+      rj.e1_0 = E;
+      rj.e2_0 = spec.e2_ratio * E;
+      rj.x1_0 = r.x1d + rj.e1_0;  // eq. (10): e1 = x1 - x1d
+      rj.x2_0 = r.x2d + rj.e2_0;
+      rj.x0_norm = std::hypot(rj.x1_0, rj.x2_0);
+      rj.bounds = compute_bounds(base.controller.method,
+                                 multi ? base.two_link.gains[j] : base.controller.gains);
+      rj.tol = base.metrics.convergence_tol;
+      x1[j] = rj.x1_0;
+      x2[j] = rj.x2_0;
+    }
     std::vector<std::string> o = spec.sets;
-    o.push_back("initial.x1=" + num(row.x1_0));
-    o.push_back("initial.x2=" + num(row.x2_0));
+    o.push_back("initial.x1=" + value_of(x1));
+    o.push_back("initial.x2=" + value_of(x2));
     if (spec.observer_exact) {
-      o.push_back("initial.xhat1=" + num(row.x1_0));
-      o.push_back("initial.xhat2=" + num(row.x2_0));
-      o.push_back("initial.xhat11=" + num(row.x2_0));
+      o.push_back("initial.xhat1=" + value_of(x1));
+      o.push_back("initial.xhat2=" + value_of(x2));
+      o.push_back("initial.xhat11=" + value_of(x2));
     }
     RunConfig cfg;
     try {
       cfg = load_config(spec.methods[mi], o);
     } catch (const ConfigError& e) {
-      row.status = "invalid: " + std::string(e.what());
+      for (std::size_t j = 0; j < nj; ++j) row[j].status = "invalid: " + std::string(e.what());
       return;
     }
     const RunSummary s = run_summary(cfg, false);
-    row.status = s.status.describe();
-    row.t_final = s.metrics.t_final;
-    if (!s.status.ok()) return;  // times of a diverged run mean nothing: left empty
-    const Metrics& m = s.metrics;
-    row.T = {m.conv_e1, m.conv_xtilde1, m.conv_Z, m.conv_s1, m.conv_s2, m.conv_sigma, m.conv_xi};
-    double mx = 0.0;
-    bool all = true;
-    for (const auto& t : row.T) {
-      if (!t)
-        all = false;
-      else
-        mx = std::max(mx, *t);
+    for (std::size_t j = 0; j < nj; ++j) {
+      SettleRow& rj = row[j];
+      const Metrics& m = s.joints.at(j);
+      rj.status = s.status.describe();
+      rj.t_final = m.t_final;
+      if (!s.status.ok()) continue;  // times of a diverged run mean nothing: left empty
+      rj.T = {m.conv_e1, m.conv_xtilde1, m.conv_Z, m.conv_s1, m.conv_s2, m.conv_sigma, m.conv_xi};
+      double mx = 0.0;
+      bool all = true;
+      for (const auto& t : rj.T) {
+        if (!t)
+          all = false;
+        else
+          mx = std::max(mx, *t);
+      }
+      if (all) rj.T_all = mx;
     }
-    if (all) row.T_all = mx;
   });
   return rows;
 }
 
 std::string settle_csv(const std::vector<SettleRow>& rows) {
-  std::string s = "method,config,e1_0,e2_0,x1_0,x2_0,x0_norm,status,t_end,tol";
+  const bool joints =
+      std::any_of(rows.begin(), rows.end(), [](const SettleRow& r) { return r.joint > 0; });
+  std::string s = joints ? "method,joint,config,e1_0,e2_0,x1_0,x2_0,x0_norm,status,t_end,tol"
+                         : "method,config,e1_0,e2_0,x1_0,x2_0,x0_norm,status,t_end,tol";
   for (const char* n : kSettleSignals) s += fmt::format(",T_{}", n);
   s += ",T_all,bound_T_paper,bound_T_exact,bound_T1_paper,bound_T1_exact\n";
   const auto opt = [](const std::optional<double>& x) { return x ? num(*x) : std::string(); };
   for (const SettleRow& r : rows) {
-    s += fmt::format("{},{},{},{},{},{},{},{},{},{}", r.method, csv_cell(r.config), num(r.e1_0),
-                     num(r.e2_0), num(r.x1_0), num(r.x2_0), num(r.x0_norm), csv_cell(r.status),
-                     num(r.t_final), num(r.tol));
+    s += r.method;
+    if (joints) s += r.joint > 0 ? fmt::format(",{}", r.joint) : std::string(",");
+    s += fmt::format(",{},{},{},{},{},{},{},{},{}", csv_cell(r.config), num(r.e1_0), num(r.e2_0),
+                     num(r.x1_0), num(r.x2_0), num(r.x0_norm), csv_cell(r.status), num(r.t_final),
+                     num(r.tol));
     for (const auto& t : r.T) s += "," + opt(t);
     s += "," + opt(r.T_all);
     if (r.bounds.applicable) {

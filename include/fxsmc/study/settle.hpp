@@ -34,6 +34,7 @@ inline constexpr std::array<const char*, 7> kSettleSignals = {"e1", "xtilde1", "
 struct SettleRow {
   std::string method;  ///< ffsmc / ftsmc / ofsmc (+ the config path in `config`)
   std::string config;
+  int joint{0};  ///< 1, 2, ... for a joint of a multi-joint plant (two-link); 0 for one joint
   double e1_0{0}, e2_0{0}, x1_0{0}, x2_0{0}, x0_norm{0};
   std::string status;  ///< ok / diverged at t = ... / invalid: ...
   double t_final{0};
@@ -43,9 +44,12 @@ struct SettleRow {
   double tol{0};
 };
 
-/// Runs every (method, E) point on `threads` threads; rows ordered method-major, E ascending.
+/// Runs every (method, E) point on `threads` threads; rows ordered method-major, E ascending. A
+/// multi-joint base (two-link) starts every joint at e1(0) = E from its own reference and gives
+/// one row per joint (its gains' bounds), joint ascending.
 [[nodiscard]] std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads);
 
+/// settle.csv; a `joint` column (after method) only when a row is a joint of a multi-joint plant.
 [[nodiscard]] std::string settle_csv(const std::vector<SettleRow>& rows);
 
 }  // namespace fxsmc
