@@ -15,7 +15,11 @@
 #include <string>
 #include <vector>
 
+#include "fxsmc/io/output.hpp"
+#include "fxsmc/io/paper.hpp"
+#include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/sim/closed_loop.hpp"
+#include "fxsmc/study/run.hpp"
 #include "support/compare.hpp"
 
 namespace fxsmc {
@@ -189,6 +193,90 @@ TEST(Figures, MissingPythonLeavesDataAndSaysHowToGetFigures) {
   fs::remove_all(out);
   fs::remove(out.string() + ".log");
   fs::remove(out.string() + ".err");
+}
+
+TEST(Figures, ScriptsStartWithoutAShellFromFxsmcPythonOrPath) {
+  // A stand-in interpreter that records its argument vector, one argument a line.
+  const fs::path bin = temp_dir("fakepy");
+  const fs::path dir = bin / "run dir \"q\" $HOME;x";  // would break a shell command line
+  fs::create_directories(dir);
+  const fs::path argv_file = bin / "argv.txt";
+  for (const char* name : {"mypython", "python3"}) {
+    std::ofstream f(bin / name);
+    f << "#!/bin/sh\nfor a in \"$@\"; do printf '%s\\n' \"$a\"; done > '" << argv_file.string()
+      << "'\n";
+    f.close();
+    fs::permissions(bin / name, fs::perms::owner_all);
+  }
+  const std::string path_env = "PATH='" + bin.string() + "':\"$PATH\" ";
+  const auto args = [&] { return slurp(argv_file.string()); };
+  // FXSMC_PYTHON as a bare name is looked up on PATH
+  ASSERT_EQ(shell(path_env + "FXSMC_PYTHON=mypython " + kCli + " plot '" + dir.string() +
+                  "' --dpi 50 > /dev/null"),
+            0);
+  std::string a = args();
+  EXPECT_NE(a.find("fxsmc_plot.py\n--dpi\n50\n--formats\npng,svg\n--\n" + dir.string() + "\n"),
+            std::string::npos)
+      << a;
+  fs::remove(argv_file);
+  // FXSMC_PYTHON as a path
+  ASSERT_EQ(shell("FXSMC_PYTHON='" + (bin / "python3").string() + "' " + kCli + " plot '" +
+                  dir.string() + "' --only fig9 > /dev/null"),
+            0);
+  a = args();
+  EXPECT_NE(a.find("--only\nfig9\n--\n" + dir.string() + "\n"), std::string::npos) << a;
+  // an interpreter that does not exist is a clear error naming it
+  EXPECT_EQ(shell("FXSMC_PYTHON=no-such-python-fxsmc " + kCli + " plot '" + dir.string() +
+                  "' 2> '" + (bin / "err").string() + "'"),
+            1);
+  EXPECT_NE(slurp((bin / "err").string()).find("no-such-python-fxsmc is not an executable Python"),
+            std::string::npos)
+      << slurp((bin / "err").string());
+  fs::remove_all(bin);
+}
+
+TEST(MetricTable, MetricsJsonHoldsEveryDeclaredIndexAndNothingElse) {
+  const RunConfig cfg = load_config(kSrc + "/configs/paper/ofsmc.toml", {"simulation.t_final=0.3"});
+  const Metrics m = run(cfg).metrics;
+  ASSERT_FALSE(m.conv_Z.has_value());  // a null key is checked too (Z is not settled at 0.3 s)
+  const json j = metrics_json(m);
+  std::size_t leaves = 0;
+  for (const MetricDef& d : kMetricTable) {
+    if (d.json.empty()) continue;
+    ++leaves;
+    std::string path(1, '/');
+    path += d.json;
+    const json& v = j.at(json::json_pointer(path));
+    const std::optional<double> x = d.get(m);
+    if (x) {
+      EXPECT_EQ(v.get<double>(), *x) << d.name;
+    } else {
+      EXPECT_TRUE(v.is_null()) << d.name;
+    }
+  }
+  // the leaves of metrics.json besides "partial" are exactly the table's
+  std::size_t found = 0;
+  const json flat = j.flatten();
+  for (const auto& [k, v] : flat.items()) found += k == "/partial" ? 0 : 1;
+  EXPECT_EQ(found, leaves);
+  // the contract names, in the sweep CSV's order
+  std::string names;
+  for (const MetricDef& d : kMetricTable) names += std::string(d.name) + ",";
+  EXPECT_EQ(
+      names,
+      "t_end,ISV_u,IAE_e1,IAE_e2,IAE_ehat1,IAE_ehat2,IAE_xtilde1,IAE_xtilde2,IAE_Z,IAE_dtilde,"
+      "conv_xtilde1,conv_xtilde2,conv_e1,conv_e2,conv_Z,conv_dtilde,conv_s1,conv_s2,"
+      "conv_sigma,conv_xi,tv_u,hf_u,tv_dhat,hf_dhat,");
+  // Table 2's rows in the paper's order, each read against the paper's row of the same name
+  std::size_t row = 0;
+  for (const MetricDef* d : table2_metrics()) {
+    ASSERT_NE(d, nullptr);
+    EXPECT_EQ(d->table2_row, static_cast<int>(row));
+    const std::string_view key = paper::kTable2Rows.at(row).key;
+    EXPECT_TRUE(key == d->name || (d->name == "ISV_u" && key == "ISV_u_printed_row_x1e6")) << key;
+    ++row;
+  }
+  for (const MetricDef* d : section5_metrics()) ASSERT_NE(d, nullptr);
 }
 
 // ---------------------------------------------------------------- report

@@ -5,15 +5,20 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <fmt/format.h>
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
+
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/study/run.hpp"
+#include "fxsmc/study/settle.hpp"
 #include "support/compare.hpp"
 
 namespace fxsmc {
@@ -91,6 +96,106 @@ TEST(Sweep, StreamingMetricsEqualTheStoredLogMetrics) {
            (full.sim.log[k].u * full.sim.log[k].u + full.sim.log[k + 1].u * full.sim.log[k + 1].u);
   }
   EXPECT_NEAR(b.ISV_u, isv * cfg.sim.step, 1e-12 * std::abs(isv * cfg.sim.step));
+}
+
+std::vector<std::string> split_cells(const std::string& row) {
+  std::vector<std::string> cells;
+  std::stringstream ss(row);
+  std::string c;
+  while (std::getline(ss, c, ',')) cells.push_back(c);
+  if (!row.empty() && row.back() == ',') cells.emplace_back();
+  return cells;
+}
+
+TEST(Sweep, SingleJointColumnsAreTheContract) {
+  const SweepSpec s = parse_sweep_spec(
+      "base = \"configs/paper/ffsmc.toml\"\n[grid]\nmethod = [\"ffsmc\", \"ftsmc\"]\n", "inline",
+      kSrc);
+  EXPECT_EQ(sweep_joints(s), 1);
+  std::string cols;
+  for (const std::string& c : sweep_columns(s)) cols += c + ",";
+  EXPECT_EQ(cols,
+            "run,method,status,derivatives,t_end,ISV_u,IAE_e1,IAE_e2,IAE_ehat1,IAE_ehat2,"
+            "IAE_xtilde1,IAE_xtilde2,IAE_Z,IAE_dtilde,conv_xtilde1,conv_xtilde2,conv_e1,conv_e2,"
+            "conv_Z,conv_dtilde,conv_s1,conv_s2,conv_sigma,conv_xi,tv_u,hf_u,tv_dhat,hf_dhat,");
+  EXPECT_EQ(split_cells(sweep_row(s, 1)).size(), sweep_columns(s).size());
+}
+
+TEST(Sweep, TwoLinkBaseGetsPerJointColumnsEqualToRunMulti) {
+  const SweepSpec s = parse_sweep_spec(R"(
+base = "configs/examples/two_link.toml"
+set = ["simulation.t_final=1"]
+hf_share = true
+[grid]
+method = ["ffsmc", "ofsmc"]
+)",
+                                       "inline", kSrc);
+  ASSERT_EQ(sweep_joints(s), 2);
+  const std::vector<std::string> cols = sweep_columns(s);
+  EXPECT_EQ(std::count(cols.begin(), cols.end(), "IAE_e1"), 0);
+  ASSERT_EQ(cols.size(), 4 + 2 * kMetricTable.size());  // run, method, status, derivatives
+  for (long i = 0; i < s.runs(); ++i) {
+    const std::vector<std::string> cells = split_cells(sweep_row(s, i));
+    ASSERT_EQ(cells.size(), cols.size());
+    EXPECT_EQ(cells[2], "ok");
+    const RunPoint p = run_point(s, i);
+    const MultiRunOutput ref =
+        run_multi(parse_config(s.bases[0].text, s.bases[0].path, p.overrides));
+    ASSERT_EQ(ref.metrics.size(), 2u);
+    for (std::size_t j = 0; j < 2; ++j) {
+      for (const MetricDef& d : kMetricTable) {
+        const std::string name = std::string(d.name) + "_" + std::to_string(j + 1);
+        const auto at = std::find(cols.begin(), cols.end(), name);
+        ASSERT_NE(at, cols.end()) << name;
+        const std::string& cell = cells[static_cast<std::size_t>(at - cols.begin())];
+        const std::optional<double> want = d.get(ref.metrics[j]);
+        if (!want) {
+          EXPECT_EQ(cell, "") << name;
+        } else if (std::isnan(*want)) {
+          EXPECT_EQ(cell, "nan") << name;
+        } else {
+          ASSERT_FALSE(cell.empty()) << name;
+          EXPECT_EQ(std::stod(cell), *want) << name << " run " << i;  // shortest round trip
+        }
+      }
+    }
+    // the two joints are different joints
+    EXPECT_NE(ref.metrics[0].IAE_e1, ref.metrics[1].IAE_e1);
+  }
+}
+
+TEST(Settle, TwoLinkGivesOneRowPerJointWithThatJointsTimes) {
+  SettleSpec spec;
+  spec.methods = {kSrc + "/configs/examples/two_link.toml"};
+  spec.sets = {"simulation.t_final=1"};
+  spec.e1_from = 0.1;
+  spec.e1_to = 0.3;
+  spec.num = 2;
+  const std::vector<SettleRow> rows = run_settle(spec, 2);
+  ASSERT_EQ(rows.size(), 4u);  // 2 E x 2 joints
+  const RunConfig base = load_config(spec.methods[0], spec.sets);
+  for (std::size_t k = 0; k < 2; ++k) {
+    const double E = rows[2 * k].e1_0;  // log spaced: exp(log(0.1)) need not be 0.1 exactly
+    EXPECT_NEAR(E, k == 0 ? 0.1 : 0.3, 1e-15);
+    const RefSample r1 = base.two_link.reference[0](0.0), r2 = base.two_link.reference[1](0.0);
+    const RunConfig cfg =
+        load_config(spec.methods[0], {"simulation.t_final=1",
+                                      fmt::format("initial.x1=[{}, {}]", r1.x1d + E, r2.x1d + E),
+                                      fmt::format("initial.x2=[{}, {}]", r1.x2d, r2.x2d)});
+    const MultiRunOutput ref = run_multi(cfg);
+    for (std::size_t j = 0; j < 2; ++j) {
+      const SettleRow& row = rows[2 * k + j];
+      EXPECT_EQ(row.joint, static_cast<int>(j) + 1);
+      EXPECT_EQ(row.e1_0, E);
+      EXPECT_EQ(row.status, "ok");
+      EXPECT_EQ(row.T[0], ref.metrics[j].conv_e1);
+      EXPECT_EQ(row.T[1], ref.metrics[j].conv_xtilde1);
+      EXPECT_EQ(row.T[6], ref.metrics[j].conv_xi);
+      EXPECT_EQ(row.bounds.T, ref.bounds[j].T);
+    }
+  }
+  const std::string csv = settle_csv(rows);
+  EXPECT_EQ(csv.rfind("method,joint,config,", 0), 0u) << csv.substr(0, 80);
 }
 
 TEST(Sweep, GridAndRandomDecodeRunIndices) {

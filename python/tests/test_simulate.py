@@ -156,3 +156,20 @@ def test_help_says_what_simulate_takes():
     doc = fxsmc.simulate.__doc__
     for word in ("config", "overrides", "plant", "shape (n,)", "metrics.json", "ConfigError", "SI units"):
         assert word in doc
+
+
+def test_metric_table_names_every_index_of_the_metrics_dict():
+    table = fxsmc.metric_table()
+    assert [e["name"] for e in table][:3] == ["t_end", "ISV_u", "IAE_e1"]
+    r = fxsmc.simulate("configs/paper/ffsmc.toml", ["simulation.t_final=0.5"])
+    for e in table:
+        if e["json"] is None:
+            continue
+        v = r.metrics
+        for part in e["json"].split("/"):
+            v = v[part]
+        assert v is None or isinstance(v, float), e
+    rows = sorted((e["paper_table2_row"], e["name"]) for e in table if e["paper_table2_row"] is not None)
+    assert [n for _, n in rows] == ["ISV_u", "IAE_e1", "IAE_e2", "IAE_ehat1", "IAE_ehat2", "IAE_xtilde1",
+                                    "IAE_xtilde2", "IAE_Z"]
+    assert {e["kind"] for e in table} == {"time", "integral", "convergence", "chattering"}
