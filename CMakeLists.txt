@@ -78,7 +78,7 @@ add_executable(fxsmc_cli ${FXSMC_CLI_SOURCES})
 set_target_properties(fxsmc_cli PROPERTIES OUTPUT_NAME fxsmc)
 target_link_libraries(fxsmc_cli PRIVATE fxsmc CLI11::CLI11 fxsmc_warnings)
 set(FXSMC_DEFAULT_PYTHON "/usr/bin/python3" CACHE STRING
-    "Interpreter for the plotting scripts when FXSMC_PYTHON is unset and no python3 is on PATH")
+    "Interpreter for the plotting scripts when FXSMC_PYTHON is unset (python3 on PATH if missing)")
 target_compile_definitions(fxsmc_cli PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              FXSMC_DEFAULT_PYTHON="${FXSMC_DEFAULT_PYTHON}")
 

@@ -46,8 +46,12 @@ std::string plot_python() {
     const std::string found = on_path(p);
     return found.empty() ? std::string(p) : found;
   }
+  // The configured interpreter first: a python3 that comes first on PATH (a virtualenv, pyenv)
+  // often lacks matplotlib, and the figures must not depend on the caller's PATH order.
+  const std::string configured = FXSMC_DEFAULT_PYTHON;
+  if (!configured.empty() && ::access(configured.c_str(), X_OK) == 0) return configured;
   const std::string found = on_path("python3");
-  return found.empty() ? std::string(FXSMC_DEFAULT_PYTHON) : found;
+  return found.empty() ? configured : found;
 }
 
 ScriptResult run_script(const std::string& script, const std::vector<std::string>& args) {

@@ -20,8 +20,9 @@ struct PlotResult {
   std::string message;  ///< why it failed and how to get the figures (empty when rc == 0)
 };
 
-/// The interpreter: $FXSMC_PYTHON if set (a path, or a name looked up on PATH), else python3 on
-/// PATH, else the compile-time default FXSMC_DEFAULT_PYTHON (a CMake cache variable).
+/// The interpreter: $FXSMC_PYTHON if set (a path, or a name looked up on PATH), else the
+/// compile-time FXSMC_DEFAULT_PYTHON (CMake cache variable) when it is executable, else python3
+/// on PATH.
 std::string plot_python();
 
 struct ScriptResult {
