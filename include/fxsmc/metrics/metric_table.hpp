@@ -23,7 +23,7 @@ enum class MetricKind {
 
 struct MetricDef {
   std::string_view name;  ///< sweep CSV column (the contract: never renamed)
-  MetricKind kind;
+  MetricKind kind{MetricKind::kTime};
   /// metrics.json path ('/'-separated: "convergence/e1"); empty: not in metrics.json.
   std::string_view json;
   std::string_view equation;  ///< where the paper defines it
