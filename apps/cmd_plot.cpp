@@ -26,12 +26,13 @@ namespace {
 std::string on_path(const std::string& name) {
   if (name.find('/') != std::string::npos) return name;
   const char* path = std::getenv("PATH");
-  std::string dirs = path != nullptr ? path : "";
+  const std::string dirs = path != nullptr ? path : "";
   std::size_t pos = 0;
   while (pos <= dirs.size()) {
     const std::size_t end = std::min(dirs.find(':', pos), dirs.size());
-    const std::string dir = end > pos ? dirs.substr(pos, end - pos) : std::string(".");
-    const std::string cand = dir + "/" + name;
+    std::string cand = end > pos ? dirs.substr(pos, end - pos) : std::string(".");
+    cand += '/';
+    cand += name;
     if (::access(cand.c_str(), X_OK) == 0 && !std::filesystem::is_directory(cand)) return cand;
     pos = end + 1;
   }
@@ -48,9 +49,9 @@ std::string plot_python() {
   }
   // The configured interpreter first: a python3 that comes first on PATH (a virtualenv, pyenv)
   // often lacks matplotlib, and the figures must not depend on the caller's PATH order.
-  const std::string configured = FXSMC_DEFAULT_PYTHON;
+  std::string configured = FXSMC_DEFAULT_PYTHON;
   if (!configured.empty() && ::access(configured.c_str(), X_OK) == 0) return configured;
-  const std::string found = on_path("python3");
+  std::string found = on_path("python3");
   return found.empty() ? configured : found;
 }
 
