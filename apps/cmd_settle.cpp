@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "interrupt.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/study/settle.hpp"
 #include "plot.hpp"
@@ -19,6 +20,7 @@ struct SettleArgs {
   std::string spec, out;
   int threads{0};
   bool plot{true};
+  bool force{false};
 };
 
 std::string opt_s(const std::optional<double>& v) {
@@ -31,10 +33,13 @@ int cmd_settle(const SettleArgs& a) {
   const int threads = a.threads > 0
                           ? a.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
-  const std::vector<SettleRow> rows = run_settle(spec, threads);
-  fs::create_directories(a.out);
+  prepare_output_dir(a.out, a.force);  // io/output.hpp: refuse foreign folders, mark ours
+  const std::vector<SettleRow> rows = run_settle(spec, threads, &cli_stop());
+  if (cli_stop().requested()) throw Interrupted(cli_stop().signal());
   const std::string csv = (fs::path(a.out) / "settle.csv").string();
-  atomic_write(csv, settle_csv(rows));
+  FileSet files;
+  files.add(csv, settle_csv(rows));
+  files.commit(&cli_stop());
   fmt::print(
       "Settling time (s) after which |error| <= tol for good (tol = metrics.convergence_tol); "
       "\"never\" = not within t_end\n");
@@ -94,6 +99,8 @@ Command add_settle(CLI::App& app) {
   sub->add_option("--threads", a->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 4096));
   sub->add_flag("!--no-plot", a->plot, "Write the CSV only");
+  sub->add_flag("--force", a->force,
+                "Write into a non-empty folder that is not an fxsmc output folder");
   return {sub, [a] { return cmd_settle(*a); }};
 }
 

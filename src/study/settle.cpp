@@ -138,7 +138,7 @@ std::string value_of(const std::vector<double>& v) {
 
 }  // namespace
 
-std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads) {
+std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads, const StopSource* stop) {
   const long npts = spec.num;
   std::vector<RunConfig> bases;
   for (const std::string& p : spec.methods) bases.push_back(load_config(p, spec.sets));
@@ -196,7 +196,7 @@ std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads) {
       for (std::size_t j = 0; j < nj; ++j) row[j].status = "invalid: " + std::string(e.what());
       return;
     }
-    const RunSummary s = run_summary(cfg, false);
+    const RunSummary s = run_summary(cfg, false, stop);
     for (std::size_t j = 0; j < nj; ++j) {
       SettleRow& rj = row[j];
       const Metrics& m = s.joints.at(j);

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "fxsmc/control/bounds.hpp"
+#include "fxsmc/core/stop.hpp"
 
 namespace fxsmc {
 
@@ -47,7 +48,9 @@ struct SettleRow {
 /// Runs every (method, E) point on `threads` threads; rows ordered method-major, E ascending. A
 /// multi-joint base (two-link) starts every joint at e1(0) = E from its own reference and gives
 /// one row per joint (its gains' bounds), joint ascending.
-[[nodiscard]] std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads);
+/// A stop request ends the runs in flight with status "interrupted" (the caller writes nothing).
+[[nodiscard]] std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads,
+                                               const StopSource* stop = nullptr);
 
 /// settle.csv; a `joint` column (after method) only when a row is a joint of a multi-joint plant.
 [[nodiscard]] std::string settle_csv(const std::vector<SettleRow>& rows);
