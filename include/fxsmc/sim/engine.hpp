@@ -22,6 +22,8 @@
 #include <concepts>
 #include <string>
 #include <string_view>
+#include <type_traits>
+#include <vector>
 
 #include "fxsmc/core/stop.hpp"
 #include "fxsmc/sim/measurement.hpp"
@@ -202,9 +204,13 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
         st = {std::isfinite(v) ? SimStatus::Reason::kExceeded : SimStatus::Reason::kNonFinite, t,
               detail::joint_name(name, joint, kN)};
       });
-      std::array<Signals, kN> s;
-      for (int i = 0; i < kN; ++i) s[static_cast<std::size_t>(i)] = lane_of(ev.signals[i], w);
-      (sinks.add(w, s, !bad), ...);
+      if constexpr (std::is_same_v<V, double>) {
+        (sinks.add(w, ev.signals, !bad), ...);  // one lane: the samples as evaluated, no copy
+      } else {
+        std::array<Signals, kN> s;
+        for (int i = 0; i < kN; ++i) s[static_cast<std::size_t>(i)] = lane_of(ev.signals[i], w);
+        (sinks.add(w, s, !bad), ...);
+      }
       if (bad) finish(w, st);
     }
     if (n_alive == 0) return status;
