@@ -9,22 +9,6 @@ namespace {
 constexpr std::array<double, kLevantMaxOrder + 1> kLambda = {1.1, 1.5, 2.0, 3.0, 5.0, 8.0};
 }  // namespace
 
-std::string_view to_string(LevantDiscretisation d) noexcept {
-  return d == LevantDiscretisation::kEuler ? "euler" : "homogeneous";
-}
-
-bool parse_levant_discretisation(std::string_view s, LevantDiscretisation& out) noexcept {
-  if (s == "euler") {
-    out = LevantDiscretisation::kEuler;
-    return true;
-  }
-  if (s == "homogeneous") {
-    out = LevantDiscretisation::kHomogeneous;
-    return true;
-  }
-  return false;
-}
-
 void require_levant_order(int order, Validator& v) {
   v.require_int(order >= 2, "levant.order", order,
                 "must be at least 2 for simulation.derivatives = \"levant\" (s2 needs x1'')");

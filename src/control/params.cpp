@@ -7,34 +7,6 @@
 
 namespace fxsmc {
 
-std::string_view to_string(Method m) noexcept {
-  switch (m) {
-    case Method::kFfsmc:
-      return "ffsmc";
-    case Method::kFtsmc:
-      return "ftsmc";
-    case Method::kOfsmc:
-      return "ofsmc";
-  }
-  return "?";
-}
-
-bool parse_method(std::string_view s, Method& out) noexcept {
-  if (s == "ffsmc") {
-    out = Method::kFfsmc;
-    return true;
-  }
-  if (s == "ftsmc") {
-    out = Method::kFtsmc;
-    return true;
-  }
-  if (s == "ofsmc") {
-    out = Method::kOfsmc;
-    return true;
-  }
-  return false;
-}
-
 void validate(const Gains& g, Validator& v, const std::string& prefix) {
   const auto key = [&](const char* name, int i) {
     return fmt::format("{}.{}[{}]", prefix, name, i);

@@ -7,26 +7,6 @@
 
 namespace fxsmc {
 
-std::string_view to_string(PlantKind k) noexcept {
-  switch (k) {
-    case PlantKind::kExpression:
-      return "expression";
-    case PlantKind::kTwoLink:
-      return "two-link";
-    case PlantKind::kManipulator:
-      break;
-  }
-  return "manipulator";
-}
-
-std::string_view to_string(ReferenceKind k) noexcept {
-  return k == ReferenceKind::kExpression ? "expression" : "paper";
-}
-
-std::string_view to_string(DisturbanceEntry e) noexcept {
-  return e == DisturbanceEntry::kEq31 ? "eq31" : "eq33";
-}
-
 Gains table1_gains(Method m) noexcept {
   Gains g;  // FFSMC column; FTSMC and OFSMC differ in a, b, iota, r only (Table 1)
   if (m == Method::kFtsmc) {
@@ -55,28 +35,17 @@ namespace {
 constexpr std::string_view kBadName = "is not one of the accepted names";
 constexpr std::string_view kBadLength = "has the wrong number of elements";
 
-// Enum names, in the order the messages list them; each parser is the enum's own.
-const std::array<std::string_view, 3> kMethods{to_string(Method::kFfsmc), to_string(Method::kFtsmc),
-                                               to_string(Method::kOfsmc)};
-const std::array<std::string_view, 2> kIntegrators{to_string(Integrator::kRk4),
-                                                   to_string(Integrator::kEuler)};
-const std::array<std::string_view, 4> kDerivatives{
-    to_string(DerivativeSource::kBackwardDifference), to_string(DerivativeSource::kObserver),
-    to_string(DerivativeSource::kOracle), to_string(DerivativeSource::kLevant)};
-const std::array<std::string_view, 2> kModes{to_string(ControllerMode::kContinuous),
-                                             to_string(ControllerMode::kSampled)};
-const std::array<std::string_view, 3> kPlants{to_string(PlantKind::kManipulator),
-                                              to_string(PlantKind::kExpression),
-                                              to_string(PlantKind::kTwoLink)};
-const std::array<std::string_view, 2> kEntries{to_string(DisturbanceEntry::kEq33),
-                                               to_string(DisturbanceEntry::kEq31)};
-const std::array<std::string_view, 2> kReferences{to_string(ReferenceKind::kPaper),
-                                                  to_string(ReferenceKind::kExpression)};
+// Enum names, in the order the messages list them (core/enum_names.hpp, declared with each enum).
+constexpr auto kMethods = enum_choices<Method>();
+constexpr auto kIntegrators = enum_choices<Integrator>();
+constexpr auto kDerivatives = enum_choices<DerivativeSource>();
+constexpr auto kModes = enum_choices<ControllerMode>();
+constexpr auto kPlants = enum_choices<PlantKind>();
+constexpr auto kEntries = enum_choices<DisturbanceEntry>();
+constexpr auto kReferences = enum_choices<ReferenceKind>();
 const std::array<std::string_view, 1> kSinusoid{"sinusoid"};
-const std::array<std::string_view, 2> kDiscretisations{
-    to_string(LevantDiscretisation::kHomogeneous), to_string(LevantDiscretisation::kEuler)};
-const std::array<std::string_view, 3> kNoises{
-    to_string(NoiseKind::kNone), to_string(NoiseKind::kGaussian), to_string(NoiseKind::kUniform)};
+constexpr auto kDiscretisations = enum_choices<LevantDiscretisation>();
+constexpr auto kNoises = enum_choices<NoiseKind>();
 
 template <class T, std::size_t N>
 std::vector<T> vec(const std::array<T, N>& a) {
@@ -128,43 +97,6 @@ const std::string& text(const KeyValue& v) { return std::get<std::string>(v); }
   }
 
 namespace {
-
-bool parse_mode(std::string_view s, ControllerMode& m) {
-  for (const auto k : {ControllerMode::kContinuous, ControllerMode::kSampled}) {
-    if (to_string(k) == s) {
-      m = k;
-      return true;
-    }
-  }
-  return false;
-}
-bool parse_plant(std::string_view s, PlantKind& p) {
-  for (const auto k : {PlantKind::kManipulator, PlantKind::kExpression, PlantKind::kTwoLink}) {
-    if (to_string(k) == s) {
-      p = k;
-      return true;
-    }
-  }
-  return false;
-}
-bool parse_entry(std::string_view s, DisturbanceEntry& e) {
-  for (const auto k : {DisturbanceEntry::kEq33, DisturbanceEntry::kEq31}) {
-    if (to_string(k) == s) {
-      e = k;
-      return true;
-    }
-  }
-  return false;
-}
-bool parse_reference(std::string_view s, ReferenceKind& r) {
-  for (const auto k : {ReferenceKind::kPaper, ReferenceKind::kExpression}) {
-    if (to_string(k) == s) {
-      r = k;
-      return true;
-    }
-  }
-  return false;
-}
 
 using S = KeyScope;
 using T = KeyType;
@@ -322,7 +254,7 @@ const std::array kKeys{
               .help = "continuous: the controller in every RK4 stage (Simulink fixed-step); "
                       "sampled: zero-order hold at simulation.sample_time",
               .choices = kModes,
-              FXSMC_KEY_E(to_string, parse_mode, sim.mode)},
+              FXSMC_KEY_E(to_string, parse_enum, sim.mode)},
     ConfigKey{.name = "simulation.sample_time",
               .type = T::kFloat,
               .scope = S::kAll,
@@ -338,7 +270,7 @@ const std::array kKeys{
               .scope = S::kAll,
               .help = "manipulator (eq. 31-36), expression (docs/plants.md) or two-link",
               .choices = kPlants,
-              FXSMC_KEY_E(to_string, parse_plant, plant_kind)},
+              FXSMC_KEY_E(to_string, parse_enum, plant_kind)},
     ConfigKey{.name = "plant.g_min",
               .type = T::kFloat,
               .scope = S::kAll,
@@ -401,7 +333,7 @@ const std::array kKeys{
               .scope = S::kManipulator,
               .help = "eq33: x2' = f + g u + d; eq31: d enters as a torque (interp-4)",
               .choices = kEntries,
-              FXSMC_KEY_E(to_string, parse_entry, plant.entry)},
+              FXSMC_KEY_E(to_string, parse_enum, plant.entry)},
     ConfigKey{.name = "plant.f",
               .type = T::kExpression,
               .scope = S::kExpressionPlant,
@@ -581,7 +513,7 @@ const std::array kKeys{
               .scope = S::kSingleJoint,
               .help = "paper: x1d = amplitude cos(omega t + phase), eq. (35); expression: in t",
               .choices = kReferences,
-              FXSMC_KEY_E(to_string, parse_reference, reference_kind)},
+              FXSMC_KEY_E(to_string, parse_enum, reference_kind)},
     ConfigKey{.name = "reference.amplitude",
               .type = T::kFloat,
               .scope = S::kPaperReference,

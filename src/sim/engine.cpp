@@ -4,26 +4,6 @@
 
 namespace fxsmc {
 
-std::string_view to_string(Integrator i) noexcept {
-  return i == Integrator::kRk4 ? "rk4" : "euler";
-}
-
-std::string_view to_string(ControllerMode m) noexcept {
-  return m == ControllerMode::kContinuous ? "continuous" : "sampled";
-}
-
-bool parse_integrator(std::string_view s, Integrator& out) noexcept {
-  if (s == "rk4") {
-    out = Integrator::kRk4;
-    return true;
-  }
-  if (s == "euler") {
-    out = Integrator::kEuler;
-    return true;
-  }
-  return false;
-}
-
 std::string SimStatus::describe() const {
   switch (reason) {
     case Reason::kOk:

@@ -4,34 +4,6 @@
 
 namespace fxsmc {
 
-std::string_view to_string(NoiseKind k) noexcept {
-  switch (k) {
-    case NoiseKind::kNone:
-      return "none";
-    case NoiseKind::kGaussian:
-      return "gaussian";
-    case NoiseKind::kUniform:
-      return "uniform";
-  }
-  return "?";
-}
-
-bool parse_noise_kind(std::string_view s, NoiseKind& out) noexcept {
-  if (s == "none") {
-    out = NoiseKind::kNone;
-    return true;
-  }
-  if (s == "gaussian") {
-    out = NoiseKind::kGaussian;
-    return true;
-  }
-  if (s == "uniform") {
-    out = NoiseKind::kUniform;
-    return true;
-  }
-  return false;
-}
-
 void validate(const MeasurementParams& p, Validator& v) {
   v.require(p.noise_std >= 0.0, "measurement.noise_std", p.noise_std, "must be non-negative (rad)");
   v.require(p.noise_bound >= 0.0, "measurement.noise_bound", p.noise_bound,

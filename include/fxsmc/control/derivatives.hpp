@@ -8,6 +8,8 @@
 
 #include <string_view>
 
+#include "fxsmc/core/enum_names.hpp"
+
 namespace fxsmc {
 
 enum class DerivativeSource {
@@ -17,8 +19,21 @@ enum class DerivativeSource {
   kLevant,  ///< Levant's robust exact differentiator of the sampled x1 (control/levant.hpp)
 };
 
-[[nodiscard]] std::string_view to_string(DerivativeSource s) noexcept;
-[[nodiscard]] bool parse_derivative_source(std::string_view s, DerivativeSource& out) noexcept;
+template <>
+struct EnumNames<DerivativeSource> {
+  static constexpr std::array<EnumName<DerivativeSource>, 4> kList{
+      {{DerivativeSource::kBackwardDifference, "backward-difference"},
+       {DerivativeSource::kObserver, "observer"},
+       {DerivativeSource::kOracle, "oracle"},
+       {DerivativeSource::kLevant, "levant"}}};
+};
+[[nodiscard]] inline std::string_view to_string(DerivativeSource v) noexcept {
+  return enum_name(v);
+}
+[[nodiscard]] inline bool parse_derivative_source(std::string_view s,
+                                                  DerivativeSource& out) noexcept {
+  return parse_enum(s, out);
+}
 
 /// Estimates handed to the controller for one evaluation (ignored by the observer source, which
 /// forms its own from the observer states).

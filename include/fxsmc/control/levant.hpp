@@ -29,6 +29,7 @@
 #include <string_view>
 
 #include "fxsmc/control/derivatives.hpp"
+#include "fxsmc/core/enum_names.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/core/math.hpp"
 
@@ -36,9 +37,19 @@ namespace fxsmc {
 
 enum class LevantDiscretisation { kEuler, kHomogeneous };
 
-[[nodiscard]] std::string_view to_string(LevantDiscretisation d) noexcept;
-[[nodiscard]] bool parse_levant_discretisation(std::string_view s,
-                                               LevantDiscretisation& out) noexcept;
+template <>
+struct EnumNames<LevantDiscretisation> {
+  static constexpr std::array<EnumName<LevantDiscretisation>, 2> kList{
+      {{LevantDiscretisation::kHomogeneous, "homogeneous"},
+       {LevantDiscretisation::kEuler, "euler"}}};
+};
+[[nodiscard]] inline std::string_view to_string(LevantDiscretisation v) noexcept {
+  return enum_name(v);
+}
+[[nodiscard]] inline bool parse_levant_discretisation(std::string_view s,
+                                                      LevantDiscretisation& out) noexcept {
+  return parse_enum(s, out);
+}
 
 /// [levant] section: order n (estimates f', ..., f^(n)), L bounds |f^(n+1)|.
 struct LevantParams {

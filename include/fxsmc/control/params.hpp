@@ -9,6 +9,7 @@
 #include <string>
 #include <string_view>
 
+#include "fxsmc/core/enum_names.hpp"
 #include "fxsmc/core/math.hpp"
 
 namespace fxsmc {
@@ -33,9 +34,15 @@ struct MethodTraits {
   return {};
 }
 
-[[nodiscard]] std::string_view to_string(Method m) noexcept;
-/// Parses "ffsmc" | "ftsmc" | "ofsmc"; returns false on anything else.
-[[nodiscard]] bool parse_method(std::string_view s, Method& out) noexcept;
+template <>
+struct EnumNames<Method> {
+  static constexpr std::array<EnumName<Method>, 3> kList{
+      {{Method::kFfsmc, "ffsmc"}, {Method::kFtsmc, "ftsmc"}, {Method::kOfsmc, "ofsmc"}}};
+};
+[[nodiscard]] inline std::string_view to_string(Method v) noexcept { return enum_name(v); }
+[[nodiscard]] inline bool parse_method(std::string_view s, Method& out) noexcept {
+  return parse_enum(s, out);
+}
 
 /// Table 1. Index j = 0..3 is the paper's j = 1..4 (s1, s2, sigma, xi surfaces).
 struct Gains {

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "fxsmc/control/controller.hpp"
+#include "fxsmc/core/enum_names.hpp"
 #include "fxsmc/metrics/metrics.hpp"
 #include "fxsmc/plant/expression.hpp"
 #include "fxsmc/plant/manipulator.hpp"
@@ -37,6 +38,20 @@ struct OutputSettings {
 enum class PlantKind { kManipulator, kExpression, kTwoLink };
 /// [reference] model: the sinusoid of eq. (35) ("paper"; "sinusoid" per joint) or expressions.
 enum class ReferenceKind { kPaper, kExpression };
+template <>
+struct EnumNames<PlantKind> {
+  static constexpr std::array<EnumName<PlantKind>, 3> kList{
+      {{PlantKind::kManipulator, "manipulator"},
+       {PlantKind::kExpression, "expression"},
+       {PlantKind::kTwoLink, "two-link"}}};
+};
+[[nodiscard]] inline std::string_view to_string(PlantKind v) noexcept { return enum_name(v); }
+template <>
+struct EnumNames<ReferenceKind> {
+  static constexpr std::array<EnumName<ReferenceKind>, 2> kList{
+      {{ReferenceKind::kPaper, "paper"}, {ReferenceKind::kExpression, "expression"}}};
+};
+[[nodiscard]] inline std::string_view to_string(ReferenceKind v) noexcept { return enum_name(v); }
 
 /// plant.model = "two-link": the arm, and per joint a reference, initial conditions and gains.
 struct TwoLinkConfig {

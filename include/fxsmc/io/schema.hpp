@@ -76,11 +76,6 @@ struct ConfigKey {
 /// A RunConfig with every default of method `m` (its Table 1 gains).
 [[nodiscard]] RunConfig default_config(Method m);
 
-/// The enum names (message order) and their parsers; to_string of each enum gives the same names.
-[[nodiscard]] std::string_view to_string(PlantKind k) noexcept;
-[[nodiscard]] std::string_view to_string(ReferenceKind k) noexcept;
-[[nodiscard]] std::string_view to_string(DisturbanceEntry e) noexcept;
-
 /// The value as JSON (numbers, booleans, strings, arrays; [constants] as an object).
 [[nodiscard]] nlohmann::json to_json(const KeyValue& v);
 /// The configuration echo: every key that applies to `c`, nested by section, with its value.

@@ -25,6 +25,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "fxsmc/core/enum_names.hpp"
 #include "fxsmc/core/stop.hpp"
 #include "fxsmc/sim/measurement.hpp"
 #include "fxsmc/sim/rk4.hpp"
@@ -35,7 +36,12 @@ namespace fxsmc {
 /// simulation.controller_mode: "continuous" (controller in every RK4 stage, Simulink parity) or
 /// "sampled" (SampledController at simulation.sample_time, u held in between; sim/sampled.hpp).
 enum class ControllerMode { kContinuous, kSampled };
-[[nodiscard]] std::string_view to_string(ControllerMode m) noexcept;
+template <>
+struct EnumNames<ControllerMode> {
+  static constexpr std::array<EnumName<ControllerMode>, 2> kList{
+      {{ControllerMode::kContinuous, "continuous"}, {ControllerMode::kSampled, "sampled"}}};
+};
+[[nodiscard]] inline std::string_view to_string(ControllerMode v) noexcept { return enum_name(v); }
 
 struct SimSettings {
   double t0{0.0};

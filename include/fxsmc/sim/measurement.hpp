@@ -21,14 +21,23 @@
 #include <string>
 #include <string_view>
 
+#include "fxsmc/core/enum_names.hpp"
 #include "fxsmc/core/error.hpp"
 
 namespace fxsmc {
 
 enum class NoiseKind { kNone, kGaussian, kUniform };
 
-[[nodiscard]] std::string_view to_string(NoiseKind k) noexcept;
-[[nodiscard]] bool parse_noise_kind(std::string_view s, NoiseKind& out) noexcept;
+template <>
+struct EnumNames<NoiseKind> {
+  static constexpr std::array<EnumName<NoiseKind>, 3> kList{{{NoiseKind::kNone, "none"},
+                                                             {NoiseKind::kGaussian, "gaussian"},
+                                                             {NoiseKind::kUniform, "uniform"}}};
+};
+[[nodiscard]] inline std::string_view to_string(NoiseKind v) noexcept { return enum_name(v); }
+[[nodiscard]] inline bool parse_noise_kind(std::string_view s, NoiseKind& out) noexcept {
+  return parse_enum(s, out);
+}
 
 inline constexpr int kMaxDelaySamples = 16;
 

@@ -4,12 +4,21 @@
 
 #include <string_view>
 
+#include "fxsmc/core/enum_names.hpp"
+
 namespace fxsmc {
 
 enum class Integrator { kRk4, kEuler };
 
-[[nodiscard]] std::string_view to_string(Integrator i) noexcept;
-[[nodiscard]] bool parse_integrator(std::string_view s, Integrator& out) noexcept;
+template <>
+struct EnumNames<Integrator> {
+  static constexpr std::array<EnumName<Integrator>, 2> kList{
+      {{Integrator::kRk4, "rk4"}, {Integrator::kEuler, "euler"}}};
+};
+[[nodiscard]] inline std::string_view to_string(Integrator v) noexcept { return enum_name(v); }
+[[nodiscard]] inline bool parse_integrator(std::string_view s, Integrator& out) noexcept {
+  return parse_enum(s, out);
+}
 
 /// The stage times of one step on a fixed grid: t_k, the midpoint t_k + h/2 and t_{k+1}.
 struct StageTimes {
