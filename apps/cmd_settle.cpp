@@ -8,9 +8,9 @@
 #include <thread>
 
 #include "commands.hpp"
-#include "interrupt.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/study/settle.hpp"
+#include "interrupt.hpp"
 #include "plot.hpp"
 
 namespace fxsmc::cli {

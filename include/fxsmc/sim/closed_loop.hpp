@@ -71,16 +71,13 @@ class ClosedLoop {
     return rhs_from(t, x, control(t, x, held, y_held));
   }
 
-  /// Both from one controller evaluation: the simulator's logged sample and RK4's first stage
-  /// k1 (bit-identical to rhs()).
-  struct Evaluation {
-    Signals signals;
-    State rate;
-  };
+  /// Both from one controller evaluation: the engine's logged sample and RK4's first stage k1
+  /// (bit-identical to rhs()).
+  using Evaluation = LoopEvaluation<double, 1, State>;
   [[nodiscard]] Evaluation evaluate(double t, const State& x, const DerivativeEstimate& held,
                                     std::optional<double> y_held = std::nullopt) const noexcept {
     const ControlSignals cs = control(t, x, held, y_held);
-    return {signals_from(t, x, cs, y_held), rhs_from(t, x, cs)};
+    return Evaluation{{signals_from(t, x, cs, y_held)}, rhs_from(t, x, cs)};  // built in place
   }
 
  private:
@@ -116,7 +113,8 @@ struct LoopExtras {
 /// The states and outputs of one joint that the engine checks (sim/engine.hpp, step 4), in
 /// report order: the 9 states of the single-joint layout, then u, d̂, s1, s2, σ, ξ.
 template <class F>
-void for_each_checked_joint(int joint, const Signals& s, const double* state, F&& f) {
+[[gnu::always_inline]] inline void for_each_checked_joint(int joint, const Signals& s,
+                                                          const double* state, F&& f) {
   static constexpr std::array<const char*, kNx> kStateNames = {
       "x1", "x2", "xhat1", "xhat11", "xhat2", "u1", "h", "int_p", "int_A4B4"};
   for (std::size_t i = 0; i < kStateNames.size(); ++i) f(joint, kStateNames[i], state[i]);
@@ -160,8 +158,7 @@ class ContinuousSystem {
     y_held_ = sensed_ ? std::optional<double>(y) : std::nullopt;
   }
   [[nodiscard]] Evaluation evaluate(double t, const State& x) const noexcept {
-    auto ev = loop_.evaluate(t, x, held_, y_held_);
-    return {{ev.signals}, ev.rate};
+    return loop_.evaluate(t, x, held_, y_held_);
   }
   [[nodiscard]] State rate(double t, const State& x) const noexcept {
     return loop_.rhs(t, x, held_, y_held_);
@@ -171,7 +168,7 @@ class ContinuousSystem {
   }
   [[nodiscard]] static double x1(int /*joint*/, const State& x) noexcept { return x[kX1]; }
   template <class F>
-  void for_each_checked(const Evaluation& ev, const State& x, F&& f) const {
+  [[gnu::always_inline]] void for_each_checked(const Evaluation& ev, const State& x, F&& f) const {
     for_each_checked_joint(0, ev.signals[0], x.data(), f);
   }
 

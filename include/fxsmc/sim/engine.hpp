@@ -83,13 +83,18 @@ struct SimStatus {
   return s.t0 + static_cast<double>(k) * s.step;
 }
 
-/// eq. (8): g(t_k, x1_k) must stay away from 0. `g_prev` is g at the previous step (0 at the
-/// first). A non-finite x1 is left to the value check (it reports the state that went bad).
+/// eq. (8): g(t_k, x1_k) must stay away from 0 and keep its sign. `g_prev` is g at the previous
+/// step (0 at the first). A non-finite x1 is left to the value check (it reports the state).
+[[nodiscard]] inline bool g_vanishes(double x1, double g, double g_prev, double g_min) noexcept {
+  if (!std::isfinite(x1)) return false;
+  const bool flipped = g_prev != 0.0 && ((g > 0.0) != (g_prev > 0.0));
+  return !std::isfinite(g) || std::abs(g) <= g_min || flipped;
+}
+
+/// The status of a g_vanishes() step (ok when g is fine).
 [[nodiscard]] inline SimStatus check_g(double t, double x1, double g, double g_prev, double g_min) {
   SimStatus st;
-  if (!std::isfinite(x1)) return st;
-  const bool flipped = g_prev != 0.0 && ((g > 0.0) != (g_prev > 0.0));
-  if (!std::isfinite(g) || std::abs(g) <= g_min || flipped) {
+  if (g_vanishes(x1, g, g_prev, g_min)) {
     st.reason = SimStatus::Reason::kGVanished;
     st.t = t;
     st.signal = "g";
@@ -188,28 +193,33 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
     for (int w = 0; w < kW; ++w) {
       const auto wi = static_cast<std::size_t>(w);
       if (!alive[wi]) continue;
-      SimStatus st;
-      for (int i = 0; i < kN && st.ok(); ++i) {  // eq. (8) per joint: nothing logged at such a step
+      bool g_bad = false;
+      for (int i = 0; i < kN; ++i) {  // eq. (8) per joint: nothing logged at such a step
         const auto j = static_cast<std::size_t>(i);
         const double x1 = Lanes<V>::get(sys.x1(i, x), w);
         const double g = Lanes<V>::get(sys.g(i, t, x), w);
-        st = check_g(t, x1, g, g_prev[wi][j], set.g_min);
+        if (g_vanishes(x1, g, g_prev[wi][j], set.g_min)) {
+          SimStatus gs = check_g(t, x1, g, g_prev[wi][j], set.g_min);
+          gs.signal = detail::joint_name("g", i, kN);
+          finish(w, gs);
+          g_bad = true;
+          break;
+        }
         g_prev[wi][j] = g;
-        if (!st.ok()) st.signal = detail::joint_name("g", i, kN);
       }
-      if (!st.ok()) {
-        finish(w, st);
-        continue;
-      }
+      if (g_bad) continue;
+      SimStatus st;
       bool bad = false;
-      sys.for_each_checked(ev, x, [&](int joint, const char* name, const V& value) {
-        if (bad) return;
-        const double v = Lanes<V>::get(value, w);
-        if (!value_bad(v, set.max_abs)) return;
-        bad = true;
-        st = {std::isfinite(v) ? SimStatus::Reason::kExceeded : SimStatus::Reason::kNonFinite, t,
-              detail::joint_name(name, joint, kN)};
-      });
+      // Inlined: 15 values a step, a call each would cost more than the check (callgrind).
+      sys.for_each_checked(
+          ev, x, [&](int joint, const char* name, const V& value) __attribute__((always_inline)) {
+            if (bad) return;
+            const double v = Lanes<V>::get(value, w);
+            if (!value_bad(v, set.max_abs)) return;
+            bad = true;
+            st = {std::isfinite(v) ? SimStatus::Reason::kExceeded : SimStatus::Reason::kNonFinite,
+                  t, detail::joint_name(name, joint, kN)};
+          });
       if constexpr (std::is_same_v<V, double>) {
         (sinks.add(w, ev.signals, !bad), ...);  // one lane: the samples as evaluated, no copy
       } else {

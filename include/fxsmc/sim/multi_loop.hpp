@@ -63,10 +63,7 @@ class MultiClosedLoop {
   /// One evaluation of the controllers and the coupled plant: the logged per-joint samples and
   /// the state derivative. d_i is the effective disturbance q_i'' - f_i(x_i) - g_i u_i (what
   /// joint i's observer estimates: coupling, Coriolis, gravity, mismatch and tau_d).
-  struct Evaluation {
-    std::array<Signals, kN> signals;
-    MState rate;
-  };
+  using Evaluation = LoopEvaluation<double, kN, MState>;
   [[nodiscard]] Evaluation evaluate(double t, const MState& x, const Held& held) const noexcept {
     const std::array<ControlSignals, kN> cs = control(t, x, held);
     Vec q, qd, u;
@@ -142,8 +139,7 @@ class MultiSystem {
     }
   }
   [[nodiscard]] Evaluation evaluate(double t, const StateVec& x) const noexcept {
-    auto ev = loop_.evaluate(t, x, held_);
-    return {ev.signals, ev.rate};
+    return loop_.evaluate(t, x, held_);
   }
   [[nodiscard]] StateVec rate(double t, const StateVec& x) const noexcept {
     return loop_.rhs(t, x, held_);

@@ -50,7 +50,7 @@ struct SettleRow {
 /// one row per joint (its gains' bounds), joint ascending.
 /// A stop request ends the runs in flight with status "interrupted" (the caller writes nothing).
 [[nodiscard]] std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads,
-                                               const StopSource* stop = nullptr);
+                                                const StopSource* stop = nullptr);
 
 /// settle.csv; a `joint` column (after method) only when a row is a joint of a multi-joint plant.
 [[nodiscard]] std::string settle_csv(const std::vector<SettleRow>& rows);
