@@ -37,6 +37,11 @@ auto with_builtin_plant(const RunConfig& cfg, F&& f) {
 using TwoLinkSystem = MultiSystem<TwoLinkArm, SinusoidReference>;
 constexpr int kTwoLinkJoints = TwoLinkSystem::kJoints;
 
+/// The arm of cfg; c1 of each joint enters that joint's delta2 (eq. 36).
+TwoLinkArm two_link_arm(const RunConfig& cfg) {
+  return TwoLinkArm(cfg.two_link.params, {cfg.two_link.gains[0].c[0], cfg.two_link.gains[1].c[0]});
+}
+
 /// The two-link arm of cfg, one controller per joint (the joint's gains, the common method and
 /// derivative source), driven into `sinks`.
 template <class... Sinks>
@@ -46,9 +51,7 @@ SimStatus drive_two_link(const RunConfig& cfg, const StopSource* stop, Sinks&...
     cc[i] = cfg.controller;
     cc[i].gains = cfg.two_link.gains[i];
   }
-  // c1 of each joint enters that joint's delta2 (eq. 36).
-  const TwoLinkArm arm(cfg.two_link.params,
-                       {cfg.two_link.gains[0].c[0], cfg.two_link.gains[1].c[0]});
+  const TwoLinkArm arm = two_link_arm(cfg);
   using Loop = TwoLinkSystem::Loop;
   TwoLinkSystem sys(Loop(arm, cfg.two_link.reference, cc), cfg.sim.step);
   Loop::MState x0;
@@ -79,8 +82,7 @@ MultiRunOutput run_multi(const RunConfig& cfg, const StopSource* stop) {
   MultiRunOutput out;
   out.sim.step = cfg.sim.step;
   out.sim.status = drive_two_link(cfg, stop, log, met);
-  const TwoLinkArm arm(cfg.two_link.params,
-                       {cfg.two_link.gains[0].c[0], cfg.two_link.gains[1].c[0]});
+  const TwoLinkArm arm = two_link_arm(cfg);
   for (int i = 0; i < kTwoLinkJoints; ++i) {
     const auto k = static_cast<std::size_t>(i);
     out.sim.logs.push_back(std::move(log.log(0, i)));

@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cstddef>
+#include <type_traits>
 
 #include "fxsmc/control/controller.hpp"
 #include "fxsmc/plant/reference.hpp"
