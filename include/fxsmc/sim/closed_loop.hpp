@@ -5,6 +5,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <limits>
 #include <optional>
 
 #include "fxsmc/control/controller.hpp"
@@ -59,10 +60,16 @@ class ClosedLoop {
   /// stage value of x1 (Simulink parity).
   [[nodiscard]] ControlSignals control(double t, const State& x, const DerivativeEstimate& held,
                                        std::optional<double> y_held = std::nullopt) const noexcept {
+    return control(t, x, ref_(t), held, y_held);
+  }
+  /// The same with the reference sample r = reference()(t) already at hand.
+  [[nodiscard]] ControlSignals control(double t, const State& x, const RefSample& r,
+                                       const DerivativeEstimate& held,
+                                       std::optional<double> y_held) const noexcept {
     const bool oracle = ctrl_.config().derivatives == DerivativeSource::kOracle;
     const DerivativeEstimate est = oracle ? oracle_estimate(t, x) : held;
     // The controller sees the measurement x1 and its own states only.
-    return ctrl_.evaluate(Measurement{t, y_held.value_or(x[kX1])}, ref_(t), ctrl_part(x), est);
+    return ctrl_.evaluate(Measurement{t, y_held.value_or(x[kX1])}, r, ctrl_part(x), est);
   }
 
   /// X' = F(t, X): the plant is the only place that reads the true x2 and d.
@@ -76,8 +83,15 @@ class ClosedLoop {
   using Evaluation = LoopEvaluation<double, 1, State>;
   [[nodiscard]] Evaluation evaluate(double t, const State& x, const DerivativeEstimate& held,
                                     std::optional<double> y_held = std::nullopt) const noexcept {
-    const ControlSignals cs = control(t, x, held, y_held);
-    return Evaluation{{signals_from(t, x, cs, y_held)}, rhs_from(t, x, cs)};  // built in place
+    return evaluate(t, x, ref_(t), held, y_held);
+  }
+  /// The same with r = reference()(t) at hand: one reference evaluation for the controller and
+  /// the log (callgrind: an out-of-line reference is not merged by the compiler).
+  [[nodiscard]] Evaluation evaluate(double t, const State& x, const RefSample& r,
+                                    const DerivativeEstimate& held,
+                                    std::optional<double> y_held) const noexcept {
+    const ControlSignals cs = control(t, x, r, held, y_held);
+    return Evaluation{{signals_from(t, x, r, cs, y_held)}, rhs_from(t, x, cs)};  // in place
   }
 
  private:
@@ -89,10 +103,11 @@ class ClosedLoop {
     return dx;
   }
 
-  [[nodiscard]] Signals signals_from(double t, const State& x, const ControlSignals& cs,
+  [[nodiscard]] Signals signals_from(double t, const State& x, const RefSample& r,
+                                     const ControlSignals& cs,
                                      std::optional<double> y_held) const noexcept {
     const double x1 = x[kX1], x2 = x[kX2];
-    return make_signals(t, x1, x2, ref_(t), ctrl_part(x), plant_.d_effective(t, x1, x2), cs,
+    return make_signals(t, x1, x2, r, ctrl_part(x), plant_.d_effective(t, x1, x2), cs,
                         act_.apply(cs.u), cs.u, y_held.value_or(x1));
   }
 
@@ -151,14 +166,17 @@ class ContinuousSystem {
 
   /// Held over step k: only the measured x1 and the DO's own ∫p enter.
   void sample(long /*k*/, double t, const State& x) {
-    const RefSample r = loop_.reference()(t);
+    ref_t_ = t;
+    ref_ = loop_.reference()(t);
+    const RefSample& r = ref_;
     const double y = sensor_.sample(x[kX1]);
     held_ =
         levant_ ? lev_->push(y, r.x1d, x[kNPlant + kPInt]) : bd_.push(y, r.x2d, x[kNPlant + kPInt]);
     y_held_ = sensed_ ? std::optional<double>(y) : std::nullopt;
   }
   [[nodiscard]] Evaluation evaluate(double t, const State& x) const noexcept {
-    return loop_.evaluate(t, x, held_, y_held_);
+    // The engine evaluates at the sampled t_k: reuse that step's reference sample.
+    return loop_.evaluate(t, x, t == ref_t_ ? ref_ : loop_.reference()(t), held_, y_held_);
   }
   [[nodiscard]] State rate(double t, const State& x) const noexcept {
     return loop_.rhs(t, x, held_, y_held_);
@@ -181,6 +199,8 @@ class ContinuousSystem {
   bool levant_;
   DerivativeEstimate held_{};
   std::optional<double> y_held_;
+  double ref_t_{std::numeric_limits<double>::quiet_NaN()};  ///< t of ref_ (NaN: none yet)
+  RefSample ref_{};
 };
 
 }  // namespace fxsmc

@@ -17,9 +17,11 @@
 /// stops on its own; the others go on. Sinks receive plain double Signals per lane.
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <concepts>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -178,6 +180,8 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
   };
   const long n = step_count(set);
   const double h = set.step;
+  // value_bad(v) == !(|v| <= lim): DBL_MAX keeps an infinite max_abs from passing inf.
+  const double lim = std::min(set.max_abs, std::numeric_limits<double>::max());
   for (long k = 0; k <= n; ++k) {
     const double t = time_at(set, k);
     if ((k & 4095) == 0 && stop_requested(stop)) {  // one relaxed load every 4096 steps
@@ -208,18 +212,26 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
         g_prev[wi][j] = g;
       }
       if (g_bad) continue;
-      SimStatus st;
-      bool bad = false;
-      // Inlined: 15 values a step, a call each would cost more than the check (callgrind).
+      // Step 4 in two passes: a branch-free pass over the 15 values (|v| <= lim is false for
+      // NaN and inf alike), and the named pass only when a value failed (callgrind: the single
+      // branching pass cost more than the old loop).
+      bool all_ok = true;
       sys.for_each_checked(
-          ev, x, [&](int joint, const char* name, const V& value) __attribute__((always_inline)) {
-            if (bad) return;
-            const double v = Lanes<V>::get(value, w);
-            if (!value_bad(v, set.max_abs)) return;
-            bad = true;
-            st = {std::isfinite(v) ? SimStatus::Reason::kExceeded : SimStatus::Reason::kNonFinite,
-                  t, detail::joint_name(name, joint, kN)};
+          ev, x, [&](int, const char*, const V& value) __attribute__((always_inline)) {
+            all_ok &= std::abs(Lanes<V>::get(value, w)) <= lim;
           });
+      SimStatus st;
+      const bool bad = !all_ok;
+      if (bad) {
+        bool found = false;
+        sys.for_each_checked(ev, x, [&](int joint, const char* name, const V& value) {
+          const double v = Lanes<V>::get(value, w);
+          if (found || !value_bad(v, set.max_abs)) return;
+          found = true;
+          st = {std::isfinite(v) ? SimStatus::Reason::kExceeded : SimStatus::Reason::kNonFinite,
+                t, detail::joint_name(name, joint, kN)};
+        });
+      }
       if constexpr (std::is_same_v<V, double>) {
         (sinks.add(w, ev.signals, !bad), ...);  // one lane: the samples as evaluated, no copy
       } else {
