@@ -228,8 +228,8 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
           const double v = Lanes<V>::get(value, w);
           if (found || !value_bad(v, set.max_abs)) return;
           found = true;
-          st = {std::isfinite(v) ? SimStatus::Reason::kExceeded : SimStatus::Reason::kNonFinite,
-                t, detail::joint_name(name, joint, kN)};
+          st = {std::isfinite(v) ? SimStatus::Reason::kExceeded : SimStatus::Reason::kNonFinite, t,
+                detail::joint_name(name, joint, kN)};
         });
       }
       if constexpr (std::is_same_v<V, double>) {
