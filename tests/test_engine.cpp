@@ -7,9 +7,16 @@
 #include <csignal>
 #include <cstring>
 
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <string>
+
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/study/run.hpp"
+#include "support/process.hpp"
 
 namespace fxsmc {
 namespace {
@@ -249,6 +256,55 @@ TEST(Engine, StopRequestEndsEveryLane) {
   EXPECT_TRUE(st[0].interrupted());
   EXPECT_TRUE(st[1].interrupted());
   EXPECT_TRUE(log.log(0, 0).empty());
+}
+
+// The canonical grid (issue 13, "0.40700000000000003"): with a whole-number rate 1/h every t_k is
+// the double nearest to k h, so it prints as the decimal the user expects; the stage times are
+// the grid's own values (stage 4 of step k == t_{k+1}, bit for bit).
+TEST(TimeGrid, WholeNumberRateGivesTheNearestDoubleToKH) {
+  SimSettings s;
+  s.step = 1e-3;
+  const TimeGrid g = TimeGrid::of(s);
+  EXPECT_EQ(g.rate, 1000.0);
+  EXPECT_TRUE(same(g.at(407), 0.407));       // k * 0.001 is 0.40700000000000003
+  EXPECT_FALSE(same(407.0 * 0.001, 0.407));  // ... which is why the grid divides
+  EXPECT_TRUE(same(g.mid(407), 0.4075));     // (2k + 1) / (2R)
+  EXPECT_TRUE(same(g.stages(406).next, g.stages(407).t));
+  EXPECT_EQ(fmt::format("{}", g.at(9999)), "9.999");  // shortest round trip, every k
+  int off = 0;
+  for (long k = 0; k <= 10000; ++k) {
+    off += fmt::format("{}", g.at(k)).size() > 6 ? 1 : 0;  // "9.999" at most: no long tails
+  }
+  EXPECT_EQ(off, 0);
+  s.step = 5e-4;
+  EXPECT_EQ(TimeGrid::of(s).rate, 2000.0);
+  EXPECT_TRUE(same(TimeGrid::of(s).at(815), 0.4075));
+}
+
+TEST(TimeGrid, OtherStepsKeepTZeroPlusKH) {
+  SimSettings s;
+  s.step = 3e-3;  // 1/h = 333.33...: no whole-number rate
+  s.t0 = 0.25;
+  const TimeGrid g = TimeGrid::of(s);
+  EXPECT_EQ(g.rate, 0.0);
+  EXPECT_TRUE(same(g.at(7), 0.25 + 7.0 * 3e-3));
+  EXPECT_TRUE(same(g.mid(7), 0.25 + 7.5 * 3e-3));
+}
+
+TEST(TimeGrid, TheTimeseriesColumnPrintsTheGridTimes) {
+  namespace fs = std::filesystem;
+  const fs::path out = fs::temp_directory_path() / ("fxsmc_timegrid_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const test::Outcome o =
+      test::run_cli({FXSMC_CLI, "simulate", cfg_path("configs/paper/ffsmc.toml"), "--set",
+                     "simulation.t_final=0.5", "--out", out.string()});
+  ASSERT_TRUE(o.exited && o.code == 0) << o.describe();
+  std::ifstream in(out / "timeseries.csv");
+  std::string line;
+  for (int i = 0; i <= 408 && std::getline(in, line); ++i) {
+  }
+  EXPECT_EQ(line.substr(0, line.find(',')), "0.407");  // row k = 407 (after the header)
+  fs::remove_all(out);
 }
 
 }  // namespace

@@ -58,7 +58,7 @@ def test_shapes_and_column_mapping():
         assert getattr(r, name) is not a  # a new view per access ...
         np.testing.assert_array_equal(getattr(r, name), a)  # ... of the same data
     # t_k = t0 + k h, and the relations of eq. (10) and the reference of eq. (35), computed here.
-    np.testing.assert_array_equal(r.t, np.arange(n) * 0.0005)
+    np.testing.assert_array_equal(r.t, np.arange(n) / 2000.0)  # t_k = k / R, R = 1/h = 2000
     np.testing.assert_allclose(r.x1d, np.cos(r.t), rtol=0, atol=1e-15)
     np.testing.assert_allclose(r.x2d, -np.sin(r.t), rtol=0, atol=1e-15)
     np.testing.assert_array_equal(r.e1, r.x1 - r.x1d)

@@ -2,14 +2,15 @@
 /// The one fixed-step loop engine. Every simulation in fxsmc (continuous single joint, N joints,
 /// the sampled-data controller, a Python plant) is a LoopSystem driven by drive(): this is the only
 /// place where time advances. Per step k the driver
-///   1. computes t_k = t0 + k h (time_at; never accumulated) and polls the stop request,
+///   1. computes t_k from k (TimeGrid; never accumulated) and polls the stop request,
 ///   2. lets the system sample what is held over the step (sensor, derivative sources, the
 ///      sampled controller's update): sample(k, t, x),
 ///   3. evaluates the system once: the logged samples (one Signals per joint) and RK4's k1,
 ///   4. checks eq. (8) (|g| > g_min, no sign change) per joint, then every state and output for
 ///      a non-finite value or |value| > max_abs,
 ///   5. hands the sample to every sink (flagged bad when step 4 failed) and
-///   6. advances the state by RK4 (or Euler), stage times from stage_times() (the canonical grid).
+///   6. advances the state by RK4 (or Euler), stage times from TimeGrid::stages() (the canonical
+///      grid).
 /// The partial-run rule is the sinks' (metrics/sinks.hpp): a bad sample is logged (the CSV status
 /// column marks it) but never enters a metric; a run that stopped early is marked partial.
 ///
@@ -80,9 +81,41 @@ struct SimStatus {
   return std::lround((s.t_final - s.t0) / s.step);
 }
 
-/// The canonical time grid: t_k = t0 + k h.
+/// The canonical time grid. When the rate 1/h is a whole number R (h = 1 ms: R = 1000),
+/// t_k = t0 + k / R: with t0 = 0 that is the double nearest to k h (k and R are exact and the
+/// division is correctly rounded), so t = 0.407 prints as 0.407, not as 0.40700000000000003 the
+/// product k * 0.001 gives. Otherwise t_k = t0 + k h. Every time value is computed from k, never
+/// accumulated.
+struct TimeGrid {
+  double t0{0.0};
+  double step{1e-3};
+  double rate{0.0};  ///< R = 1/h when that is a whole number, else 0
+
+  [[nodiscard]] static TimeGrid of(const SimSettings& s) noexcept {
+    TimeGrid g{s.t0, s.step, 0.0};
+    const double r = std::round(1.0 / s.step);
+    // R h == 1 up to the rounding of h itself (a few ulp): 1e-3 * 1000 == 1 in binary64.
+    if (r >= 1.0 && r < 9.007199254740992e15 && std::abs(r * s.step - 1.0) <= 4e-16) g.rate = r;
+    return g;
+  }
+  /// t_k.
+  [[nodiscard]] double at(long k) const noexcept {
+    const auto kd = static_cast<double>(k);
+    return rate > 0.0 ? t0 + kd / rate : t0 + kd * step;
+  }
+  /// t_k + h/2 = t0 + (2k + 1) / (2R), or t0 + (k + 1/2) h.
+  [[nodiscard]] double mid(long k) const noexcept {
+    const auto kd = static_cast<double>(k);
+    return rate > 0.0 ? t0 + (2.0 * kd + 1.0) / (2.0 * rate) : t0 + (kd + 0.5) * step;
+  }
+  /// RK4's stage times of step k: t_k, t_k + h/2 and t_{k+1}, each from k, so that stage 4 and
+  /// the next step share one time value, bit for bit.
+  [[nodiscard]] StageTimes stages(long k) const noexcept { return {at(k), mid(k), at(k + 1)}; }
+};
+
+/// t_k of the canonical grid (TimeGrid).
 [[nodiscard]] inline double time_at(const SimSettings& s, long k) noexcept {
-  return s.t0 + static_cast<double>(k) * s.step;
+  return TimeGrid::of(s).at(k);
 }
 
 /// eq. (8): g(t_k, x1_k) must stay away from 0 and keep its sign. `g_prev` is g at the previous
@@ -137,13 +170,6 @@ concept LoopSystem = requires(S& s, const S& cs, long k, double t, const typenam
   cs.for_each_checked(ev, x, [](int, const char*, const typename S::Value&) {});
 };
 
-/// The canonical grid's stage times of step k: t_k = t0 + k h, t0 + (k + 1/2) h and
-/// t_{k+1} = t0 + (k + 1) h, each computed from k (never t_k + h), so RK4's last stage and the
-/// next step share one time value, bit for bit.
-[[nodiscard]] inline StageTimes stage_times(const SimSettings& s, long k) noexcept {
-  return {time_at(s, k), s.t0 + (static_cast<double>(k) + 0.5) * s.step, time_at(s, k + 1)};
-}
-
 namespace detail {
 inline std::string joint_name(const char* name, int joint, int joints) {
   std::string s = name;
@@ -180,10 +206,11 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
   };
   const long n = step_count(set);
   const double h = set.step;
+  const TimeGrid grid = TimeGrid::of(set);
   // value_bad(v) == !(|v| <= lim): DBL_MAX keeps an infinite max_abs from passing inf.
   const double lim = std::min(set.max_abs, std::numeric_limits<double>::max());
   for (long k = 0; k <= n; ++k) {
-    const double t = time_at(set, k);
+    const double t = grid.at(k);
     if ((k & 4095) == 0 && stop_requested(stop)) {  // one relaxed load every 4096 steps
       for (int w = 0; w < kW; ++w) {
         if (alive[static_cast<std::size_t>(w)]) {
@@ -244,7 +271,7 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
     if (n_alive == 0) return status;
     if (k == n) break;
     const auto f = [&sys](double tt, const X& xx) { return X(sys.rate(tt, xx)); };
-    x = set.integrator == Integrator::kRk4 ? rk4_step_at(f, stage_times(set, k), x, h, ev.rate)
+    x = set.integrator == Integrator::kRk4 ? rk4_step_at(f, grid.stages(k), x, h, ev.rate)
                                            : X(x + h * ev.rate);  // ode1: x + h f(t, x)
   }
   for (int w = 0; w < kW; ++w) {
