@@ -2,7 +2,9 @@
 // blocks of a hand-written document (docs/reproduction.md) rewritten in place.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -103,6 +105,25 @@ Input load_input(const std::string& dir) {
   return in;
 }
 
+std::string verdict_rule() {
+  return fmt::format(
+      "verdict: *agrees* when |ours − paper| <= {:g} % of the paper's number, else *differs*, with "
+      "the known reason (apps/cmd_report.cpp known_differences(); docs/reproduction.md explains "
+      "each).",
+      100 * kAgreeTolerance);
+}
+
+bool agrees(const std::optional<double>& ours, double paper) {
+  return ours && std::abs(*ours - paper) <= kAgreeTolerance * std::abs(paper);
+}
+
+bool applies(const KnownDifference& k, const std::string& metric, std::size_t method) {
+  if (metric != k.metric) return false;
+  const std::string methods = k.methods;
+  return methods == "*" ||
+         ("," + methods + ",").find(std::string(",") + kMethods[method] + ",") != std::string::npos;
+}
+
 // ---- blocks ----
 
 std::string settings_block(const Input& in) {
@@ -152,22 +173,26 @@ std::string table2_block(const Input& in) {
   fmt::format_to(
       o,
       "At t_f = {} s (`table2.json`). *paper* = the number printed in the paper's Table 2; "
-      "ratio = ours / paper.\n\n",
-      g5(num(in.table2, "t_final", f)));
+      "ratio = ours / paper. {}\n\n",
+      g5(num(in.table2, "t_final", f)), verdict_rule());
   fmt::format_to(o, "| index |");
   for (const char* m : kUpper) fmt::format_to(o, " {} ours | {} paper | ratio |", m, m);
-  fmt::format_to(o, "\n|---|");
+  fmt::format_to(o, " verdict |\n|---|");
   for (std::size_t i = 0; i < 3; ++i) fmt::format_to(o, "---:|---:|---:|");
-  fmt::format_to(o, "\n");
+  fmt::format_to(o, "---|\n");
   for (const MetricDef* ix : table2_metrics()) {
     fmt::format_to(o, "| {} |", ix->label);
+    std::array<std::optional<double>, 3> ours_all;
+    std::array<double, 3> paper_all{};
     for (std::size_t i = 0; i < 3; ++i) {
       const double ours = num(in.table2, fmt::format("{}/{}", kMethods[i], ix->json), f);
       const double pap =
           paper::kTable2[i].*paper::kTable2Rows.at(static_cast<std::size_t>(ix->table2_row)).value;
       fmt::format_to(o, " {} | {} | {} |", g5(ours), g5(pap), g5(ours / pap));
+      ours_all[i] = ours;
+      paper_all[i] = pap;
     }
-    fmt::format_to(o, "\n");
+    fmt::format_to(o, " {} |\n", verdict_cell(std::string(ix->name), ours_all, paper_all));
   }
   const double r_ours = num(in.table2, "ofsmc/ISV_u", f) / num(in.table2, "ffsmc/ISV_u", f);
   const double r_paper = paper::kTable2[2].ISV_u_printed / paper::kTable2[0].ISV_u_printed;
@@ -209,21 +234,24 @@ std::string convergence_block(const Input& in) {
       o,
       "First time after which |error| <= {} for the rest of the run (`metrics.json` "
       "\"convergence\"), beside the approximate times the paper's Section 5 bullets read off its "
-      "figures. \"never\": still outside the tolerance at t_f.\n\n",
-      g5(num(in.m[0], "run/convergence_tol", in.files[0])));
+      "figures. \"never\": still outside the tolerance at t_f. {}\n\n",
+      g5(num(in.m[0], "run/convergence_tol", in.files[0])), verdict_rule());
   fmt::format_to(o, "| convergence [s] |");
   for (const char* m : kUpper) fmt::format_to(o, " {} ours | {} paper ≈ |", m, m);
-  fmt::format_to(o, "\n|---|");
+  fmt::format_to(o, " verdict |\n|---|");
   for (std::size_t i = 0; i < 3; ++i) fmt::format_to(o, "---:|---:|");
-  fmt::format_to(o, "\n");
+  fmt::format_to(o, "---|\n");
   for (const MetricDef* r : section5_metrics()) {
     fmt::format_to(o, "| {} |", r->label);
     const auto bullet = paper::kConvergenceBullets.at(static_cast<std::size_t>(r->section5_bullet));
+    std::array<std::optional<double>, 3> ours;
+    std::array<double, 3> pap{};
     for (std::size_t i = 0; i < 3; ++i) {
-      fmt::format_to(o, " {} | {} |", g5(opt_num(in.m[i], std::string(r->json), in.files[i])),
-                     g5(paper::kConvergence[i].*bullet));
+      ours[i] = opt_num(in.m[i], std::string(r->json), in.files[i]);
+      pap[i] = paper::kConvergence[i].*bullet;
+      fmt::format_to(o, " {} | {} |", g5(ours[i]), g5(pap[i]));
     }
-    fmt::format_to(o, "\n");
+    fmt::format_to(o, " {} |\n", verdict_cell(std::string(r->name), ours, pap));
   }
   return s;
 }
@@ -360,6 +388,85 @@ std::string figures_block(const Input& in, const std::string& fig_abs, const std
 }
 
 }  // namespace
+
+const std::vector<KnownDifference>& known_differences() {
+  // Each line summarises the explanation in docs/reproduction.md ("Row by row", "Convergence
+  // times", "Why x̂2 does not converge to x2, and d̂ not to d").
+  static constexpr const char* kUniformFactor =
+      "the same ≈0.26× factor on every transient row: an unstated scaling of the paper's "
+      "integrals (the convergence times agree)";
+  static constexpr const char* kOfsmcReading =
+      "our OFSMC is a reading of a method described only in words (interpretation.md#11); with "
+      "Table 1's a = 35 it converges faster than FFSMC";
+  static constexpr const char* kOfsmcFaster =
+      "our OFSMC reading (interpretation.md#11) with Table 1's a = 35 converges faster";
+  static const std::vector<KnownDifference> kKnown = {
+      {"ISV_u", "*",
+       "the paper's row \"ISV_u × 10^6\" has an ambiguous scaling; ∫u² dt over 10 s is "
+       "necessarily 10²-10³ N²m²s for this plant"},
+      {"IAE_e1", "ffsmc,ftsmc", kUniformFactor},
+      {"IAE_e2", "*", kUniformFactor},
+      {"IAE_xtilde1", "ffsmc,ftsmc", kUniformFactor},
+      {"IAE_ehat1", "ffsmc,ftsmc", "ê = e + x̃: follows from the e1, x̃1 and x̃2 rows"},
+      {"IAE_ehat2", "*", "ê = e + x̃: follows from the e2 and x̃2 rows"},
+      {"IAE_xtilde2", "*",
+       "x̃2 does not converge (it settles at ≈ −d/2), so its integral grows with t_f"},
+      {"IAE_Z", "ffsmc,ftsmc", "Z = h − q converges in our runs; ≈0.15× the paper's"},
+      {"IAE_e1", "ofsmc", kOfsmcReading},
+      {"IAE_ehat1", "ofsmc", kOfsmcReading},
+      {"IAE_xtilde1", "ofsmc", kOfsmcReading},
+      {"IAE_Z", "ofsmc",
+       "our OFSMC is a reading of a method described only in words (interpretation.md#11); its "
+       "d̂ chatters"},
+      {"conv_xtilde1", "ofsmc", kOfsmcFaster},
+      {"conv_e1", "ofsmc", kOfsmcFaster},
+      {"conv_xtilde2", "*",
+       "x̃2 is a stable filter of −d (eq. 14, 33) and settles at ≈ −d/2 ≈ −0.05 rad/s"},
+      {"conv_dtilde", "*",
+       "d̂ estimates d + f(x) − f(x̂) ≈ 0, not d (eq. 15 with exact derivatives); Z converges "
+       "instead"},
+      {"conv_Z", "*",
+       "the paper's bullet is for d̂ → d (\"i.e. Z = 0\"), which our d̂ does not do; Z is the "
+       "nearest quantity"},
+  };
+  return kKnown;
+}
+
+std::string verdict_cell(const std::string& metric,
+                         const std::array<std::optional<double>, 3>& ours,
+                         const std::array<double, 3>& paper) {
+  std::string agree;
+  std::vector<std::pair<std::string, std::string>> differ;  // (methods, why), in method order
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (agrees(ours[i], paper[i])) {
+      agree += (agree.empty() ? "" : ", ") + std::string(kUpper[i]);
+      continue;
+    }
+    std::string why = "no known explanation";
+    for (const KnownDifference& k : known_differences()) {
+      if (applies(k, metric, i)) {
+        why = k.why;
+        break;
+      }
+    }
+    const auto same =
+        std::find_if(differ.begin(), differ.end(), [&](const auto& d) { return d.second == why; });
+    if (same != differ.end()) {
+      same->first += ", " + std::string(kUpper[i]);
+    } else {
+      differ.emplace_back(kUpper[i], why);
+    }
+  }
+  if (differ.empty()) return "agrees";
+  const auto verb = [](const std::string& who, const char* v) {  // "FFSMC agrees", "A, B agree"
+    return who + " " + v + (who.find(',') == std::string::npos ? "s" : "");
+  };
+  std::string s = agree.empty() ? "" : verb(agree, "agree") + "; ";
+  for (std::size_t k = 0; k < differ.size(); ++k) {
+    s += fmt::format("{}{}: {}", k ? "; " : "", verb(differ[k].first, "differ"), differ[k].second);
+  }
+  return s;
+}
 
 ReportBlocks report_blocks(const std::string& dir, const std::string& fig_abs,
                            const std::string& fig_rel, bool link_svg) {

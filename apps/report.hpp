@@ -3,9 +3,12 @@
 // paper's numbers (include/fxsmc/io/paper.hpp) appear only in columns labelled as the paper's.
 #pragma once
 
+#include <array>
 #include <map>
+#include <optional>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace fxsmc::cli {
 
@@ -13,6 +16,30 @@ namespace fxsmc::cli {
 struct ReportInputError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
+
+/// The verdict rule of the report's "verdict" columns (Table 2 and the Section 5 convergence
+/// times): ours agrees with the paper's number when |ours - paper| <= kAgreeTolerance * |paper|;
+/// a convergence time we never reach ("never") differs.
+inline constexpr double kAgreeTolerance = 0.25;
+
+/// Why a known difference arises, in one line: the one place for that text (docs/reproduction.md
+/// explains each at length). `metric` is a MetricDef::name of metrics/metric_table.hpp,
+/// `methods` the methods it applies to ("ffsmc,ftsmc", or "*" for all three).
+struct KnownDifference {
+  const char* metric;
+  const char* methods;
+  const char* why;
+};
+
+/// Every known difference (the first entry matching a metric and method is used).
+[[nodiscard]] const std::vector<KnownDifference>& known_differences();
+
+/// The verdict cell of one row: "agrees" when every method agrees by the rule above, else which
+/// methods agree and which differ, with the known difference's line (or "no known explanation").
+/// `ours[i]` empty = never converged.
+[[nodiscard]] std::string verdict_cell(const std::string& metric,
+                                       const std::array<std::optional<double>, 3>& ours,
+                                       const std::array<double, 3>& paper);
 
 /// Named generated blocks: settings, table2, convergence, bounds, chattering, figures.
 using ReportBlocks = std::map<std::string, std::string>;
