@@ -102,3 +102,26 @@ endif()
 if(FXSMC_BUILD_FUZZ)
   add_subdirectory(fuzz)
 endif()
+
+# `cmake --install build --prefix P`: the library, the public headers (include/fxsmc/**), the CLI
+# and a CMake package (P/lib/cmake/fxsmc: find_package(fxsmc CONFIG) -> fxsmc::fxsmc, its
+# dependencies found again by cmake/fxsmcConfig.cmake.in). tests/consumer builds against it.
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+set(FXSMC_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/fxsmc)
+target_include_directories(fxsmc PUBLIC $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+# fxsmc_warnings is linked PRIVATE (link-only in the export, so no flags reach consumers) but a
+# static library's private links must be exported too.
+install(TARGETS fxsmc fxsmc_warnings EXPORT fxsmcTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(TARGETS fxsmc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/fxsmc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(EXPORT fxsmcTargets NAMESPACE fxsmc:: DESTINATION ${FXSMC_CMAKE_INSTALL_DIR})
+configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/fxsmcConfig.cmake.in
+                              ${PROJECT_BINARY_DIR}/fxsmcConfig.cmake
+                              INSTALL_DESTINATION ${FXSMC_CMAKE_INSTALL_DIR})
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/fxsmcConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/fxsmcConfig.cmake ${PROJECT_BINARY_DIR}/fxsmcConfigVersion.cmake
+        DESTINATION ${FXSMC_CMAKE_INSTALL_DIR})

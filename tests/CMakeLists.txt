@@ -48,3 +48,12 @@ endif()
 # fails on a wrong-way include.
 add_test(NAME Layers.WrongWayIncludeFails
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_layers_test.sh ${PROJECT_SOURCE_DIR})
+
+# `cmake --install` into a temporary prefix, then the downstream project tests/consumer built
+# against it with find_package(fxsmc) and run on the paper case (tests/consumer.sh), with this
+# build's compiler, flags (the sanitizers of the ASan build) and compiler launcher (ccache).
+add_test(NAME Install.Consumer
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} $<CONFIG>)
+set_tests_properties(Install.Consumer PROPERTIES TIMEOUT 300 ENVIRONMENT
+  "FXSMC_CONSUMER_CXX_FLAGS=${CMAKE_CXX_FLAGS};FXSMC_CONSUMER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
