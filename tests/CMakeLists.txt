@@ -57,3 +57,17 @@ add_test(NAME Install.Consumer
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} $<CONFIG>)
 set_tests_properties(Install.Consumer PROPERTIES TIMEOUT 300 ENVIRONMENT
   "FXSMC_CONSUMER_CXX_FLAGS=${CMAKE_CXX_FLAGS};FXSMC_CONSUMER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
+
+# The docs check (scripts/check_docs.py; docs/design.md "The docs check"): every `$ fxsmc ...`
+# line of README.md and docs/*.md is run and its output compared with the text, unless tagged
+# not-run. Fails with a diff; `scripts/check_docs.py --update` rewrites the expected output.
+if(Python_EXECUTABLE)
+  set(FXSMC_DOCS_PYTHON ${Python_EXECUTABLE})
+else()
+  find_program(FXSMC_DOCS_PYTHON python3 REQUIRED)
+endif()
+add_test(NAME Docs.ExamplesMatch
+         COMMAND ${FXSMC_DOCS_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/check_docs.py
+                 --fxsmc $<TARGET_FILE:fxsmc_cli>
+         WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+set_tests_properties(Docs.ExamplesMatch PROPERTIES TIMEOUT 300)
