@@ -333,7 +333,7 @@ TEST(Report, NumbersAreTheOnesInTheJsonTheyCameFrom) {
       {"IAE x̃2", "IAE_xtilde2"},   {"IAE Z", "IAE_Z"}};
   for (const auto& [label, key] : idx) {
     const auto r = row(md, label);
-    ASSERT_EQ(r.size(), 10u) << label;
+    ASSERT_EQ(r.size(), 11u) << label;  // index, 3 x (ours, paper, ratio), verdict
     for (std::size_t i = 0; i < 3; ++i) {
       const double ours = t2[kMethods[i]][key].get<double>();
       EXPECT_EQ(ours, m[i][key].get<double>());  // table2.json and metrics.json agree
@@ -360,7 +360,7 @@ TEST(Report, NumbersAreTheOnesInTheJsonTheyCameFrom) {
                                                                  {"d̂ → d", "dhat_to_d"}};
   for (const auto& [label, key] : conv) {
     const auto r = row(md, label);
-    ASSERT_EQ(r.size(), 7u) << label;
+    ASSERT_EQ(r.size(), 8u) << label;  // signal, 3 x (ours, paper), verdict
     for (std::size_t i = 0; i < 3; ++i) {
       const json& v = m[i]["convergence"][key];
       if (v.is_null()) {
