@@ -106,8 +106,13 @@ def parse(path: Path, lines: list[str]) -> list[Block]:
 
 def run_on_terminal(argv: list[str], cwd: Path) -> tuple[str, int]:
     """Output (stdout and stderr as a terminal shows them) and exit status."""
-    master, slave = pty.openpty()
     env = dict(os.environ, MPLBACKEND="Agg", COLUMNS="200", TERM="dumb")
+    try:
+        master, slave = pty.openpty()
+    except OSError:  # no pseudo-terminals here: one pipe for both (stdout is then block-buffered)
+        r = subprocess.run(argv, cwd=cwd, stdin=subprocess.DEVNULL, stdout=subprocess.PIPE,
+                           stderr=subprocess.STDOUT, env=env, timeout=TIMEOUT_S, check=False)
+        return r.stdout.decode("utf-8", "replace"), r.returncode
     proc = subprocess.Popen(argv, cwd=cwd, stdin=subprocess.DEVNULL, stdout=slave, stderr=slave,
                             env=env, close_fds=True)
     os.close(slave)
@@ -133,6 +138,10 @@ def run_on_terminal(argv: list[str], cwd: Path) -> tuple[str, int]:
 
 def to_argv(cmd: str, fxsmc: str, tmp: Path, outs: dict[str, str]) -> list[str]:
     argv = shlex.split(cmd, comments=True)
+    shell_ops = [a for a in argv if a in ("|", "||", "&&", ";", ">", ">>", "<", "2>", "2>&1", "&")]
+    if shell_ops:
+        raise ValueError(f"{shell_ops[0]!r} needs a shell, which the check does not use: write the "
+                         "command alone, or tag it `# not-run: REASON`")
     argv[0] = fxsmc
     res = [argv[0]]
     k = 1
@@ -233,7 +242,7 @@ def main() -> int:
                     try:
                         out, rc = run_on_terminal(to_argv(c.text, args.fxsmc, tmp, outs), ROOT)
                         actual = normalise(out, rc, tmp)
-                    except (TimeoutError, ValueError, OSError) as e:
+                    except (TimeoutError, ValueError, OSError, subprocess.TimeoutExpired) as e:
                         print(f"{cwhere}: `{c.text}` could not be run: {e}")
                         failed += 1
                         continue
