@@ -56,6 +56,25 @@ struct Result {
   std::string plant;  ///< "manipulator" (built in) or "python" (callables)
 };
 
+/// The exception (not yet raised) for one bad argument of the Python API: a fxsmc.ConfigError
+/// whose message is "WHERE: NAME = repr(VALUE) RULE", the format of every configuration message
+/// (core/error.hpp Violation). `type_error`: a fxsmc.ConfigTypeError, which is also a TypeError.
+[[nodiscard]] py::object argument_error(const std::string& where, const std::string& name,
+                                        const py::handle& value, const std::string& rule,
+                                        bool type_error);
+/// Raises argument_error(...).
+[[noreturn]] void raise_argument_error(const std::string& where, const std::string& name,
+                                       const py::handle& value, const std::string& rule,
+                                       bool type_error);
+/// A real number argument (int, float, NumPy number; not bool, not str), else ConfigTypeError.
+[[nodiscard]] double real_arg(const py::handle& value, const std::string& where,
+                              const std::string& name);
+/// A Config argument: a fxsmc.Config (with `overrides` applied) or a path (str, os.PathLike)
+/// to load; anything else raises ConfigTypeError naming `where`'s argument `config`.
+[[nodiscard]] Config config_arg(const py::handle& cfg_or_path,
+                                const std::vector<std::string>& overrides,
+                                const std::string& where);
+
 void bind_config(py::module_& m);
 void bind_simulate(py::module_& m);
 void bind_bounds(py::module_& m);

@@ -81,26 +81,106 @@ py::object get_key(const RunConfig& c, const std::string& key) {
 
 }  // namespace
 
+namespace {
+
+/// fxsmc.ConfigError and fxsmc.ConfigTypeError (set by bind_config; live as long as the module).
+PyObject* g_config_error = nullptr;
+PyObject* g_config_type_error = nullptr;
+
+/// An instance (not raised) of `cls` for the violations of `e`: str() is e.what() (one line per
+/// violation), .violations the list of lines.
+py::object make_error(PyObject* cls, const ConfigError& e) {
+  py::list lines;
+  for (const Violation& v : e.violations()) lines.append(v.message());
+  py::object exc = py::handle(cls)(e.what());
+  exc.attr("violations") = lines;
+  return exc;
+}
+
+std::string short_repr(const py::handle& value) {
+  std::string r = py::repr(value);
+  constexpr std::size_t kMax = 80;
+  if (r.size() > kMax) r = r.substr(0, kMax - 3) + "...";
+  return r;
+}
+
+}  // namespace
+
+py::object argument_error(const std::string& where, const std::string& name,
+                          const py::handle& value, const std::string& rule, bool type_error) {
+  const ConfigError e({Violation{name, short_repr(value), rule, where}});
+  return make_error(type_error ? g_config_type_error : g_config_error, e);
+}
+
+void raise_argument_error(const std::string& where, const std::string& name,
+                          const py::handle& value, const std::string& rule, bool type_error) {
+  const py::object exc = argument_error(where, name, value, rule, type_error);
+  PyErr_SetObject(reinterpret_cast<PyObject*>(Py_TYPE(exc.ptr())), exc.ptr());
+  throw py::error_already_set();
+}
+
+double real_arg(const py::handle& value, const std::string& where, const std::string& name) {
+  const py::object real = py::module_::import("numbers").attr("Real");
+  if (PyBool_Check(value.ptr()) || PyObject_IsInstance(value.ptr(), real.ptr()) != 1) {
+    raise_argument_error(where, name, value, "must be a real number", true);
+  }
+  return py::cast<double>(py::float_(py::reinterpret_borrow<py::object>(value)));
+}
+
+Config config_arg(const py::handle& cfg_or_path, const std::vector<std::string>& overrides,
+                  const std::string& where) {
+  if (py::isinstance<Config>(cfg_or_path)) {
+    const Config& c = cfg_or_path.cast<const Config&>();
+    return overrides.empty() ? c : c.with_overrides(overrides);
+  }
+  const py::module_ os = py::module_::import("os");
+  if (!py::isinstance(cfg_or_path, os.attr("PathLike")) && !py::isinstance<py::str>(cfg_or_path) &&
+      !py::isinstance<py::bytes>(cfg_or_path)) {
+    raise_argument_error(where, "config", cfg_or_path,
+                         "must be a fxsmc.Config or the path (str or os.PathLike) of a TOML file",
+                         true);
+  }
+  const std::string path = py::str(os.attr("fsdecode")(cfg_or_path));
+  return Config::from_file(path, overrides);
+}
+
 void bind_config(py::module_& m) {
   // ConfigError(ValueError): str(e) is the C++ message (one violation per line, each
   // "file: key = value rule"); e.violations is the list of those lines.
   static py::exception<ConfigError> config_error(m, "ConfigError", PyExc_ValueError);
   config_error.doc() =
-      "A configuration breaks one or more rules. str(e) is the C++ ConfigError message (one line "
-      "per "
-      "violation, 'FILE: KEY = VALUE RULE'); e.violations lists the lines. The CLI prints the same "
-      "lines, each after 'fxsmc: error: '.";
+      "A configuration (or an argument of the Python API) breaks one or more rules. str(e) is the "
+      "C++ ConfigError message (one line per violation, 'FILE: KEY = VALUE RULE', or "
+      "'fxsmc.FUNCTION: ARGUMENT = VALUE RULE'); e.violations lists the lines. The CLI prints the "
+      "same lines, each after 'fxsmc: error: '.";
+  g_config_error = config_error.ptr();
+  // ConfigTypeError(ConfigError, TypeError): an argument of the wrong type (numpy's AxisError is
+  // a ValueError and an IndexError the same way), so `except fxsmc.ConfigError` catches every bad
+  // input and `except TypeError` still works.
+  const py::tuple bases = py::make_tuple(config_error, py::handle(PyExc_TypeError));
+  g_config_type_error = PyErr_NewExceptionWithDoc(
+      "fxsmc._fxsmc.ConfigTypeError",
+      "An argument of the Python API has the wrong type: a fxsmc.ConfigError that is also a "
+      "TypeError (same message format and .violations).",
+      bases.ptr(), nullptr);
+  if (g_config_type_error == nullptr) throw py::error_already_set();
+  m.add_object("ConfigTypeError", py::handle(g_config_type_error));
   py::register_exception_translator([](std::exception_ptr p) {
     try {
       if (p) std::rethrow_exception(p);
     } catch (const ConfigError& e) {
-      py::list lines;
-      for (const Violation& v : e.violations()) lines.append(v.message());
-      py::object exc = py::handle(config_error.ptr())(e.what());  // an instance, not yet raised
-      exc.attr("violations") = lines;
-      PyErr_SetObject(config_error.ptr(), exc.ptr());
+      const py::object exc = make_error(g_config_error, e);  // an instance, not yet raised
+      PyErr_SetObject(g_config_error, exc.ptr());
     }
   });
+
+  m.def(
+      "_argument_error",
+      [](const std::string& where, const std::string& name, const py::object& value,
+         const std::string& rule,
+         bool type_error) { return argument_error(where, name, value, rule, type_error); },
+      py::arg("where"), py::arg("name"), py::arg("value"), py::arg("rule"), py::arg("type_error"),
+      "The exception (not raised) for one bad argument: ConfigError, or ConfigTypeError.");
 
   py::class_<Config>(m, "Config", R"doc(
 A validated run configuration (the TOML schema of configs/paper/*.toml).
@@ -114,16 +194,16 @@ Changes go through the same parser and validator as the CLI's --set: cfg.set("ga
 the CLI's message, leaving the configuration unchanged. Units are SI (s, rad, rad/s).)doc")
       .def(py::init<>(), "All defaults (messages are labelled '<python>').")
       .def_static(
-          "from_toml",
+          "_from_toml",
           [](const std::string& text, const std::string& name,
              const std::vector<std::string>& overrides) { return Config(text, name, overrides); },
           py::arg("text"), py::arg("name") = "<string>",
           py::arg("overrides") = std::vector<std::string>{},
           "Parse TOML text; `name` labels the error messages.")
-      .def("set_toml", &Config::set_override, py::arg("key_value"),
+      .def("_set_toml", &Config::set_override, py::arg("key_value"),
            "Apply one override 'key=value' (value in TOML syntax), exactly like the CLI's --set. "
            "Raises ConfigError (configuration unchanged) on a violation.")
-      .def("with_overrides", &Config::with_overrides, py::arg("overrides"),
+      .def("_with_overrides", &Config::with_overrides, py::arg("overrides"),
            "A copy with more 'key=value' overrides applied.")
       .def(
           "to_dict", [](const Config& c) { return to_dict(c.run_config()); },
@@ -170,7 +250,7 @@ the CLI's message, leaving the configuration unchanged. Units are SI (s, rad, ra
             r.sim.step, r.sim.t_final, c.overrides().size(), c.overrides().size() == 1 ? "" : "s");
       });
 
-  m.def("load_config", &Config::from_file, py::arg("path"),
+  m.def("_load_config", &Config::from_file, py::arg("path"),
         py::arg("overrides") = std::vector<std::string>{},
         R"doc(Load a TOML configuration file and validate it.
 

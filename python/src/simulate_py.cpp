@@ -10,6 +10,7 @@
 #include <iterator>
 #include <limits>
 #include <memory>
+#include <tuple>
 #include <type_traits>
 #include <vector>
 
@@ -163,16 +164,6 @@ RunOutput run_python_plant(const PyPlant& plant, const RunConfig& cfg) {
   }
 }
 
-Config as_config(const py::object& cfg_or_path, const std::vector<std::string>& overrides) {
-  if (py::isinstance<Config>(cfg_or_path)) {
-    const Config& c = cfg_or_path.cast<const Config&>();
-    return overrides.empty() ? c : c.with_overrides(overrides);
-  }
-  // str or os.PathLike
-  const std::string path = py::str(py::module_::import("os").attr("fspath")(cfg_or_path));
-  return Config::from_file(path, overrides);
-}
-
 py::dict metrics_dict(const Result& r) {
   nlohmann::json j = run_json(r.config.run_config(), r.out);
   if (r.plant == "python") j["run"]["plant"] = "python callables";
@@ -220,16 +211,23 @@ calls (4 RK4 stages x 7, the first shared with the logged sample, plus d for the
 eq. (8) check; docs/python.md gives the measured cost). An exception raised by a
 callable stops the run and is re-raised by fxsmc.simulate.)doc")
       .def(py::init([](py::object f, py::object g, py::object d, py::object delta1,
-                       py::object delta2, double eta) {
-             for (const auto& [name, fn] :
-                  {std::pair{"f", &f}, std::pair{"g", &g}, std::pair{"d", &d},
-                   std::pair{"delta1", &delta1}, std::pair{"delta2", &delta2}}) {
-               if (!PyCallable_Check(fn->ptr()))
-                 throw py::type_error(fmt::format("Plant: {} must be callable", name));
+                       py::object delta2, const py::object& eta_arg) {
+             for (const auto& [name, fn, args] :
+                  {std::tuple{"f", &f, "(t, x1, x2)"}, std::tuple{"g", &g, "(t, x1)"},
+                   std::tuple{"d", &d, "(t, x1, x2)"},
+                   std::tuple{"delta1", &delta1, "(t, x1, xhat2)"},
+                   std::tuple{"delta2", &delta2, "(t, x1, xhat2)"}}) {
+               if (!PyCallable_Check(fn->ptr())) {
+                 raise_argument_error("fxsmc.Plant", name, *fn,
+                                      fmt::format("must be callable as {}{} -> float", name, args),
+                                      true);
+               }
              }
-             if (!(eta > 0.0) || !std::isfinite(eta)) {
-               throw py::value_error(
-                   fmt::format("Plant: eta = {} must be positive (Assumption 1)", eta));
+             const double eta = real_arg(eta_arg, "fxsmc.Plant", "eta");
+             if (!(eta > 0.0) || !std::isfinite(eta)) {  // the rule of plant.eta (Assumption 1)
+               raise_argument_error("fxsmc.Plant", "eta", eta_arg,
+                                    "must be positive and finite (Assumption 1: |x2| <= eta)",
+                                    false);
              }
              auto c = std::make_shared<Callables>();
              c->f = std::move(f);
@@ -314,13 +312,15 @@ copy.)doc");
       "_simulate",
       [](const py::object& cfg_or_path, const std::vector<std::string>& overrides,
          const py::object& plant) {
-        Result r{as_config(cfg_or_path, overrides), {}, "manipulator"};
+        Result r{config_arg(cfg_or_path, overrides, "fxsmc.simulate"), {}, "manipulator"};
         if (plant.is_none()) {
           py::gil_scoped_release nogil;
           r.out = run(r.config.run_config());
         } else {
-          if (!py::isinstance<Callables>(plant))
-            throw py::type_error("plant must be a fxsmc.Plant or None");
+          if (!py::isinstance<Callables>(plant)) {
+            raise_argument_error("fxsmc.simulate", "plant", plant, "must be a fxsmc.Plant or None",
+                                 true);
+          }
           auto c = plant.cast<std::shared_ptr<Callables>>();
           c->error = nullptr;
           r.plant = "python";

@@ -98,7 +98,7 @@ def test_exceptions_from_callables_are_re_raised():
 
 
 def test_plant_arguments_are_checked():
-    with pytest.raises(TypeError, match="d must be callable"):
+    with pytest.raises(TypeError, match="d = 1.0 must be callable"):
         fxsmc.Plant(f, g, 1.0, delta1, delta2, ETA)
     with pytest.raises(TypeError, match="fxsmc.Plant or None"):
         fxsmc.simulate("configs/paper/ffsmc.toml", plant=f)
