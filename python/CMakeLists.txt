@@ -1,8 +1,9 @@
 # The fxsmc Python package: the compiled module _fxsmc (pybind11) plus the pure-Python part,
 # assembled in ${PROJECT_BINARY_DIR}/python/fxsmc so that
 #   PYTHONPATH=build/python /usr/bin/python3 -c "import fxsmc"
-# works from the repository root. `cmake --install build --component python` installs the
-# package into FXSMC_PYTHON_INSTALL_DIR.
+# works from the repository root. `pip install --no-build-isolation ./python` (pyproject.toml,
+# setup.py) installs it into an environment; `cmake --install build --component python` into
+# FXSMC_PYTHON_INSTALL_DIR.
 set(FXSMC_PY_PKG ${PROJECT_BINARY_DIR}/python/fxsmc)
 
 file(GLOB FXSMC_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
@@ -33,11 +34,24 @@ install(FILES ${FXSMC_PY_FILES} DESTINATION ${FXSMC_PYTHON_INSTALL_DIR}/fxsmc CO
 install(FILES ${FXSMC_PAPER_CONFIGS} DESTINATION ${FXSMC_PYTHON_INSTALL_DIR}/fxsmc/configs/paper COMPONENT python)
 
 if(FXSMC_BUILD_TESTS)
-  # pytest against the build tree's package; FXSMC_CLI lets the tests compare with the CLI.
+  # `make test` runs pytest once, against the package as a user installs it: the fixture
+  # python_install makes the venv ${PROJECT_BINARY_DIR}/venv (--system-site-packages, offline) and
+  # pip-installs ./python into it, reusing this build folder (FXSMC_CMAKE_BUILD_DIR); pytest
+  # then runs with the venv's interpreter and no PYTHONPATH. FXSMC_CLI lets the tests compare
+  # with the CLI.
+  set(FXSMC_VENV ${PROJECT_BINARY_DIR}/venv)
+  add_test(NAME python_install
+           COMMAND ${Python_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/tests/install_venv.py ${FXSMC_VENV}
+                   ${PROJECT_BINARY_DIR}
+           WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  set_tests_properties(python_install PROPERTIES FIXTURES_SETUP fxsmc_venv TIMEOUT 1200)
+  # (`cmake -E env` starts it: the venv's python does not exist before the fixture has run.)
   add_test(NAME python_pytest
-           COMMAND ${Python_EXECUTABLE} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
+           COMMAND ${CMAKE_COMMAND} -E env --unset=PYTHONPATH
+                   ${FXSMC_VENV}/bin/python -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/tests
            WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   set_tests_properties(python_pytest PROPERTIES
-    ENVIRONMENT "PYTHONPATH=${PROJECT_BINARY_DIR}/python;FXSMC_CLI=$<TARGET_FILE:fxsmc_cli>;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1"
+    FIXTURES_REQUIRED fxsmc_venv
+    ENVIRONMENT "FXSMC_CLI=$<TARGET_FILE:fxsmc_cli>;MPLBACKEND=Agg;PYTHONDONTWRITEBYTECODE=1"
     TIMEOUT 600)
 endif()

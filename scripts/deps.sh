@@ -3,6 +3,7 @@
 set -euo pipefail
 PKGS=(build-essential cmake make pkg-config
       pybind11-dev python3-dev python3-pytest python3-nbclient python3-nbformat python3-ipykernel
+      python3-venv python3-setuptools python3-wheel  # pip install ./python into build/venv (make test)
       libeigen3-dev libfmt-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
       libgtest-dev libgmock-dev googletest libbenchmark-dev
       libmatio-dev libmuparser-dev

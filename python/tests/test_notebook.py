@@ -8,9 +8,11 @@ import fxsmc
 from conftest import ROOT
 
 
-def test_example_notebook_executes_and_prints_table2():
+def test_example_notebook_executes_and_prints_table2(monkeypatch):
     nb = nbformat.read(ROOT / "examples" / "python" / "table2_fig9.ipynb", as_version=4)
-    assert "PYTHONPATH" in os.environ, "the kernel inherits PYTHONPATH (ctest sets it to build/python)"
+    # The kernel spec runs /usr/bin/python3, which does not see the venv: it inherits PYTHONPATH,
+    # pointed at the folder this session's fxsmc was imported from (the venv's site-packages).
+    monkeypatch.setenv("PYTHONPATH", os.path.dirname(os.path.dirname(fxsmc.__file__)))
     nbclient.NotebookClient(nb, timeout=300, kernel_name="python3", resources={"metadata": {"path": str(ROOT)}}).execute()
     text = "".join(o.get("text", "") for c in nb.cells if c.cell_type == "code" for o in c.outputs)
     rep = fxsmc.reproduce(t_final=10.0)
