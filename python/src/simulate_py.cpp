@@ -178,7 +178,7 @@ config     a path (str / os.PathLike) to a TOML file such as 'configs/paper/ffsm
            fxsmc.Config
 overrides  list of 'key=value' strings (TOML value syntax), as the CLI's --set
 plant      None: the plant chosen by the configuration (the built-in manipulator of eq. 31-36,
-           run in C++ with the GIL released). Or a fxsmc.Plant of Python callables (slow: 33
+           run in C++ with the GIL released). Or a fxsmc.Plant of Python callables (slow: 30
            Python calls per step, see docs/python.md); the configuration then supplies gains, reference,
            initial state and simulation settings, and its [plant] section is not used.
 
@@ -313,6 +313,14 @@ copy.)doc");
       [](const py::object& cfg_or_path, const std::vector<std::string>& overrides,
          const py::object& plant) {
         Result r{config_arg(cfg_or_path, overrides, "fxsmc.simulate"), {}, "manipulator"};
+        const RunConfig& rc = r.config.run_config();
+        if (plant.is_none() && is_multi_joint(rc)) {  // a Result is one joint's log
+          throw ConfigError({Violation{
+              "plant.model", fmt::format("\"{}\"", to_string(rc.plant_kind)),
+              "is not supported by fxsmc.simulate (a Result holds one joint; run it with the CLI, "
+              "fxsmc simulate, which writes one folder per joint)",
+              rc.source}});
+        }
         if (plant.is_none()) {
           py::gil_scoped_release nogil;
           r.out = run(r.config.run_config());

@@ -123,6 +123,13 @@ def test_plant_arguments_raise_config_errors():
     assert one_error(e) == "fxsmc.simulate: plant = 'manipulator' must be a fxsmc.Plant or None"
 
 
+def test_simulate_on_a_multi_joint_configuration_raises_config_error():
+    with pytest.raises(fxsmc.ConfigError) as e:  # used to be a plain ValueError about run_multi()
+        fxsmc.simulate("configs/examples/two_link.toml")
+    assert one_error(e).startswith(
+        'configs/examples/two_link.toml: plant.model = "two-link" is not supported by fxsmc.simulate')
+
+
 def test_config_and_path_arguments():
     with pytest.raises(fxsmc.ConfigTypeError) as e:
         fxsmc.simulate(42)
