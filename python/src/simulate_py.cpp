@@ -273,11 +273,18 @@ copy.)doc");
           "Column names of `table`, in order.")
       .def(
           "__getitem__",
-          [](const py::object& self, const std::string& name) {
-            for (const Column& c : columns()) {
-              if (name == c.name) return view(self, c.offset, false);
+          [](const py::object& self, const py::object& name) {
+            if (!py::isinstance<py::str>(name)) {
+              raise_argument_error("fxsmc.Result", "name", name,
+                                   "must be a signal name (one of Result.names); row k of the log "
+                                   "is result.table[k]",
+                                   true);
             }
-            throw py::key_error(fmt::format("no signal '{}'", name));
+            const auto s = name.cast<std::string>();
+            for (const Column& c : columns()) {
+              if (s == c.name) return view(self, c.offset, false);
+            }
+            throw py::key_error(fmt::format("no signal '{}' (Result.names lists them)", s));
           },
           py::arg("name"), "result['x1'] is result.x1.")
       .def(

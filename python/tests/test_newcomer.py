@@ -130,6 +130,16 @@ def test_simulate_on_a_multi_joint_configuration_raises_config_error():
         'configs/examples/two_link.toml: plant.model = "two-link" is not supported by fxsmc.simulate')
 
 
+def test_result_item_is_a_signal_name():
+    r = fxsmc.simulate(FFSMC, ["simulation.t_final=0.01"])
+    with pytest.raises(fxsmc.ConfigTypeError) as e:  # used to be pybind's "incompatible arguments"
+        r[0]
+    assert one_error(e).startswith("fxsmc.Result: name = 0 must be a signal name (one of Result.names)")
+    with pytest.raises(KeyError, match="no signal 'x3'"):
+        r["x3"]
+    assert r["x1"][0] == 2.0
+
+
 def test_config_and_path_arguments():
     with pytest.raises(fxsmc.ConfigTypeError) as e:
         fxsmc.simulate(42)
