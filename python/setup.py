@@ -84,7 +84,19 @@ class CMakeBuild(build_ext):
             shutil.copyfile(f, configs / f.name)
 
 
+def _options():
+    """With FXSMC_CMAKE_BUILD_DIR, setuptools' working folders go under it too (python/ stays clean)."""
+    given = os.environ.get("FXSMC_CMAKE_BUILD_DIR")
+    if not given:
+        return {}
+    base = pathlib.Path(given) if pathlib.Path(given).is_absolute() else ROOT / given
+    work = base / "python-setuptools"
+    work.mkdir(parents=True, exist_ok=True)
+    return {"build": {"build_base": str(work)}, "egg_info": {"egg_base": str(work)}}
+
+
 setup(
+    options=_options(),
     version=_version(),
     packages=["fxsmc"],
     ext_modules=[Extension("fxsmc._fxsmc", sources=[])],
