@@ -30,5 +30,6 @@ Command add_report(CLI::App& app);
 Command add_sweep(CLI::App& app);
 Command add_settle(CLI::App& app);
 Command add_config_reference(CLI::App& app);
+Command add_check(CLI::App& app);
 
 }  // namespace fxsmc::cli

@@ -19,7 +19,8 @@ int run_main(int argc, char** argv) {
   const std::vector<Command> commands = {
       add_simulate(app), add_reproduce(app), add_bounds(app),
       add_validate(app), add_plot(app),      add_report(app),
-      add_sweep(app),    add_settle(app),    add_config_reference(app)};
+      add_sweep(app),    add_settle(app),    add_config_reference(app),
+      add_check(app)};
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

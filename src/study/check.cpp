@@ -1,0 +1,224 @@
+#include "fxsmc/study/check.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+#include "fxsmc/io/output.hpp"
+#include "fxsmc/study/run.hpp"
+
+namespace fxsmc {
+
+bool CheckReport::violated() const noexcept {
+  for (const BoundCheck& c : checks) {
+    if (c.violated()) return true;
+  }
+  return false;
+}
+
+namespace {
+
+/// actual / bound; a bound <= 0 gives +inf for a positive actual value and 0 for 0.
+double ratio_of(double actual, double bound) noexcept {
+  if (bound > 0.0) return actual / bound;
+  return actual > 0.0 ? std::numeric_limits<double>::infinity() : 0.0;
+}
+
+void add_sample(BoundCheck& c, double t, double actual, double bound) {
+  if (!std::isfinite(actual) || !std::isfinite(bound)) return;  // the bad last sample
+  const double r = ratio_of(actual, bound);
+  if (c.samples == 0 || r > c.max_ratio) {
+    c.max_ratio = r;
+    c.t_max = t;
+    c.actual_at_max = actual;
+    c.bound_at_max = bound;
+  }
+  ++c.samples;
+  if (actual > bound) {
+    if (c.violations == 0) {
+      c.first_t = t;
+      c.first_actual = actual;
+      c.first_bound = bound;
+    }
+    ++c.violations;
+    c.last_t = t;
+  }
+}
+
+/// Where each bound of a joint is stated in the configuration.
+struct Keys {
+  std::string eta, delta1, delta2, d_dot;  ///< d_dot empty: no |d'| bound is stated
+};
+
+Keys keys_of(const RunConfig& cfg, int joint) {
+  if (cfg.plant_kind == PlantKind::kExpression) {
+    return {"plant.eta", "plant.delta1", "plant.delta2", ""};
+  }
+  if (cfg.plant_kind == PlantKind::kTwoLink) {
+    const std::string i = fmt::format("[{}]", joint - 1);
+    return {"plant.eta" + i, "eq. (36) form: plant.damping" + i + ", plant.eta" + i,
+            "eq. (36) form: plant.damping" + i + ", plant.eta" + i + ", plant.d_dot_bound" + i +
+                ", gains.c[0]",
+            "plant.d_dot_bound" + i};
+  }
+  return {"plant.eta", "eq. (36): plant.B, plant.J, plant.eta",
+          "eq. (36): plant.B, plant.J, plant.eta, plant.d_dot_bound, gains.c[0]",
+          "plant.d_dot_bound"};
+}
+
+/// The bounds of one joint's model along its logged samples. D = f(t,x̂) - f(t,x) and d are
+/// differentiated by backward differences over `lag` steps (from sample `lag` on).
+template <NominalModel M>
+void check_joint(const M& model, const std::vector<Signals>& log, std::size_t n, long lag, double h,
+                 int joint, const Keys& keys, std::optional<double> d_dot_bound,
+                 std::vector<BoundCheck>& out) {
+  const auto make = [joint](std::string name, std::string key, std::string relation) {
+    BoundCheck c;
+    c.name = std::move(name);
+    c.key = std::move(key);
+    c.relation = std::move(relation);
+    c.joint = joint;
+    return c;
+  };
+  BoundCheck eta = make("eta", keys.eta, "|x2| <= eta (Assumption 1)");
+  BoundCheck d1 = make("delta1", keys.delta1, "|f(t,x^) - f(t,x)| <= delta1(t,x1,x^2) (eq. 9)");
+  BoundCheck d2 =
+      make("delta2", keys.delta2,
+           "|df(t,x^)/dt - df(t,x)/dt| <= delta2(t,x1,x^2) (eq. 9; backward difference)");
+  BoundCheck dd = make("d_dot_bound", keys.d_dot,
+                       "|d'| <= d_dot_bound (interp-5; backward difference of the true d)");
+  const auto lagn = static_cast<std::size_t>(lag);
+  const double span = static_cast<double>(lag) * h;
+  const auto gap = [&](const Signals& s) {
+    return model.f(s.t, s.x1, s.xhat2) - model.f(s.t, s.x1, s.x2);  // x̂ = [x1, x̂2], eq. (9)
+  };
+  for (std::size_t k = 0; k < n; ++k) {
+    const Signals& s = log[k];
+    add_sample(eta, s.t, std::abs(s.x2), model.eta());
+    add_sample(d1, s.t, std::abs(gap(s)), model.delta1(s.t, s.x1, s.xhat2));
+    if (k < lagn) continue;
+    const Signals& p = log[k - lagn];
+    add_sample(d2, s.t, std::abs((gap(s) - gap(p)) / span), model.delta2(s.t, s.x1, s.xhat2));
+    if (d_dot_bound) add_sample(dd, s.t, std::abs((s.d - p.d) / span), *d_dot_bound);
+  }
+  out.push_back(std::move(eta));
+  out.push_back(std::move(d1));
+  out.push_back(std::move(d2));
+  if (d_dot_bound) out.push_back(std::move(dd));
+}
+
+/// Samples to check: all but a diverged run's bad last sample.
+std::size_t good_samples(const std::vector<Signals>& log, const SimStatus& st) {
+  return st.diverged() && !log.empty() ? log.size() - 1 : log.size();
+}
+
+nlohmann::json finite_or_null(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+CheckReport check_assumptions(const RunConfig& cfg, const StopSource* stop) {
+  CheckReport r;
+  r.step = cfg.sim.step;
+  r.lag = cfg.sim.mode == ControllerMode::kSampled ? samples_per_period(cfg.sim) : 1;
+  if (is_multi_joint(cfg)) {
+    const MultiRunOutput run = run_multi(cfg, stop);
+    r.status = run.sim.status;
+    if (r.status.interrupted()) throw Interrupted(stop != nullptr ? stop->signal() : 0);
+    if (r.status.reason == SimStatus::Reason::kGVanished) throw_g_vanished(cfg, r.status);
+    const TwoLinkArm arm(cfg.two_link.params,
+                         {cfg.two_link.gains[0].c[0], cfg.two_link.gains[1].c[0]});
+    for (int i = 0; i < TwoLinkArm::kJoints; ++i) {
+      const auto& log = run.sim.logs[static_cast<std::size_t>(i)];
+      check_joint(arm.model(i), log, good_samples(log, r.status), r.lag, r.step, i + 1,
+                  keys_of(cfg, i + 1), cfg.two_link.params.d_dot_bound[static_cast<std::size_t>(i)],
+                  r.checks);
+    }
+    return r;
+  }
+  const RunOutput run = fxsmc::run(cfg, stop);
+  r.status = run.sim.status;
+  if (r.status.interrupted()) throw Interrupted(stop != nullptr ? stop->signal() : 0);
+  const std::size_t n = good_samples(run.sim.log, r.status);
+  if (cfg.plant_kind == PlantKind::kExpression) {
+    const ExpressionPlant plant =
+        make_expression_plant(cfg.expression_plant, expression_probe(cfg));
+    check_joint(plant.model(), run.sim.log, n, r.lag, r.step, 1, keys_of(cfg, 1), std::nullopt,
+                r.checks);
+  } else {
+    const Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
+    check_joint(plant.model(), run.sim.log, n, r.lag, r.step, 1, keys_of(cfg, 1),
+                cfg.plant.d_dot_bound, r.checks);
+  }
+  return r;
+}
+
+nlohmann::json check_json(const RunConfig& cfg, const CheckReport& r) {
+  nlohmann::json j;
+  j["DIAGNOSTIC"] =
+      "reads the true state x2 and disturbance d of the simulated plant to check the stated "
+      "bounds (Assumptions 1-2); not a controller";
+  j["config"] = cfg.source;
+  j["method"] = to_string(cfg.controller.method);
+  j["plant"] = to_string(cfg.plant_kind);
+  j["controller_mode"] = to_string(cfg.sim.mode);
+  j["step"] = r.step;
+  j["difference_lag_steps"] = r.lag;
+  j["status"] = r.status.ok() ? "ok" : r.status.describe();
+  j["violated"] = r.violated();
+  nlohmann::json list = nlohmann::json::array();
+  for (const BoundCheck& c : r.checks) {
+    nlohmann::json e;
+    e["name"] = c.name;
+    e["key"] = c.key;
+    e["relation"] = c.relation;
+    e["joint"] = c.joint;
+    e["samples"] = c.samples;
+    e["max_ratio"] = finite_or_null(c.max_ratio);
+    e["t_max"] = c.t_max;
+    e["actual_at_max"] = c.actual_at_max;
+    e["bound_at_max"] = c.bound_at_max;
+    e["violations"] = c.violations;
+    e["violated"] = c.violated();
+    if (c.first_t) {
+      e["first_violation"] = {
+          {"t", *c.first_t}, {"actual", c.first_actual}, {"bound", c.first_bound}};
+      e["last_violation_t"] = *c.last_t;
+    } else {
+      e["first_violation"] = nullptr;
+      e["last_violation_t"] = nullptr;
+    }
+    list.push_back(std::move(e));
+  }
+  j["checks"] = std::move(list);
+  return j;
+}
+
+std::string format_check(const RunConfig& cfg, const CheckReport& r) {
+  const bool multi = is_multi_joint(cfg);
+  std::string s = fmt::format(
+      "ASSUMPTION DIAGNOSTIC: reads the true x2 and d of the simulated plant (not a controller)\n"
+      "{}, plant {}, {} controller, h = {:g} s, derivatives by backward differences over {} "
+      "step{}: run {}\n",
+      to_string(cfg.controller.method), to_string(cfg.plant_kind), to_string(cfg.sim.mode), r.step,
+      r.lag, r.lag == 1 ? "" : "s", r.status.describe());
+  for (const BoundCheck& c : r.checks) {
+    const std::string who = multi ? fmt::format("joint {} {}", c.joint, c.name) : c.name;
+    s += fmt::format("  {:<12} {}\n      stated by {}\n", who, c.relation, c.key);
+    s += fmt::format("      max ratio {:.6g} at t = {:g} s (actual {:.6g}, bound {:.6g}); ",
+                     c.max_ratio, c.t_max, c.actual_at_max, c.bound_at_max);
+    if (c.violated()) {
+      s += fmt::format(
+          "VIOLATED at {} of {} samples, first at t = {:g} s (actual {:.6g} > bound {:.6g}), last "
+          "at t = {:g} s\n",
+          c.violations, c.samples, *c.first_t, c.first_actual, c.first_bound, *c.last_t);
+    } else {
+      s += fmt::format("holds at all {} samples\n", c.samples);
+    }
+  }
+  return s;
+}
+
+}  // namespace fxsmc
