@@ -51,18 +51,18 @@ Command add_check(CLI::App& app) {
               bad += (n_bad++ == 0 ? "" : ", ") +
                      (is_multi_joint(cfg) ? fmt::format("joint {} {}", c.joint, c.name) : c.name);
             }
+            if (!r.status.ok()) {
+              std::cerr << fmt::format(
+                  "fxsmc: check: {}; only the samples before it were checked\n",
+                  r.status.describe());
+            }
             if (n_bad > 0) {
               std::cerr << fmt::format(
                   "fxsmc: check: {} of {} stated bounds violated along the run: {}\n", n_bad,
                   r.checks.size(), bad);
               return kExitBoundViolated;
             }
-            if (!r.status.ok()) {
-              std::cerr << fmt::format(
-                  "fxsmc: check: {}; only the samples before it were checked\n",
-                  r.status.describe());
-              return kExitDiverged;
-            }
+            if (!r.status.ok()) return kExitDiverged;
             return kExitOk;
           }};
 }

@@ -233,6 +233,19 @@ TEST(Check, TwoLinkIsCheckedPerJoint) {
   fs::remove_all(out);
 }
 
+// A diverged run is checked on its samples before the bad one; the divergence is reported too.
+TEST(Check, DivergedRunIsCheckedUpToTheBadSample) {
+  const fs::path out = temp_dir("diverged");
+  nlohmann::json j;
+  const test::Outcome o = check(FXSMC_SOURCE_DIR "/configs/examples/unstable.toml", out, {}, j);
+  EXPECT_EQ(o.code, 4) << o.describe();
+  EXPECT_NE(o.err.find("diverged at t = 0.24 s"), std::string::npos) << o.err;
+  EXPECT_NE(j["status"].get<std::string>().find("diverged"), std::string::npos);
+  EXPECT_EQ(entry(j, "eta")["samples"].get<long>(), 12);  // t = 0 .. 0.22 s, h = 0.02 s
+  EXPECT_EQ(entry(j, "delta2")["samples"].get<long>(), 11);
+  fs::remove_all(out);
+}
+
 TEST(Check, BadConfigurationExitsTwoAndWritesNothing) {
   const fs::path out = temp_dir("bad");
   nlohmann::json j;
