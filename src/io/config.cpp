@@ -7,6 +7,7 @@
 #include <cctype>
 #include <cmath>
 #include <fstream>
+#include <map>
 #include <set>
 #include <span>
 #include <sstream>
@@ -238,8 +239,31 @@ class Reader {
   [[nodiscard]] const toml::table& root() const noexcept { return root_; }
   [[nodiscard]] Validator& validator() noexcept { return v_; }
 
-  /// Unknown keys -> errors with a "did you mean" suggestion.
-  void check_unknown() { walk(root_, ""); }
+  /// Unknown keys -> errors with a "did you mean" suggestion; keys that exist only under another
+  /// plant.model / reference.model -> one message per model naming them all.
+  void check_unknown(const RunConfig& c) {
+    foreign_.clear();
+    walk(root_, "");
+    std::map<KeyScope, std::vector<std::string>> by_scope;
+    for (const std::string& key : foreign_) by_scope[other_scope(key, c)].push_back(key);
+    for (const auto& [scope, keys] : by_scope) {
+      std::string list;
+      for (std::size_t i = 0; i < keys.size(); ++i)
+        list += (i == 0 ? "" : i + 1 == keys.size() ? " and " : ", ") + keys[i];
+      const bool ref =
+          scope == KeyScope::kPaperReference || scope == KeyScope::kExpressionReference;
+      const std::string now =
+          ref ? fmt::format("reference.model = \"{}\"", to_string(c.reference_kind))
+              : fmt::format("plant.model = \"{}\"", to_string(c.plant_kind));
+      const bool given = root_.at_path(ref ? "reference.model" : "plant.model").node() != nullptr;
+      v_.fail(list, keys.size() == 1 ? "(given)" : fmt::format("({} keys)", keys.size()),
+              fmt::format("{} to {}, but this configuration has {}{}: set the model in [{}] or "
+                          "remove {}",
+                          keys.size() == 1 ? "belongs" : "belong", scope_condition(scope), now,
+                          given ? "" : " (the default)", ref ? "reference" : "plant",
+                          keys.size() == 1 ? "the key" : "the keys"));
+    }
+  }
 
  private:
   template <class T>
@@ -284,8 +308,12 @@ class Reader {
           n.is_table() && std::any_of(known_.begin(), known_.end(), [&](const std::string& s) {
             return s.rfind(key + ".", 0) == 0;
           });
-      if (is_section) {
+      if (is_section || (n.is_table() && names_other_section(key))) {
         walk(*n.as_table(), key);
+        continue;
+      }
+      if (find_key(key) != nullptr && !n.is_table()) {
+        foreign_.push_back(key);  // a key of another plant / reference model
         continue;
       }
       const bool names_section =
@@ -319,9 +347,37 @@ class Reader {
     }
   }
 
+  /// The scope of the model change that makes `key` apply: reference.model first (keeps the
+  /// plant), then plant.model.
+  static KeyScope other_scope(const std::string& key, const RunConfig& c) {
+    RunConfig t;
+    t.plant_kind = c.plant_kind;
+    for (const ReferenceKind rk : {ReferenceKind::kPaper, ReferenceKind::kExpression}) {
+      t.reference_kind = rk;
+      if (const ConfigKey* k = find_key(key, t)) return k->scope;
+    }
+    for (const PlantKind pk :
+         {PlantKind::kManipulator, PlantKind::kExpression, PlantKind::kTwoLink}) {
+      t.plant_kind = pk;
+      t.reference_kind = pk == PlantKind::kTwoLink ? ReferenceKind::kPaper : c.reference_kind;
+      if (const ConfigKey* k = find_key(key, t)) return k->scope;
+    }
+    return find_key(key)->scope;
+  }
+
+  /// A section of keys that exist only under another model ([joint1.gains] of two-link).
+  static bool names_other_section(const std::string& key) {
+    const auto keys = config_keys();
+    return std::any_of(keys.begin(), keys.end(), [&](const ConfigKey& k) {
+      return k.name.size() > key.size() && k.name.substr(0, key.size()) == key &&
+             k.name[key.size()] == '.';
+    });
+  }
+
   const toml::table& root_;
   Validator& v_;
   std::set<std::string> known_;
+  std::vector<std::string> foreign_;
 };
 
 void read_all(const toml::table& root, RunConfig& c, Validator& v);
@@ -590,7 +646,11 @@ void read_key(Reader& r, const ConfigKey& k, RunConfig& c) {
     }
     case KeyType::kEnum: {
       std::string s;
-      if (r.str(name, s, k.choices)) store(s);
+      if (r.str(name, s, k.choices)) {
+        store(s);
+      } else if (!k.required.empty() && r.find(name) == nullptr) {
+        r.validator().fail(name, "(missing)", "is required " + std::string(k.required));
+      }
       break;
     }
     case KeyType::kFloatArray: {
@@ -617,6 +677,15 @@ void read_key(Reader& r, const ConfigKey& k, RunConfig& c) {
   }
 }
 
+/// True when the file (or --set) gives key `name` or another name of it (output.decimation).
+bool given(const toml::table& root, std::string_view name) {
+  if (root.at_path(name).node() != nullptr) return true;
+  const auto keys = config_keys();
+  return std::any_of(keys.begin(), keys.end(), [&](const ConfigKey& k) {
+    return k.alias_of == name && root.at_path(k.name).node() != nullptr;
+  });
+}
+
 void read_all(const toml::table& root, RunConfig& c, Validator& v) {
   Reader r(root, v);
   for (const ConfigKey& k : config_keys()) {
@@ -629,6 +698,7 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
       }
     }
     read_key(r, k, c);
+    if (k.alias_of.empty() && !given(root, k.name)) c.defaulted.emplace_back(k.name);
     // A config without [gains] runs its method's column of Table 1.
     if (k.name == "method") c.controller.gains = table1_gains(c.controller.method);
     if (k.name == "plant.eta" && c.plant_kind == PlantKind::kExpression) {
@@ -637,7 +707,7 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
   }
   // anti_windup = true: the laws are told about the actuator limit (not the paper's).
   c.controller.u_limit = c.extras.actuator.anti_windup ? c.extras.actuator.u_max : 0.0;
-  r.check_unknown();
+  r.check_unknown(c);
 }
 
 // ---- expression plant / reference: compile, probe at the initial conditions, g away from 0 ----
@@ -785,9 +855,43 @@ void validate_into(const RunConfig& c, Validator& v) {
   validate_two_link(c, v);
 }
 
+/// A sweep or settle spec given where a run configuration belongs (simulate, validate): every
+/// top-level key is a spec key and one of them only a spec has. Returns "sweep", "settle" or "".
+std::string_view spec_kind(const toml::table& root, std::string& keys) {
+  static constexpr std::array<std::string_view, 7> kSweep = {"base",     "set",  "seed",  "runs",
+                                                             "hf_share", "grid", "random"};
+  static constexpr std::array<std::string_view, 5> kSettle = {"methods", "set", "e1", "e2_ratio",
+                                                              "observer"};
+  const auto has = [](const auto& list, std::string_view k) {
+    return std::find(list.begin(), list.end(), k) != list.end();
+  };
+  bool sweep = !root.empty(), settle = !root.empty(), marker_sweep = false, marker_settle = false;
+  for (const auto& [k, n] : root) {
+    const std::string_view s = k.str();
+    keys += (keys.empty() ? "" : ", ") + std::string(s);
+    sweep = sweep && has(kSweep, s);
+    settle = settle && has(kSettle, s);
+    marker_sweep = marker_sweep || (has(kSweep, s) && s != "set");
+    marker_settle = marker_settle || (has(kSettle, s) && s != "set");
+  }
+  if (sweep && marker_sweep) return "sweep";
+  if (settle && marker_settle) return "settle";
+  return {};
+}
+
 RunConfig parse_table(toml::table root, const std::string& name,
                       const std::vector<std::string>& overrides) {
   Validator v;
+  std::string keys;
+  if (const std::string_view kind = spec_kind(root, keys); !kind.empty()) {
+    v.fail("(file)", "(keys " + keys + ")",
+           fmt::format("is a {0} spec, not a run configuration: run it with `fxsmc {0} {1} --out "
+                       "DIR` ({2}); simulate and validate take a run configuration such as "
+                       "configs/paper/ffsmc.toml",
+                       kind, name, kind == "sweep" ? "docs/sweeps.md" : "docs/fixed-time.md"));
+    v.set_where(name);
+    v.throw_if_any();
+  }
   // An empty (or comment-only) file would silently run every default: refuse it.
   if (root.empty()) {
     v.fail("(file)", "(empty)",

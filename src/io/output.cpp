@@ -194,6 +194,7 @@ nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out) {
                           {"anti_windup", cfg.extras.actuator.anti_windup}};
   // Every configuration key with the value used, defaults included (io/schema.hpp).
   add_missing(j["run"], config_echo(cfg));
+  j["run"]["defaults"] = cfg.defaulted;  // the keys above that the file and --set did not give
   if (oracle) {
     j["ORACLE_DIAGNOSTIC"] =
         "derivatives = oracle reads the true x2 and d: not a realisable controller";

@@ -510,9 +510,19 @@ const std::array kKeys{
               .set = [](RunConfig&, const KeyValue&) -> std::string_view { return {}; }},
     ConfigKey{.name = "reference.model",
               .type = T::kEnum,
-              .scope = S::kSingleJoint,
+              .scope = S::kManipulator,
               .help = "paper: x1d = amplitude cos(omega t + phase), eq. (35); expression: in t",
               .choices = kReferences,
+              FXSMC_KEY_E(to_string, parse_enum, reference_kind)},
+    ConfigKey{.name = "reference.model",
+              .type = T::kEnum,
+              .scope = S::kExpressionPlant,
+              .help = "paper: x1d = amplitude cos(omega t + phase), eq. (35); expression: in t",
+              .choices = kReferences,
+              .required = "when plant.model = \"expression\": a plant of your own has no default "
+                          "reference; give reference.model = \"expression\" with reference.x1d, "
+                          "reference.x2d and reference.x2d_dot in t (docs/plants.md), or "
+                          "reference.model = \"paper\" for eq. (35)'s cos t",
               FXSMC_KEY_E(to_string, parse_enum, reference_kind)},
     ConfigKey{.name = "reference.amplitude",
               .type = T::kFloat,
@@ -870,7 +880,9 @@ std::string type_text(const ConfigKey& k) {
   return "";
 }
 
-std::string_view scope_text(KeyScope s) {
+}  // namespace
+
+std::string_view scope_condition(KeyScope s) noexcept {
   switch (s) {
     case KeyScope::kAll:
       return "";
@@ -889,6 +901,8 @@ std::string_view scope_text(KeyScope s) {
   }
   return "";
 }
+
+namespace {
 
 std::string default_text(const ConfigKey& k) {
   if (!k.required.empty()) return "required";
@@ -921,7 +935,16 @@ std::string config_reference_markdown() {
       "is optional unless its "
       "default says \"required\". Array elements can be set alone: `--set gains.a[0]=8`. A "
       "configuration without `[gains]` runs its method's column of Table 1. metrics.json echoes "
-      "every key under \"run\" with the value used.\n";
+      "every key under \"run\" with the value used, and lists under \"run\".\"defaults\" the "
+      "keys that took their default (neither the file nor `--set` gave them). A key of another "
+      "model (`plant.f` without `plant.model = \"expression\"`) is an error.\n\n"
+      "Required keys:\n\n";
+  for (const ConfigKey& k : kKeys) {
+    if (k.required.empty()) continue;
+    const std::string_view when =
+        k.required.substr(0, std::min(k.required.find(" ("), k.required.find(':')));
+    md += fmt::format("- `{}` {}\n", k.name, when);
+  }
   const auto section_of = [](std::string_view name) {
     const auto dot = name.rfind('.');
     return dot == std::string_view::npos ? std::string_view() : name.substr(0, dot);
@@ -938,7 +961,7 @@ std::string config_reference_markdown() {
     for (const ConfigKey& k : kKeys) {
       if (section_of(k.name) != sec) continue;
       std::string help(k.help);
-      if (const std::string_view s = scope_text(k.scope); !s.empty())
+      if (const std::string_view s = scope_condition(k.scope); !s.empty())
         help += fmt::format(" ({})", s);
       md += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", k.name, type_text(k), k.unit,
                         default_text(k), k.rule, help);

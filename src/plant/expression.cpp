@@ -17,6 +17,7 @@ struct Expr::Impl {
   ExprConstants constants;
   std::array<double, 3> slot{0.0, 0.0, 0.0};  // muParser holds pointers to these
   mu::Parser parser;
+  std::shared_ptr<ExprFault> fault = std::make_shared<ExprFault>();  // shared with the copies
 
   Impl(std::string tx, std::vector<std::string> vs, ExprConstants cs)
       : text(std::move(tx)), vars(std::move(vs)), constants(std::move(cs)) {
@@ -51,11 +52,16 @@ Expr::Expr() = default;
 Expr::Expr(std::string text, std::vector<std::string> vars, const ExprConstants& constants)
     : impl_(build(std::move(text), std::move(vars), constants)) {}
 // A copy compiles its own parser bound to its own slots (never shares the source's pointers).
+// The fault record is shared: a run of the copy is reported through the original.
 Expr::Expr(const Expr& o)
-    : impl_(o.impl_ ? build(o.impl_->text, o.impl_->vars, o.impl_->constants) : nullptr) {}
+    : impl_(o.impl_ ? build(o.impl_->text, o.impl_->vars, o.impl_->constants) : nullptr) {
+  if (impl_) impl_->fault = o.impl_->fault;
+}
 Expr& Expr::operator=(const Expr& o) {
-  if (this != &o)
+  if (this != &o) {
     impl_ = o.impl_ ? build(o.impl_->text, o.impl_->vars, o.impl_->constants) : nullptr;
+    if (impl_) impl_->fault = o.impl_->fault;
+  }
   return *this;
 }
 Expr::Expr(Expr&&) noexcept = default;
@@ -67,11 +73,30 @@ double Expr::operator()(double a, double b, double c) const noexcept {
   impl_->slot[0] = a;
   impl_->slot[1] = b;
   impl_->slot[2] = c;
+  double r = 0.0;
   try {
-    return impl_->parser.Eval();
+    r = impl_->parser.Eval();
   } catch (...) {
-    return std::nan("");  // cannot happen after a successful compile; reported as divergence
+    r = std::nan("");  // cannot happen after a successful compile; reported as divergence
   }
+  if (!std::isfinite(r)) [[unlikely]] {
+    ExprFault& f = *impl_->fault;
+    if (!f.seen && std::isfinite(a) && std::isfinite(b) && std::isfinite(c)) {
+      f.seen = true;
+      f.vars = impl_->slot;
+      f.value = r;
+    }
+  }
+  return r;
+}
+
+const ExprFault* Expr::fault() const noexcept {
+  return impl_ && impl_->fault->seen ? impl_->fault.get() : nullptr;
+}
+
+const std::vector<std::string>& Expr::vars() const noexcept {
+  static const std::vector<std::string> kNone;
+  return impl_ ? impl_->vars : kNone;
 }
 
 const std::string& Expr::text() const noexcept {
@@ -129,7 +154,38 @@ void probe_finite(const std::string& key, const Expr& e, double value, const std
   }
 }
 
+/// The earliest (in t, the first variable of every expression) recorded fault among `es`.
+template <std::size_t N>
+std::string earliest_fault(const std::array<std::pair<const char*, const Expr*>, N>& es) {
+  const std::pair<const char*, const Expr*>* best = nullptr;
+  for (const auto& e : es) {
+    const ExprFault* f = e.second->fault();
+    if (f != nullptr && (best == nullptr || f->vars[0] < best->second->fault()->vars[0])) best = &e;
+  }
+  if (best == nullptr) return {};
+  const Expr& e = *best->second;
+  const ExprFault& f = *e.fault();
+  std::string at;
+  for (std::size_t i = 0; i < e.vars().size(); ++i) {
+    at += fmt::format("{}{} = {}{}", i == 0 ? "" : ", ", e.vars()[i], format_value(f.vars[i]),
+                      i == 0 ? " s" : "");
+  }
+  return fmt::format("{} = \"{}\" returned {} at {}", best->first, e.text(),
+                     std::isnan(f.value) ? std::string("nan") : format_value(f.value), at);
+}
+
 }  // namespace
+
+std::string ExpressionPlant::first_non_finite() const {
+  const auto m = model_.exprs();
+  return earliest_fault(std::array<std::pair<const char*, const Expr*>, 5>{
+      {m[0], m[1], {"plant.d", &d_}, m[2], m[3]}});
+}
+
+std::string ExpressionReference::first_non_finite() const {
+  return earliest_fault(std::array<std::pair<const char*, const Expr*>, 3>{
+      {{"reference.x1d", &x1d_}, {"reference.x2d", &x2d_}, {"reference.x2d_dot", &x2d_dot_}}});
+}
 
 ExpressionPlant make_expression_plant(const ExpressionPlantSpec& s, const ExprProbe& p,
                                       Validator& v) {

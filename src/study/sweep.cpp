@@ -25,6 +25,7 @@
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
+#include "fxsmc/io/schema.hpp"
 #include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/study/run.hpp"
 
@@ -352,7 +353,7 @@ void append_all(int fd, const std::string& data) {
 }  // namespace
 
 long SweepSpec::runs() const {
-  long g = static_cast<long>(bases.size());
+  long g = 1;  // several bases are the first grid axis ("base"): counted there
   for (const SweepAxis& a : grid) g *= static_cast<long>(a.labels.size());
   return g * draws;
 }
@@ -369,6 +370,31 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name,
            fmt::format("is not valid TOML: {}", e.description()));
     v.set_where(name);
     v.throw_if_any();
+  }
+  // A run configuration or a settle spec given to sweep: say so instead of listing its tables.
+  if (!root.contains("base")) {
+    const auto keys = config_keys();
+    const auto run_key = [&](std::string_view top) {
+      return std::any_of(keys.begin(), keys.end(), [&](const ConfigKey& k) {
+        return k.name == top || (k.name.size() > top.size() &&
+                                 k.name.substr(0, top.size()) == top && k.name[top.size()] == '.');
+      });
+    };
+    std::string what;
+    for (const auto& [k, n] : root) {
+      if (run_key(k.str())) what = "a run configuration (use `fxsmc simulate CONFIG --out DIR`)";
+    }
+    if (root.contains("methods"))
+      what = "a settle spec (use `fxsmc settle SPEC --out DIR`, docs/fixed-time.md)";
+    if (!what.empty()) {
+      v.fail("(file)", "(no base)",
+             fmt::format("is {}, not a sweep spec: a sweep spec names its base configuration "
+                         "(base = \"run.toml\") and the keys it varies ([grid], [random]; "
+                         "docs/sweeps.md)",
+                         what));
+      v.set_where(name);
+      v.throw_if_any();
+    }
   }
   SweepSpec spec;
   spec.source = name;

@@ -82,6 +82,9 @@ struct RunConfig {
   OutputSettings output{};
   /// Issue 8: the robust differentiator, the x1 sensor and the actuator (all ideal by default).
   LoopExtras extras{};
+  /// Keys that took their default (neither the file nor --set gave them), in schema order; the
+  /// metrics.json echo lists them under "run"."defaults". Empty for a programmatic configuration.
+  std::vector<std::string> defaulted;
 };
 
 /// Loads `path`, applies `overrides` ("key=value", value in TOML syntax), validates.

@@ -66,6 +66,9 @@ struct ConfigKey {
 [[nodiscard]] std::span<const ConfigKey> config_keys();
 /// True when `k` belongs to configurations like `c` (its plant.model / reference.model).
 [[nodiscard]] bool applies(const ConfigKey& k, const RunConfig& c) noexcept;
+/// The condition under which keys of scope `s` apply ("plant.model = \"expression\""; "" for
+/// kAll).
+[[nodiscard]] std::string_view scope_condition(KeyScope s) noexcept;
 /// The key called `name` that applies to `c`, or nullptr.
 [[nodiscard]] const ConfigKey* find_key(std::string_view name, const RunConfig& c) noexcept;
 /// Some key called `name` (any scope), or nullptr.

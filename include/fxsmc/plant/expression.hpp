@@ -16,9 +16,11 @@
 /// Evaluation does not allocate (the byte code is built when the expression is compiled).
 #pragma once
 
+#include <array>
 #include <map>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fxsmc/plant/reference.hpp"
@@ -29,6 +31,16 @@ class Validator;
 
 /// Named numbers usable in every expression ([constants] table).
 using ExprConstants = std::map<std::string, double>;
+
+/// The first evaluation of an expression that returned a non-finite value from finite variables
+/// (sqrt of a negative, log of 0, ...). Shared by an Expr and its copies, so that the study
+/// layer can name the expression after a run of a copy (study/run.cpp). Written, never
+/// allocated, in the evaluation path, and only when the value is not finite.
+struct ExprFault {
+  bool seen{false};
+  std::array<double, 3> vars{0.0, 0.0, 0.0};  ///< the variable values, in the Expr's order
+  double value{0.0};                          ///< what it returned (nan, inf, -inf)
+};
 
 /// One compiled expression in up to three named variables.
 class Expr {
@@ -46,6 +58,10 @@ class Expr {
   /// Evaluates at the given variable values (unused trailing values are ignored).
   [[nodiscard]] double operator()(double a, double b = 0.0, double c = 0.0) const noexcept;
   [[nodiscard]] const std::string& text() const noexcept;
+  /// The first non-finite value from finite variables of this Expr and its copies, or nullptr.
+  [[nodiscard]] const ExprFault* fault() const noexcept;
+  /// The variable names the Expr was compiled with.
+  [[nodiscard]] const std::vector<std::string>& vars() const noexcept;
 
   struct Impl;  ///< parser + variable slots (src/expression.cpp)
 
@@ -91,6 +107,10 @@ class ExpressionModel {
     return d2_(t, x1, xh2);
   }
   [[nodiscard]] double eta() const noexcept { return eta_; }
+  /// The expressions with their keys ("plant.f", ...), for the messages.
+  [[nodiscard]] std::array<std::pair<const char*, const Expr*>, 4> exprs() const noexcept {
+    return {{{"plant.f", &f_}, {"plant.g", &g_}, {"plant.delta1", &d1_}, {"plant.delta2", &d2_}}};
+  }
 
  private:
   Expr f_, g_, d1_, d2_;
@@ -111,6 +131,10 @@ class ExpressionPlant {
   [[nodiscard]] double d_effective(double t, double x1, double x2) const noexcept {
     return d_(t, x1, x2);
   }
+  /// The expression of this plant (or of a copy of it, e.g. the one a run drove) that first
+  /// returned a non-finite value from finite variables, as a message: `plant.d = "sqrt(x1)"
+  /// returned nan at t = 1.5 s, x1 = -0.01, x2 = 0.2`; "" when none did.
+  [[nodiscard]] std::string first_non_finite() const;
 
  private:
   Model model_;
@@ -126,6 +150,8 @@ class ExpressionReference {
   [[nodiscard]] RefSample operator()(double t) const noexcept {
     return {x1d_(t), x2d_(t), x2d_dot_(t)};
   }
+  /// As ExpressionPlant::first_non_finite, for reference.x1d, x2d, x2d_dot.
+  [[nodiscard]] std::string first_non_finite() const;
 
  private:
   Expr x1d_, x2d_, x2d_dot_;
