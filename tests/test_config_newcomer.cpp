@@ -115,8 +115,9 @@ TEST(NewcomerConfig, MetricsJsonEchoesEveryKeyUsedAndListsTheDefaults) {
     std::string pointer = "/" + std::string(k.name);
     std::replace(pointer.begin(), pointer.end(), '.', '/');
     ASSERT_TRUE(run.contains(nlohmann::json::json_pointer(pointer))) << k.name;
-    if (k.type != KeyType::kConstants)
+    if (k.type != KeyType::kConstants) {
       EXPECT_EQ(run[nlohmann::json::json_pointer(pointer)], to_json(k.get(c))) << k.name;
+    }
   }
   EXPECT_EQ(run["reference"]["model"], "expression");
   EXPECT_EQ(run["reference"]["x1d"], "cos(t)");
