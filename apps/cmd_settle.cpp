@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/study/settle.hpp"
+#include "fxsmc/study/sweep.hpp"
 #include "interrupt.hpp"
 #include "plot.hpp"
 
@@ -21,6 +22,7 @@ struct SettleArgs {
   int threads{0};
   bool plot{true};
   bool force{false};
+  bool allow_invalid{false};
 };
 
 std::string opt_s(const std::optional<double>& v) {
@@ -68,7 +70,22 @@ int cmd_settle(const SettleArgs& a) {
     }
   }
   fmt::print("wrote {}\n", csv);
-  if (!a.plot) return kExitOk;
+  long invalid = 0;
+  std::vector<std::pair<std::string, std::string>> first;
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const std::string& st = rows[i].status;
+    if (st.rfind("invalid", 0) != 0) continue;
+    if (rows[i].joint > 1) continue;  // one configuration: its joints share the reason
+    ++invalid;
+    if (first.size() < kInvalidListed) {
+      first.emplace_back(fmt::format("{} at |e1(0)| = {:g}", label(rows[i]), rows[i].e1_0),
+                         st.rfind("invalid: ", 0) == 0 ? st.substr(9) : st);
+    }
+  }
+  long runs = 0;
+  for (const SettleRow& r : rows) runs += r.joint > 1 ? 0 : 1;
+  const int rc = report_invalid_runs("settle study", invalid, runs, first, csv, a.allow_invalid);
+  if (!a.plot) return rc;
   const std::string script = fs::exists("scripts/plot_settle.py")
                                  ? std::string("scripts/plot_settle.py")
                                  : std::string(FXSMC_SOURCE_DIR) + "/scripts/plot_settle.py";
@@ -82,7 +99,7 @@ int cmd_settle(const SettleArgs& a) {
     return kExitError;
   }
   fmt::print("wrote {}.png, {}.svg\n", stem, stem);
-  return kExitOk;
+  return rc;
 }
 
 }  // namespace
@@ -100,7 +117,9 @@ Command add_settle(CLI::App& app) {
       ->check(CLI::Range(1, 4096));
   sub->add_flag("!--no-plot", a->plot, "Write the CSV only");
   sub->add_flag("--force", a->force,
-                "Write into a non-empty folder that is not an fxsmc output folder");
+                "Replace the files of a non-empty output folder (an earlier output included)");
+  sub->add_flag("--allow-invalid", a->allow_invalid,
+                "Exit 0 even if some runs are invalid (they are still listed on stderr)");
   return {sub, [a] { return cmd_settle(*a); }};
 }
 

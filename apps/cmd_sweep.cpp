@@ -2,12 +2,14 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <csignal>
 #include <memory>
 #include <string>
 #include <thread>
 
 #include "commands.hpp"
+#include "fxsmc/io/output.hpp"
 #include "fxsmc/study/sweep.hpp"
 #include "interrupt.hpp"
 
@@ -30,12 +32,13 @@ struct MpiScope {
 struct SweepArgs {
   std::string spec, out;
   int threads{0};
-  bool resume{false}, force{false};
+  bool resume{false}, force{false}, allow_invalid{false};
 };
 
 int cmd_sweep(const SweepArgs& a) {
   const MpiScope mpi;
   const SweepSpec spec = load_sweep_spec(a.spec);
+  check_output_writable(a.out);  // io/output.hpp: before any run, not after the sweep
   SweepOptions o;
   o.out = a.out;
   o.threads = a.threads > 0 ? a.threads
@@ -83,10 +86,36 @@ int cmd_sweep(const SweepArgs& a) {
       a.spec, s.total, s.ok, s.diverged, s.invalid, s.computed,
       s.done_before > 0 ? fmt::format(", {} resumed", s.done_before) : "", s.seconds, where, rate,
       a.out);
-  return kExitOk;
+  std::vector<std::pair<std::string, std::string>> first;
+  for (const auto& [i, why] : s.invalid_runs) first.emplace_back(fmt::format("run {}", i), why);
+  return report_invalid_runs("sweep", s.invalid, s.total, first,
+                             fmt::format("{}/results.csv", a.out), a.allow_invalid);
 }
 
 }  // namespace
+
+int report_invalid_runs(const std::string& study, long invalid, long total,
+                        const std::vector<std::pair<std::string, std::string>>& first,
+                        const std::string& where, bool allow) {
+  if (invalid == 0) return kExitOk;
+  fmt::print(stderr,
+             "fxsmc: {}: {} of {} runs are invalid (their configuration breaks a rule; {} has "
+             "every row, the reason in its status column){}\n",
+             allow ? "warning" : "error", invalid, total, where,
+             allow ? "; accepted because of --allow-invalid" : "");
+  for (const auto& [label, why] : first) {
+    std::string one = why;
+    std::replace(one.begin(), one.end(), '\n', ' ');
+    fmt::print(stderr, "  {}: {}\n", label, one);
+  }
+  const long rest = invalid - static_cast<long>(first.size());
+  if (rest > 0) fmt::print(stderr, "  ... and {} more\n", rest);
+  if (allow) return kExitOk;
+  fmt::print(stderr,
+             "fxsmc: the {} exits with status {}; pass --allow-invalid to accept invalid runs\n",
+             study, kExitBadInput);
+  return kExitBadInput;
+}
 
 Command add_sweep(CLI::App& app) {
   auto a = std::make_shared<SweepArgs>();
@@ -100,6 +129,8 @@ Command add_sweep(CLI::App& app) {
   sub->add_flag("--resume", a->resume,
                 "Continue an interrupted sweep in --out (skips finished runs)");
   sub->add_flag("--force", a->force, "Start over in --out even if it holds other files or a sweep");
+  sub->add_flag("--allow-invalid", a->allow_invalid,
+                "Exit 0 even if some runs are invalid (they are still listed on stderr)");
   return {sub, [a] { return cmd_sweep(*a); }};
 }
 

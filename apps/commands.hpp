@@ -6,15 +6,26 @@
 
 #include <functional>
 #include <memory>
+#include <string>
+#include <utility>
+#include <vector>
 
 namespace fxsmc::cli {
 
 inline constexpr int kExitOk = 0;
-inline constexpr int kExitError = 1;     ///< runtime / I/O error
-inline constexpr int kExitBadInput = 2;  ///< configuration or command line breaks a rule
+inline constexpr int kExitError = 1;  ///< runtime / I/O error
+/// Configuration or command line breaks a rule; also a sweep / settle study with invalid runs
+/// (unless --allow-invalid): their configurations break a rule.
+inline constexpr int kExitBadInput = 2;
 inline constexpr int kExitDiverged = 3;  ///< a simulation diverged (partial output kept)
 /// Interrupted by SIGINT / SIGTERM (nothing new written): 128 + signal number, as shells do.
 [[nodiscard]] inline int exit_interrupted(int signo) { return 128 + signo; }
+
+/// Lists invalid runs of a study on stderr: the first few (label, reason), then "... and N more".
+/// Returns kExitBadInput unless `allow` (--allow-invalid), then kExitOk; kExitOk when none.
+int report_invalid_runs(const std::string& study, long invalid, long total,
+                        const std::vector<std::pair<std::string, std::string>>& first,
+                        const std::string& where, bool allow);
 
 struct Command {
   CLI::App* sub{nullptr};
@@ -30,5 +41,8 @@ Command add_report(CLI::App& app);
 Command add_sweep(CLI::App& app);
 Command add_settle(CLI::App& app);
 Command add_config_reference(CLI::App& app);
+Command add_version(CLI::App& app);
+/// `fxsmc --version` / `fxsmc version`: version, build type, features compiled in, compiler.
+int run_version();
 
 }  // namespace fxsmc::cli

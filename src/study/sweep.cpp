@@ -833,9 +833,15 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const St
       case RowKind::kDiverged:
         ++sum.diverged;
         break;
-      case RowKind::kInvalid:
+      case RowKind::kInvalid: {
         ++sum.invalid;
+        if (sum.invalid_runs.size() < kInvalidListed) {
+          std::string why = cells.size() > status_col ? cells[status_col] : "(no status)";
+          if (why.rfind("invalid: ", 0) == 0) why.erase(0, 9);
+          sum.invalid_runs.emplace_back(i, why);
+        }
         break;
+      }
     }
   }
   if (sum.interrupted) {

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "fxsmc/core/stop.hpp"
@@ -109,12 +110,17 @@ struct SweepOptions {
   std::function<void(long, long, double)> progress;
 };
 
+/// How many invalid runs a SweepSummary names (the CLI prints them, then "... and N more").
+inline constexpr std::size_t kInvalidListed = 5;
+
 struct SweepSummary {
   bool writer{true};  ///< false on MPI ranks other than 0 (they print nothing)
   long total{0};
   long done_before{0};                  ///< finished rows found by --resume
   long computed{0};                     ///< runs computed now
   long ok{0}, diverged{0}, invalid{0};  ///< over all rows (after the sweep)
+  /// The first kInvalidListed invalid rows (resumed ones included), in run order: (run, reason).
+  std::vector<std::pair<long, std::string>> invalid_runs;
   bool interrupted{false};
   bool complete{false};
   double seconds{0.0};
