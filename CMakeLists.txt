@@ -81,6 +81,21 @@ set(FXSMC_DEFAULT_PYTHON "/usr/bin/python3" CACHE STRING
     "Interpreter for the plotting scripts when FXSMC_PYTHON is unset (python3 on PATH if missing)")
 target_compile_definitions(fxsmc_cli PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              FXSMC_DEFAULT_PYTHON="${FXSMC_DEFAULT_PYTHON}")
+# `fxsmc --version`: the version, build type and the features this build has.
+if(FXSMC_WITH_MPI)
+  set(FXSMC_MPI_01 1)
+else()
+  set(FXSMC_MPI_01 0)
+endif()
+if(FXSMC_BUILD_PYTHON)
+  set(FXSMC_PYTHON_01 1)
+else()
+  set(FXSMC_PYTHON_01 0)
+endif()
+target_compile_definitions(fxsmc_cli PRIVATE FXSMC_VERSION="${PROJECT_VERSION}"
+                                             FXSMC_BUILD_TYPE="${CMAKE_BUILD_TYPE}"
+                                             FXSMC_WITH_MPI_BUILD=${FXSMC_MPI_01}
+                                             FXSMC_WITH_PYTHON_BUILD=${FXSMC_PYTHON_01})
 
 if(FXSMC_BUILD_TESTS)
   enable_testing()

@@ -65,7 +65,7 @@ Command add_simulate(CLI::App& app) {
   sub->add_option("--out", *out, "Output folder")->required();
   sub->add_flag("--mat", *mat, "Also write timeseries.mat (MATLAB; same as output.mat = true)");
   sub->add_flag("--force", *force,
-                "Write into a non-empty folder that is not an fxsmc output folder");
+                "Replace the files of a non-empty output folder (an earlier output included)");
   return {sub, [a, out, mat, force] {
             RunConfig cfg = load_config(a->config, a->sets);
             if (*mat) cfg.output.mat = true;
@@ -131,6 +131,51 @@ Command add_config_reference(CLI::App& app) {
             fmt::print("{}", config_reference_markdown());
             return kExitOk;
           }};
+}
+
+int run_version() {
+#if defined(__clang__)
+  const std::string compiler = fmt::format("clang {}", __clang_version__);
+#elif defined(__GNUC__)
+  const std::string compiler = fmt::format("GCC {}", __VERSION__);
+#else
+  const std::string compiler = "unknown";
+#endif
+  // fxsmc has no explicit SIMD code (no intrinsics, no run-time dispatch); what the compiler may
+  // auto-vectorise for is the target's instruction set, named here from its predefined macros.
+#if defined(__AVX512F__)
+  const char* isa = "AVX-512";
+#elif defined(__AVX2__)
+  const char* isa = "AVX2";
+#elif defined(__AVX__)
+  const char* isa = "AVX";
+#elif defined(__SSE4_2__)
+  const char* isa = "SSE4.2";
+#elif defined(__SSE2__)
+  const char* isa = "SSE2";
+#elif defined(__ARM_NEON)
+  const char* isa = "NEON";
+#else
+  const char* isa = "none";
+#endif
+  fmt::print("fxsmc {}\n", FXSMC_VERSION);
+  fmt::print("  build type:       {}\n",
+             std::string(FXSMC_BUILD_TYPE).empty() ? "(none)" : FXSMC_BUILD_TYPE);
+  fmt::print("  MPI (sweep):      {}\n", FXSMC_WITH_MPI_BUILD ? "yes" : "no");
+  fmt::print("  Python bindings:  {}\n",
+             FXSMC_WITH_PYTHON_BUILD ? "yes (built with the CLI)" : "no");
+  fmt::print(
+      "  SIMD:             none (no explicit SIMD code or run-time dispatch; compiler target "
+      "instruction set: {})\n",
+      isa);
+  fmt::print("  compiler:         {}\n", compiler);
+  return kExitOk;
+}
+
+Command add_version(CLI::App& app) {
+  CLI::App* sub = app.add_subcommand(
+      "version", "Print the version, build type and the features compiled in (= --version)");
+  return {sub, [] { return run_version(); }};
 }
 
 }  // namespace fxsmc::cli

@@ -1,19 +1,24 @@
 // `fxsmc plot DIR [DIR...]`: re-draws the paper's Figs 3-9 from simulate/reproduce output folders.
+#include <fcntl.h>
 #include <fmt/format.h>
 #include <spawn.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "fxsmc/io/output.hpp"
 #include "plot.hpp"
 
 extern char** environ;
@@ -55,7 +60,8 @@ std::string plot_python() {
   return found.empty() ? configured : found;
 }
 
-ScriptResult run_script(const std::string& script, const std::vector<std::string>& args) {
+ScriptResult run_script(const std::string& script, const std::vector<std::string>& args,
+                        bool capture_err) {
   ScriptResult r;
   r.python = plot_python();
   if (::access(r.python.c_str(), X_OK) != 0) {
@@ -71,18 +77,40 @@ ScriptResult run_script(const std::string& script, const std::vector<std::string
   std::cout.flush();
   std::fflush(stdout);
   pid_t pid = 0;
-  const int err = ::posix_spawn(&pid, r.python.c_str(), nullptr, nullptr, argv.data(), environ);
+  const std::string err_path =
+      capture_err ? (std::filesystem::temp_directory_path() /
+                     fmt::format("fxsmc_plot_err_{}.txt", static_cast<long>(::getpid())))
+                        .string()
+                  : std::string();
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  if (capture_err) {
+    posix_spawn_file_actions_addopen(&fa, 2, err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  }
+  const int err = ::posix_spawn(&pid, r.python.c_str(), &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  const auto collect = [&] {
+    if (!capture_err) return;
+    std::ifstream in(err_path, std::ios::binary);
+    std::ostringstream ss;
+    ss << in.rdbuf();
+    r.err = ss.str();
+    std::remove(err_path.c_str());
+  };
   if (err != 0) {
     r.error = fmt::format("cannot start {}: {}", r.python, std::strerror(err));
+    collect();
     return r;
   }
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0) {
     if (errno != EINTR) {
       r.error = fmt::format("waiting for {}: {}", r.python, std::strerror(errno));
+      collect();
       return r;
     }
   }
+  collect();
   if (!WIFEXITED(status)) {
     r.error = fmt::format("{} {} was killed (signal)", r.python, script);
     return r;
@@ -133,13 +161,20 @@ PlotResult run_plot(const PlotOptions& o) {
   }
   args.emplace_back("--");
   for (const auto& d : o.dirs) args.push_back(d);
-  const ScriptResult r = run_script(script, args);
+  const ScriptResult r = run_script(script, args, true);
+  // The script's own lines, its errors in the CLI's format (each said once).
+  std::istringstream lines(r.err);
+  for (std::string line; std::getline(lines, line);) {
+    const std::string prefix = "fxsmc_plot: error: ";
+    if (line.rfind(prefix, 0) == 0) line = "fxsmc: error: " + line.substr(prefix.size());
+    std::cerr << line << "\n";
+  }
   if (!r.started) return {kExitError, fmt::format("{}; {}", r.error, how_to(o))};
   switch (r.status) {
     case 0:
       return {kExitOk, {}};
     case 2:
-      return {kExitBadInput, fmt::format("{} rejected its input (see above)", script)};
+      return {kExitBadInput, {}};  // the script's error line above says why
     case 4:
       return {kExitError, fmt::format("numpy/matplotlib missing for {}; {}", r.python, how_to(o))};
     default:
@@ -156,21 +191,37 @@ Command add_plot(CLI::App& app) {
          "dirs", o->dirs,
          "Run folder(s) (timeseries.csv + metrics.json) or folder(s) whose sub-folders are runs; "
          "several folders are compared in the same figures")
-      ->required()
-      ->check(CLI::ExistingDirectory);
+      ->required();
   sub->add_option("--out", o->out,
                   "Figure folder (default DIR/figures; required for several DIRs)");
   sub->add_option("--dpi", o->dpi, "Resolution: 100 gives 1200 px wide figures")
       ->check(CLI::Range(10, 600));
   sub->add_option("--formats", o->formats, "Comma-separated: png, svg, pdf, eps (default png,svg)");
   sub->add_option("--only", o->only, "Comma-separated subset of fig3,...,fig9 (default: all)");
+  sub->add_flag("--force", o->force,
+                "Replace the files of a non-empty figure folder (an earlier plot included)");
   return {sub, [o] {
+            namespace fs = std::filesystem;
+            for (const std::string& d : o->dirs) {
+              std::error_code ec;
+              if (!fs::is_directory(d, ec)) {
+                std::cerr << fmt::format("fxsmc: error: {}: {} (plot reads run folders)\n", d,
+                                         fs::exists(d, ec) ? "is not a folder" : "does not exist");
+                return kExitBadInput;
+              }
+            }
             if (o->dirs.size() > 1 && o->out.empty()) {
               std::cerr << "fxsmc: error: --out is required when several folders are compared\n";
               return kExitBadInput;
             }
+            const std::string figdir =
+                o->out.empty() ? (fs::path(o->dirs.front()) / "figures").string() : o->out;
+            prepare_output_dir(figdir, o->force);  // io/output.hpp: the one output-folder policy
             const PlotResult r = run_plot(*o);
-            if (r.rc != kExitOk) std::cerr << "fxsmc: error: " << r.message << "\n";
+            if (r.rc != kExitOk && !r.message.empty()) {
+              std::cerr << "fxsmc: error: " << r.message << "\n";
+            }
+            if (r.rc == kExitOk && fs::is_directory(figdir)) mark_output_dir(figdir);
             return r.rc;
           }};
 }

@@ -12,7 +12,8 @@ struct PlotOptions {
   std::string out;                ///< figure folder; empty: DIR/figures (one DIR only)
   int dpi{100};
   std::string formats{"png,svg"};
-  std::string only;  ///< comma-separated subset of fig3..fig9; empty: all
+  std::string only;   ///< comma-separated subset of fig3..fig9; empty: all
+  bool force{false};  ///< `fxsmc plot --force`: replace the files of a non-empty figure folder
 };
 
 struct PlotResult {
@@ -30,13 +31,18 @@ struct ScriptResult {
   int status{-1};       ///< its exit status (when started)
   std::string python;   ///< the interpreter used
   std::string error;    ///< why it did not start or did not exit normally (empty otherwise)
+  std::string err;      ///< its stderr, when run_script was asked to capture it
 };
 /// Runs plot_python() SCRIPT ARGS... (posix_spawn, argument vector: no shell, no quoting) and
 /// waits for it. Never throws.
-ScriptResult run_script(const std::string& script, const std::vector<std::string>& args);
+/// capture_err: its stderr goes to a temporary file and comes back in ScriptResult::err.
+ScriptResult run_script(const std::string& script, const std::vector<std::string>& args,
+                        bool capture_err = false);
 /// The script: $FXSMC_PLOT_SCRIPT, else the source tree's scripts/fxsmc_plot.py, else ./scripts/.
 std::string find_plot_script();
-/// Runs the script with run_script(). Never throws.
+/// Runs the script with run_script(). Its own error lines ("fxsmc_plot: error: ...") are passed on
+/// to stderr as "fxsmc: error: ..."; when it rejected its input (rc kExitBadInput) that line is
+/// the whole story and `message` is empty. Never throws.
 PlotResult run_plot(const PlotOptions& o);
 
 }  // namespace fxsmc::cli

@@ -170,7 +170,9 @@ int cmd_reproduce(const ReproduceOptions& o) {
     po.dirs = {o.out};
     const PlotResult pr = run_plot(po);
     if (pr.rc != kExitOk) {
-      fmt::print(stderr, "fxsmc: figures not drawn: {}\n", pr.message);
+      fmt::print(
+          stderr, "fxsmc: figures not drawn: {}\n",
+          pr.message.empty() ? "the plot script rejected its input (see above)" : pr.message);
       fmt::print(
           stderr,
           "fxsmc: the data and report.md are complete without them (exit status unchanged)\n");
@@ -192,7 +194,7 @@ Command add_reproduce(CLI::App& app) {
   sub->add_flag("!--no-mat", o->mat, "Do not write */timeseries.mat");
   sub->add_flag("!--no-figures", o->figures, "Do not draw figures/ (report.md is still written)");
   sub->add_flag("--force", o->force,
-                "Write into a non-empty folder that is not an fxsmc output folder");
+                "Replace the files of a non-empty output folder (an earlier output included)");
   return {sub, [o] { return cmd_reproduce(*o); }};
 }
 

@@ -5,7 +5,10 @@
 
 #include <algorithm>
 #include <cctype>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <set>
 #include <span>
@@ -860,10 +863,20 @@ RunConfig parse_config(const std::string& text, const std::string& name,
 }
 
 RunConfig load_config(const std::string& path, const std::vector<std::string>& overrides) {
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {  // an ifstream opens a folder and reads nothing
+    Validator v;
+    v.fail("(file)", "\"" + path + "\"",
+           "is a folder, not a configuration file (name the .toml file, e.g. "
+           "configs/paper/ffsmc.toml)");
+    v.throw_if_any();
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) {
+    const int err = errno;
     Validator v;
-    v.fail("(file)", "\"" + path + "\"", "cannot be opened for reading");
+    v.fail("(file)", "\"" + path + "\"",
+           fmt::format("cannot be opened for reading ({})", std::strerror(err)));
     v.throw_if_any();
   }
   std::ostringstream ss;

@@ -3,7 +3,11 @@
 #include <fmt/format.h>
 
 #include <unistd.h>
+
+#include <cctype>
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -15,11 +19,18 @@
 namespace fxsmc {
 
 namespace {
+/// "permission denied", "read-only file system": strerror without the capital.
+std::string reason_of(int err) {
+  std::string r = std::strerror(err);
+  if (!r.empty()) r[0] = static_cast<char>(std::tolower(static_cast<unsigned char>(r[0])));
+  return r;
+}
+
 /// Writes `content` next to `path` under a temporary name; returns that name.
 std::string write_temporary(const std::string& path, const std::string& content) {
   std::string tmp = fmt::format("{}.tmp-{}", path, static_cast<long>(::getpid()));
   std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-  if (!out) throw std::runtime_error("cannot write " + tmp);
+  if (!out) throw std::runtime_error(fmt::format("{}: cannot write: {}", tmp, reason_of(errno)));
   out.write(content.data(), static_cast<std::streamsize>(content.size()));
   out.flush();
   if (!out) {
@@ -35,7 +46,7 @@ void atomic_write(const std::string& path, const std::string& content) {
   const std::string tmp = fmt::format("{}.tmp-{}", path, static_cast<long>(::getpid()));
   {
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error("cannot write " + tmp);
+    if (!out) throw std::runtime_error(fmt::format("{}: cannot write: {}", tmp, reason_of(errno)));
     out.write(content.data(), static_cast<std::streamsize>(content.size()));
     out.flush();
     if (!out) {
@@ -304,7 +315,9 @@ CsvStreamSink::CsvStreamSink(std::string path, int every, bool oracle)
   if (!dir.empty()) fs::create_directories(dir);
   tmp_ = fmt::format("{}.tmp-{}", path_, static_cast<long>(::getpid()));
   file_ = std::fopen(tmp_.c_str(), "wb");
-  if (file_ == nullptr) throw std::runtime_error("cannot write " + tmp_);
+  if (file_ == nullptr) {
+    throw std::runtime_error(fmt::format("{}: cannot write: {}", tmp_, reason_of(errno)));
+  }
   buf_.reserve(1 << 17);
   const auto& cols = timeseries_columns();
   for (std::size_t i = 0; i < cols.size(); ++i) buf_ += (i ? "," : "") + cols[i];
@@ -403,6 +416,33 @@ bool is_fxsmc_output_dir(const std::string& dir) {
   return std::filesystem::is_regular_file(std::filesystem::path(dir) / kOutputMarker);
 }
 
+void check_output_writable(const std::string& dir) {
+  namespace fs = std::filesystem;
+  std::error_code ec;
+  const fs::path p(dir);
+  if (fs::is_directory(p, ec)) {
+    if (::access(p.c_str(), W_OK | X_OK) != 0) {
+      throw std::runtime_error(
+          fmt::format("{}: cannot write into the output folder: {}", dir, reason_of(errno)));
+    }
+    return;
+  }
+  // The nearest existing ancestor must be a folder fxsmc may create entries in.
+  fs::path a = p.parent_path();
+  while (!a.empty() && !fs::exists(fs::symlink_status(a, ec))) a = a.parent_path();
+  const fs::path where = a.empty() ? fs::path(".") : a;
+  if (!fs::is_directory(where, ec)) {
+    throw std::runtime_error(
+        fmt::format("{}: cannot create the output folder: {} is a file, not "
+                    "a folder",
+                    dir, where.string()));
+  }
+  if (::access(where.c_str(), W_OK | X_OK) != 0) {
+    throw std::runtime_error(fmt::format("{}: cannot create the output folder: {} in {}", dir,
+                                         reason_of(errno), where.string()));
+  }
+}
+
 void prepare_output_dir(const std::string& dir, bool force) {
   namespace fs = std::filesystem;
   std::error_code ec;
@@ -416,13 +456,19 @@ void prepare_output_dir(const std::string& dir, bool force) {
   if (fs::exists(st)) {
     if (!fs::is_directory(st)) refuse("exists and is not a folder");
     const bool empty = fs::is_empty(dir, ec);
-    if (!empty && !is_fxsmc_output_dir(dir) && !force) {
+    if (!empty && !force) {
+      if (is_fxsmc_output_dir(dir)) {
+        refuse(
+            "already holds fxsmc output (an earlier run); choose another folder or pass --force "
+            "to replace it");
+      }
       refuse(
           fmt::format("is a non-empty folder that is not an fxsmc output folder (no {} file); "
                       "choose another folder or pass --force to write into it",
                       kOutputMarker));
     }
   }
+  check_output_writable(dir);  // before the work, not after a long run
   // Nothing is created here: FileSet::commit creates and marks the folder with the first files,
   // so input that fails later (e.g. g reaching 0 during the run) leaves no folder behind.
 }

@@ -44,13 +44,17 @@ void write_timeseries_mat(const std::string& path, const std::vector<Signals>& l
 [[nodiscard]] std::string timeseries_mat_bytes(const std::vector<Signals>& log, int decimation,
                                                bool oracle);
 
-// ---- Output folders (policy shared by every command that writes files) ----
+// ---- Output folders (one policy for every command that writes files; docs/robustness-of-input.md
+// "Output folders") ----
 //
 // A command that writes into --out DIR:
 //   1. validates its input (ConfigError -> exit 2, nothing created);
-//   2. calls prepare_output_dir(DIR, force) BEFORE the work: it refuses (ConfigError on key
-//      "--out", exit 2) a non-empty folder without the marker file unless force; it creates
-//      nothing (FileSet::commit creates DIR and writes the marker with the files);
+//   2. calls prepare_output_dir(DIR, force) BEFORE the work: DIR must be missing or empty; a
+//      non-empty folder (an earlier fxsmc output included) is refused (ConfigError on key "--out",
+//      exit 2) unless force, which replaces fxsmc's files there and leaves other files alone. A
+//      folder that cannot be created or written is an error (exit 1) before anything runs. It
+//      creates nothing (FileSet::commit creates DIR and writes the marker with the files);
+//      `sweep` keeps its own folder state (sweep.json) and adds --resume (study/sweep.hpp);
 //   3. composes every file in memory, adds them to one FileSet and calls commit(): all files are
 //      written to temporary names first and renamed only then, so an interruption leaves either
 //      the previous complete files or the new complete set;
@@ -62,6 +66,10 @@ inline constexpr const char* kOutputMarker = ".fxsmc-output";
 
 /// The output-folder policy above. Throws ConfigError (refusal) or std::runtime_error (I/O).
 void prepare_output_dir(const std::string& dir, bool force);
+
+/// Throws std::runtime_error "DIR: cannot create the output folder: REASON" (or "cannot write
+/// into") when DIR, or the nearest existing folder above it, is not writable or is a file.
+void check_output_writable(const std::string& dir);
 
 /// Writes the marker into an existing folder (idempotent).
 void mark_output_dir(const std::string& dir);
