@@ -189,7 +189,7 @@ TEST(OutputFolder, RefusesANonEmptyForeignFolderUnlessForced) {
   fs::remove_all(out);
 }
 
-TEST(OutputFolder, OverwritesItsOwnOutputAndAcceptsAnEmptyFolder) {
+TEST(OutputFolder, ReplacesItsOwnOutputWithForceAndAcceptsAnEmptyFolder) {
   const fs::path out = temp("own");
   fs::create_directories(out);  // empty: fine
   ASSERT_EQ(
@@ -197,8 +197,9 @@ TEST(OutputFolder, OverwritesItsOwnOutputAndAcceptsAnEmptyFolder) {
           .code,
       0);
   EXPECT_TRUE(is_fxsmc_output_dir(out.string()));
-  const Outcome again =
-      run_cli({kCli, "simulate", kFfsmc, "--out", out.string(), "--set", "simulation.t_final=0.2"});
+  // an earlier output is not replaced silently (issue 13 item 12): --force replaces it
+  const Outcome again = run_cli({kCli, "simulate", kFfsmc, "--out", out.string(), "--force",
+                                 "--set", "simulation.t_final=0.2"});
   EXPECT_EQ(again.code, 0) << again.describe();
   EXPECT_EQ(read_csv(out / "timeseries.csv").rows.size(), 201u);  // t = 0 .. 0.2 at h = 1e-3
   for (const auto& e : fs::directory_iterator(out)) {
@@ -246,9 +247,10 @@ Outcome interrupt_long_run(const fs::path& out, int signo) {
   const std::string err =
       (fs::temp_directory_path() / ("fxsmc_int_" + std::to_string(::getpid()))).string();
   // 3e6 steps: many seconds in any build; the simulator polls the flag every 4096 steps.
-  const pid_t pid = test::spawn({kCli, "simulate", kFfsmc, "--out", out.string(), "--set",
-                                 "simulation.t_final=3000", "--set", "output.decimation=1000"},
-                                err);
+  const pid_t pid =
+      test::spawn({kCli, "simulate", kFfsmc, "--out", out.string(), "--force", "--set",
+                   "simulation.t_final=3000", "--set", "output.decimation=1000"},
+                  err);
   EXPECT_TRUE(test::wait_until_catches(pid, signo, std::chrono::seconds(30)))
       << "no handler installed";
   std::this_thread::sleep_for(
