@@ -19,7 +19,7 @@ test: build
 	ctest --preset release -j $(JOBS)
 
 reproduce: build
-	./build/bin/fxsmc reproduce --out $(OUT)
+	./build/bin/fxsmc reproduce --out $(OUT) --force
 
 # Peers (Octave, Python), agreement check, interleaved timings, Google Benchmark, scaling:
 # writes $(BENCH_OUT)/results.json. E.g. make bench BENCH_ARGS="--reps 5 --octave-t-final 2"
