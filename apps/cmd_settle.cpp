@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "fxsmc/core/error.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/study/settle.hpp"
 #include "fxsmc/study/sweep.hpp"
@@ -31,6 +32,7 @@ std::string opt_s(const std::optional<double>& v) {
 
 int cmd_settle(const SettleArgs& a) {
   namespace fs = std::filesystem;
+  reject_folder_as_input(a.spec, "settle spec");
   const SettleSpec spec = load_settle_spec(a.spec);
   const int threads = a.threads > 0
                           ? a.threads

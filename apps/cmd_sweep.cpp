@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <csignal>
+#include <filesystem>
 #include <memory>
 #include <string>
 #include <thread>
 
 #include "commands.hpp"
+#include "fxsmc/core/error.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/study/sweep.hpp"
 #include "interrupt.hpp"
@@ -37,6 +39,7 @@ struct SweepArgs {
 
 int cmd_sweep(const SweepArgs& a) {
   const MpiScope mpi;
+  reject_folder_as_input(a.spec, "sweep spec");
   const SweepSpec spec = load_sweep_spec(a.spec);
   check_output_writable(a.out);  // io/output.hpp: before any run, not after the sweep
   SweepOptions o;
@@ -93,6 +96,15 @@ int cmd_sweep(const SweepArgs& a) {
 }
 
 }  // namespace
+
+void reject_folder_as_input(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(path, ec)) return;
+  Validator v;
+  v.fail("(file)", "\"" + path + "\"",
+         fmt::format("is a folder, not a {} (name the .toml file)", what));
+  v.throw_if_any();
+}
 
 int report_invalid_runs(const std::string& study, long invalid, long total,
                         const std::vector<std::pair<std::string, std::string>>& first,

@@ -27,6 +27,10 @@ int report_invalid_runs(const std::string& study, long invalid, long total,
                         const std::vector<std::pair<std::string, std::string>>& first,
                         const std::string& where, bool allow);
 
+/// ConfigError `(file) = "PATH" is a folder, not a WHAT` when `path` is a folder (an ifstream would
+/// open it and read nothing).
+void reject_folder_as_input(const std::string& path, const std::string& what);
+
 struct Command {
   CLI::App* sub{nullptr};
   std::function<int()> run;

@@ -221,6 +221,15 @@ TEST(CliNewcomer, AFolderGivenAsTheConfigurationIsNamedAsSuch) {
             std::string::npos)
       << o.err;
   EXPECT_EQ(o.err.find("has no settings"), std::string::npos) << o.err;
+  const fs::path out = temp("folder_spec");
+  for (const char* cmd : {"sweep", "settle"}) {
+    const Outcome s = run_cli({kCli, cmd, kPaper, "--out", out.string()});
+    EXPECT_EQ(s.code, 2) << cmd << ": " << s.describe();
+    EXPECT_NE(s.err.find("\"" + kPaper + "\" is a folder, not a " + cmd + " spec"),
+              std::string::npos)
+        << cmd << ": " << s.err;
+    EXPECT_FALSE(fs::exists(out)) << cmd;
+  }
 }
 
 TEST(CliNewcomer, CommandLineErrorsUseTheFxsmcFormat) {

@@ -280,8 +280,9 @@ TEST(Sweep, InvalidAndDivergedRunsAreRecordedNotFatal) {
         << "set = [\"simulation.t_final=1\"]\n[grid]\n"
         << "\"gains.beta1\" = [0.5, 1.5]\n\"simulation.max_abs\" = [1e9, 50.0]\n";
   }
+  // invalid runs exit 2 unless --allow-invalid (issue 13 item 3); the CSV records them either way
   ASSERT_EQ(shell(kCli + " sweep " + (d / "spec.toml").string() + " --out " + (d / "o").string() +
-                  " > /dev/null"),
+                  " --allow-invalid > /dev/null 2>&1"),
             0);
   const std::string r = slurp((d / "o" / "results.csv").string());
   EXPECT_EQ(count_lines(r), 5);
