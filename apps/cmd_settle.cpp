@@ -74,13 +74,13 @@ int cmd_settle(const SettleArgs& a) {
   fmt::print("wrote {}\n", csv);
   long invalid = 0;
   std::vector<std::pair<std::string, std::string>> first;
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    const std::string& st = rows[i].status;
+  for (const SettleRow& r : rows) {
+    const std::string& st = r.status;
     if (st.rfind("invalid", 0) != 0) continue;
-    if (rows[i].joint > 1) continue;  // one configuration: its joints share the reason
+    if (r.joint > 1) continue;  // one configuration: its joints share the reason
     ++invalid;
     if (first.size() < kInvalidListed) {
-      first.emplace_back(fmt::format("{} at |e1(0)| = {:g}", label(rows[i]), rows[i].e1_0),
+      first.emplace_back(fmt::format("{} at |e1(0)| = {:g}", label(r), r.e1_0),
                          st.rfind("invalid: ", 0) == 0 ? st.substr(9) : st);
     }
   }

@@ -64,6 +64,7 @@ int run_main(int argc, char** argv) {
       add_sweep(app),    add_settle(app),    add_config_reference(app),
       add_version(app)};
   std::vector<std::string> names;
+  names.reserve(commands.size());
   for (const Command& c : commands) names.push_back(c.sub->get_name());
   // The command word: the first argument that is not an option (the top level has only flags).
   std::string word;
