@@ -25,6 +25,33 @@ void add_config_args(CLI::App* sub, ConfigArgs& a) {
   sub->add_option("--set", a.sets,
                   "Override a key: --set simulation.t_final=20 (TOML value syntax)");
 }
+/// Issue 13: say which gains ran when the configuration did not give them all (the defaults
+/// follow the method: Table 1's column of that method, io/schema.cpp table1_gains).
+std::string defaulted_gains_note(const RunConfig& cfg) {
+  std::vector<std::string> keys;
+  for (const std::string& k : cfg.defaulted) {
+    if (k.rfind("gains.", 0) == 0) keys.push_back(k);
+  }
+  if (keys.empty()) return {};
+  std::size_t all = 0;
+  for (const ConfigKey& k : config_keys()) {
+    all += k.name.starts_with("gains.") && k.alias_of.empty() && applies(k, cfg) ? 1 : 0;
+  }
+  // No gain given: the four that the methods' columns differ in; metrics.json has every one.
+  const bool none_given = keys.size() >= all;
+  if (none_given) keys = {"gains.a", "gains.b", "gains.iota", "gains.r"};
+  std::string list;
+  for (const std::string& k : keys) {
+    const ConfigKey* key = find_key(k, cfg);
+    if (key == nullptr || key->get == nullptr) continue;
+    list += fmt::format("{}{} = {}", list.empty() ? "" : ", ", k.substr(6),
+                        to_json(key->get(cfg)).dump());
+  }
+  return fmt::format("  gains {}from Table 1's {} column: {}{}\n",
+                     none_given ? "(none given) " : "not in the configuration, ",
+                     to_string(cfg.controller.method), list,
+                     none_given ? ", ... (every gain in metrics.json \"run\")" : "");
+}
 /// plant.model = "two-link": one controller per joint; per-joint columns, metrics and folders.
 int simulate_multi_joint(const RunConfig& cfg, const std::string& out) {
   const MultiRunOutput r = run_multi(cfg, &cli_stop());
@@ -83,6 +110,7 @@ Command add_simulate(CLI::App& app) {
                 "  ISV_u = {:.6g}  IAE_e1 = {:.6g}  IAE_e2 = {:.6g}  IAE_xtilde1 = {:.6g}  IAE_Z = "
                 "{:.6g}\n",
                 m.ISV_u, m.IAE_e1, m.IAE_e2, m.IAE_xtilde1, m.IAE_Z);
+            fmt::print("{}", defaulted_gains_note(cfg));
             fmt::print("  wrote {}/timeseries.csv, {}/metrics.json{}\n", *out, *out,
                        cfg.output.mat ? fmt::format(", {}/timeseries.mat", *out) : "");
             if (!r.sim.status.ok()) {

@@ -320,5 +320,32 @@ TEST(CliNewcomer, EveryCommandRefusesAnEarlierOutputUnlessForced) {
   fs::remove_all(d);
 }
 
+// ---------------------------------------------------------------- item 2: which gains ran
+
+TEST(CliNewcomer, SimulateSaysWhichDefaultGainsRan) {
+  const fs::path dir = temp("gains_note");
+  fs::create_directories(dir);
+  {
+    std::ofstream f(dir / "ofsmc.toml");
+    f << "method = \"ofsmc\"\n[simulation]\nt_final = 0.1\n";
+  }
+  const fs::path log = dir / "stdout.txt";
+  ASSERT_EQ(test::shell(kCli + " simulate " + (dir / "ofsmc.toml").string() + " --out " +
+                        (dir / "out").string() + " > " + log.string()),
+            0);
+  const std::string s = slurp(log.string());
+  // OFSMC's own Table 1 column (a = 35, 35, 30, 10), not FFSMC's (a = 7, ...), named as such.
+  EXPECT_NE(s.find("gains (none given) from Table 1's ofsmc column: a = "
+                   "[35.0,35.0,30.0,10.0]"),
+            std::string::npos)
+      << s;
+  // A configuration that gives every gain gets no note.
+  ASSERT_EQ(test::shell(kCli + " simulate " + kFfsmc + " --set simulation.t_final=0.1 --out " +
+                        (dir / "out2").string() + " > " + log.string()),
+            0);
+  EXPECT_EQ(slurp(log.string()).find("from Table 1's"), std::string::npos);
+  fs::remove_all(dir);
+}
+
 }  // namespace
 }  // namespace fxsmc
