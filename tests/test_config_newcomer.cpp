@@ -187,6 +187,23 @@ TEST(NewcomerCli, SweepGivenARunConfigurationOrASettleSpecSaysSo) {
   EXPECT_FALSE(fs::exists(out));
 }
 
+TEST(NewcomerCli, SettleGivenARunConfigurationOrASweepSpecSaysSo) {
+  const fs::path out = temp("settle_cfg");
+  auto o = run_cli({kCli, "settle", kPaper, "--out", out.string()});
+  EXPECT_EQ(o.code, 2) << o.describe();
+  EXPECT_NE(o.err.find("is a run configuration (use `fxsmc simulate CONFIG --out DIR`), not a "
+                       "settle spec"),
+            std::string::npos)
+      << o.err;
+  EXPECT_EQ(o.err.find("is not a settle spec key"), std::string::npos) << "lists its keys\n"
+                                                                       << o.err;
+  o = run_cli(
+      {kCli, "settle", FXSMC_SOURCE_DIR "/tests/data/sweep_small.toml", "--out", out.string()});
+  EXPECT_EQ(o.code, 2) << o.describe();
+  EXPECT_NE(o.err.find("is a sweep spec (use `fxsmc sweep"), std::string::npos) << o.err;
+  EXPECT_FALSE(fs::exists(out));
+}
+
 TEST(NewcomerCli, SimulateAndValidateGivenASweepOrSettleSpecSaySo) {
   const fs::path out = temp("sim_spec");
   for (const std::string cmd : {"simulate", "validate"}) {

@@ -833,6 +833,13 @@ const ConfigKey* find_key(std::string_view name) noexcept {
   return nullptr;
 }
 
+bool is_run_config_name(std::string_view top) noexcept {
+  return std::any_of(kKeys.begin(), kKeys.end(), [&](const ConfigKey& k) {
+    return k.name == top || (k.name.size() > top.size() && k.name.substr(0, top.size()) == top &&
+                             k.name[top.size()] == '.');
+  });
+}
+
 nlohmann::json to_json(const KeyValue& v) {
   return std::visit([](const auto& x) { return nlohmann::json(x); }, v);
 }

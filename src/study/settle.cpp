@@ -16,6 +16,7 @@
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/io/schema.hpp"
 #include "fxsmc/study/run.hpp"
 #include "fxsmc/study/sweep.hpp"
 
@@ -53,6 +54,25 @@ SettleSpec load_settle_spec(const std::string& path) {
            fmt::format("is not valid TOML: {}", e.description()));
     v.set_where(path);
     v.throw_if_any();
+  }
+  // A run configuration or a sweep spec given to settle: say so instead of listing its keys.
+  if (!root.contains("methods")) {
+    std::string what;
+    for (const auto& [k, n] : root) {
+      if (is_run_config_name(k.str()))
+        what = "a run configuration (use `fxsmc simulate CONFIG --out DIR`)";
+    }
+    if (root.contains("base"))
+      what = "a sweep spec (use `fxsmc sweep SPEC --out DIR`, docs/sweeps.md)";
+    if (!what.empty()) {
+      v.fail("(file)", "(no methods)",
+             fmt::format("is {}, not a settle spec: a settle spec lists its configurations "
+                         "(methods = [\"ffsmc.toml\", ...]) and the initial errors (e1; "
+                         "docs/fixed-time.md)",
+                         what));
+      v.set_where(path);
+      v.throw_if_any();
+    }
   }
   SettleSpec s;
   s.source = path;

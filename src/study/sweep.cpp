@@ -373,16 +373,10 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name,
   }
   // A run configuration or a settle spec given to sweep: say so instead of listing its tables.
   if (!root.contains("base")) {
-    const auto keys = config_keys();
-    const auto run_key = [&](std::string_view top) {
-      return std::any_of(keys.begin(), keys.end(), [&](const ConfigKey& k) {
-        return k.name == top || (k.name.size() > top.size() &&
-                                 k.name.substr(0, top.size()) == top && k.name[top.size()] == '.');
-      });
-    };
     std::string what;
     for (const auto& [k, n] : root) {
-      if (run_key(k.str())) what = "a run configuration (use `fxsmc simulate CONFIG --out DIR`)";
+      if (is_run_config_name(k.str()))
+        what = "a run configuration (use `fxsmc simulate CONFIG --out DIR`)";
     }
     if (root.contains("methods"))
       what = "a settle spec (use `fxsmc settle SPEC --out DIR`, docs/fixed-time.md)";

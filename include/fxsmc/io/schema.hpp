@@ -73,6 +73,9 @@ struct ConfigKey {
 [[nodiscard]] const ConfigKey* find_key(std::string_view name, const RunConfig& c) noexcept;
 /// Some key called `name` (any scope), or nullptr.
 [[nodiscard]] const ConfigKey* find_key(std::string_view name) noexcept;
+/// True when `top` (a top-level TOML key or table name) is a key or section of a run
+/// configuration: how sweep and settle recognise a run configuration given in place of a spec.
+[[nodiscard]] bool is_run_config_name(std::string_view top) noexcept;
 
 /// Table 1 of the paper, the column of method `m` (the default [gains] of that method).
 [[nodiscard]] Gains table1_gains(Method m) noexcept;
