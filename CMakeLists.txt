@@ -34,6 +34,9 @@ find_package(fmt REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+# Batches of runs in SIMD lanes (issue 14): xsimd's headers (Debian libxsimd-dev). Its CMake
+# package is not used: Debian's links an xtl target that is not installed.
+find_path(XSIMD_INCLUDE_DIR xsimd/xsimd.hpp REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)  # expression plants (Debian libmuparser-dev)
@@ -52,8 +55,19 @@ target_compile_options(fxsmc_warnings INTERFACE
 file(GLOB_RECURSE FXSMC_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 add_library(fxsmc ${FXSMC_SOURCES})
 add_library(fxsmc::fxsmc ALIAS fxsmc)
+# The batch engine's kernels, one per instruction set (study/batch.hpp picks one at run time);
+# every other file is baseline x86-64. scripts/check_isa.py checks that no wider instruction
+# leaks out of these three. GCC 12 gives false -Warray-bounds / -Wmaybe-uninitialized inside
+# xsimd's and the AVX-512 intrinsics' headers for these files only.
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/study/batch_avx2.cpp PROPERTIES
+                              COMPILE_OPTIONS "-mavx2;-mfma;-Wno-array-bounds;-Wno-maybe-uninitialized")
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/study/batch_avx512.cpp PROPERTIES
+                              COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-Wno-array-bounds;-Wno-maybe-uninitialized")
+endif()
 target_compile_features(fxsmc PUBLIC cxx_std_20)
 target_include_directories(fxsmc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
+target_include_directories(fxsmc SYSTEM PRIVATE ${XSIMD_INCLUDE_DIR})
 target_link_libraries(fxsmc PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
                       PRIVATE tomlplusplus::tomlplusplus PkgConfig::MATIO PkgConfig::MUPARSER fxsmc_warnings)
 target_compile_definitions(fxsmc PRIVATE FXSMC_VERSION="${PROJECT_VERSION}")

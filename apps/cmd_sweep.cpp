@@ -35,6 +35,8 @@ struct SweepArgs {
   std::string spec, out;
   int threads{0};
   bool resume{false}, force{false}, allow_invalid{false};
+  std::string engine{"simd"};
+  std::string simd_cap;
 };
 
 int cmd_sweep(const SweepArgs& a) {
@@ -48,6 +50,7 @@ int cmd_sweep(const SweepArgs& a) {
                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   o.resume = a.resume;
   o.force = a.force;
+  o.engine = engine_from_args(a.engine, a.simd_cap);
   const bool tty = isatty(STDERR_FILENO) != 0;
   long first_done = -1;
   if (tty) {
@@ -71,6 +74,7 @@ int cmd_sweep(const SweepArgs& a) {
   const std::string where = s.ranks > 1
                                 ? fmt::format("{} ranks x {} threads", s.ranks, o.threads)
                                 : fmt::format("{} thread{}", o.threads, o.threads == 1 ? "" : "s");
+  const std::string ran = where + ", " + engine_note(o.engine);
   const double rate = s.seconds > 0 ? static_cast<double>(s.computed) / s.seconds : 0.0;
   if (s.interrupted) {
     const int sig = cli_stop().signal();
@@ -87,7 +91,7 @@ int cmd_sweep(const SweepArgs& a) {
       "sweep {}: {} runs ({} ok, {} diverged, {} invalid); {} computed now{} in {:.2f} s on {} "
       "({:.1f} runs/s)\n  wrote {}/results.csv\n",
       a.spec, s.total, s.ok, s.diverged, s.invalid, s.computed,
-      s.done_before > 0 ? fmt::format(", {} resumed", s.done_before) : "", s.seconds, where, rate,
+      s.done_before > 0 ? fmt::format(", {} resumed", s.done_before) : "", s.seconds, ran, rate,
       a.out);
   std::vector<std::pair<std::string, std::string>> first;
   for (const auto& [i, why] : s.invalid_runs) first.emplace_back(fmt::format("run {}", i), why);
@@ -129,6 +133,31 @@ int report_invalid_runs(const std::string& study, long invalid, long total,
   return kExitBadInput;
 }
 
+void add_engine_options(CLI::App& sub, std::string& engine, std::string& simd_cap) {
+  sub.add_option("--engine", engine,
+                 "simd: batches of runs in SIMD lanes (default); scalar: one run at a time")
+      ->check(CLI::IsMember({"scalar", "simd"}));
+  sub.add_option("--simd-cap", simd_cap,
+                 "Widest instruction set the simd engine may use (default: the CPU's widest; "
+                 "also FXSMC_SIMD_CAP)")
+      ->check(CLI::IsMember({"scalar", "sse2", "avx2", "avx512"}));
+}
+
+EngineKind engine_from_args(const std::string& engine, const std::string& simd_cap) {
+  EngineKind e = EngineKind::kSimd;
+  (void)parse_engine(engine, e);  // checked by CLI::IsMember
+  SimdLevel cap{};
+  if (!simd_cap.empty() && parse_simd_level(simd_cap, cap)) set_simd_cap(cap);
+  return e;
+}
+
+std::string engine_note(EngineKind e) {
+  if (e == EngineKind::kScalar) return "engine scalar";
+  const SimdLevel l = simd_level();
+  return fmt::format("engine simd ({}, {} lane{})", to_string(l), simd_width(l),
+                     simd_width(l) == 1 ? "" : "s");
+}
+
 Command add_sweep(CLI::App& app) {
   auto a = std::make_shared<SweepArgs>();
   CLI::App* sub =
@@ -143,6 +172,7 @@ Command add_sweep(CLI::App& app) {
   sub->add_flag("--force", a->force, "Start over in --out even if it holds other files or a sweep");
   sub->add_flag("--allow-invalid", a->allow_invalid,
                 "Exit 0 even if some runs are invalid (they are still listed on stderr)");
+  add_engine_options(*sub, a->engine, a->simd_cap);
   return {sub, [a] { return cmd_sweep(*a); }};
 }
 

@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "fxsmc/study/batch.hpp"
+
 namespace fxsmc::cli {
 
 inline constexpr int kExitOk = 0;
@@ -30,6 +32,13 @@ int report_invalid_runs(const std::string& study, long invalid, long total,
 /// ConfigError `(file) = "PATH" is a folder, not a WHAT` when `path` is a folder (an ifstream would
 /// open it and read nothing).
 void reject_folder_as_input(const std::string& path, const std::string& what);
+
+/// `--engine scalar|simd` and `--simd-cap scalar|sse2|avx2|avx512` of the batched studies.
+void add_engine_options(CLI::App& sub, std::string& engine, std::string& simd_cap);
+/// The engine the options select; applies the cap (study/batch.hpp set_simd_cap).
+[[nodiscard]] EngineKind engine_from_args(const std::string& engine, const std::string& simd_cap);
+/// "engine simd (avx2, 4 lanes)" / "engine scalar": what ran, for the command's summary line.
+[[nodiscard]] std::string engine_note(EngineKind e);
 
 struct Command {
   CLI::App* sub{nullptr};

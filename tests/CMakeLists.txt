@@ -13,6 +13,7 @@ function(add_fxsmc_test src)
   target_link_libraries(${name} PRIVATE fxsmc GTest::gtest GTest::gmock GTest::gtest_main
                         PkgConfig::MATIO fxsmc_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_include_directories(${name} SYSTEM PRIVATE ${XSIMD_INCLUDE_DIR})
   target_compile_definitions(${name} PRIVATE
     FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
     FXSMC_CLI="$<TARGET_FILE:fxsmc_cli>")

@@ -22,13 +22,6 @@ void throw_g_vanished(const RunConfig& cfg, const SimStatus& st) {
   throw ConfigError({v});
 }
 
-namespace {
-
-/// The built-in single-joint plant of cfg ([plant] model: the manipulator of eq. (31)-(36), or an
-/// expression plant, docs/plants.md), handed to f.
-SimStatus& status_of(SimStatus& s) { return s; }
-SimStatus& status_of(RunOutput& o) { return o.sim.status; }
-
 /// A non-finite value in the run: when an expression of cfg produced it (from finite variables),
 /// the status names that key, its text, t and the variables (the engine only sees the state go
 /// bad). The plant's expressions record their first fault as they run; the reference depends on
@@ -43,6 +36,13 @@ void name_non_finite_expression(const RunConfig& cfg, const ExpressionPlant* pla
   }
   if (!cause.empty()) st.signal += " after " + cause;
 }
+
+namespace {
+
+/// The built-in single-joint plant of cfg ([plant] model: the manipulator of eq. (31)-(36), or an
+/// expression plant, docs/plants.md), handed to f.
+SimStatus& status_of(SimStatus& s) { return s; }
+SimStatus& status_of(RunOutput& o) { return o.sim.status; }
 
 template <class F>
 auto with_builtin_plant(const RunConfig& cfg, F&& f) {

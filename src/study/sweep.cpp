@@ -624,15 +624,22 @@ std::string csv_cell(const std::string& s) {
   return q + "\"";
 }
 
-std::string sweep_row(const SweepSpec& spec, long i) {
-  const RunPoint p = run_point(spec, i);
-  std::string row = fmt::format("{}", i);
-  for (const std::string& c : p.cells) row += "," + csv_cell(c);
-  const auto joints = static_cast<std::size_t>(sweep_joints(spec));
+namespace {
+
+/// Run i's point and configuration, or the row of an invalid run.
+struct PreparedRun {
+  RunPoint point;
   RunConfig cfg;
+  std::string invalid_row;  ///< non-empty: the whole row of a run whose configuration is invalid
+};
+
+PreparedRun prepare_run(const SweepSpec& spec, long i) {
+  PreparedRun r;
+  r.point = run_point(spec, i);
   try {
-    cfg = config_of(spec, p);
+    r.cfg = config_of(spec, r.point);
   } catch (const ConfigError& e) {
+    const auto joints = static_cast<std::size_t>(sweep_joints(spec));
     std::string msg;
     for (const Violation& x : e.violations()) {
       // the base file name is the same on every row; keep key, value and rule
@@ -640,13 +647,21 @@ std::string sweep_row(const SweepSpec& spec, long i) {
       y.where.clear();
       msg += (msg.empty() ? "" : "; ") + y.message();
     }
+    std::string row = fmt::format("{}", i);
+    for (const std::string& c : r.point.cells) row += "," + csv_cell(c);
     row += "," + csv_cell("invalid: " + msg);
     row.append(1 + joints * kMetricTable.size(), ',');  // derivatives and every metric cell empty
-    return row;
+    r.invalid_row = row;
   }
-  const RunSummary s = run_summary(cfg, spec.hf_share);
+  return r;
+}
+
+std::string format_row(const SweepSpec& spec, long i, const PreparedRun& r, const RunSummary& s) {
+  std::string row = fmt::format("{}", i);
+  for (const std::string& c : r.point.cells) row += "," + csv_cell(c);
+  const auto joints = static_cast<std::size_t>(sweep_joints(spec));
   row += "," + csv_cell(s.status.describe());
-  row += fmt::format(",{}", to_string(cfg.controller.derivatives));
+  row += fmt::format(",{}", to_string(r.cfg.controller.derivatives));
   for (std::size_t j = 0; j < joints; ++j) {
     for (const MetricDef& d : kMetricTable) {
       row += ',';
@@ -656,6 +671,35 @@ std::string sweep_row(const SweepSpec& spec, long i) {
     }
   }
   return row;
+}
+
+}  // namespace
+
+std::vector<std::string> sweep_rows(const SweepSpec& spec, const std::vector<long>& runs,
+                                    EngineKind engine) {
+  std::vector<PreparedRun> prep;
+  prep.reserve(runs.size());
+  std::vector<const RunConfig*> cfgs;
+  std::vector<std::size_t> at;
+  for (const long i : runs) prep.push_back(prepare_run(spec, i));
+  for (std::size_t k = 0; k < prep.size(); ++k) {
+    if (!prep[k].invalid_row.empty()) continue;
+    cfgs.push_back(&prep[k].cfg);
+    at.push_back(k);
+  }
+  const std::vector<RunSummary> sums = run_summaries(cfgs, spec.hf_share, engine);
+  std::vector<std::string> rows(runs.size());
+  for (std::size_t k = 0; k < prep.size(); ++k) {
+    if (!prep[k].invalid_row.empty()) rows[k] = prep[k].invalid_row;
+  }
+  for (std::size_t m = 0; m < at.size(); ++m) {
+    rows[at[m]] = format_row(spec, runs[at[m]], prep[at[m]], sums[m]);
+  }
+  return rows;
+}
+
+std::string sweep_row(const SweepSpec& spec, long i, EngineKind engine) {
+  return sweep_rows(spec, {i}, engine).front();
 }
 
 void parallel_for(long n, int threads, const std::function<void(long)>& f) {
@@ -700,7 +744,11 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const St
   const auto meta = [&](bool complete) {
     nlohmann::json j = {{"fxsmc", "sweep"}, {"spec", spec.source},      {"spec_hash", spec.hash},
                         {"runs", total},    {"columns", columns},       {"complete", complete},
-                        {"ok", sum.ok},     {"diverged", sum.diverged}, {"invalid", sum.invalid}};
+                        {"ok", sum.ok},     {"diverged", sum.diverged}, {"invalid", sum.invalid},
+                        {"engine", to_string(opts.engine)},
+                        {"simd_level", to_string(opts.engine == EngineKind::kSimd
+                                                     ? simd_level()
+                                                     : SimdLevel::kScalar)}};
     atomic_write((out / kMeta).string(), j.dump(2) + "\n");
   };
   if (comm.root()) {
@@ -789,6 +837,7 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const St
     return sum;
   }
   comm.bcast_longs(pending);
+  constexpr long kChunk = 16;  // two 8-lane batches
   const long batch_per_rank = std::max<long>(opts.threads * 32L, 32L);
   const long batch = batch_per_rank * comm.size;
   const long npend = static_cast<long>(pending.size());
@@ -799,9 +848,17 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const St
     std::vector<long> mine;
     for (long q = pos + comm.rank; q < end; q += comm.size)
       mine.push_back(pending[static_cast<std::size_t>(q)]);
+    // Chunks of kChunk runs per task, batched within the chunk (study/batch.hpp). Every lane is
+    // computed on its own, so the rows do not depend on the chunking, threads or ranks.
     std::vector<std::string> local(mine.size());
-    parallel_for(static_cast<long>(mine.size()), opts.threads, [&](long k) {
-      local[static_cast<std::size_t>(k)] = sweep_row(spec, mine[static_cast<std::size_t>(k)]);
+    const long nchunks = (static_cast<long>(mine.size()) + kChunk - 1) / kChunk;
+    parallel_for(nchunks, opts.threads, [&](long c) {
+      const auto from = static_cast<std::size_t>(c * kChunk);
+      const std::size_t to = std::min(mine.size(), from + static_cast<std::size_t>(kChunk));
+      const std::vector<long> runs(mine.begin() + static_cast<std::ptrdiff_t>(from),
+                                   mine.begin() + static_cast<std::ptrdiff_t>(to));
+      const std::vector<std::string> chunk_rows = sweep_rows(spec, runs, opts.engine);
+      for (std::size_t k = 0; k < chunk_rows.size(); ++k) local[from + k] = chunk_rows[k];
     });
     std::string packed;
     for (const std::string& r : local) packed += r + "\n";

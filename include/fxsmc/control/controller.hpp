@@ -16,6 +16,7 @@
 #include "fxsmc/control/derivatives.hpp"
 #include "fxsmc/control/params.hpp"
 #include "fxsmc/control/surfaces.hpp"
+#include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/math.hpp"
 #include "fxsmc/observer/disturbance_observer.hpp"
 #include "fxsmc/observer/state_observer.hpp"
@@ -34,21 +35,38 @@ inline constexpr int kPInt = 5;   ///< ∫ p dt, eq. (15)
 inline constexpr int kXiInt = 6;  ///< ∫ (A4(Z) + B4(Z)) dt, eq. (15)
 inline constexpr int kNCtrl = 7;
 using CtrlState = Eigen::Matrix<double, kNCtrl, 1>;
+/// The controller state of value type V (CtrlState for double).
+template <class V>
+using BasicCtrlState = VecOf<V, kNCtrl>;
 
 /// Measurement handed to the controller: time and the measured x1 only.
-struct Measurement {
+template <class V>
+struct BasicMeasurement {
   double t{0.0};
-  double x1{0.0};
+  V x1 = V(0.0);
 };
+using Measurement = BasicMeasurement<double>;
 
 /// Everything the controller computes at one evaluation (Drake-style computed outputs).
-struct ControlSignals {
-  double u{0.0};
-  double dhat{0.0};
-  double e1{0.0}, e1_dot{0.0}, e1_ddot{0.0};
-  double s1{0.0}, s2{0.0}, sigma{0.0}, xi{0.0}, Z{0.0}, q{0.0}, q_dot{0.0};
-  double x1_dot_est{0.0};
-  CtrlState rate{CtrlState::Zero()};  ///< time derivative of the controller state
+template <class V>
+struct BasicControlSignals {
+  V u = V(0.0);
+  V dhat = V(0.0);
+  V e1 = V(0.0), e1_dot = V(0.0), e1_ddot = V(0.0);
+  V s1 = V(0.0), s2 = V(0.0), sigma = V(0.0), xi = V(0.0), Z = V(0.0), q = V(0.0), q_dot = V(0.0);
+  V x1_dot_est = V(0.0);
+  BasicCtrlState<V> rate{zero_vec<V, kNCtrl>()};  ///< time derivative of the controller state
+};
+using ControlSignals = BasicControlSignals<double>;
+
+/// The gains the laws read per evaluation, one value per lane of a batch (Gains for double).
+template <class V>
+struct LaneGains {
+  std::array<V, 5> c{};
+  std::array<V, 2> iota{};
+  std::array<V, 2> r{};
+  V beta1 = V(0.5);
+  V beta2 = V(1.1);
 };
 
 struct ControllerConfig {
@@ -63,96 +81,147 @@ struct ControllerConfig {
   double u_limit{0.0};
 };
 
-template <NominalModel Model>
-class ObserverController {
- public:
-  ObserverController(const ControllerConfig& cfg, const Model& model)
-      : cfg_(cfg), tr_(traits_of(cfg.method)), surf_(cfg.gains, tr_.fixed_time), model_(model) {}
+/// The laws for one run (V = double) or a batch of runs (one per lane, core/simd.hpp): the
+/// method, the derivative source and whether anti-windup is on are shared by the batch; gains,
+/// the model's parameters and u_limit are per lane.
+template <class Model, class V = double>
+  requires NominalModelFor<Model, V>
+class BasicObserverController {
+  using L = Lanes<V>;
 
+ public:
+  using Value = V;
+  BasicObserverController(const ControllerConfig& cfg, const Model& model)
+    requires kScalar<V>
+      : cfg_(cfg),
+        tr_(traits_of(cfg.method)),
+        surf_(cfg.gains, tr_.fixed_time),
+        model_(model),
+        g_(cfg.gains),
+        u_limit_(cfg.u_limit),
+        aw_(cfg.u_limit > 0.0) {}
+  /// A batch: lane w runs cfg_of(w) (same method, derivative source and anti-windup on/off in
+  /// every lane; study/batch.cpp groups runs so), `model` holds every lane's model.
+  template <class C>
+  BasicObserverController(C&& cfg_of, const Model& model)
+    requires(!kScalar<V>)
+      : cfg_(cfg_of(0)),
+        tr_(traits_of(cfg_.method)),
+        surf_([&](int w) { return cfg_of(w).gains; }, tr_.fixed_time),
+        model_(model),
+        u_limit_(L::make([&](int w) { return cfg_of(w).u_limit; })),
+        aw_(cfg_.u_limit > 0.0) {
+    for (std::size_t i = 0; i < 5; ++i)
+      g_.c[i] = L::make([&](int w) { return cfg_of(w).gains.c[i]; });
+    for (std::size_t i = 0; i < 2; ++i) {
+      g_.iota[i] = L::make([&](int w) { return cfg_of(w).gains.iota[i]; });
+      g_.r[i] = L::make([&](int w) { return cfg_of(w).gains.r[i]; });
+    }
+    g_.beta1 = L::make([&](int w) { return cfg_of(w).gains.beta1; });
+    g_.beta2 = L::make([&](int w) { return cfg_of(w).gains.beta2; });
+  }
+
+  /// Lane 0's configuration (the shared method and derivative source; for double, the run's).
   [[nodiscard]] const ControllerConfig& config() const noexcept { return cfg_; }
   [[nodiscard]] const Model& model() const noexcept { return model_; }
 
   /// Evaluates the laws. `est` is ignored by the observer derivative source.
-  [[nodiscard]] ControlSignals evaluate(const Measurement& y, const RefSample& ref,
-                                        const CtrlState& c,
-                                        const DerivativeEstimate& est) const noexcept {
-    const Gains& g = cfg_.gains;
+  [[nodiscard]] BasicControlSignals<V> evaluate(
+      const BasicMeasurement<V>& y, const RefSample& ref, const BasicCtrlState<V>& c,
+      const BasicDerivativeEstimate<V>& est) const noexcept {
+    return evaluate(y, ref, c.data(), est);
+  }
+  /// The same with the controller state given by its first element (a segment of the loop's
+  /// state vector, read in place).
+  [[nodiscard]] BasicControlSignals<V> evaluate(const BasicMeasurement<V>& y, const RefSample& ref,
+                                                const V* c,
+                                                const BasicDerivativeEstimate<V>& est) const noexcept {
+    const auto& g = g_;
     const bool ft = tr_.fixed_time;
-    const double t = y.t, x1 = y.x1;
-    const double xh1 = c[kXh1], xh11 = c[kXh11], xh2 = c[kXh2];
-    const double f_hat = model_.f(t, x1, xh2);  // f(t, x̂), x̂ = [x1, x̂2] (Assumption 2)
-    const double gg = model_.g(t, x1);
-    const double d1 = model_.delta1(t, x1, xh2);
-    const double d2 = model_.delta2(t, x1, xh2);
+    const double t = y.t;
+    const V x1 = y.x1;
+    const V xh1 = c[kXh1], xh11 = c[kXh11], xh2 = c[kXh2];
+    const V f_hat = model_.f(t, x1, xh2);  // f(t, x̂), x̂ = [x1, x̂2] (Assumption 2)
+    const V gg = model_.g(t, x1);
+    const V d1 = model_.delta1(t, x1, xh2);
+    const V d2 = model_.delta2(t, x1, xh2);
     const bool obs = cfg_.derivatives == DerivativeSource::kObserver;
 
-    ControlSignals o;
+    BasicControlSignals<V> o;
     // NOTE(interp-7): x1' is replaced by x̂2 (observer) or by the source's estimate.
     o.x1_dot_est = obs ? xh2 : est.x1_dot;
     o.e1 = x1 - ref.x1d;                              // eq. (10)
     o.e1_dot = o.x1_dot_est - ref.x2d;                // e1' = x1' - x2d
-    const Surfaces::Terms t1 = surf_.terms(0, o.e1);  // one |e1| evaluation for A1, B1, Ȧ1, Ḃ1
+    const auto t1 = surf_.terms(0, o.e1);  // one |e1| evaluation for A1, B1, Ȧ1, Ḃ1
     o.s1 = o.e1_dot + t1.ab;                          // eq. (12): s1 = e1' + A1(e1) + B1(e1)
-    const double dab1 =
+    const V dab1 =
         t1.slope * o.e1_dot;  // Ȧ1 + Ḃ1 = (a1 (p/q)|e1|^(p/q-1) + b1 (m/n)|e1|^(m/n-1)) e1'
-    const double ab2 = surf_.AB(1, o.s1);  // A2(s1) + B2(s1)
+    const V ab2 = surf_.AB(1, o.s1);  // A2(s1) + B2(s1)
 
     // State observer, first line of eq. (14), and sigma of eq. (12).
-    const double xt1 = xh1 - x1;  // x̃1 = x̂1 - x1, eq. (10)
-    const double ab3 = surf_.AB(2, xt1);
-    const double xh1_dot = -ab3 + xh11;        // eq. (14)
+    const V xt1 = xh1 - x1;  // x̃1 = x̂1 - x1, eq. (10)
+    const V ab3 = surf_.AB(2, xt1);
+    const V xh1_dot = -ab3 + xh11;        // eq. (14)
     o.sigma = (xh1_dot - o.x1_dot_est) + ab3;  // eq. (12): σ = x̃1' + A3 + B3
 
     // Disturbance observer, eq. (15).
     o.q = o.e1_dot - c[kPInt];  // q = e1' - ∫p dt
     o.Z = c[kH] - o.q;          // Z = h - q
     o.xi = o.Z + c[kXiInt];     // ξ = Z + ∫(A4 + B4) dt
-    const double ab4 = surf_.AB(3, o.Z);
-    const double h1 = do_h1(g, ft, o.xi);
+    const V ab4 = surf_.AB(3, o.Z);
+    const V h1 = do_h1(g, ft, o.xi);
     // NOTE(interp-7): with the observer source q' = (x̂2' - x2d') - p = -c1 x̂2: the u terms cancel
     // identically, so the DO receives no information about d.
-    o.q_dot = obs ? -g.c[0] * xh2 : est.q_dot;
+    o.q_dot = obs ? V(-g.c[0] * xh2) : est.q_dot;
     o.dhat = do_dhat(h1, ab4, o.q_dot);
 
     // Control law.
-    double u_sw = 0.0;
+    V u_sw(0.0);
     if (tr_.integrated_switching) {
       u_sw = c[kU1];  // eq. (13): u1 enters u, its derivative carries the sign()
     } else {
       // NOTE(interp-11) OFSMC: conventional fixed-time reaching law on s1, switching applied
       // directly: -(delta1 + iota1 |s1|^beta1 + iota2 |s1|^beta2) sign(s1).
-      const PowPair ps1 = abs_pow_pair(o.s1, g.beta1, g.beta2);
-      u_sw = -(d1 + g.iota[0] * ps1.lo + g.iota[1] * ps1.hi) * sign(o.s1);
+      const auto ps1 = L::abs_pow_pair(o.s1, g.beta1, g.beta2);
+      u_sw = -(d1 + g.iota[0] * ps1.lo + g.iota[1] * ps1.hi) * L::sign(o.s1);
     }
     // eq. (13): u = g^-1 (-f(t,x̂) + x2d' - Ȧ1 - Ḃ1 - A2(s1) - B2(s1) - d̂ + u1)
     o.u = (-f_hat + ref.x2d_dot - dab1 - ab2 - o.dhat + u_sw) / gg;
     // The input the plant receives: the command, or sat(u) under anti-windup (u_limit > 0).
-    const bool aw = cfg_.u_limit > 0.0;
-    const double u_in = aw ? std::clamp(o.u, -cfg_.u_limit, cfg_.u_limit) : o.u;
-    const double gu = gg * u_in;
+    const bool aw = aw_;
+    const V u_in = aw ? L::clamp(o.u, -u_limit_, u_limit_) : o.u;
+    const V gu = gg * u_in;
 
-    const double xh2_dot = so_xh2_dot(g, xh2, f_hat, gu);  // eq. (14)
+    const V xh2_dot = so_xh2_dot(g, xh2, f_hat, gu);  // eq. (14)
     // e1'' for s2: observer -> x̂2' - x2d'; held/oracle -> estimate (+ oracle's u term).
-    o.e1_ddot = obs ? xh2_dot - ref.x2d_dot : est.x1_ddot + est.x1_ddot_per_u * u_in - ref.x2d_dot;
+    o.e1_ddot = obs ? V(xh2_dot - ref.x2d_dot)
+                    : V(est.x1_ddot + est.x1_ddot_per_u * u_in - ref.x2d_dot);
     o.s2 = (o.e1_ddot + dab1) + ab2;  // eq. (12): s2 = s1' + A2 + B2
 
-    const double Q = so_gain_Q(g, ft, o.sigma, xh2, o.dhat, d1, model_.eta());
+    const V Q = so_gain_Q(g, ft, o.sigma, xh2, o.dhat, d1, V(model_.eta()));
     o.rate[kXh1] = xh1_dot;                          // eq. (14)
-    o.rate[kXh11] = Q * sign(o.sigma) + f_hat + gu;  // eq. (14)
+    o.rate[kXh11] = Q * L::sign(o.sigma) + f_hat + gu;  // eq. (14)
     o.rate[kXh2] = xh2_dot;                          // eq. (14)
     if (tr_.integrated_switching) {
-      double k = d2;
+      V k = d2;
       if (ft) {
-        const PowPair ps2 = abs_pow_pair(o.s2, g.beta1, g.beta2);
+        const auto ps2 = L::abs_pow_pair(o.s2, g.beta1, g.beta2);
         k += g.iota[0] * ps2.lo + g.iota[1] * ps2.hi;  // eq. (13)
       } else {
-        k += g.iota[0] * abs_pow(o.s2, g.beta1);  // eq. (26)
+        k += g.iota[0] * L::abs_pow(o.s2, g.beta1);  // eq. (26)
       }
-      o.rate[kU1] = -k * sign(o.s2);  // u1' = (-δ2 - ι1|s2|^β1 - ι2|s2|^β2) sign(s2)
+      o.rate[kU1] = -k * L::sign(o.s2);  // u1' = (-δ2 - ι1|s2|^β1 - ι2|s2|^β2) sign(s2)
       // Anti-windup: u1 enters u as u1/g; hold it while it would drive a saturated u further out.
-      if (aw && u_in != o.u && o.rate[kU1] * o.u / gg > 0.0) o.rate[kU1] = 0.0;
+      if (aw) {
+        if constexpr (kScalar<V>) {
+          if (u_in != o.u && o.rate[kU1] * o.u / gg > 0.0) o.rate[kU1] = 0.0;
+        } else {
+          o.rate[kU1] = L::select((u_in != o.u) & (o.rate[kU1] * o.u / gg > V(0.0)), V(0.0),
+                                  o.rate[kU1]);
+        }
+      }
     } else {
-      o.rate[kU1] = 0.0;
+      o.rate[kU1] = V(0.0);
     }
     o.rate[kH] = o.dhat;                       // h' = d̂, eq. (15)
     o.rate[kPInt] = f_hat + gu - ref.x2d_dot;  // p = f(t,x̂) + g u - x2d'
@@ -163,8 +232,14 @@ class ObserverController {
  private:
   ControllerConfig cfg_;
   MethodTraits tr_;
-  Surfaces surf_;
+  BasicSurfaces<V> surf_;
   Model model_;
+  std::conditional_t<kScalar<V>, Gains, LaneGains<V>> g_{};
+  V u_limit_ = V(0.0);  ///< per lane; aw_ says whether anti-windup is on (for the whole batch)
+  bool aw_{false};
 };
+
+template <class Model>
+using ObserverController = BasicObserverController<Model, double>;
 
 }  // namespace fxsmc

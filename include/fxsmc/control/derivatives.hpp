@@ -37,12 +37,14 @@ struct EnumNames<DerivativeSource> {
 
 /// Estimates handed to the controller for one evaluation (ignored by the observer source, which
 /// forms its own from the observer states).
-struct DerivativeEstimate {
-  double x1_dot{0.0};         ///< estimate of x1' (rad/s)
-  double x1_ddot{0.0};        ///< estimate of x1'' without the u term (rad/s^2)
-  double x1_ddot_per_u{0.0};  ///< coefficient of u in x1'' (oracle only; 0 for held estimates)
-  double q_dot{0.0};          ///< estimate of q' (eq. 15)
+template <class V>
+struct BasicDerivativeEstimate {
+  V x1_dot = V(0.0);         ///< estimate of x1' (rad/s)
+  V x1_ddot = V(0.0);        ///< estimate of x1'' without the u term (rad/s^2)
+  V x1_ddot_per_u = V(0.0);  ///< coefficient of u in x1'' (oracle only; 0 for held estimates)
+  V q_dot = V(0.0);          ///< estimate of q' (eq. 15)
 };
+using DerivativeEstimate = BasicDerivativeEstimate<double>;
 
 /// Backward differences of the sampled x1 and of the DO's q = e1' - int p dt, updated once per
 /// step at t_k and held over the RK4 stages (a zero-order hold, as a Simulink Derivative block

@@ -11,15 +11,22 @@
 #include <limits>
 
 #include "fxsmc/control/params.hpp"
+#include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/math.hpp"
 
 namespace fxsmc {
 
-class Surfaces {
+/// V = double: one run; a batch (core/simd.hpp): one run per lane, each with its own gains.
+template <class V = double>
+class BasicSurfaces {
+  using L = Lanes<V>;
+
  public:
-  Surfaces() = default;
+  BasicSurfaces() = default;
   /// fixed_time = false drops every B_j (FTSMC, eq. 25).
-  Surfaces(const Gains& g, bool fixed_time) : fixed_time_(fixed_time), eps_(g.singularity_eps) {
+  BasicSurfaces(const Gains& g, bool fixed_time)
+    requires kScalar<V>
+      : fixed_time_(fixed_time), eps_(g.singularity_eps) {
     for (int j = 0; j < 4; ++j) {
       a_[j] = g.a[j];
       b_[j] = fixed_time ? g.b[j] : 0.0;
@@ -33,17 +40,58 @@ class Surfaces {
       k_[j] = (den > 0 && num % den == 0 && num / den <= kMaxK) ? static_cast<int>(num / den) : 0;
     }
   }
+  /// A batch: lane w has the surfaces of gains_of(w). The k = 2 shortcut of batch_pb() is taken
+  /// when every lane has k = 2.
+  template <class G>
+  BasicSurfaces(G&& gains_of, bool fixed_time)
+    requires(!kScalar<V>)
+      : fixed_time_(fixed_time) {
+    std::array<BasicSurfaces<double>, static_cast<std::size_t>(L::kWidth)> s;
+    for (int w = 0; w < L::kWidth; ++w) s[static_cast<std::size_t>(w)] = {gains_of(w), fixed_time};
+    const auto zip = [&](auto member) {
+      return L::make([&](int w) { return member(s[static_cast<std::size_t>(w)]); });
+    };
+    eps_ = zip([](const auto& x) { return x.eps_; });
+    for (std::size_t j = 0; j < 4; ++j) {
+      a_[j] = zip([j](const auto& x) { return x.a_[j]; });
+      b_[j] = zip([j](const auto& x) { return x.b_[j]; });
+      pq_[j] = zip([j](const auto& x) { return x.pq_[j]; });
+      mn_[j] = zip([j](const auto& x) { return x.mn_[j]; });
+      eps_pow_[j] = zip([j](const auto& x) { return x.eps_pow_[j]; });
+      k2_[j] = zip([j](const auto& x) { return x.k_[j] == 2 ? 1.0 : 0.0; });
+      k2_all_[j] = true;
+      for (const auto& x : s) k2_all_[j] = k2_all_[j] && x.k_[j] == 2;
+    }
+  }
 
   /// A_j + B_j and its slope d(A_j + B_j)/d rho at one base (the clamp of dA applies).
   struct Terms {
-    double ab{0.0};     ///< A_j(rho) + B_j(rho), eq. (12)
-    double slope{0.0};  ///< a_j (p/q) max(|rho|, eps)^(p/q-1) + b_j (m/n) |rho|^(m/n-1)
+    V ab = V(0.0);     ///< A_j(rho) + B_j(rho), eq. (12)
+    V slope = V(0.0);  ///< a_j (p/q) max(|rho|, eps)^(p/q-1) + b_j (m/n) |rho|^(m/n-1)
   };
 
   /// The shared-|rho| evaluation used by the controller (issue 6): |rho|^(p/q) by one pow,
   /// |rho|^(m/n) from it when p/q + m/n is an integer, |rho|^(e-1) = |rho|^e / |rho|. Agrees
   /// with the literal A + B, dA + dB (below) to a few ulp (tests/test_fast_terms.cpp).
-  [[nodiscard]] Terms terms(int j, double rho) const noexcept {
+  [[nodiscard]] Terms terms(int j, V rho) const noexcept {
+    if constexpr (!kScalar<V>) {
+      return batch_terms(j, rho);
+    } else {
+      return scalar_terms(j, rho);
+    }
+  }
+
+  /// A_j(rho) + B_j(rho), eq. (12), by the shared-|rho| path of terms().
+  [[nodiscard]] V AB(int j, V rho) const noexcept {
+    if constexpr (!kScalar<V>) {
+      return batch_ab(j, rho);
+    } else {
+      return scalar_ab(j, rho);
+    }
+  }
+
+ private:
+  [[nodiscard]] Terms scalar_terms(int j, double rho) const noexcept {
     const double x = std::abs(rho);
     if (x == 0.0) return {0.0, a_[j] * pq_[j] * eps_pow_[j]};
     const double pa = std::pow(x, pq_[j]);               // |rho|^(p/q)
@@ -56,8 +104,7 @@ class Surfaces {
     return {sign(rho) * (a_[j] * pa + b_[j] * pb), a_[j] * pq_[j] * da + b_[j] * mn_[j] * db};
   }
 
-  /// A_j(rho) + B_j(rho), eq. (12), by the shared-|rho| path of terms().
-  [[nodiscard]] double AB(int j, double rho) const noexcept {
+  [[nodiscard]] double scalar_ab(int j, double rho) const noexcept {
     const double x = std::abs(rho);
     if (x == 0.0) return 0.0;
     const double pa = std::pow(x, pq_[j]);
@@ -65,21 +112,74 @@ class Surfaces {
     return sign(rho) * (a_[j] * pa + b_[j] * pow_mn(j, x, pa));
   }
 
+  /// The batch path: one log per base, |rho|^(p/q) = exp((p/q) log|rho|). |rho|^(m/n) and
+  /// |rho|^(m/n-1): with k = p/q + m/n = 2 in every lane (Table 1), r = |rho| / |rho|^(p/q) =
+  /// |rho|^(m/n-1) and |rho|^(m/n) = |rho| r (no exp, and no underflow of |rho|^2); otherwise
+  /// their own exp.
+  struct PowB {
+    V pb;  ///< |rho|^(m/n)
+    V db;  ///< |rho|^(m/n-1)
+  };
+  [[nodiscard]] PowB batch_pb(int j, V x, V l, V pa) const noexcept {
+    const V r = x / pa;
+    if (k2_all_[j]) return {x * r, r};
+    // Lane by lane (independent of the other lanes of the batch): the k = 2 form where k = 2.
+    const auto k2 = k2_[j] != V(0.0);
+    const V pb = L::exp(mn_[j] * l);
+    const V db = L::exp((mn_[j] - V(1.0)) * l);
+    return {L::select(k2, x * r, pb), L::select(k2, r, db)};
+  }
+  [[nodiscard]] Terms batch_terms(int j, V rho) const noexcept {
+    const V x = L::abs(rho);
+    const V l = L::log(x);
+    const V pa = L::exp(pq_[j] * l);
+    const V da = L::select(x >= eps_, pa / x, eps_pow_[j]);
+    const auto zero = x == V(0.0);
+    const V s = L::sign(rho);
+    if (!fixed_time_) {
+      return {L::select(zero, V(0.0), s * a_[j] * pa), a_[j] * pq_[j] * da};
+    }
+    const PowB b = batch_pb(j, x, l, pa);
+    return {L::select(zero, V(0.0), s * (a_[j] * pa + b_[j] * b.pb)),
+            L::select(zero, a_[j] * pq_[j] * eps_pow_[j],
+                      a_[j] * pq_[j] * da + b_[j] * mn_[j] * b.db)};
+  }
+  [[nodiscard]] V batch_ab(int j, V rho) const noexcept {
+    const V x = L::abs(rho);
+    const V l = L::log(x);
+    const V pa = L::exp(pq_[j] * l);
+    const auto zero = x == V(0.0);
+    if (!fixed_time_) return L::select(zero, V(0.0), L::sign(rho) * a_[j] * pa);
+    return L::select(zero, V(0.0), L::sign(rho) * (a_[j] * pa + b_[j] * batch_pb(j, x, l, pa).pb));
+  }
+
+ public:
+
   // The literal transcriptions of eq. (12)-(13); the reference of tests/test_fast_terms.cpp.
   /// A_j(rho) = a_j sig^(p_j/q_j)(rho), eq. (12)
-  [[nodiscard]] double A(int j, double rho) const noexcept { return a_[j] * sig(rho, pq_[j]); }
+  [[nodiscard]] double A(int j, double rho) const noexcept
+    requires kScalar<V>
+  {
+    return a_[j] * sig(rho, pq_[j]);
+  }
   /// B_j(rho) = b_j sig^(m_j/n_j)(rho), eq. (12); 0 without fixed-time terms (eq. 25)
-  [[nodiscard]] double B(int j, double rho) const noexcept {
+  [[nodiscard]] double B(int j, double rho) const noexcept
+    requires kScalar<V>
+  {
     return fixed_time_ ? b_[j] * sig(rho, mn_[j]) : 0.0;
   }
   /// d/dt A_j = a_j (p/q) |rho|^(p/q-1) rho'. p/q < 1 makes the power singular at rho = 0;
   /// |rho| is clamped below by singularity_eps. NOTE(interp-9).
-  [[nodiscard]] double dA(int j, double rho, double rho_dot) const noexcept {
+  [[nodiscard]] double dA(int j, double rho, double rho_dot) const noexcept
+    requires kScalar<V>
+  {
     const double r = std::max(std::abs(rho), eps_);
     return a_[j] * pq_[j] * std::pow(r, pq_[j] - 1.0) * rho_dot;
   }
   /// d/dt B_j = b_j (m/n) |rho|^(m/n-1) rho' (m/n > 1: no singularity).
-  [[nodiscard]] double dB(int j, double rho, double rho_dot) const noexcept {
+  [[nodiscard]] double dB(int j, double rho, double rho_dot) const noexcept
+    requires kScalar<V>
+  {
     return fixed_time_ ? b_[j] * mn_[j] * abs_pow(rho, mn_[j] - 1.0) * rho_dot : 0.0;
   }
   [[nodiscard]] bool fixed_time() const noexcept { return fixed_time_; }
@@ -101,14 +201,21 @@ class Surfaces {
     return std::pow(x, mn_[j]);
   }
 
+  template <class>
+  friend class BasicSurfaces;
+
   bool fixed_time_{true};
-  double eps_{1e-9};
-  std::array<double, 4> a_{};
-  std::array<double, 4> b_{};
-  std::array<double, 4> pq_{};
-  std::array<double, 4> mn_{};
-  std::array<double, 4> eps_pow_{};  ///< eps^(p/q - 1), the clamped value of |rho|^(p/q-1)
-  std::array<int, 4> k_{};           ///< p/q + m/n when an integer <= kMaxK, else 0
+  V eps_ = V(1e-9);
+  std::array<V, 4> a_{};
+  std::array<V, 4> b_{};
+  std::array<V, 4> pq_{};
+  std::array<V, 4> mn_{};
+  std::array<V, 4> eps_pow_{};  ///< eps^(p/q - 1), the clamped value of |rho|^(p/q-1)
+  std::array<int, 4> k_{};      ///< p/q + m/n when an integer <= kMaxK, else 0 (double)
+  std::array<V, 4> k2_{};       ///< batch: 1 in the lanes where k = 2, else 0
+  std::array<bool, 4> k2_all_{};  ///< batch: k = 2 in every lane
 };
+
+using Surfaces = BasicSurfaces<double>;
 
 }  // namespace fxsmc

@@ -7,19 +7,23 @@
 #pragma once
 
 #include "fxsmc/control/params.hpp"
+#include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/math.hpp"
 
 namespace fxsmc {
 
-/// h1 of eq. (15) / (28).
-[[nodiscard]] inline double do_h1(const Gains& g, bool fixed_time, double xi) noexcept {
-  if (!fixed_time) return -(g.r[0] * abs_pow(xi, g.beta1)) * sign(xi);  // eq. (28)
-  const PowPair p = abs_pow_pair(xi, g.beta1, g.beta2);                 // one |xi| for both
-  return -(g.r[0] * p.lo + g.r[1] * p.hi) * sign(xi);                   // eq. (15)
+/// h1 of eq. (15) / (28). G: Gains, or LaneGains<V> of a batch.
+template <class G, class V>
+[[nodiscard]] V do_h1(const G& g, bool fixed_time, V xi) noexcept {
+  using L = Lanes<V>;
+  if (!fixed_time) return -(g.r[0] * L::abs_pow(xi, g.beta1)) * L::sign(xi);  // eq. (28)
+  const auto p = L::abs_pow_pair(xi, g.beta1, g.beta2);  // one |xi| for both
+  return -(g.r[0] * p.lo + g.r[1] * p.hi) * L::sign(xi);  // eq. (15)
 }
 
 /// d̂ = h1 - A4(Z) - B4(Z) + q̇ (eq. 15); ab4 = A4(Z) + B4(Z).
-[[nodiscard]] inline double do_dhat(double h1, double ab4, double q_dot) noexcept {
+template <class V>
+[[nodiscard]] V do_dhat(V h1, V ab4, V q_dot) noexcept {
   return h1 - ab4 + q_dot;
 }
 

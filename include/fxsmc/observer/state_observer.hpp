@@ -12,30 +12,33 @@
 #include <cmath>
 
 #include "fxsmc/control/params.hpp"
+#include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/math.hpp"
 
 namespace fxsmc {
 
 /// Q of eq. (14) / (27). NOTE(interp-3): the unbalanced bar of eq. (14) is read as eq. (27)
-/// prints it, c3 ||xhat2| + eta|^beta1.
-[[nodiscard]] inline double so_gain_Q(const Gains& g, bool fixed_time, double sigma, double xh2,
-                                      double dhat, double delta1, double eta) noexcept {
-  const double w = std::abs(xh2) + eta;  // >= 0
-  double q1 = 0.0;
+/// prints it, c3 ||xhat2| + eta|^beta1. G: Gains, or LaneGains<V> of a batch (one run per lane).
+template <class G, class V>
+[[nodiscard]] V so_gain_Q(const G& g, bool fixed_time, V sigma, V xh2, V dhat, V delta1,
+                          V eta) noexcept {
+  using L = Lanes<V>;
+  const V w = L::abs(xh2) + eta;  // >= 0
+  V q1(0.0);
   if (fixed_time) {  // eq. (14): one |sigma| and one w evaluation for both exponents
-    const PowPair ps = abs_pow_pair(sigma, g.beta1, g.beta2);
-    const PowPair pw = abs_pow_pair(w, g.beta1, g.beta2);
+    const auto ps = L::abs_pow_pair(sigma, g.beta1, g.beta2);
+    const auto pw = L::abs_pow_pair(w, g.beta1, g.beta2);
     q1 = -g.c[1] * ps.lo - g.c[2] * pw.lo;
     q1 += -g.c[3] * ps.hi - g.c[4] * pw.hi;
   } else {
-    q1 = -g.c[1] * abs_pow(sigma, g.beta1) - g.c[2] * std::pow(w, g.beta1);  // eq. (27)
+    q1 = -g.c[1] * L::abs_pow(sigma, g.beta1) - g.c[2] * L::pow_pos(w, g.beta1);  // eq. (27)
   }
-  return -2.0 * (std::abs(dhat) + delta1) - std::abs(g.c[0] * xh2) + q1;  // eq. (14): Q
+  return V(-2.0) * (L::abs(dhat) + delta1) - L::abs(g.c[0] * xh2) + q1;  // eq. (14): Q
 }
 
 /// x̂̇2 = -c1 x̂2 + f(t,x̂) + g u (eq. 14, last line)
-[[nodiscard]] inline double so_xh2_dot(const Gains& g, double xh2, double f_hat,
-                                       double gu) noexcept {
+template <class G, class V>
+[[nodiscard]] V so_xh2_dot(const G& g, V xh2, V f_hat, V gu) noexcept {
   return -g.c[0] * xh2 + f_hat + gu;
 }
 

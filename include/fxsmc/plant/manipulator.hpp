@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "fxsmc/core/enum_names.hpp"
+#include "fxsmc/core/lanes.hpp"
 
 namespace fxsmc {
 
@@ -40,68 +41,132 @@ struct ManipulatorParams {
 };
 
 /// What the designer knows of the manipulator (eq. 33, 36). c1 enters delta2 through eq. (36).
-class ManipulatorModel {
+/// V = double: one run; a batch (core/simd.hpp): lane w holds run w's parameters.
+template <class V = double>
+class BasicManipulatorModel {
+  using L = Lanes<V>;
+
  public:
-  ManipulatorModel() = default;
-  ManipulatorModel(const ManipulatorParams& p, double c1)
+  BasicManipulatorModel() = default;
+  BasicManipulatorModel(const ManipulatorParams& p, double c1)
+    requires kScalar<V>
       : theta1_(-p.B / p.J),
         theta2_(-p.MGL / p.J),
         inv_j_(1.0 / p.J),
         eta_(p.eta),
         d_dot_bound_(p.d_dot_bound),
         c1_(c1) {}
+  /// A batch: lane w is model_of(w).
+  template <class F>
+  explicit BasicManipulatorModel(F&& model_of)
+    requires(!kScalar<V>)
+      : theta1_(L::make([&](int w) { return model_of(w).theta1_; })),
+        theta2_(L::make([&](int w) { return model_of(w).theta2_; })),
+        inv_j_(L::make([&](int w) { return model_of(w).inv_j_; })),
+        eta_(L::make([&](int w) { return model_of(w).eta_; })),
+        d_dot_bound_(L::make([&](int w) { return model_of(w).d_dot_bound_; })),
+        c1_(L::make([&](int w) { return model_of(w).c1_; })) {}
 
   /// f(t,x) = theta1 x2 + theta2 sin(x1) (eq. 33); f(t, xhat) is the same with x2 := xhat2.
-  [[nodiscard]] double f(double /*t*/, double x1, double x2) const noexcept {
-    return theta1_ * x2 + theta2_ * std::sin(x1);
+  [[nodiscard]] V f(double /*t*/, V x1, V x2) const noexcept {
+    return theta1_ * x2 + theta2_ * L::sin(x1);
   }
   /// g(t,x1) = 1/J (eq. 33).
-  [[nodiscard]] double g(double /*t*/, double /*x1*/) const noexcept { return inv_j_; }
+  [[nodiscard]] V g(double /*t*/, V /*x1*/) const noexcept { return inv_j_; }
   /// delta1(xhat2) = |theta1| (|xhat2| + eta) (eq. 36).
-  [[nodiscard]] double delta1(double /*t*/, double /*x1*/, double xh2) const noexcept {
-    return std::abs(theta1_) * (std::abs(xh2) + eta_);
+  [[nodiscard]] V delta1(double /*t*/, V /*x1*/, V xh2) const noexcept {
+    return L::abs(theta1_) * (L::abs(xh2) + eta_);
   }
   /// delta2(xhat2) = |theta1| (|c1 xhat2| + delta1 + |d'|) (eq. 36, with |d'| <= d_dot_bound).
-  [[nodiscard]] double delta2(double t, double x1, double xh2) const noexcept {
-    return std::abs(theta1_) * (std::abs(c1_ * xh2) + delta1(t, x1, xh2) + d_dot_bound_);
+  [[nodiscard]] V delta2(double t, V x1, V xh2) const noexcept {
+    return L::abs(theta1_) * (L::abs(c1_ * xh2) + delta1(t, x1, xh2) + d_dot_bound_);
   }
-  [[nodiscard]] double eta() const noexcept { return eta_; }
+  [[nodiscard]] V eta() const noexcept { return eta_; }
 
  private:
-  double theta1_{-2.0};
-  double theta2_{-10.0};
-  double inv_j_{1.0};
-  double eta_{1.0};
-  double d_dot_bound_{1.1};
-  double c1_{1e-4};
+  template <class>
+  friend class BasicManipulatorModel;
+  V theta1_ = V(-2.0);
+  V theta2_ = V(-10.0);
+  V inv_j_ = V(1.0);
+  V eta_ = V(1.0);
+  V d_dot_bound_ = V(1.1);
+  V c1_ = V(1e-4);
 };
+using ManipulatorModel = BasicManipulatorModel<double>;
 
-/// The true plant: model + disturbance. Only the simulator calls d() and accel().
-class Manipulator {
+/// The true plant: model + disturbance. Only the simulator calls d() and accel(). In a batch,
+/// the disturbance entry (eq. 33 / 31) is lane 0's for every lane (study/batch.cpp groups so).
+template <class V = double>
+class BasicManipulator {
+  using L = Lanes<V>;
+
  public:
-  using Model = ManipulatorModel;
-  Manipulator() = default;
-  Manipulator(const ManipulatorParams& p, double c1) : p_(p), model_(p, c1) {}
+  using Model = BasicManipulatorModel<V>;
+  using Value = V;
+  BasicManipulator() = default;
+  BasicManipulator(const ManipulatorParams& p, double c1)
+    requires kScalar<V>
+      : entry_(p.entry),
+        j_(p.J),
+        d_norm_gain_(p.d_norm_gain),
+        d_sin_amp_(p.d_sin_amp),
+        d_sin_freq_(p.d_sin_freq),
+        p_(p),
+        model_(p, c1) {}
+  /// A batch: lane w is plant_of(w).
+  template <class F>
+  explicit BasicManipulator(F&& plant_of)
+    requires(!kScalar<V>)
+      : entry_(plant_of(0).params().entry),
+        j_(L::make([&](int w) { return plant_of(w).params().J; })),
+        d_norm_gain_(L::make([&](int w) { return plant_of(w).params().d_norm_gain; })),
+        d_sin_amp_(L::make([&](int w) { return plant_of(w).params().d_sin_amp; })),
+        d_sin_freq_(L::make([&](int w) { return plant_of(w).params().d_sin_freq; })),
+        p_(plant_of(0).params()),
+        freq_common_(L::all(d_sin_freq_ == V(p_.d_sin_freq))),
+        model_([&](int w) -> const ManipulatorModel& { return plant_of(w).model(); }) {}
 
   [[nodiscard]] const Model& model() const noexcept { return model_; }
   /// d(t,x) = 0.1 ||x|| + 0.1 sin(10 t) (eq. 35).
-  [[nodiscard]] double d(double t, double x1, double x2) const noexcept {
-    return p_.d_norm_gain * std::hypot(x1, x2) + p_.d_sin_amp * std::sin(p_.d_sin_freq * t);
+  [[nodiscard]] V d(double t, V x1, V x2) const noexcept {
+    if constexpr (kScalar<V>) {
+      return p_.d_norm_gain * std::hypot(x1, x2) + p_.d_sin_amp * std::sin(p_.d_sin_freq * t);
+    } else {
+      // sin(w t) is a function of t alone: one scalar sin for the batch when w is common.
+      // Each lane's std::sin(w t), as the scalar plant computes it: one call when w is common.
+      const V st = freq_common_ ? V(std::sin(p_.d_sin_freq * t)) : L::make([&](int w) {
+        return std::sin(L::get(d_sin_freq_, w) * t);
+      });
+      return d_norm_gain_ * L::hypot(x1, x2) + d_sin_amp_ * st;
+    }
   }
   /// x2' of eq. (33) (or eq. 31 when entry == kEq31).
-  [[nodiscard]] double accel(double t, double x1, double x2, double u) const noexcept {
-    const double dist = p_.entry == DisturbanceEntry::kEq33 ? d(t, x1, x2) : -d(t, x1, x2) / p_.J;
+  [[nodiscard]] V accel(double t, V x1, V x2, V u) const noexcept {
+    const V dist = d_effective(t, x1, x2);
     return model_.f(t, x1, x2) + model_.g(t, x1) * u + dist;
   }
   /// The disturbance as it enters x2' (the quantity d-hat estimates): d or -d/J.
-  [[nodiscard]] double d_effective(double t, double x1, double x2) const noexcept {
-    return p_.entry == DisturbanceEntry::kEq33 ? d(t, x1, x2) : -d(t, x1, x2) / p_.J;
+  [[nodiscard]] V d_effective(double t, V x1, V x2) const noexcept {
+    if constexpr (kScalar<V>) {
+      return p_.entry == DisturbanceEntry::kEq33 ? d(t, x1, x2) : -d(t, x1, x2) / p_.J;
+    } else {
+      return entry_ == DisturbanceEntry::kEq33 ? d(t, x1, x2) : V(-d(t, x1, x2) / j_);
+    }
   }
+  /// The parameters (lane 0's in a batch).
   [[nodiscard]] const ManipulatorParams& params() const noexcept { return p_; }
 
  private:
+  DisturbanceEntry entry_{DisturbanceEntry::kEq33};
+  V j_ = V(1.0);
+  V d_norm_gain_ = V(0.1);
+  V d_sin_amp_ = V(0.1);
+  V d_sin_freq_ = V(10.0);
   ManipulatorParams p_{};
+  bool freq_common_{true};  ///< every lane has p_.d_sin_freq
   Model model_{};
 };
+using Manipulator = BasicManipulator<double>;
 
 }  // namespace fxsmc

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "fxsmc/core/enum_names.hpp"
+#include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/stop.hpp"
 #include "fxsmc/sim/measurement.hpp"
 #include "fxsmc/sim/rk4.hpp"
@@ -183,7 +184,8 @@ inline std::string joint_name(const char* name, int joint, int joints) {
 ///   sink.end(lane, const SimStatus&)                                 -- once, when the lane stops
 /// Returns one status per lane. A stop request (polled every 4096 steps) ends every live lane
 /// with kInterrupted; a lane that fails eq. (8) ends without that sample; a lane with a bad value
-/// ends after that sample (flagged bad).
+/// ends after that sample (flagged bad). A system with lane_steps() gives each lane its own
+/// number of steps (its own t_final); the others use step_count(set).
 template <LoopSystem S, class... Sinks>
 std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S::StateVec x,
                                                               const SimSettings& set,
@@ -191,20 +193,25 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
                                                               Sinks&... sinks) {
   using V = typename S::Value;
   using X = typename S::StateVec;
-  constexpr int kW = Lanes<V>::kWidth;
+  using L = Lanes<V>;
+  constexpr int kW = L::kWidth;
+  constexpr auto kWs = static_cast<std::size_t>(kW);
   constexpr int kN = S::kJoints;
-  std::array<SimStatus, kW> status{};
-  std::array<bool, kW> alive{};
+  std::array<SimStatus, kWs> status{};
+  std::array<bool, kWs> alive{};
   alive.fill(true);
   int n_alive = kW;
-  std::array<std::array<double, kN>, kW> g_prev{};
+  std::array<std::array<double, kN>, kWs> g_prev{};
   const auto finish = [&](int w, const SimStatus& st) {
     status[static_cast<std::size_t>(w)] = st;
     alive[static_cast<std::size_t>(w)] = false;
     --n_alive;
     (sinks.end(w, status[static_cast<std::size_t>(w)]), ...);
   };
-  const long n = step_count(set);
+  std::array<long, kWs> lane_n{};
+  lane_n.fill(step_count(set));
+  if constexpr (requires(const S& cs) { cs.lane_steps(); }) lane_n = sys.lane_steps();
+  const long n = *std::max_element(lane_n.begin(), lane_n.end());
   const double h = set.step;
   const TimeGrid grid = TimeGrid::of(set);
   // value_bad(v) == !(|v| <= lim): DBL_MAX keeps an infinite max_abs from passing inf.
@@ -221,52 +228,67 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
     }
     sys.sample(k, t, x);
     const typename S::Evaluation ev = sys.evaluate(t, x);
+    // eq. (8) per joint, every lane at once: x1 and g of each joint.
+    std::array<std::array<double, kWs>, kN> x1s{}, gs{};
+    for (int i = 0; i < kN; ++i) {
+      const auto j = static_cast<std::size_t>(i);
+      L::store(sys.x1(i, x), x1s[j].data());
+      L::store(sys.g(i, t, x), gs[j].data());
+    }
+    // Step 4 in two passes: a branch-free pass over the 15 values (|v| <= lim is false for
+    // NaN and inf alike), and the named pass only when a value failed (callgrind: the single
+    // branching pass cost more than the old loop).
+    typename L::Mask all_ok(true);
+    sys.for_each_checked(ev, x, [&](int, const char*, const V& value) __attribute__((always_inline)) {
+      all_ok = all_ok & (L::abs(value) <= V(lim));
+    });
+    std::array<Signals, kWs> lane_signals_1{};  // lane w's samples when kN == 1 and V is a batch
+    if constexpr (!kScalar<V> && kN == 1) lane_signals_1 = lanes_of(ev.signals[0]);
     for (int w = 0; w < kW; ++w) {
       const auto wi = static_cast<std::size_t>(w);
       if (!alive[wi]) continue;
       bool g_bad = false;
       for (int i = 0; i < kN; ++i) {  // eq. (8) per joint: nothing logged at such a step
         const auto j = static_cast<std::size_t>(i);
-        const double x1 = Lanes<V>::get(sys.x1(i, x), w);
-        const double g = Lanes<V>::get(sys.g(i, t, x), w);
+        const double x1 = x1s[j][wi];
+        const double g = gs[j][wi];
         if (g_vanishes(x1, g, g_prev[wi][j], set.g_min)) {
-          SimStatus gs = check_g(t, x1, g, g_prev[wi][j], set.g_min);
-          gs.signal = detail::joint_name("g", i, kN);
-          finish(w, gs);
+          SimStatus gs_st = check_g(t, x1, g, g_prev[wi][j], set.g_min);
+          gs_st.signal = detail::joint_name("g", i, kN);
+          finish(w, gs_st);
           g_bad = true;
           break;
         }
         g_prev[wi][j] = g;
       }
       if (g_bad) continue;
-      // Step 4 in two passes: a branch-free pass over the 15 values (|v| <= lim is false for
-      // NaN and inf alike), and the named pass only when a value failed (callgrind: the single
-      // branching pass cost more than the old loop).
-      bool all_ok = true;
-      sys.for_each_checked(
-          ev, x, [&](int, const char*, const V& value) __attribute__((always_inline)) {
-            all_ok &= std::abs(Lanes<V>::get(value, w)) <= lim;
-          });
       SimStatus st;
-      const bool bad = !all_ok;
+      const bool bad = !L::lane(all_ok, w);
       if (bad) {
         bool found = false;
         sys.for_each_checked(ev, x, [&](int joint, const char* name, const V& value) {
-          const double v = Lanes<V>::get(value, w);
+          const double v = L::get(value, w);
           if (found || !value_bad(v, set.max_abs)) return;
           found = true;
           st = {std::isfinite(v) ? SimStatus::Reason::kExceeded : SimStatus::Reason::kNonFinite, t,
                 detail::joint_name(name, joint, kN)};
         });
       }
-      if constexpr (std::is_same_v<V, double>) {
+      if constexpr (kScalar<V>) {
         (sinks.add(w, ev.signals, !bad), ...);  // one lane: the samples as evaluated, no copy
+      } else if constexpr (kN == 1) {
+        const std::array<Signals, 1> one{lane_signals_1[wi]};
+        (sinks.add(w, one, !bad), ...);
       } else {
-        std::array<Signals, kN> s;
-        for (int i = 0; i < kN; ++i) s[static_cast<std::size_t>(i)] = lane_of(ev.signals[i], w);
-        (sinks.add(w, s, !bad), ...);
+        std::array<Signals, kN> sl;
+        for (int i = 0; i < kN; ++i) sl[static_cast<std::size_t>(i)] = lane_of(ev.signals[i], w);
+        (sinks.add(w, sl, !bad), ...);
       }
-      if (bad) finish(w, st);
+      if (bad) {
+        finish(w, st);
+      } else if (k == lane_n[wi]) {
+        finish(w, SimStatus{});  // this lane's own t_final
+      }
     }
     if (n_alive == 0) return status;
     if (k == n) break;

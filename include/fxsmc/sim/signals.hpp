@@ -9,6 +9,7 @@
 #include <type_traits>
 
 #include "fxsmc/control/controller.hpp"
+#include "fxsmc/core/lanes.hpp"
 #include "fxsmc/plant/reference.hpp"
 
 namespace fxsmc {
@@ -16,12 +17,12 @@ namespace fxsmc {
 /// One sample; V is double, or a batch of runs (one value per lane).
 template <class V>
 struct BasicSignals {
-  V t{0}, x1{0}, x2{0}, x1d{0}, x2d{0}, xhat1{0}, xhat11{0}, xhat2{0}, d{0}, dhat{0}, u{0};
-  V e1{0}, e2{0}, ehat1{0}, ehat2{0}, xtilde1{0}, xtilde2{0};
-  V s1{0}, s2{0}, sigma{0}, Z{0}, xi{0}, u1{0};
-  V dtilde{0};   ///< d̂ - d (the disturbance estimation error itself)
-  V u_cmd{0};    ///< the controller's command before saturation (= u without [actuator])
-  V x1_meas{0};  ///< the x1 the controller saw (= x1 without [measurement])
+  V t = V(0), x1 = V(0), x2 = V(0), x1d = V(0), x2d = V(0), xhat1 = V(0), xhat11 = V(0), xhat2 = V(0), d = V(0), dhat = V(0), u = V(0);
+  V e1 = V(0), e2 = V(0), ehat1 = V(0), ehat2 = V(0), xtilde1 = V(0), xtilde2 = V(0);
+  V s1 = V(0), s2 = V(0), sigma = V(0), Z = V(0), xi = V(0), u1 = V(0);
+  V dtilde = V(0);   ///< d̂ - d (the disturbance estimation error itself)
+  V u_cmd = V(0);    ///< the controller's command before saturation (= u without [actuator])
+  V x1_meas = V(0);  ///< the x1 the controller saw (= x1 without [measurement])
 };
 using Signals = BasicSignals<double>;
 
@@ -75,16 +76,18 @@ static_assert(sizeof(Signals) == kSignalColumns.size() * sizeof(double),
               "every Signals field needs its entry in signal_columns()");
 
 /// The one Signals builder: a sample from the plant's (x1, x2, d), the reference, the
-/// controller's state and its evaluation. `u` is the applied control, `u_cmd` the command.
-[[nodiscard]] inline Signals make_signals(double t, double x1, double x2, const RefSample& r,
-                                          const CtrlState& c, double d, const ControlSignals& cs,
-                                          double u, double u_cmd, double x1_meas) noexcept {
-  Signals s;
-  s.t = t;
+/// controller's state c (its 7 values, from c[0]) and its evaluation. `u` is the applied
+/// control, `u_cmd` the command. V: double or a batch (one run per lane).
+template <class V>
+[[nodiscard]] BasicSignals<V> make_signals(double t, V x1, V x2, const RefSample& r, const V* c,
+                                           V d, const BasicControlSignals<V>& cs, V u, V u_cmd,
+                                           V x1_meas) noexcept {
+  BasicSignals<V> s;
+  s.t = V(t);
   s.x1 = x1;
   s.x2 = x2;
-  s.x1d = r.x1d;
-  s.x2d = r.x2d;
+  s.x1d = V(r.x1d);
+  s.x2d = V(r.x2d);
   s.xhat1 = c[kXh1];
   s.xhat11 = c[kXh11];
   s.xhat2 = c[kXh2];
@@ -108,15 +111,12 @@ static_assert(sizeof(Signals) == kSignalColumns.size() * sizeof(double),
   s.dtilde = s.dhat - s.d;
   return s;
 }
-
-/// Lane access of a value type: double is one lane; a batch type specialises Lanes.
-template <class V>
-struct Lanes;
-template <>
-struct Lanes<double> {
-  static constexpr int kWidth = 1;
-  [[nodiscard]] static double get(double v, int /*lane*/) noexcept { return v; }
-};
+/// The same with the controller state as a CtrlState (one run).
+[[nodiscard]] inline Signals make_signals(double t, double x1, double x2, const RefSample& r,
+                                          const CtrlState& c, double d, const ControlSignals& cs,
+                                          double u, double u_cmd, double x1_meas) noexcept {
+  return make_signals<double>(t, x1, x2, r, c.data(), d, cs, u, u_cmd, x1_meas);
+}
 
 /// Lane `lane` of a batched sample, as a Signals.
 template <class V>
@@ -131,6 +131,21 @@ template <class V>
     }
     return out;
   }
+}
+
+/// Every lane of a batched sample, one store per column.
+template <class V>
+[[nodiscard]] std::array<Signals, static_cast<std::size_t>(Lanes<V>::kWidth)> lanes_of(
+    const BasicSignals<V>& s) noexcept {
+  constexpr auto kW = static_cast<std::size_t>(Lanes<V>::kWidth);
+  std::array<Signals, kW> out;
+  constexpr auto from = signal_columns<V>();
+  for (std::size_t i = 0; i < from.size(); ++i) {
+    std::array<double, kW> tmp;
+    Lanes<V>::store(s.*from[i].member, tmp.data());
+    for (std::size_t w = 0; w < kW; ++w) out[w].*kSignalColumns[i].member = tmp[w];
+  }
+  return out;
 }
 
 }  // namespace fxsmc

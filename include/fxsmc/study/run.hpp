@@ -25,6 +25,10 @@ namespace fxsmc {
 /// returned, so nothing is written).
 [[noreturn]] void throw_g_vanished(const RunConfig& cfg, const SimStatus& st);
 
+/// A non-finite value in a run of cfg: when an expression of cfg produced it, st.signal gains
+/// "after <key = text returned nan at ...>" (`plant`: the run's expression plant, or nullptr).
+void name_non_finite_expression(const RunConfig& cfg, const ExpressionPlant* plant, SimStatus& st);
+
 /// Drives the single-joint system of cfg with `plant` (the reference from [reference], the mode
 /// from simulation.controller_mode) into `sinks`. Returns the status.
 template <Plant P, class... Sinks>

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "fxsmc/core/stop.hpp"
+#include "fxsmc/study/batch.hpp"
 
 namespace fxsmc {
 
@@ -93,7 +94,13 @@ struct RunPoint {
 
 /// Runs run i and formats its CSV row (no newline). Never throws for a bad or diverging run:
 /// status is "ok", "diverged at t = ... in SIGNAL (...)" or "invalid: MESSAGE".
-[[nodiscard]] std::string sweep_row(const SweepSpec& spec, long i);
+[[nodiscard]] std::string sweep_row(const SweepSpec& spec, long i,
+                                    EngineKind engine = EngineKind::kScalar);
+/// The rows of several runs at once, in the order given, batched by `engine` (study/batch.hpp):
+/// byte-identical to sweep_row() of each run with the same engine.
+[[nodiscard]] std::vector<std::string> sweep_rows(const SweepSpec& spec,
+                                                  const std::vector<long>& runs,
+                                                  EngineKind engine);
 
 /// One CSV cell: quoted when it holds a comma, quote or newline.
 [[nodiscard]] std::string csv_cell(const std::string& s);
@@ -106,6 +113,8 @@ struct SweepOptions {
   int threads{1};
   bool resume{false};
   bool force{false};
+  /// `--engine`: batches of runs in SIMD lanes (default) or one run at a time.
+  EngineKind engine{EngineKind::kSimd};
   /// Called on the writing rank after each batch: (runs done, total, seconds since start).
   std::function<void(long, long, double)> progress;
 };

@@ -1,0 +1,108 @@
+/// @file
+/// Value types of the engine: a plain double (one run) or a batch of runs, one per SIMD lane
+/// (core/simd.hpp). Generic code (the laws, the plant models, the closed loop) is written once
+/// against Lanes<V>: its arithmetic operators are the type's own, everything else (abs, sin,
+/// the powers of eq. 12-15, selects) goes through Lanes<V>. For double every operation is the
+/// scalar code it always was, so the scalar engine is bit-identical to the code before batches.
+#pragma once
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstddef>
+#include <type_traits>
+
+#include <Eigen/Core>
+
+#include "fxsmc/core/math.hpp"
+
+namespace fxsmc {
+
+/// Lane access and lane-wise math of a value type; a batch type specialises it (core/simd.hpp).
+template <class V>
+struct Lanes;
+
+template <>
+struct Lanes<double> {
+  using Mask = bool;
+  static constexpr int kWidth = 1;
+  [[nodiscard]] static double get(double v, int /*lane*/) noexcept { return v; }
+  /// The value whose lane w is f(w).
+  template <class F>
+  [[nodiscard]] static double make(F&& f) {
+    return f(0);
+  }
+  static void store(double v, double* out) noexcept { *out = v; }
+  [[nodiscard]] static bool lane(bool m, int /*lane*/) noexcept { return m; }
+  [[nodiscard]] static bool all(bool m) noexcept { return m; }
+  [[nodiscard]] static bool none(bool m) noexcept { return !m; }
+  [[nodiscard]] static double select(bool m, double a, double b) noexcept { return m ? a : b; }
+  [[nodiscard]] static double abs(double a) noexcept { return std::abs(a); }
+  [[nodiscard]] static double sqrt(double a) noexcept { return std::sqrt(a); }
+  [[nodiscard]] static double sin(double a) noexcept { return std::sin(a); }
+  [[nodiscard]] static double cos(double a) noexcept { return std::cos(a); }
+  [[nodiscard]] static double hypot(double a, double b) noexcept { return std::hypot(a, b); }
+  [[nodiscard]] static double clamp(double a, double lo, double hi) noexcept {
+    return std::clamp(a, lo, hi);
+  }
+  /// eq. (1)
+  [[nodiscard]] static double sign(double a) noexcept { return fxsmc::sign(a); }
+  /// |a|^b, 0 at a = 0 (core/math.hpp).
+  [[nodiscard]] static double abs_pow(double a, double b) noexcept { return fxsmc::abs_pow(a, b); }
+  [[nodiscard]] static PowPair abs_pow_pair(double a, double e1, double e2) noexcept {
+    return fxsmc::abs_pow_pair(a, e1, e2);
+  }
+  /// w^e for w > 0 (the (|x̂2| + eta)^beta term of eq. 27).
+  [[nodiscard]] static double pow_pos(double w, double e) noexcept { return std::pow(w, e); }
+};
+
+template <class V>
+inline constexpr bool kScalar = std::is_same_v<V, double>;
+
+/// A pair of powers of one base for value type V (PowPair for double).
+template <class V>
+struct BasicPowPair {
+  V lo = V(0.0);
+  V hi = V(0.0);
+};
+
+/// N values of type V: the state vector of a batch (x + a y with a double a, as RK4 needs).
+template <class V, int N>
+struct LaneVec {
+  std::array<V, static_cast<std::size_t>(N)> v{};
+  [[nodiscard]] V& operator[](int i) noexcept { return v[static_cast<std::size_t>(i)]; }
+  [[nodiscard]] const V& operator[](int i) const noexcept { return v[static_cast<std::size_t>(i)]; }
+  [[nodiscard]] V* data() noexcept { return v.data(); }
+  [[nodiscard]] const V* data() const noexcept { return v.data(); }
+  friend LaneVec operator+(const LaneVec& a, const LaneVec& b) noexcept {
+    LaneVec r;
+    for (std::size_t i = 0; i < a.v.size(); ++i) r.v[i] = a.v[i] + b.v[i];
+    return r;
+  }
+  friend LaneVec operator*(double s, const LaneVec& a) noexcept {
+    LaneVec r;
+    const V sv(s);
+    for (std::size_t i = 0; i < a.v.size(); ++i) r.v[i] = sv * a.v[i];
+    return r;
+  }
+  LaneVec& operator+=(const LaneVec& b) noexcept {
+    for (std::size_t i = 0; i < v.size(); ++i) v[i] += b.v[i];
+    return *this;
+  }
+};
+
+/// The N-vector of value type V: Eigen's for double (the scalar engine as it was), LaneVec else.
+template <class V, int N>
+using VecOf = std::conditional_t<kScalar<V>, Eigen::Matrix<double, N, 1>, LaneVec<V, N>>;
+
+/// The zero N-vector of value type V.
+template <class V, int N>
+[[nodiscard]] VecOf<V, N> zero_vec() noexcept {
+  if constexpr (kScalar<V>) {
+    return Eigen::Matrix<double, N, 1>::Zero();
+  } else {
+    return LaneVec<V, N>{};
+  }
+}
+
+}  // namespace fxsmc

@@ -1,0 +1,88 @@
+/// @file
+/// The batch engine (issue 14): many runs at once, one per SIMD lane, through the one engine
+/// (sim/engine.hpp drive() over the lane-templated system of sim/closed_loop.hpp). Runs that
+/// share their structure (method, derivative source, plant kind, reference, time grid, ...) fill
+/// the lanes of one batch; everything numeric (initial state, gains, plant parameters, sensor,
+/// actuator, t_final) may differ per lane. Each lane keeps its own status and metrics: a lane that
+/// diverges, fails eq. (8) or reaches its own t_final is masked and the batch goes on.
+///
+/// The instruction set is chosen at run time: the widest the CPU has (AVX-512F: 8 lanes,
+/// AVX2 + FMA: 4, SSE2 (every x86-64): 2), capped by set_simd_cap() or FXSMC_SIMD_CAP. Each level
+/// is its own translation unit compiled for that instruction set (src/study/batch_*.cpp); the
+/// rest of fxsmc is baseline x86-64 (scripts/check_isa.py checks the binary).
+#pragma once
+
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "fxsmc/core/stop.hpp"
+#include "fxsmc/io/config.hpp"
+#include "fxsmc/metrics/metrics.hpp"
+#include "fxsmc/metrics/run_result.hpp"
+#include "fxsmc/plant/expression.hpp"
+#include "fxsmc/plant/manipulator.hpp"
+
+namespace fxsmc {
+
+/// `--engine`: one run at a time (the scalar engine) or batches of runs (the SIMD engine).
+enum class EngineKind { kScalar, kSimd };
+[[nodiscard]] std::string_view to_string(EngineKind e) noexcept;
+[[nodiscard]] bool parse_engine(std::string_view s, EngineKind& out) noexcept;
+
+/// The instruction-set levels of the batch engine, narrowest first.
+enum class SimdLevel { kScalar, kSse2, kAvx2, kAvx512 };
+[[nodiscard]] std::string_view to_string(SimdLevel l) noexcept;
+[[nodiscard]] bool parse_simd_level(std::string_view s, SimdLevel& out) noexcept;
+
+/// The widest level this CPU runs (cpuid), before any cap.
+[[nodiscard]] SimdLevel detected_simd_level() noexcept;
+/// The level the batch engine uses: min(detected, cap). The cap starts from the environment
+/// variable FXSMC_SIMD_CAP (scalar | sse2 | avx2 | avx512; anything else is an error at the first
+/// use) and is changed by set_simd_cap (the CLI's --simd-cap, tests).
+[[nodiscard]] SimdLevel simd_level();
+void set_simd_cap(std::optional<SimdLevel> cap) noexcept;
+/// Lanes per batch at a level: 1, 2, 4, 8.
+[[nodiscard]] int simd_width(SimdLevel l) noexcept;
+
+/// Why runs a and b cannot share a batch ("" when they can): the first differing structural
+/// field, e.g. "controller.method".
+[[nodiscard]] std::string batch_mismatch(const RunConfig& a, const RunConfig& b);
+
+/// The summaries of cfgs[i], in order, equal to run_summary(*cfgs[i], keep_spectrum) per run
+/// with the scalar engine and within 1e-10 relative with the SIMD engine (tests/test_simd.cpp).
+/// Single-joint, continuous-mode runs are batched; the others (sampled mode, the two-link arm)
+/// run one at a time on the scalar engine, also under kSimd. A run whose g fails eq. (8) has that
+/// status, as with run_summary.
+[[nodiscard]] std::vector<RunSummary> run_summaries(const std::vector<const RunConfig*>& cfgs,
+                                                    bool keep_spectrum, EngineKind engine,
+                                                    const StopSource* stop = nullptr);
+
+/// True when the batch engine runs cfg in lanes (continuous mode, one joint).
+[[nodiscard]] bool batchable(const RunConfig& cfg) noexcept;
+
+namespace detail {
+/// One batch for the per-level kernels (src/study/batch_kernel.hpp): n <= W runs, built by the
+/// common code (plants, references, sinks: nothing scalar is compiled for a wider instruction
+/// set); lanes n..W-1 repeat run n-1 and are dropped.
+struct BatchJob {
+  const RunConfig* const* cfgs;
+  int n;
+  const Manipulator* manipulators;      ///< per run, plant.model = "manipulator"
+  const ExpressionPlant* expressions;   ///< per run, plant.model = "expression"
+  const ExpressionReference* reference;  ///< reference.model = "expression" (run 0's)
+  const double* x0;                     ///< per run, its kNx initial values (eq. 34)
+  MetricsSink<1>* metrics;              ///< lanes = W
+  const StopSource* stop;
+  SimStatus* status;  ///< per run
+};
+/// The metric sink's calls, out of line (the kernels call them; they are compiled once).
+void sink_add(MetricsSink<1>& m, int lane, const std::array<Signals, 1>& s, bool good);
+void sink_end(MetricsSink<1>& m, int lane, const SimStatus& st);
+void run_batch_sse2(const BatchJob& job);
+void run_batch_avx2(const BatchJob& job);
+void run_batch_avx512(const BatchJob& job);
+}  // namespace detail
+
+}  // namespace fxsmc

@@ -1,0 +1,255 @@
+#include "fxsmc/study/batch.hpp"
+
+#include <fmt/format.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <map>
+#include <mutex>
+
+#include "fxsmc/core/error.hpp"
+#include "fxsmc/study/run.hpp"
+
+namespace fxsmc {
+
+namespace {
+
+constexpr std::array<std::pair<EngineKind, std::string_view>, 2> kEngines{
+    {{EngineKind::kScalar, "scalar"}, {EngineKind::kSimd, "simd"}}};
+constexpr std::array<std::pair<SimdLevel, std::string_view>, 4> kLevels{
+    {{SimdLevel::kScalar, "scalar"},
+     {SimdLevel::kSse2, "sse2"},
+     {SimdLevel::kAvx2, "avx2"},
+     {SimdLevel::kAvx512, "avx512"}}};
+
+// The cap: -1 = not read yet, else the SimdLevel (or kNoCap).
+constexpr int kNoCap = 99;
+std::atomic<int> g_cap{-1};
+
+int cap_from_env() {
+  const char* e = std::getenv("FXSMC_SIMD_CAP");
+  if (e == nullptr || *e == '\0') return kNoCap;
+  SimdLevel l{};
+  if (!parse_simd_level(e, l)) {
+    throw ConfigError({Violation{"FXSMC_SIMD_CAP", fmt::format("\"{}\"", e),
+                                 "must be one of scalar, sse2, avx2, avx512", ""}});
+  }
+  return static_cast<int>(l);
+}
+
+}  // namespace
+
+std::string_view to_string(EngineKind e) noexcept {
+  for (const auto& [k, n] : kEngines) {
+    if (k == e) return n;
+  }
+  return "?";
+}
+bool parse_engine(std::string_view s, EngineKind& out) noexcept {
+  for (const auto& [k, n] : kEngines) {
+    if (n == s) {
+      out = k;
+      return true;
+    }
+  }
+  return false;
+}
+std::string_view to_string(SimdLevel l) noexcept {
+  for (const auto& [k, n] : kLevels) {
+    if (k == l) return n;
+  }
+  return "?";
+}
+bool parse_simd_level(std::string_view s, SimdLevel& out) noexcept {
+  for (const auto& [k, n] : kLevels) {
+    if (n == s) {
+      out = k;
+      return true;
+    }
+  }
+  return false;
+}
+
+SimdLevel detected_simd_level() noexcept {
+#if defined(__x86_64__) || defined(_M_X64)
+  __builtin_cpu_init();
+  if (__builtin_cpu_supports("avx512f") != 0) return SimdLevel::kAvx512;
+  if (__builtin_cpu_supports("avx2") != 0 && __builtin_cpu_supports("fma") != 0)
+    return SimdLevel::kAvx2;
+  return SimdLevel::kSse2;  // part of x86-64
+#else
+  return SimdLevel::kScalar;
+#endif
+}
+
+SimdLevel simd_level() {
+  int cap = g_cap.load(std::memory_order_relaxed);
+  if (cap < 0) {
+    cap = cap_from_env();
+    g_cap.store(cap, std::memory_order_relaxed);
+  }
+  const SimdLevel d = detected_simd_level();
+  return cap == kNoCap ? d : std::min(d, static_cast<SimdLevel>(cap));
+}
+
+void set_simd_cap(std::optional<SimdLevel> cap) noexcept {
+  g_cap.store(cap ? static_cast<int>(*cap) : kNoCap, std::memory_order_relaxed);
+}
+
+int simd_width(SimdLevel l) noexcept {
+  switch (l) {
+    case SimdLevel::kScalar:
+      return 1;
+    case SimdLevel::kSse2:
+      return 2;
+    case SimdLevel::kAvx2:
+      return 4;
+    case SimdLevel::kAvx512:
+      return 8;
+  }
+  return 1;
+}
+
+bool batchable(const RunConfig& cfg) noexcept {
+  return cfg.plant_kind != PlantKind::kTwoLink && cfg.sim.mode == ControllerMode::kContinuous;
+}
+
+std::string batch_mismatch(const RunConfig& a, const RunConfig& b) {
+  // The structure a batch shares. Everything else (initial state, gains, the plant's parameters
+  // and expressions, sensor, differentiator, u_max, u_limit, t_final) is per lane.
+  if (!batchable(a) || !batchable(b)) return "simulation.controller_mode";
+  if (a.controller.method != b.controller.method) return "controller.method";
+  if (a.controller.derivatives != b.controller.derivatives) return "simulation.derivatives";
+  if ((a.controller.u_limit > 0.0) != (b.controller.u_limit > 0.0)) return "actuator.anti_windup";
+  if (a.plant_kind != b.plant_kind) return "plant.model";
+  if (a.plant.entry != b.plant.entry) return "plant.disturbance_entry";
+  if (a.reference_kind != b.reference_kind) return "reference.model";
+  const SinusoidReference &ra = a.reference, &rb = b.reference;
+  if (a.reference_kind == ReferenceKind::kPaper &&
+      (ra.amplitude != rb.amplitude || ra.omega != rb.omega || ra.phase != rb.phase ||
+       ra.offset != rb.offset))
+    return "reference";
+  const ExpressionReferenceSpec &ea = a.expression_reference, &eb = b.expression_reference;
+  if (a.reference_kind == ReferenceKind::kExpression &&
+      (ea.x1d != eb.x1d || ea.x2d != eb.x2d || ea.x2d_dot != eb.x2d_dot ||
+       ea.constants != eb.constants))
+    return "reference";
+  const SimSettings &sa = a.sim, &sb = b.sim;
+  if (sa.t0 != sb.t0) return "simulation.t0";
+  if (sa.step != sb.step) return "simulation.step";
+  if (sa.integrator != sb.integrator) return "simulation.integrator";
+  if (sa.max_abs != sb.max_abs) return "simulation.max_abs";
+  if (sa.g_min != sb.g_min) return "plant.g_min";
+  if (a.extras.measurement.active() != b.extras.measurement.active()) return "measurement";
+  const MetricsSettings &ma = a.metrics, &mb = b.metrics;
+  if (ma.convergence_tol != mb.convergence_tol || ma.hf_cutoff_hz != mb.hf_cutoff_hz ||
+      ma.steady_from != mb.steady_from)
+    return "metrics";
+  return "";
+}
+
+namespace detail {
+void sink_add(MetricsSink<1>& m, int lane, const std::array<Signals, 1>& s, bool good) {
+  m.add(lane, s, good);
+}
+void sink_end(MetricsSink<1>& m, int lane, const SimStatus& st) { m.end(lane, st); }
+}  // namespace detail
+
+namespace {
+
+/// One batch of n <= W runs at `level`: plants, references and sinks built here, the lanes
+/// driven by the level's kernel.
+void run_one_batch(const std::vector<const RunConfig*>& group, SimdLevel level, bool keep_spectrum,
+                   const StopSource* stop, std::vector<RunSummary>& out,
+                   const std::vector<std::size_t>& where) {
+  const int n = static_cast<int>(group.size());
+  const int w = simd_width(level);
+  const RunConfig& c0 = *group.front();
+  std::vector<Manipulator> manip;
+  std::vector<ExpressionPlant> expr;
+  std::vector<double> x0;
+  for (const RunConfig* c : group) {
+    if (c->plant_kind == PlantKind::kExpression) {
+      expr.push_back(make_expression_plant(c->expression_plant, expression_probe(*c)));
+    } else {
+      manip.emplace_back(c->plant, c->controller.gains.c[0]);
+    }
+    const State s = initial_state(*c);
+    x0.insert(x0.end(), s.data(), s.data() + kNx);
+  }
+  std::optional<ExpressionReference> ref;
+  if (c0.reference_kind == ReferenceKind::kExpression)
+    ref = make_expression_reference(c0.expression_reference, c0.sim.t0);
+  long longest = 0;
+  for (const RunConfig* c : group) longest = std::max(longest, step_count(c->sim));
+  const auto reserve = keep_spectrum ? static_cast<std::size_t>(longest + 1) : 0;
+  MetricsSink<1> met(w, c0.sim.step, c0.metrics, keep_spectrum, reserve);
+  std::vector<SimStatus> status(static_cast<std::size_t>(n));
+  const detail::BatchJob job{group.data(),
+                             n,
+                             manip.data(),
+                             expr.data(),
+                             ref ? &*ref : nullptr,
+                             x0.data(),
+                             &met,
+                             stop,
+                             status.data()};
+  switch (level) {
+    case SimdLevel::kAvx512:
+      detail::run_batch_avx512(job);
+      break;
+    case SimdLevel::kAvx2:
+      detail::run_batch_avx2(job);
+      break;
+    case SimdLevel::kSse2:
+    case SimdLevel::kScalar:
+      detail::run_batch_sse2(job);
+      break;
+  }
+  for (int i = 0; i < n; ++i) {
+    const RunConfig& c = *group[static_cast<std::size_t>(i)];
+    SimStatus& st = status[static_cast<std::size_t>(i)];
+    name_non_finite_expression(
+        c, c.plant_kind == PlantKind::kExpression ? &expr[static_cast<std::size_t>(i)] : nullptr,
+        st);
+    RunSummary s;
+    s.status = st;
+    s.metrics = met.metrics(i, 0);
+    s.joints.push_back(s.metrics);
+    out[where[static_cast<std::size_t>(i)]] = std::move(s);
+  }
+}
+
+}  // namespace
+
+std::vector<RunSummary> run_summaries(const std::vector<const RunConfig*>& cfgs, bool keep_spectrum,
+                                      EngineKind engine, const StopSource* stop) {
+  std::vector<RunSummary> out(cfgs.size());
+  const SimdLevel level = engine == EngineKind::kSimd ? simd_level() : SimdLevel::kScalar;
+  const int w = simd_width(level);
+  // Groups of compatible runs in run order: a run joins the first open group it fits.
+  std::vector<std::vector<std::size_t>> groups;
+  for (std::size_t i = 0; i < cfgs.size(); ++i) {
+    if (w == 1 || !batchable(*cfgs[i])) {
+      out[i] = run_summary(*cfgs[i], keep_spectrum, stop);
+      continue;
+    }
+    bool placed = false;
+    for (auto& g : groups) {
+      if (static_cast<int>(g.size()) < w && batch_mismatch(*cfgs[g.front()], *cfgs[i]).empty()) {
+        g.push_back(i);
+        placed = true;
+        break;
+      }
+    }
+    if (!placed) groups.push_back({i});
+  }
+  for (const auto& g : groups) {
+    std::vector<const RunConfig*> group;
+    for (const std::size_t i : g) group.push_back(cfgs[i]);
+    run_one_batch(group, level, keep_spectrum, stop, out, g);
+  }
+  return out;
+}
+
+}  // namespace fxsmc

@@ -1,0 +1,84 @@
+/// @file
+/// The batch kernel, compiled once per instruction set (batch_sse2.cpp, batch_avx2.cpp,
+/// batch_avx512.cpp define FXSMC_BATCH_ARCH and the kernel's name, then include this file). It
+/// builds the lane-templated continuous system of the job's runs and drives it through the one
+/// engine. Everything it needs from the scalar side (plants, references, sinks) is built and
+/// called out of line by the common code (batch.cpp), and the kernel is flattened, so that no
+/// scalar function is emitted here with wider instructions (scripts/check_isa.py).
+#include <array>
+#include <cstddef>
+
+#include "fxsmc/core/simd.hpp"
+#include "fxsmc/plant/lane_plants.hpp"
+#include "fxsmc/sim/closed_loop.hpp"
+#include "fxsmc/sim/engine.hpp"
+#include "fxsmc/study/batch.hpp"
+
+namespace fxsmc::detail {
+namespace {
+
+using V = xsimd::batch<double, FXSMC_BATCH_ARCH>;
+using L = Lanes<V>;
+constexpr int kW = L::kWidth;
+
+/// Forwards the engine's sink calls to the common code.
+struct ForwardSink {
+  MetricsSink<1>* m;
+  void add(int lane, const std::array<Signals, 1>& s, bool good) { sink_add(*m, lane, s, good); }
+  void end(int lane, const SimStatus& st) { sink_end(*m, lane, st); }
+};
+
+/// The system with each lane's own number of steps (its t_final).
+template <class S>
+struct LaneSteps : S {
+  using S::S;
+  std::array<long, static_cast<std::size_t>(kW)> steps{};
+  [[nodiscard]] std::array<long, static_cast<std::size_t>(kW)> lane_steps() const noexcept {
+    return steps;
+  }
+};
+
+template <class P, class Ref>
+__attribute__((flatten)) void drive_job(const BatchJob& job, const P& plant, const Ref& ref) {
+  const auto lane = [&](int w) -> int { return w < job.n ? w : job.n - 1; };
+  const auto cfg = [&](int w) -> const RunConfig& { return *job.cfgs[lane(w)]; };
+  using Loop = BasicClosedLoop<P, Ref, V>;
+  using Sys = LaneSteps<BasicContinuousSystem<P, Ref, V>>;
+  const RunConfig& c0 = cfg(0);
+  Sys sys(Loop(plant, ref, [&](int w) -> const ControllerConfig& { return cfg(w).controller; }),
+          c0.sim.step, [&](int w) -> const LoopExtras& { return cfg(w).extras; });
+  BasicState<V> x0;
+  for (int i = 0; i < kNx; ++i) {
+    x0[i] = L::make([&](int w) { return job.x0[lane(w) * kNx + i]; });
+  }
+  for (int w = 0; w < kW; ++w) sys.steps[static_cast<std::size_t>(w)] = step_count(cfg(w).sim);
+  ForwardSink sink{job.metrics};
+  const auto st = drive(sys, x0, c0.sim, job.stop, sink);
+  for (int w = 0; w < job.n; ++w) job.status[w] = st[static_cast<std::size_t>(w)];
+}
+
+template <class Ref>
+void with_plant(const BatchJob& job, const Ref& ref) {
+  const auto lane = [&](int w) -> int { return w < job.n ? w : job.n - 1; };
+  if (job.cfgs[0]->plant_kind == PlantKind::kExpression) {
+    const LanePlants<ExpressionPlant, V> plant(
+        [&](int w) -> const ExpressionPlant& { return job.expressions[lane(w)]; });
+    drive_job(job, plant, ref);
+  } else {
+    const BasicManipulator<V> plant(
+        [&](int w) -> const Manipulator& { return job.manipulators[lane(w)]; });
+    drive_job(job, plant, ref);
+  }
+}
+
+}  // namespace
+
+void FXSMC_BATCH_KERNEL(const BatchJob& job) {
+  if (job.reference != nullptr) {
+    with_plant(job, *job.reference);
+  } else {
+    with_plant(job, job.cfgs[0]->reference);
+  }
+}
+
+}  // namespace fxsmc::detail
