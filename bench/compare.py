@@ -3,11 +3,13 @@
 
 1. Agreement first: every timed run of every peer must reproduce fxsmc's Table 2 metrics
    (ISV_u, IAE_*) within the stated tolerance, or no time is reported for it (exit 1).
-2. Interleaved repetitions (fxsmc, Python loop, Octave, solve_ivp, fxsmc, ...): median wall and
-   CPU time per simulation, ratios peer/fxsmc.
+2. Interleaved repetitions (fxsmc, Python (fastest), Python loop (numpy state), Octave,
+   solve_ivp, fxsmc, ...): median wall and CPU time per simulation, ratios peer/fxsmc.
 3. Google Benchmark (build/bin/bench_fxsmc): ns of one controller+observer evaluation, one RHS,
    one RK4 step, libm per-call costs; the transcendental floor = counted calls x cost.
 4. Cost as work grows: fxsmc time vs t_f and vs 1/h; sweep throughput vs threads.
+5. The sweep rate: the whole `fxsmc sweep configs/sweeps/paper_ic.toml --threads 2` command
+   (results.csv written) with `--engine scalar` and `--engine simd`; runs/s = runs / wall.
 
 Writes OUT/results.json (OUT defaults to results/bench, git-ignored) and prints a summary.
 """
@@ -17,9 +19,11 @@ import json
 import os
 import platform
 import re
+import shutil
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
@@ -28,7 +32,10 @@ PY = "/usr/bin/python3"
 # same libm, so they agree to round-off (observed ~1e-14); 1e-9 leaves room for the few-ulp
 # differences of the optimised controller growing through 10^4 steps. solve_ivp integrates each
 # sample interval with adaptive RK45 (rtol 1e-6) instead of RK4: it agrees to its tolerance only.
-TOL = {"python-loop": 1e-9, "octave-loop": 1e-9, "python-solve_ivp": 1e-3}
+TOL = {"python-fast": 1e-9, "python-loop": 1e-9, "octave-loop": 1e-9, "python-solve_ivp": 1e-3}
+# Row labels of the printed table (results.json keeps the keys above).
+LABEL = {"python-fast": "python (fastest)", "python-loop": "python-loop (numpy state)"}
+SWEEP_SPEC = "configs/sweeps/paper_ic.toml"
 
 
 def run_json(cmd, timeout=3600):
@@ -129,6 +136,112 @@ def med(xs):
     return statistics.median(xs)
 
 
+def label(name):
+    return LABEL.get(name, name)
+
+
+def sweep_spec(runs, tmp):
+    """SWEEP_SPEC, or (runs given and not its own count) a copy in tmp with `runs` samples and its
+    base made absolute (the base path is relative to the spec's folder)."""
+    src = os.path.join(ROOT, SWEEP_SPEC)
+    with open(src) as f:
+        text = f.read()
+    full = int(re.search(r"^runs\s*=\s*(\d+)", text, re.M).group(1))
+    if runs is None or runs == full:
+        return src, full
+    base = re.search(r'^base\s*=\s*"([^"]+)"', text, re.M).group(1)
+    text = re.sub(r'^base\s*=\s*"[^"]+"',
+                  lambda _: f'base = "{os.path.normpath(os.path.join(os.path.dirname(src), base))}"',
+                  text, count=1, flags=re.M)
+    text = re.sub(r"^runs\s*=\s*\d+", f"runs = {runs}", text, count=1, flags=re.M)
+    path = os.path.join(tmp, f"paper_ic_{runs}.toml")
+    with open(path, "w") as f:
+        f.write(text)
+    return path, runs
+
+
+def time_sweep(build, spec, runs, engine, tmp, threads):
+    """Wall time of the whole `fxsmc sweep SPEC [--engine ENGINE]` command: start-up, the runs and
+    results.csv written. {"available": False} when the binary rejects --engine (it names it)."""
+    out = os.path.join(tmp, f"sweep_{engine or 'scalar'}")
+    cmd = [f"{build}/bin/fxsmc", "sweep", spec, "--out", out, "--force", "--threads", str(threads)]
+    if engine:
+        cmd += ["--engine", engine]
+    t0 = time.perf_counter()
+    p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+    wall = time.perf_counter() - t0
+    if p.returncode != 0:
+        if engine and "engine" in p.stderr:
+            return {"available": False, "stderr": p.stderr.strip()[-500:]}
+        sys.exit(f"bench: {' '.join(cmd)} failed ({p.returncode}):\n{p.stderr[-2000:]}")
+    with open(os.path.join(out, "results.csv")) as f:
+        rows = sum(1 for _ in f) - 1  # the header line
+    if rows != runs:
+        sys.exit(f"bench: {' '.join(cmd)} wrote {rows} rows to results.csv, not {runs}")
+    return {"available": True, "wall_s": wall, "cmd": " ".join(cmd[1:]).replace(tmp, "TMP")}
+
+
+def sweeps(build, runs, reps, threads=2):
+    """Interleaved scalar/simd sweeps, `reps` of each: median wall and runs/s per engine. A build
+    without --engine has one engine, scalar: it is timed without the flag and says so."""
+    tmp = tempfile.mkdtemp(prefix="fxsmc_bench_sweep_")
+    try:
+        spec, n = sweep_spec(runs, tmp)
+        got = {"scalar": [], "simd": []}
+        flag, no_flag = True, None
+        for _ in range(reps):
+            for engine, done in got.items():
+                if done and not done[-1]["available"]:
+                    continue
+                if flag:
+                    o = time_sweep(build, spec, n, engine, tmp, threads)
+                else:  # the build has no --engine flag: its one engine is scalar
+                    o = no_flag if engine == "simd" else time_sweep(build, spec, n, None, tmp, threads)
+                if engine == "scalar" and not o["available"]:
+                    flag, no_flag = False, o
+                    o = time_sweep(build, spec, n, None, tmp, threads)
+                done.append(o)
+                if o["available"]:
+                    print(f"sweep {engine:6s}: {n} runs, {threads} threads, wall {o['wall_s']:.2f} s = "
+                          f"{n / o['wall_s']:.0f} runs/s", flush=True)
+                else:
+                    print(f"sweep {engine:6s}: not in this build", flush=True)
+        res = {"spec": SWEEP_SPEC, "runs": n, "full_spec": spec == os.path.join(ROOT, SWEEP_SPEC),
+               "threads": threads, "reps": reps, "engine_flag": flag}
+        for engine, done in got.items():
+            if not done[-1]["available"]:
+                res[engine] = {"available": False, "stderr": done[-1]["stderr"]}
+                continue
+            walls = [o["wall_s"] for o in done]
+            res[engine] = {"available": True, "median_wall_s": med(walls), "runs_per_s": n / med(walls),
+                           "wall_s": walls, "cmd": done[-1]["cmd"]}
+        return res
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
+def hardware_limit(build, cfg, min_time):
+    """Google Benchmark and the libm call counts: one RK4 step against its transcendental floor."""
+    gb = gbench(build, min_time)
+    cnt = counts(build)
+    fl, cost = floor_ns(cnt, gb)
+    # The literal transcription (before issue 6), by reading the code: per RHS 18 pow, sin(x1) in
+    # f(t, x̂) and in the plant, cos t and sin t of the reference, hypot and sin(10 t) of d.
+    lit = {"pow": 4 * 18, "sin": 4 * 4, "cos": 4 * 1, "hypot": 4 * 1}
+    fl_lit, _ = floor_ns(lit, gb, cost)
+    step = gb["BM_Rk4Step"]["cpu_ns"]
+    real = counts_real(build, cfg)
+    fl_sim, _ = floor_ns(real, gb, cost)
+    sim_step = gb["BM_Simulate10s"]["cpu_ns"] / 10000.0
+    limit = {"counts_per_rk4_step": cnt, "per_call_ns": cost, "floor_ns": fl,
+             "literal_counts_per_rk4_step": lit, "literal_floor_ns": fl_lit,
+             "rk4_step_ns": step, "ratio_to_floor": step / fl, "ratio_to_literal_floor": step / fl_lit,
+             "controller_eval_ns": gb["BM_ControllerEval"]["cpu_ns"], "rhs_ns": gb["BM_Rhs"]["cpu_ns"],
+             "real_binary_counts_per_simulated_step": real, "simulated_step_floor_ns": fl_sim,
+             "simulated_step_ns": sim_step, "simulated_step_ratio_to_floor": sim_step / fl_sim}
+    return gb, limit
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
@@ -142,15 +255,24 @@ def main():
     ap.add_argument("--min-time", default="0.2", help="Google Benchmark min time per benchmark (s)")
     ap.add_argument("--skip-octave", action="store_true")
     ap.add_argument("--skip-scaling", action="store_true")
+    ap.add_argument("--skip-gbench", action="store_true",
+                    help="no Google Benchmark and no libm call counts (the hardware-limit section)")
+    ap.add_argument("--sweep-runs", type=int, default=None,
+                    help=f"runs of the timed sweep (default: {SWEEP_SPEC}'s own, 10000); fewer = a quick "
+                         "look, through a temporary copy of the spec")
+    ap.add_argument("--sweep-reps", type=int, default=1, help="interleaved scalar/simd sweep repetitions")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     cfg = os.path.join(ROOT, "configs/paper/ffsmc.toml")
     tf = a.t_final
 
-    peers = {"python-loop": (lambda t: [PY, "bench/peers/ffsmc_loop.py", "--t-final", str(t)], tf),
+    peers = {"python-fast": (lambda t: [PY, "bench/peers/ffsmc_fast.py", "--t-final", str(t)], tf),
+             "python-loop": (lambda t: [PY, "bench/peers/ffsmc_loop.py", "--t-final", str(t)], tf),
              "python-solve_ivp": (lambda t: [PY, "bench/peers/ffsmc_solve_ivp.py", "--t-final", str(t),
                                              "--rtol", "1e-6", "--atol", "1e-9"], a.ivp_t_final)}
-    if not a.skip_octave:
+    octave = ("skipped (--skip-octave)" if a.skip_octave else
+              "not installed (no octave-cli on PATH)" if shutil.which("octave-cli") is None else "ran")
+    if octave == "ran":
         peers["octave-loop"] = (lambda t: ["octave-cli", "--no-gui", "--quiet", "--norc",
                                            "bench/peers/ffsmc_loop.m", str(t), "0.001"], a.octave_t_final)
     # fxsmc reference metrics at every t_f a peer uses
@@ -171,8 +293,8 @@ def main():
         rec["fxsmc"]["cpu"].append(med(fx["sim_cpu_s"]))
         rec["fxsmc"]["metrics_s"] = fx["metrics_s"]
         t0 = time.perf_counter()
-        subprocess.run([f"{a.build}/bin/fxsmc", "simulate", cfg, "--out", os.path.join(a.out, "simulate")],
-                       cwd=ROOT, capture_output=True, check=True)
+        subprocess.run([f"{a.build}/bin/fxsmc", "simulate", cfg, "--out", os.path.join(a.out, "simulate"),
+                        "--force"], cwd=ROOT, capture_output=True, check=True)
         rec["fxsmc"]["process_wall"].append(time.perf_counter() - t0)
         for name, (cmd, t) in peers.items():
             if name == "python-solve_ivp" and r > 0:
@@ -184,9 +306,9 @@ def main():
             rec[name]["wall"].append(out["wall_s"])
             rec[name]["cpu"].append(out["cpu_s"])
             rec[name]["process_wall"].append(out["process_wall_s"])
-            print(f"rep {r}: {name:17s} t_f={t:g} s wall {out['wall_s']:.3f} s cpu {out['cpu_s']:.3f} s "
+            print(f"rep {r}: {label(name):25s} t_f={t:g} s wall {out['wall_s']:.3f} s cpu {out['cpu_s']:.3f} s "
                   f"(agrees to {worst:.1e})", flush=True)
-        print(f"rep {r}: {'fxsmc':17s} t_f={tf:g} s wall {rec['fxsmc']['wall'][-1] * 1e3:.2f} ms "
+        print(f"rep {r}: {'fxsmc':25s} t_f={tf:g} s wall {rec['fxsmc']['wall'][-1] * 1e3:.2f} ms "
               f"cpu {rec['fxsmc']['cpu'][-1] * 1e3:.2f} ms", flush=True)
     if not agree:
         sys.exit("bench: a peer disagrees with fxsmc; no times reported")
@@ -205,23 +327,7 @@ def main():
                          "ratio_cpu": med(d["cpu"]) * scale / fx_cpu,
                          "process_wall_s": med(d["process_wall"]), "runs": len(d["wall"])}
 
-    gb = gbench(a.build, a.min_time)
-    cnt = counts(a.build)
-    fl, cost = floor_ns(cnt, gb)
-    # The literal transcription (before issue 6), by reading the code: per RHS 18 pow, sin(x1) in
-    # f(t, x̂) and in the plant, cos t and sin t of the reference, hypot and sin(10 t) of d.
-    lit = {"pow": 4 * 18, "sin": 4 * 4, "cos": 4 * 1, "hypot": 4 * 1}
-    fl_lit, _ = floor_ns(lit, gb, cost)
-    step = gb["BM_Rk4Step"]["cpu_ns"]
-    real = counts_real(a.build, cfg)
-    fl_sim, _ = floor_ns(real, gb, cost)
-    sim_step = gb["BM_Simulate10s"]["cpu_ns"] / 10000.0
-    limit = {"counts_per_rk4_step": cnt, "per_call_ns": cost, "floor_ns": fl,
-             "literal_counts_per_rk4_step": lit, "literal_floor_ns": fl_lit,
-             "rk4_step_ns": step, "ratio_to_floor": step / fl, "ratio_to_literal_floor": step / fl_lit,
-             "controller_eval_ns": gb["BM_ControllerEval"]["cpu_ns"], "rhs_ns": gb["BM_Rhs"]["cpu_ns"],
-             "real_binary_counts_per_simulated_step": real, "simulated_step_floor_ns": fl_sim,
-             "simulated_step_ns": sim_step, "simulated_step_ratio_to_floor": sim_step / fl_sim}
+    gb, limit = ({}, {}) if a.skip_gbench else hardware_limit(a.build, cfg, a.min_time)
 
     scaling = {}
     if not a.skip_scaling:
@@ -241,15 +347,25 @@ def main():
         if k.startswith("BM_SweepThroughput"):
             scaling.setdefault("gbench_threads", {})[k] = v.get("items_per_second")
 
+    sw = sweeps(a.build, a.sweep_runs, a.sweep_reps)
+    simd_rate = sw["simd"]["runs_per_s"] if sw["simd"]["available"] and sw["full_spec"] else None
+    headline = {"sweep": sw, "one_run_cpu_ms": fx_cpu * 1e3, "one_run_wall_ms": fx_wall * 1e3,
+                "one_run_t_final": tf, "ratio_basis": "cpu",
+                "python_fastest_over_fxsmc": summary["python-fast"]["ratio_cpu"],
+                "python_loop_numpy_over_fxsmc": summary["python-loop"]["ratio_cpu"],
+                "octave": octave, "octave_over_fxsmc": summary.get("octave-loop", {}).get("ratio_cpu")}
+
     goals = {"python_loop_ratio_ge_100": summary["python-loop"]["ratio_cpu"],
+             "python_fastest_ratio_ge_100": summary["python-fast"]["ratio_cpu"],
              "octave_ratio_ge_1000": summary.get("octave-loop", {}).get("ratio_cpu"),
-             "rk4_step_within_2x_floor": limit["ratio_to_floor"],
+             "rk4_step_within_2x_floor": limit.get("ratio_to_floor"),
+             "sweep_runs_per_s_on_2_threads_ge_2500": simd_rate,
              "runs_per_s_on_2_threads_ge_1000": next((o["runs_per_s"] for o in scaling.get("threads", [])
                                                       if o["threads"] == 2), None),
              "runs_per_cpu_s_per_core": next((o["runs_per_cpu_s"] for o in scaling.get("threads", [])
                                               if o["threads"] == 2), None)}
     res = {"machine": machine(), "summary": summary, "limit": limit, "scaling": scaling, "goals": goals,
-           "gbench": gb, "raw": rec}
+           "headline": headline, "gbench": gb, "raw": rec}
     path = os.path.join(a.out, "results.json")
     with open(path + ".tmp", "w") as f:
         json.dump(res, f, indent=2)
@@ -257,30 +373,38 @@ def main():
 
     print(f"\nmachine: {res['machine'].get('Model name')} ({res['machine'].get('CPU(s)')} CPUs), "
           f"load {res['machine']['loadavg'][0]:.1f}, {res['machine']['date_utc']}")
-    print(f"{'program':18s} {'t_f':>5s} {'median wall':>12s} {'median cpu':>11s} {'x fxsmc (cpu)':>14s} "
+    print(f"{'program':25s} {'t_f':>5s} {'median wall':>12s} {'median cpu':>11s} {'x fxsmc (cpu)':>14s} "
           f"{'x fxsmc (wall)':>15s} {'agrees to':>10s}")
-    print(f"{'fxsmc':18s} {tf:5g} {fx_wall * 1e3:10.2f}ms {fx_cpu * 1e3:9.2f}ms {1:14.0f} {1:15.0f} {'(ref)':>10s}")
+    print(f"{'fxsmc':25s} {tf:5g} {fx_wall * 1e3:10.2f}ms {fx_cpu * 1e3:9.2f}ms {1:14.0f} {1:15.0f} {'(ref)':>10s}")
     for name in peers:
         s = summary[name]
         star = "*" if s["scaled_to_t_final"] else " "
-        print(f"{name:18s} {s['t_final']:5g} {s['median_wall_s']:11.3f}s {s['median_cpu_s']:10.3f}s "
+        print(f"{label(name):25s} {s['t_final']:5g} {s['median_wall_s']:11.3f}s {s['median_cpu_s']:10.3f}s "
               f"{s['ratio_cpu']:13.0f}{star} {s['ratio_wall']:14.0f}{star} {s['worst_rel']:10.1e}")
     print("  * per simulated second, scaled to t_f = %g s" % tf)
+    if octave != "ran":
+        print(f"octave-loop: {octave}")
     print(f"fxsmc metrics after the run (compute_metrics, incl. chattering FFT): "
           f"{med(summary['fxsmc']['metrics_s']) * 1e3:.1f} ms; `fxsmc simulate` process incl. CSV: "
           f"{summary['fxsmc']['cli_simulate_process_wall_s'] * 1e3:.0f} ms")
-    print(f"controller+observer eval {limit['controller_eval_ns']:.0f} ns, RHS {limit['rhs_ns']:.0f} ns, "
-          f"RK4 step {step:.0f} ns")
-    print(f"libm calls per RK4 step {cnt}; per call (ns) "
-          + ", ".join(f"{k} {v:.1f}" for k, v in cost.items()))
-    print(f"transcendental floor {fl:.0f} ns/step -> RK4 step is {step / fl:.2f}x the floor "
-          f"(literal code path: {fl_lit:.0f} ns floor)")
-    print(f"real binary, per simulated step (RK4, k1 = the logged evaluation): "
-          + ", ".join(f"{k} {v:g}" for k, v in real.items() if v)
-          + f"; floor {fl_sim:.0f} ns, measured {sim_step:.0f} ns ({sim_step / fl_sim:.2f}x)")
-    for k in ["BM_Libmvec_pow4", "BM_Libmvec_pow8"]:
-        if k in gb:
-            print(f"{k}: {gb[k]['cpu_ns'] / 1024:.2f} ns per element (scalar pow {cost['pow']:.2f} ns)")
+    if limit:
+        step, cnt, cost = limit["rk4_step_ns"], limit["counts_per_rk4_step"], limit["per_call_ns"]
+        fl, fl_lit, real = limit["floor_ns"], limit["literal_floor_ns"], limit["real_binary_counts_per_simulated_step"]
+        fl_sim, sim_step = limit["simulated_step_floor_ns"], limit["simulated_step_ns"]
+        print(f"controller+observer eval {limit['controller_eval_ns']:.0f} ns, RHS {limit['rhs_ns']:.0f} ns, "
+              f"RK4 step {step:.0f} ns")
+        print(f"libm calls per RK4 step {cnt}; per call (ns) "
+              + ", ".join(f"{k} {v:.1f}" for k, v in cost.items()))
+        print(f"transcendental floor {fl:.0f} ns/step -> RK4 step is {step / fl:.2f}x the floor "
+              f"(literal code path: {fl_lit:.0f} ns floor)")
+        print(f"real binary, per simulated step (RK4, k1 = the logged evaluation): "
+              + ", ".join(f"{k} {v:g}" for k, v in real.items() if v)
+              + f"; floor {fl_sim:.0f} ns, measured {sim_step:.0f} ns ({sim_step / fl_sim:.2f}x)")
+        for k in ["BM_Libmvec_pow4", "BM_Libmvec_pow8"]:
+            if k in gb:
+                print(f"{k}: {gb[k]['cpu_ns'] / 1024:.2f} ns per element (scalar pow {cost['pow']:.2f} ns)")
+    else:
+        print("Google Benchmark and libm counts: skipped (--skip-gbench)")
     for o in scaling.get("threads", []):
         print(f"throughput: {o['threads']} thread(s): {o['runs_per_s']:.0f} runs/s of {tf:g} s (wall), "
               f"{o['runs_per_cpu_s']:.0f} runs per CPU-second")
@@ -288,6 +412,28 @@ def main():
         print(f"t_f = {row['t_final']:5g} s: {row['steps']:6d} steps, cpu {row['cpu_s'] * 1e3:7.2f} ms")
     for row in scaling.get("step", []):
         print(f"h = {row['step']:.2e} s: {row['steps']:6d} steps, cpu {row['cpu_s'] * 1e3:7.2f} ms")
+
+    print(f"\nsummary ({res['machine'].get('Model name')}, {res['machine'].get('CPU(s)')} CPUs, "
+          f"{res['machine']['date_utc']}):")
+    quick = "" if sw["full_spec"] else f" (--sweep-runs {sw['runs']}: a copy of the spec; not the goal's figure)"
+    print(f"  sweep {sw['spec']}: {sw['runs']} runs, {sw['threads']} threads, the whole command "
+          f"(results.csv written), median of {sw['reps']}{quick}")
+    for engine in ["scalar", "simd"]:
+        e = sw[engine]
+        if e["available"]:
+            note = "" if sw["engine_flag"] else " (no --engine flag in this build: its one engine)"
+            print(f"    {engine:6s} engine: {e['runs_per_s']:7.0f} runs/s ({e['median_wall_s']:.2f} s wall){note}")
+        else:
+            print(f"    {engine} engine: not in this build")
+    print(f"  one {tf:g} s FFSMC run (fxsmc_timed, in process): {fx_cpu * 1e3:.2f} ms CPU "
+          f"({fx_wall * 1e3:.2f} ms wall), median of {a.reps}")
+    print(f"  python (fastest) / fxsmc one run:          {summary['python-fast']['ratio_cpu']:6.0f}x (CPU)")
+    print(f"  python-loop (numpy state) / fxsmc one run: {summary['python-loop']['ratio_cpu']:6.0f}x (CPU)")
+    if "octave-loop" in summary:
+        star = " (scaled from its t_f, see *)" if summary["octave-loop"]["scaled_to_t_final"] else ""
+        print(f"  octave / fxsmc one run:                    {summary['octave-loop']['ratio_cpu']:6.0f}x (CPU){star}")
+    else:
+        print(f"  octave / fxsmc one run: {octave}")
     print(f"wrote {path}")
 
 
