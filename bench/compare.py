@@ -247,7 +247,7 @@ def main():
     ap.add_argument("--build", default=os.path.join(ROOT, "build"))
     ap.add_argument("--out", default=os.path.join(ROOT, "results", "bench"))
     ap.add_argument("--reps", type=int, default=3, help="interleaved repetitions")
-    ap.add_argument("--t-final", type=float, default=10.0, help="t_f of fxsmc and the Python loop")
+    ap.add_argument("--t-final", type=float, default=10.0, help="t_f of fxsmc and the Python loops")
     ap.add_argument("--octave-t-final", type=float, default=10.0,
                     help="t_f of the Octave run (cost per simulated second is scaled to --t-final)")
     ap.add_argument("--ivp-t-final", type=float, default=0.2,
@@ -262,6 +262,10 @@ def main():
                          "look, through a temporary copy of the spec")
     ap.add_argument("--sweep-reps", type=int, default=1, help="interleaved scalar/simd sweep repetitions")
     a = ap.parse_args()
+    if a.sweep_runs is not None and a.sweep_runs < 1:
+        ap.error(f"--sweep-runs = {a.sweep_runs}: must be at least 1")
+    if a.sweep_reps < 1:
+        ap.error(f"--sweep-reps = {a.sweep_reps}: must be at least 1")
     os.makedirs(a.out, exist_ok=True)
     cfg = os.path.join(ROOT, "configs/paper/ffsmc.toml")
     tf = a.t_final
@@ -397,7 +401,7 @@ def main():
               + ", ".join(f"{k} {v:.1f}" for k, v in cost.items()))
         print(f"transcendental floor {fl:.0f} ns/step -> RK4 step is {step / fl:.2f}x the floor "
               f"(literal code path: {fl_lit:.0f} ns floor)")
-        print(f"real binary, per simulated step (RK4, k1 = the logged evaluation): "
+        print("real binary, per simulated step (RK4, k1 = the logged evaluation): "
               + ", ".join(f"{k} {v:g}" for k, v in real.items() if v)
               + f"; floor {fl_sim:.0f} ns, measured {sim_step:.0f} ns ({sim_step / fl_sim:.2f}x)")
         for k in ["BM_Libmvec_pow4", "BM_Libmvec_pow8"]:
