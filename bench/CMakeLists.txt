@@ -23,3 +23,39 @@ target_compile_definitions(bench_plants PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOUR
 add_executable(bench_sweep bench_sweep.cpp)
 target_link_libraries(bench_sweep PRIVATE fxsmc benchmark::benchmark fxsmc_warnings)
 target_compile_definitions(bench_sweep PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
+# Vector math for the SIMD engine (issue 14, docs/vector-math.md): xsimd, SLEEF, libmvec and glibc
+# exp/log/sin/cos/hypot/sqrt, throughput, latency and (--accuracy) ulp error and bitwise agreement.
+# Standalone (no fxsmc). One source compiled three ways: the program with -mavx2 -mfma, a part for
+# baseline x86-64 (xsimd SSE2 without FMA contraction) and, when the compiler takes -mavx512f, an
+# AVX-512F part that the program runs only where __builtin_cpu_supports("avx512f").
+# Debian's xsimd 8.1 CMake package links an `xtl` target that no package provides (-lxtl fails):
+# xsimd is header-only, so take its include folder.
+find_path(FXSMC_XSIMD_INCLUDE_DIR xsimd/xsimd.hpp)
+pkg_check_modules(SLEEF QUIET IMPORTED_TARGET sleef)
+if(FXSMC_XSIMD_INCLUDE_DIR AND SLEEF_FOUND)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-mavx512f FXSMC_CXX_HAS_AVX512F)
+  add_library(bench_vecmath_sse2 OBJECT bench_vecmath.cpp)
+  target_compile_definitions(bench_vecmath_sse2 PRIVATE FXSMC_VM_PART=1)
+  add_executable(bench_vecmath bench_vecmath.cpp $<TARGET_OBJECTS:bench_vecmath_sse2>)
+  target_compile_options(bench_vecmath PRIVATE -mavx2 -mfma)
+  if(FXSMC_CXX_HAS_AVX512F)
+    add_library(bench_vecmath_avx512 OBJECT bench_vecmath.cpp)
+    target_compile_definitions(bench_vecmath_avx512 PRIVATE FXSMC_VM_PART=2)
+    target_compile_options(bench_vecmath_avx512 PRIVATE -mavx2 -mfma -mavx512f)
+    target_sources(bench_vecmath PRIVATE $<TARGET_OBJECTS:bench_vecmath_avx512>)
+    target_compile_definitions(bench_vecmath PRIVATE FXSMC_VM_HAVE_AVX512=1)
+    set(FXSMC_VM_PARTS bench_vecmath_sse2 bench_vecmath_avx512)
+  else()
+    set(FXSMC_VM_PARTS bench_vecmath_sse2)
+  endif()
+  foreach(t bench_vecmath ${FXSMC_VM_PARTS})
+    target_compile_features(${t} PRIVATE cxx_std_20)
+    target_include_directories(${t} SYSTEM PRIVATE ${FXSMC_XSIMD_INCLUDE_DIR})
+    target_link_libraries(${t} PRIVATE PkgConfig::SLEEF fxsmc_warnings)
+  endforeach()
+  target_link_libraries(bench_vecmath PRIVATE benchmark::benchmark mvec)
+else()
+  message(WARNING "bench_vecmath is not built: it needs libxsimd-dev and libsleef-dev (make deps)")
+endif()
