@@ -647,9 +647,9 @@ void bm_throughput(benchmark::State& st, const vm::Variant v) {
     benchmark::DoNotOptimize(out.data());
     benchmark::ClobberMemory();
   }
-  st.counters["ns_per_lane"] = benchmark::Counter(
-      static_cast<double>(kN) * 1e-9,
-      benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  st.counters["ns_per_lane"] =
+      benchmark::Counter(static_cast<double>(kN), benchmark::Counter::kIsIterationInvariantRate |
+                                                      benchmark::Counter::kInvert);
 }
 
 // Latency: a dependent chain of kSteps calls on all lanes at once.
@@ -668,7 +668,7 @@ void bm_latency(benchmark::State& st, const vm::Variant v) {
     benchmark::DoNotOptimize(lanes);
   }
   st.counters["ns_per_call"] = benchmark::Counter(
-      static_cast<double>(kSteps) * 1e-9,
+      static_cast<double>(kSteps),
       benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
 }
 
