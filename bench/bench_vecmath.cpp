@@ -630,6 +630,37 @@ int accuracy_report() {
       std::printf("%s%s\n", line.c_str(), reps.size() == 1 ? " bit-identical" : "");
     }
   }
+  // The fixed-time power of the SIMD engine (issue 14): with p/q = 101/103 and w =
+  // exp(K log|rho|), K = 1 - p/q, |rho|^(p/q) = |rho| / w; each library's own log and exp.
+  const Inputs in = make_inputs("log", kN, 20261217);
+  // The exponent is the double nearest 101/103, as in std::pow(x, 101.0 / 103.0); 1 - p/q is
+  // exact (Sterbenz).
+  const long double p_q = 101.0 / 103.0;
+  const double k_exp = 1.0 - 101.0 / 103.0;
+  std::printf(
+      "# |rho|^(p/q) as |rho| / exp(K log|rho|), p/q = 101/103 rounded to double, K = 1 - p/q "
+      "exactly,\n"
+      "# |rho| in [1e-12, 1e3]: max ulp error against powl(|rho|, p/q)\n");
+  for (const auto& lg : variants) {
+    if (std::strcmp(lg.fn, "log") != 0 || !cpu_has(lg.needs)) continue;
+    for (const auto& ex : variants) {
+      if (std::strcmp(ex.fn, "exp") != 0 || std::strcmp(ex.isa, lg.isa) != 0 ||
+          ex.lanes != lg.lanes || std::strncmp(ex.lib, lg.lib, 5) != 0) {
+        continue;
+      }
+      std::vector<double> l(kN), w(kN);
+      lg.kernel(in.x.data(), in.y.data(), l.data(), kN);
+      for (double& v : l) v *= k_exp;
+      ex.kernel(l.data(), in.y.data(), w.data(), kN);
+      double max_ulp = 0.0;
+      for (std::size_t i = 0; i < kN; ++i) {
+        const long double ref = powl(static_cast<long double>(in.x[i]), p_q);
+        max_ulp = std::max(max_ulp, ulp_error(in.x[i] / w[i], ref));
+      }
+      std::printf("pow    %-30s %10.3f  (log %s, exp %s)\n", label(ex).c_str(), max_ulp, lg.lib,
+                  ex.lib);
+    }
+  }
   return 0;
 }
 
