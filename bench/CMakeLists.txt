@@ -24,11 +24,12 @@ add_executable(bench_sweep bench_sweep.cpp)
 target_link_libraries(bench_sweep PRIVATE fxsmc benchmark::benchmark fxsmc_warnings)
 target_compile_definitions(bench_sweep PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
-# Vector math for the SIMD engine (issue 14, docs/vector-math.md): xsimd, SLEEF, libmvec and glibc
+# Vector math for the SIMD engine (issue 14, docs/vector-math.md): xsimd, SLEEF, libmvec, glibc
 # exp/log/sin/cos/hypot/sqrt, throughput, latency and (--accuracy) ulp error and bitwise agreement.
-# Standalone (no fxsmc). One source compiled three ways: the program with -mavx2 -mfma, a part for
-# baseline x86-64 (xsimd SSE2 without FMA contraction) and, when the compiler takes -mavx512f, an
-# AVX-512F part that the program runs only where __builtin_cpu_supports("avx512f").
+# Standalone (no fxsmc). One source compiled up to four ways: the program with -mavx2 -mfma, a part
+# for baseline x86-64 (xsimd SSE2 without FMA contraction), when the compiler takes -mavx512f an
+# AVX-512F part that the program runs only where __builtin_cpu_supports("avx512f"), and a Highway
+# part when libhwy-dev is installed.
 # Debian's xsimd 8.1 CMake package links an `xtl` target that no package provides (-lxtl fails):
 # xsimd is header-only, so take its include folder.
 find_path(FXSMC_XSIMD_INCLUDE_DIR xsimd/xsimd.hpp)
@@ -49,6 +50,18 @@ if(FXSMC_XSIMD_INCLUDE_DIR AND SLEEF_FOUND)
     set(FXSMC_VM_PARTS bench_vecmath_sse2 bench_vecmath_avx512)
   else()
     set(FXSMC_VM_PARTS bench_vecmath_sse2)
+  endif()
+  # Highway (optional, libhwy-dev): its static AVX2 target wants BMI2, F16C, PCLMUL and AES too.
+  pkg_check_modules(HWY QUIET IMPORTED_TARGET libhwy)
+  if(HWY_FOUND)
+    add_library(bench_vecmath_hwy OBJECT bench_vecmath.cpp)
+    target_compile_definitions(bench_vecmath_hwy PRIVATE FXSMC_VM_PART=3)
+    target_compile_options(bench_vecmath_hwy PRIVATE -mavx2 -mfma -mbmi -mbmi2 -mf16c -mpclmul -maes)
+    target_link_libraries(bench_vecmath_hwy PRIVATE PkgConfig::HWY)
+    target_sources(bench_vecmath PRIVATE $<TARGET_OBJECTS:bench_vecmath_hwy>)
+    target_compile_definitions(bench_vecmath PRIVATE FXSMC_VM_HAVE_HWY=1)
+    target_link_libraries(bench_vecmath PRIVATE PkgConfig::HWY)
+    list(APPEND FXSMC_VM_PARTS bench_vecmath_hwy)
   endif()
   foreach(t bench_vecmath ${FXSMC_VM_PARTS})
     target_compile_features(${t} PRIVATE cxx_std_20)

@@ -1,20 +1,21 @@
-// Vector math for the SIMD engine (issue 14): xsimd 8.1, SLEEF 3.5, glibc libmvec and scalar glibc
-// exp/log/sin/cos/hypot/sqrt in double precision. Standalone: does not link fxsmc.
+// Vector math for the SIMD engine (issue 14): xsimd 8.1, SLEEF 3.5, glibc libmvec, Highway 1.0 and
+// scalar glibc exp/log/sin/cos/hypot/sqrt in double precision. Standalone: does not link fxsmc.
 //
-//   bench_vecmath [--benchmark_filter=...]   throughput (ns per lane, independent calls) and
-//                                            latency (ns per call of a dependent chain)
-//   bench_vecmath --accuracy                 max ulp error over 1e6 inputs against long double
-//   libm,
-//                                            a hash of each variant's outputs (compare two runs),
-//                                            and which variants of one library agree bit for bit
+//   bench_vecmath [--benchmark_filter=...]  throughput (ns per lane, independent calls) and
+//                                           latency (ns per call of a dependent chain)
+//   bench_vecmath --accuracy                max ulp error over 1e6 inputs against long double
+//                                           libm, a hash of each variant's outputs (compare two
+//                                           runs), which variants of one library agree bit for
+//                                           bit, and the fixed-time power built from log and exp
 //
-// One source, compiled up to three times (bench/CMakeLists.txt): FXSMC_VM_PART undefined is the
+// One source, compiled up to four times (bench/CMakeLists.txt): FXSMC_VM_PART undefined is the
 // main program, built with -mavx2 -mfma (the 4-lane kernels, SLEEF's and libmvec's 2-lane entry
 // points, the benchmarks and the report); FXSMC_VM_PART=1 is built for baseline x86-64 (xsimd's
 // 2-lane SSE2 batch without FMA contraction); FXSMC_VM_PART=2 is built with -mavx512f (8 lanes),
-// run only where __builtin_cpu_supports("avx512f"). Parts 1 and 2 keep everything in an anonymous
-// namespace and export one table, so no inline function compiled for AVX-512 can be merged into
-// the common path. docs/vector-math.md has the numbers and the choice.
+// run only where __builtin_cpu_supports("avx512f"); FXSMC_VM_PART=3 is Highway's AVX2 target
+// (when libhwy-dev is installed). Parts 1 to 3 keep everything in an anonymous namespace and
+// export one table, so no inline function they compile with other flags can be merged into the
+// main program's copy. docs/vector-math.md has the numbers and the choice.
 #include <immintrin.h>
 
 #include <cstddef>
@@ -27,7 +28,7 @@ using Kernel = void (*)(const double* x, const double* y, double* out, std::size
 using Chain = void (*)(double* lanes, std::size_t steps);
 
 struct Variant {
-  const char* lib;    // xsimd, sleef_u10, sleef_u05 (hypot), sleef_u35, libmvec, glibc
+  const char* lib;    // xsimd, sleef_u10, sleef_u05 (hypot), sleef_u35, libmvec, highway, glibc
   const char* fn;     // exp, log, sin, cos, hypot, sqrt
   const char* isa;    // how the code was built / which entry point
   int lanes;          // doubles per call
@@ -57,6 +58,7 @@ struct SqrtC {
 
 std::size_t variants_sse2(const Variant** table);    // part 1
 std::size_t variants_avx512(const Variant** table);  // part 2 (when FXSMC_VM_HAVE_AVX512)
+std::size_t variants_hwy(const Variant** table);     // part 3 (when FXSMC_VM_HAVE_HWY)
 
 }  // namespace vm
 
@@ -217,6 +219,64 @@ const vm::Variant kAvx512[] = {
 std::size_t vm::variants_avx512(const Variant** table) {
   *table = kAvx512;
   return sizeof(kAvx512) / sizeof(kAvx512[0]);
+}
+
+#elif defined(FXSMC_VM_PART) && FXSMC_VM_PART == 3
+// ---------------------------------------------------------------------------------------------
+// Part 3: Highway 1.0 (hwy/contrib/math, when libhwy-dev is installed), its static AVX2 target.
+// Highway's code sits in a per-target namespace (hwy::N_AVX2), so nothing here can be merged with
+// another unit's copy. No hypot in Highway 1.0's math.
+#include <hwy/highway.h>
+
+#include <hwy/contrib/math/math-inl.h>
+
+#if HWY_STATIC_TARGET != HWY_AVX2
+#error \
+    "Highway's static target is not AVX2: bench_vecmath_hwy needs -mavx2 -mfma -mbmi2 -mf16c -mpclmul -maes"
+#endif
+
+namespace {
+
+namespace hn = hwy::HWY_NAMESPACE;
+using Tag = hn::Full256<double>;
+
+#define FXSMC_VM_HW(NAME, EXPR, CONSTS)                                       \
+  void NAME##_k(const double* x, const double* y, double* o, std::size_t n) { \
+    const Tag dt;                                                             \
+    for (std::size_t i = 0; i < n; i += 4) {                                  \
+      const auto a = hn::LoadU(dt, x + i);                                    \
+      const auto b = hn::LoadU(dt, y + i);                                    \
+      (void)b;                                                                \
+      hn::StoreU(EXPR, dt, o + i);                                            \
+    }                                                                         \
+  }                                                                           \
+  void NAME##_c(double* lanes, std::size_t steps) {                           \
+    const Tag dt;                                                             \
+    auto a = hn::LoadU(dt, lanes);                                            \
+    for (std::size_t s = 0; s < steps; ++s)                                   \
+      a = hn::MulAdd(EXPR, hn::Set(dt, CONSTS::c), hn::Set(dt, CONSTS::d));   \
+    hn::StoreU(a, dt, lanes);                                                 \
+  }
+
+FXSMC_VM_HW(hw4_exp, hn::Exp(dt, a), vm::ExpC)
+FXSMC_VM_HW(hw4_log, hn::Log(dt, a), vm::LogC)
+FXSMC_VM_HW(hw4_sin, hn::Sin(dt, a), vm::TrigC)
+FXSMC_VM_HW(hw4_cos, hn::Cos(dt, a), vm::TrigC)
+FXSMC_VM_HW(hw4_sqrt, hn::Sqrt(a), vm::SqrtC)
+
+const vm::Variant kHwy[] = {
+    {"highway", "exp", "avx2", 4, "avx2", hw4_exp_k, hw4_exp_c},
+    {"highway", "log", "avx2", 4, "avx2", hw4_log_k, hw4_log_c},
+    {"highway", "sin", "avx2", 4, "avx2", hw4_sin_k, hw4_sin_c},
+    {"highway", "cos", "avx2", 4, "avx2", hw4_cos_k, hw4_cos_c},
+    {"highway", "sqrt", "avx2", 4, "avx2", hw4_sqrt_k, hw4_sqrt_c},
+};
+
+}  // namespace
+
+std::size_t vm::variants_hwy(const Variant** table) {
+  *table = kHwy;
+  return sizeof(kHwy) / sizeof(kHwy[0]);
 }
 
 #else
@@ -464,6 +524,10 @@ std::vector<vm::Variant> all_variants() {
   const vm::Variant* t = nullptr;
   std::size_t n = vm::variants_sse2(&t);
   v.insert(v.end(), t, t + n);
+#ifdef FXSMC_VM_HAVE_HWY
+  n = vm::variants_hwy(&t);
+  v.insert(v.end(), t, t + n);
+#endif
 #ifdef FXSMC_VM_HAVE_AVX512
   n = vm::variants_avx512(&t);
   v.insert(v.end(), t, t + n);
@@ -720,6 +784,9 @@ int main(int argc, char** argv) {
   }
 #else
   std::printf("bench_vecmath: built without AVX-512F kernels (the compiler lacks -mavx512f)\n");
+#endif
+#ifndef FXSMC_VM_HAVE_HWY
+  std::printf("bench_vecmath: built without the Highway rows (libhwy-dev not found)\n");
 #endif
   for (const auto& v : all_variants()) {
     const std::string name =
