@@ -58,12 +58,13 @@ add_library(fxsmc::fxsmc ALIAS fxsmc)
 # The batch engine's kernels, one per instruction set (study/batch.hpp picks one at run time);
 # every other file is baseline x86-64. scripts/check_isa.py checks that no wider instruction
 # leaks out of these three. GCC 12 gives false -Warray-bounds / -Wmaybe-uninitialized inside
-# xsimd's and the AVX-512 intrinsics' headers for these files only.
+# xsimd's and the AVX-512 intrinsics' headers for these files only. -ffp-contract=off: no fused
+# a*b+c the scalar engine does not do (the lanes then differ from it only in exp/log/sin).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/study/batch_avx2.cpp PROPERTIES
-                              COMPILE_OPTIONS "-mavx2;-mfma;-Wno-array-bounds;-Wno-maybe-uninitialized")
+                              COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off;-Wno-array-bounds;-Wno-maybe-uninitialized")
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/study/batch_avx512.cpp PROPERTIES
-                              COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-Wno-array-bounds;-Wno-maybe-uninitialized")
+                              COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off;-Wno-array-bounds;-Wno-maybe-uninitialized")
 endif()
 target_compile_features(fxsmc PUBLIC cxx_std_20)
 target_include_directories(fxsmc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)

@@ -19,6 +19,10 @@ rc=0
 if [ "$what" = all ] || [ "$what" = layers ]; then
   # Arrows run one way: core <- plant/control/observer <- sim <- metrics <- io <- study.
   /usr/bin/python3 scripts/check_layers.py || rc=1
+  # No AVX/AVX-512 instruction outside the batch kernels (issue 14; needs a build).
+  if [ -x "$BUILD/bin/fxsmc" ]; then
+    /usr/bin/python3 scripts/check_isa.py "$BUILD" "$BUILD/bin/fxsmc" || rc=1
+  fi
 fi
 if [ "$what" = all ] || [ "$what" = format ]; then
   echo "lint: clang-format --dry-run -Werror on ${#all_files[@]} files"

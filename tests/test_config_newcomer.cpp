@@ -274,10 +274,12 @@ TEST(NewcomerCli, SetAddressesOneElementOnSimulateAndInSweepAndSettleSpecs) {
   ASSERT_EQ(o.code, 0) << o.describe();
   const nlohmann::json m = nlohmann::json::parse(slurp((dir / "sim/metrics.json").string()));
   EXPECT_EQ(m["run"]["gains"]["a"], (nlohmann::json{14.0, 7.0, 30.0, 10.0}));
-  // The same run in a sweep (set = [...]) gives the same ISV_u.
+  // The same run in a sweep (set = [...]) gives the same ISV_u (bit for bit on the scalar
+  // engine; the simd engine's lanes agree within tests/test_simd.cpp's tolerance).
   write(dir / "s.toml",
         "base = \"" + kPaper + "\"\nset = [\"gains.a[0]=14\", \"simulation.t_final=0.05\"]\n");
-  o = run_cli({kCli, "sweep", (dir / "s.toml").string(), "--out", (dir / "sw").string()});
+  o = run_cli({kCli, "sweep", (dir / "s.toml").string(), "--out", (dir / "sw").string(), "--engine",
+               "scalar"});
   ASSERT_EQ(o.code, 0) << o.describe();
   const std::string csv = slurp((dir / "sw/results.csv").string());
   const std::string row = csv.substr(csv.find('\n') + 1);

@@ -195,8 +195,8 @@ TEST(ControllerInterface, CannotReceiveTrueStateOrDisturbance) {
   static_assert(!HasAccel<ManipulatorModel>, "the designer's model must not expose the true x2'");
   static_assert(HasDisturbance<Manipulator>, "the plant (simulator side) does");
   using Ctrl = ObserverController<ManipulatorModel>;
-  static_assert(std::is_invocable_v<decltype(&Ctrl::evaluate), const Ctrl&, Measurement, RefSample,
-                                    CtrlState, DerivativeEstimate>);
+  static_assert(requires(const Ctrl& c, Measurement y, RefSample r, CtrlState s,
+                         DerivativeEstimate e) { c.evaluate(y, r, s, e); });
   // The model type held by the controller is the designer's model, not the plant.
   static_assert(std::is_same_v<std::remove_cvref_t<decltype(std::declval<Ctrl>().model())>,
                                ManipulatorModel>);

@@ -144,13 +144,33 @@ struct Lane2 {
 Lane2 sin(Lane2 a) { return {std::sin(a.v[0]), std::sin(a.v[1])}; }
 double sin(double a) { return std::sin(a); }
 
+/// Two lane-wise booleans (the mask the engine's value check builds).
+struct Mask2 {
+  bool v[2]{true, true};
+  constexpr explicit Mask2(bool a) : v{a, a} {}
+  constexpr Mask2(bool a, bool b) : v{a, b} {}
+  friend Mask2 operator&(Mask2 a, Mask2 b) { return {a.v[0] && b.v[0], a.v[1] && b.v[1]}; }
+};
+Mask2 operator<=(Lane2 a, Lane2 b) { return {a.v[0] <= b.v[0], a.v[1] <= b.v[1]}; }
+
 }  // namespace
 
 template <>
 struct Lanes<Lane2> {
+  using Mask = Mask2;
   static constexpr int kWidth = 2;
   [[nodiscard]] static double get(const Lane2& x, int lane) noexcept {
     return x.v[static_cast<std::size_t>(lane)];
+  }
+  static void store(const Lane2& x, double* out) noexcept {
+    out[0] = x.v[0];
+    out[1] = x.v[1];
+  }
+  [[nodiscard]] static bool lane(const Mask2& m, int lane) noexcept {
+    return m.v[static_cast<std::size_t>(lane)];
+  }
+  [[nodiscard]] static Lane2 abs(const Lane2& x) noexcept {
+    return {std::abs(x.v[0]), std::abs(x.v[1])};
   }
 };
 

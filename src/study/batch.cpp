@@ -185,15 +185,8 @@ void run_one_batch(const std::vector<const RunConfig*>& group, SimdLevel level, 
   const auto reserve = keep_spectrum ? static_cast<std::size_t>(longest + 1) : 0;
   MetricsSink<1> met(w, c0.sim.step, c0.metrics, keep_spectrum, reserve);
   std::vector<SimStatus> status(static_cast<std::size_t>(n));
-  const detail::BatchJob job{group.data(),
-                             n,
-                             manip.data(),
-                             expr.data(),
-                             ref ? &*ref : nullptr,
-                             x0.data(),
-                             &met,
-                             stop,
-                             status.data()};
+  const detail::BatchJob job{group.data(), n,    manip.data(), expr.data(),  ref ? &*ref : nullptr,
+                             x0.data(),    &met, stop,         status.data()};
   switch (level) {
     case SimdLevel::kAvx512:
       detail::run_batch_avx512(job);

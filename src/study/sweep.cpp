@@ -742,13 +742,19 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const St
   std::string error;  // set on rank 0, broadcast: every rank stops the same way
   int fd = -1;
   const auto meta = [&](bool complete) {
-    nlohmann::json j = {{"fxsmc", "sweep"}, {"spec", spec.source},      {"spec_hash", spec.hash},
-                        {"runs", total},    {"columns", columns},       {"complete", complete},
-                        {"ok", sum.ok},     {"diverged", sum.diverged}, {"invalid", sum.invalid},
-                        {"engine", to_string(opts.engine)},
-                        {"simd_level", to_string(opts.engine == EngineKind::kSimd
-                                                     ? simd_level()
-                                                     : SimdLevel::kScalar)}};
+    nlohmann::json j = {
+        {"fxsmc", "sweep"},
+        {"spec", spec.source},
+        {"spec_hash", spec.hash},
+        {"runs", total},
+        {"columns", columns},
+        {"complete", complete},
+        {"ok", sum.ok},
+        {"diverged", sum.diverged},
+        {"invalid", sum.invalid},
+        {"engine", to_string(opts.engine)},
+        {"simd_level",
+         to_string(opts.engine == EngineKind::kSimd ? simd_level() : SimdLevel::kScalar)}};
     atomic_write((out / kMeta).string(), j.dump(2) + "\n");
   };
   if (comm.root()) {

@@ -85,14 +85,13 @@ struct ControllerConfig {
 /// method, the derivative source and whether anti-windup is on are shared by the batch; gains,
 /// the model's parameters and u_limit are per lane.
 template <class Model, class V = double>
-  requires NominalModelFor<Model, V>
+requires NominalModelFor<Model, V>
 class BasicObserverController {
   using L = Lanes<V>;
 
  public:
   using Value = V;
-  BasicObserverController(const ControllerConfig& cfg, const Model& model)
-    requires kScalar<V>
+  BasicObserverController(const ControllerConfig& cfg, const Model& model) requires kScalar<V>
       : cfg_(cfg),
         tr_(traits_of(cfg.method)),
         surf_(cfg.gains, tr_.fixed_time),
@@ -103,8 +102,7 @@ class BasicObserverController {
   /// A batch: lane w runs cfg_of(w) (same method, derivative source and anti-windup on/off in
   /// every lane; study/batch.cpp groups runs so), `model` holds every lane's model.
   template <class C>
-  BasicObserverController(C&& cfg_of, const Model& model)
-    requires(!kScalar<V>)
+  BasicObserverController(C&& cfg_of, const Model& model) requires(!kScalar<V>)
       : cfg_(cfg_of(0)),
         tr_(traits_of(cfg_.method)),
         surf_([&](int w) { return cfg_of(w).gains; }, tr_.fixed_time),
@@ -133,9 +131,9 @@ class BasicObserverController {
   }
   /// The same with the controller state given by its first element (a segment of the loop's
   /// state vector, read in place).
-  [[nodiscard]] BasicControlSignals<V> evaluate(const BasicMeasurement<V>& y, const RefSample& ref,
-                                                const V* c,
-                                                const BasicDerivativeEstimate<V>& est) const noexcept {
+  [[nodiscard]] BasicControlSignals<V> evaluate(
+      const BasicMeasurement<V>& y, const RefSample& ref, const V* c,
+      const BasicDerivativeEstimate<V>& est) const noexcept {
     const auto& g = g_;
     const bool ft = tr_.fixed_time;
     const double t = y.t;
@@ -150,10 +148,10 @@ class BasicObserverController {
     BasicControlSignals<V> o;
     // NOTE(interp-7): x1' is replaced by x̂2 (observer) or by the source's estimate.
     o.x1_dot_est = obs ? xh2 : est.x1_dot;
-    o.e1 = x1 - ref.x1d;                              // eq. (10)
-    o.e1_dot = o.x1_dot_est - ref.x2d;                // e1' = x1' - x2d
+    o.e1 = x1 - ref.x1d;                   // eq. (10)
+    o.e1_dot = o.x1_dot_est - ref.x2d;     // e1' = x1' - x2d
     const auto t1 = surf_.terms(0, o.e1);  // one |e1| evaluation for A1, B1, Ȧ1, Ḃ1
-    o.s1 = o.e1_dot + t1.ab;                          // eq. (12): s1 = e1' + A1(e1) + B1(e1)
+    o.s1 = o.e1_dot + t1.ab;               // eq. (12): s1 = e1' + A1(e1) + B1(e1)
     const V dab1 =
         t1.slope * o.e1_dot;  // Ȧ1 + Ḃ1 = (a1 (p/q)|e1|^(p/q-1) + b1 (m/n)|e1|^(m/n-1)) e1'
     const V ab2 = surf_.AB(1, o.s1);  // A2(s1) + B2(s1)
@@ -161,7 +159,7 @@ class BasicObserverController {
     // State observer, first line of eq. (14), and sigma of eq. (12).
     const V xt1 = xh1 - x1;  // x̃1 = x̂1 - x1, eq. (10)
     const V ab3 = surf_.AB(2, xt1);
-    const V xh1_dot = -ab3 + xh11;        // eq. (14)
+    const V xh1_dot = -ab3 + xh11;             // eq. (14)
     o.sigma = (xh1_dot - o.x1_dot_est) + ab3;  // eq. (12): σ = x̃1' + A3 + B3
 
     // Disturbance observer, eq. (15).
@@ -194,14 +192,14 @@ class BasicObserverController {
 
     const V xh2_dot = so_xh2_dot(g, xh2, f_hat, gu);  // eq. (14)
     // e1'' for s2: observer -> x̂2' - x2d'; held/oracle -> estimate (+ oracle's u term).
-    o.e1_ddot = obs ? V(xh2_dot - ref.x2d_dot)
-                    : V(est.x1_ddot + est.x1_ddot_per_u * u_in - ref.x2d_dot);
+    o.e1_ddot =
+        obs ? V(xh2_dot - ref.x2d_dot) : V(est.x1_ddot + est.x1_ddot_per_u * u_in - ref.x2d_dot);
     o.s2 = (o.e1_ddot + dab1) + ab2;  // eq. (12): s2 = s1' + A2 + B2
 
     const V Q = so_gain_Q(g, ft, o.sigma, xh2, o.dhat, d1, V(model_.eta()));
-    o.rate[kXh1] = xh1_dot;                          // eq. (14)
+    o.rate[kXh1] = xh1_dot;                             // eq. (14)
     o.rate[kXh11] = Q * L::sign(o.sigma) + f_hat + gu;  // eq. (14)
-    o.rate[kXh2] = xh2_dot;                          // eq. (14)
+    o.rate[kXh2] = xh2_dot;                             // eq. (14)
     if (tr_.integrated_switching) {
       V k = d2;
       if (ft) {
@@ -216,8 +214,8 @@ class BasicObserverController {
         if constexpr (kScalar<V>) {
           if (u_in != o.u && o.rate[kU1] * o.u / gg > 0.0) o.rate[kU1] = 0.0;
         } else {
-          o.rate[kU1] = L::select((u_in != o.u) & (o.rate[kU1] * o.u / gg > V(0.0)), V(0.0),
-                                  o.rate[kU1]);
+          o.rate[kU1] =
+              L::select((u_in != o.u) & (o.rate[kU1] * o.u / gg > V(0.0)), V(0.0), o.rate[kU1]);
         }
       }
     } else {

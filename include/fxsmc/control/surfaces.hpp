@@ -24,9 +24,8 @@ class BasicSurfaces {
  public:
   BasicSurfaces() = default;
   /// fixed_time = false drops every B_j (FTSMC, eq. 25).
-  BasicSurfaces(const Gains& g, bool fixed_time)
-    requires kScalar<V>
-      : fixed_time_(fixed_time), eps_(g.singularity_eps) {
+  BasicSurfaces(const Gains& g, bool fixed_time) requires kScalar<V> : fixed_time_(fixed_time),
+                                                                       eps_(g.singularity_eps) {
     for (int j = 0; j < 4; ++j) {
       a_[j] = g.a[j];
       b_[j] = fixed_time ? g.b[j] : 0.0;
@@ -43,9 +42,7 @@ class BasicSurfaces {
   /// A batch: lane w has the surfaces of gains_of(w). The k = 2 shortcut of batch_pb() is taken
   /// when every lane has k = 2.
   template <class G>
-  BasicSurfaces(G&& gains_of, bool fixed_time)
-    requires(!kScalar<V>)
-      : fixed_time_(fixed_time) {
+  BasicSurfaces(G&& gains_of, bool fixed_time) requires(!kScalar<V>) : fixed_time_(fixed_time) {
     std::array<BasicSurfaces<double>, static_cast<std::size_t>(L::kWidth)> s;
     for (int w = 0; w < L::kWidth; ++w) s[static_cast<std::size_t>(w)] = {gains_of(w), fixed_time};
     const auto zip = [&](auto member) {
@@ -140,9 +137,9 @@ class BasicSurfaces {
       return {L::select(zero, V(0.0), s * a_[j] * pa), a_[j] * pq_[j] * da};
     }
     const PowB b = batch_pb(j, x, l, pa);
-    return {L::select(zero, V(0.0), s * (a_[j] * pa + b_[j] * b.pb)),
-            L::select(zero, a_[j] * pq_[j] * eps_pow_[j],
-                      a_[j] * pq_[j] * da + b_[j] * mn_[j] * b.db)};
+    return {
+        L::select(zero, V(0.0), s * (a_[j] * pa + b_[j] * b.pb)),
+        L::select(zero, a_[j] * pq_[j] * eps_pow_[j], a_[j] * pq_[j] * da + b_[j] * mn_[j] * b.db)};
   }
   [[nodiscard]] V batch_ab(int j, V rho) const noexcept {
     const V x = L::abs(rho);
@@ -154,32 +151,23 @@ class BasicSurfaces {
   }
 
  public:
-
   // The literal transcriptions of eq. (12)-(13); the reference of tests/test_fast_terms.cpp.
   /// A_j(rho) = a_j sig^(p_j/q_j)(rho), eq. (12)
-  [[nodiscard]] double A(int j, double rho) const noexcept
-    requires kScalar<V>
-  {
+  [[nodiscard]] double A(int j, double rho) const noexcept requires kScalar<V> {
     return a_[j] * sig(rho, pq_[j]);
   }
   /// B_j(rho) = b_j sig^(m_j/n_j)(rho), eq. (12); 0 without fixed-time terms (eq. 25)
-  [[nodiscard]] double B(int j, double rho) const noexcept
-    requires kScalar<V>
-  {
+  [[nodiscard]] double B(int j, double rho) const noexcept requires kScalar<V> {
     return fixed_time_ ? b_[j] * sig(rho, mn_[j]) : 0.0;
   }
   /// d/dt A_j = a_j (p/q) |rho|^(p/q-1) rho'. p/q < 1 makes the power singular at rho = 0;
   /// |rho| is clamped below by singularity_eps. NOTE(interp-9).
-  [[nodiscard]] double dA(int j, double rho, double rho_dot) const noexcept
-    requires kScalar<V>
-  {
+  [[nodiscard]] double dA(int j, double rho, double rho_dot) const noexcept requires kScalar<V> {
     const double r = std::max(std::abs(rho), eps_);
     return a_[j] * pq_[j] * std::pow(r, pq_[j] - 1.0) * rho_dot;
   }
   /// d/dt B_j = b_j (m/n) |rho|^(m/n-1) rho' (m/n > 1: no singularity).
-  [[nodiscard]] double dB(int j, double rho, double rho_dot) const noexcept
-    requires kScalar<V>
-  {
+  [[nodiscard]] double dB(int j, double rho, double rho_dot) const noexcept requires kScalar<V> {
     return fixed_time_ ? b_[j] * mn_[j] * abs_pow(rho, mn_[j] - 1.0) * rho_dot : 0.0;
   }
   [[nodiscard]] bool fixed_time() const noexcept { return fixed_time_; }
@@ -210,9 +198,9 @@ class BasicSurfaces {
   std::array<V, 4> b_{};
   std::array<V, 4> pq_{};
   std::array<V, 4> mn_{};
-  std::array<V, 4> eps_pow_{};  ///< eps^(p/q - 1), the clamped value of |rho|^(p/q-1)
-  std::array<int, 4> k_{};      ///< p/q + m/n when an integer <= kMaxK, else 0 (double)
-  std::array<V, 4> k2_{};       ///< batch: 1 in the lanes where k = 2, else 0
+  std::array<V, 4> eps_pow_{};    ///< eps^(p/q - 1), the clamped value of |rho|^(p/q-1)
+  std::array<int, 4> k_{};        ///< p/q + m/n when an integer <= kMaxK, else 0 (double)
+  std::array<V, 4> k2_{};         ///< batch: 1 in the lanes where k = 2, else 0
   std::array<bool, 4> k2_all_{};  ///< batch: k = 2 in every lane
 };
 

@@ -6,7 +6,8 @@
 ///
 /// Powers: |x|^e = exp(e log|x|), one log per base shared by its exponents (the issue-14 algebra);
 /// |x|^(1/2) = sqrt. 0 maps to 0 by a select, as the scalar code's branch does.
-/// Vector exp/log/sin/cos come from xsimd (docs/vector-math.md: measured against SLEEF and libmvec).
+/// Vector exp/log/sin/cos come from xsimd (docs/vector-math.md: measured against SLEEF and
+/// libmvec).
 #pragma once
 
 #include <xsimd/xsimd.hpp>
@@ -67,8 +68,8 @@ struct Lanes<xsimd::batch<double, A>> {
     // Lane by lane, never depending on the other lanes (results.csv must not depend on how runs
     // were grouped): sqrt where e1 = 1/2, exp elsewhere; the exp is skipped when no lane needs it.
     const Mask half = e1 == B(0.5);
-    const B lo = xsimd::all(half) ? xsimd::sqrt(x)
-                                  : xsimd::select(half, xsimd::sqrt(x), xsimd::exp(e1 * l));
+    const B lo =
+        xsimd::all(half) ? xsimd::sqrt(x) : xsimd::select(half, xsimd::sqrt(x), xsimd::exp(e1 * l));
     return {xsimd::select(zero, B(0.0), lo), xsimd::select(zero, B(0.0), xsimd::exp(e2 * l))};
   }
   /// w^e for w > 0.

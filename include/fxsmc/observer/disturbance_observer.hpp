@@ -17,8 +17,8 @@ template <class G, class V>
 [[nodiscard]] V do_h1(const G& g, bool fixed_time, V xi) noexcept {
   using L = Lanes<V>;
   if (!fixed_time) return -(g.r[0] * L::abs_pow(xi, g.beta1)) * L::sign(xi);  // eq. (28)
-  const auto p = L::abs_pow_pair(xi, g.beta1, g.beta2);  // one |xi| for both
-  return -(g.r[0] * p.lo + g.r[1] * p.hi) * L::sign(xi);  // eq. (15)
+  const auto p = L::abs_pow_pair(xi, g.beta1, g.beta2);                       // one |xi| for both
+  return -(g.r[0] * p.lo + g.r[1] * p.hi) * L::sign(xi);                      // eq. (15)
 }
 
 /// d̂ = h1 - A4(Z) - B4(Z) + q̇ (eq. 15); ab4 = A4(Z) + B4(Z).

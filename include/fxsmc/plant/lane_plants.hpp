@@ -32,7 +32,8 @@ class LanePlants {
     template <class F>
     explicit Model(F&& model_of) {
       for (std::size_t w = 0; w < kW; ++w) m_[w] = model_of(static_cast<int>(w));
-      eta_ = L::make([&](int w) { return static_cast<double>(m_[static_cast<std::size_t>(w)].eta()); });
+      eta_ = L::make(
+          [&](int w) { return static_cast<double>(m_[static_cast<std::size_t>(w)].eta()); });
     }
     [[nodiscard]] V f(double t, V x1, V x2) const noexcept {
       const Arr a = lanes(x1), b = lanes(x2);

@@ -48,8 +48,7 @@ class BasicManipulatorModel {
 
  public:
   BasicManipulatorModel() = default;
-  BasicManipulatorModel(const ManipulatorParams& p, double c1)
-    requires kScalar<V>
+  BasicManipulatorModel(const ManipulatorParams& p, double c1) requires kScalar<V>
       : theta1_(-p.B / p.J),
         theta2_(-p.MGL / p.J),
         inv_j_(1.0 / p.J),
@@ -58,8 +57,7 @@ class BasicManipulatorModel {
         c1_(c1) {}
   /// A batch: lane w is model_of(w).
   template <class F>
-  explicit BasicManipulatorModel(F&& model_of)
-    requires(!kScalar<V>)
+  explicit BasicManipulatorModel(F&& model_of) requires(!kScalar<V>)
       : theta1_(L::make([&](int w) { return model_of(w).theta1_; })),
         theta2_(L::make([&](int w) { return model_of(w).theta2_; })),
         inv_j_(L::make([&](int w) { return model_of(w).inv_j_; })),
@@ -105,8 +103,7 @@ class BasicManipulator {
   using Model = BasicManipulatorModel<V>;
   using Value = V;
   BasicManipulator() = default;
-  BasicManipulator(const ManipulatorParams& p, double c1)
-    requires kScalar<V>
+  BasicManipulator(const ManipulatorParams& p, double c1) requires kScalar<V>
       : entry_(p.entry),
         j_(p.J),
         d_norm_gain_(p.d_norm_gain),
@@ -116,8 +113,7 @@ class BasicManipulator {
         model_(p, c1) {}
   /// A batch: lane w is plant_of(w).
   template <class F>
-  explicit BasicManipulator(F&& plant_of)
-    requires(!kScalar<V>)
+  explicit BasicManipulator(F&& plant_of) requires(!kScalar<V>)
       : entry_(plant_of(0).params().entry),
         j_(L::make([&](int w) { return plant_of(w).params().J; })),
         d_norm_gain_(L::make([&](int w) { return plant_of(w).params().d_norm_gain; })),
@@ -135,9 +131,9 @@ class BasicManipulator {
     } else {
       // sin(w t) is a function of t alone: one scalar sin for the batch when w is common.
       // Each lane's std::sin(w t), as the scalar plant computes it: one call when w is common.
-      const V st = freq_common_ ? V(std::sin(p_.d_sin_freq * t)) : L::make([&](int w) {
-        return std::sin(L::get(d_sin_freq_, w) * t);
-      });
+      const V st = freq_common_
+                       ? V(std::sin(p_.d_sin_freq * t))
+                       : L::make([&](int w) { return std::sin(L::get(d_sin_freq_, w) * t); });
       return d_norm_gain_ * L::hypot(x1, x2) + d_sin_amp_ * st;
     }
   }

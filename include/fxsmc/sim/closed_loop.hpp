@@ -47,7 +47,7 @@ struct BasicSaturation {
 /// The closed loop for one run (V = double) or a batch of runs (one per lane). P is a plant of
 /// value type V: its model carries each lane's parameters; the reference is one for the batch.
 template <class P, class Ref, class V = double>
-  requires PlantFor<P, V>
+requires PlantFor<P, V>
 class BasicClosedLoop {
  public:
   using Model = typename P::Model;
@@ -55,13 +55,11 @@ class BasicClosedLoop {
   using X = BasicState<V>;
   using Signals_ = BasicSignals<V>;
   using Estimate = BasicDerivativeEstimate<V>;
-  BasicClosedLoop(const P& plant, const Ref& ref, const ControllerConfig& cfg)
-    requires kScalar<V>
+  BasicClosedLoop(const P& plant, const Ref& ref, const ControllerConfig& cfg) requires kScalar<V>
       : plant_(plant), ref_(ref), ctrl_(cfg, plant.model()) {}
   /// A batch: lane w's controller runs cfg_of(w).
   template <class C>
-  BasicClosedLoop(const P& plant, const Ref& ref, C&& cfg_of)
-    requires(!kScalar<V>)
+  BasicClosedLoop(const P& plant, const Ref& ref, C&& cfg_of) requires(!kScalar<V>)
       : plant_(plant), ref_(ref), ctrl_(cfg_of, plant.model()) {}
 
   [[nodiscard]] const Controller& controller() const noexcept { return ctrl_; }
@@ -82,9 +80,7 @@ class BasicClosedLoop {
   }
 
   /// Actuator saturation applied to the u that drives the plant ([actuator], off by default).
-  void set_actuator(const ActuatorParams& a) noexcept
-    requires kScalar<V>
-  {
+  void set_actuator(const ActuatorParams& a) noexcept requires kScalar<V> {
     act_ = a;
     sat_.u_max = a.u_max;
   }
@@ -107,10 +103,9 @@ class BasicClosedLoop {
     return ctrl_.evaluate(BasicMeasurement<V>{t, sensed ? y_held : x[kX1]}, r, x.data() + kNPlant,
                           est);
   }
-  [[nodiscard]] ControlSignals control(double t, const State& x, const DerivativeEstimate& held,
-                                       std::optional<double> y_held = std::nullopt) const noexcept
-    requires kScalar<V>
-  {
+  [[nodiscard]] ControlSignals control(
+      double t, const State& x, const DerivativeEstimate& held,
+      std::optional<double> y_held = std::nullopt) const noexcept requires kScalar<V> {
     return control(t, x, ref_(t), held, y_held.has_value(), y_held.value_or(0.0));
   }
 
@@ -119,10 +114,9 @@ class BasicClosedLoop {
                       V y_held) const noexcept {
     return rhs_from(t, x, control(t, x, r, held, sensed, y_held));
   }
-  [[nodiscard]] State rhs(double t, const State& x, const DerivativeEstimate& held,
-                          std::optional<double> y_held = std::nullopt) const noexcept
-    requires kScalar<V>
-  {
+  [[nodiscard]] State rhs(
+      double t, const State& x, const DerivativeEstimate& held,
+      std::optional<double> y_held = std::nullopt) const noexcept requires kScalar<V> {
     return rhs(t, x, ref_(t), held, y_held.has_value(), y_held.value_or(0.0));
   }
 
@@ -136,10 +130,9 @@ class BasicClosedLoop {
     return Evaluation{{signals_from(t, x, r, cs, sensed ? y_held : x[kX1])},
                       rhs_from(t, x, cs)};  // in place
   }
-  [[nodiscard]] Evaluation evaluate(double t, const State& x, const DerivativeEstimate& held,
-                                    std::optional<double> y_held = std::nullopt) const noexcept
-    requires kScalar<V>
-  {
+  [[nodiscard]] Evaluation evaluate(
+      double t, const State& x, const DerivativeEstimate& held,
+      std::optional<double> y_held = std::nullopt) const noexcept requires kScalar<V> {
     return evaluate(t, x, ref_(t), held, y_held.has_value(), y_held.value_or(0.0));
   }
 
@@ -237,8 +230,7 @@ class BasicContinuousSystem {
   using Loop = BasicClosedLoop<P, Ref, V>;
   using Evaluation = LoopEvaluation<V, 1, StateVec>;
 
-  BasicContinuousSystem(const Loop& loop, double step, const LoopExtras& ex)
-    requires kScalar<V>
+  BasicContinuousSystem(const Loop& loop, double step, const LoopExtras& ex) requires kScalar<V>
       : BasicContinuousSystem(loop, step, [&](int) -> const LoopExtras& { return ex; }) {
     loop_.set_actuator(ex.actuator);
   }
@@ -297,7 +289,8 @@ class BasicContinuousSystem {
   }
   [[nodiscard]] static V x1(int /*joint*/, const StateVec& x) noexcept { return x[kX1]; }
   template <class F>
-  [[gnu::always_inline]] void for_each_checked(const Evaluation& ev, const StateVec& x, F&& f) const {
+  [[gnu::always_inline]] void for_each_checked(const Evaluation& ev, const StateVec& x,
+                                               F&& f) const {
     for_each_checked_joint(0, ev.signals[0], x.data(), f);
   }
 

@@ -239,9 +239,10 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
     // NaN and inf alike), and the named pass only when a value failed (callgrind: the single
     // branching pass cost more than the old loop).
     typename L::Mask all_ok(true);
-    sys.for_each_checked(ev, x, [&](int, const char*, const V& value) __attribute__((always_inline)) {
-      all_ok = all_ok & (L::abs(value) <= V(lim));
-    });
+    sys.for_each_checked(
+        ev, x, [&](int, const char*, const V& value) __attribute__((always_inline)) {
+          all_ok = all_ok & (L::abs(value) <= V(lim));
+        });
     std::array<Signals, kWs> lane_signals_1{};  // lane w's samples when kN == 1 and V is a batch
     if constexpr (!kScalar<V> && kN == 1) lane_signals_1 = lanes_of(ev.signals[0]);
     for (int w = 0; w < kW; ++w) {

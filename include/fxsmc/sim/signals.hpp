@@ -17,7 +17,8 @@ namespace fxsmc {
 /// One sample; V is double, or a batch of runs (one value per lane).
 template <class V>
 struct BasicSignals {
-  V t = V(0), x1 = V(0), x2 = V(0), x1d = V(0), x2d = V(0), xhat1 = V(0), xhat11 = V(0), xhat2 = V(0), d = V(0), dhat = V(0), u = V(0);
+  V t = V(0), x1 = V(0), x2 = V(0), x1d = V(0), x2d = V(0), xhat1 = V(0), xhat11 = V(0),
+    xhat2 = V(0), d = V(0), dhat = V(0), u = V(0);
   V e1 = V(0), e2 = V(0), ehat1 = V(0), ehat2 = V(0), xtilde1 = V(0), xtilde2 = V(0);
   V s1 = V(0), s2 = V(0), sigma = V(0), Z = V(0), xi = V(0), u1 = V(0);
   V dtilde = V(0);   ///< d̂ - d (the disturbance estimation error itself)

@@ -69,11 +69,11 @@ namespace detail {
 struct BatchJob {
   const RunConfig* const* cfgs;
   int n;
-  const Manipulator* manipulators;      ///< per run, plant.model = "manipulator"
-  const ExpressionPlant* expressions;   ///< per run, plant.model = "expression"
+  const Manipulator* manipulators;       ///< per run, plant.model = "manipulator"
+  const ExpressionPlant* expressions;    ///< per run, plant.model = "expression"
   const ExpressionReference* reference;  ///< reference.model = "expression" (run 0's)
-  const double* x0;                     ///< per run, its kNx initial values (eq. 34)
-  MetricsSink<1>* metrics;              ///< lanes = W
+  const double* x0;                      ///< per run, its kNx initial values (eq. 34)
+  MetricsSink<1>* metrics;               ///< lanes = W
   const StopSource* stop;
   SimStatus* status;  ///< per run
 };

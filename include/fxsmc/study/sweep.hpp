@@ -99,8 +99,7 @@ struct RunPoint {
 /// The rows of several runs at once, in the order given, batched by `engine` (study/batch.hpp):
 /// byte-identical to sweep_row() of each run with the same engine.
 [[nodiscard]] std::vector<std::string> sweep_rows(const SweepSpec& spec,
-                                                  const std::vector<long>& runs,
-                                                  EngineKind engine);
+                                                  const std::vector<long>& runs, EngineKind engine);
 
 /// One CSV cell: quoted when it holds a comma, quote or newline.
 [[nodiscard]] std::string csv_cell(const std::string& s);
