@@ -21,6 +21,8 @@ namespace {
 struct SettleArgs {
   std::string spec, out;
   int threads{0};
+  std::string engine{"simd"};
+  std::string simd_cap;
   bool plot{true};
   bool force{false};
   bool allow_invalid{false};
@@ -38,7 +40,8 @@ int cmd_settle(const SettleArgs& a) {
                           ? a.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   prepare_output_dir(a.out, a.force);  // io/output.hpp: refuse foreign folders, mark ours
-  const std::vector<SettleRow> rows = run_settle(spec, threads, &cli_stop());
+  const EngineKind engine = engine_from_args(a.engine, a.simd_cap);
+  const std::vector<SettleRow> rows = run_settle(spec, threads, &cli_stop(), engine);
   if (cli_stop().requested()) throw Interrupted(cli_stop().signal());
   const std::string csv = (fs::path(a.out) / "settle.csv").string();
   FileSet files;
@@ -71,7 +74,7 @@ int cmd_settle(const SettleArgs& a) {
       fmt::print("  bounds {}: none (finite-time method)\n", m);
     }
   }
-  fmt::print("wrote {}\n", csv);
+  fmt::print("wrote {} ({})\n", csv, engine_note(engine));
   long invalid = 0;
   std::vector<std::pair<std::string, std::string>> first;
   for (const SettleRow& r : rows) {
@@ -117,6 +120,7 @@ Command add_settle(CLI::App& app) {
       ->required();
   sub->add_option("--threads", a->threads, "Worker threads (default: all cores)")
       ->check(CLI::Range(1, 4096));
+  add_engine_options(*sub, a->engine, a->simd_cap);
   sub->add_flag("!--no-plot", a->plot, "Write the CSV only");
   sub->add_flag("--force", a->force,
                 "Replace the files of a non-empty output folder (an earlier output included)");

@@ -158,7 +158,8 @@ std::string value_of(const std::vector<double>& v) {
 
 }  // namespace
 
-std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads, const StopSource* stop) {
+std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads, const StopSource* stop,
+                                  EngineKind engine) {
   const long npts = spec.num;
   std::vector<RunConfig> bases;
   for (const std::string& p : spec.methods) bases.push_back(load_config(p, spec.sets));
@@ -170,6 +171,7 @@ std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads, const Sto
     nrows += static_cast<std::size_t>(npts) * static_cast<std::size_t>(joint_count(b));
   }
   std::vector<SettleRow> rows(nrows);
+  std::vector<std::optional<RunConfig>> cfgs(bases.size() * static_cast<std::size_t>(npts));
   parallel_for(static_cast<long>(bases.size()) * npts, threads, [&](long idx) {
     const auto mi = static_cast<std::size_t>(idx / npts);
     const long k = idx % npts;
@@ -209,30 +211,49 @@ std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads, const Sto
       o.push_back("initial.xhat2=" + value_of(x2));
       o.push_back("initial.xhat11=" + value_of(x2));
     }
-    RunConfig cfg;
     try {
-      cfg = load_config(spec.methods[mi], o);
+      cfgs[static_cast<std::size_t>(idx)] = load_config(spec.methods[mi], o);
     } catch (const ConfigError& e) {
       for (std::size_t j = 0; j < nj; ++j) row[j].status = "invalid: " + std::string(e.what());
-      return;
     }
-    const RunSummary s = run_summary(cfg, false, stop);
-    for (std::size_t j = 0; j < nj; ++j) {
-      SettleRow& rj = row[j];
-      const Metrics& m = s.joints.at(j);
-      rj.status = s.status.describe();
-      rj.t_final = m.t_final;
-      if (!s.status.ok()) continue;  // times of a diverged run mean nothing: left empty
-      rj.T = {m.conv_e1, m.conv_xtilde1, m.conv_Z, m.conv_s1, m.conv_s2, m.conv_sigma, m.conv_xi};
-      double mx = 0.0;
-      bool all = true;
-      for (const auto& t : rj.T) {
-        if (!t)
-          all = false;
-        else
-          mx = std::max(mx, *t);
+  });
+  // The runs, in chunks batched by `engine` (study/batch.hpp); a lane never depends on its
+  // neighbours, so the rows do not depend on the chunking or the threads.
+  constexpr long kChunk = 16;
+  const long total = static_cast<long>(bases.size()) * npts;
+  parallel_for((total + kChunk - 1) / kChunk, threads, [&](long c) {
+    std::vector<const RunConfig*> chunk;
+    std::vector<long> at;
+    for (long idx = c * kChunk; idx < std::min(total, (c + 1) * kChunk); ++idx) {
+      if (!cfgs[static_cast<std::size_t>(idx)]) continue;
+      chunk.push_back(&*cfgs[static_cast<std::size_t>(idx)]);
+      at.push_back(idx);
+    }
+    const std::vector<RunSummary> sums = run_summaries(chunk, false, engine, stop);
+    for (std::size_t q = 0; q < at.size(); ++q) {
+      const long idx = at[q];
+      const auto mi = static_cast<std::size_t>(idx / npts);
+      const long k = idx % npts;
+      const auto nj = static_cast<std::size_t>(joint_count(bases[mi]));
+      SettleRow* row = &rows[first_row[mi] + static_cast<std::size_t>(k) * nj];
+      const RunSummary& s = sums[q];
+      for (std::size_t j = 0; j < nj; ++j) {
+        SettleRow& rj = row[j];
+        const Metrics& m = s.joints.at(j);
+        rj.status = s.status.describe();
+        rj.t_final = m.t_final;
+        if (!s.status.ok()) continue;  // times of a diverged run mean nothing: left empty
+        rj.T = {m.conv_e1, m.conv_xtilde1, m.conv_Z, m.conv_s1, m.conv_s2, m.conv_sigma, m.conv_xi};
+        double mx = 0.0;
+        bool all = true;
+        for (const auto& t : rj.T) {
+          if (!t)
+            all = false;
+          else
+            mx = std::max(mx, *t);
+        }
+        if (all) rj.T_all = mx;
       }
-      if (all) rj.T_all = mx;
     }
   });
   return rows;

@@ -69,7 +69,8 @@ struct BasicPowPair {
 /// N values of type V: the state vector of a batch (x + a y with a double a, as RK4 needs).
 template <class V, int N>
 struct LaneVec {
-  std::array<V, static_cast<std::size_t>(N)> v{};
+  /// Not zeroed by default initialisation (RK4's temporaries are written in full); LaneVec{} is 0.
+  std::array<V, static_cast<std::size_t>(N)> v;
   [[nodiscard]] V& operator[](int i) noexcept { return v[static_cast<std::size_t>(i)]; }
   [[nodiscard]] const V& operator[](int i) const noexcept { return v[static_cast<std::size_t>(i)]; }
   [[nodiscard]] V* data() noexcept { return v.data(); }

@@ -216,6 +216,9 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
   const TimeGrid grid = TimeGrid::of(set);
   // value_bad(v) == !(|v| <= lim): DBL_MAX keeps an infinite max_abs from passing inf.
   const double lim = std::min(set.max_abs, std::numeric_limits<double>::max());
+  // Per-step scratch, written in full every step (no per-step zeroing: perf showed the memset).
+  std::array<std::array<double, kWs>, kN> x1s, gs;
+  std::array<std::array<Signals, 1>, kWs> lane_signals_1;  // lane w's, kN == 1 and a batch
   for (long k = 0; k <= n; ++k) {
     const double t = grid.at(k);
     if ((k & 4095) == 0 && stop_requested(stop)) {  // one relaxed load every 4096 steps
@@ -229,7 +232,6 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
     sys.sample(k, t, x);
     const typename S::Evaluation ev = sys.evaluate(t, x);
     // eq. (8) per joint, every lane at once: x1 and g of each joint.
-    std::array<std::array<double, kWs>, kN> x1s{}, gs{};
     for (int i = 0; i < kN; ++i) {
       const auto j = static_cast<std::size_t>(i);
       L::store(sys.x1(i, x), x1s[j].data());
@@ -243,8 +245,9 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
         ev, x, [&](int, const char*, const V& value) __attribute__((always_inline)) {
           all_ok = all_ok & (L::abs(value) <= V(lim));
         });
-    std::array<Signals, kWs> lane_signals_1{};  // lane w's samples when kN == 1 and V is a batch
-    if constexpr (!kScalar<V> && kN == 1) lane_signals_1 = lanes_of(ev.signals[0]);
+    if constexpr (!kScalar<V> && kN == 1) {
+      lanes_of(ev.signals[0], [&](std::size_t w) -> Signals& { return lane_signals_1[w][0]; });
+    }
     for (int w = 0; w < kW; ++w) {
       const auto wi = static_cast<std::size_t>(w);
       if (!alive[wi]) continue;
@@ -278,8 +281,7 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
       if constexpr (kScalar<V>) {
         (sinks.add(w, ev.signals, !bad), ...);  // one lane: the samples as evaluated, no copy
       } else if constexpr (kN == 1) {
-        const std::array<Signals, 1> one{lane_signals_1[wi]};
-        (sinks.add(w, one, !bad), ...);
+        (sinks.add(w, lane_signals_1[wi], !bad), ...);
       } else {
         std::array<Signals, kN> sl;
         for (int i = 0; i < kN; ++i) sl[static_cast<std::size_t>(i)] = lane_of(ev.signals[i], w);

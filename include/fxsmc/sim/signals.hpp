@@ -134,19 +134,16 @@ template <class V>
   }
 }
 
-/// Every lane of a batched sample, one store per column.
-template <class V>
-[[nodiscard]] std::array<Signals, static_cast<std::size_t>(Lanes<V>::kWidth)> lanes_of(
-    const BasicSignals<V>& s) noexcept {
+/// Every lane of a batched sample, one store per column: lane w into out(w) (written in full).
+template <class V, class Out>
+void lanes_of(const BasicSignals<V>& s, Out&& out) noexcept {
   constexpr auto kW = static_cast<std::size_t>(Lanes<V>::kWidth);
-  std::array<Signals, kW> out;
   constexpr auto from = signal_columns<V>();
   for (std::size_t i = 0; i < from.size(); ++i) {
     std::array<double, kW> tmp;
     Lanes<V>::store(s.*from[i].member, tmp.data());
-    for (std::size_t w = 0; w < kW; ++w) out[w].*kSignalColumns[i].member = tmp[w];
+    for (std::size_t w = 0; w < kW; ++w) out(w).*kSignalColumns[i].member = tmp[w];
   }
-  return out;
 }
 
 }  // namespace fxsmc

@@ -13,6 +13,7 @@
 
 #include "fxsmc/control/bounds.hpp"
 #include "fxsmc/core/stop.hpp"
+#include "fxsmc/study/batch.hpp"
 
 namespace fxsmc {
 
@@ -50,7 +51,8 @@ struct SettleRow {
 /// one row per joint (its gains' bounds), joint ascending.
 /// A stop request ends the runs in flight with status "interrupted" (the caller writes nothing).
 [[nodiscard]] std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads,
-                                                const StopSource* stop = nullptr);
+                                                const StopSource* stop = nullptr,
+                                                EngineKind engine = EngineKind::kSimd);
 
 /// settle.csv; a `joint` column (after method) only when a row is a joint of a multi-joint plant.
 [[nodiscard]] std::string settle_csv(const std::vector<SettleRow>& rows);
