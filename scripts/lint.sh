@@ -39,7 +39,7 @@ if [ "$what" = all ] || [ "$what" = tidy ]; then
   mapfile -t tidy_files < <(find src apps -type f -name '*.cpp' | sort)
   echo "lint: clang-tidy on ${#tidy_files[@]} files ($JOBS in parallel)"
   if ! printf '%s\n' "${tidy_files[@]}" |
-      xargs -P "$JOBS" -n 1 "$TIDY" -p "$BUILD" --quiet 2>/dev/null; then
+      xargs -P "$JOBS" -n 1 "$TIDY" -p "$BUILD" --quiet --extra-arg=-Wno-unknown-warning-option 2>/dev/null; then
     echo "lint: clang-tidy found problems (see above)" >&2
     rc=1
   fi

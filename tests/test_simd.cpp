@@ -140,7 +140,7 @@ TEST(SimdLevel, ParsesAndCaps) {
   EXPECT_FALSE(parse_simd_level("avx3", l));
   set_simd_cap(SimdLevel::kSse2);
   EXPECT_EQ(simd_level(), SimdLevel::kSse2);
-  EXPECT_EQ(simd_width(simd_level()), 2);
+  EXPECT_EQ(simd_width(simd_level()), 4);
   set_simd_cap(std::nullopt);
   EXPECT_EQ(simd_level(), detected_simd_level());
 }

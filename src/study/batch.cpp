@@ -100,12 +100,12 @@ int simd_width(SimdLevel l) noexcept {
   switch (l) {
     case SimdLevel::kScalar:
       return 1;
-    case SimdLevel::kSse2:
-      return 2;
-    case SimdLevel::kAvx2:
+    case SimdLevel::kSse2:  // two registers per value (core/simd.hpp BatchPair)
       return 4;
-    case SimdLevel::kAvx512:
+    case SimdLevel::kAvx2:
       return 8;
+    case SimdLevel::kAvx512:
+      return 16;
   }
   return 1;
 }
@@ -239,6 +239,7 @@ std::vector<RunSummary> run_summaries(const std::vector<const RunConfig*>& cfgs,
   }
   for (const auto& g : groups) {
     std::vector<const RunConfig*> group;
+    group.reserve(g.size());
     for (const std::size_t i : g) group.push_back(cfgs[i]);
     run_one_batch(group, level, keep_spectrum, stop, out, g);
   }

@@ -17,7 +17,8 @@
 namespace fxsmc::detail {
 namespace {
 
-using V = xsimd::batch<double, FXSMC_BATCH_ARCH>;
+// Two registers per value: their exp/log chains overlap (docs/performance.md).
+using V = BatchPair<xsimd::batch<double, FXSMC_BATCH_ARCH>>;
 using L = Lanes<V>;
 constexpr int kW = L::kWidth;
 

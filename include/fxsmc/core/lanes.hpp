@@ -76,12 +76,12 @@ struct LaneVec {
   [[nodiscard]] V* data() noexcept { return v.data(); }
   [[nodiscard]] const V* data() const noexcept { return v.data(); }
   friend LaneVec operator+(const LaneVec& a, const LaneVec& b) noexcept {
-    LaneVec r;
+    LaneVec r;  // NOLINT(cppcoreguidelines-pro-type-member-init): written in full below
     for (std::size_t i = 0; i < a.v.size(); ++i) r.v[i] = a.v[i] + b.v[i];
     return r;
   }
   friend LaneVec operator*(double s, const LaneVec& a) noexcept {
-    LaneVec r;
+    LaneVec r;  // NOLINT(cppcoreguidelines-pro-type-member-init): written in full below
     const V sv(s);
     for (std::size_t i = 0; i < a.v.size(); ++i) r.v[i] = sv * a.v[i];
     return r;

@@ -79,3 +79,113 @@ struct Lanes<xsimd::batch<double, A>> {
 };
 
 }  // namespace fxsmc
+
+namespace fxsmc {
+
+/// Two batches as one value of 2W lanes: the two halves are independent chains, so their exp/log
+/// latencies overlap (the AVX2 kernel runs 2 x 4 lanes). Lane w < W is lo's, w >= W is hi's.
+template <class B>
+struct BatchPair {
+  B lo, hi;
+  BatchPair() = default;
+  BatchPair(double v) : lo(v), hi(v) {}  // NOLINT(google-explicit-constructor): broadcast
+  BatchPair(B a, B b) : lo(a), hi(b) {}
+#define FXSMC_PAIR_OP(op)                                                         \
+  friend BatchPair operator op(const BatchPair& a, const BatchPair& b) noexcept { \
+    return {a.lo op b.lo, a.hi op b.hi};                                          \
+  }
+  FXSMC_PAIR_OP(+)
+  FXSMC_PAIR_OP(-)
+  FXSMC_PAIR_OP(*)
+  FXSMC_PAIR_OP(/)
+#undef FXSMC_PAIR_OP
+  friend BatchPair operator-(const BatchPair& a) noexcept { return {-a.lo, -a.hi}; }
+  BatchPair& operator+=(const BatchPair& b) noexcept {
+    lo += b.lo;
+    hi += b.hi;
+    return *this;
+  }
+};
+
+/// The mask of a BatchPair.
+template <class M>
+struct MaskPair {
+  M lo, hi;
+  explicit MaskPair(bool v) : lo(v), hi(v) {}
+  MaskPair(M a, M b) : lo(a), hi(b) {}
+  friend MaskPair operator&(const MaskPair& a, const MaskPair& b) noexcept {
+    return {a.lo & b.lo, a.hi & b.hi};
+  }
+};
+
+#define FXSMC_PAIR_CMP(op)                                                            \
+  template <class B>                                                                  \
+  MaskPair<typename B::batch_bool_type> operator op(const BatchPair<B>& a,            \
+                                                    const BatchPair<B>& b) noexcept { \
+    return {a.lo op b.lo, a.hi op b.hi};                                              \
+  }
+FXSMC_PAIR_CMP(==)
+FXSMC_PAIR_CMP(!=)
+FXSMC_PAIR_CMP(<)
+FXSMC_PAIR_CMP(<=)
+FXSMC_PAIR_CMP(>)
+FXSMC_PAIR_CMP(>=)
+#undef FXSMC_PAIR_CMP
+
+template <class B>
+struct Lanes<BatchPair<B>> {
+  using P = BatchPair<B>;
+  using H = Lanes<B>;
+  using Mask = MaskPair<typename B::batch_bool_type>;
+  static constexpr int kHalf = H::kWidth;
+  static constexpr int kWidth = 2 * kHalf;
+
+  [[nodiscard]] static double get(const P& v, int lane) noexcept {
+    return lane < kHalf ? H::get(v.lo, lane) : H::get(v.hi, lane - kHalf);
+  }
+  template <class F>
+  [[nodiscard]] static P make(F&& f) {
+    return {H::make([&](int w) { return f(w); }), H::make([&](int w) { return f(w + kHalf); })};
+  }
+  static void store(const P& v, double* out) noexcept {
+    H::store(v.lo, out);
+    H::store(v.hi, out + kHalf);
+  }
+  [[nodiscard]] static bool lane(const Mask& m, int lane) noexcept {
+    return lane < kHalf ? H::lane(m.lo, lane) : H::lane(m.hi, lane - kHalf);
+  }
+  [[nodiscard]] static bool all(const Mask& m) noexcept { return H::all(m.lo) && H::all(m.hi); }
+  [[nodiscard]] static bool none(const Mask& m) noexcept { return H::none(m.lo) && H::none(m.hi); }
+  [[nodiscard]] static P select(const Mask& m, const P& a, const P& b) noexcept {
+    return {H::select(m.lo, a.lo, b.lo), H::select(m.hi, a.hi, b.hi)};
+  }
+#define FXSMC_PAIR_FN1(fn) \
+  [[nodiscard]] static P fn(const P& a) noexcept { return {H::fn(a.lo), H::fn(a.hi)}; }
+  FXSMC_PAIR_FN1(abs)
+  FXSMC_PAIR_FN1(sqrt)
+  FXSMC_PAIR_FN1(sin)
+  FXSMC_PAIR_FN1(cos)
+  FXSMC_PAIR_FN1(exp)
+  FXSMC_PAIR_FN1(log)
+  FXSMC_PAIR_FN1(sign)
+#undef FXSMC_PAIR_FN1
+  [[nodiscard]] static P hypot(const P& a, const P& b) noexcept {
+    return {H::hypot(a.lo, b.lo), H::hypot(a.hi, b.hi)};
+  }
+  [[nodiscard]] static P clamp(const P& a, const P& lo, const P& hi) noexcept {
+    return {H::clamp(a.lo, lo.lo, hi.lo), H::clamp(a.hi, lo.hi, hi.hi)};
+  }
+  [[nodiscard]] static P abs_pow(const P& a, const P& b) noexcept {
+    return {H::abs_pow(a.lo, b.lo), H::abs_pow(a.hi, b.hi)};
+  }
+  [[nodiscard]] static BasicPowPair<P> abs_pow_pair(const P& a, const P& e1, const P& e2) noexcept {
+    const auto l = H::abs_pow_pair(a.lo, e1.lo, e2.lo);
+    const auto h = H::abs_pow_pair(a.hi, e1.hi, e2.hi);
+    return {{l.lo, h.lo}, {l.hi, h.hi}};
+  }
+  [[nodiscard]] static P pow_pos(const P& w, const P& e) noexcept {
+    return {H::pow_pos(w.lo, e.lo), H::pow_pos(w.hi, e.hi)};
+  }
+};
+
+}  // namespace fxsmc

@@ -30,7 +30,7 @@ class LanePlants {
    public:
     Model() = default;
     template <class F>
-    explicit Model(F&& model_of) {
+    explicit Model(const F& model_of) {
       for (std::size_t w = 0; w < kW; ++w) m_[w] = model_of(static_cast<int>(w));
       eta_ = L::make(
           [&](int w) { return static_cast<double>(m_[static_cast<std::size_t>(w)].eta()); });
@@ -72,7 +72,7 @@ class LanePlants {
 
   /// Lane w is plant_of(w).
   template <class F>
-  explicit LanePlants(F&& plant_of)
+  explicit LanePlants(const F& plant_of)
       : model_([&](int w) -> const typename P::Model& { return plant_of(w).model(); }) {
     for (std::size_t w = 0; w < kW; ++w) p_[w] = plant_of(static_cast<int>(w));
   }

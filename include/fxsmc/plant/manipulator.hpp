@@ -57,7 +57,7 @@ class BasicManipulatorModel {
         c1_(c1) {}
   /// A batch: lane w is model_of(w).
   template <class F>
-  explicit BasicManipulatorModel(F&& model_of) requires(!kScalar<V>)
+  explicit BasicManipulatorModel(const F& model_of) requires(!kScalar<V>)
       : theta1_(L::make([&](int w) { return model_of(w).theta1_; })),
         theta2_(L::make([&](int w) { return model_of(w).theta2_; })),
         inv_j_(L::make([&](int w) { return model_of(w).inv_j_; })),
@@ -113,7 +113,7 @@ class BasicManipulator {
         model_(p, c1) {}
   /// A batch: lane w is plant_of(w).
   template <class F>
-  explicit BasicManipulator(F&& plant_of) requires(!kScalar<V>)
+  explicit BasicManipulator(const F& plant_of) requires(!kScalar<V>)
       : entry_(plant_of(0).params().entry),
         j_(L::make([&](int w) { return plant_of(w).params().J; })),
         d_norm_gain_(L::make([&](int w) { return plant_of(w).params().d_norm_gain; })),

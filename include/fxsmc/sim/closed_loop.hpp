@@ -300,8 +300,8 @@ class BasicContinuousSystem {
   std::array<std::optional<BackwardDifference>, kW> bd_;
   std::array<std::optional<LevantSource>, kW> lev_;
   std::array<std::optional<Sensor>, kW> sensor_;
-  bool sensed_;
-  bool levant_;
+  bool sensed_{false};
+  bool levant_{false};
   BasicDerivativeEstimate<V> held_{};
   V y_held_ = V(0.0);
 };

@@ -217,7 +217,8 @@ std::array<SimStatus, Lanes<typename S::Value>::kWidth> drive(S& sys, typename S
   // value_bad(v) == !(|v| <= lim): DBL_MAX keeps an infinite max_abs from passing inf.
   const double lim = std::min(set.max_abs, std::numeric_limits<double>::max());
   // Per-step scratch, written in full every step (no per-step zeroing: perf showed the memset).
-  std::array<std::array<double, kWs>, kN> x1s, gs;
+  std::array<std::array<double, kWs>, kN> x1s;  // NOLINT(cppcoreguidelines-pro-type-member-init)
+  std::array<std::array<double, kWs>, kN> gs;   // NOLINT(cppcoreguidelines-pro-type-member-init)
   std::array<std::array<Signals, 1>, kWs> lane_signals_1;  // lane w's, kN == 1 and a batch
   for (long k = 0; k <= n; ++k) {
     const double t = grid.at(k);

@@ -140,7 +140,7 @@ void lanes_of(const BasicSignals<V>& s, Out&& out) noexcept {
   constexpr auto kW = static_cast<std::size_t>(Lanes<V>::kWidth);
   constexpr auto from = signal_columns<V>();
   for (std::size_t i = 0; i < from.size(); ++i) {
-    std::array<double, kW> tmp;
+    std::array<double, kW> tmp;  // NOLINT(cppcoreguidelines-pro-type-member-init): stored next
     Lanes<V>::store(s.*from[i].member, tmp.data());
     for (std::size_t w = 0; w < kW; ++w) out(w).*kSignalColumns[i].member = tmp[w];
   }

@@ -6,10 +6,11 @@
 /// actuator, t_final) may differ per lane. Each lane keeps its own status and metrics: a lane that
 /// diverges, fails eq. (8) or reaches its own t_final is masked and the batch goes on.
 ///
-/// The instruction set is chosen at run time: the widest the CPU has (AVX-512F: 8 lanes,
-/// AVX2 + FMA: 4, SSE2 (every x86-64): 2), capped by set_simd_cap() or FXSMC_SIMD_CAP. Each level
-/// is its own translation unit compiled for that instruction set (src/study/batch_*.cpp); the
-/// rest of fxsmc is baseline x86-64 (scripts/check_isa.py checks the binary).
+/// The instruction set is chosen at run time: the widest the CPU has (AVX-512F, AVX2 + FMA, or
+/// SSE2, which every x86-64 has; two registers per value: 16, 8 or 4 runs a batch), capped by
+/// set_simd_cap() or FXSMC_SIMD_CAP. Each level is its own translation unit compiled for that
+/// instruction set (src/study/batch_*.cpp); the rest of fxsmc is baseline x86-64
+/// (scripts/check_isa.py checks the binary).
 #pragma once
 
 #include <optional>
@@ -43,7 +44,8 @@ enum class SimdLevel { kScalar, kSse2, kAvx2, kAvx512 };
 /// use) and is changed by set_simd_cap (the CLI's --simd-cap, tests).
 [[nodiscard]] SimdLevel simd_level();
 void set_simd_cap(std::optional<SimdLevel> cap) noexcept;
-/// Lanes per batch at a level: 1, 2, 4, 8.
+/// Runs per batch at a level: 1 (scalar), 4 (SSE2), 8 (AVX2), 16 (AVX-512F): two registers of
+/// 2, 4 or 8 doubles per value, whose dependency chains overlap.
 [[nodiscard]] int simd_width(SimdLevel l) noexcept;
 
 /// Why runs a and b cannot share a batch ("" when they can): the first differing structural
