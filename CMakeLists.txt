@@ -61,10 +61,12 @@ add_library(fxsmc::fxsmc ALIAS fxsmc)
 # xsimd's and the AVX-512 intrinsics' headers for these files only. -ffp-contract=off: no fused
 # a*b+c the scalar engine does not do (the lanes then differ from it only in exp/log/sin).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  set(FXSMC_GCC_FALSE_WARNINGS
+      "$<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/study/batch_avx2.cpp PROPERTIES
-                              COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off;-Wno-array-bounds;-Wno-maybe-uninitialized")
+                              COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off;${FXSMC_GCC_FALSE_WARNINGS}")
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/study/batch_avx512.cpp PROPERTIES
-                              COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off;-Wno-array-bounds;-Wno-maybe-uninitialized")
+                              COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off;${FXSMC_GCC_FALSE_WARNINGS}")
 endif()
 target_compile_features(fxsmc PUBLIC cxx_std_20)
 target_include_directories(fxsmc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)

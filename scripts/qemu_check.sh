@@ -169,7 +169,7 @@ for cpu in "$NOAVX_CPU" "$AVX2_CPU"; do
 done
 
 # 3. The agreement test of the SIMD engine against the scalar one.
-echo "test_simd --gtest_filter='SimdAgreement.*':"
+echo "test_simd (SimdAgreement):"
 test_bin=""
 for t in "$BUILD/tests/test_simd" "$BUILD/bin/test_simd"; do
   [ -x "$t" ] && test_bin="$t" && break
@@ -177,9 +177,13 @@ done
 if [ -z "$test_bin" ]; then
   echo "  skipped: no test_simd in $BUILD/tests or $BUILD/bin (not built, or not written yet)"
 else
+  # Each CPU runs the levels it has (the widest is its dispatch default): SSE2 and the scalar cap
+  # on the no-AVX model, AVX2 on the AVX2 one (the SSE2 level there is what the first run shows).
+  declare -A FILTER=(["$NOAVX_CPU"]='SimdAgreement.Sse2:SimdAgreement.CapScalar*:SimdAgreement.Avx*'
+                     ["$AVX2_CPU"]='SimdAgreement.Avx*')
   for cpu in "$NOAVX_CPU" "$AVX2_CPU"; do
-    run_on "$cpu" "${test_bin#"$BUILD"/} --gtest_filter='SimdAgreement.*'" \
-      "$test_bin" --gtest_filter='SimdAgreement.*'
+    run_on "$cpu" "${test_bin#"$BUILD"/} --gtest_filter='${FILTER[$cpu]}'" \
+      "$test_bin" --gtest_filter="${FILTER[$cpu]}"
   done
 fi
 
