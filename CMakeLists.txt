@@ -62,7 +62,9 @@ add_library(fxsmc::fxsmc ALIAS fxsmc)
 # a*b+c the scalar engine does not do (the lanes then differ from it only in exp/log/sin).
 if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   set(FXSMC_GCC_FALSE_WARNINGS
-      "$<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>")
+      "$<$<CXX_COMPILER_ID:GNU>:-Wno-array-bounds>;$<$<CXX_COMPILER_ID:GNU>:-Wno-maybe-uninitialized>;$<$<CXX_COMPILER_ID:GNU>:-Wno-restrict>;$<$<CXX_COMPILER_ID:GNU>:-Wno-uninitialized>")
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/study/batch_sse2.cpp PROPERTIES
+                              COMPILE_OPTIONS "-ffp-contract=off;${FXSMC_GCC_FALSE_WARNINGS}")
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/study/batch_avx2.cpp PROPERTIES
                               COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off;${FXSMC_GCC_FALSE_WARNINGS}")
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/study/batch_avx512.cpp PROPERTIES

@@ -22,4 +22,16 @@ std::string SimStatus::describe() const {
   return "?";
 }
 
+SimStatus check_g(double t, double x1, double g, double g_prev, double g_min) {
+  SimStatus st;
+  if (g_vanishes(x1, g, g_prev, g_min)) {
+    st.reason = SimStatus::Reason::kGVanished;
+    st.t = t;
+    st.signal = std::string("g");  // not = "g": GCC 12 false -Wrestrict (PR 105329)
+    st.x1 = x1;
+    st.value = g;
+  }
+  return st;
+}
+
 }  // namespace fxsmc

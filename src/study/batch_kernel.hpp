@@ -29,18 +29,30 @@ struct ForwardSink {
   void end(int lane, const SimStatus& st) { sink_end(*m, lane, st); }
 };
 
-/// The system with each lane's own number of steps (its t_final).
+/// The system with each lane's own number of steps (its t_final). Its per-step calls are
+/// flattened: everything they reach is inlined here, so no scalar function is emitted from this
+/// file with wider instructions, and the hot path has no calls.
 template <class S>
 struct LaneSteps : S {
   using S::S;
+  using typename S::Evaluation;
+  using typename S::StateVec;
   std::array<long, static_cast<std::size_t>(kW)> steps{};
   [[nodiscard]] std::array<long, static_cast<std::size_t>(kW)> lane_steps() const noexcept {
     return steps;
   }
+  __attribute__((flatten)) void sample(long k, double t, const StateVec& x) { S::sample(k, t, x); }
+  [[nodiscard]] __attribute__((flatten)) Evaluation evaluate(double t,
+                                                             const StateVec& x) const noexcept {
+    return S::evaluate(t, x);
+  }
+  [[nodiscard]] __attribute__((flatten)) StateVec rate(double t, const StateVec& x) const noexcept {
+    return S::rate(t, x);
+  }
 };
 
 template <class P, class Ref>
-__attribute__((flatten)) void drive_job(const BatchJob& job, const P& plant, const Ref& ref) {
+void drive_job(const BatchJob& job, const P& plant, const Ref& ref) {
   const auto lane = [&](int w) -> int { return w < job.n ? w : job.n - 1; };
   const auto cfg = [&](int w) -> const RunConfig& { return *job.cfgs[lane(w)]; };
   using Loop = BasicClosedLoop<P, Ref, V>;

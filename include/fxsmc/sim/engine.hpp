@@ -100,18 +100,20 @@ struct TimeGrid {
     return g;
   }
   /// t_k.
-  [[nodiscard]] double at(long k) const noexcept {
+  [[nodiscard, gnu::always_inline]] double at(long k) const noexcept {
     const auto kd = static_cast<double>(k);
     return rate > 0.0 ? t0 + kd / rate : t0 + kd * step;
   }
   /// t_k + h/2 = t0 + (2k + 1) / (2R), or t0 + (k + 1/2) h.
-  [[nodiscard]] double mid(long k) const noexcept {
+  [[nodiscard, gnu::always_inline]] double mid(long k) const noexcept {
     const auto kd = static_cast<double>(k);
     return rate > 0.0 ? t0 + (2.0 * kd + 1.0) / (2.0 * rate) : t0 + (kd + 0.5) * step;
   }
   /// RK4's stage times of step k: t_k, t_k + h/2 and t_{k+1}, each from k, so that stage 4 and
   /// the next step share one time value, bit for bit.
-  [[nodiscard]] StageTimes stages(long k) const noexcept { return {at(k), mid(k), at(k + 1)}; }
+  [[nodiscard, gnu::always_inline]] StageTimes stages(long k) const noexcept {
+    return {at(k), mid(k), at(k + 1)};
+  }
 };
 
 /// t_k of the canonical grid (TimeGrid).
@@ -127,18 +129,8 @@ struct TimeGrid {
   return !std::isfinite(g) || std::abs(g) <= g_min || flipped;
 }
 
-/// The status of a g_vanishes() step (ok when g is fine).
-[[nodiscard]] inline SimStatus check_g(double t, double x1, double g, double g_prev, double g_min) {
-  SimStatus st;
-  if (g_vanishes(x1, g, g_prev, g_min)) {
-    st.reason = SimStatus::Reason::kGVanished;
-    st.t = t;
-    st.signal = "g";
-    st.x1 = x1;
-    st.value = g;
-  }
-  return st;
-}
+/// The status of a g_vanishes() step (ok when g is fine). Out of line: the rare path.
+[[nodiscard]] SimStatus check_g(double t, double x1, double g, double g_prev, double g_min);
 
 /// The value rule of step 4: kNonFinite or kExceeded naming `name`, or ok.
 [[nodiscard]] inline bool value_bad(double v, double max_abs) noexcept {
@@ -174,7 +166,10 @@ concept LoopSystem = requires(S& s, const S& cs, long k, double t, const typenam
 namespace detail {
 inline std::string joint_name(const char* name, int joint, int joints) {
   std::string s = name;
-  if (joints > 1) s += "_" + std::to_string(joint + 1);
+  if (joints > 1) {  // two appends, not "_" + ...: GCC 12 false -Wrestrict (PR 105329)
+    s += '_';
+    s += std::to_string(joint + 1);
+  }
   return s;
 }
 }  // namespace detail
