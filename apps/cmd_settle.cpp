@@ -39,8 +39,8 @@ int cmd_settle(const SettleArgs& a) {
   const int threads = a.threads > 0
                           ? a.threads
                           : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
+  const EngineKind engine = engine_from_args(a.engine, a.simd_cap);  // before anything is written
   prepare_output_dir(a.out, a.force);  // io/output.hpp: refuse foreign folders, mark ours
-  const EngineKind engine = engine_from_args(a.engine, a.simd_cap);
   const std::vector<SettleRow> rows = run_settle(spec, threads, &cli_stop(), engine);
   if (cli_stop().requested()) throw Interrupted(cli_stop().signal());
   const std::string csv = (fs::path(a.out) / "settle.csv").string();

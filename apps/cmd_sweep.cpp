@@ -8,6 +8,7 @@
 #include <memory>
 #include <string>
 #include <thread>
+#include <vector>
 
 #include "commands.hpp"
 #include "fxsmc/core/error.hpp"
@@ -43,6 +44,7 @@ int cmd_sweep(const SweepArgs& a) {
   const MpiScope mpi;
   reject_folder_as_input(a.spec, "sweep spec");
   const SweepSpec spec = load_sweep_spec(a.spec);
+  const EngineKind engine = engine_from_args(a.engine, a.simd_cap);  // before anything is written
   check_output_writable(a.out);  // io/output.hpp: before any run, not after the sweep
   SweepOptions o;
   o.out = a.out;
@@ -50,7 +52,7 @@ int cmd_sweep(const SweepArgs& a) {
                             : std::max(1, static_cast<int>(std::thread::hardware_concurrency()));
   o.resume = a.resume;
   o.force = a.force;
-  o.engine = engine_from_args(a.engine, a.simd_cap);
+  o.engine = engine;
   const bool tty = isatty(STDERR_FILENO) != 0;
   long first_done = -1;
   if (tty) {
@@ -133,21 +135,31 @@ int report_invalid_runs(const std::string& study, long invalid, long total,
   return kExitBadInput;
 }
 
+namespace {
+/// The names of enum E, for CLI::IsMember (core/enum_names.hpp).
+template <class E>
+std::vector<std::string> choice_list() {
+  const auto c = enum_choices<E>();
+  return {c.begin(), c.end()};
+}
+}  // namespace
+
 void add_engine_options(CLI::App& sub, std::string& engine, std::string& simd_cap) {
   sub.add_option("--engine", engine,
                  "simd: batches of runs in SIMD lanes (default); scalar: one run at a time")
-      ->check(CLI::IsMember({"scalar", "simd"}));
+      ->check(CLI::IsMember(choice_list<EngineKind>()));
   sub.add_option("--simd-cap", simd_cap,
                  "Widest instruction set the simd engine may use (default: the CPU's widest; "
                  "also FXSMC_SIMD_CAP)")
-      ->check(CLI::IsMember({"scalar", "sse2", "avx2", "avx512"}));
+      ->check(CLI::IsMember(choice_list<SimdLevel>()));
 }
 
 EngineKind engine_from_args(const std::string& engine, const std::string& simd_cap) {
   EngineKind e = EngineKind::kSimd;
-  (void)parse_engine(engine, e);  // checked by CLI::IsMember
+  (void)parse_enum(std::string_view(engine), e);  // checked by CLI::IsMember
   SimdLevel cap{};
-  if (!simd_cap.empty() && parse_simd_level(simd_cap, cap)) set_simd_cap(cap);
+  if (!simd_cap.empty() && parse_enum(std::string_view(simd_cap), cap)) set_simd_cap(cap);
+  if (e == EngineKind::kSimd) (void)simd_level();  // a bad FXSMC_SIMD_CAP fails here, alone
   return e;
 }
 

@@ -4,6 +4,9 @@ target_compile_definitions(bench_fxsmc PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURC
 add_executable(bench_realloop bench_realloop.cpp)
 target_link_libraries(bench_realloop PRIVATE fxsmc benchmark::benchmark fxsmc_warnings)
 target_compile_definitions(bench_realloop PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+# muParser's bulk mode against one Eval() per lane (docs/performance.md, expression plants in lanes).
+add_executable(bench_muparser_bulk bench_muparser_bulk.cpp)
+target_link_libraries(bench_muparser_bulk PRIVATE benchmark::benchmark PkgConfig::MUPARSER fxsmc_warnings)
 
 
 # fxsmc's side of `make bench` (bench/compare.py): in-process timing, agreement metrics, throughput.

@@ -11,14 +11,23 @@
 // The convergence times and t_end are equal (a time on the grid).
 #include <gtest/gtest.h>
 
+#include <stdlib.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <string>
+#include <variant>
 #include <vector>
 
+#include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/io/schema.hpp"
 #include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/study/batch.hpp"
 #include "fxsmc/study/run.hpp"
+#include "support/process.hpp"
 
 namespace fxsmc {
 namespace {
@@ -135,14 +144,171 @@ TEST(SimdLanes, MismatchNamesTheField) {
 
 TEST(SimdLevel, ParsesAndCaps) {
   SimdLevel l{};
-  EXPECT_TRUE(parse_simd_level("avx2", l));
+  EXPECT_TRUE(parse_enum(std::string_view("avx2"), l));
   EXPECT_EQ(l, SimdLevel::kAvx2);
-  EXPECT_FALSE(parse_simd_level("avx3", l));
+  EXPECT_FALSE(parse_enum(std::string_view("avx3"), l));
   set_simd_cap(SimdLevel::kSse2);
   EXPECT_EQ(simd_level(), SimdLevel::kSse2);
   EXPECT_EQ(simd_width(simd_level()), 4);
   set_simd_cap(std::nullopt);
   EXPECT_EQ(simd_level(), detected_simd_level());
+}
+
+// Why 5e-9 and not 1e-10 for the metrics tolerance() loosens: one ulp of x1(0) alone moves them
+// by more than 1e-10 in the scalar engine itself (measured 1.2e-10 tv_u, 2.0e-10 tv_dhat and
+// 2.7e-10 IAE_Z of the observer reading), so no code that is not bit-identical to the scalar
+// engine can promise 1e-10 there. (Not in the qemu filter: glibc picks other pow/sin there.)
+double max_rel_change(const RunConfig& a, const RunConfig& b, std::vector<std::string_view> only) {
+  const RunSummary ra = run_summary(a, false), rb = run_summary(b, false);
+  double worst = 0.0;
+  for (const MetricDef& d : kMetricTable) {
+    if (!only.empty() && std::find(only.begin(), only.end(), d.name) == only.end()) continue;
+    const std::optional<double> x = d.get(ra.metrics), y = d.get(rb.metrics);
+    if (!x || !y || std::isnan(*x) || *x == 0.0) continue;
+    worst = std::max(worst, std::abs(*x - *y) / std::abs(*x));
+  }
+  return worst;
+}
+
+TEST(SimdConditioning, OneUlpOfX1MovesTheLooserMetricsByMoreThan1e10) {
+  const std::string ulp = "initial.x1=2.0000000000000004";  // nextafter(2, 3)
+  EXPECT_GT(max_rel_change(paper("ffsmc"), paper("ffsmc", {ulp}), {"tv_u", "tv_dhat"}), 1e-10);
+  const std::string obs = "simulation.derivatives=\"observer\"";
+  EXPECT_GT(max_rel_change(paper("ffsmc", {obs}), paper("ffsmc", {obs, ulp}), {}), 1e-10);
+}
+
+// Every configuration key either splits a batch (batch_mismatch names a field) or is honoured per
+// lane: a run whose key differs from lane 0's gives, in one batch with it, the scalar engine's
+// result within tolerance(). Walks the schema, so a key added later is covered without editing
+// this test. Each key is tried at two perturbed values and must agree at one of them: a key that
+// a lane took from lane 0 would fail both, while at rare values a law's branch (e.g. FTSMC's
+// singularity switch) flips on a last-bit difference and moves tv_u by 1e-5 (initial.x2 = -1.05
+// on FTSMC + levant: 1.4e-7 on ISV_u, where -1.049 and -1.051 agree to 1e-10).
+KeyValue perturbed(const ConfigKey& k, const KeyValue& v, int which) {
+  const double f = which == 0 ? 1.05 : 0.97;
+  const auto num = [f](double x) { return x == 0.0 ? 0.01 * f : x * f; };
+  switch (k.type) {
+    case KeyType::kFloat:
+      return num(std::get<double>(v));
+    case KeyType::kInt:
+      return std::get<int>(v) + 1 + which;
+    case KeyType::kBool:
+      return !std::get<bool>(v);
+    case KeyType::kEnum: {
+      const std::string& cur = std::get<std::string>(v);
+      const std::size_t n = k.choices.size();
+      for (std::size_t i = 0; i < n; ++i) {
+        if (k.choices[i] == cur) return std::string(k.choices[(i + 1 + which) % n]);
+      }
+      return std::string(k.choices.front());
+    }
+    case KeyType::kFloatArray: {
+      std::vector<double> a = std::get<std::vector<double>>(v);
+      for (double& x : a) x = num(x);
+      return a;
+    }
+    case KeyType::kIntArray: {
+      std::vector<int> a = std::get<std::vector<int>>(v);
+      for (int& x : a) x += 1 + which;
+      return a;
+    }
+    case KeyType::kExpression: {
+      const std::string& e = std::get<std::string>(v);
+      return e.empty() ? e : "(" + e + ") * " + (which == 0 ? "1.01" : "0.99");
+    }
+    case KeyType::kConstants:
+      break;
+  }
+  return v;
+}
+
+/// max over the metrics of |lane - alone| / (|alone| tolerance): <= 1 is agreement.
+double worst_ratio(const RunSummary& lane, const RunSummary& alone, const RunConfig& c) {
+  double worst = lane.status.reason == alone.status.reason ? 0.0 : 1e300;
+  for (const MetricDef& d : kMetricTable) {
+    const std::optional<double> a = d.get(lane.metrics), b = d.get(alone.metrics);
+    if (a.has_value() != b.has_value()) return 1e300;
+    if (!a || std::isnan(*b)) continue;
+    const double rel = std::abs(*a - *b) / std::max(std::abs(*b), 1e-300);
+    worst = std::max(worst, rel / tolerance(d.name, c));
+  }
+  return worst;
+}
+
+TEST(SimdLanes, EveryKeySplitsTheBatchOrIsHonouredPerLane) {
+  const std::string t_f = "simulation.t_final=1.0";
+  const std::vector<RunConfig> bases = {
+      paper("ffsmc", {t_f}),
+      paper("ftsmc", {t_f, "simulation.derivatives=\"levant\""}),
+      paper("ofsmc", {t_f, "simulation.derivatives=\"observer\""}),
+      paper("ffsmc", {t_f, "measurement.noise=\"gaussian\"", "measurement.noise_std=1e-4",
+                      "measurement.counts_per_rev=4096", "measurement.delay_samples=1"}),
+      paper("ffsmc", {t_f, "actuator.u_max=60.0", "actuator.anti_windup=true"}),
+      load_config(FXSMC_SOURCE_DIR "/configs/examples/manipulator_expression.toml", {t_f})};
+  int shared = 0, split = 0;
+  for (std::size_t bi = 0; bi < bases.size(); ++bi) {
+    const RunConfig& base = bases[bi];
+    for (const ConfigKey& k : config_keys()) {
+      if (!applies(k, base) || !k.alias_of.empty() || k.get == nullptr || k.set == nullptr ||
+          k.type == KeyType::kConstants)
+        continue;
+      const KeyValue v = k.get(base);
+      double best = 1e300;
+      bool ran = false, splits = false;
+      for (int which = 0; which < 2; ++which) {
+        RunConfig other = base;
+        const KeyValue w = perturbed(k, v, which);
+        if (w == v || !k.set(other, w).empty()) continue;
+        try {
+          validate(other);
+        } catch (const ConfigError&) {
+          continue;  // the perturbed value breaks a rule: nothing to run
+        }
+        if (!batch_mismatch(base, other).empty()) {
+          splits = true;
+          continue;
+        }
+        ran = true;
+        const std::vector<RunSummary> lanes =
+            run_summaries({&base, &other}, false, EngineKind::kSimd);
+        best = std::min(best, worst_ratio(lanes[1], run_summary(other, false), other));
+      }
+      if (ran) {
+        ++shared;
+        EXPECT_LE(best, 1.0) << k.name << " on base " << bi
+                             << ": the lane differs from the run alone (|diff| / tolerance)";
+      } else if (splits) {
+        ++split;
+      }
+    }
+  }
+  // Most keys are per lane (gains, plant, initial state, sensor, ...): the test ran them.
+  EXPECT_GE(shared, 60) << "keys run in one batch: " << shared << ", split: " << split;
+  EXPECT_GE(split, 5);
+}
+// A bad FXSMC_SIMD_CAP is a usage error of sweep and settle: exit 2, the variable named, nothing
+// written (the output folder is not created).
+TEST(SimdLevel, BadCapFromTheEnvironmentStopsBeforeAnyOutput) {
+  namespace fs = std::filesystem;
+  const fs::path tmp = fs::temp_directory_path() / ("fxsmc_simd_cap_" + std::to_string(::getpid()));
+  fs::remove_all(tmp);
+  ::setenv("FXSMC_SIMD_CAP", "avx3", 1);
+  const test::Outcome sweep =
+      test::run_cli({FXSMC_CLI, "sweep", FXSMC_SOURCE_DIR "/configs/sweeps/paper_ic.toml", "--out",
+                     (tmp / "sweep").string()});
+  const test::Outcome settle =
+      test::run_cli({FXSMC_CLI, "settle", FXSMC_SOURCE_DIR "/configs/sweeps/settle.toml", "--out",
+                     (tmp / "settle").string()});
+  ::unsetenv("FXSMC_SIMD_CAP");
+  for (const test::Outcome* o : {&sweep, &settle}) {
+    EXPECT_TRUE(o->exited && o->code == 2) << o->describe();
+    EXPECT_NE(o->err.find("FXSMC_SIMD_CAP = \"avx3\" must be one of scalar, sse2, avx2, avx512"),
+              std::string::npos)
+        << o->err;
+  }
+  EXPECT_FALSE(fs::exists(tmp / "sweep"));
+  EXPECT_FALSE(fs::exists(tmp / "settle"));
+  fs::remove_all(tmp);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "fxsmc/study/batch.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <atomic>
 #include <cstdlib>
@@ -14,14 +15,6 @@ namespace fxsmc {
 
 namespace {
 
-constexpr std::array<std::pair<EngineKind, std::string_view>, 2> kEngines{
-    {{EngineKind::kScalar, "scalar"}, {EngineKind::kSimd, "simd"}}};
-constexpr std::array<std::pair<SimdLevel, std::string_view>, 4> kLevels{
-    {{SimdLevel::kScalar, "scalar"},
-     {SimdLevel::kSse2, "sse2"},
-     {SimdLevel::kAvx2, "avx2"},
-     {SimdLevel::kAvx512, "avx512"}}};
-
 // The cap: -1 = not read yet, else the SimdLevel (or kNoCap).
 constexpr int kNoCap = 99;
 std::atomic<int> g_cap{-1};
@@ -30,45 +23,15 @@ int cap_from_env() {
   const char* e = std::getenv("FXSMC_SIMD_CAP");
   if (e == nullptr || *e == '\0') return kNoCap;
   SimdLevel l{};
-  if (!parse_simd_level(e, l)) {
-    throw ConfigError({Violation{"FXSMC_SIMD_CAP", fmt::format("\"{}\"", e),
-                                 "must be one of scalar, sse2, avx2, avx512", ""}});
+  if (!parse_enum(std::string_view(e), l)) {
+    throw ConfigError({Violation{
+        "FXSMC_SIMD_CAP", fmt::format("\"{}\"", e),
+        fmt::format("must be one of {}", fmt::join(enum_choices<SimdLevel>(), ", ")), ""}});
   }
   return static_cast<int>(l);
 }
 
 }  // namespace
-
-std::string_view to_string(EngineKind e) noexcept {
-  for (const auto& [k, n] : kEngines) {
-    if (k == e) return n;
-  }
-  return "?";
-}
-bool parse_engine(std::string_view s, EngineKind& out) noexcept {
-  for (const auto& [k, n] : kEngines) {
-    if (n == s) {
-      out = k;
-      return true;
-    }
-  }
-  return false;
-}
-std::string_view to_string(SimdLevel l) noexcept {
-  for (const auto& [k, n] : kLevels) {
-    if (k == l) return n;
-  }
-  return "?";
-}
-bool parse_simd_level(std::string_view s, SimdLevel& out) noexcept {
-  for (const auto& [k, n] : kLevels) {
-    if (n == s) {
-      out = k;
-      return true;
-    }
-  }
-  return false;
-}
 
 SimdLevel detected_simd_level() noexcept {
 #if defined(__x86_64__) || defined(_M_X64)

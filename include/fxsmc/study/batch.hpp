@@ -13,11 +13,13 @@
 /// (scripts/check_isa.py checks the binary).
 #pragma once
 
+#include <array>
 #include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
+#include "fxsmc/core/enum_names.hpp"
 #include "fxsmc/core/stop.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/metrics/metrics.hpp"
@@ -29,13 +31,23 @@ namespace fxsmc {
 
 /// `--engine`: one run at a time (the scalar engine) or batches of runs (the SIMD engine).
 enum class EngineKind { kScalar, kSimd };
-[[nodiscard]] std::string_view to_string(EngineKind e) noexcept;
-[[nodiscard]] bool parse_engine(std::string_view s, EngineKind& out) noexcept;
+template <>
+struct EnumNames<EngineKind> {
+  static constexpr std::array<EnumName<EngineKind>, 2> kList{
+      {{EngineKind::kScalar, "scalar"}, {EngineKind::kSimd, "simd"}}};
+};
+[[nodiscard]] inline std::string_view to_string(EngineKind e) noexcept { return enum_name(e); }
 
 /// The instruction-set levels of the batch engine, narrowest first.
 enum class SimdLevel { kScalar, kSse2, kAvx2, kAvx512 };
-[[nodiscard]] std::string_view to_string(SimdLevel l) noexcept;
-[[nodiscard]] bool parse_simd_level(std::string_view s, SimdLevel& out) noexcept;
+template <>
+struct EnumNames<SimdLevel> {
+  static constexpr std::array<EnumName<SimdLevel>, 4> kList{{{SimdLevel::kScalar, "scalar"},
+                                                             {SimdLevel::kSse2, "sse2"},
+                                                             {SimdLevel::kAvx2, "avx2"},
+                                                             {SimdLevel::kAvx512, "avx512"}}};
+};
+[[nodiscard]] inline std::string_view to_string(SimdLevel l) noexcept { return enum_name(l); }
 
 /// The widest level this CPU runs (cpuid), before any cap.
 [[nodiscard]] SimdLevel detected_simd_level() noexcept;
