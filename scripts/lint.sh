@@ -36,7 +36,10 @@ if [ "$what" = all ] || [ "$what" = tidy ]; then
     echo "lint: $BUILD/compile_commands.json missing (cmake --preset release first)" >&2
     exit 1
   fi
-  mapfile -t tidy_files < <(find src apps -type f -name '*.cpp' | sort)
+  # batch_avx2/avx512.cpp are batch_sse2.cpp's kernel (src/study/batch_kernel.hpp) with other
+  # -m flags: only system headers differ, and tidy does not check those.
+  mapfile -t tidy_files < <(find src apps -type f -name '*.cpp' ! -name 'batch_avx2.cpp' \
+                              ! -name 'batch_avx512.cpp' | sort)
   echo "lint: clang-tidy on ${#tidy_files[@]} files ($JOBS in parallel)"
   if ! printf '%s\n' "${tidy_files[@]}" |
       xargs -P "$JOBS" -n 1 "$TIDY" -p "$BUILD" --quiet --extra-arg=-Wno-unknown-warning-option 2>/dev/null; then

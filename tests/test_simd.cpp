@@ -36,29 +36,42 @@ RunConfig paper(const std::string& method, std::vector<std::string> sets = {}) {
   return load_config(FXSMC_SOURCE_DIR "/configs/paper/" + method + ".toml", sets);
 }
 
+// The sanitizer build (preset asan-ubsan, -O0) runs every case over a quarter of its t_final:
+// its kernels run ~20x slower, and the memory checks see the same code paths in 2.5 s.
+#ifdef FXSMC_SANITIZED
+constexpr double kTimeScale = 0.25;
+#else
+constexpr double kTimeScale = 1.0;
+#endif
+std::string t_final(double full) {
+  return "simulation.t_final=" + std::to_string(full * kTimeScale);
+}
+
 std::vector<RunConfig> agreement_cases() {
+  const std::string tf = t_final(10.0);
   std::vector<RunConfig> c;
   for (const char* m : {"ffsmc", "ftsmc", "ofsmc"}) {
     for (const char* d : {"backward-difference", "observer"}) {
       const std::string src = std::string("simulation.derivatives=\"") + d + "\"";
-      c.push_back(paper(m, {src}));
-      c.push_back(paper(m, {src, "initial.x1=-1.5", "initial.x2=0.5"}));
-      c.push_back(paper(m, {src, "gains.a[0]=12.0", "gains.iota[0]=0.3", "plant.J=1.3"}));
+      c.push_back(paper(m, {tf, src}));
+      c.push_back(paper(m, {tf, src, "initial.x1=-1.5", "initial.x2=0.5"}));
+      c.push_back(paper(m, {tf, src, "gains.a[0]=12.0", "gains.iota[0]=0.3", "plant.J=1.3"}));
     }
   }
-  c.push_back(paper("ffsmc", {"simulation.derivatives=\"levant\""}));
-  c.push_back(paper("ffsmc", {"simulation.t_final=3.5"}));  // its own t_final in a batch
-  c.push_back(paper("ffsmc", {"gains.beta1=0.6", "plant.d_sin_freq=7.0"}));
-  c.push_back(paper("ffsmc", {"simulation.max_abs=150.0"}));  // |u(0)| = 188: stops at once
-  c.push_back(paper("ffsmc", {"simulation.max_abs=150.0", "initial.x1=0.5"}));
-  c.push_back(
-      paper("ffsmc", {"simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.002"}));
+  c.push_back(paper("ffsmc", {tf, "simulation.derivatives=\"levant\""}));
+  c.push_back(paper("ffsmc", {t_final(3.5)}));  // its own t_final in a batch
+  c.push_back(paper("ffsmc", {tf, "gains.beta1=0.6", "plant.d_sin_freq=7.0"}));
+  c.push_back(paper("ffsmc", {tf, "simulation.max_abs=150.0"}));  // |u(0)| = 188: stops at once
+  c.push_back(paper("ffsmc", {tf, "simulation.max_abs=150.0", "initial.x1=0.5"}));
+  c.push_back(paper(
+      "ffsmc", {tf, "simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.002"}));
   // Diverges mid-run (forward Euler at 20 h), alone in its batch with a variant of itself.
-  c.push_back(load_config(FXSMC_SOURCE_DIR "/configs/examples/unstable.toml"));
-  c.push_back(load_config(FXSMC_SOURCE_DIR "/configs/examples/unstable.toml", {"initial.x1=1.0"}));
-  c.push_back(load_config(FXSMC_SOURCE_DIR "/configs/examples/manipulator_expression.toml"));
+  c.push_back(load_config(FXSMC_SOURCE_DIR "/configs/examples/unstable.toml", {tf}));
+  c.push_back(
+      load_config(FXSMC_SOURCE_DIR "/configs/examples/unstable.toml", {tf, "initial.x1=1.0"}));
+  c.push_back(load_config(FXSMC_SOURCE_DIR "/configs/examples/manipulator_expression.toml", {tf}));
   c.push_back(load_config(FXSMC_SOURCE_DIR "/configs/examples/manipulator_expression.toml",
-                          {"initial.x1=1.0"}));
+                          {tf, "initial.x1=1.0"}));
   return c;
 }
 
