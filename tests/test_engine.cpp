@@ -15,6 +15,7 @@
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/study/run.hpp"
 #include "support/process.hpp"
 
@@ -62,6 +63,23 @@ TEST(Drift, DivergedRunHasTheSameMetricsInSimulateAndSweep) {
   EXPECT_TRUE(std::isfinite(sum.metrics.ISV_u));
   expect_same_metrics(full.metrics, sum.metrics);
   EXPECT_TRUE(same(full.metrics.chatter_u.hf_share, sum.metrics.chatter_u.hf_share));
+}
+
+// A partial run has no convergence time at all (docs/interpretation.md#14), the surfaces' and
+// the observer's (conv_s1, conv_s2, conv_sigma, conv_xi) included: every kConvergence metric.
+TEST(Drift, DivergedRunHasNoConvergenceTime) {
+  // Converges within 2 s, then a disturbance step of 1e12 at t = 5 s ends it (|u| > max_abs).
+  const RunConfig cfg = load_config(cfg_path("configs/examples/manipulator_expression.toml"),
+                                    {"plant.d=\"0.1*sin(10*t) + (t > 5 ? 1e12 : 0)\""});
+  const RunSummary sum = run_summary(cfg, false);
+  ASSERT_TRUE(sum.metrics.partial);
+  int n = 0;
+  for (const MetricDef& d : kMetricTable) {
+    if (d.kind != MetricKind::kConvergence) continue;
+    ++n;
+    EXPECT_FALSE(d.get(sum.metrics).has_value()) << d.name;
+  }
+  EXPECT_EQ(n, 10);
 }
 
 TEST(Drift, CompleteRunsAgreeToTheBitInEveryMode) {

@@ -181,8 +181,10 @@ Metrics finish_run(const MetricsAccumulator& acc, const SimStatus& status) {
   Metrics m = acc.finish();
   if (status.diverged()) {
     m.partial = true;
+    // Unknown: the run ended before it could be seen to stay within the tolerance.
     m.conv_xtilde1 = m.conv_xtilde2 = m.conv_e1 = m.conv_e2 = m.conv_Z = m.conv_dtilde =
         std::nullopt;
+    m.conv_s1 = m.conv_s2 = m.conv_sigma = m.conv_xi = std::nullopt;
   }
   return m;
 }
