@@ -37,11 +37,16 @@ RunConfig paper(const std::string& method, std::vector<std::string> sets = {}) {
 }
 
 // The sanitizer build (preset asan-ubsan, -O0) runs every case over a quarter of its t_final:
-// its kernels run ~20x slower, and the memory checks see the same code paths in 2.5 s.
+// its kernels run ~20x slower, and the memory and UB checks see the same code paths in 2.5 s.
+// The total variations of those shorter runs are sums over fewer switches, so their relative
+// agreement is looser (measured up to 1.3e-8): the release build checks the tolerances below at
+// full length, the sanitizer build checks them 10x looser.
 #ifdef FXSMC_SANITIZED
 constexpr double kTimeScale = 0.25;
+constexpr double kLoose = 5e-8;
 #else
 constexpr double kTimeScale = 1.0;
+constexpr double kLoose = 5e-9;
 #endif
 std::string t_final(double full) {
   return "simulation.t_final=" + std::to_string(full * kTimeScale);
@@ -76,10 +81,10 @@ std::vector<RunConfig> agreement_cases() {
 }
 
 double tolerance(std::string_view metric, const RunConfig& c) {
-  if (metric == "tv_u" || metric == "tv_dhat" || metric == "IAE_xtilde1") return 5e-9;
+  if (metric == "tv_u" || metric == "tv_dhat" || metric == "IAE_xtilde1") return kLoose;
   // The observer reading (interp-7: d̂ blind, σ chattering at the step) grows the differences
   // more: measured up to 2.1e-9 (FTSMC) and 1.7e-10 (FFSMC) here.
-  if (c.controller.derivatives == DerivativeSource::kObserver) return 5e-9;
+  if (c.controller.derivatives == DerivativeSource::kObserver) return kLoose;
   return 1e-10;
 }
 
