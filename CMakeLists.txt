@@ -42,6 +42,8 @@ pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)
 pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)  # expression plants (Debian libmuparser-dev)
 
 find_package(Threads REQUIRED)
+# `fxsmc tune` (issue 15): pagmo2's optimisers (Debian libpagmo-dev).
+find_package(Pagmo 2.18 REQUIRED)
 
 # Optional MPI for `fxsmc sweep` under mpirun (OpenMPI from Debian): ON when MPI is found.
 find_package(MPI COMPONENTS CXX QUIET)
@@ -83,6 +85,9 @@ target_compile_definitions(fxsmc PRIVATE FXSMC_VERSION="${PROJECT_VERSION}")
 target_compile_options(fxsmc PUBLIC -fno-math-errno)
 
 target_link_libraries(fxsmc PUBLIC Threads::Threads)
+# Only src/study/tune_opt.cpp uses pagmo (no public header includes it). BUILD_INTERFACE: the
+# installed package does not need pagmo unless a consumer calls run_tune.
+target_link_libraries(fxsmc PRIVATE $<BUILD_INTERFACE:Pagmo::pagmo>)
 if(FXSMC_WITH_MPI)
   if(NOT MPI_CXX_FOUND)
     message(FATAL_ERROR "FXSMC_WITH_MPI=ON but no MPI was found (apt-get install libopenmpi-dev openmpi-bin)")

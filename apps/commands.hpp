@@ -53,6 +53,7 @@ Command add_plot(CLI::App& app);
 Command add_report(CLI::App& app);
 Command add_sweep(CLI::App& app);
 Command add_settle(CLI::App& app);
+Command add_tune(CLI::App& app);
 Command add_config_reference(CLI::App& app);
 Command add_check(CLI::App& app);
 Command add_version(CLI::App& app);

@@ -59,10 +59,9 @@ int run_main(int argc, char** argv) {
   app.add_flag("--version", show_version,
                "Print the version, build type and the features compiled in, then exit");
   const std::vector<Command> commands = {
-      add_simulate(app), add_reproduce(app), add_bounds(app),
-      add_validate(app), add_plot(app),      add_report(app),
-      add_sweep(app),    add_settle(app),    add_config_reference(app),
-      add_check(app),    add_version(app)};
+      add_simulate(app), add_reproduce(app),        add_bounds(app), add_validate(app),
+      add_plot(app),     add_report(app),           add_sweep(app),  add_settle(app),
+      add_tune(app),     add_config_reference(app), add_check(app),  add_version(app)};
   std::vector<std::string> names;
   names.reserve(commands.size());
   for (const Command& c : commands) names.push_back(c.sub->get_name());

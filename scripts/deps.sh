@@ -7,6 +7,7 @@ PKGS=(build-essential cmake make pkg-config
       libeigen3-dev libfmt-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev
       libgtest-dev libgmock-dev googletest libbenchmark-dev
       libmatio-dev libmuparser-dev
+      libpagmo-dev  # fxsmc tune: pagmo2 optimisers (docs/tuning.md)
       libxsimd-dev libsleef-dev libhwy-dev  # SIMD batches, vector math (bench/bench_vecmath.cpp, docs/vector-math.md)
       qemu-user  # scripts/qemu_check.sh: runs the binaries as CPUs without AVX / AVX-512
       python3 python3-numpy python3-scipy python3-matplotlib

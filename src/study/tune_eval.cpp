@@ -1,0 +1,173 @@
+// `fxsmc tune` evaluation (study/tune.hpp): candidates x scenarios through the batch engine.
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "fxsmc/core/error.hpp"
+#include "fxsmc/io/config.hpp"
+#include "fxsmc/study/sweep.hpp"
+#include "fxsmc/study/tune.hpp"
+
+namespace fxsmc {
+namespace {
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+constexpr long kChunk = 16;  // runs per task: two 8-lane batches (as the sweep)
+
+std::string float_text(double v) {
+  std::string s = fmt::format("{}", v);
+  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // a TOML float
+  return s;
+}
+
+/// The metric of one run; a convergence time that never came is +inf.
+double metric_value(const MetricDef& d, const Metrics& m) {
+  const std::optional<double> v = d.get(m);
+  return v ? *v : kInf;
+}
+
+}  // namespace
+
+std::vector<double> param_values(const TuneSpec& spec, const std::vector<double>& x) {
+  std::vector<double> out(spec.params.size(), 0.0);
+  const std::vector<std::size_t> free = spec.free_params();
+  for (std::size_t k = 0; k < free.size() && k < x.size(); ++k) {
+    const TuneParam& p = spec.params[free[k]];
+    double val = p.log ? std::exp(x[k]) : x[k];
+    val = std::clamp(val, p.low, p.high);  // exp(log(high)) may round above high
+    out[free[k]] = val;
+  }
+  for (std::size_t i = 0; i < spec.params.size(); ++i) {
+    if (spec.params[i].tie.empty()) continue;
+    for (std::size_t j = 0; j < spec.params.size(); ++j) {
+      if (spec.params[j].key == spec.params[i].tie) out[i] = out[j];
+    }
+  }
+  return out;
+}
+
+std::vector<std::string> param_overrides(const TuneSpec& spec, const std::vector<double>& values) {
+  std::vector<std::string> o;
+  for (std::size_t i = 0; i < spec.params.size() && i < values.size(); ++i)
+    o.push_back(spec.params[i].key + "=" + float_text(values[i]));
+  return o;
+}
+
+std::vector<double> penalised(const TuneEval& e, std::size_t nobj) {
+  if (e.feasible) return e.f;
+  const double v = std::min(std::max(e.violation, 0.0), kViolationCap);
+  return std::vector<double>(nobj, kPenaltyBase * (1.0 + v));
+}
+
+SpecEvaluator::SpecEvaluator(const TuneSpec& spec, EngineKind engine, int threads)
+    : spec_(spec), engine_(engine), threads_(std::max(1, threads)) {}
+
+std::vector<TuneEval> SpecEvaluator::evaluate(const std::vector<std::vector<double>>& xs) {
+  const std::size_t ns = spec_.scenarios.size();
+  const std::size_t n = xs.size();
+  std::vector<TuneEval> out(n);
+  // Every (candidate, scenario) configuration; an invalid one makes its candidate invalid.
+  std::vector<RunConfig> cfgs(n * ns);
+  std::vector<char> valid(n * ns, 0);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::vector<std::string> po = param_overrides(spec_, param_values(spec_, xs[i]));
+    for (std::size_t s = 0; s < ns && out[i].status.empty(); ++s) {
+      std::vector<std::string> o = spec_.scenarios[s];
+      o.insert(o.end(), po.begin(), po.end());
+      try {
+        cfgs[i * ns + s] = parse_config(spec_.base_text, spec_.base_path, o);
+        valid[i * ns + s] = 1;
+      } catch (const ConfigError& e) {
+        std::string msg;
+        for (const Violation& x : e.violations()) {
+          Violation y = x;
+          y.where.clear();
+          msg += (msg.empty() ? "" : "; ") + y.message();
+        }
+        out[i].status = fmt::format("invalid: scenario {}: {}", s + 1, msg);
+      }
+    }
+  }
+  std::vector<const RunConfig*> run;
+  std::vector<std::size_t> at;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!out[i].status.empty()) continue;
+    for (std::size_t s = 0; s < ns; ++s) {
+      run.push_back(&cfgs[i * ns + s]);
+      at.push_back(i * ns + s);
+    }
+  }
+  std::vector<RunSummary> sums(run.size());
+  const long chunks = (static_cast<long>(run.size()) + kChunk - 1) / kChunk;
+  parallel_for(chunks, threads_, [&](long c) {
+    const auto from = static_cast<std::size_t>(c * kChunk);
+    const std::size_t to = std::min(run.size(), from + static_cast<std::size_t>(kChunk));
+    const std::vector<const RunConfig*> part(run.begin() + static_cast<std::ptrdiff_t>(from),
+                                             run.begin() + static_cast<std::ptrdiff_t>(to));
+    std::vector<RunSummary> r = run_summaries(part, spec_.keep_spectrum, engine_);
+    for (std::size_t k = 0; k < r.size(); ++k) sums[from + k] = std::move(r[k]);
+  });
+  std::vector<const RunSummary*> by_run(n * ns, nullptr);
+  for (std::size_t k = 0; k < at.size(); ++k) by_run[at[k]] = &sums[k];
+  for (std::size_t i = 0; i < n; ++i) {
+    TuneEval& e = out[i];
+    e.f.assign(spec_.objectives.size(), std::numeric_limits<double>::quiet_NaN());
+    e.c.assign(spec_.constraints.size(), std::numeric_limits<double>::quiet_NaN());
+    if (!e.status.empty()) {
+      e.violation = kViolationCap;
+      continue;
+    }
+    for (std::size_t s = 0; s < ns && e.status.empty(); ++s) {
+      const SimStatus& st = by_run[i * ns + s]->status;
+      if (!st.ok()) {
+        e.status = fmt::format("{}: scenario {}: {}", st.diverged() ? "diverged" : "invalid", s + 1,
+                               st.describe());
+      }
+    }
+    if (!e.status.empty()) {
+      e.violation = kViolationCap;
+      continue;
+    }
+    for (std::size_t k = 0; k < spec_.objectives.size(); ++k) {
+      const TuneObjective& ob = spec_.objectives[k];
+      double acc = ob.agg == TuneAggregate::kMax ? -kInf : 0.0;
+      for (std::size_t s = 0; s < ns; ++s) {
+        const double x = metric_value(*ob.def, by_run[i * ns + s]->metrics);
+        acc = ob.agg == TuneAggregate::kMax ? std::max(acc, x) : acc + x;
+      }
+      e.f[k] = ob.agg == TuneAggregate::kMax ? acc : acc / static_cast<double>(ns);
+    }
+    std::string why;
+    for (std::size_t k = 0; k < spec_.constraints.size(); ++k) {
+      const TuneConstraint& c = spec_.constraints[k];
+      double worst = c.upper ? -kInf : kInf;
+      for (std::size_t s = 0; s < ns; ++s) {
+        const double x = metric_value(*c.def, by_run[i * ns + s]->metrics);
+        worst = c.upper ? std::max(worst, x) : std::min(worst, x);
+      }
+      e.c[k] = worst;
+      const double over = c.upper ? worst - c.bound : c.bound - worst;
+      if (over > 0.0 || std::isnan(over)) {
+        // normalised by the bound's size: violations of different metrics add up comparably
+        const double v =
+            std::isfinite(over) ? over / std::max(std::abs(c.bound), 1e-12) : kViolationCap;
+        e.violation = std::min(kViolationCap, e.violation + v);
+        if (why.empty())
+          why = fmt::format("{} = {} {} {}", c.column, worst, c.upper ? ">" : "<", c.bound);
+      }
+    }
+    for (std::size_t k = 0; k < e.f.size() && why.empty(); ++k) {
+      if (!std::isfinite(e.f[k]) || std::abs(e.f[k]) >= kPenaltyBase) {
+        why = fmt::format("{} = {} is not a finite objective", spec_.objectives[k].metric, e.f[k]);
+        e.violation = kViolationCap;
+      }
+    }
+    e.feasible = why.empty();
+    e.status = e.feasible ? "ok" : "infeasible: " + why;
+  }
+  return out;
+}
+
+}  // namespace fxsmc

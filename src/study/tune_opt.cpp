@@ -1,0 +1,653 @@
+// `fxsmc tune` optimiser and outputs (study/tune.hpp): pagmo2's algorithms, one generation per
+// evolve() call, a checkpoint after each, batch evaluation through a user-defined bfe.
+// GCC 12 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329); it must be
+// disabled before the standard headers are included.
+#if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
+#pragma GCC diagnostic ignored "-Wrestrict"
+#endif
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <boost/archive/text_iarchive.hpp>
+#include <boost/archive/text_oarchive.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <pagmo/algorithm.hpp>
+#include <pagmo/algorithms/cmaes.hpp>
+#include <pagmo/algorithms/moead.hpp>
+#include <pagmo/algorithms/nsga2.hpp>
+#include <pagmo/algorithms/pso_gen.hpp>
+#include <pagmo/algorithms/sade.hpp>
+#include <pagmo/bfe.hpp>
+#include <pagmo/population.hpp>
+#include <pagmo/problem.hpp>
+#include <pagmo/s11n.hpp>
+#include <pagmo/utils/hypervolume.hpp>
+#include <sstream>
+
+#include "fxsmc/core/error.hpp"
+#include "fxsmc/io/config.hpp"
+#include "fxsmc/io/output.hpp"
+#include "fxsmc/io/schema.hpp"
+#include "fxsmc/study/sweep.hpp"
+#include "fxsmc/study/tune.hpp"
+
+namespace fxsmc {
+namespace {
+
+namespace fs = std::filesystem;
+using pagmo::vector_double;
+
+constexpr const char* kCheckpoint = "checkpoint.json";
+constexpr const char* kPareto = "pareto.csv";
+constexpr const char* kHistory = "history.csv";
+constexpr const char* kMeta = "tune.json";
+
+/// Shortest round-trip text ("nan", "inf" included): checkpoints keep every bit.
+std::string num(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  return fmt::format("{}", v);
+}
+double parse_num(const std::string& s) { return std::strtod(s.c_str(), nullptr); }
+nlohmann::json nums(const std::vector<double>& v) {
+  nlohmann::json a = nlohmann::json::array();
+  for (const double x : v) a.push_back(num(x));
+  return a;
+}
+std::vector<double> from_nums(const nlohmann::json& a) {
+  std::vector<double> v;
+  for (const auto& x : a) v.push_back(parse_num(x.get<std::string>()));
+  return v;
+}
+/// A CSV cell of a number: empty for NaN (no value).
+std::string cell(double v) { return std::isnan(v) ? std::string() : num(v); }
+
+/// One evaluation, as history.csv writes it.
+struct Record {
+  long generation{0};
+  long index{0};
+  std::vector<double> values;  ///< every parameter (tied ones included), spec order
+  TuneEval eval;
+};
+
+nlohmann::json record_json(const Record& r) {
+  return {{"g", r.generation},
+          {"i", r.index},
+          {"values", nums(r.values)},
+          {"f", nums(r.eval.f)},
+          {"c", nums(r.eval.c)},
+          {"feasible", r.eval.feasible},
+          {"violation", num(r.eval.violation)},
+          {"status", r.eval.status}};
+}
+Record record_from(const nlohmann::json& j) {
+  Record r;
+  r.generation = j.at("g").get<long>();
+  r.index = j.at("i").get<long>();
+  r.values = from_nums(j.at("values"));
+  r.eval.f = from_nums(j.at("f"));
+  r.eval.c = from_nums(j.at("c"));
+  r.eval.feasible = j.at("feasible").get<bool>();
+  r.eval.violation = parse_num(j.at("violation").get<std::string>());
+  r.eval.status = j.at("status").get<std::string>();
+  return r;
+}
+
+/// What the pagmo problem and bfe share (pagmo copies them; the state stays one).
+struct Shared {
+  const TuneSpec* spec{nullptr};
+  TuneEvaluator* eval{nullptr};
+  std::size_t nobj{1};
+  vector_double lb, ub;
+  long generation{0};
+  long next_index{0};
+  std::vector<Record> history;
+
+  std::vector<vector_double> run(const std::vector<vector_double>& xs) {
+    const std::vector<TuneEval> es = eval->evaluate(xs);
+    std::vector<vector_double> out;
+    for (std::size_t k = 0; k < xs.size(); ++k) {
+      history.push_back({generation, next_index++, param_values(*spec, xs[k]), es[k]});
+      out.push_back(penalised(es[k], nobj));
+    }
+    return out;
+  }
+};
+
+/// The user-defined problem: bounds of the decision variables, the penalised objectives.
+struct TuneUdp {
+  std::shared_ptr<Shared> sh;
+  [[nodiscard]] vector_double fitness(const vector_double& x) const { return sh->run({x})[0]; }
+  [[nodiscard]] std::pair<vector_double, vector_double> get_bounds() const {
+    return {sh->lb, sh->ub};
+  }
+  [[nodiscard]] vector_double::size_type get_nobj() const { return sh->nobj; }
+  [[nodiscard]] std::string get_name() const { return "fxsmc tune"; }
+};
+
+/// The user-defined batch evaluator: every decision vector of a batch in one evaluate() call
+/// (threads inside; deterministic for any thread count).
+struct TuneBfe {
+  [[nodiscard]] vector_double operator()(const pagmo::problem& p, const vector_double& dvs) const {
+    const TuneUdp* u = p.extract<TuneUdp>();
+    const std::size_t dim = p.get_nx();
+    std::vector<vector_double> xs;
+    for (std::size_t i = 0; i + dim <= dvs.size(); i += dim)
+      xs.emplace_back(dvs.begin() + static_cast<std::ptrdiff_t>(i),
+                      dvs.begin() + static_cast<std::ptrdiff_t>(i + dim));
+    vector_double out;
+    for (const vector_double& f : u->sh->run(xs)) out.insert(out.end(), f.begin(), f.end());
+    return out;
+  }
+  [[nodiscard]] std::string get_name() const { return "fxsmc batch engine"; }
+};
+
+/// A constant problem for pagmo's dry run of the population rules.
+struct DryUdp {
+  std::size_t dim{1}, nobj{1};
+  [[nodiscard]] vector_double fitness(const vector_double& x) const {
+    vector_double f(nobj, 0.0);
+    for (std::size_t k = 0; k < nobj; ++k) f[k] = k == 0 ? x[0] : 1.0 - x[0];
+    return f;
+  }
+  [[nodiscard]] std::pair<vector_double, vector_double> get_bounds() const {
+    return {vector_double(dim, 0.0), vector_double(dim, 1.0)};
+  }
+  [[nodiscard]] vector_double::size_type get_nobj() const { return nobj; }
+};
+
+/// pagmo's one generation of `name` (the seed of the algorithm's own random engine).
+pagmo::algorithm make_algorithm(const std::string& name, std::size_t nobj, long pop, unsigned seed,
+                                bool with_bfe) {
+  if (name == "nsga2") {
+    pagmo::nsga2 a(1u, 0.95, 10., 0.01, 50., seed);
+    if (with_bfe) a.set_bfe(pagmo::bfe(TuneBfe{}));
+    return pagmo::algorithm(a);
+  }
+  if (name == "moead") {
+    // "grid" weights need C(H + M - 1, M - 1) individuals: any size for two objectives.
+    const auto nb = static_cast<pagmo::population::size_type>(std::clamp<long>(pop - 1, 2, 20));
+    return pagmo::algorithm(pagmo::moead(1u, nobj == 2 ? "grid" : "low discrepancy", "tchebycheff",
+                                         nb, 1.0, 0.5, 20., 0.9, 2u, true, seed));
+  }
+  if (name == "cmaes") {
+    // memory: the covariance, step size and mean carry over from one evolve() call to the next
+    return pagmo::algorithm(pagmo::cmaes(1u, -1, -1, -1, -1, 0.5, 1e-6, 1e-6, true, true, seed));
+  }
+  if (name == "pso") {
+    pagmo::pso_gen a(1u, 0.7298, 2.05, 2.05, 0.5, 5u, 2u, 4u, true, seed);
+    if (with_bfe) a.set_bfe(pagmo::bfe(TuneBfe{}));
+    return pagmo::algorithm(a);
+  }
+  return pagmo::algorithm(pagmo::sade(1u, 2u, 1u, 1e-6, 1e-6, true, seed));
+}
+
+/// pagmo's "what: ..." line of an exception message.
+std::string pagmo_what(const std::string& m) {
+  const std::size_t at = m.find("what: ");
+  std::string s = at == std::string::npos ? m : m.substr(at + 6);
+  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
+  return s;
+}
+
+bool dominates(const std::vector<double>& a, const std::vector<double>& b) {
+  bool better = false;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    if (a[k] > b[k]) return false;
+    if (a[k] < b[k]) better = true;
+  }
+  return better;
+}
+
+/// The non-dominated feasible records (no duplicate parameter sets), sorted by the objectives.
+std::vector<std::size_t> front_of(const std::vector<Record>& h, std::size_t upto) {
+  std::vector<std::size_t> feas;
+  for (std::size_t i = 0; i < upto; ++i) {
+    if (h[i].eval.feasible) feas.push_back(i);
+  }
+  std::vector<std::size_t> out;
+  for (const std::size_t i : feas) {
+    bool keep = true;
+    for (const std::size_t j : feas) {
+      if (j == i) continue;
+      if (dominates(h[j].eval.f, h[i].eval.f) ||
+          (j < i && h[j].eval.f == h[i].eval.f && h[j].values == h[i].values)) {
+        keep = false;
+        break;
+      }
+    }
+    if (keep) out.push_back(i);
+  }
+  std::stable_sort(out.begin(), out.end(),
+                   [&](std::size_t a, std::size_t b) { return h[a].eval.f < h[b].eval.f; });
+  return out;
+}
+
+/// The knee (study/tune.hpp): nearest to the ideal point after normalising over the front.
+std::size_t knee_of(const std::vector<Record>& h, const std::vector<std::size_t>& front) {
+  const std::size_t m = h[front.front()].eval.f.size();
+  std::vector<double> lo(m, std::numeric_limits<double>::infinity()), hi(m, -lo[0]);
+  for (const std::size_t i : front) {
+    for (std::size_t k = 0; k < m; ++k) {
+      lo[k] = std::min(lo[k], h[i].eval.f[k]);
+      hi[k] = std::max(hi[k], h[i].eval.f[k]);
+    }
+  }
+  std::size_t best = 0;
+  double best_d = std::numeric_limits<double>::infinity();
+  for (std::size_t r = 0; r < front.size(); ++r) {
+    double d = 0.0;
+    for (std::size_t k = 0; k < m; ++k) {
+      const double span = hi[k] - lo[k];
+      const double z = span > 0 ? (h[front[r]].eval.f[k] - lo[k]) / span : 0.0;
+      d += z * z;
+    }
+    if (d < best_d) {
+      best_d = d;
+      best = r;
+    }
+  }
+  return best;
+}
+
+nlohmann::json json_number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(num(v));
+}
+
+/// toml++ node of a JSON value of the configuration echo.
+std::unique_ptr<toml::node> toml_of(const nlohmann::json& j) {
+  if (j.is_boolean()) return std::make_unique<toml::value<bool>>(j.get<bool>());
+  if (j.is_number_integer()) return std::make_unique<toml::value<int64_t>>(j.get<int64_t>());
+  if (j.is_number()) return std::make_unique<toml::value<double>>(j.get<double>());
+  if (j.is_string()) return std::make_unique<toml::value<std::string>>(j.get<std::string>());
+  auto a = std::make_unique<toml::array>();
+  if (j.is_array()) {
+    for (const auto& e : j) {
+      auto n = toml_of(e);
+      a->push_back(std::move(*n));
+    }
+  }
+  return a;
+}
+
+/// A complete run configuration: the base with the tuned values (every tuned key's whole value,
+/// an array for an element key, taken from the resolved configuration's echo).
+std::string best_toml(const TuneSpec& spec, const Record& r, const std::string& what) {
+  const RunConfig cfg =
+      parse_config(spec.base_text, spec.base_path, param_overrides(spec, r.values));
+  const nlohmann::json echo = config_echo(cfg);
+  toml::table root = toml::parse(spec.base_text, spec.base_path);
+  for (const TuneParam& p : spec.params) {
+    const std::string top = p.key.substr(0, p.key.find('['));
+    std::string ptr = "/" + top;
+    std::replace(ptr.begin(), ptr.end(), '.', '/');
+    const nlohmann::json::json_pointer jp(ptr);
+    if (!echo.contains(jp)) continue;
+    toml::table* t = &root;
+    std::size_t from = 0;
+    for (std::size_t dot = top.find('.'); dot != std::string::npos; dot = top.find('.', from)) {
+      const std::string part = top.substr(from, dot - from);
+      if (!t->contains(part) || !(*t)[part].is_table()) t->insert_or_assign(part, toml::table{});
+      t = (*t)[part].as_table();
+      from = dot + 1;
+    }
+    const auto n = toml_of(echo.at(jp));
+    if (n->is_array())
+      t->insert_or_assign(top.substr(from), std::move(*n->as_array()));
+    else if (n->is_floating_point())
+      t->insert_or_assign(top.substr(from), n->as_floating_point()->get());
+    else if (n->is_integer())
+      t->insert_or_assign(top.substr(from), n->as_integer()->get());
+  }
+  std::string head =
+      fmt::format("# fxsmc tune: {} of {} (spec hash {}): the base {} with the tuned parameters\n",
+                  what, spec.source, spec.hash, spec.base_path);
+  for (std::size_t i = 0; i < spec.params.size(); ++i)
+    head += fmt::format("#   {} = {}\n", spec.params[i].key, num(r.values[i]));
+  head += "# The scenario overrides are not applied here (run it once per scenario with --set):\n";
+  for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
+    std::string o;
+    for (const std::string& x : spec.scenarios[s]) o += (o.empty() ? "" : " ") + x;
+    head += fmt::format("#   scenario {}: {}\n", s + 1, o.empty() ? "(the base as is)" : o);
+  }
+  std::ostringstream os;
+  os << root;
+  std::string text = head + os.str() + "\n";
+  (void)parse_config(text, what);  // complete and valid: fxsmc simulate accepts it as it is
+  return text;
+}
+
+}  // namespace
+
+namespace detail {
+std::string pagmo_population_problem(const std::string& algorithm, std::size_t dim,
+                                     std::size_t nobj, long size) {
+  try {
+    pagmo::algorithm a = make_algorithm(algorithm, nobj, size, 1u, false);
+    pagmo::population pop(pagmo::problem(DryUdp{dim, nobj}),
+                          static_cast<pagmo::population::size_type>(size), 1u);
+    (void)a.evolve(pop);
+  } catch (const std::exception& e) {
+    return pagmo_what(e.what());
+  }
+  return "";
+}
+}  // namespace detail
+
+TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOptions& opts,
+                     const StopSource* stop) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const fs::path out(opts.out);
+  TuneSummary sum;
+  // The folder: refuse what is not ours, resume only the same spec.
+  std::string error;
+  nlohmann::json ck;
+  const bool has_ck = fs::exists(out / kCheckpoint);
+  if (fs::exists(out) && !fs::is_directory(out)) {
+    error = "is a file, not a folder";
+  } else if (opts.force) {
+    // start over (files of the earlier tune are replaced; others are left alone)
+  } else if (opts.resume && has_ck) {
+    ck = nlohmann::json::parse(std::ifstream(out / kCheckpoint));
+    if (ck.value("spec_hash", "") != spec.hash)
+      error = fmt::format(
+          "holds a tune of a different spec (hash {} there, {} now); use --force to start over",
+          ck.value("spec_hash", "?"), spec.hash);
+  } else if (has_ck || fs::exists(out / kMeta)) {
+    error = opts.resume ? "holds a finished tune without a checkpoint; use --force to start over"
+                        : "already holds a tune; use --resume to continue it or --force to start "
+                          "over";
+  } else if (fs::exists(out) && !fs::is_empty(out)) {
+    error = "is not empty and holds no fxsmc tune; use --force to write into it";
+  }
+  if (!error.empty()) throw ConfigError({Violation{"--out", "\"" + opts.out + "\"", error, ""}});
+
+  const std::size_t nobj = spec.objectives.size();
+  auto sh = std::make_shared<Shared>();
+  sh->spec = &spec;
+  sh->eval = &eval;
+  sh->nobj = nobj;
+  for (const std::size_t i : spec.free_params()) {
+    const TuneParam& p = spec.params[i];
+    sh->lb.push_back(p.log ? std::log(p.low) : p.low);
+    sh->ub.push_back(p.log ? std::log(p.high) : p.high);
+  }
+  const pagmo::problem prob{TuneUdp{sh}};
+  const auto alg_seed = static_cast<unsigned>(splitmix64(spec.seed) >> 32);
+  const auto pop_seed = static_cast<unsigned>(splitmix64(spec.seed + 1) >> 32);
+  pagmo::algorithm algo = make_algorithm(spec.algorithm, nobj, spec.population, alg_seed, true);
+  pagmo::population pop;
+  long done = -1;  // generations done (0: the initial population)
+  double seconds_before = 0.0;
+  if (!ck.is_null()) {
+    sum.resumed = true;
+    done = ck.at("generation").get<long>();
+    seconds_before = ck.value("seconds", 0.0);
+    for (const auto& r : ck.at("history")) sh->history.push_back(record_from(r));
+    sh->next_index = static_cast<long>(sh->history.size());
+    std::istringstream is(ck.at("algorithm").get<std::string>());
+    boost::archive::text_iarchive ia(is);
+    ia >> algo;
+    if (auto* n = algo.extract<pagmo::nsga2>()) n->set_bfe(pagmo::bfe(TuneBfe{}));
+    if (auto* p = algo.extract<pagmo::pso_gen>()) p->set_bfe(pagmo::bfe(TuneBfe{}));
+    pop = pagmo::population(prob, 0u, pop_seed);
+    const auto& xs = ck.at("population").at("x");
+    const auto& fs_ = ck.at("population").at("f");
+    for (std::size_t k = 0; k < xs.size(); ++k) pop.push_back(from_nums(xs[k]), from_nums(fs_[k]));
+  }
+  fs::create_directories(out);
+  mark_output_dir(out.string());
+  if (opts.force) {
+    for (const char* f : {kCheckpoint, kPareto, kHistory, kMeta, "pareto.png", "pareto.svg"})
+      fs::remove(out / f);
+    fs::remove_all(out / "best");
+  }
+  const auto checkpoint = [&] {
+    std::ostringstream os;
+    {
+      // The batch evaluator is not serialisable (it is this process's engine): store the
+      // algorithm with pagmo's default bfe; the resume puts ours back.
+      pagmo::algorithm copy = algo;
+      if (auto* n = copy.extract<pagmo::nsga2>()) n->set_bfe(pagmo::bfe{});
+      if (auto* p = copy.extract<pagmo::pso_gen>()) p->set_bfe(pagmo::bfe{});
+      boost::archive::text_oarchive oa(os);
+      oa << copy;
+    }
+    nlohmann::json px = nlohmann::json::array(), pf = nlohmann::json::array();
+    for (std::size_t k = 0; k < pop.size(); ++k) {
+      px.push_back(nums(pop.get_x()[k]));
+      pf.push_back(nums(pop.get_f()[k]));
+    }
+    nlohmann::json hist = nlohmann::json::array();
+    for (const Record& r : sh->history) hist.push_back(record_json(r));
+    const double secs =
+        seconds_before +
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const nlohmann::json j = {{"fxsmc", "tune-checkpoint"},
+                              {"spec_hash", spec.hash},
+                              {"generation", done},
+                              {"seconds", secs},
+                              {"algorithm", os.str()},
+                              {"population", {{"x", px}, {"f", pf}}},
+                              {"history", hist}};
+    atomic_write((out / kCheckpoint).string(), j.dump() + "\n");
+  };
+  const auto front_size = [&] { return front_of(sh->history, sh->history.size()).size(); };
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  if (done < 0) {
+    sh->generation = 0;
+    pop = pagmo::population(prob, pagmo::bfe(TuneBfe{}),
+                            static_cast<pagmo::population::size_type>(spec.population), pop_seed);
+    done = 0;
+    checkpoint();
+  }
+  if (opts.progress) opts.progress(done, spec.generations, front_size(), elapsed());
+  long this_call = 0;
+  while (done < spec.generations) {
+    if (stop_requested(stop) || (opts.stop_after > 0 && this_call >= opts.stop_after)) {
+      sum.interrupted = true;
+      break;
+    }
+    sh->generation = done + 1;
+    pop = algo.evolve(pop);
+    ++done;
+    ++this_call;
+    checkpoint();
+    if (opts.progress) opts.progress(done, spec.generations, front_size(), elapsed());
+  }
+  sum.generations_done = done;
+  const std::vector<Record>& h = sh->history;
+  sum.evaluations = static_cast<long>(h.size());
+  for (const Record& r : h) {
+    if (r.eval.feasible)
+      ++sum.feasible;
+    else if (r.eval.status.rfind("diverged", 0) == 0)
+      ++sum.diverged;
+    else if (r.eval.status.rfind("invalid", 0) == 0)
+      ++sum.invalid;
+    else
+      ++sum.infeasible;
+  }
+  const std::vector<std::size_t> front = front_of(h, h.size());
+  sum.front = front.size();
+  sum.seconds = seconds_before + elapsed();
+  if (sum.interrupted) return sum;
+
+  // ---- outputs ----
+  std::vector<std::string> pcols;
+  for (const TuneParam& p : spec.params) pcols.push_back(p.key);
+  std::vector<std::string> ocols;
+  for (const TuneObjective& o : spec.objectives) ocols.push_back(o.metric);
+  const std::vector<std::string> ccols = spec.constraint_columns();
+  const auto header = [&](std::string lead) {
+    for (const std::vector<std::string>* cols :
+         std::initializer_list<const std::vector<std::string>*>{&pcols, &ocols, &ccols})
+      for (const std::string& c : *cols) lead += (lead.empty() ? "" : ",") + csv_cell(c);
+    return lead + "\n";
+  };
+  const auto values_of = [&](const Record& r) {
+    std::string s;
+    for (const double x : r.values) s += "," + cell(x);
+    for (const double x : r.eval.f) s += "," + cell(x);
+    for (const double x : r.eval.c) s += "," + cell(x);
+    return s;
+  };
+  std::string pareto = header("");
+  for (const std::size_t i : front) pareto += values_of(h[i]).substr(1) + "\n";
+  std::string history = header("generation,index,status");
+  for (const Record& r : h)
+    history +=
+        fmt::format("{},{},{}{}\n", r.generation, r.index, csv_cell(r.eval.status), values_of(r));
+  FileSet files;
+  files.add((out / kPareto).string(), pareto);
+  files.add((out / kHistory).string(), history);
+  nlohmann::json best = nlohmann::json::object();
+  const auto row_json = [&](const Record& r) {
+    nlohmann::json j = nlohmann::json::object();
+    for (std::size_t i = 0; i < pcols.size(); ++i) j[pcols[i]] = json_number(r.values[i]);
+    for (std::size_t i = 0; i < ocols.size(); ++i) j[ocols[i]] = json_number(r.eval.f[i]);
+    for (std::size_t i = 0; i < ccols.size(); ++i) j[ccols[i]] = json_number(r.eval.c[i]);
+    return j;
+  };
+  if (!front.empty()) {
+    const std::size_t knee = front[knee_of(h, front)];
+    best["knee"] = row_json(h[knee]);
+    if (!spec.base_text.empty())
+      files.add((out / "best" / "knee.toml").string(), best_toml(spec, h[knee], "knee point"));
+    for (std::size_t k = 0; k < nobj; ++k) {
+      std::size_t b = front.front();
+      for (const std::size_t i : front) {
+        if (h[i].eval.f[k] < h[b].eval.f[k]) b = i;
+      }
+      best[ocols[k]] = row_json(h[b]);
+      if (!spec.base_text.empty())
+        files.add((out / "best" / (ocols[k] + ".toml")).string(),
+                  best_toml(spec, h[b], "best " + ocols[k]));
+    }
+  }
+  // Hypervolume of the feasible front found up to each generation, against one reference point:
+  // the worst feasible value of each objective over the whole run plus 10 % of its range.
+  nlohmann::json hv = nlohmann::json::object();
+  if (nobj >= 2 && !front.empty()) {
+    std::vector<double> lo(nobj, std::numeric_limits<double>::infinity()), hi(nobj, -lo[0]);
+    for (const Record& r : h) {
+      if (!r.eval.feasible) continue;
+      for (std::size_t k = 0; k < nobj; ++k) {
+        lo[k] = std::min(lo[k], r.eval.f[k]);
+        hi[k] = std::max(hi[k], r.eval.f[k]);
+      }
+    }
+    std::vector<double> ref(nobj);
+    for (std::size_t k = 0; k < nobj; ++k) {
+      const double span = hi[k] > lo[k] ? hi[k] - lo[k] : std::max(std::abs(hi[k]), 1.0);
+      ref[k] = hi[k] + 0.1 * span;
+    }
+    nlohmann::json per = nlohmann::json::array();
+    std::size_t upto = 0;
+    for (long g = 0; g <= done; ++g) {
+      while (upto < h.size() && h[upto].generation <= g) ++upto;
+      std::vector<vector_double> pts;
+      for (const std::size_t i : front_of(h, upto)) pts.push_back(h[i].eval.f);
+      per.push_back(pts.empty() ? 0.0 : pagmo::hypervolume(pts, false).compute(ref));
+    }
+    hv = {{"reference_point", ref},
+          {"reference_rule",
+           "worst feasible value of each objective over the run + 10 % of its "
+           "range"},
+          {"per_generation", per}};
+  }
+  // The base configuration's own point (parameters at their base values), for the figure.
+  nlohmann::json base_point = nullptr;
+  if (!spec.base_text.empty()) {
+    try {
+      const nlohmann::json echo = config_echo(parse_config(spec.base_text, spec.base_path));
+      std::vector<double> x;
+      bool ok = true;
+      for (const std::size_t i : spec.free_params()) {
+        const TuneParam& p = spec.params[i];
+        std::string ptr = "/" + p.key;
+        std::replace(ptr.begin(), ptr.end(), '.', '/');
+        for (char& c : ptr) {
+          if (c == '[') c = '/';
+        }
+        ptr.erase(std::remove(ptr.begin(), ptr.end(), ']'), ptr.end());
+        const nlohmann::json::json_pointer jp(ptr);
+        const double v = echo.contains(jp) ? echo.at(jp).get<double>() : 0.0;
+        ok = ok && echo.contains(jp) && (!p.log || v > 0);
+        x.push_back(p.log && v > 0 ? std::log(v) : v);
+      }
+      if (ok) {
+        const TuneEval e = eval.evaluate({x}).front();
+        Record r{-1, -1, param_values(spec, x), e};
+        base_point = row_json(r);
+        base_point["status"] = e.status;
+      }
+    } catch (const std::exception&) {
+      base_point = nullptr;  // not part of the result; the figure then marks no base point
+    }
+  }
+  const nlohmann::json meta = {
+      {"fxsmc", "tune"},
+      {"spec", spec.source},
+      {"spec_hash", spec.hash},
+      {"spec_text", spec.echo},
+      {"base", spec.base_path},
+      {"algorithm", spec.algorithm},
+      {"seed", spec.seed},
+      {"population", spec.population},
+      {"generations", spec.generations},
+      {"scenarios", spec.scenarios},
+      {"parameters", pcols},
+      {"objectives", ocols},
+      {"constraints", ccols},
+      {"counts",
+       {{"evaluations", sum.evaluations},
+        {"simulations", sum.evaluations * static_cast<long>(spec.scenarios.size())},
+        {"feasible", sum.feasible},
+        {"infeasible", sum.infeasible},
+        {"invalid", sum.invalid},
+        {"diverged", sum.diverged},
+        {"front", sum.front}}},
+      {"best", best},
+      {"base_point", base_point},
+      {"knee_definition",
+       "the front point nearest the ideal point after each objective is normalised to [0, 1] over "
+       "the front"},
+      {"constraint_handling",
+       fmt::format("violation-penalised objectives: an infeasible candidate gets every objective "
+                   "{:g} * (1 + v), v its normalised violation (at most {:g})",
+                   kPenaltyBase, kViolationCap)},
+      {"hypervolume", hv},
+      {"timings",
+       {{"seconds", sum.seconds},
+        {"simulations_per_s", sum.seconds > 0
+                                  ? static_cast<double>(sum.evaluations) *
+                                        static_cast<double>(spec.scenarios.size()) / sum.seconds
+                                  : 0.0},
+        {"resumed", sum.resumed}}},
+      {"threads", opts.threads},
+      {"engine", to_string(opts.engine)},
+      {"simd_level",
+       to_string(opts.engine == EngineKind::kSimd ? simd_level() : SimdLevel::kScalar)}};
+  files.add((out / kMeta).string(), meta.dump(2) + "\n");
+  files.commit(stop);
+  sum.written = {(out / kPareto).string(), (out / kHistory).string(), (out / kMeta).string()};
+  if (!front.empty() && !spec.base_text.empty()) {
+    sum.written.push_back((out / "best" / "knee.toml").string());
+    for (const std::string& o : ocols)
+      sum.written.push_back((out / "best" / (o + ".toml")).string());
+  }
+  sum.complete = true;
+  return sum;
+}
+
+}  // namespace fxsmc

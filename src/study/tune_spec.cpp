@@ -1,0 +1,424 @@
+// `fxsmc tune` specs (study/tune.hpp): parsing and validation, every problem listed at once.
+#include <fmt/format.h>
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "fxsmc/core/error.hpp"
+#include "fxsmc/io/config.hpp"
+#include "fxsmc/study/run.hpp"
+#include "fxsmc/study/tune.hpp"
+
+namespace fxsmc {
+namespace {
+
+/// A TOML value as override text ("key=TEXT" is parsed as TOML by io/config.hpp).
+std::string value_text(const toml::node& n) {
+  if (n.is_floating_point()) {
+    std::string s = fmt::format("{}", n.as_floating_point()->get());
+    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a TOML float
+    return s;
+  }
+  if (n.is_integer()) return fmt::format("{}", n.as_integer()->get());
+  if (n.is_boolean()) return n.as_boolean()->get() ? "true" : "false";
+  if (const toml::array* a = n.as_array()) {
+    std::string s = "[";
+    for (std::size_t i = 0; i < a->size(); ++i) s += (i ? ", " : "") + value_text((*a)[i]);
+    return s + "]";
+  }
+  std::ostringstream os;
+  n.visit([&os](const auto& v) { os << v; });  // strings: toml++ quotes and escapes
+  return os.str();
+}
+
+/// Dotted keys of a table, in source order; `leaf` says which tables are values, not nesting.
+using Leaves = std::vector<std::pair<std::string, const toml::node*>>;
+void leaves_into(const toml::table& t, const std::string& prefix,
+                 const std::function<bool(const toml::table&)>& leaf, Leaves& out) {
+  for (const auto& [k, n] : t) {
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    if (n.is_table() && !leaf(*n.as_table())) {
+      leaves_into(*n.as_table(), key, leaf, out);
+    } else {
+      out.emplace_back(key, &n);
+    }
+  }
+}
+Leaves leaves(const toml::table& t, const std::function<bool(const toml::table&)>& leaf) {
+  Leaves out;
+  leaves_into(t, "", leaf, out);
+  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
+    const auto& x = a.second->source().begin;
+    const auto& y = b.second->source().begin;
+    return x.line != y.line ? x.line < y.line : x.column < y.column;
+  });
+  return out;
+}
+
+std::optional<double> finite_number(const toml::node* n) {
+  if (n == nullptr || !(n->is_integer() || n->is_floating_point())) return std::nullopt;
+  const double d = *n->value<double>();
+  if (!std::isfinite(d)) return std::nullopt;
+  return d;
+}
+
+std::uint64_t fnv1a(std::uint64_t h, const std::string& s) {
+  for (const unsigned char c : s) {
+    h ^= c;
+    h *= 0x100000001B3ULL;
+  }
+  return h;
+}
+
+std::string metric_list() {
+  std::string s;
+  for (const MetricDef& d : kMetricTable) {
+    if (d.json.empty()) continue;
+    std::string p(d.json);
+    std::replace(p.begin(), p.end(), '/', '.');
+    s += (s.empty() ? "" : ", ") + p;
+  }
+  return s;
+}
+
+void parse_param(const std::string& key, const toml::node& n, TuneSpec& spec, Validator& v) {
+  const std::string where = "parameters." + key;
+  TuneParam p;
+  p.key = key;
+  if (n.is_string()) {
+    p.tie = n.as_string()->get();
+    spec.params.push_back(p);
+    return;
+  }
+  std::optional<double> lo, hi;
+  if (const toml::array* a = n.as_array(); a != nullptr && a->size() == 2) {
+    lo = finite_number(a->get(0));
+    hi = finite_number(a->get(1));
+  } else if (const toml::table* t = n.as_table()) {
+    for (const auto& [k, _] : *t) {
+      const std::string s(k.str());
+      if (s != "low" && s != "high" && s != "scale")
+        v.fail(where + "." + s, "", "is not a parameter key (low, high, scale)");
+    }
+    lo = finite_number(t->get("low"));
+    hi = finite_number(t->get("high"));
+    if (const toml::node* sc = t->get("scale")) {
+      const std::string s = sc->is_string() ? sc->as_string()->get() : "";
+      if (s != "lin" && s != "log")
+        v.fail(where + ".scale", value_text(*sc), "must be \"lin\" or \"log\"");
+      p.log = s == "log";
+    }
+  } else {
+    v.fail(where, value_text(n),
+           "must be [low, high], { low, high, scale = \"log\" } or the key of another parameter "
+           "(a tie)");
+    return;
+  }
+  if (!lo || !hi) {
+    v.fail(where, value_text(n), "needs finite numbers low and high");
+    return;
+  }
+  p.low = *lo;
+  p.high = *hi;
+  if (!(p.low < p.high)) v.fail(where, value_text(n), "needs low < high");
+  if (p.log && p.low <= 0.0) v.fail(where, value_text(n), "with scale = \"log\" needs low > 0");
+  spec.params.push_back(p);
+}
+
+}  // namespace
+
+const MetricDef* find_json_metric(std::string_view dotted) {
+  for (const MetricDef& d : kMetricTable) {
+    if (d.json.empty() || d.json.size() != dotted.size()) continue;
+    bool same = true;
+    for (std::size_t i = 0; i < dotted.size() && same; ++i) {
+      same = d.json[i] == dotted[i] || (d.json[i] == '/' && dotted[i] == '.');
+    }
+    if (same) return &d;
+  }
+  return nullptr;
+}
+
+std::vector<std::size_t> TuneSpec::free_params() const {
+  std::vector<std::size_t> out;
+  for (std::size_t i = 0; i < params.size(); ++i) {
+    if (params[i].tie.empty()) out.push_back(i);
+  }
+  return out;
+}
+
+std::vector<std::string> TuneSpec::constraint_columns() const {
+  std::vector<std::string> out;
+  for (const TuneConstraint& c : constraints) out.push_back(c.column);
+  return out;
+}
+
+TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const std::string& dir) {
+  Validator v;
+  toml::table root;
+  try {
+    root = toml::parse(text, name);
+  } catch (const toml::parse_error& e) {
+    const auto& b = e.source().begin;
+    v.fail("(syntax)", fmt::format("line {}, column {}", b.line, b.column),
+           fmt::format("is not valid TOML: {}", e.description()));
+    v.set_where(name);
+    v.throw_if_any();
+  }
+  TuneSpec spec;
+  spec.source = name;
+  spec.echo = text;
+  static const std::vector<std::string> kTop = {
+      "base", "seed", "optimizer", "parameters", "scenario", "objectives", "constraints"};
+  for (const auto& [k, n] : root) {
+    const std::string s(k.str());
+    if (std::find(kTop.begin(), kTop.end(), s) == kTop.end()) {
+      v.fail(s, value_text(n),
+             "is not a tune spec key (base, seed, [optimizer], [parameters], [[scenario]], "
+             "[objectives], [constraints])");
+    }
+  }
+  // base
+  std::vector<Violation> base_problems;
+  std::optional<RunConfig> base_cfg;
+  if (const toml::node* b = root.get("base"); b == nullptr || !b->is_string()) {
+    v.fail("base", b ? value_text(*b) : "(missing)",
+           "must name the base run configuration (a path relative to the spec)");
+  } else {
+    spec.base_path =
+        (std::filesystem::path(dir) / b->as_string()->get()).lexically_normal().string();
+    std::ifstream in(spec.base_path, std::ios::binary);
+    if (!in) {
+      v.fail("base", "\"" + spec.base_path + "\"", "cannot be opened for reading");
+    } else {
+      std::ostringstream ss;
+      ss << in.rdbuf();
+      spec.base_text = ss.str();
+      try {
+        base_cfg = parse_config(spec.base_text, spec.base_path);
+        if (joint_count(*base_cfg) != 1) {
+          v.fail("base", "\"" + spec.base_path + "\"",
+                 "is a two-link configuration; tune supports single-joint plants");
+        }
+      } catch (const ConfigError& e) {
+        base_problems = e.violations();
+      }
+    }
+  }
+  if (const toml::node* s = root.get("seed")) {
+    if (!s->is_integer() || s->as_integer()->get() < 0)
+      v.fail("seed", value_text(*s), "must be a non-negative integer");
+    else
+      spec.seed = static_cast<std::uint64_t>(s->as_integer()->get());
+  }
+  // [optimizer]
+  const toml::table* opt = root.get("optimizer") ? root.get("optimizer")->as_table() : nullptr;
+  if (opt == nullptr) {
+    v.fail("optimizer", "(missing)", "must be a table with algorithm, population, generations");
+  } else {
+    for (const auto& [k, n] : *opt) {
+      const std::string s(k.str());
+      if (s != "algorithm" && s != "population" && s != "generations")
+        v.fail("optimizer." + s, value_text(n),
+               "is not an optimizer key (algorithm, population, generations)");
+    }
+    const toml::node* a = opt->get("algorithm");
+    const std::string alg = a && a->is_string() ? a->as_string()->get() : "";
+    if (std::find(kTuneAlgorithms.begin(), kTuneAlgorithms.end(), alg) == kTuneAlgorithms.end()) {
+      v.fail("optimizer.algorithm", a ? value_text(*a) : "(missing)",
+             "must be one of \"nsga2\", \"moead\" (several objectives), \"cmaes\", \"pso\", "
+             "\"sade\" (one objective)");
+      spec.algorithm.clear();
+    } else {
+      spec.algorithm = alg;
+    }
+    const auto count = [&](const char* key, long max, long& out) {
+      const toml::node* n = opt->get(key);
+      if (n == nullptr || !n->is_integer() || n->as_integer()->get() < 1 ||
+          n->as_integer()->get() > max) {
+        v.fail(fmt::format("optimizer.{}", key), n ? value_text(*n) : "(missing)",
+               fmt::format("must be an integer from 1 to {}", max));
+      } else {
+        out = static_cast<long>(n->as_integer()->get());
+      }
+    };
+    count("population", 100000, spec.population);
+    count("generations", 100000, spec.generations);
+  }
+  // [parameters]
+  if (const toml::node* p = root.get("parameters"); p == nullptr || !p->is_table()) {
+    v.fail("parameters", p ? value_text(*p) : "(missing)",
+           "must be a table of key = [low, high] (at least one parameter)");
+  } else {
+    const Leaves ps = leaves(*p->as_table(), [](const toml::table& t) {
+      return t.contains("low") || t.contains("high") || t.contains("scale");
+    });
+    for (const auto& [k, n] : ps) parse_param(k, *n, spec, v);
+    if (ps.empty()) v.fail("parameters", "{}", "must name at least one parameter");
+    for (const TuneParam& q : spec.params) {
+      if (q.tie.empty()) continue;
+      const auto it = std::find_if(spec.params.begin(), spec.params.end(),
+                                   [&](const TuneParam& r) { return r.key == q.tie; });
+      if (it == spec.params.end()) {
+        v.fail("parameters." + q.key, "\"" + q.tie + "\"",
+               "is tied to a key that is not a parameter of this spec");
+      } else if (!it->tie.empty()) {
+        v.fail("parameters." + q.key, "\"" + q.tie + "\"",
+               "is tied to a parameter that is itself tied (tie to a free parameter)");
+      }
+    }
+    if (!spec.params.empty() && spec.free_params().empty())
+      v.fail("parameters", "", "has no free parameter (every one is tied)");
+  }
+  // [[scenario]]
+  if (const toml::node* s = root.get("scenario")) {
+    const toml::array* a = s->as_array();
+    if (a == nullptr || !a->is_array_of_tables() || a->empty()) {
+      v.fail("scenario", value_text(*s), "must be [[scenario]] tables of overrides of the base");
+    } else {
+      for (const toml::node& t : *a) {
+        std::vector<std::string> o;
+        for (const auto& [k, n] : leaves(*t.as_table(), [](const toml::table&) { return false; }))
+          o.push_back(k + "=" + value_text(*n));
+        spec.scenarios.push_back(std::move(o));
+      }
+    }
+  } else {
+    spec.scenarios.emplace_back();  // the base alone
+  }
+  // [objectives]
+  if (const toml::node* o = root.get("objectives"); o == nullptr || !o->is_table()) {
+    v.fail("objectives", o ? value_text(*o) : "(missing)",
+           "must be a table of metric = \"mean\" | \"max\" (at least one objective)");
+  } else {
+    for (const auto& [k, n] : leaves(*o->as_table(), [](const toml::table&) { return false; })) {
+      TuneObjective ob;
+      ob.metric = k;
+      ob.def = find_json_metric(k);
+      if (ob.def == nullptr)
+        v.fail("objectives." + k, value_text(*n),
+               fmt::format("is not a metric of metrics.json (one of: {})", metric_list()));
+      const std::string agg = n->is_string() ? n->as_string()->get() : "";
+      if (agg != "mean" && agg != "max")
+        v.fail("objectives." + k, value_text(*n),
+               "must be \"mean\" or \"max\" (over the scenarios)");
+      ob.agg = agg == "max" ? TuneAggregate::kMax : TuneAggregate::kMean;
+      spec.objectives.push_back(ob);
+    }
+    if (spec.objectives.empty()) v.fail("objectives", "{}", "must name at least one objective");
+  }
+  // [constraints]
+  if (const toml::node* c = root.get("constraints")) {
+    if (!c->is_table()) {
+      v.fail("constraints", value_text(*c),
+             "must be a table of metric = { max = X } / { min = X }");
+    } else {
+      for (const auto& [k, n] : leaves(*c->as_table(), [](const toml::table& t) {
+             return t.contains("max") || t.contains("min");
+           })) {
+        const MetricDef* def = find_json_metric(k);
+        if (def == nullptr)
+          v.fail("constraints." + k, value_text(*n),
+                 fmt::format("is not a metric of metrics.json (one of: {})", metric_list()));
+        const toml::table* t = n->as_table();
+        if (t == nullptr) {
+          v.fail("constraints." + k, value_text(*n), "must be { max = X }, { min = X } or both");
+          continue;
+        }
+        for (const auto& [b, _] : *t) {
+          if (b.str() != "max" && b.str() != "min")
+            v.fail(fmt::format("constraints.{}.{}", k, b.str()), "", "is not a bound (max, min)");
+        }
+        const bool both = t->contains("max") && t->contains("min");
+        for (const char* b : {"max", "min"}) {
+          const toml::node* bn = t->get(b);
+          if (bn == nullptr) continue;
+          const auto x = finite_number(bn);
+          if (!x) {
+            v.fail(fmt::format("constraints.{}.{}", k, b), value_text(*bn),
+                   "must be a finite number");
+            continue;
+          }
+          spec.constraints.push_back(
+              {k, both ? fmt::format("{}:{}", k, b) : k, def, std::string_view(b) == "max", *x});
+        }
+      }
+    }
+  }
+  for (const TuneObjective& o : spec.objectives) {
+    if (o.def && o.def->json.find("hf_share") != std::string_view::npos) spec.keep_spectrum = true;
+  }
+  for (const TuneConstraint& c : spec.constraints) {
+    if (c.def && c.def->json.find("hf_share") != std::string_view::npos) spec.keep_spectrum = true;
+  }
+  // algorithm against the number of objectives, then pagmo's own population rules
+  const std::size_t nobj = spec.objectives.size();
+  const bool multi = spec.algorithm == "nsga2" || spec.algorithm == "moead";
+  if (!spec.algorithm.empty() && nobj > 0) {
+    if (multi && nobj < 2) {
+      v.fail("optimizer.algorithm", "\"" + spec.algorithm + "\"",
+             "needs two objectives or more (this spec has one: use cmaes, pso or sade)");
+    } else if (!multi && nobj > 1) {
+      v.fail("optimizer.algorithm", "\"" + spec.algorithm + "\"",
+             fmt::format("optimises one objective (this spec has {}: use nsga2 or moead)", nobj));
+    } else if (spec.population > 0 && !spec.free_params().empty()) {
+      const std::string why = detail::pagmo_population_problem(
+          spec.algorithm, spec.free_params().size(), nobj, spec.population);
+      if (!why.empty())
+        v.fail("optimizer.population", fmt::format("{}", spec.population),
+               fmt::format("is not accepted by pagmo's {}: {}", spec.algorithm, why));
+    }
+  }
+  // Probe the keys against the base: a misspelt key is a spec error, not 3200 invalid candidates.
+  if (base_cfg) {
+    for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
+      try {
+        (void)parse_config(spec.base_text, spec.base_path, spec.scenarios[s]);
+      } catch (const ConfigError& e) {
+        for (const Violation& x : e.violations())
+          v.fail(fmt::format("scenario[{}].{}", s + 1, x.key), x.value, x.rule);
+      }
+    }
+    for (const TuneParam& p : spec.params) {
+      if (!p.tie.empty()) continue;
+      std::string val = fmt::format("{}", p.low);
+      if (val.find_first_of(".eEn") == std::string::npos) val += ".0";
+      try {
+        (void)parse_config(spec.base_text, spec.base_path, {p.key + "=" + val});
+      } catch (const ConfigError& e) {
+        for (const Violation& x : e.violations()) {
+          if ((x.key == p.key && x.rule.find("not a known") != std::string::npos) ||
+              x.key.rfind("--set", 0) == 0)
+            v.fail("parameters." + p.key, val, x.rule);
+        }
+      }
+    }
+  }
+  v.set_where(name);
+  std::vector<Violation> all = base_problems;
+  all.insert(all.end(), v.violations().begin(), v.violations().end());
+  if (!all.empty()) throw ConfigError(all);
+  std::uint64_t h = fnv1a(0xCBF29CE484222325ULL, text);
+  h = fnv1a(h, spec.base_text);
+  spec.hash = fmt::format("{:016x}", h);
+  return spec;
+}
+
+TuneSpec load_tune_spec(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) {
+    throw ConfigError(
+        {Violation{"(file)", "\"" + path + "\"", "cannot be opened for reading", ""}});
+  }
+  std::ostringstream ss;
+  ss << in.rdbuf();
+  const std::string dir = std::filesystem::path(path).parent_path().string();
+  return parse_tune_spec(ss.str(), path, dir.empty() ? "." : dir);
+}
+
+}  // namespace fxsmc
