@@ -206,12 +206,15 @@ bool dominates(const std::vector<double>& a, const std::vector<double>& b) {
   return better;
 }
 
-/// The non-dominated feasible records (no duplicate parameter sets), sorted by the objectives.
-std::vector<std::size_t> front_of(const std::vector<Record>& h, std::size_t upto) {
+/// The non-dominated feasible records among `cand` (record indexes, ascending; no duplicate
+/// parameter sets: the first is kept), sorted by the objectives.
+std::vector<std::size_t> front_of(const std::vector<Record>& h,
+                                  const std::vector<std::size_t>& cand) {
   std::vector<std::size_t> feas;
-  for (std::size_t i = 0; i < upto; ++i) {
+  for (const std::size_t i : cand) {
     if (h[i].eval.feasible) feas.push_back(i);
   }
+  std::sort(feas.begin(), feas.end());
   std::vector<std::size_t> out;
   for (const std::size_t i : feas) {
     bool keep = true;
@@ -228,6 +231,14 @@ std::vector<std::size_t> front_of(const std::vector<Record>& h, std::size_t upto
   std::stable_sort(out.begin(), out.end(),
                    [&](std::size_t a, std::size_t b) { return h[a].eval.f < h[b].eval.f; });
   return out;
+}
+
+/// The front of records [0, upto) from the front of [0, from) (a point dominated by an earlier
+/// one stays dominated: the front of a union is the front of the fronts).
+std::vector<std::size_t> extend_front(const std::vector<Record>& h, std::vector<std::size_t> front,
+                                      std::size_t from, std::size_t upto) {
+  for (std::size_t i = from; i < upto; ++i) front.push_back(i);
+  return front_of(h, front);
 }
 
 /// The knee (study/tune.hpp): nearest to the ideal point after normalising over the front.
@@ -439,7 +450,13 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
                               {"history", hist}};
     atomic_write((out / kCheckpoint).string(), j.dump() + "\n");
   };
-  const auto front_size = [&] { return front_of(sh->history, sh->history.size()).size(); };
+  std::vector<std::size_t> running;  // the front so far (progress line)
+  std::size_t running_upto = 0;
+  const auto front_size = [&] {
+    running = extend_front(sh->history, running, running_upto, sh->history.size());
+    running_upto = sh->history.size();
+    return running.size();
+  };
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
@@ -477,7 +494,7 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
     else
       ++sum.infeasible;
   }
-  const std::vector<std::size_t> front = front_of(h, h.size());
+  const std::vector<std::size_t> front = extend_front(h, {}, 0, h.size());
   sum.front = front.size();
   sum.seconds = seconds_before + elapsed();
   if (sum.interrupted) return sum;
@@ -553,10 +570,13 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
     }
     nlohmann::json per = nlohmann::json::array();
     std::size_t upto = 0;
+    std::vector<std::size_t> sofar;
     for (long g = 0; g <= done; ++g) {
+      const std::size_t from = upto;
       while (upto < h.size() && h[upto].generation <= g) ++upto;
+      sofar = extend_front(h, sofar, from, upto);
       std::vector<vector_double> pts;
-      for (const std::size_t i : front_of(h, upto)) pts.push_back(h[i].eval.f);
+      for (const std::size_t i : sofar) pts.push_back(h[i].eval.f);
       per.push_back(pts.empty() ? 0.0 : pagmo::hypervolume(pts, false).compute(ref));
     }
     hv = {{"reference_point", ref},

@@ -1,0 +1,359 @@
+// fxsmc tune (study/tune.hpp): the optimiser wiring on ZDT1 (plain and mostly infeasible), the
+// same files for 1 and 2 threads, resume after an interrupt, the bad-spec corpus, and
+// best/knee.toml reproducing its pareto.csv row through `fxsmc simulate`.
+#include "fxsmc/study/tune.hpp"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "support/compare.hpp"
+#include "support/process.hpp"
+
+namespace fxsmc {
+namespace {
+
+namespace fs = std::filesystem;
+using test::shell;
+using test::slurp;
+
+const std::string kCli = FXSMC_CLI;
+
+fs::path temp_dir(const std::string& name) {
+  const fs::path p =
+      fs::temp_directory_path() / ("fxsmc_tune_" + name + "_" + std::to_string(::getpid()));
+  fs::remove_all(p);
+  return p;
+}
+
+std::vector<std::vector<std::string>> read_csv(const fs::path& p) {
+  std::ifstream in(p);
+  std::vector<std::vector<std::string>> rows;
+  std::string line;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    std::string c;
+    while (std::getline(ss, c, ',')) cells.push_back(c);
+    if (!line.empty() && line.back() == ',') cells.emplace_back();
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+/// ZDT1 (Zitzler, Deb, Thiele 2000) with n variables in [0, 1]: f1 = x1,
+/// f2 = g (1 - sqrt(f1 / g)), g = 1 + 9 sum(x2..xn) / (n - 1); the front is g = 1:
+/// f2 = 1 - sqrt(f1). With `constrained`: mean(x2..xn) <= 0.05 must hold (g <= 1.45): almost every
+/// random candidate breaks it.
+class Zdt1 final : public TuneEvaluator {
+ public:
+  explicit Zdt1(bool constrained) : constrained_(constrained) {}
+  std::vector<TuneEval> evaluate(const std::vector<std::vector<double>>& xs) override {
+    std::vector<TuneEval> out;
+    for (const std::vector<double>& x : xs) {
+      double s = 0.0;
+      for (std::size_t i = 1; i < x.size(); ++i) s += x[i];
+      const double mean = s / static_cast<double>(x.size() - 1);
+      const double g = 1.0 + 9.0 * mean;
+      TuneEval e;
+      e.f = {x[0], g * (1.0 - std::sqrt(x[0] / g))};
+      e.feasible = true;
+      e.status = "ok";
+      if (constrained_) {
+        e.c = {mean};
+        if (mean > 0.05) {
+          e.feasible = false;
+          e.violation = (mean - 0.05) / 0.05;
+          e.status = "infeasible: mean > 0.05";
+        }
+      }
+      out.push_back(e);
+    }
+    return out;
+  }
+
+ private:
+  bool constrained_;
+};
+
+TuneSpec zdt1_spec(bool constrained, std::size_t n, long pop, long gens) {
+  TuneSpec s;
+  s.source = "zdt1";
+  s.algorithm = "nsga2";
+  s.seed = 7;
+  s.population = pop;
+  s.generations = gens;
+  for (std::size_t i = 0; i < n; ++i)
+    s.params.push_back({"x" + std::to_string(i + 1), 0.0, 1.0, false, ""});
+  s.scenarios.emplace_back();
+  s.objectives = {{"f1", nullptr, TuneAggregate::kMean}, {"f2", nullptr, TuneAggregate::kMean}};
+  if (constrained) s.constraints = {{"g_mean", "g_mean", nullptr, true, 0.05}};
+  s.hash = constrained ? "zdt1c" : "zdt1";
+  return s;
+}
+
+/// The front's (f1, f2) from pareto.csv (columns: n parameters, f1, f2[, constraint]).
+std::vector<std::pair<double, double>> front_points(const fs::path& csv, std::size_t n) {
+  std::vector<std::pair<double, double>> pts;
+  const auto rows = read_csv(csv);
+  for (std::size_t r = 1; r < rows.size(); ++r)
+    pts.emplace_back(std::stod(rows[r][n]), std::stod(rows[r][n + 1]));
+  return pts;
+}
+
+// The known front of ZDT1 through run_tune (the same optimiser, bfe and output code as
+// `fxsmc tune`). Tolerance 0.02 in f2: NSGA-II's front after 48 x 120 evaluations lies at
+// g - 1 = 9 mean(x2..x6) of a few 1e-3 (f2 - (1 - sqrt f1) ~ (g - 1)(1 - sqrt(f1)/2) for small g -
+// 1); a broken wiring (no selection, wrong sense, objectives swapped) misses by 0.1 or more.
+TEST(Tune, Zdt1FrontIsFound) {
+  const fs::path d = temp_dir("zdt1");
+  const TuneSpec spec = zdt1_spec(false, 6, 48, 120);
+  Zdt1 eval(false);
+  TuneOptions o;
+  o.out = d.string();
+  const TuneSummary s = run_tune(spec, eval, o);
+  ASSERT_TRUE(s.complete);
+  EXPECT_EQ(s.evaluations, 48 * 121);
+  const auto pts = front_points(d / "pareto.csv", 6);
+  ASSERT_GE(pts.size(), 20U);
+  double lo = 1.0, hi = 0.0;
+  for (const auto& [f1, f2] : pts) {
+    EXPECT_NEAR(f2, 1.0 - std::sqrt(f1), 0.02) << "f1 = " << f1;
+    lo = std::min(lo, f1);
+    hi = std::max(hi, f1);
+  }
+  EXPECT_LT(lo, 0.05);  // the front is spread, not one corner
+  EXPECT_GT(hi, 0.9);
+  const nlohmann::json meta = nlohmann::json::parse(slurp((d / "tune.json").string()));
+  const auto& hv = meta.at("hypervolume").at("per_generation");
+  ASSERT_EQ(hv.size(), 121U);
+  EXPECT_GT(hv.back().get<double>(), hv.front().get<double>());
+  for (std::size_t g = 1; g < hv.size(); ++g)
+    EXPECT_GE(hv[g].get<double>(), hv[g - 1].get<double>());
+  fs::remove_all(d);
+}
+
+// The violation-penalised objectives: with almost every random candidate infeasible, the feasible
+// front is still found and spread (not flattened onto the few feasible points of generation 0).
+TEST(Tune, ConstrainedFrontFoundWhenMostCandidatesInfeasible) {
+  const fs::path d = temp_dir("zdt1c");
+  const TuneSpec spec = zdt1_spec(true, 6, 48, 120);
+  Zdt1 eval(true);
+  TuneOptions o;
+  o.out = d.string();
+  const TuneSummary s = run_tune(spec, eval, o);
+  ASSERT_TRUE(s.complete);
+  const auto hist = read_csv(d / "history.csv");
+  long gen0 = 0, gen0_infeasible = 0;
+  for (std::size_t r = 1; r < hist.size(); ++r) {
+    if (hist[r][0] != "0") continue;
+    ++gen0;
+    gen0_infeasible += hist[r][2].rfind("infeasible", 0) == 0 ? 1 : 0;
+  }
+  EXPECT_EQ(gen0, 48);
+  EXPECT_GE(gen0_infeasible, 47);  // P(mean of 5 uniforms <= 0.05) ~ 2e-5
+  const auto rows = read_csv(d / "pareto.csv");
+  ASSERT_EQ(rows[0].back(), "g_mean");
+  const auto pts = front_points(d / "pareto.csv", 6);
+  ASSERT_GE(pts.size(), 20U);
+  double lo = 1.0, hi = 0.0;
+  for (std::size_t r = 1; r < rows.size(); ++r) EXPECT_LE(std::stod(rows[r].back()), 0.05);
+  for (const auto& [f1, f2] : pts) {
+    EXPECT_NEAR(f2, 1.0 - std::sqrt(f1), 0.02) << "f1 = " << f1;
+    lo = std::min(lo, f1);
+    hi = std::max(hi, f1);
+  }
+  EXPECT_LT(lo, 0.05);
+  EXPECT_GT(hi, 0.9);
+  fs::remove_all(d);
+}
+
+// A small paper-case spec: FFSMC, 2 s runs, two scenarios, a settling constraint, a tie.
+std::string small_spec(const fs::path& dir, const std::string& algorithm = "nsga2", long pop = 8,
+                       long gens = 4) {
+  fs::create_directories(dir);
+  const fs::path p = dir / "spec.toml";
+  std::ofstream(p)
+      << "base = \"" FXSMC_SOURCE_DIR "/configs/paper/ffsmc.toml\"\nseed = 3\n"
+      << "[optimizer]\nalgorithm = \"" << algorithm << "\"\npopulation = " << pop
+      << "\ngenerations = " << gens << "\n"
+      << "[parameters]\n\"gains.a[0]\" = [1.0, 60.0]\n\"gains.a[1]\" = \"gains.a[0]\"\n"
+         "\"gains.iota[0]\" = { low = 0.01, high = 10.0, scale = \"log\" }\n"
+         "[[scenario]]\n\"simulation.t_final\" = 2.0\n"
+         "[[scenario]]\n\"simulation.t_final\" = 2.0\n\"initial.x1\" = -1.0\n"
+         "\"plant.J\" = 1.2\n"
+         "[objectives]\nIAE_e1 = \"mean\"\nISV_u = \"max\"\n"
+         "[constraints]\n\"convergence.e1\" = { max = 1.0 }\n";
+  return p.string();
+}
+
+TEST(Tune, SameFilesForOneAndTwoThreads) {
+  const fs::path d = temp_dir("threads");
+  const std::string spec = small_spec(d);
+  const fs::path a = d / "a", b = d / "b";
+  ASSERT_EQ(shell(kCli + " tune " + spec + " --out " + a.string() + " --threads 1 --no-plot" +
+                  " > /dev/null"),
+            0);
+  ASSERT_EQ(shell(kCli + " tune " + spec + " --out " + b.string() + " --threads 2 --no-plot" +
+                  " > /dev/null"),
+            0);
+  for (const char* f : {"pareto.csv", "history.csv", "best/knee.toml", "best/IAE_e1.toml"}) {
+    const std::string x = slurp((a / f).string());
+    EXPECT_FALSE(x.empty()) << f;
+    EXPECT_EQ(x, slurp((b / f).string())) << f;
+  }
+  EXPECT_EQ(read_csv(a / "history.csv").size(), 1U + 8U * 5U);
+  const auto header = read_csv(a / "pareto.csv").front();
+  const std::vector<std::string> want = {"gains.a[0]", "gains.a[1]", "gains.iota[0]",
+                                         "IAE_e1",     "ISV_u",      "convergence.e1"};
+  EXPECT_EQ(header, want);
+  // A second run into the same folder is refused (exit 2), --force starts over.
+  EXPECT_EQ(shell(kCli + " tune " + spec + " --out " + a.string() + " --no-plot 2> /dev/null" +
+                  " > /dev/null"),
+            2);
+  EXPECT_EQ(shell(kCli + " tune " + spec + " --out " + a.string() + " --force --no-plot" +
+                  " > /dev/null"),
+            0);
+  EXPECT_EQ(slurp((a / "pareto.csv").string()), slurp((b / "pareto.csv").string()));
+  fs::remove_all(d);
+}
+
+// Interrupted by a stop request after generation 0 and by a generation limit after two more,
+// resumed from the checkpoint each time: the same files as one uninterrupted run.
+TEST(Tune, ResumeGivesTheSameFront) {
+  const fs::path d = temp_dir("resume");
+  for (const std::string alg : {"nsga2", "sade"}) {
+    const bool multi = alg == "nsga2";
+    std::string text = slurp(small_spec(d / alg, alg, 8, 5));
+    if (!multi) {
+      text = text.substr(0, text.find("[objectives]")) + "[objectives]\nIAE_e1 = \"mean\"\n";
+      std::ofstream(d / alg / "spec.toml") << text;
+    }
+    const TuneSpec spec = load_tune_spec((d / alg / "spec.toml").string());
+    SpecEvaluator eval(spec, EngineKind::kSimd, 2);
+    TuneOptions full;
+    full.out = (d / alg / "full").string();
+    ASSERT_TRUE(run_tune(spec, eval, full).complete);
+
+    TuneOptions part = full;
+    part.out = (d / alg / "part").string();
+    StopSource stop;
+    stop.request(2);
+    const TuneSummary s1 = run_tune(spec, eval, part, &stop);
+    EXPECT_TRUE(s1.interrupted);
+    EXPECT_EQ(s1.generations_done, 0);
+    EXPECT_TRUE(fs::exists(d / alg / "part" / "checkpoint.json"));
+    EXPECT_FALSE(fs::exists(d / alg / "part" / "pareto.csv"));
+    part.resume = true;
+    part.stop_after = 2;
+    const TuneSummary s2 = run_tune(spec, eval, part);
+    EXPECT_TRUE(s2.interrupted);
+    EXPECT_EQ(s2.generations_done, 2);
+    part.stop_after = 0;
+    const TuneSummary s3 = run_tune(spec, eval, part);
+    ASSERT_TRUE(s3.complete);
+    EXPECT_TRUE(s3.resumed);
+    for (const char* f : {"pareto.csv", "history.csv", "best/knee.toml"}) {
+      EXPECT_EQ(slurp((d / alg / "full" / f).string()), slurp((d / alg / "part" / f).string()))
+          << alg << " " << f;
+    }
+  }
+  fs::remove_all(d);
+}
+
+// A resume of another spec is refused.
+TEST(Tune, ResumeOfAnotherSpecIsRefused) {
+  const fs::path d = temp_dir("other");
+  const std::string a = small_spec(d / "a");
+  const std::string b = small_spec(d / "b", "nsga2", 8, 5);
+  const fs::path out = d / "o";
+  ASSERT_EQ(shell(kCli + " tune " + a + " --out " + out.string() + " --no-plot > /dev/null"), 0);
+  const test::Outcome r =
+      test::run_cli({kCli, "tune", b, "--out", out.string(), "--resume", "--no-plot"});
+  EXPECT_EQ(r.code, 2) << r.describe();
+  EXPECT_NE(r.err.find("holds a tune of a different spec"), std::string::npos) << r.err;
+  fs::remove_all(d);
+}
+
+// Every file of tests/data/bad_tune: exit 2, the expected message(s), nothing written.
+TEST(Tune, BadSpecsAreRejected) {
+  const fs::path d = temp_dir("bad");
+  int n = 0;
+  for (const auto& e : fs::directory_iterator(FXSMC_SOURCE_DIR "/tests/data/bad_tune")) {
+    if (e.path().extension() != ".toml") continue;
+    ++n;
+    std::ifstream in(e.path());
+    std::string first;
+    std::getline(in, first);
+    const std::size_t at = first.find("| expect: ");
+    ASSERT_NE(at, std::string::npos) << e.path();
+    const std::string expect = first.substr(at + 10);
+    const fs::path out = d / e.path().stem();
+    const test::Outcome r = test::run_cli({kCli, "tune", e.path().string(), "--out", out.string()});
+    EXPECT_TRUE(r.exited && r.code == 2) << e.path() << ": " << r.describe();
+    EXPECT_NE(r.err.find(expect), std::string::npos) << e.path() << ": " << r.err;
+    EXPECT_NE(r.err.find("fxsmc: error: "), std::string::npos) << e.path();
+    EXPECT_FALSE(fs::exists(out)) << e.path();
+  }
+  EXPECT_GE(n, 20);
+  fs::remove_all(d);
+}
+
+// best/knee.toml is a complete run configuration: `fxsmc simulate` of it once per scenario (the
+// scenario's overrides given with --set) gives the knee's objectives and constraint of
+// pareto.csv. The tune ran on the scalar engine, the same run path as simulate: the values agree
+// to the last bit but for the mean's summation order (1e-12 relative).
+TEST(Tune, KneeTomlReproducesItsParetoRow) {
+  const fs::path d = temp_dir("knee");
+  const std::string spec = small_spec(d);
+  const fs::path out = d / "o";
+  ASSERT_EQ(shell(kCli + " tune " + spec + " --out " + out.string() +
+                  " --engine scalar --no-plot > /dev/null"),
+            0);
+  const nlohmann::json meta = nlohmann::json::parse(slurp((out / "tune.json").string()));
+  const nlohmann::json& knee = meta.at("best").at("knee");
+  // The knee is a row of pareto.csv.
+  const auto rows = read_csv(out / "pareto.csv");
+  bool found = false;
+  for (std::size_t r = 1; r < rows.size(); ++r) {
+    found = found || std::stod(rows[r][0]) == knee.at("gains.a[0]").get<double>();
+  }
+  EXPECT_TRUE(found);
+  const std::vector<std::vector<std::string>> scen = {
+      {"simulation.t_final=2.0"}, {"simulation.t_final=2.0", "initial.x1=-1.0", "plant.J=1.2"}};
+  double iae = 0.0, isv = 0.0, conv = 0.0;
+  for (std::size_t s = 0; s < scen.size(); ++s) {
+    const fs::path sd = d / ("sim" + std::to_string(s));
+    std::string cmd =
+        kCli + " simulate " + (out / "best" / "knee.toml").string() + " --out " + sd.string();
+    for (const std::string& o : scen[s]) cmd += " --set " + o;
+    ASSERT_EQ(shell(cmd + " > /dev/null"), 0) << cmd;
+    const nlohmann::json m = nlohmann::json::parse(slurp((sd / "metrics.json").string()));
+    iae += m.at("IAE_e1").get<double>() / 2.0;
+    isv = std::max(isv, m.at("ISV_u").get<double>());
+    conv = std::max(conv, m.at("convergence").at("e1").get<double>());
+  }
+  EXPECT_TRUE(test::near(iae, knee.at("IAE_e1").get<double>(), 1e-12 * iae));
+  EXPECT_EQ(isv, knee.at("ISV_u").get<double>());
+  EXPECT_EQ(conv, knee.at("convergence.e1").get<double>());
+  fs::remove_all(d);
+}
+
+TEST(Tune, MetricNamesResolveThroughTheMetricTable) {
+  EXPECT_EQ(find_json_metric("IAE_e1"), find_metric("IAE_e1"));
+  EXPECT_EQ(find_json_metric("convergence.e1"), find_metric("conv_e1"));
+  EXPECT_EQ(find_json_metric("chattering.u.tv_per_s"), find_metric("tv_u"));
+  EXPECT_EQ(find_json_metric("conv_e1"), nullptr);  // the CSV name is not a metrics.json path
+  EXPECT_EQ(find_json_metric("convergence.s1"), nullptr);  // not in metrics.json
+}
+
+}  // namespace
+}  // namespace fxsmc
