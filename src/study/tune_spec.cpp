@@ -366,6 +366,9 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
     } else if (!multi && nobj > 1) {
       v.fail("optimizer.algorithm", "\"" + spec.algorithm + "\"",
              fmt::format("optimises one objective (this spec has {}: use nsga2 or moead)", nobj));
+    } else if (spec.algorithm == "pso" && spec.population == 1) {
+      // pagmo 2.18's pso_gen crashes on one particle instead of rejecting it
+      v.fail("optimizer.population", "1", "must be at least 2 for pso (a swarm)");
     } else if (spec.population > 0 && !spec.free_params().empty()) {
       const std::string why = detail::pagmo_population_problem(
           spec.algorithm, spec.free_params().size(), nobj, spec.population);
