@@ -58,7 +58,8 @@ std::vector<std::string> param_overrides(const TuneSpec& spec, const std::vector
 std::vector<double> penalised(const TuneEval& e, std::size_t nobj) {
   if (e.feasible) return e.f;
   const double v = std::min(std::max(e.violation, 0.0), kViolationCap);
-  return std::vector<double>(nobj, kPenaltyBase * (1.0 + v));
+  std::vector<double> f(nobj, kPenaltyBase * (1.0 + v));
+  return f;
 }
 
 SpecEvaluator::SpecEvaluator(const TuneSpec& spec, EngineKind engine, int threads)

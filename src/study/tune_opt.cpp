@@ -22,12 +22,15 @@
 #include <pagmo/algorithms/cmaes.hpp>
 #include <pagmo/algorithms/moead.hpp>
 #include <pagmo/algorithms/nsga2.hpp>
+#include <pagmo/algorithms/null_algorithm.hpp>
 #include <pagmo/algorithms/pso_gen.hpp>
 #include <pagmo/algorithms/sade.hpp>
 #include <pagmo/bfe.hpp>
 #include <pagmo/population.hpp>
 #include <pagmo/problem.hpp>
+#include <pagmo/rng.hpp>
 #include <pagmo/s11n.hpp>
+#include <pagmo/utils/generic.hpp>
 #include <pagmo/utils/hypervolume.hpp>
 #include <sstream>
 
@@ -136,7 +139,7 @@ struct TuneUdp {
 /// (threads inside; deterministic for any thread count).
 struct TuneBfe {
   [[nodiscard]] vector_double operator()(const pagmo::problem& p, const vector_double& dvs) const {
-    const TuneUdp* u = p.extract<TuneUdp>();
+    const auto* u = p.extract<TuneUdp>();
     const std::size_t dim = p.get_nx();
     std::vector<vector_double> xs;
     for (std::size_t i = 0; i + dim <= dvs.size(); i += dim)
@@ -186,7 +189,42 @@ pagmo::algorithm make_algorithm(const std::string& name, std::size_t nobj, long 
     if (with_bfe) a.set_bfe(pagmo::bfe(TuneBfe{}));
     return pagmo::algorithm(a);
   }
-  return pagmo::algorithm(pagmo::sade(1u, 2u, 1u, 1e-6, 1e-6, true, seed));
+  if (name == "sade") return pagmo::algorithm(pagmo::sade(1u, 2u, 1u, 1e-6, 1e-6, true, seed));
+  return pagmo::algorithm(pagmo::null_algorithm{});  // random, lhs: sample_points()
+}
+
+/// The baselines of equal budget: every point of `total` at once. random: pagmo's own uniform
+/// initialisation (random_decision_vector, the sampler of pagmo::population) with a std::mt19937
+/// seeded by `seed`; lhs: a Latin hypercube over the whole budget (per variable, a random
+/// permutation of `total` equal strata and a uniform point in each; splitmix64 counters,
+/// study/sweep.hpp uniform01).
+std::vector<vector_double> sample_points(const std::string& name, const pagmo::problem& prob,
+                                         std::size_t total, unsigned seed) {
+  std::vector<vector_double> pts;
+  const auto [lb, ub] = prob.get_bounds();
+  if (name == "random") {
+    pagmo::detail::random_engine_type e(seed);
+    pts.reserve(total);
+    for (std::size_t i = 0; i < total; ++i) pts.push_back(pagmo::random_decision_vector(prob, e));
+    return pts;
+  }
+  const std::size_t dim = lb.size();
+  pts.assign(total, vector_double(dim, 0.0));
+  for (std::size_t d = 0; d < dim; ++d) {
+    std::vector<std::size_t> perm(total);
+    for (std::size_t i = 0; i < total; ++i) perm[i] = i;
+    for (std::size_t i = total; i-- > 1;) {  // Fisher-Yates
+      const auto j =
+          static_cast<std::size_t>(uniform01(seed, 2 * d, i) * static_cast<double>(i + 1));
+      std::swap(perm[i], perm[std::min(j, i)]);
+    }
+    for (std::size_t i = 0; i < total; ++i) {
+      const double u = (static_cast<double>(perm[i]) + uniform01(seed, 2 * d + 1, i)) /
+                       static_cast<double>(total);
+      pts[i][d] = std::min(ub[d], lb[d] + (ub[d] - lb[d]) * u);
+    }
+  }
+  return pts;
 }
 
 /// pagmo's "what: ..." line of an exception message.
@@ -460,10 +498,24 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
+  const bool sampler = spec.algorithm == "random" || spec.algorithm == "lhs";
+  std::vector<vector_double> samples;
+  const auto sample_generation = [&](long g) {  // the baselines: generation g's slice
+    if (samples.empty())
+      samples = sample_points(spec.algorithm, prob,
+                              static_cast<std::size_t>(spec.population * (spec.generations + 1)),
+                              pop_seed);
+    const auto from = static_cast<std::ptrdiff_t>(g * spec.population);
+    (void)sh->run({samples.begin() + from, samples.begin() + from + spec.population});
+  };
   if (done < 0) {
     sh->generation = 0;
-    pop = pagmo::population(prob, pagmo::bfe(TuneBfe{}),
-                            static_cast<pagmo::population::size_type>(spec.population), pop_seed);
+    if (sampler) {
+      sample_generation(0);
+    } else {
+      pop = pagmo::population(prob, pagmo::bfe(TuneBfe{}),
+                              static_cast<pagmo::population::size_type>(spec.population), pop_seed);
+    }
     done = 0;
     checkpoint();
   }
@@ -475,7 +527,10 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
       break;
     }
     sh->generation = done + 1;
-    pop = algo.evolve(pop);
+    if (sampler)
+      sample_generation(done + 1);
+    else
+      pop = algo.evolve(pop);
     ++done;
     ++this_call;
     checkpoint();
@@ -576,6 +631,7 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
       while (upto < h.size() && h[upto].generation <= g) ++upto;
       sofar = extend_front(h, sofar, from, upto);
       std::vector<vector_double> pts;
+      pts.reserve(sofar.size());
       for (const std::size_t i : sofar) pts.push_back(h[i].eval.f);
       per.push_back(pts.empty() ? 0.0 : pagmo::hypervolume(pts, false).compute(ref));
     }

@@ -103,7 +103,7 @@ void parse_param(const std::string& key, const toml::node& n, TuneSpec& spec, Va
     for (const auto& [k, _] : *t) {
       const std::string s(k.str());
       if (s != "low" && s != "high" && s != "scale")
-        v.fail(where + "." + s, "", "is not a parameter key (low, high, scale)");
+        v.fail(fmt::format("{}.{}", where, s), "", "is not a parameter key (low, high, scale)");
     }
     lo = finite_number(t->get("low"));
     hi = finite_number(t->get("high"));
@@ -232,7 +232,7 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
     if (std::find(kTuneAlgorithms.begin(), kTuneAlgorithms.end(), alg) == kTuneAlgorithms.end()) {
       v.fail("optimizer.algorithm", a ? value_text(*a) : "(missing)",
              "must be one of \"nsga2\", \"moead\" (several objectives), \"cmaes\", \"pso\", "
-             "\"sade\" (one objective)");
+             "\"sade\" (one objective), \"random\", \"lhs\" (baselines)");
       spec.algorithm.clear();
     } else {
       spec.algorithm = alg;
@@ -359,7 +359,8 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
   // algorithm against the number of objectives, then pagmo's own population rules
   const std::size_t nobj = spec.objectives.size();
   const bool multi = spec.algorithm == "nsga2" || spec.algorithm == "moead";
-  if (!spec.algorithm.empty() && nobj > 0) {
+  const bool sampler = spec.algorithm == "random" || spec.algorithm == "lhs";
+  if (!spec.algorithm.empty() && nobj > 0 && !sampler) {
     if (multi && nobj < 2) {
       v.fail("optimizer.algorithm", "\"" + spec.algorithm + "\"",
              "needs two objectives or more (this spec has one: use cmaes, pso or sade)");

@@ -61,10 +61,12 @@ struct TuneConstraint {
   double bound{0.0};
 };
 
-/// The algorithms of pagmo2 that tune accepts: nsga2 and moead need two objectives or more;
-/// cmaes, pso (pagmo's pso_gen) and sade one.
-inline constexpr std::array<std::string_view, 5> kTuneAlgorithms = {"nsga2", "moead", "cmaes",
-                                                                    "pso", "sade"};
+/// The algorithms tune accepts: pagmo2's nsga2 and moead (two objectives or more), cmaes, pso
+/// (pagmo's pso_gen) and sade (one objective); and two baselines of the same budget, population x
+/// (generations + 1) points, any number of objectives: random (pagmo's uniform initialisation) and
+/// lhs (a Latin hypercube over the whole budget), evaluated `population` points per generation.
+inline constexpr std::array<std::string_view, 7> kTuneAlgorithms = {
+    "nsga2", "moead", "cmaes", "pso", "sade", "random", "lhs"};
 
 struct TuneSpec {
   std::string source;     ///< the spec file
