@@ -10,6 +10,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -173,6 +174,48 @@ TEST(Tune, ConstrainedFrontFoundWhenMostCandidatesInfeasible) {
   }
   EXPECT_LT(lo, 0.05);
   EXPECT_GT(hi, 0.9);
+  fs::remove_all(d);
+}
+
+/// The hypervolume of a 2-objective front (minimised) against ref, points beyond ref dropped.
+double hypervolume2(std::vector<std::pair<double, double>> pts, double r1, double r2) {
+  std::sort(pts.begin(), pts.end());
+  double hv = 0.0;
+  // the non-dominated staircase left to right; each point adds the strip up to the next one's f1
+  std::vector<std::pair<double, double>> f;
+  for (const auto& p : pts) {
+    if (p.first < r1 && p.second < r2 && (f.empty() || p.second < f.back().second)) f.push_back(p);
+  }
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const double right = i + 1 < f.size() ? f[i + 1].first : r1;
+    hv += (right - f[i].first) * (r2 - f[i].second);
+  }
+  return hv;
+}
+
+// The goal "a larger hypervolume than random and Latin-hypercube search at equal budget", small:
+// ZDT1, 48 x 40 (1968 evaluations) per method, 3 seeds, reference point (1.1, 1.1).
+TEST(Tune, Nsga2BeatsRandomAndLhsAtEqualBudget) {
+  const fs::path d = temp_dir("baselines");
+  for (const std::uint64_t seed : {1U, 2U, 3U}) {
+    std::map<std::string, double> hv;
+    for (const std::string alg : {"nsga2", "random", "lhs"}) {
+      TuneSpec spec = zdt1_spec(false, 6, 48, 40);
+      spec.algorithm = alg;
+      spec.seed = seed;
+      Zdt1 eval(false);
+      TuneOptions o;
+      o.out = (d / (alg + std::to_string(seed))).string();
+      const TuneSummary s = run_tune(spec, eval, o);
+      ASSERT_TRUE(s.complete);
+      EXPECT_EQ(s.evaluations, 48 * 41) << alg;
+      hv[alg] = hypervolume2(front_points(fs::path(o.out) / "pareto.csv", 6), 1.1, 1.1);
+    }
+    EXPECT_GT(hv["nsga2"], hv["random"]) << "seed " << seed;
+    EXPECT_GT(hv["nsga2"], hv["lhs"]) << "seed " << seed;
+    EXPECT_GT(hv["random"], 0.0);
+    EXPECT_GT(hv["lhs"], 0.0);
+  }
   fs::remove_all(d);
 }
 

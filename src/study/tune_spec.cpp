@@ -10,6 +10,7 @@
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/io/schema.hpp"
 #include "fxsmc/study/run.hpp"
 #include "fxsmc/study/tune.hpp"
 
@@ -169,6 +170,24 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
            fmt::format("is not valid TOML: {}", e.description()));
     v.set_where(name);
     v.throw_if_any();
+  }
+  // A run configuration or a sweep spec given to tune: say so instead of listing its tables.
+  if (!root.contains("optimizer")) {
+    std::string what;
+    for (const auto& [k, n] : root) {
+      if (is_run_config_name(k.str()) && !root.contains("base"))
+        what = "a run configuration (use `fxsmc simulate CONFIG --out DIR`)";
+    }
+    if (root.contains("grid") || root.contains("random") || root.contains("set"))
+      what = "a sweep spec (use `fxsmc sweep SPEC --out DIR`, docs/sweeps.md)";
+    if (!what.empty()) {
+      v.fail("(file)", "(no [optimizer])",
+             fmt::format("is {}, not a tune spec: a tune spec names its base configuration, "
+                         "[optimizer], [parameters] and [objectives] (docs/tuning.md)",
+                         what));
+      v.set_where(name);
+      v.throw_if_any();
+    }
   }
   TuneSpec spec;
   spec.source = name;
