@@ -407,18 +407,28 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
           v.fail(fmt::format("scenario[{}].{}", s + 1, x.key), x.value, x.rule);
       }
     }
+    // Both bounds must be values the key accepts (a float key, within its own rule): a rule
+    // broken by the key itself is a spec error; rules between keys make candidates invalid.
     for (const TuneParam& p : spec.params) {
       if (!p.tie.empty()) continue;
-      std::string val = fmt::format("{}", p.low);
-      if (val.find_first_of(".eEn") == std::string::npos) val += ".0";
-      try {
-        (void)parse_config(spec.base_text, spec.base_path, {p.key + "=" + val});
-      } catch (const ConfigError& e) {
-        for (const Violation& x : e.violations()) {
-          if ((x.key == p.key && x.rule.find("not a known") != std::string::npos) ||
-              x.key.rfind("--set", 0) == 0)
-            v.fail("parameters." + p.key, val, x.rule);
+      const std::string pk = "parameters." + p.key;
+      if (std::any_of(v.violations().begin(), v.violations().end(),
+                      [&](const Violation& x) { return x.key == pk; }))
+        continue;  // its bounds are already wrong
+      for (const double bound : {p.low, p.high}) {
+        std::string val = fmt::format("{}", bound);
+        if (val.find_first_of(".eEn") == std::string::npos) val += ".0";
+        try {
+          (void)parse_config(spec.base_text, spec.base_path, {p.key + "=" + val});
+        } catch (const ConfigError& e) {
+          for (const Violation& x : e.violations()) {
+            if (x.key == p.key || x.key.rfind("--set", 0) == 0)
+              v.fail("parameters." + p.key, val, x.rule);
+          }
         }
+        if (bound == p.low && !v.empty() && v.violations().back().key == "parameters." + p.key &&
+            v.violations().back().rule.find("not a known") != std::string::npos)
+          break;  // an unknown key: once
       }
     }
   }
