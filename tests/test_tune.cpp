@@ -312,7 +312,7 @@ TEST(Tune, ResumeGivesTheSameFront) {
   fs::remove_all(d);
 }
 
-// A resume of another spec is refused.
+// A resume of another spec, or on another engine, is refused; of the same, it is accepted.
 TEST(Tune, ResumeOfAnotherSpecIsRefused) {
   const fs::path d = temp_dir("other");
   const std::string a = small_spec(d / "a");
@@ -323,6 +323,14 @@ TEST(Tune, ResumeOfAnotherSpecIsRefused) {
       test::run_cli({kCli, "tune", b, "--out", out.string(), "--resume", "--no-plot"});
   EXPECT_EQ(r.code, 2) << r.describe();
   EXPECT_NE(r.err.find("holds a tune of a different spec"), std::string::npos) << r.err;
+  // ... and so is one on another engine (they agree to ~1e-10 only, not to the bit)
+  const test::Outcome e = test::run_cli(
+      {kCli, "tune", a, "--out", out.string(), "--resume", "--no-plot", "--engine", "scalar"});
+  EXPECT_EQ(e.code, 2) << e.describe();
+  EXPECT_NE(e.err.find("resume it with the same engine"), std::string::npos) << e.err;
+  const test::Outcome same =
+      test::run_cli({kCli, "tune", a, "--out", out.string(), "--resume", "--no-plot"});
+  EXPECT_EQ(same.code, 0) << same.describe();
   fs::remove_all(d);
 }
 

@@ -405,10 +405,20 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
     // start over (files of the earlier tune are replaced; others are left alone)
   } else if (opts.resume && has_ck) {
     ck = nlohmann::json::parse(std::ifstream(out / kCheckpoint));
-    if (ck.value("spec_hash", "") != spec.hash)
+    const std::string level(
+        to_string(opts.engine == EngineKind::kSimd ? simd_level() : SimdLevel::kScalar));
+    if (ck.value("spec_hash", "") != spec.hash) {
       error = fmt::format(
           "holds a tune of a different spec (hash {} there, {} now); use --force to start over",
           ck.value("spec_hash", "?"), spec.hash);
+    } else if (ck.value("engine", "") != to_string(opts.engine) ||
+               ck.value("simd_level", "") != level) {
+      // the engines agree to ~1e-10 only: a resume on another one would not give the same files
+      error = fmt::format(
+          "holds a tune run with --engine {} (SIMD level {}); resume it with the same engine "
+          "(now {}, {})",
+          ck.value("engine", "?"), ck.value("simd_level", "?"), to_string(opts.engine), level);
+    }
   } else if (has_ck || fs::exists(out / kMeta)) {
     error = opts.resume ? "holds a finished tune without a checkpoint; use --force to start over"
                         : "already holds a tune; use --resume to continue it or --force to start "
@@ -479,13 +489,17 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
     const double secs =
         seconds_before +
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const nlohmann::json j = {{"fxsmc", "tune-checkpoint"},
-                              {"spec_hash", spec.hash},
-                              {"generation", done},
-                              {"seconds", secs},
-                              {"algorithm", os.str()},
-                              {"population", {{"x", px}, {"f", pf}}},
-                              {"history", hist}};
+    const nlohmann::json j = {
+        {"fxsmc", "tune-checkpoint"},
+        {"spec_hash", spec.hash},
+        {"generation", done},
+        {"engine", to_string(opts.engine)},
+        {"simd_level",
+         to_string(opts.engine == EngineKind::kSimd ? simd_level() : SimdLevel::kScalar)},
+        {"seconds", secs},
+        {"algorithm", os.str()},
+        {"population", {{"x", px}, {"f", pf}}},
+        {"history", hist}};
     atomic_write((out / kCheckpoint).string(), j.dump() + "\n");
   };
   std::vector<std::size_t> running;  // the front so far (progress line)
