@@ -69,27 +69,30 @@ std::vector<TuneEval> SpecEvaluator::evaluate(const std::vector<std::vector<doub
   const std::size_t ns = spec_.scenarios.size();
   const std::size_t n = xs.size();
   std::vector<TuneEval> out(n);
-  // Every (candidate, scenario) configuration; an invalid one makes its candidate invalid.
+  // Every (candidate, scenario) configuration, parsed on the threads (parsing and validating costs
+  // about as much as a short run); an invalid one makes its candidate invalid.
   std::vector<RunConfig> cfgs(n * ns);
-  std::vector<char> valid(n * ns, 0);
-  for (std::size_t i = 0; i < n; ++i) {
+  std::vector<std::string> invalid(n * ns);
+  parallel_for(static_cast<long>(n * ns), threads_, [&](long k) {
+    const auto i = static_cast<std::size_t>(k) / ns, s = static_cast<std::size_t>(k) % ns;
+    std::vector<std::string> o = spec_.scenarios[s];
     const std::vector<std::string> po = param_overrides(spec_, param_values(spec_, xs[i]));
-    for (std::size_t s = 0; s < ns && out[i].status.empty(); ++s) {
-      std::vector<std::string> o = spec_.scenarios[s];
-      o.insert(o.end(), po.begin(), po.end());
-      try {
-        cfgs[i * ns + s] = parse_config(spec_.base_text, spec_.base_path, o);
-        valid[i * ns + s] = 1;
-      } catch (const ConfigError& e) {
-        std::string msg;
-        for (const Violation& x : e.violations()) {
-          Violation y = x;
-          y.where.clear();
-          msg += (msg.empty() ? "" : "; ") + y.message();
-        }
-        out[i].status = fmt::format("invalid: scenario {}: {}", s + 1, msg);
+    o.insert(o.end(), po.begin(), po.end());
+    try {
+      cfgs[static_cast<std::size_t>(k)] = parse_config(spec_.base_text, spec_.base_path, o);
+    } catch (const ConfigError& e) {
+      std::string msg;
+      for (const Violation& x : e.violations()) {
+        Violation y = x;
+        y.where.clear();
+        msg += (msg.empty() ? "" : "; ") + y.message();
       }
+      invalid[static_cast<std::size_t>(k)] = fmt::format("invalid: scenario {}: {}", s + 1, msg);
     }
+  });
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t s = 0; s < ns && out[i].status.empty(); ++s)
+      out[i].status = invalid[i * ns + s];
   }
   std::vector<const RunConfig*> run;
   std::vector<std::size_t> at;
