@@ -79,5 +79,6 @@ void bind_config(py::module_& m);
 void bind_simulate(py::module_& m);
 void bind_bounds(py::module_& m);
 void bind_controller(py::module_& m);
+void bind_tune(py::module_& m);
 
 }  // namespace fxsmc::py_bind

@@ -10,4 +10,5 @@ PYBIND11_MODULE(_fxsmc, m) {
   fxsmc::py_bind::bind_simulate(m);
   fxsmc::py_bind::bind_bounds(m);
   fxsmc::py_bind::bind_controller(m);
+  fxsmc::py_bind::bind_tune(m);
 }
