@@ -85,9 +85,9 @@ target_compile_definitions(fxsmc PRIVATE FXSMC_VERSION="${PROJECT_VERSION}")
 target_compile_options(fxsmc PUBLIC -fno-math-errno)
 
 target_link_libraries(fxsmc PUBLIC Threads::Threads)
-# Only src/study/tune_opt.cpp uses pagmo (no public header includes it). BUILD_INTERFACE: the
-# installed package does not need pagmo unless a consumer calls run_tune.
-target_link_libraries(fxsmc PRIVATE $<BUILD_INTERFACE:Pagmo::pagmo>)
+# Only src/study/tune_opt.cpp uses pagmo (no public header includes it); the installed package
+# finds it again for the link (cmake/fxsmcConfig.cmake.in).
+target_link_libraries(fxsmc PRIVATE Pagmo::pagmo)
 if(FXSMC_WITH_MPI)
   if(NOT MPI_CXX_FOUND)
     message(FATAL_ERROR "FXSMC_WITH_MPI=ON but no MPI was found (apt-get install libopenmpi-dev openmpi-bin)")

@@ -254,7 +254,9 @@ double worst_ratio(const RunSummary& lane, const RunSummary& alone, const RunCon
 }
 
 TEST(SimdLanes, EveryKeySplitsTheBatchOrIsHonouredPerLane) {
-  const std::string t_f = "simulation.t_final=1.0";
+  // 1 s runs; 50 ms in the sanitizer build (400 runs of -O0 kernels: the memory checks need
+  // every key's code path, not the length).
+  const std::string t_f = t_final(kTimeScale < 1.0 ? 0.2 : 1.0);
   const std::vector<RunConfig> bases = {
       paper("ffsmc", {t_f}),
       paper("ftsmc", {t_f, "simulation.derivatives=\"levant\""}),

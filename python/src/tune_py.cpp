@@ -7,6 +7,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "bindings.hpp"
@@ -58,7 +59,7 @@ void bind_tune(py::module_& m) {
       [](const std::string& spec_path, const std::string& out, int threads, bool force, bool resume,
          const std::string& engine) {
         EngineKind e = EngineKind::kSimd;
-        if (!parse_engine(engine, e)) {
+        if (!parse_enum(std::string_view(engine), e)) {
           throw ConfigError({Violation{"engine", "'" + engine + "'",
                                        "must be \"simd\" or \"scalar\"", "fxsmc.tune"}});
         }

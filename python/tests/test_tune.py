@@ -8,8 +8,7 @@ import fxsmc
 
 from conftest import ROOT, run_cli
 
-# fxsmc.tune once the package re-exports it (python/fxsmc/__init__.py), the compiled one until then
-tune = getattr(fxsmc, "tune", None) or fxsmc._fxsmc.tune
+tune = fxsmc.tune
 
 
 def small_spec(tmp_path, algorithm="nsga2"):
