@@ -85,6 +85,19 @@ class Zdt1 final : public TuneEvaluator {
   bool constrained_;
 };
 
+// The sanitizer build (preset asan-ubsan, -O0, FXSMC_SANITIZED) runs the ZDT1 tests' code paths
+// over 12 generations instead of 120 (40 for the baselines) and checks the outputs' structure;
+// the release build checks that the front is the known one and beats the baselines.
+#ifdef FXSMC_SANITIZED
+constexpr long kZdtGens = 12, kBaselineGens = 4;
+constexpr bool kCheckFront = false;
+constexpr const char* kSmallTf = "0.6";
+#else
+constexpr long kZdtGens = 120, kBaselineGens = 40;
+constexpr bool kCheckFront = true;
+constexpr const char* kSmallTf = "2.0";
+#endif
+
 TuneSpec zdt1_spec(bool constrained, std::size_t n, long pop, long gens) {
   TuneSpec s;
   s.source = "zdt1";
@@ -116,26 +129,29 @@ std::vector<std::pair<double, double>> front_points(const fs::path& csv, std::si
 // 1); a broken wiring (no selection, wrong sense, objectives swapped) misses by 0.1 or more.
 TEST(Tune, Zdt1FrontIsFound) {
   const fs::path d = temp_dir("zdt1");
-  const TuneSpec spec = zdt1_spec(false, 6, 48, 120);
+  const TuneSpec spec = zdt1_spec(false, 6, 48, kZdtGens);
   Zdt1 eval(false);
   TuneOptions o;
   o.out = d.string();
   const TuneSummary s = run_tune(spec, eval, o);
   ASSERT_TRUE(s.complete);
-  EXPECT_EQ(s.evaluations, 48 * 121);
+  EXPECT_EQ(s.evaluations, 48 * (kZdtGens + 1));
   const auto pts = front_points(d / "pareto.csv", 6);
-  ASSERT_GE(pts.size(), 20U);
-  double lo = 1.0, hi = 0.0;
-  for (const auto& [f1, f2] : pts) {
-    EXPECT_NEAR(f2, 1.0 - std::sqrt(f1), 0.02) << "f1 = " << f1;
-    lo = std::min(lo, f1);
-    hi = std::max(hi, f1);
+  ASSERT_FALSE(pts.empty());
+  if (kCheckFront) {
+    ASSERT_GE(pts.size(), 20U);
+    double lo = 1.0, hi = 0.0;
+    for (const auto& [f1, f2] : pts) {
+      EXPECT_NEAR(f2, 1.0 - std::sqrt(f1), 0.02) << "f1 = " << f1;
+      lo = std::min(lo, f1);
+      hi = std::max(hi, f1);
+    }
+    EXPECT_LT(lo, 0.05);  // the front is spread, not one corner
+    EXPECT_GT(hi, 0.9);
   }
-  EXPECT_LT(lo, 0.05);  // the front is spread, not one corner
-  EXPECT_GT(hi, 0.9);
   const nlohmann::json meta = nlohmann::json::parse(slurp((d / "tune.json").string()));
   const auto& hv = meta.at("hypervolume").at("per_generation");
-  ASSERT_EQ(hv.size(), 121U);
+  ASSERT_EQ(hv.size(), static_cast<std::size_t>(kZdtGens + 1));
   EXPECT_GT(hv.back().get<double>(), hv.front().get<double>());
   for (std::size_t g = 1; g < hv.size(); ++g)
     EXPECT_GE(hv[g].get<double>(), hv[g - 1].get<double>());
@@ -146,7 +162,7 @@ TEST(Tune, Zdt1FrontIsFound) {
 // front is still found and spread (not flattened onto the few feasible points of generation 0).
 TEST(Tune, ConstrainedFrontFoundWhenMostCandidatesInfeasible) {
   const fs::path d = temp_dir("zdt1c");
-  const TuneSpec spec = zdt1_spec(true, 6, 48, 120);
+  const TuneSpec spec = zdt1_spec(true, 6, 48, kZdtGens);
   Zdt1 eval(true);
   TuneOptions o;
   o.out = d.string();
@@ -164,16 +180,18 @@ TEST(Tune, ConstrainedFrontFoundWhenMostCandidatesInfeasible) {
   const auto rows = read_csv(d / "pareto.csv");
   ASSERT_EQ(rows[0].back(), "g_mean");
   const auto pts = front_points(d / "pareto.csv", 6);
-  ASSERT_GE(pts.size(), 20U);
-  double lo = 1.0, hi = 0.0;
   for (std::size_t r = 1; r < rows.size(); ++r) EXPECT_LE(std::stod(rows[r].back()), 0.05);
-  for (const auto& [f1, f2] : pts) {
-    EXPECT_NEAR(f2, 1.0 - std::sqrt(f1), 0.02) << "f1 = " << f1;
-    lo = std::min(lo, f1);
-    hi = std::max(hi, f1);
+  if (kCheckFront) {
+    ASSERT_GE(pts.size(), 20U);
+    double lo = 1.0, hi = 0.0;
+    for (const auto& [f1, f2] : pts) {
+      EXPECT_NEAR(f2, 1.0 - std::sqrt(f1), 0.02) << "f1 = " << f1;
+      lo = std::min(lo, f1);
+      hi = std::max(hi, f1);
+    }
+    EXPECT_LT(lo, 0.05);
+    EXPECT_GT(hi, 0.9);
   }
-  EXPECT_LT(lo, 0.05);
-  EXPECT_GT(hi, 0.9);
   fs::remove_all(d);
 }
 
@@ -200,7 +218,7 @@ TEST(Tune, Nsga2BeatsRandomAndLhsAtEqualBudget) {
   for (const std::uint64_t seed : {1U, 2U, 3U}) {
     std::map<std::string, double> hv;
     for (const std::string alg : {"nsga2", "random", "lhs"}) {
-      TuneSpec spec = zdt1_spec(false, 6, 48, 40);
+      TuneSpec spec = zdt1_spec(false, 6, 48, kBaselineGens);
       spec.algorithm = alg;
       spec.seed = seed;
       Zdt1 eval(false);
@@ -208,18 +226,21 @@ TEST(Tune, Nsga2BeatsRandomAndLhsAtEqualBudget) {
       o.out = (d / (alg + std::to_string(seed))).string();
       const TuneSummary s = run_tune(spec, eval, o);
       ASSERT_TRUE(s.complete);
-      EXPECT_EQ(s.evaluations, 48 * 41) << alg;
+      EXPECT_EQ(s.evaluations, 48 * (kBaselineGens + 1)) << alg;
       hv[alg] = hypervolume2(front_points(fs::path(o.out) / "pareto.csv", 6), 1.1, 1.1);
     }
-    EXPECT_GT(hv["nsga2"], hv["random"]) << "seed " << seed;
-    EXPECT_GT(hv["nsga2"], hv["lhs"]) << "seed " << seed;
-    EXPECT_GT(hv["random"], 0.0);
-    EXPECT_GT(hv["lhs"], 0.0);
+    if (kCheckFront) {
+      EXPECT_GT(hv["nsga2"], hv["random"]) << "seed " << seed;
+      EXPECT_GT(hv["nsga2"], hv["lhs"]) << "seed " << seed;
+      EXPECT_GT(hv["random"], 0.0);
+      EXPECT_GT(hv["lhs"], 0.0);
+    }
   }
   fs::remove_all(d);
 }
 
-// A small paper-case spec: FFSMC, 2 s runs, two scenarios, a settling constraint, a tie.
+// A small paper-case spec: FFSMC, 2 s runs (0.6 s in the sanitizer build), two scenarios, a
+// settling constraint, a tie.
 std::string small_spec(const fs::path& dir, const std::string& algorithm = "nsga2", long pop = 8,
                        long gens = 4) {
   fs::create_directories(dir);
@@ -230,8 +251,9 @@ std::string small_spec(const fs::path& dir, const std::string& algorithm = "nsga
       << "\ngenerations = " << gens << "\n"
       << "[parameters]\n\"gains.a[0]\" = [1.0, 60.0]\n\"gains.a[1]\" = \"gains.a[0]\"\n"
          "\"gains.iota[0]\" = { low = 0.01, high = 10.0, scale = \"log\" }\n"
-         "[[scenario]]\n\"simulation.t_final\" = 2.0\n"
-         "[[scenario]]\n\"simulation.t_final\" = 2.0\n\"initial.x1\" = -1.0\n"
+      << "[[scenario]]\n\"simulation.t_final\" = " << kSmallTf << "\n"
+      << "[[scenario]]\n\"simulation.t_final\" = " << kSmallTf
+      << "\n\"initial.x1\" = -1.0\n"
          "\"plant.J\" = 1.2\n"
          "[objectives]\nIAE_e1 = \"mean\"\nISV_u = \"max\"\n"
          "[constraints]\n\"convergence.e1\" = { max = 1.0 }\n";
@@ -378,8 +400,8 @@ TEST(Tune, KneeTomlReproducesItsParetoRow) {
     found = found || std::stod(rows[r][0]) == knee.at("gains.a[0]").get<double>();
   }
   EXPECT_TRUE(found);
-  const std::vector<std::vector<std::string>> scen = {
-      {"simulation.t_final=2.0"}, {"simulation.t_final=2.0", "initial.x1=-1.0", "plant.J=1.2"}};
+  const std::string tf = std::string("simulation.t_final=") + kSmallTf;  // small_spec's
+  const std::vector<std::vector<std::string>> scen = {{tf}, {tf, "initial.x1=-1.0", "plant.J=1.2"}};
   double iae = 0.0, isv = 0.0, conv = 0.0;
   for (std::size_t s = 0; s < scen.size(); ++s) {
     const fs::path sd = d / ("sim" + std::to_string(s));
