@@ -15,15 +15,10 @@
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/study/sweep.hpp"
 #include "interrupt.hpp"
+#include "progress.hpp"
 
 namespace fxsmc::cli {
 namespace {
-
-std::string hms(double s) {
-  const long t = std::lround(s);
-  return t >= 3600 ? fmt::format("{}:{:02}:{:02}", t / 3600, (t / 60) % 60, t % 60)
-                   : fmt::format("{}:{:02}", t / 60, t % 60);
-}
 
 struct MpiScope {
   MpiScope() { (void)init_mpi_if_launched(nullptr, nullptr); }
@@ -60,12 +55,10 @@ int cmd_sweep(const SweepArgs& a) {
       if (first_done < 0) first_done = done;
       const double rate = secs > 0 ? static_cast<double>(done - first_done) / secs : 0.0;
       const double frac = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
-      const int w = 30, fill = static_cast<int>(frac * w);
       const std::string eta = rate > 0 ? hms(static_cast<double>(total - done) / rate) : "?";
-      fmt::print(stderr, "\r  [{}{}] {}/{} {:5.1f}%  {:.1f} runs/s  ETA {}   ",
-                 std::string(fill, '#'), std::string(w - fill, '.'), done, total, 100.0 * frac,
-                 rate, eta);
-      if (done == total) fmt::print(stderr, "\n");
+      print_progress(done, total,
+                     fmt::format("{}/{} {:5.1f}%  {:.1f} runs/s  ETA {}", done, total, 100.0 * frac,
+                                 rate, eta));
     };
   }
   // SIGINT/SIGTERM: finish the batch in flight, keep its rows, exit non-zero. A second signal

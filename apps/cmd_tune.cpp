@@ -14,6 +14,7 @@
 #include "fxsmc/study/tune.hpp"
 #include "interrupt.hpp"
 #include "plot.hpp"
+#include "progress.hpp"
 
 namespace fxsmc::cli {
 namespace {
@@ -41,14 +42,10 @@ int cmd_tune(const TuneArgs& a) {
   const bool tty = isatty(STDERR_FILENO) != 0;
   if (tty) {
     o.progress = [](long done, long total, std::size_t front, double secs) {
-      const double frac = total > 0 ? static_cast<double>(done) / static_cast<double>(total) : 1.0;
-      const int w = 30, fill = static_cast<int>(frac * w);
       const double per = done > 0 ? secs / static_cast<double>(done) : 0.0;
-      const long eta = std::lround(per * static_cast<double>(total - done));
-      fmt::print(stderr, "\r  [{}{}] generation {}/{}  front {}  ETA {}:{:02}   ",
-                 std::string(fill, '#'), std::string(w - fill, '.'), done, total, front, eta / 60,
-                 eta % 60);
-      if (done == total) fmt::print(stderr, "\n");
+      print_progress(done, total,
+                     fmt::format("generation {}/{}  front {}  ETA {}", done, total, front,
+                                 hms(per * static_cast<double>(total - done))));
     };
   }
   SpecEvaluator eval(spec, o.engine, o.threads);
