@@ -169,8 +169,8 @@ int run_version() {
 #else
   const std::string compiler = "unknown";
 #endif
-  // fxsmc has no explicit SIMD code (no intrinsics, no run-time dispatch); what the compiler may
-  // auto-vectorise for is the target's instruction set, named here from its predefined macros.
+  // The batch engine's kernels (study/batch.hpp) are compiled per instruction set and chosen at
+  // run time; everything else is built for the target named here from its predefined macros.
 #if defined(__AVX512F__)
   const char* isa = "AVX-512";
 #elif defined(__AVX2__)
@@ -189,13 +189,16 @@ int run_version() {
   fmt::print("fxsmc {}\n", FXSMC_VERSION);
   fmt::print("  build type:       {}\n",
              std::string(FXSMC_BUILD_TYPE).empty() ? "(none)" : FXSMC_BUILD_TYPE);
-  fmt::print("  MPI (sweep):      {}\n", FXSMC_WITH_MPI_BUILD ? "yes" : "no");
+  fmt::print("  MPI (sweep/tune): {}\n", FXSMC_WITH_MPI_BUILD ? "yes" : "no");
   fmt::print("  Python bindings:  {}\n",
              FXSMC_WITH_PYTHON_BUILD ? "yes (built with the CLI)" : "no");
-  fmt::print(
-      "  SIMD:             none (no explicit SIMD code or run-time dispatch; compiler target "
-      "instruction set: {})\n",
-      isa);
+#if defined(__x86_64__) || defined(_M_X64)
+  const char* kernels = "sse2, avx2, avx512 (chosen at run time)";
+#else
+  const char* kernels = "none on this architecture (batches run on the scalar engine)";
+#endif
+  fmt::print("  SIMD batches:     kernels {}; this CPU: {}; the rest built for: {}\n", kernels,
+             to_string(detected_simd_level()), isa);
   fmt::print("  compiler:         {}\n", compiler);
   return kExitOk;
 }

@@ -20,13 +20,6 @@
 namespace fxsmc::cli {
 namespace {
 
-struct MpiScope {
-  MpiScope() { (void)init_mpi_if_launched(nullptr, nullptr); }
-  ~MpiScope() { finalize_mpi(); }
-  MpiScope(const MpiScope&) = delete;
-  MpiScope& operator=(const MpiScope&) = delete;
-};
-
 struct SweepArgs {
   std::string spec, out;
   int threads{0};

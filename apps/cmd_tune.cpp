@@ -29,6 +29,7 @@ struct TuneArgs {
 
 int cmd_tune(const TuneArgs& a) {
   namespace fs = std::filesystem;
+  const MpiScope mpi;
   reject_folder_as_input(a.spec, "tune spec");
   const TuneSpec spec = load_tune_spec(a.spec);
   check_output_writable(a.out);
@@ -50,6 +51,7 @@ int cmd_tune(const TuneArgs& a) {
   }
   SpecEvaluator eval(spec, o.engine, o.threads);
   const TuneSummary s = run_tune(spec, eval, o, &cli_stop());
+  if (!s.writer) return s.interrupted ? kExitError : kExitOk;  // rank 0 reports
   if (s.interrupted) {
     const int sig = cli_stop().signal();
     if (tty) fmt::print(stderr, "\n");
@@ -63,10 +65,12 @@ int cmd_tune(const TuneArgs& a) {
   }
   fmt::print(
       "tune {}: {} x {} generations, {} evaluations x {} scenarios ({} feasible, {} infeasible, "
-      "{} invalid, {} diverged){}; front {} points; {:.2f} s on {} thread{}, {}\n",
+      "{} invalid, {} diverged){}; front {} points; {:.2f} s on {}, {}\n",
       a.spec, spec.population, spec.generations, s.evaluations, spec.scenarios.size(), s.feasible,
       s.infeasible, s.invalid, s.diverged, s.resumed ? " (resumed)" : "", s.front, s.seconds,
-      o.threads, o.threads == 1 ? "" : "s", engine_note(o.engine));
+      s.ranks > 1 ? fmt::format("{} ranks x {} threads", s.ranks, o.threads)
+                  : fmt::format("{} thread{}", o.threads, o.threads == 1 ? "" : "s"),
+      engine_note(o.engine));
   for (const std::string& f : s.written) fmt::print("  wrote {}\n", f);
   if (s.front == 0) {
     fmt::print(stderr, "fxsmc: warning: no feasible candidate was found (see {}/history.csv)\n",

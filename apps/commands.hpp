@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "fxsmc/study/batch.hpp"
+#include "fxsmc/study/sweep.hpp"
 
 namespace fxsmc::cli {
 
@@ -39,6 +40,16 @@ void add_engine_options(CLI::App& sub, std::string& engine, std::string& simd_ca
 [[nodiscard]] EngineKind engine_from_args(const std::string& engine, const std::string& simd_cap);
 /// "engine simd (avx2, 4 lanes)" / "engine scalar": what ran, for the command's summary line.
 [[nodiscard]] std::string engine_note(EngineKind e);
+
+/// MPI for the command's lifetime when launched by mpirun (sweep, tune; study/sweep.hpp).
+struct MpiScope {
+  MpiScope() { (void)init_mpi_if_launched(nullptr, nullptr); }
+  ~MpiScope() { finalize_mpi(); }
+  MpiScope(const MpiScope&) = delete;
+  MpiScope& operator=(const MpiScope&) = delete;
+  MpiScope(MpiScope&&) = delete;
+  MpiScope& operator=(MpiScope&&) = delete;
+};
 
 struct Command {
   CLI::App* sub{nullptr};

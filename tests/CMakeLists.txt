@@ -43,6 +43,12 @@ if(FXSMC_WITH_MPI AND FXSMC_MPIEXEC)
   # the ASan build LeakSanitizer would fail this test on them. ASan's other checks stay on.
   set_tests_properties(SweepMpi.TwoRanksMatchOneProcess PROPERTIES
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  # The same tune under mpirun -n 2 and -n 3 must write the files of one process.
+  add_test(NAME TuneMpi.RanksMatchOneProcess
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_tune.sh $<TARGET_FILE:fxsmc_cli> ${FXSMC_MPIEXEC}
+                   ${CMAKE_CURRENT_SOURCE_DIR}/data/tune_small.toml)
+  set_tests_properties(TuneMpi.RanksMatchOneProcess PROPERTIES
+                       ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
 
 # The include-layering check (scripts/check_layers.py, run by make lint) passes on the tree and

@@ -130,7 +130,8 @@ TEST(CliNewcomer, VersionPrintsVersionBuildAndFeatures) {
     ASSERT_EQ(test::shell(kCli + " " + how + " > " + log.string()), 0) << how;
     const std::string s = slurp(log.string());
     EXPECT_EQ(s.rfind("fxsmc " + project_version() + "\n", 0), 0u) << s;
-    for (const char* k : {"build type:", "MPI (sweep):", "Python bindings:", "SIMD:", "compiler:"})
+    for (const char* k :
+         {"build type:", "MPI (sweep/tune):", "Python bindings:", "SIMD batches:", "compiler:"})
       EXPECT_NE(s.find(k), std::string::npos) << how << " lacks " << k << "\n" << s;
   }
   fs::remove(log);

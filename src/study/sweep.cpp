@@ -29,6 +29,8 @@
 #include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/study/run.hpp"
 
+#include "comm.hpp"
+
 #ifdef FXSMC_HAVE_MPI
 #include <mpi.h>
 #endif
@@ -244,91 +246,6 @@ std::vector<std::string> split_csv(const std::string& line) {
   }
   cells.push_back(cur);
   return cells;
-}
-
-// ---- MPI (optional at configure time: FXSMC_WITH_MPI) ----
-struct Comm {
-  int rank{0}, size{1};
-#ifdef FXSMC_HAVE_MPI
-  bool mpi{false};
-#endif
-  [[nodiscard]] bool root() const { return rank == 0; }
-
-  void bcast_string(std::string& s) const {
-#ifdef FXSMC_HAVE_MPI
-    if (!mpi) return;
-    long n = static_cast<long>(s.size());
-    MPI_Bcast(&n, 1, MPI_LONG, 0, MPI_COMM_WORLD);
-    s.resize(static_cast<std::size_t>(n));
-    if (n > 0) MPI_Bcast(s.data(), static_cast<int>(n), MPI_CHAR, 0, MPI_COMM_WORLD);
-#else
-    (void)s;
-#endif
-  }
-  void bcast_longs(std::vector<long>& v) const {
-#ifdef FXSMC_HAVE_MPI
-    if (!mpi) return;
-    long n = static_cast<long>(v.size());
-    MPI_Bcast(&n, 1, MPI_LONG, 0, MPI_COMM_WORLD);
-    v.resize(static_cast<std::size_t>(n));
-    if (n > 0) MPI_Bcast(v.data(), static_cast<int>(n), MPI_LONG, 0, MPI_COMM_WORLD);
-#else
-    (void)v;
-#endif
-  }
-  /// Rows of every rank, concatenated per rank (rank 0 gets them; others get empty).
-  [[nodiscard]] std::vector<std::string> gather(const std::string& mine) const {
-#ifdef FXSMC_HAVE_MPI
-    if (mpi) {
-      int n = static_cast<int>(mine.size());
-      std::vector<int> sizes(static_cast<std::size_t>(size)),
-          displs(static_cast<std::size_t>(size));
-      MPI_Gather(&n, 1, MPI_INT, sizes.data(), 1, MPI_INT, 0, MPI_COMM_WORLD);
-      std::string all;
-      if (root()) {
-        int acc = 0;
-        for (std::size_t r = 0; r < sizes.size(); ++r) {
-          displs[r] = acc;
-          acc += sizes[r];
-        }
-        all.resize(static_cast<std::size_t>(acc));
-      }
-      MPI_Gatherv(mine.data(), n, MPI_CHAR, all.data(), sizes.data(), displs.data(), MPI_CHAR, 0,
-                  MPI_COMM_WORLD);
-      std::vector<std::string> out;
-      if (root()) {
-        for (std::size_t r = 0; r < sizes.size(); ++r) {
-          out.push_back(
-              all.substr(static_cast<std::size_t>(displs[r]), static_cast<std::size_t>(sizes[r])));
-        }
-      }
-      return out;
-    }
-#endif
-    return {mine};
-  }
-  [[nodiscard]] bool any(bool flag) const {
-#ifdef FXSMC_HAVE_MPI
-    if (mpi) {
-      int in = flag ? 1 : 0, out = 0;
-      MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_MAX, MPI_COMM_WORLD);
-      return out != 0;
-    }
-#endif
-    return flag;
-  }
-};
-
-Comm world() {
-  Comm c;
-#ifdef FXSMC_HAVE_MPI
-  if (mpi_active()) {
-    c.mpi = true;
-    MPI_Comm_rank(MPI_COMM_WORLD, &c.rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &c.size);
-  }
-#endif
-  return c;
 }
 
 bool g_mpi_inited = false;
@@ -728,7 +645,7 @@ void parallel_for(long n, int threads, const std::function<void(long)>& f) {
 SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const StopSource* stop) {
   namespace fs = std::filesystem;
   const auto t_start = std::chrono::steady_clock::now();
-  const Comm comm = world();
+  const detail::Comm comm = detail::world();
   SweepSummary sum;
   sum.writer = comm.root();
   sum.ranks = comm.size;

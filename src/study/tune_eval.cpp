@@ -3,8 +3,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 
+#include "comm.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/study/sweep.hpp"
@@ -26,6 +28,53 @@ std::string float_text(double v) {
 double metric_value(const MetricDef& d, const Metrics& m) {
   const std::optional<double> v = d.get(m);
   return v ? *v : kInf;
+}
+
+// One rank's evaluations as bytes (doubles bit for bit), for the gather across MPI ranks.
+template <class T>
+void put(std::string& b, const T& v) {
+  b.append(reinterpret_cast<const char*>(&v), sizeof v);
+}
+template <class T>
+T take(const std::string& b, std::size_t& at) {
+  T v{};
+  std::memcpy(&v, b.data() + at, sizeof v);
+  at += sizeof v;
+  return v;
+}
+
+std::string pack(const std::vector<TuneEval>& es) {
+  std::string b;
+  put(b, es.size());
+  for (const TuneEval& e : es) {
+    put(b, e.f.size());
+    for (const double x : e.f) put(b, x);
+    put(b, e.c.size());
+    for (const double x : e.c) put(b, x);
+    put(b, static_cast<char>(e.feasible ? 1 : 0));
+    put(b, e.violation);
+    put(b, e.status.size());
+    b += e.status;
+  }
+  return b;
+}
+
+void unpack(const std::string& b, std::vector<TuneEval>& out) {
+  std::size_t at = 0;
+  const auto n = take<std::size_t>(b, at);
+  for (std::size_t i = 0; i < n; ++i) {
+    TuneEval e;
+    e.f.resize(take<std::size_t>(b, at));
+    for (double& x : e.f) x = take<double>(b, at);
+    e.c.resize(take<std::size_t>(b, at));
+    for (double& x : e.c) x = take<double>(b, at);
+    e.feasible = take<char>(b, at) != 0;
+    e.violation = take<double>(b, at);
+    const auto len = take<std::size_t>(b, at);
+    e.status = b.substr(at, len);
+    at += len;
+    out.push_back(std::move(e));
+  }
 }
 
 }  // namespace
@@ -66,6 +115,24 @@ SpecEvaluator::SpecEvaluator(const TuneSpec& spec, EngineKind engine, int thread
     : spec_(spec), engine_(engine), threads_(std::max(1, threads)) {}
 
 std::vector<TuneEval> SpecEvaluator::evaluate(const std::vector<std::vector<double>>& xs) {
+  const detail::Comm comm = detail::world();
+  if (comm.size <= 1) return evaluate_here(xs);
+  // Under mpirun: rank r evaluates the r-th contiguous share of the candidates; every rank gets
+  // every evaluation, in order, so every rank's optimiser takes the same next step. A candidate's
+  // evaluation does not depend on its neighbours (batch lanes are independent), so the results
+  // equal one process's for any number of ranks (tests/mpi_tune.sh).
+  const std::size_t n = xs.size(), r = static_cast<std::size_t>(comm.rank),
+                    size = static_cast<std::size_t>(comm.size);
+  const std::vector<std::vector<double>> mine(
+      xs.begin() + static_cast<std::ptrdiff_t>(n * r / size),
+      xs.begin() + static_cast<std::ptrdiff_t>(n * (r + 1) / size));
+  std::vector<TuneEval> out;
+  out.reserve(n);
+  for (const std::string& b : comm.gather(pack(evaluate_here(mine)), true)) unpack(b, out);
+  return out;
+}
+
+std::vector<TuneEval> SpecEvaluator::evaluate_here(const std::vector<std::vector<double>>& xs) {
   const std::size_t ns = spec_.scenarios.size();
   const std::size_t n = xs.size();
   std::vector<TuneEval> out(n);

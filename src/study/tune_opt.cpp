@@ -34,6 +34,7 @@
 #include <pagmo/utils/hypervolume.hpp>
 #include <sstream>
 
+#include "comm.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
@@ -395,16 +396,25 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
   const auto t0 = std::chrono::steady_clock::now();
   const fs::path out(opts.out);
   TuneSummary sum;
+  // Under mpirun every rank runs this same optimiser on the same (gathered) evaluations; rank 0
+  // alone reads and writes the folder, and tells the others what it found.
+  const detail::Comm comm = detail::world();
+  sum.writer = comm.root();
+  sum.ranks = comm.size;
   // The folder: refuse what is not ours, resume only the same spec.
   std::string error;
-  nlohmann::json ck;
-  const bool has_ck = fs::exists(out / kCheckpoint);
-  if (fs::exists(out) && !fs::is_directory(out)) {
+  std::string ck_text;
+  const bool has_ck = comm.root() && fs::exists(out / kCheckpoint);
+  if (!comm.root()) {
+    // rank 0 checks
+  } else if (fs::exists(out) && !fs::is_directory(out)) {
     error = "is a file, not a folder";
   } else if (opts.force) {
     // start over (files of the earlier tune are replaced; others are left alone)
   } else if (opts.resume && has_ck) {
-    ck = nlohmann::json::parse(std::ifstream(out / kCheckpoint));
+    std::ifstream in(out / kCheckpoint);
+    ck_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    const nlohmann::json ck = nlohmann::json::parse(ck_text);
     const std::string level(
         to_string(opts.engine == EngineKind::kSimd ? simd_level() : SimdLevel::kScalar));
     if (ck.value("spec_hash", "") != spec.hash) {
@@ -426,7 +436,16 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
   } else if (fs::exists(out) && !fs::is_empty(out)) {
     error = "is not empty and holds no fxsmc tune; use --force to write into it";
   }
-  if (!error.empty()) throw ConfigError({Violation{"--out", "\"" + opts.out + "\"", error, ""}});
+  comm.bcast_string(error);
+  if (!error.empty()) {
+    if (!comm.root()) {
+      sum.writer = false;
+      return sum;
+    }
+    throw ConfigError({Violation{"--out", "\"" + opts.out + "\"", error, ""}});
+  }
+  comm.bcast_string(ck_text);
+  const nlohmann::json ck = ck_text.empty() ? nlohmann::json() : nlohmann::json::parse(ck_text);
 
   const std::size_t nobj = spec.objectives.size();
   auto sh = std::make_shared<Shared>();
@@ -461,14 +480,15 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
     const auto& fs_ = ck.at("population").at("f");
     for (std::size_t k = 0; k < xs.size(); ++k) pop.push_back(from_nums(xs[k]), from_nums(fs_[k]));
   }
-  fs::create_directories(out);
-  mark_output_dir(out.string());
-  if (opts.force) {
+  if (comm.root()) fs::create_directories(out);
+  if (comm.root()) mark_output_dir(out.string());
+  if (comm.root() && opts.force) {
     for (const char* f : {kCheckpoint, kPareto, kHistory, kMeta, "pareto.png", "pareto.svg"})
       fs::remove(out / f);
     fs::remove_all(out / "best");
   }
   const auto checkpoint = [&] {
+    if (!comm.root()) return;
     std::ostringstream os;
     {
       // The batch evaluator is not serialisable (it is this process's engine): store the
@@ -533,10 +553,11 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
     done = 0;
     checkpoint();
   }
-  if (opts.progress) opts.progress(done, spec.generations, front_size(), elapsed());
+  if (comm.root() && opts.progress) opts.progress(done, spec.generations, front_size(), elapsed());
   long this_call = 0;
   while (done < spec.generations) {
-    if (stop_requested(stop) || (opts.stop_after > 0 && this_call >= opts.stop_after)) {
+    // one answer for every rank: they must stop after the same generation
+    if (comm.any(stop_requested(stop)) || (opts.stop_after > 0 && this_call >= opts.stop_after)) {
       sum.interrupted = true;
       break;
     }
@@ -548,7 +569,8 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
     ++done;
     ++this_call;
     checkpoint();
-    if (opts.progress) opts.progress(done, spec.generations, front_size(), elapsed());
+    if (comm.root() && opts.progress)
+      opts.progress(done, spec.generations, front_size(), elapsed());
   }
   sum.generations_done = done;
   const std::vector<Record>& h = sh->history;
@@ -725,10 +747,12 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
                                   : 0.0},
         {"resumed", sum.resumed}}},
       {"threads", opts.threads},
+      {"ranks", comm.size},
       {"engine", to_string(opts.engine)},
       {"simd_level",
        to_string(opts.engine == EngineKind::kSimd ? simd_level() : SimdLevel::kScalar)}};
   files.add((out / kMeta).string(), meta.dump(2) + "\n");
+  if (!comm.root()) return sum;
   files.commit(stop);
   sum.written = {(out / kPareto).string(), (out / kHistory).string(), (out / kMeta).string()};
   if (!front.empty() && !spec.base_text.empty()) {

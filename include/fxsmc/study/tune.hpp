@@ -139,13 +139,17 @@ class TuneEvaluator {
 };
 
 /// The evaluator of a spec: candidates x scenarios run through run_summaries() in chunks shared
-/// by `threads` threads (the results do not depend on the thread count).
+/// by `threads` threads. Under mpirun (study/sweep.hpp mpi_active()) every rank evaluates its
+/// share of the candidates and receives the others'; evaluate() is then collective (every rank
+/// calls it with the same candidates). The results depend neither on the thread count nor on the
+/// number of ranks.
 class SpecEvaluator final : public TuneEvaluator {
  public:
   SpecEvaluator(const TuneSpec& spec, EngineKind engine, int threads);
   [[nodiscard]] std::vector<TuneEval> evaluate(const std::vector<std::vector<double>>& xs) override;
 
  private:
+  [[nodiscard]] std::vector<TuneEval> evaluate_here(const std::vector<std::vector<double>>& xs);
   const TuneSpec& spec_;
   EngineKind engine_;
   int threads_;
@@ -171,6 +175,8 @@ struct TuneSummary {
   bool interrupted{false};
   bool complete{false};
   bool resumed{false};
+  bool writer{true};  ///< false on MPI ranks other than 0 (they write and print nothing)
+  int ranks{1};       ///< MPI ranks the evaluations were shared by (1 without mpirun)
   double seconds{0.0};
   std::vector<std::string> written;  ///< paths of the files written (complete runs)
 };
