@@ -179,6 +179,9 @@ if [ -z "$test_bin" ]; then
 else
   # Each CPU runs the levels it has (the widest is its dispatch default): SSE2 and the scalar cap
   # on the no-AVX model, AVX2 on the AVX2 one (the SSE2 level there is what the first run shows).
+  # FXSMC_TEST_QUICK=1: every case over a quarter of its t_final (tests/test_simd.cpp; the same
+  # code paths, 4x less emulated time; the native release run checks the full length).
+  export FXSMC_TEST_QUICK=1
   declare -A FILTER=(["$NOAVX_CPU"]='SimdAgreement.Sse2:SimdAgreement.CapScalar*:SimdAgreement.Avx*'
                      ["$AVX2_CPU"]='SimdAgreement.Avx*')
   for cpu in "$NOAVX_CPU" "$AVX2_CPU"; do

@@ -26,7 +26,14 @@ function(add_fxsmc_test src)
                               [["fxsmc/io/config.hpp"]] [["fxsmc/study/run.hpp"]])
     set(FXSMC_TEST_PCH_FROM ${name} PARENT_SCOPE)
   endif()
-  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60)
+  # The binaries whose tests run longest start first (CTest starts higher COST first), so that
+  # `ctest -j` does not end on a lone long test; later runs use CTest's measured costs.
+  set(cost 0)
+  if(name MATCHES "^test_(tune|sweep|simd)$")
+    set(cost 100)
+  endif()
+  gtest_discover_tests(${name} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR} DISCOVERY_TIMEOUT 60
+                       PROPERTIES COST ${cost})
 endfunction()
 
 file(GLOB FXSMC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
@@ -41,13 +48,13 @@ if(FXSMC_WITH_MPI AND FXSMC_MPIEXEC)
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/sweep_small.toml)
   # OpenMPI's MCA plugins leak at MPI_Finalize (not ours; OpenMPI ships its own suppressions): in
   # the ASan build LeakSanitizer would fail this test on them. ASan's other checks stay on.
-  set_tests_properties(SweepMpi.TwoRanksMatchOneProcess PROPERTIES
+  set_tests_properties(SweepMpi.TwoRanksMatchOneProcess PROPERTIES COST 200
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   # The same tune under mpirun -n 2 and -n 3 must write the files of one process.
   add_test(NAME TuneMpi.RanksMatchOneProcess
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi_tune.sh $<TARGET_FILE:fxsmc_cli> ${FXSMC_MPIEXEC}
                    ${CMAKE_CURRENT_SOURCE_DIR}/data/tune_small.toml)
-  set_tests_properties(TuneMpi.RanksMatchOneProcess PROPERTIES
+  set_tests_properties(TuneMpi.RanksMatchOneProcess PROPERTIES COST 200
                        ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
 
@@ -62,7 +69,7 @@ add_test(NAME Layers.WrongWayIncludeFails
 add_test(NAME Install.Consumer
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/consumer.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} ${CMAKE_CXX_COMPILER} $<CONFIG>)
-set_tests_properties(Install.Consumer PROPERTIES TIMEOUT 300 ENVIRONMENT
+set_tests_properties(Install.Consumer PROPERTIES TIMEOUT 300 COST 200 ENVIRONMENT
   "FXSMC_CONSUMER_CXX_FLAGS=${CMAKE_CXX_FLAGS};FXSMC_CONSUMER_LAUNCHER=${CMAKE_CXX_COMPILER_LAUNCHER}")
 
 # The docs check (scripts/check_docs.py; docs/design.md "The docs check"): every `$ fxsmc ...`
@@ -77,4 +84,4 @@ add_test(NAME Docs.ExamplesMatch
          COMMAND ${FXSMC_DOCS_PYTHON} ${PROJECT_SOURCE_DIR}/scripts/check_docs.py
                  --fxsmc $<TARGET_FILE:fxsmc_cli>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
-set_tests_properties(Docs.ExamplesMatch PROPERTIES TIMEOUT 300)
+set_tests_properties(Docs.ExamplesMatch PROPERTIES TIMEOUT 300 COST 200)

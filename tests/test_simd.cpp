@@ -16,6 +16,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <string>
 #include <variant>
@@ -36,18 +37,24 @@ RunConfig paper(const std::string& method, std::vector<std::string> sets = {}) {
   return load_config(FXSMC_SOURCE_DIR "/configs/paper/" + method + ".toml", sets);
 }
 
-// The sanitizer build (preset asan-ubsan, -O0) runs every case over a quarter of its t_final:
-// its kernels run ~20x slower, and the memory and UB checks see the same code paths in 2.5 s.
-// The total variations of those shorter runs are sums over fewer switches, so their relative
-// agreement is looser (measured up to 1.3e-8): the release build checks the tolerances below at
-// full length, the sanitizer build checks them 10x looser.
+// The sanitizer build (preset asan-ubsan, -O0) and the emulated CPUs of scripts/qemu_check.sh
+// (environment FXSMC_TEST_QUICK=1) run every case over a quarter of its t_final: their kernels run
+// ~20x slower, and the memory and UB checks, or the instruction-set check, see the same code paths
+// in a quarter of the time. The total variations of those shorter runs are sums over fewer
+// switches, so their relative agreement is looser (measured up to 1.3e-8 natively, 6.0e-8 for
+// tv_dhat = 1.1e-4 of an observer-reading case under qemu as a CPU without FMA, whose libm takes
+// other code paths): the release build checks the tolerances below at full length, the quick runs
+// check them 40x looser.
+bool quick() {
 #ifdef FXSMC_SANITIZED
-constexpr double kTimeScale = 0.25;
-constexpr double kLoose = 5e-8;
+  return true;
 #else
-constexpr double kTimeScale = 1.0;
-constexpr double kLoose = 5e-9;
+  const char* q = std::getenv("FXSMC_TEST_QUICK");
+  return q != nullptr && std::string_view(q) == "1";
 #endif
+}
+const double kTimeScale = quick() ? 0.25 : 1.0;
+const double kLoose = quick() ? 2e-7 : 5e-9;
 std::string t_final(double full) {
   return "simulation.t_final=" + std::to_string(full * kTimeScale);
 }
