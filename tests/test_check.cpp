@@ -30,12 +30,7 @@ constexpr const char* kPaper = FXSMC_SOURCE_DIR "/configs/paper/ffsmc.toml";
 constexpr const char* kPendulum = FXSMC_SOURCE_DIR "/configs/examples/user_pendulum.toml";
 constexpr const char* kTwoLink = FXSMC_SOURCE_DIR "/configs/examples/two_link.toml";
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("fxsmc_check_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path temp_dir(const std::string& name) { return test::fresh_temp("check", name); }
 
 /// Runs `fxsmc check CONFIG --out DIR ARGS...`; returns the outcome, check.json in `j`.
 test::Outcome check(const std::string& config, const fs::path& out,

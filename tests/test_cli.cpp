@@ -21,12 +21,7 @@ using test::slurp;
 const std::string kCli = FXSMC_CLI;
 const std::string kSrc = FXSMC_SOURCE_DIR;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("fxsmc_cli_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path temp_dir(const std::string& name) { return test::fresh_temp("cli", name); }
 
 TEST(Cli, SimulateWritesTimeseriesAndMetrics) {
   const fs::path out = temp_dir("sim");

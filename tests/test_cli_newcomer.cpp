@@ -25,12 +25,7 @@ const std::string kCli = FXSMC_CLI;
 const std::string kFfsmc = FXSMC_SOURCE_DIR "/configs/paper/ffsmc.toml";
 const std::string kPaper = FXSMC_SOURCE_DIR "/configs/paper";
 
-fs::path temp(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("fxsmc_newcomer_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path temp(const std::string& name) { return test::fresh_temp("newcomer", name); }
 
 std::size_t count(const std::string& s, const std::string& what) {
   std::size_t n = 0;

@@ -32,12 +32,7 @@ using test::slurp;
 const std::string kCli = FXSMC_CLI;
 const std::string kPaper = FXSMC_SOURCE_DIR "/configs/paper/ffsmc.toml";
 
-fs::path temp(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("fxsmc_newcomer_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path temp(const std::string& name) { return test::fresh_temp("newcomer", name); }
 
 /// Every message of parsing `text` (empty when it parses).
 std::vector<std::string> messages(const std::string& text,

@@ -36,12 +36,7 @@ const std::string kCli = FXSMC_CLI;
 const std::string kSrc = FXSMC_SOURCE_DIR;
 const std::array<const char*, 3> kMethods = {"ffsmc", "ftsmc", "ofsmc"};
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("fxsmc_out_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path temp_dir(const std::string& name) { return test::fresh_temp("out", name); }
 
 /// A short reproduce run (no figures unless asked), in its own folder.
 fs::path short_reproduce(const std::string& name, const std::string& extra = "--no-figures") {

@@ -34,12 +34,7 @@ const std::string kSrc = FXSMC_SOURCE_DIR;
 const std::string kFfsmc = kSrc + "/configs/paper/ffsmc.toml";
 const std::string kUnstable = kSrc + "/configs/examples/unstable.toml";
 
-fs::path temp(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("fxsmc_rob_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path temp(const std::string& name) { return test::fresh_temp("rob", name); }
 
 std::vector<std::string> split(const std::string& line, char sep = ',') {
   std::vector<std::string> out;

@@ -31,12 +31,7 @@ using test::slurp;
 const std::string kCli = FXSMC_CLI;
 const std::string kSrc = FXSMC_SOURCE_DIR;
 
-fs::path temp_dir(const std::string& name) {
-  const fs::path p =
-      fs::temp_directory_path() / ("fxsmc_sweep_" + name + "_" + std::to_string(::getpid()));
-  fs::remove_all(p);
-  return p;
-}
+fs::path temp_dir(const std::string& name) { return test::fresh_temp("sweep", name); }
 
 long count_lines(const std::string& s) {
   return static_cast<long>(std::count(s.begin(), s.end(), '\n'));

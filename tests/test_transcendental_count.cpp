@@ -9,64 +9,16 @@
 //    beta1 = 1/2 is sqrt (an instruction, not counted): one pow each;
 //  - f(t, x̂) = theta1 x̂2 + theta2 sin(x1): one sin.
 // => 8 pow + 1 sin per evaluation; the literal transcription needs 18 pow + 1 sin.
-#include <dlfcn.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "../bench/libm_interpose.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/study/run.hpp"
 
-namespace {
-struct Counts {
-  long pow = 0, exp = 0, log = 0, sin = 0, cos = 0, sincos = 0, hypot = 0;
-  [[nodiscard]] long others() const { return exp + log + sin + cos + sincos + hypot; }
-};
-Counts g_n;
-
-template <class F>
-F real_fn(const char* name) {
-  return reinterpret_cast<F>(dlsym(RTLD_NEXT, name));
-}
-}  // namespace
-
-extern "C" {
-double pow(double x, double y) noexcept {
-  static const auto f = real_fn<double (*)(double, double)>("pow");
-  ++g_n.pow;
-  return f(x, y);
-}
-double exp(double x) noexcept {
-  static const auto f = real_fn<double (*)(double)>("exp");
-  ++g_n.exp;
-  return f(x);
-}
-double log(double x) noexcept {
-  static const auto f = real_fn<double (*)(double)>("log");
-  ++g_n.log;
-  return f(x);
-}
-double sin(double x) noexcept {
-  static const auto f = real_fn<double (*)(double)>("sin");
-  ++g_n.sin;
-  return f(x);
-}
-double cos(double x) noexcept {
-  static const auto f = real_fn<double (*)(double)>("cos");
-  ++g_n.cos;
-  return f(x);
-}
-void sincos(double x, double* s, double* c) noexcept {
-  static const auto f = real_fn<void (*)(double, double*, double*)>("sincos");
-  ++g_n.sincos;
-  f(x, s, c);
-}
-double hypot(double x, double y) noexcept {
-  static const auto f = real_fn<double (*)(double, double)>("hypot");
-  ++g_n.hypot;
-  return f(x, y);
-}
-}
+using fxsmc_libm::Counts;
+Counts& g_n = fxsmc_libm::g_libm;
 
 namespace fxsmc {
 namespace {

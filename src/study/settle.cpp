@@ -19,6 +19,7 @@
 #include "fxsmc/io/schema.hpp"
 #include "fxsmc/study/run.hpp"
 #include "fxsmc/study/sweep.hpp"
+#include "spec_toml.hpp"
 
 namespace fxsmc {
 namespace {
@@ -45,16 +46,7 @@ SettleSpec load_settle_spec(const std::string& path) {
   }
   std::ostringstream ss;
   ss << in.rdbuf();
-  toml::table root;
-  try {
-    root = toml::parse(ss.str(), path);
-  } catch (const toml::parse_error& e) {
-    v.fail("(syntax)",
-           fmt::format("line {}, column {}", e.source().begin.line, e.source().begin.column),
-           fmt::format("is not valid TOML: {}", e.description()));
-    v.set_where(path);
-    v.throw_if_any();
-  }
+  const toml::table root = detail::parse_spec_toml(ss.str(), path);
   // A run configuration or a sweep spec given to settle: say so instead of listing its keys.
   if (!root.contains("methods")) {
     std::string what;

@@ -30,6 +30,7 @@
 #include "fxsmc/study/run.hpp"
 
 #include "comm.hpp"
+#include "spec_toml.hpp"
 
 #ifdef FXSMC_HAVE_MPI
 #include <mpi.h>
@@ -114,31 +115,8 @@ void read_text(const std::string& path, std::string& out, Validator& v, const st
   out = ss.str();
 }
 
-/// Flattens a table to dotted keys; a table holding `from` is a leaf (a range).
-void flatten_into(const toml::table& t, const std::string& prefix,
-                  std::vector<std::pair<std::string, const toml::node*>>& out);
-/// As written in the spec: toml++ iterates tables in key order, so sort by source position.
-void flatten(const toml::table& t, const std::string& prefix,
-             std::vector<std::pair<std::string, const toml::node*>>& out) {
-  flatten_into(t, prefix, out);
-  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
-    const auto& x = a.second->source().begin;
-    const auto& y = b.second->source().begin;
-    return x.line != y.line ? x.line < y.line : x.column < y.column;
-  });
-}
-void flatten_into(const toml::table& t, const std::string& prefix,
-                  std::vector<std::pair<std::string, const toml::node*>>& out) {
-  for (const auto& [k, n] : t) {
-    const std::string key =
-        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    if (n.is_table() && !n.as_table()->contains("from")) {
-      flatten_into(*n.as_table(), key, out);
-    } else {
-      out.emplace_back(key, &n);
-    }
-  }
-}
+/// A sweep table holding `from` is a value (a range), not nesting.
+bool is_range(const toml::table& t) { return t.contains("from"); }
 
 std::optional<double> as_number(const toml::node* n) {
   if (n == nullptr || !(n->is_integer() || n->is_floating_point())) return std::nullopt;
@@ -278,16 +256,7 @@ long SweepSpec::runs() const {
 SweepSpec parse_sweep_spec(const std::string& text, const std::string& name,
                            const std::string& dir) {
   Validator v;
-  toml::table root;
-  try {
-    root = toml::parse(text, name);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    v.fail("(syntax)", fmt::format("line {}, column {}", b.line, b.column),
-           fmt::format("is not valid TOML: {}", e.description()));
-    v.set_where(name);
-    v.throw_if_any();
-  }
+  const toml::table root = detail::parse_spec_toml(text, name);
   // A run configuration or a settle spec given to sweep: say so instead of listing its tables.
   if (!root.contains("base")) {
     std::string what;
@@ -371,8 +340,7 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name,
     if (!r->is_table()) {
       v.fail("random", node_toml(*r), "must be a table of key = [lo, hi]");
     } else {
-      std::vector<std::pair<std::string, const toml::node*>> keys;
-      flatten(*r->as_table(), "", keys);
+      const detail::SpecLeaves keys = detail::spec_leaves(*r->as_table(), is_range);
       for (const auto& [k, n] : keys) {
         const toml::array* a = n->as_array();
         const auto lo = a && a->size() == 2 ? as_number(a->get(0)) : std::nullopt;
@@ -400,8 +368,7 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name,
       v.fail("grid", node_toml(*g),
              "must be a table of key = [values] or { from, to, num, scale }");
     } else {
-      std::vector<std::pair<std::string, const toml::node*>> keys;
-      flatten(*g->as_table(), "", keys);
+      const detail::SpecLeaves keys = detail::spec_leaves(*g->as_table(), is_range);
       for (const auto& [k, n] : keys) {
         spec.grid.push_back(grid_axis(k, *n, v));
         varied.push_back(k);

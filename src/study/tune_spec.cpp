@@ -13,6 +13,7 @@
 #include "fxsmc/io/schema.hpp"
 #include "fxsmc/study/run.hpp"
 #include "fxsmc/study/tune.hpp"
+#include "spec_toml.hpp"
 
 namespace fxsmc {
 namespace {
@@ -36,29 +37,9 @@ std::string value_text(const toml::node& n) {
   return os.str();
 }
 
-/// Dotted keys of a table, in source order; `leaf` says which tables are values, not nesting.
-using Leaves = std::vector<std::pair<std::string, const toml::node*>>;
-void leaves_into(const toml::table& t, const std::string& prefix,
-                 const std::function<bool(const toml::table&)>& leaf, Leaves& out) {
-  for (const auto& [k, n] : t) {
-    const std::string key =
-        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
-    if (n.is_table() && !leaf(*n.as_table())) {
-      leaves_into(*n.as_table(), key, leaf, out);
-    } else {
-      out.emplace_back(key, &n);
-    }
-  }
-}
+using Leaves = detail::SpecLeaves;
 Leaves leaves(const toml::table& t, const std::function<bool(const toml::table&)>& leaf) {
-  Leaves out;
-  leaves_into(t, "", leaf, out);
-  std::stable_sort(out.begin(), out.end(), [](const auto& a, const auto& b) {
-    const auto& x = a.second->source().begin;
-    const auto& y = b.second->source().begin;
-    return x.line != y.line ? x.line < y.line : x.column < y.column;
-  });
-  return out;
+  return detail::spec_leaves(t, leaf);
 }
 
 std::optional<double> finite_number(const toml::node* n) {
@@ -161,16 +142,7 @@ std::vector<std::string> TuneSpec::constraint_columns() const {
 
 TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const std::string& dir) {
   Validator v;
-  toml::table root;
-  try {
-    root = toml::parse(text, name);
-  } catch (const toml::parse_error& e) {
-    const auto& b = e.source().begin;
-    v.fail("(syntax)", fmt::format("line {}, column {}", b.line, b.column),
-           fmt::format("is not valid TOML: {}", e.description()));
-    v.set_where(name);
-    v.throw_if_any();
-  }
+  const toml::table root = detail::parse_spec_toml(text, name);
   // A run configuration or a sweep spec given to tune: say so instead of listing its tables.
   if (!root.contains("optimizer")) {
     std::string what;

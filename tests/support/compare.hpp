@@ -3,8 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
@@ -35,6 +37,15 @@ inline std::string slurp(const std::string& path) {
   std::ostringstream ss;
   ss << in.rdbuf();
   return ss.str();
+}
+
+/// A path in the temporary folder that does not exist (removed if it did): fxsmc_AREA_NAME_PID,
+/// unique per test and process (ctest runs the tests in parallel).
+inline std::filesystem::path fresh_temp(const std::string& area, const std::string& name) {
+  const std::filesystem::path p = std::filesystem::temp_directory_path() /
+                                  ("fxsmc_" + area + "_" + name + "_" + std::to_string(::getpid()));
+  std::filesystem::remove_all(p);
+  return p;
 }
 
 }  // namespace fxsmc::test
