@@ -8,9 +8,7 @@
 #include <string>
 #include <vector>
 
-#include "fxsmc/core/error.hpp"
-#include "fxsmc/io/config.hpp"
-#include "fxsmc/study/run.hpp"
+#include "../fuzz/config_harness.hpp"
 #include "support/compare.hpp"
 
 namespace fxsmc {
@@ -33,31 +31,13 @@ std::vector<std::string> inputs() {
   return files;
 }
 
-/// The fuzz target's logic, minus libFuzzer: leading "#--set K=V" lines are overrides.
-void harness(const std::string& text) {
-  std::vector<std::string> sets;
-  const std::string tag = "#--set ";
-  for (std::size_t at = 0; text.compare(at, tag.size(), tag) == 0;) {
-    const std::size_t end = text.find('\n', at);
-    sets.push_back(text.substr(
-        at + tag.size(), end == std::string::npos ? std::string::npos : end - at - tag.size()));
-    if (end == std::string::npos) break;
-    at = end + 1;
-  }
-  try {
-    RunConfig cfg = parse_config(text, "fuzz.toml", sets);
-    cfg.sim.t_final = cfg.sim.t0 + 16 * cfg.sim.step;
-    validate(cfg);
-    (void)run(cfg);
-  } catch (const ConfigError&) {
-  }
-}
+using fuzz::config_harness;
 
 class FuzzInput : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(FuzzInput, ParsesOrIsRejectedWithConfigError) {
   const std::string text = test::slurp((fs::path(FXSMC_SOURCE_DIR) / GetParam()).string());
-  EXPECT_NO_THROW(harness(text));
+  EXPECT_NO_THROW(config_harness(text));
 }
 
 INSTANTIATE_TEST_SUITE_P(Files, FuzzInput, ::testing::ValuesIn(inputs()),
