@@ -1,10 +1,13 @@
 // `fxsmc report DIR [--update FILE]`: report.md from a reproduce output folder, or the generated
 // blocks of a hand-written document (docs/reproduction.md) rewritten in place.
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <array>
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -583,7 +586,18 @@ int update_doc(const std::string& dir, const std::string& file) {
   const fs::path doc_dir =
       fs::path(file).parent_path().empty() ? fs::path(".") : fs::path(file).parent_path();
   const fs::path fig_dst = doc_dir / "figures";
-  // Check everything (input JSON, markers) before copying or writing anything.
+  // Check everything (writable, input JSON, markers) before copying or writing anything.
+  for (const fs::path& p : {fs::path(file), doc_dir}) {
+    if (::access(p.c_str(), W_OK) != 0) {
+      throw ReportInputError(fmt::format(
+          "{} is not writable ({}); --update rewrites {} in place and copies the figures into {}",
+          p.string(), std::strerror(errno), file, fig_dst.string()));
+    }
+  }
+  if (fs::exists(fig_dst) && ::access(fig_dst.c_str(), W_OK) != 0) {
+    throw ReportInputError(fmt::format("{} is not writable ({}); --update copies the figures there",
+                                       fig_dst.string(), std::strerror(errno)));
+  }
   (void)update_generated(
       text, report_blocks(dir, (fs::path(dir) / "figures").string(), "figures", false), file);
   int copied = 0;
