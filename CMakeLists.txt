@@ -44,6 +44,9 @@ pkg_check_modules(MUPARSER REQUIRED IMPORTED_TARGET muparser)  # expression plan
 find_package(Threads REQUIRED)
 # `fxsmc tune` (issue 15): pagmo2's optimisers (Debian libpagmo-dev).
 find_package(Pagmo 2.18 REQUIRED)
+# plant.model = "urdf" (issue 17): DART's articulated-body dynamics and its URDF reader (Debian
+# libdart-dev, libdart-utils-urdf-dev); tinyxml2 (a DART dependency) checks the file first.
+find_package(DART 6.12 REQUIRED COMPONENTS utils-urdf CONFIG)
 
 # Optional MPI for `fxsmc sweep` under mpirun (OpenMPI from Debian): ON when MPI is found.
 find_package(MPI COMPONENTS CXX QUIET)
@@ -88,6 +91,8 @@ target_link_libraries(fxsmc PUBLIC Threads::Threads)
 # Only src/study/tune_opt.cpp uses pagmo (no public header includes it); the installed package
 # finds it again for the link (cmake/fxsmcConfig.cmake.in).
 target_link_libraries(fxsmc PRIVATE Pagmo::pagmo)
+# Only src/plant/urdf_robot.cpp includes DART (plant/urdf_robot.hpp is a pimpl), so PRIVATE.
+target_link_libraries(fxsmc PRIVATE dart dart-utils-urdf)
 if(FXSMC_WITH_MPI)
   if(NOT MPI_CXX_FOUND)
     message(FATAL_ERROR "FXSMC_WITH_MPI=ON but no MPI was found (apt-get install libopenmpi-dev openmpi-bin)")

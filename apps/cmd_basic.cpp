@@ -57,10 +57,13 @@ int simulate_multi_joint(const RunConfig& cfg, const std::string& out) {
   const MultiRunOutput r = run_multi(cfg, &cli_stop());
   if (r.sim.status.interrupted()) throw Interrupted(cli_stop().signal());
   write_multi_run(out, cfg, r, &cli_stop());
-  fmt::print("{} per joint ({} derivatives{}), two-link arm, {} joints, h = {:g} s: {}\n",
+  const std::string plant = cfg.plant_kind == PlantKind::kUrdf
+                                ? fmt::format("URDF robot {}", cfg.urdf.file)
+                                : std::string("two-link arm");
+  fmt::print("{} per joint ({} derivatives{}), {}, {} joints, h = {:g} s: {}\n",
              to_string(cfg.controller.method), to_string(cfg.controller.derivatives),
              cfg.controller.derivatives == DerivativeSource::kOracle ? ", ORACLE DIAGNOSTIC" : "",
-             r.metrics.size(), cfg.sim.step, r.sim.status.describe());
+             plant, r.metrics.size(), cfg.sim.step, r.sim.status.describe());
   for (std::size_t i = 0; i < r.metrics.size(); ++i) {
     const Metrics& m = r.metrics[i];
     fmt::print(

@@ -1,6 +1,7 @@
 #include "fxsmc/io/config.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
@@ -17,6 +18,7 @@
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/schema.hpp"
+#include "fxsmc/plant/urdf_arm.hpp"
 
 namespace fxsmc {
 namespace {
@@ -207,6 +209,56 @@ class Reader {
     }
   }
 
+  /// A per-joint array (plant.model = "urdf"): any number of finite numbers.
+  void list(const std::string& key, std::vector<double>& out) {
+    const toml::node* n = find(key);
+    if (n == nullptr) return;
+    const toml::array* a = n->as_array();
+    if (a == nullptr) {
+      v_.fail(key, node_text(*n), "must be an array of numbers, one per joint" + type_hint(*n));
+      return;
+    }
+    std::vector<double> x(a->size(), 0.0);
+    arr(key, std::span<double>(x));
+    out = std::move(x);
+  }
+
+  /// A quoted string (a file name).
+  void string(const std::string& key, std::string& out, bool required, const std::string& why) {
+    const toml::node* n = find(key);
+    if (n == nullptr) {
+      if (required) v_.fail(key, "(missing)", "is required " + why);
+      return;
+    }
+    if (!n->is_string()) {
+      v_.fail(key, node_text(*n), "must be a quoted string" + type_hint(*n));
+      return;
+    }
+    out = n->as_string()->get();
+  }
+
+  /// An array of quoted strings (joint names, per-joint expressions).
+  void strings(const std::string& key, std::vector<std::string>& out) {
+    const toml::node* n = find(key);
+    if (n == nullptr) return;
+    const toml::array* a = n->as_array();
+    if (a == nullptr) {
+      v_.fail(key, node_text(*n),
+              "must be an array of quoted strings, one per joint" + type_hint(*n));
+      return;
+    }
+    std::vector<std::string> x;
+    for (std::size_t i = 0; i < a->size(); ++i) {
+      const toml::node& e = (*a)[i];
+      if (!e.is_string()) {
+        v_.fail(fmt::format("{}[{}]", key, i), node_text(e), "must be a quoted string");
+        return;
+      }
+      x.push_back(e.as_string()->get());
+    }
+    out = std::move(x);
+  }
+
   bool str(const std::string& key, std::string& out, std::span<const std::string_view> allowed) {
     const toml::node* n = find(key);
     if (n == nullptr) return false;
@@ -360,9 +412,10 @@ class Reader {
       if (const ConfigKey* k = find_key(key, t)) return k->scope;
     }
     for (const PlantKind pk :
-         {PlantKind::kManipulator, PlantKind::kExpression, PlantKind::kTwoLink}) {
+         {PlantKind::kManipulator, PlantKind::kExpression, PlantKind::kTwoLink, PlantKind::kUrdf}) {
       t.plant_kind = pk;
-      t.reference_kind = pk == PlantKind::kTwoLink ? ReferenceKind::kPaper : c.reference_kind;
+      t.reference_kind = pk == PlantKind::kTwoLink || pk == PlantKind::kUrdf ? ReferenceKind::kPaper
+                                                                             : c.reference_kind;
       if (const ConfigKey* k = find_key(key, t)) return k->scope;
     }
     return find_key(key)->scope;
@@ -395,13 +448,17 @@ std::string type_words(const ConfigKey& k) {
     case KeyType::kBool:
       return "true or false";
     case KeyType::kFloatArray:
-      return fmt::format("an array of {} finite numbers", k.length);
+      return k.length == 0 ? std::string("an array of finite numbers, one per joint")
+                           : fmt::format("an array of {} finite numbers", k.length);
     case KeyType::kIntArray:
       return fmt::format("an array of {} integers", k.length);
     case KeyType::kConstants:
       return "a table";
+    case KeyType::kStringArray:
+      return "an array of quoted strings";
     case KeyType::kEnum:
     case KeyType::kExpression:
+    case KeyType::kString:
       break;
   }
   return "a string";
@@ -481,10 +538,17 @@ void apply_element_override(toml::table& root, const std::string& key, std::size
                        type_words(*k)));
     return;
   }
-  if (index >= k->length) {
+  // A per-joint array (length 0) has as many elements as the configuration gives it.
+  const KeyValue current = k->get(so_far);
+  const std::size_t length = k->length != 0 ? k->length
+                             : std::holds_alternative<std::vector<double>>(current)
+                                 ? std::get<std::vector<double>>(current).size()
+                                 : 0;
+  if (index >= length) {
     v.fail("--set " + key, value,
-           fmt::format("is out of range: {} has {} elements (indices 0 to {})", base, k->length,
-                       k->length - 1));
+           length == 0 ? fmt::format("is out of range: {} is empty (give the whole array)", base)
+                       : fmt::format("is out of range: {} has {} elements (indices 0 to {})", base,
+                                     length, length - 1));
     return;
   }
   toml::table parsed;
@@ -506,7 +570,7 @@ void apply_element_override(toml::table& root, const std::string& key, std::size
     n = t->get(leaf);
   }
   toml::array* a = n->as_array();
-  if (a == nullptr || a->size() != k->length) {
+  if (a == nullptr || a->size() != length) {
     v.fail("--set " + key, value,
            fmt::format("cannot set an element: {} = {} is not {}", base, node_text(*n),
                        type_words(*k)));
@@ -540,7 +604,8 @@ void apply_override(toml::table& root, const std::string& kv, Validator& v) {
     // A bare word is a string (--set method=ftsmc) for string keys and unknown keys (so that the
     // unknown-key message names the key); for any other key a malformed value is an error here.
     const ConfigKey* k = find_key(key);
-    if (k != nullptr && k->type != KeyType::kEnum && k->type != KeyType::kExpression) {
+    if (k != nullptr && k->type != KeyType::kEnum && k->type != KeyType::kExpression &&
+        k->type != KeyType::kString) {
       // toml++'s description helps for arrays ("end-of-file" of an unclosed one) only.
       const std::string why =
           value.find('[') != std::string::npos ? fmt::format(" ({})", e.description()) : "";
@@ -658,7 +723,11 @@ void read_key(Reader& r, const ConfigKey& k, RunConfig& c) {
     }
     case KeyType::kFloatArray: {
       auto x = std::get<std::vector<double>>(k.get(c));
-      r.arr(name, std::span<double>(x));
+      if (k.length == 0) {
+        r.list(name, x);
+      } else {
+        r.arr(name, std::span<double>(x));
+      }
       store(x);
       break;
     }
@@ -671,6 +740,18 @@ void read_key(Reader& r, const ConfigKey& k, RunConfig& c) {
     case KeyType::kExpression: {
       auto x = std::get<std::string>(k.get(c));
       r.expr(name, x, !k.required.empty(), std::string(k.required));
+      store(x);
+      break;
+    }
+    case KeyType::kString: {
+      auto x = std::get<std::string>(k.get(c));
+      r.string(name, x, !k.required.empty(), std::string(k.required));
+      store(x);
+      break;
+    }
+    case KeyType::kStringArray: {
+      auto x = std::get<std::vector<std::string>>(k.get(c));
+      r.strings(name, x);
       store(x);
       break;
     }
@@ -737,6 +818,9 @@ void validate_expressions(const RunConfig& c, Validator& v) {
   }
 }
 
+void refuse_single_joint_only(const RunConfig& c, Validator& v);
+void validate_urdf(const RunConfig& c, Validator& v);
+
 // ---- two-link: physical parameters, per-joint gains and reference ----
 void validate_two_link(const RunConfig& c, Validator& v) {
   if (c.plant_kind != PlantKind::kTwoLink) return;
@@ -761,9 +845,16 @@ void validate_two_link(const RunConfig& c, Validator& v) {
     validate(c.two_link.gains[i], v, fmt::format("joint{}.gains", i + 1));
   }
   v.require(p.gravity >= 0.0, "plant.gravity", p.gravity, "must be non-negative (m/s^2)");
-  // The multi-joint loop (sim/multi_loop.hpp) is continuous-mode with an ideal sensor and
-  // actuator and backward-difference / observer / oracle sources: refuse, never ignore, the rest.
-  const std::string why = "is not supported with plant.model = \"two-link\" (single-joint only)";
+  refuse_single_joint_only(c, v);
+}
+
+// The multi-joint loop (sim/multi_loop.hpp) is continuous-mode with an ideal sensor and
+// actuator and backward-difference / observer / oracle sources: refuse, never ignore, the rest.
+void refuse_single_joint_only(const RunConfig& c, Validator& v) {
+  const std::string why = fmt::format(
+      "is not supported with plant.model = \"{}\" (single-joint "
+      "only)",
+      to_string(c.plant_kind));
   if (c.sim.mode == ControllerMode::kSampled)
     v.fail("simulation.controller_mode", "\"sampled\"", why);
   if (c.controller.derivatives == DerivativeSource::kLevant)
@@ -856,6 +947,79 @@ void validate_into(const RunConfig& c, Validator& v) {
   v.require(c.sim.g_min >= 0.0, "plant.g_min", c.sim.g_min, "must be non-negative");
   validate_expressions(c, v);
   validate_two_link(c, v);
+  validate_urdf(c, v);
+}
+
+// ---- urdf: the file, the joints, one element per joint in every per-joint array ----
+void validate_urdf(const RunConfig& c, Validator& v) {
+  if (c.plant_kind != PlantKind::kUrdf) return;
+  refuse_single_joint_only(c, v);
+  if (c.urdf.file.empty()) return;  // "is required" was reported
+  const std::unique_ptr<UrdfRobot> robot = UrdfRobot::load(urdf_robot_spec(c), v);
+  if (robot == nullptr) return;
+  const UrdfConfig& u = c.urdf;
+  const int n = robot->dofs();
+  if (n > kMaxUrdfJoints) {
+    v.fail("plant.joints", fmt::format("({} joints)", n),
+           fmt::format("controls more than {} joints (the most a URDF run is compiled for); "
+                       "list the joints to control in plant.joints",
+                       kMaxUrdfJoints));
+  }
+  const std::string names = fmt::format("{}", fmt::join(robot->joint_names(), ", "));
+  const auto sized = [&](const char* key, std::size_t size) {
+    if (size != 0 && size != static_cast<std::size_t>(n)) {
+      v.fail(key, fmt::format("({} elements)", size),
+             fmt::format("must have one element per controlled joint: {} ({}), or none", n, names));
+      return false;
+    }
+    return true;
+  };
+  const auto each = [&](const char* key, const std::vector<double>& x, auto ok, const char* rule) {
+    if (!sized(key, x.size())) return;
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      v.require(ok(x[i]), fmt::format("{}[{}]", key, i), x[i], rule);
+    }
+  };
+  const auto any = [](double) { return true; };
+  const auto nonneg = [](double x) { return x >= 0.0; };
+  const double lim = c.sim.max_abs;
+  const auto bounded = [lim](double x) { return std::abs(x) <= lim; };
+  each("plant.damping", u.damping, nonneg, "must be non-negative (N m s/rad)");
+  each("plant.coulomb", u.coulomb, nonneg, "must be non-negative (N m)");
+  each(
+      "plant.eta", u.eta, [](double x) { return x > 0.0; }, "must be positive (Assumption 1)");
+  each("plant.d_dot_bound", u.d_dot_bound, nonneg, "must be non-negative (eq. 36)");
+  each("plant.nominal_q", u.nominal_q, any, "");
+  each("reference.amplitude", u.amplitude, any, "");
+  each("reference.omega", u.omega, nonneg, "must be non-negative");
+  each("reference.phase", u.phase, any, "");
+  each("reference.offset", u.offset, any, "");
+  const std::string within =
+      fmt::format("must satisfy |x| <= simulation.max_abs = {}", format_value(lim));
+  each("initial.x1", u.x1, bounded, within.c_str());
+  each("initial.x2", u.x2, bounded, within.c_str());
+  each("initial.xhat1", u.xhat1, bounded, within.c_str());
+  each("initial.xhat2", u.xhat2, bounded, within.c_str());
+  if (!sized("plant.tau_d", u.tau_d.size())) return;
+  for (std::size_t i = 0; i < u.tau_d.size(); ++i) {
+    const int j = static_cast<int>(i) + 1;
+    const std::string key = fmt::format("plant.tau_d[{}]", i);
+    try {
+      const Expr e(u.tau_d[i], {"t", fmt::format("q_{}", j), fmt::format("dq_{}", j)},
+                   c.expression_plant.constants);
+      const int k = static_cast<int>(i);
+      const double x = e(c.sim.t0, urdf_at(u.x1, k, 0.0), urdf_at(u.x2, k, 0.0));
+      if (!std::isfinite(x)) {
+        v.fail(key, "\"" + u.tau_d[i] + "\"",
+               fmt::format("returned {} at the initial state (t = {}, q_{} and dq_{} from "
+                           "[initial])",
+                           format_value(x), format_value(c.sim.t0), j, j));
+      }
+    } catch (const std::invalid_argument& e) {
+      v.fail(key, "\"" + u.tau_d[i] + "\"",
+             fmt::format("is not a valid expression in t, q_{0}, dq_{0}: {1}", j, e.what()));
+    }
+  }
 }
 
 /// A sweep or settle spec given where a run configuration belongs (simulate, validate): every
@@ -908,6 +1072,8 @@ RunConfig parse_table(toml::table root, const std::string& name,
   validate_into(c, v);
   v.set_where(name);
   v.throw_if_any();
+  if (c.plant_kind == PlantKind::kUrdf)
+    c.urdf.names = UrdfRobot::load(urdf_robot_spec(c)).joint_names();
   return c;
 }
 
@@ -1013,8 +1179,38 @@ State initial_state(const InitialConditions& i) {
   return x;
 }
 
+std::string urdf_path(const RunConfig& cfg) {
+  const std::filesystem::path f(cfg.urdf.file);
+  if (f.is_absolute() || cfg.source.empty()) return f.string();
+  return (std::filesystem::path(cfg.source).parent_path() / f).lexically_normal().string();
+}
+
+UrdfRobotSpec urdf_robot_spec(const RunConfig& cfg) {
+  UrdfRobotSpec s;
+  s.path = urdf_path(cfg);
+  s.shown = cfg.urdf.file;
+  s.joints = cfg.urdf.joints;
+  s.gravity = cfg.urdf.gravity;
+  return s;
+}
+
 RunConfig joint_config(const RunConfig& cfg, int i) {
   const auto k = static_cast<std::size_t>(i);
+  if (cfg.plant_kind == PlantKind::kUrdf) {
+    const UrdfConfig& u = cfg.urdf;
+    RunConfig j = cfg;
+    j.initial = InitialConditions{urdf_at(u.x1, i, 0.0),
+                                  urdf_at(u.x2, i, 0.0),
+                                  urdf_at(u.xhat1, i, 0.0),
+                                  urdf_at(u.xhat2, i, 0.0),
+                                  0.0,
+                                  urdf_at(u.xhat2, i, 0.0),
+                                  0.0};
+    j.reference = SinusoidReference{urdf_at(u.amplitude, i, 0.0), urdf_at(u.omega, i, 0.0),
+                                    urdf_at(u.phase, i, 0.0), urdf_at(u.offset, i, 0.0)};
+    j.reference_kind = ReferenceKind::kPaper;
+    return j;
+  }
   RunConfig j = cfg;
   j.controller.gains = cfg.two_link.gains[k];
   j.initial = cfg.two_link.initial[k];

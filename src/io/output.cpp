@@ -538,7 +538,7 @@ void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRu
   const int nj = static_cast<int>(out.sim.logs.size());
   // Combined metrics.json: run-level keys as in the single-joint file, per-joint objects.
   nlohmann::json top;
-  top["plant"] = "two-link";
+  top["plant"] = std::string(to_string(cfg.plant_kind));
   top["joint_count"] = nj;
   nlohmann::json joints = nlohmann::json::array();
   std::vector<std::pair<std::string, std::string>> files;  // (path, content), formatted first
@@ -552,13 +552,13 @@ void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRu
     const nlohmann::json nominal = {
         {"Jbar", jbar},
         {"g", 1.0 / jbar},
-        {"theta1", -cfg.two_link.params.damping[static_cast<std::size_t>(i)] / jbar},
+        {"theta1", -out.nominal_damping[static_cast<std::size_t>(i)] / jbar},
         {"note", "f_i = theta1 x2, g_i = 1/Jbar_i, Jbar_i = 1/[M(qbar)^-1]_ii"}};
     jm["nominal_model"] = nominal;
     joints.push_back(jm);
     nlohmann::json single = run_json(jc, jo);  // exactly the single-joint format, plus labels
     single["joint"] = i + 1;
-    single["plant"] = "two-link";
+    single["plant"] = std::string(to_string(cfg.plant_kind));
     single["nominal_model"] = nominal;
     const std::string sub = fmt::format("{}/joint{}", dir, i + 1);
     files.emplace_back(sub + "/timeseries.csv",
@@ -570,7 +570,11 @@ void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRu
   for (const char* k : {"status", "partial", "diverged", "run", "ORACLE_DIAGNOSTIC"}) {
     if (run0.contains(k)) top[k] = run0[k];
   }
-  top["two_link"] = two_link_json(cfg.two_link.params);
+  if (cfg.plant_kind == PlantKind::kTwoLink) {
+    top["two_link"] = two_link_json(cfg.two_link.params);
+  } else {
+    top["urdf"] = {{"file", cfg.urdf.file}, {"joints", cfg.urdf.names}};
+  }
   files.emplace_back(dir + "/timeseries.csv", multi_csv(out, cfg.output.decimation, oracle));
   files.emplace_back(dir + "/metrics.json", top.dump(2) + "\n");
   // Committed together (creates and marks DIR and DIR/jointN), as stage_run's files are.

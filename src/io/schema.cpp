@@ -51,6 +51,17 @@ template <class T, std::size_t N>
 std::vector<T> vec(const std::array<T, N>& a) {
   return {a.begin(), a.end()};
 }
+template <class T>
+std::vector<T> vec(const std::vector<T>& a) {
+  return a;
+}
+// A per-joint array of plant.model = "urdf": any length (validate() checks it against the
+// URDF's joint count).
+template <class T>
+std::string_view store(std::vector<T>& out, const KeyValue& v) {
+  out = std::get<std::vector<T>>(v);
+  return {};
+}
 template <class T, std::size_t N>
 std::string_view store(std::array<T, N>& out, const KeyValue& v) {
   const auto& x = std::get<std::vector<T>>(v);
@@ -88,6 +99,12 @@ const std::string& text(const KeyValue& v) { return std::get<std::string>(v); }
     if (x.size() != 2) return kBadLength;                          \
     c.aos[0].m = x[0];                                             \
     c.aos[1].m = x[1];                                             \
+    return {};                                                     \
+  }
+#define FXSMC_KEY_SA(path)                                         \
+  .get = [](const RunConfig& c) -> KeyValue { return c.path; },    \
+  .set = [](RunConfig& c, const KeyValue& v) -> std::string_view { \
+    c.path = std::get<std::vector<std::string>>(v);                \
     return {};                                                     \
   }
 #define FXSMC_KEY_E(to_name, parse, path)                                             \
@@ -268,7 +285,8 @@ const std::array kKeys{
     ConfigKey{.name = "plant.model",
               .type = T::kEnum,
               .scope = S::kAll,
-              .help = "manipulator (eq. 31-36), expression (docs/plants.md) or two-link",
+              .help = "manipulator (eq. 31-36), expression (docs/plants.md), two-link or urdf "
+                      "(docs/robots.md)",
               .choices = kPlants,
               FXSMC_KEY_E(to_string, parse_enum, plant_kind)},
     ConfigKey{.name = "plant.g_min",
@@ -461,6 +479,73 @@ const std::array kKeys{
               .rule = ">= 0",
               .help = "eq. (35) form",
               FXSMC_KEY_A(two_link.params.d_sin_freq)},
+    // plant.model = "urdf" (docs/robots.md): arrays have one element per controlled joint; an
+    // empty array (the default) gives every joint the value in its help.
+    ConfigKey{.name = "plant.urdf",
+              .type = T::kString,
+              .scope = S::kUrdf,
+              .rule = "a readable URDF file",
+              .help = "the robot's URDF, relative to the configuration file's folder",
+              .required = "when plant.model = \"urdf\" (the robot's URDF file)",
+              FXSMC_KEY_S(urdf.file)},
+    ConfigKey{.name = "plant.joints",
+              .type = T::kStringArray,
+              .scope = S::kUrdf,
+              .rule = "revolute, continuous or prismatic joints of the URDF, each once",
+              .help = "joints to control, in state order; the others are locked at their zero "
+                      "(empty: every movable joint in file order)",
+              FXSMC_KEY_SA(urdf.joints)},
+    ConfigKey{.name = "plant.gravity",
+              .type = T::kFloatArray,
+              .length = 3,
+              .scope = S::kUrdf,
+              .unit = "m/s^2",
+              .rule = "finite",
+              .help = "gravity in the URDF's world frame",
+              FXSMC_KEY_A(urdf.gravity)},
+    ConfigKey{.name = "plant.damping",
+              .type = T::kFloatArray,
+              .scope = S::kUrdf,
+              .unit = "N m s/rad",
+              .rule = ">= 0",
+              .help = "viscous joint friction B_i, also in the nominal f_i (empty: the URDF's "
+                      "<dynamics damping>)",
+              FXSMC_KEY_A(urdf.damping)},
+    ConfigKey{.name = "plant.coulomb",
+              .type = T::kFloatArray,
+              .scope = S::kUrdf,
+              .unit = "N m",
+              .rule = ">= 0",
+              .help = "Coulomb friction F_i sign(dq_i) (empty: the URDF's <dynamics friction>)",
+              FXSMC_KEY_A(urdf.coulomb)},
+    ConfigKey{.name = "plant.tau_d",
+              .type = T::kStringArray,
+              .scope = S::kUrdf,
+              .unit = "N m",
+              .rule = "expressions in t, q_i, dq_i (i: the joint's number)",
+              .help = "external torque per joint, the truth (empty: none)",
+              FXSMC_KEY_SA(urdf.tau_d)},
+    ConfigKey{.name = "plant.eta",
+              .type = T::kFloatArray,
+              .scope = S::kUrdf,
+              .unit = "rad/s",
+              .rule = "> 0 (Assumption 1)",
+              .help = "bound on |dq_i| (empty: 1)",
+              FXSMC_KEY_A(urdf.eta)},
+    ConfigKey{.name = "plant.d_dot_bound",
+              .type = T::kFloatArray,
+              .scope = S::kUrdf,
+              .rule = ">= 0 (eq. 36)",
+              .help = "|d'| term of delta2, eq. (36) form (empty: 1.1)",
+              FXSMC_KEY_A(urdf.d_dot_bound)},
+    ConfigKey{.name = "plant.nominal_q",
+              .type = T::kFloatArray,
+              .scope = S::kUrdf,
+              .unit = "rad",
+              .rule = "finite",
+              .help = "configuration qbar of the nominal models Jbar_i = 1/[M(qbar)^-1]_ii "
+                      "(empty: 0)",
+              FXSMC_KEY_A(urdf.nominal_q)},
     // [jointN.gains]: default = the [gains] value (Table 1 of the method unless given).
     FXSMC_GAIN_KEYS("joint1.gains.", S::kTwoLink, two_link.gains[0], "gains."),
     FXSMC_GAIN_KEYS("joint2.gains.", S::kTwoLink, two_link.gains[1], "gains."),
@@ -493,6 +578,31 @@ const std::array kKeys{
               .unit = "rad",
               .help = "per joint",
               FXSMC_KEY_J(two_link.reference, offset)},
+    ConfigKey{.name = "reference.amplitude",
+              .type = T::kFloatArray,
+              .scope = S::kUrdf,
+              .unit = "rad",
+              .help = "per joint (empty: 0)",
+              FXSMC_KEY_A(urdf.amplitude)},
+    ConfigKey{.name = "reference.omega",
+              .type = T::kFloatArray,
+              .scope = S::kUrdf,
+              .unit = "rad/s",
+              .rule = ">= 0",
+              .help = "per joint (empty: 0)",
+              FXSMC_KEY_A(urdf.omega)},
+    ConfigKey{.name = "reference.phase",
+              .type = T::kFloatArray,
+              .scope = S::kUrdf,
+              .unit = "rad",
+              .help = "per joint (empty: 0)",
+              FXSMC_KEY_A(urdf.phase)},
+    ConfigKey{.name = "reference.offset",
+              .type = T::kFloatArray,
+              .scope = S::kUrdf,
+              .unit = "rad",
+              .help = "per joint (empty: 0)",
+              FXSMC_KEY_A(urdf.offset)},
     ConfigKey{.name = "constants",
               .type = T::kConstants,
               .scope = S::kAll,
@@ -504,6 +614,13 @@ const std::array kKeys{
     ConfigKey{.name = "reference.model",
               .type = T::kEnum,
               .scope = S::kTwoLink,
+              .help = "per joint q_id = offset + amplitude cos(omega t + phase)",
+              .choices = kSinusoid,
+              .get = [](const RunConfig&) -> KeyValue { return std::string("sinusoid"); },
+              .set = [](RunConfig&, const KeyValue&) -> std::string_view { return {}; }},
+    ConfigKey{.name = "reference.model",
+              .type = T::kEnum,
+              .scope = S::kUrdf,
               .help = "per joint q_id = offset + amplitude cos(omega t + phase)",
               .choices = kSinusoid,
               .get = [](const RunConfig&) -> KeyValue { return std::string("sinusoid"); },
@@ -609,6 +726,32 @@ const std::array kKeys{
               .scope = S::kTwoLink,
               .help = "integral part of u (interp-8)",
               FXSMC_KEY_J(two_link.initial, u1)},
+    ConfigKey{.name = "initial.x1",
+              .type = T::kFloatArray,
+              .scope = S::kUrdf,
+              .unit = "rad",
+              .rule = "|x| <= simulation.max_abs",
+              .help = "q(0) (empty: 0); the controllers' other states start at 0",
+              FXSMC_KEY_A(urdf.x1)},
+    ConfigKey{.name = "initial.x2",
+              .type = T::kFloatArray,
+              .scope = S::kUrdf,
+              .unit = "rad/s",
+              .rule = "|x| <= simulation.max_abs",
+              .help = "q'(0) (empty: 0)",
+              FXSMC_KEY_A(urdf.x2)},
+    ConfigKey{.name = "initial.xhat1",
+              .type = T::kFloatArray,
+              .scope = S::kUrdf,
+              .rule = "|x| <= simulation.max_abs",
+              .help = "x-hat1(0) (empty: 0)",
+              FXSMC_KEY_A(urdf.xhat1)},
+    ConfigKey{.name = "initial.xhat2",
+              .type = T::kFloatArray,
+              .scope = S::kUrdf,
+              .rule = "|x| <= simulation.max_abs",
+              .help = "x-hat2(0), also x-hat11(0) (empty: 0)",
+              FXSMC_KEY_A(urdf.xhat2)},
     ConfigKey{.name = "initial.x1",
               .type = T::kFloat,
               .scope = S::kSingleJoint,
@@ -794,12 +937,14 @@ const std::array kKeys{
 #undef FXSMC_KEY_S
 #undef FXSMC_KEY_A
 #undef FXSMC_KEY_J
+#undef FXSMC_KEY_SA
 #undef FXSMC_KEY_E
 
 std::span<const ConfigKey> config_keys() { return kKeys; }
 
 bool applies(const ConfigKey& k, const RunConfig& c) noexcept {
   const bool two = c.plant_kind == PlantKind::kTwoLink;
+  const bool multi = two || c.plant_kind == PlantKind::kUrdf;
   switch (k.scope) {
     case KeyScope::kAll:
       return true;
@@ -809,10 +954,12 @@ bool applies(const ConfigKey& k, const RunConfig& c) noexcept {
       return c.plant_kind == PlantKind::kExpression;
     case KeyScope::kTwoLink:
       return two;
+    case KeyScope::kUrdf:
+      return c.plant_kind == PlantKind::kUrdf;
     case KeyScope::kSingleJoint:
-      return !two;
+      return !multi;
     case KeyScope::kPaperReference:
-      return !two && c.reference_kind == ReferenceKind::kPaper;
+      return !multi && c.reference_kind == ReferenceKind::kPaper;
     case KeyScope::kExpressionReference:
       return c.reference_kind == ReferenceKind::kExpression;
   }
@@ -876,11 +1023,16 @@ std::string type_text(const ConfigKey& k) {
       return "one of " + s;
     }
     case KeyType::kFloatArray:
-      return fmt::format("{} floats", k.length);
+      return k.length == 0 ? std::string("floats, one per joint")
+                           : fmt::format("{} floats", k.length);
     case KeyType::kIntArray:
       return fmt::format("{} integers", k.length);
     case KeyType::kExpression:
       return "expression (string)";
+    case KeyType::kString:
+      return "string";
+    case KeyType::kStringArray:
+      return "strings, one per joint";
     case KeyType::kConstants:
       return "table";
   }
@@ -899,6 +1051,8 @@ std::string_view scope_condition(KeyScope s) noexcept {
       return "plant.model = \"expression\"";
     case KeyScope::kTwoLink:
       return "plant.model = \"two-link\"";
+    case KeyScope::kUrdf:
+      return "plant.model = \"urdf\"";
     case KeyScope::kSingleJoint:
       return "plant.model = \"manipulator\" or \"expression\"";
     case KeyScope::kPaperReference:
@@ -919,6 +1073,7 @@ std::string default_text(const ConfigKey& k) {
                     default_config(Method::kOfsmc)};
   for (RunConfig& c : d) {  // the scope's model, so that the key applies
     if (k.scope == KeyScope::kTwoLink) c.plant_kind = PlantKind::kTwoLink;
+    if (k.scope == KeyScope::kUrdf) c.plant_kind = PlantKind::kUrdf;
     if (k.scope == KeyScope::kExpressionPlant) c.plant_kind = PlantKind::kExpression;
     if (k.scope == KeyScope::kExpressionReference) c.reference_kind = ReferenceKind::kExpression;
   }

@@ -74,7 +74,7 @@ int simd_width(SimdLevel l) noexcept {
 }
 
 bool batchable(const RunConfig& cfg) noexcept {
-  return cfg.plant_kind != PlantKind::kTwoLink && cfg.sim.mode == ControllerMode::kContinuous;
+  return !is_multi_joint(cfg) && cfg.sim.mode == ControllerMode::kContinuous;
 }
 
 std::string batch_mismatch(const RunConfig& a, const RunConfig& b) {

@@ -123,6 +123,11 @@ CheckReport check_assumptions(const RunConfig& cfg, const StopSource* stop) {
   CheckReport r;
   r.step = cfg.sim.step;
   r.lag = cfg.sim.mode == ControllerMode::kSampled ? samples_per_period(cfg.sim) : 1;
+  if (cfg.plant_kind == PlantKind::kUrdf) {
+    throw ConfigError(
+        {Violation{"plant.model", "\"urdf\"",
+                   "is not supported by `fxsmc check` yet (docs/robots.md)", cfg.source}});
+  }
   if (is_multi_joint(cfg)) {
     const MultiRunOutput run = run_multi(cfg, stop);
     r.status = run.sim.status;

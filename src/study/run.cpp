@@ -6,6 +6,7 @@
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/sim/multi_loop.hpp"
+#include "run_urdf.hpp"
 
 namespace fxsmc {
 
@@ -88,7 +89,10 @@ SimStatus drive_two_link(const RunConfig& cfg, const StopSource* stop, Sinks&...
 
 }  // namespace
 
-int joint_count(const RunConfig& cfg) noexcept { return is_multi_joint(cfg) ? kTwoLinkJoints : 1; }
+int joint_count(const RunConfig& cfg) noexcept {
+  if (cfg.plant_kind == PlantKind::kUrdf) return static_cast<int>(cfg.urdf.names.size());
+  return is_multi_joint(cfg) ? kTwoLinkJoints : 1;
+}
 
 RunOutput run(const RunConfig& cfg, const StopSource* stop) {
   if (is_multi_joint(cfg))
@@ -100,6 +104,7 @@ RunOutput run(const RunConfig& cfg, const StopSource* stop) {
 MultiRunOutput run_multi(const RunConfig& cfg, const StopSource* stop) {
   if (!is_multi_joint(cfg))
     throw std::invalid_argument("run_multi(): not a multi-joint configuration");
+  if (cfg.plant_kind == PlantKind::kUrdf) return run_multi_urdf(cfg, stop);
   const auto n = static_cast<std::size_t>(step_count(cfg.sim) + 1);
   LogSink<kTwoLinkJoints> log(1, n);
   MetricsSink<kTwoLinkJoints> met(1, cfg.sim.step, cfg.metrics, true, n);
@@ -113,6 +118,7 @@ MultiRunOutput run_multi(const RunConfig& cfg, const StopSource* stop) {
     out.metrics.push_back(met.metrics(0, i));
     out.bounds.push_back(compute_bounds(cfg.controller.method, cfg.two_link.gains[k]));
     out.nominal_inertia.push_back(arm.nominal_inertia(i));
+    out.nominal_damping.push_back(cfg.two_link.params.damping[k]);
   }
   return out;
 }
@@ -145,6 +151,7 @@ RunOutput run_to_folder(const RunConfig& cfg, const std::string& dir, const Stop
 
 RunSummary run_summary(const RunConfig& cfg, bool keep_spectrum, const StopSource* stop) {
   const auto n = keep_spectrum ? static_cast<std::size_t>(step_count(cfg.sim) + 1) : 0;
+  if (cfg.plant_kind == PlantKind::kUrdf) return run_summary_urdf(cfg, keep_spectrum, stop);
   RunSummary out;
   if (is_multi_joint(cfg)) {
     MetricsSink<kTwoLinkJoints> met(1, cfg.sim.step, cfg.metrics, keep_spectrum, n);

@@ -186,8 +186,10 @@ std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads, const Sto
     std::vector<double> x1(nj), x2(nj);
     SettleRow* row = &rows[first_row[mi] + static_cast<std::size_t>(k) * nj];
     for (std::size_t j = 0; j < nj; ++j) {
-      const RefSample r =
-          multi ? base.two_link.reference[j](base.sim.t0) : base.reference(base.sim.t0);
+      const bool two = base.plant_kind == PlantKind::kTwoLink;
+      const RefSample r = two     ? base.two_link.reference[j](base.sim.t0)
+                          : multi ? joint_config(base, static_cast<int>(j)).reference(base.sim.t0)
+                                  : base.reference(base.sim.t0);
       SettleRow& rj = row[j];
       rj.config = spec.methods[mi];
       rj.method = std::string(to_string(base.controller.method));
@@ -198,7 +200,7 @@ std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads, const Sto
       rj.x2_0 = r.x2d + rj.e2_0;
       rj.x0_norm = std::hypot(rj.x1_0, rj.x2_0);
       rj.bounds = compute_bounds(base.controller.method,
-                                 multi ? base.two_link.gains[j] : base.controller.gains);
+                                 two ? base.two_link.gains[j] : base.controller.gains);
       rj.tol = base.metrics.convergence_tol;
       x1[j] = rj.x1_0;
       x2[j] = rj.x2_0;
@@ -209,7 +211,8 @@ std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads, const Sto
     if (spec.observer_exact) {
       o.push_back("initial.xhat1=" + value_of(x1));
       o.push_back("initial.xhat2=" + value_of(x2));
-      o.push_back("initial.xhat11=" + value_of(x2));
+      // plant.model = "urdf" has no initial.xhat11 key: its x-hat11(0) is x-hat2(0).
+      if (base.plant_kind != PlantKind::kUrdf) o.push_back("initial.xhat11=" + value_of(x2));
     }
     try {
       cfgs[static_cast<std::size_t>(idx)] = load_config(spec.methods[mi], o);

@@ -13,6 +13,7 @@
 #include "fxsmc/plant/manipulator.hpp"
 #include "fxsmc/plant/reference.hpp"
 #include "fxsmc/plant/two_link.hpp"
+#include "fxsmc/plant/urdf_robot.hpp"
 #include "fxsmc/sim/closed_loop.hpp"
 #include "fxsmc/sim/engine.hpp"
 
@@ -34,16 +35,18 @@ struct OutputSettings {
   bool mat{false};    ///< also write timeseries.mat (same columns and samples as the CSV)
 };
 
-/// [plant] model: the built-in manipulator (eq. 31-36), an expression plant, or the two-link arm.
-enum class PlantKind { kManipulator, kExpression, kTwoLink };
+/// [plant] model: the built-in manipulator (eq. 31-36), an expression plant, the two-link arm, or
+/// a serial robot read from a URDF (docs/robots.md).
+enum class PlantKind { kManipulator, kExpression, kTwoLink, kUrdf };
 /// [reference] model: the sinusoid of eq. (35) ("paper"; "sinusoid" per joint) or expressions.
 enum class ReferenceKind { kPaper, kExpression };
 template <>
 struct EnumNames<PlantKind> {
-  static constexpr std::array<EnumName<PlantKind>, 3> kList{
+  static constexpr std::array<EnumName<PlantKind>, 4> kList{
       {{PlantKind::kManipulator, "manipulator"},
        {PlantKind::kExpression, "expression"},
-       {PlantKind::kTwoLink, "two-link"}}};
+       {PlantKind::kTwoLink, "two-link"},
+       {PlantKind::kUrdf, "urdf"}}};
 };
 [[nodiscard]] inline std::string_view to_string(PlantKind v) noexcept { return enum_name(v); }
 template <>
@@ -66,6 +69,25 @@ struct TwoLinkConfig {
   std::array<Gains, 2> gains{};  ///< [gains] (Table 1 by default), then [jointN.gains] overrides
 };
 
+/// plant.model = "urdf" (docs/robots.md): the robot file and, per controlled joint, one element
+/// of each array (an empty array takes the default stated in docs/config.md for every joint).
+struct UrdfConfig {
+  std::string file;                 ///< plant.urdf as written; relative: to the config's folder
+  std::vector<std::string> joints;  ///< plant.joints; empty: every movable joint, file order
+  std::array<double, 3> gravity{0.0, 0.0, -9.81};  ///< m/s^2, URDF world frame
+  std::vector<double> damping;      ///< viscous B_i, N m s/rad; empty: the URDF's <dynamics>
+  std::vector<double> coulomb;      ///< Coulomb F_i, N m; empty: the URDF's <dynamics friction>
+  std::vector<std::string> tau_d;   ///< tau_d,i(t, q_i, dq_i), N m; empty: none
+  std::vector<double> eta;          ///< Assumption 1 per joint; empty: 1
+  std::vector<double> d_dot_bound;  ///< |d'| term of delta2 (eq. 36 form); empty: 1.1
+  std::vector<double> nominal_q;    ///< configuration of the nominal models; empty: 0
+  std::vector<double> amplitude, omega, phase, offset;  ///< q_id sinusoid; empty: 0
+  std::vector<double> x1, x2, xhat1, xhat2;             ///< initial state; empty: 0
+  /// The controlled joints' names, resolved from the URDF when the configuration is read (not a
+  /// key): their number is the joint count.
+  std::vector<std::string> names;
+};
+
 struct RunConfig {
   std::string source;  ///< file the configuration came from
   ControllerConfig controller{};
@@ -73,6 +95,7 @@ struct RunConfig {
   ManipulatorParams plant{};
   ExpressionPlantSpec expression_plant{};  ///< plant.model = "expression"
   TwoLinkConfig two_link{};                ///< plant.model = "two-link"
+  UrdfConfig urdf{};                       ///< plant.model = "urdf"
   ReferenceKind reference_kind{ReferenceKind::kPaper};
   SinusoidReference reference{};
   ExpressionReferenceSpec expression_reference{};  ///< reference.model = "expression"
@@ -104,9 +127,19 @@ void validate(const RunConfig& cfg);
 /// The same for one set of initial conditions (one joint).
 [[nodiscard]] State initial_state(const InitialConditions& i);
 
-/// True when cfg describes several joints (plant.model = "two-link").
+/// True when cfg describes several joints (plant.model = "two-link" or "urdf").
 [[nodiscard]] inline bool is_multi_joint(const RunConfig& cfg) noexcept {
-  return cfg.plant_kind == PlantKind::kTwoLink;
+  return cfg.plant_kind == PlantKind::kTwoLink || cfg.plant_kind == PlantKind::kUrdf;
+}
+
+/// plant.urdf resolved against the configuration file's folder (absolute paths unchanged).
+[[nodiscard]] std::string urdf_path(const RunConfig& cfg);
+/// What DART is given for the robot of cfg (file, joints, gravity; mass scale 1).
+[[nodiscard]] UrdfRobotSpec urdf_robot_spec(const RunConfig& cfg);
+/// Element i of a per-joint array of plant.model = "urdf", or `empty_value` when it is empty.
+[[nodiscard]] inline double urdf_at(const std::vector<double>& v, int i,
+                                    double empty_value) noexcept {
+  return v.empty() ? empty_value : v[static_cast<std::size_t>(i)];
 }
 
 /// The single-joint view of joint i of a multi-joint configuration (its gains, initial state,

@@ -19,18 +19,20 @@
 namespace fxsmc {
 
 /// One value of a key: a TOML scalar, a fixed-length array or an expression / enum name.
-using KeyValue =
-    std::variant<double, int, bool, std::string, std::vector<double>, std::vector<int>>;
+using KeyValue = std::variant<double, int, bool, std::string, std::vector<double>, std::vector<int>,
+                              std::vector<std::string>>;
 
 enum class KeyType {
   kFloat,
   kInt,
   kBool,
-  kEnum,        ///< a quoted name out of ConfigKey::choices
-  kFloatArray,  ///< exactly ConfigKey::length numbers
-  kIntArray,    ///< exactly ConfigKey::length integers
-  kExpression,  ///< a string holding an expression (docs/plants.md)
-  kConstants,   ///< the [constants] table: name = number
+  kEnum,         ///< a quoted name out of ConfigKey::choices
+  kFloatArray,   ///< exactly ConfigKey::length numbers (length 0: one per joint, any number)
+  kIntArray,     ///< exactly ConfigKey::length integers
+  kExpression,   ///< a string holding an expression (docs/plants.md)
+  kConstants,    ///< the [constants] table: name = number
+  kString,       ///< a quoted string (a file name)
+  kStringArray,  ///< an array of quoted strings, one per joint (names, expressions)
 };
 
 /// Which configurations a key belongs to: plant.model and reference.model select the keys of
@@ -40,6 +42,7 @@ enum class KeyScope {
   kManipulator,          ///< plant.model = "manipulator"
   kExpressionPlant,      ///< plant.model = "expression"
   kTwoLink,              ///< plant.model = "two-link" (arrays [joint1, joint2])
+  kUrdf,                 ///< plant.model = "urdf" (arrays of one element per joint)
   kSingleJoint,          ///< plant.model = "manipulator" or "expression"
   kPaperReference,       ///< single joint, reference.model = "paper"
   kExpressionReference,  ///< reference.model = "expression"
@@ -48,7 +51,7 @@ enum class KeyScope {
 struct ConfigKey {
   std::string_view name{};  ///< the dotted TOML key, e.g. "gains.a"
   KeyType type{KeyType::kFloat};
-  std::size_t length{0};  ///< array keys: the number of elements
+  std::size_t length{0};  ///< array keys: the number of elements (0: one per joint)
   KeyScope scope{KeyScope::kAll};
   std::string_view unit{};
   std::string_view rule{};  ///< what validate() requires, with the equation it comes from

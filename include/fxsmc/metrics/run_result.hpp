@@ -19,12 +19,13 @@ struct RunOutput {
   Bounds bounds;
 };
 
-/// A multi-joint run (plant.model = "two-link"): one result per joint.
+/// A multi-joint run (plant.model = "two-link" or "urdf"): one result per joint.
 struct MultiRunOutput {
   MultiSimResult sim;
   std::vector<Metrics> metrics;         ///< per joint
   std::vector<Bounds> bounds;           ///< per joint (each joint's gains)
   std::vector<double> nominal_inertia;  ///< Jbar_i of the nominal model, kg m^2
+  std::vector<double> nominal_damping;  ///< B_i of the nominal model, N m s/rad
 };
 
 /// What a sweep keeps of one run: the status and the metrics, streamed (no time series stored).

@@ -72,10 +72,11 @@ template <Plant P>
 /// plant.g, t, x1 and the value when g(t, x1) comes too close to 0 during the run (eq. 8).
 [[nodiscard]] RunOutput run(const RunConfig& cfg, const StopSource* stop = nullptr);
 
-/// Joints of the plant of cfg: 2 for plant.model = "two-link", else 1.
+/// Joints of the plant of cfg: 2 for plant.model = "two-link", the controlled joints of the
+/// URDF for "urdf" (resolved when the configuration was read), else 1.
 [[nodiscard]] int joint_count(const RunConfig& cfg) noexcept;
 
-/// A multi-joint run (plant.model = "two-link"): one result per joint.
+/// A multi-joint run (plant.model = "two-link" or "urdf"): one result per joint.
 [[nodiscard]] MultiRunOutput run_multi(const RunConfig& cfg, const StopSource* stop = nullptr);
 
 /// `fxsmc simulate`: the run of cfg (single joint) streamed into DIR: timeseries.csv as the run

@@ -1,0 +1,74 @@
+/// @file
+/// A serial robot read from a URDF, its rigid-body dynamics computed by DART (docs/robots.md):
+///   M(q) q'' + C(q, q') q' + g(q) = tau.
+/// DART stays behind this pimpl (src/plant/urdf_robot.cpp): no DART header reaches a public
+/// header. DART's own joint damping, springs, Coulomb friction and limits are zeroed: DART treats
+/// damping and springs implicitly with its time step and friction and limits only in
+/// World::step, which fxsmc does not use. The URDF's <dynamics damping friction> values are kept
+/// (urdf_damping, urdf_friction) for fxsmc to apply as torques in the RHS it integrates
+/// (plant/urdf_arm.hpp). Joints not controlled are locked at their URDF zero (welded).
+///
+/// Copies are independent (each owns a clone of the skeleton); one object must not be used from
+/// two threads at once (an evaluation writes the skeleton's state). Evaluations do not allocate.
+#pragma once
+
+#include <array>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace fxsmc {
+
+class Validator;
+
+struct UrdfRobotSpec {
+  std::string path;                 ///< the URDF file (already resolved against the config)
+  std::string shown;                ///< the path as the configuration gives it (messages)
+  std::vector<std::string> joints;  ///< joints to control, in this order; empty: every movable
+  std::array<double, 3> gravity{0.0, 0.0, -9.81};  ///< m/s^2, in the URDF's world frame
+  double mass_scale{1.0};  ///< every link's mass and inertia x this (a designer's model error)
+};
+
+class UrdfRobot {
+ public:
+  /// Reads and checks the URDF; every problem goes into `v` (key "plant.urdf" naming the file and
+  /// the element, or "plant.joints[i]"). Returns nullptr when `v` gained a violation.
+  [[nodiscard]] static std::unique_ptr<UrdfRobot> load(const UrdfRobotSpec& s, Validator& v);
+  /// Throwing form (ConfigError), for code that builds from a validated configuration.
+  [[nodiscard]] static UrdfRobot load(const UrdfRobotSpec& s);
+
+  UrdfRobot(const UrdfRobot& o);
+  UrdfRobot& operator=(const UrdfRobot& o);
+  UrdfRobot(UrdfRobot&&) noexcept;
+  UrdfRobot& operator=(UrdfRobot&&) noexcept;
+  ~UrdfRobot();
+
+  [[nodiscard]] int dofs() const noexcept;
+  /// The controlled joints' names, in state order.
+  [[nodiscard]] const std::vector<std::string>& joint_names() const noexcept;
+  /// <dynamics damping> (N m s/rad) and <dynamics friction> (N m) of each controlled joint.
+  [[nodiscard]] const std::vector<double>& urdf_damping() const noexcept;
+  [[nodiscard]] const std::vector<double>& urdf_friction() const noexcept;
+
+  /// q'' from DART's forward dynamics (articulated-body algorithm) at (q, q', tau); arrays of
+  /// dofs() values.
+  void forward_dynamics(const double* q, const double* qd, const double* tau,
+                        double* qdd) const noexcept;
+  /// M(q), column-major dofs() x dofs().
+  void mass_matrix(const double* q, double* m) const noexcept;
+  /// C(q, q') q' + g(q) (DART's Coriolis and gravity forces).
+  void bias(const double* q, const double* qd, double* h) const noexcept;
+  /// C(q, q') q' and g(q) separately.
+  void coriolis(const double* q, const double* qd, double* c) const noexcept;
+  void gravity(const double* q, double* g) const noexcept;
+  /// Kinetic + potential energy (tests: conservation of the unactuated frictionless arm).
+  [[nodiscard]] double energy(const double* q, const double* qd) const noexcept;
+
+  struct Impl;
+
+ private:
+  explicit UrdfRobot(std::unique_ptr<Impl> impl);
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace fxsmc

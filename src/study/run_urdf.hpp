@@ -1,0 +1,19 @@
+// plant.model = "urdf" in the one run path (study/run.cpp): the robot of the configuration as
+// the N-joint system of sim/multi_loop.hpp, for N = 1..kMaxUrdfJoints. Internal to src/study.
+#pragma once
+
+#include "fxsmc/io/config.hpp"
+#include "fxsmc/metrics/run_result.hpp"
+#include "fxsmc/plant/urdf_arm.hpp"
+
+namespace fxsmc {
+
+/// The joints of the URDF arm of cfg (friction, tau_d, the nominal models' numbers).
+[[nodiscard]] std::vector<UrdfJoint> urdf_joints(const RunConfig& cfg, const UrdfRobot& robot);
+
+/// run_multi(cfg) and run_summary(cfg) for plant.model = "urdf".
+[[nodiscard]] MultiRunOutput run_multi_urdf(const RunConfig& cfg, const StopSource* stop);
+[[nodiscard]] RunSummary run_summary_urdf(const RunConfig& cfg, bool keep_spectrum,
+                                          const StopSource* stop);
+
+}  // namespace fxsmc

@@ -1,0 +1,163 @@
+// plant.model = "urdf" (issue 17, docs/robots.md): DART's dynamics of configs/robots/*.urdf
+// against the hand-written two-link arm, the closed loop of the URDF configuration against the
+// hand-written configuration, and the controllers' view of the robot.
+#include <gtest/gtest.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "fxsmc/core/error.hpp"
+#include "fxsmc/io/config.hpp"
+#include "fxsmc/plant/two_link.hpp"
+#include "fxsmc/plant/urdf_arm.hpp"
+#include "fxsmc/plant/urdf_robot.hpp"
+#include "fxsmc/sim/multi_loop.hpp"
+#include "fxsmc/study/run.hpp"
+
+using namespace fxsmc;
+
+namespace {
+
+constexpr const char* kTwoLinkUrdf = FXSMC_SOURCE_DIR "/configs/robots/two_link.urdf";
+constexpr const char* kTwoLinkUrdfToml = FXSMC_SOURCE_DIR "/configs/robots/two_link.toml";
+constexpr const char* kTwoLinkToml = FXSMC_SOURCE_DIR "/configs/examples/two_link.toml";
+
+UrdfRobot two_link_robot() {
+  UrdfRobotSpec s;
+  s.path = kTwoLinkUrdf;
+  s.shown = "two_link.urdf";
+  return UrdfRobot::load(s);
+}
+
+/// |a - b| <= tol (1 + |b|): relative for large values, absolute near 0.
+double rel_err(double a, double b) { return std::abs(a - b) / (1.0 + std::abs(b)); }
+
+}  // namespace
+
+// M(q), C(q, q') q' + g(q) and q'' of DART for the URDF equal the hand-written closed forms
+// (Spong et al.) at random states: the same arm, rounding apart (measured <= 1e-14).
+TEST(Robots, DartTwoLinkMatchesHandWrittenModel) {
+  const UrdfRobot robot = two_link_robot();
+  ASSERT_EQ(robot.dofs(), 2);
+  EXPECT_EQ(robot.joint_names(), (std::vector<std::string>{"shoulder", "elbow"}));
+  TwoLinkParams p;
+  p.damping = {0.0, 0.0};  // the friction and tau_d are fxsmc's (plant/urdf_arm.hpp)
+  p.d_norm_gain = {0.0, 0.0};
+  p.d_sin_amp = {0.0, 0.0};
+  const TwoLinkArm arm(p, {1e-4, 1e-4});
+  std::mt19937_64 rng(17);
+  std::uniform_real_distribution<double> angle(-3.0, 3.0), rate(-5.0, 5.0), torque(-20.0, 20.0);
+  double worst = 0.0;
+  for (int k = 0; k < 200; ++k) {
+    const Eigen::Vector2d q(angle(rng), angle(rng)), qd(rate(rng), rate(rng)),
+        tau(torque(rng), torque(rng));
+    Eigen::Vector2d qdd, h;
+    Eigen::Matrix2d m;
+    robot.forward_dynamics(q.data(), qd.data(), tau.data(), qdd.data());
+    robot.mass_matrix(q.data(), m.data());
+    robot.bias(q.data(), qd.data(), h.data());
+    const Eigen::Vector2d qdd_ref = arm.accel(0.0, q, qd, tau);
+    const Eigen::Matrix2d m_ref = arm.mass(q[0], q[1]);
+    const Eigen::Vector2d h_ref = arm.coriolis(q, qd) + arm.gravity(q);
+    for (int i = 0; i < 2; ++i) {
+      worst = std::max({worst, rel_err(qdd[i], qdd_ref[i]), rel_err(h[i], h_ref[i])});
+      for (int j = 0; j < 2; ++j) worst = std::max(worst, rel_err(m(i, j), m_ref(i, j)));
+    }
+  }
+  EXPECT_LT(worst, 1e-9);
+}
+
+// The closed loop of configs/robots/two_link.toml (DART) follows configs/examples/two_link.toml
+// (the hand-written arm): every logged signal of both joints to 1e-9, relative to the signal's
+// largest magnitude over the run. Relative because u reaches tens of N m while e1 falls to
+// 1e-6 rad; the two runs differ only in the rounding of M^-1 (DART's articulated-body
+// recursion vs Eigen's closed-form 2x2 inverse), which the controllers' sig^b terms amplify
+// near e = 0 but not above 1e-9 over this 2 s run (measured in the test's output).
+TEST(Robots, TwoLinkUrdfClosedLoopMatchesHandWritten) {
+  const std::vector<std::string> sets{"simulation.t_final=2.0"};
+  const RunConfig urdf = load_config(kTwoLinkUrdfToml, sets);
+  const RunConfig hand = load_config(kTwoLinkToml, sets);
+  ASSERT_EQ(joint_count(urdf), 2);
+  const MultiRunOutput a = run_multi(urdf);
+  const MultiRunOutput b = run_multi(hand);
+  ASSERT_TRUE(a.sim.status.ok()) << a.sim.status.describe();
+  ASSERT_TRUE(b.sim.status.ok()) << b.sim.status.describe();
+  ASSERT_EQ(a.sim.logs.size(), 2U);
+  double worst = 0.0;
+  for (std::size_t j = 0; j < 2; ++j) {
+    EXPECT_NEAR(a.nominal_inertia[j], b.nominal_inertia[j], 1e-12 * b.nominal_inertia[j]);
+    const auto& la = a.sim.logs[j];
+    const auto& lb = b.sim.logs[j];
+    ASSERT_EQ(la.size(), lb.size());
+    for (double Signals::*m : {&Signals::x1, &Signals::x2, &Signals::u, &Signals::e1,
+                               &Signals::dhat, &Signals::xhat2}) {
+      double scale = 0.0, diff = 0.0;
+      for (std::size_t k = 0; k < la.size(); ++k) {
+        scale = std::max(scale, std::abs(lb[k].*m));
+        diff = std::max(diff, std::abs(la[k].*m - lb[k].*m));
+      }
+      worst = std::max(worst, diff / scale);
+    }
+    EXPECT_NEAR(a.metrics[j].IAE_e1, b.metrics[j].IAE_e1, 1e-9 * b.metrics[j].IAE_e1);
+    EXPECT_NEAR(a.metrics[j].ISV_u, b.metrics[j].ISV_u, 1e-9 * b.metrics[j].ISV_u);
+  }
+  std::printf("worst relative difference of a logged signal: %.3g\n", worst);
+  EXPECT_LT(worst, 1e-9);
+}
+
+// The controllers of a URDF arm are built from the designer's per-joint model only: the plant
+// (DART's truth, tau_d) is not a NominalModel and the model type cannot evaluate d or q''.
+template <class M>
+concept CanEvaluateD = requires(const M& m) { m.d(0.0, 0.0, 0.0); };
+template <class M>
+concept CanEvaluateAccel = requires(const M& m) { m.accel(0.0, 0.0, 0.0, 0.0); };
+TEST(Robots, ControllersCannotSeeTheTruth) {
+  using Arm = UrdfArm<2>;
+  static_assert(MultiPlant<Arm>);
+  static_assert(std::is_same_v<Arm::Model, ManipulatorModel>);
+  static_assert(!CanEvaluateD<Arm::Model>, "the designer's model must not expose d");
+  static_assert(!CanEvaluateAccel<Arm::Model>, "the designer's model must not expose q''");
+  static_assert(!NominalModel<Arm>, "the arm (truth) is not a model a controller can take");
+  using Loop = MultiClosedLoop<Arm, SinusoidReference>;
+  static_assert(std::is_same_v<std::remove_cvref_t<decltype(std::declval<Loop>().controller(0))>,
+                               ObserverController<ManipulatorModel>>);
+  SUCCEED();
+}
+
+// A missing URDF, malformed XML and an unknown joint are configuration errors naming the file
+// and the element (the same files run through the CLI in tests/data/bad_configs/).
+TEST(Robots, BadUrdfIsAConfigErrorNamingFileAndElement) {
+  const auto message = [](const std::string& toml) {
+    try {
+      (void)parse_config(toml, FXSMC_SOURCE_DIR "/tests/data/urdf/robot.toml");
+    } catch (const ConfigError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  const std::string head = "method = \"ffsmc\"\n[plant]\nmodel = \"urdf\"\n";
+  EXPECT_NE(message(head + "urdf = \"nowhere.urdf\"\n").find("plant.urdf = \"nowhere.urdf\" "
+                                                            "cannot be opened"),
+            std::string::npos);
+  const std::string bad_xml = message(head + "urdf = \"malformed.urdf\"\n");
+  EXPECT_NE(bad_xml.find("is not well-formed XML: line 5"), std::string::npos) << bad_xml;
+  const std::string bad_link = message(head + "urdf = \"bad_link.urdf\"\n");
+  EXPECT_NE(bad_link.find("<joint name=\"elbow\"> <child link=\"link3\"/> names no <link>"),
+            std::string::npos)
+      << bad_link;
+  const std::string bad_joint =
+      message(head + "urdf = \"../../../configs/robots/two_link.urdf\"\njoints = [\"wrist\"]\n");
+  EXPECT_NE(bad_joint.find("plant.joints[0] = \"wrist\" names no <joint> of the URDF"),
+            std::string::npos)
+      << bad_joint;
+  const std::string bad_len = message(
+      head + "urdf = \"../../../configs/robots/two_link.urdf\"\ndamping = [1.0, 2.0, 3.0]\n");
+  EXPECT_NE(bad_len.find("plant.damping = (3 elements) must have one element per controlled "
+                         "joint: 2 (shoulder, elbow)"),
+            std::string::npos)
+      << bad_len;
+}
