@@ -33,6 +33,16 @@ file(GLOB FXSMC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_
 foreach(src ${FXSMC_TEST_SOURCES})
   add_fxsmc_test(${src})
 endforeach()
+# tests/test_robots.cpp checks DART's dynamics against Orocos KDL reading the same URDF (the
+# independent library of issue 17; the library itself does not use KDL). Debian's kdl_parser
+# CMake package pulls in ROS's ament; the libraries are found directly.
+find_library(FXSMC_KDL_LIB orocos-kdl REQUIRED)
+find_library(FXSMC_KDL_PARSER_LIB kdl_parser REQUIRED)
+find_library(FXSMC_URDFDOM_LIB urdfdom_model REQUIRED)
+find_path(FXSMC_KDL_PARSER_INCLUDE kdl_parser/kdl_parser.hpp REQUIRED)
+target_link_libraries(test_robots PRIVATE ${FXSMC_KDL_PARSER_LIB} ${FXSMC_KDL_LIB}
+                      ${FXSMC_URDFDOM_LIB})
+target_include_directories(test_robots SYSTEM PRIVATE ${FXSMC_KDL_PARSER_INCLUDE})
 
 # The same sweep under `mpirun -n 2` must write a results.csv byte-identical to one process.
 if(FXSMC_WITH_MPI AND FXSMC_MPIEXEC)

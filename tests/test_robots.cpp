@@ -2,10 +2,18 @@
 // against the hand-written two-link arm, the closed loop of the URDF configuration against the
 // hand-written configuration, and the controllers' view of the robot.
 #include <gtest/gtest.h>
+#include <kdl/chain.hpp>
+#include <kdl/chaindynparam.hpp>
+#include <kdl/jntarray.hpp>
+#include <kdl/jntspaceinertiamatrix.hpp>
+#include <kdl/tree.hpp>
+#include <kdl_parser/kdl_parser.hpp>
 
 #include <Eigen/Core>
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 #include <vector>
@@ -16,6 +24,7 @@
 #include "fxsmc/plant/urdf_arm.hpp"
 #include "fxsmc/plant/urdf_robot.hpp"
 #include "fxsmc/sim/multi_loop.hpp"
+#include "fxsmc/sim/rk4.hpp"
 #include "fxsmc/study/run.hpp"
 
 using namespace fxsmc;
@@ -93,8 +102,8 @@ TEST(Robots, TwoLinkUrdfClosedLoopMatchesHandWritten) {
     const auto& la = a.sim.logs[j];
     const auto& lb = b.sim.logs[j];
     ASSERT_EQ(la.size(), lb.size());
-    for (double Signals::*m : {&Signals::x1, &Signals::x2, &Signals::u, &Signals::e1,
-                               &Signals::dhat, &Signals::xhat2}) {
+    for (double Signals::*m :
+         {&Signals::x1, &Signals::x2, &Signals::u, &Signals::e1, &Signals::dhat, &Signals::xhat2}) {
       double scale = 0.0, diff = 0.0;
       for (std::size_t k = 0; k < la.size(); ++k) {
         scale = std::max(scale, std::abs(lb[k].*m));
@@ -112,9 +121,13 @@ TEST(Robots, TwoLinkUrdfClosedLoopMatchesHandWritten) {
 // The controllers of a URDF arm are built from the designer's per-joint model only: the plant
 // (DART's truth, tau_d) is not a NominalModel and the model type cannot evaluate d or q''.
 template <class M>
-concept CanEvaluateD = requires(const M& m) { m.d(0.0, 0.0, 0.0); };
+concept CanEvaluateD = requires(const M& m) {
+  m.d(0.0, 0.0, 0.0);
+};
 template <class M>
-concept CanEvaluateAccel = requires(const M& m) { m.accel(0.0, 0.0, 0.0, 0.0); };
+concept CanEvaluateAccel = requires(const M& m) {
+  m.accel(0.0, 0.0, 0.0, 0.0);
+};
 TEST(Robots, ControllersCannotSeeTheTruth) {
   using Arm = UrdfArm<2>;
   static_assert(MultiPlant<Arm>);
@@ -140,8 +153,9 @@ TEST(Robots, BadUrdfIsAConfigErrorNamingFileAndElement) {
     return std::string("(no error)");
   };
   const std::string head = "method = \"ffsmc\"\n[plant]\nmodel = \"urdf\"\n";
-  EXPECT_NE(message(head + "urdf = \"nowhere.urdf\"\n").find("plant.urdf = \"nowhere.urdf\" "
-                                                            "cannot be opened"),
+  EXPECT_NE(message(head + "urdf = \"nowhere.urdf\"\n")
+                .find("plant.urdf = \"nowhere.urdf\" "
+                      "cannot be opened"),
             std::string::npos);
   const std::string bad_xml = message(head + "urdf = \"malformed.urdf\"\n");
   EXPECT_NE(bad_xml.find("is not well-formed XML: line 5"), std::string::npos) << bad_xml;
@@ -160,4 +174,100 @@ TEST(Robots, BadUrdfIsAConfigErrorNamingFileAndElement) {
                          "joint: 2 (shoulder, elbow)"),
             std::string::npos)
       << bad_len;
+}
+
+namespace {
+
+constexpr const char* kPumaUrdf = FXSMC_SOURCE_DIR "/configs/robots/puma560.urdf";
+constexpr const char* kPlanar3Urdf = FXSMC_SOURCE_DIR "/configs/robots/planar3.urdf";
+
+UrdfRobot robot_of(const char* path, const std::array<double, 3>& gravity) {
+  UrdfRobotSpec s;
+  s.path = path;
+  s.shown = path;
+  s.gravity = gravity;
+  return UrdfRobot::load(s);
+}
+
+}  // namespace
+
+// DART's M(q), C(q, q') q' and g(q) for the PUMA 560 URDF equal Orocos KDL's (ChainDynParam,
+// kdl_parser reading the same file: a second, independent implementation, recursive Newton-
+// Euler / composite bodies) at random configurations, to 1e-9 relative to the largest entry.
+TEST(Robots, DartPumaMatchesKdl) {
+  const UrdfRobot robot = robot_of(kPumaUrdf, {0.0, 0.0, -9.81});
+  ASSERT_EQ(robot.dofs(), 6);
+  KDL::Tree tree;
+  ASSERT_TRUE(kdl_parser::treeFromFile(kPumaUrdf, tree));
+  KDL::Chain chain;
+  ASSERT_TRUE(tree.getChain("base", "link6", chain));
+  ASSERT_EQ(chain.getNrOfJoints(), 6U);
+  KDL::ChainDynParam dyn(chain, KDL::Vector(0.0, 0.0, -9.81));
+  std::mt19937_64 rng(560);
+  std::uniform_real_distribution<double> angle(-3.0, 3.0), rate(-3.0, 3.0);
+  double worst_m = 0.0, worst_c = 0.0, worst_g = 0.0;
+  for (int k = 0; k < 100; ++k) {
+    KDL::JntArray q(6), qd(6), cor(6), grav(6);
+    KDL::JntSpaceInertiaMatrix mk(6);
+    Eigen::Matrix<double, 6, 1> qe, qde, c, g;
+    for (unsigned i = 0; i < 6; ++i) {
+      q(i) = qe[i] = angle(rng);
+      qd(i) = qde[i] = rate(rng);
+    }
+    ASSERT_GE(dyn.JntToMass(q, mk), 0);
+    ASSERT_GE(dyn.JntToCoriolis(q, qd, cor), 0);
+    ASSERT_GE(dyn.JntToGravity(q, grav), 0);
+    Eigen::Matrix<double, 6, 6> m;
+    robot.mass_matrix(qe.data(), m.data());
+    robot.coriolis(qe.data(), qde.data(), c.data());
+    robot.gravity(qe.data(), g.data());
+    const double sm = m.cwiseAbs().maxCoeff(), sc = 1.0 + cor.data.cwiseAbs().maxCoeff(),
+                 sg = 1.0 + grav.data.cwiseAbs().maxCoeff();
+    worst_m = std::max(worst_m, (m - mk.data).cwiseAbs().maxCoeff() / sm);
+    worst_c = std::max(worst_c, (c - cor.data).cwiseAbs().maxCoeff() / sc);
+    worst_g = std::max(worst_g, (g - grav.data).cwiseAbs().maxCoeff() / sg);
+  }
+  std::printf("DART vs KDL, worst relative: M %.3g, C q' %.3g, g %.3g\n", worst_m, worst_c,
+              worst_g);
+  EXPECT_LT(worst_m, 1e-9);
+  EXPECT_LT(worst_c, 1e-9);
+  EXPECT_LT(worst_g, 1e-9);
+}
+
+// The unactuated, frictionless 3-DOF arm integrated by fxsmc's RK4 (sim/rk4.hpp) over 10 s at
+// h = 1 ms, released at rest from a bent pose (a chaotic triple pendulum), conserves its energy
+// to within RK4's error: the drift is its O(h^4) truncation error, measured 3.0e-7 of the
+// energy scale m g l = 6 kg * 9.81 m/s^2 * 1.2 m at h = 1 ms and 5.8e-6 at h = 2 ms (19x, the
+// fourth order's 16x). Stated bound: 1e-6 at h = 1 ms, and the drift falls at least 8x when h
+// halves (a modelling error, e.g. a wrong potential, would not fall with h).
+TEST(Robots, Planar3UnactuatedConservesEnergy) {
+  const UrdfRobot robot = robot_of(kPlanar3Urdf, {0.0, 0.0, -9.81});
+  ASSERT_EQ(robot.dofs(), 3);
+  using V = Eigen::Matrix<double, 6, 1>;
+  const auto rate = [&](double /*t*/, const V& x) {
+    V d;
+    const Eigen::Vector3d tau = Eigen::Vector3d::Zero();
+    Eigen::Vector3d qdd;
+    robot.forward_dynamics(x.data(), x.data() + 3, tau.data(), qdd.data());
+    d << x.segment<3>(3), qdd;
+    return d;
+  };
+  const auto energy_of = [&](double h) {
+    V x;
+    x << 0.3, -0.5, 0.8, 0.0, 0.0, 0.0;  // released at rest
+    const double e0 = robot.energy(x.data(), x.data() + 3);
+    double drift = 0.0;
+    const long n = std::lround(10.0 / h);
+    for (long k = 0; k < n; ++k) {
+      x = rk4_step(rate, static_cast<double>(k) * h, x, h);
+      drift = std::max(drift, std::abs(robot.energy(x.data(), x.data() + 3) - e0));
+    }
+    return drift;
+  };
+  const double scale = 6.0 * 9.81 * 1.2;
+  const double d1 = energy_of(1e-3) / scale;
+  const double d2 = energy_of(2e-3) / scale;
+  std::printf("energy drift over 10 s: h = 1 ms %.3g, h = 2 ms %.3g (of m g l)\n", d1, d2);
+  EXPECT_LT(d1, 1e-6);
+  EXPECT_GT(d2, 8.0 * d1);  // the drift is RK4's truncation error, not a modelling error
 }

@@ -181,8 +181,13 @@ std::unique_ptr<UrdfRobot> UrdfRobot::load(const UrdfRobotSpec& s, Validator& v)
   dart::utils::DartLoader::Options opt;
   opt.mDefaultRootJointType = dart::utils::DartLoader::RootJointType::FIXED;
   // A link without <inertial> is massless (as URDF means it), not DART's default 1 kg.
-  opt.mDefaultInertia =
-      dart::dynamics::Inertia(0.0, Eigen::Vector3d::Zero(), Eigen::Matrix3d::Zero());
+  // (Set element by element: DART's constructor warns about a zero moment.) DART still warns
+  // when it gives such a link to a body.
+  opt.mDefaultInertia.setMass(0.0);
+  for (const auto p : {dart::dynamics::Inertia::I_XX, dart::dynamics::Inertia::I_YY,
+                       dart::dynamics::Inertia::I_ZZ}) {
+    opt.mDefaultInertia.setParameter(p, 0.0);
+  }
   dart::utils::DartLoader loader(opt);
   auto impl = std::make_unique<Impl>();
   impl->skel = loader.parseSkeletonString(text, dart::common::Uri::createFromPath(s.path));
@@ -291,7 +296,15 @@ void UrdfRobot::gravity(const double* q, double* g) const noexcept {
 }
 double UrdfRobot::energy(const double* q, const double* qd) const noexcept {
   impl_->set_state(q, qd);
-  return impl_->skel->computeKineticEnergy() + impl_->skel->computePotentialEnergy();
+  // The potential from each body's centre of mass: DART 6.12's BodyNode::computePotentialEnergy
+  // takes the body frame's origin instead (measured: 18.64 J for 31.39 J on planar3.urdf).
+  const dart::dynamics::Skeleton& sk = *impl_->skel;
+  double v = 0.0;
+  for (std::size_t i = 0; i < sk.getNumBodyNodes(); ++i) {
+    const dart::dynamics::BodyNode* b = sk.getBodyNode(i);
+    v -= b->getMass() * sk.getGravity().dot(b->getCOM());
+  }
+  return sk.computeKineticEnergy() + v;
 }
 
 }  // namespace fxsmc
