@@ -135,6 +135,10 @@ TEST(Robots, ControllersCannotSeeTheTruth) {
   static_assert(!CanEvaluateD<Arm::Model>, "the designer's model must not expose d");
   static_assert(!CanEvaluateAccel<Arm::Model>, "the designer's model must not expose q''");
   static_assert(!NominalModel<Arm>, "the arm (truth) is not a model a controller can take");
+  // The vector nominal model is an input map of (measured q, observers' x-hat2, commands v):
+  // MultiClosedLoop::torque hands it x-hat2, never the state's q'.
+  static_assert(HasInputMap<Arm>);
+  static_assert(!HasInputMap<TwoLinkArm>);
   using Loop = MultiClosedLoop<Arm, SinusoidReference>;
   static_assert(std::is_same_v<std::remove_cvref_t<decltype(std::declval<Loop>().controller(0))>,
                                ObserverController<ManipulatorModel>>);
@@ -270,4 +274,47 @@ TEST(Robots, Planar3UnactuatedConservesEnergy) {
   std::printf("energy drift over 10 s: h = 1 ms %.3g, h = 2 ms %.3g (of m g l)\n", d1, d2);
   EXPECT_LT(d1, 1e-6);
   EXPECT_GT(d2, 8.0 * d1);  // the drift is RK4's truncation error, not a modelling error
+}
+
+// plant.nominal = "computed-torque" with the exact model (scale 1) and exact observer states:
+// the joints' effective disturbances d_i = q_i'' - v_i vanish at t = 0 (no tau_d, no friction).
+// "diagonal" leaves the coupling: d = (M^-1 diag(M) - I) v, computed here from M. A scale of
+// 1.2 makes M-hat = 1.2 M and h-hat = 1.2 h.
+TEST(Robots, VectorNominalModelsLeaveWhatTheyOmit) {
+  const std::string base =
+      "method = \"ffsmc\"\n[simulation]\nt_final = 0.01\n[plant]\nmodel = \"urdf\"\n"
+      "urdf = \"two_link.urdf\"\ndamping = [0.0, 0.0]\n"
+      "[reference]\namplitude = [0.5, 0.4]\nomega = [1.0, 1.0]\noffset = [0.0, 2.0]\n"
+      "[initial]\nx1 = [0.8, 1.7]\nx2 = [0.3, -0.2]\nxhat1 = [0.8, 1.7]\nxhat2 = [0.3, -0.2]\n";
+  const auto first = [&](const std::string& nominal) {
+    const RunConfig c = parse_config(base + "", FXSMC_SOURCE_DIR "/configs/robots/x.toml",
+                                     {"plant.nominal=\"" + nominal + "\""});
+    const MultiRunOutput r = run_multi(c);
+    EXPECT_TRUE(r.sim.status.ok());
+    return std::array<Signals, 2>{r.sim.logs[0][0], r.sim.logs[1][0]};
+  };
+  const auto ct = first("computed-torque");
+  EXPECT_NEAR(ct[0].d, 0.0, 1e-9 * (1.0 + std::abs(ct[0].u_cmd)));
+  EXPECT_NEAR(ct[1].d, 0.0, 1e-9 * (1.0 + std::abs(ct[1].u_cmd)));
+  const auto dg = first("diagonal");
+  const UrdfRobot robot = two_link_robot();
+  const Eigen::Vector2d q(0.8, 1.7), v(dg[0].u_cmd, dg[1].u_cmd);
+  Eigen::Matrix2d m;
+  robot.mass_matrix(q.data(), m.data());
+  const Eigen::Vector2d d =
+      (m.inverse() * m.diagonal().asDiagonal() - Eigen::Matrix2d::Identity()) * v;
+  EXPECT_NEAR(dg[0].d, d[0], 1e-9 * (1.0 + v.norm()));
+  EXPECT_NEAR(dg[1].d, d[1], 1e-9 * (1.0 + v.norm()));
+  EXPECT_GT(std::abs(d[0]), 1e-3);  // the coupling is there to be left out
+  // The applied torque is M-hat v + h-hat: with scale 1.2 both scale by 1.2.
+  const RunConfig c1 = parse_config(base, FXSMC_SOURCE_DIR "/configs/robots/x.toml",
+                                    {"plant.nominal=\"computed-torque\""});
+  const RunConfig c12 =
+      parse_config(base, FXSMC_SOURCE_DIR "/configs/robots/x.toml",
+                   {"plant.nominal=\"computed-torque\"", "plant.nominal_scale=1.2"});
+  const MultiRunOutput r1 = run_multi(c1), r12 = run_multi(c12);
+  for (std::size_t j = 0; j < 2; ++j) {
+    EXPECT_NEAR(r12.sim.logs[j][0].u, 1.2 * r1.sim.logs[j][0].u,
+                1e-9 * std::abs(r1.sim.logs[j][0].u));
+  }
 }

@@ -990,6 +990,7 @@ void validate_urdf(const RunConfig& c, Validator& v) {
       "plant.eta", u.eta, [](double x) { return x > 0.0; }, "must be positive (Assumption 1)");
   each("plant.d_dot_bound", u.d_dot_bound, nonneg, "must be non-negative (eq. 36)");
   each("plant.nominal_q", u.nominal_q, any, "");
+  v.require(u.nominal_scale > 0.0, "plant.nominal_scale", u.nominal_scale, "must be positive");
   each("reference.amplitude", u.amplitude, any, "");
   each("reference.omega", u.omega, nonneg, "must be non-negative");
   each("reference.phase", u.phase, any, "");

@@ -46,6 +46,7 @@ constexpr auto kReferences = enum_choices<ReferenceKind>();
 const std::array<std::string_view, 1> kSinusoid{"sinusoid"};
 constexpr auto kDiscretisations = enum_choices<LevantDiscretisation>();
 constexpr auto kNoises = enum_choices<NoiseKind>();
+constexpr auto kUrdfNominals = enum_choices<UrdfNominal>();
 
 template <class T, std::size_t N>
 std::vector<T> vec(const std::array<T, N>& a) {
@@ -546,6 +547,21 @@ const std::array kKeys{
               .help = "configuration qbar of the nominal models Jbar_i = 1/[M(qbar)^-1]_ii "
                       "(empty: 0)",
               FXSMC_KEY_A(urdf.nominal_q)},
+    ConfigKey{.name = "plant.nominal",
+              .type = T::kEnum,
+              .scope = S::kUrdf,
+              .help = "the controllers' model: fixed (decoupled, at plant.nominal_q), diagonal "
+                      "or computed-torque (DART's Mhat, hhat at the measured q and the "
+                      "observers' xhat2; docs/robots.md)",
+              .choices = kUrdfNominals,
+              FXSMC_KEY_E(to_string, parse_urdf_nominal, urdf.nominal)},
+    ConfigKey{.name = "plant.nominal_scale",
+              .type = T::kFloat,
+              .scope = S::kUrdf,
+              .rule = "> 0",
+              .help = "every link's mass and inertia x this in the controllers' model only (a "
+                      "model error; 1: exact)",
+              FXSMC_KEY_F(urdf.nominal_scale)},
     // [jointN.gains]: default = the [gains] value (Table 1 of the method unless given).
     FXSMC_GAIN_KEYS("joint1.gains.", S::kTwoLink, two_link.gains[0], "gains."),
     FXSMC_GAIN_KEYS("joint2.gains.", S::kTwoLink, two_link.gains[1], "gains."),

@@ -42,7 +42,9 @@ SimStatus drive_urdf(const RunConfig& cfg, const UrdfRobot& robot, const StopSou
   using Arm = UrdfArm<N>;
   using Sys = MultiSystem<Arm, SinusoidReference>;
   using Loop = typename Sys::Loop;
-  const Arm arm(robot, urdf_joints(cfg, robot));
+  UrdfRobotSpec ns = urdf_robot_spec(cfg);
+  ns.mass_scale = cfg.urdf.nominal_scale;
+  const Arm arm(robot, UrdfRobot::load(ns), urdf_joints(cfg, robot), cfg.urdf.nominal);
   std::array<ControllerConfig, N> cc;
   std::array<SinusoidReference, N> refs;
   typename Loop::MState x0;

@@ -13,7 +13,7 @@
 #include "fxsmc/plant/manipulator.hpp"
 #include "fxsmc/plant/reference.hpp"
 #include "fxsmc/plant/two_link.hpp"
-#include "fxsmc/plant/urdf_robot.hpp"
+#include "fxsmc/plant/urdf_arm.hpp"
 #include "fxsmc/sim/closed_loop.hpp"
 #include "fxsmc/sim/engine.hpp"
 
@@ -80,7 +80,9 @@ struct UrdfConfig {
   std::vector<std::string> tau_d;   ///< tau_d,i(t, q_i, dq_i), N m; empty: none
   std::vector<double> eta;          ///< Assumption 1 per joint; empty: 1
   std::vector<double> d_dot_bound;  ///< |d'| term of delta2 (eq. 36 form); empty: 1.1
-  std::vector<double> nominal_q;    ///< configuration of the nominal models; empty: 0
+  std::vector<double> nominal_q;    ///< configuration of the "fixed" nominal models; empty: 0
+  UrdfNominal nominal{UrdfNominal::kFixed};  ///< what the controllers know (plant/urdf_arm.hpp)
+  double nominal_scale{1.0};  ///< every link's mass and inertia x this in the controllers' model
   std::vector<double> amplitude, omega, phase, offset;  ///< q_id sinusoid; empty: 0
   std::vector<double> x1, x2, xhat1, xhat2;             ///< initial state; empty: 0
   /// The controlled joints' names, resolved from the URDF when the configuration is read (not a
@@ -136,6 +138,9 @@ void validate(const RunConfig& cfg);
 [[nodiscard]] std::string urdf_path(const RunConfig& cfg);
 /// What DART is given for the robot of cfg (file, joints, gravity; mass scale 1).
 [[nodiscard]] UrdfRobotSpec urdf_robot_spec(const RunConfig& cfg);
+[[nodiscard]] inline bool parse_urdf_nominal(std::string_view s, UrdfNominal& out) noexcept {
+  return parse_enum(s, out);
+}
 /// Element i of a per-joint array of plant.model = "urdf", or `empty_value` when it is empty.
 [[nodiscard]] inline double urdf_at(const std::vector<double>& v, int i,
                                     double empty_value) noexcept {

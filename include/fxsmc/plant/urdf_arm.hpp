@@ -4,12 +4,22 @@
 /// M, C, g from DART (plant/urdf_robot.hpp, DART's forward dynamics), the friction and tau_d
 /// computed here, inside the RHS that fxsmc's RK4 integrates.
 ///
-/// Remarks 1 and 6: joint i's controller knows only a nominal decoupled model of the same form
-/// as the two-link arm's (plant/two_link.hpp):
-///   f_i(t, x) = -(B_i / Jbar_i) x2,   g_i = 1 / Jbar_i,   Jbar_i = 1 / [M(qbar)^-1]_ii,
-/// at the configuration qbar = plant.nominal_q, with delta1, delta2 of the form of eq. (36).
-/// Inertia coupling, Coriolis, gravity, friction mismatch and tau_d reach joint i only through
-/// its disturbance d_i.
+/// The controllers' knowledge (plant.nominal, docs/robots.md):
+/// - "fixed": joint i's controller knows a decoupled model of the two-link arm's form
+///   (plant/two_link.hpp): f_i(t, x) = -(B_i / Jbar_i) x2, g_i = 1 / Jbar_i,
+///   Jbar_i = 1 / [M(qbar)^-1]_ii at qbar = plant.nominal_q, delta1, delta2 of eq. (36)'s form.
+/// - "diagonal" and "computed-torque": a vector nominal model. Joint i's controller designs an
+///   acceleration v_i for the unit double integrator (f_i = 0, g_i = 1, B = 0, J = 1 in eq. 36)
+///   and the input map turns v into the torque
+///     tau = Mhat(q) v + hhat(q, qhat') + Bhat qhat'                  ("computed-torque")
+///     tau_i = Mhat_ii(q) v_i + hhat_i(q, qhat') + Bhat_i qhat'_i     ("diagonal"),
+///   Mhat, hhat = Chat qhat' + ghat evaluated by a second DART skeleton (every link's mass and
+///   inertia x plant.nominal_scale) at the measured q and the observers' qhat' = x-hat2: the
+///   true velocities, tau_d and the true inertia never enter it (input_map's arguments).
+///   "diagonal" is the per-joint f_i = -(hhat_i + Bhat_i xhat2_i) / Mhat_ii(q),
+///   g_i = 1 / Mhat_ii(q) of eq. (8) written as an input map.
+/// What the controllers do not know (coupling, the model error, friction mismatch, tau_d)
+/// reaches joint i only through its disturbance d_i = q_i'' - f_i - g_i u_i.
 #pragma once
 
 #include <Eigen/Core>
@@ -18,6 +28,7 @@
 #include <utility>
 #include <vector>
 
+#include "fxsmc/core/enum_names.hpp"
 #include "fxsmc/plant/concepts.hpp"
 #include "fxsmc/plant/expression.hpp"
 #include "fxsmc/plant/manipulator.hpp"
@@ -38,6 +49,17 @@ struct UrdfJoint {
   double c1{1e-4};  ///< joint i's observer gain c_1 (enters its delta2, eq. 36)
 };
 
+/// What the controllers know of the arm (plant.nominal).
+enum class UrdfNominal { kFixed, kDiagonal, kComputedTorque };
+template <>
+struct EnumNames<UrdfNominal> {
+  static constexpr std::array<EnumName<UrdfNominal>, 3> kList{
+      {{UrdfNominal::kFixed, "fixed"},
+       {UrdfNominal::kDiagonal, "diagonal"},
+       {UrdfNominal::kComputedTorque, "computed-torque"}}};
+};
+[[nodiscard]] inline std::string_view to_string(UrdfNominal v) noexcept { return enum_name(v); }
+
 /// Largest number of controlled joints a URDF configuration may have (the run path is compiled
 /// for 1..kMaxUrdfJoints joints).
 inline constexpr int kMaxUrdfJoints = 7;
@@ -50,16 +72,23 @@ class UrdfArm {
   using Mat = Eigen::Matrix<double, N, N>;
   using Model = ManipulatorModel;
 
-  UrdfArm(UrdfRobot robot, std::vector<UrdfJoint> joints)
-      : robot_(std::move(robot)), joints_(std::move(joints)) {
+  /// robot: the truth; nominal: the controllers' skeleton (its mass scale applied).
+  UrdfArm(UrdfRobot robot, UrdfRobot nominal, std::vector<UrdfJoint> joints, UrdfNominal kind)
+      : robot_(std::move(robot)),
+        nominal_(std::move(nominal)),
+        joints_(std::move(joints)),
+        kind_(kind) {
     Vec qbar;
     for (int i = 0; i < N; ++i) qbar[i] = joint(i).nominal_q;
-    const Mat minv = mass(qbar).inverse();
+    Mat mbar;
+    nominal_.mass_matrix(qbar.data(), mbar.data());
+    const Mat minv = mbar.inverse();
+    const bool fixed = kind == UrdfNominal::kFixed;
     for (int i = 0; i < N; ++i) {
       const UrdfJoint& j = joint(i);
       ManipulatorParams mp;
-      mp.J = 1.0 / minv(i, i);  // Jbar_i = 1 / [M(qbar)^-1]_ii
-      mp.B = j.damping;
+      mp.J = fixed ? 1.0 / minv(i, i) : 1.0;  // Jbar_i = 1 / [M(qbar)^-1]_ii; else v_i = q_i''
+      mp.B = fixed ? j.damping : 0.0;
       mp.MGL = 0.0;
       mp.eta = j.eta;
       mp.d_dot_bound = j.d_dot_bound;
@@ -75,6 +104,7 @@ class UrdfArm {
     return jbar_[static_cast<std::size_t>(i)];
   }
   [[nodiscard]] const UrdfRobot& robot() const noexcept { return robot_; }
+  [[nodiscard]] UrdfNominal nominal() const noexcept { return kind_; }
   [[nodiscard]] const UrdfJoint& joint(int i) const noexcept {
     return joints_[static_cast<std::size_t>(i)];
   }
@@ -99,6 +129,23 @@ class UrdfArm {
     }
     return f;
   }
+  /// The controllers' commands v -> the joint torques (see the file comment), from the measured
+  /// q and the observers' qhat' only; "fixed": tau = v.
+  [[nodiscard]] Vec input_map(const Vec& q, const Vec& qhat_dot, const Vec& v) const noexcept {
+    if (kind_ == UrdfNominal::kFixed) return v;
+    Mat m;
+    Vec h;
+    nominal_.mass_matrix(q.data(), m.data());
+    nominal_.bias(q.data(), qhat_dot.data(), h.data());
+    Vec tau;
+    if (kind_ == UrdfNominal::kComputedTorque) {
+      tau = m * v + h;
+    } else {
+      tau = m.diagonal().cwiseProduct(v) + h;
+    }
+    for (int i = 0; i < N; ++i) tau[i] += joint(i).damping * qhat_dot[i];
+    return tau;
+  }
   /// q'' from DART's forward dynamics at the total joint torque tau + tau_d - friction.
   [[nodiscard]] Vec accel(double t, const Vec& q, const Vec& qd, const Vec& tau) const noexcept {
     const Vec total = tau + tau_d(t, q, qd) - friction(qd);
@@ -109,7 +156,9 @@ class UrdfArm {
 
  private:
   UrdfRobot robot_;
+  UrdfRobot nominal_;
   std::vector<UrdfJoint> joints_;
+  UrdfNominal kind_{UrdfNominal::kFixed};
   std::array<Model, static_cast<std::size_t>(N)> models_{};
   std::array<double, static_cast<std::size_t>(N)> jbar_{};
 };

@@ -17,6 +17,14 @@
 
 namespace fxsmc {
 
+/// A plant whose controllers command through a vector nominal model (plant/urdf_arm.hpp): the
+/// commands v become the torques tau = input_map(q, qhat', v), from the measured q and the
+/// observers' x-hat2 only.
+template <class P>
+concept HasInputMap = requires(const P& p, const typename P::Vec& v) {
+  { p.input_map(v, v, v) } -> std::convertible_to<typename P::Vec>;
+};
+
 template <MultiPlant P, class Ref>
 class MultiClosedLoop {
  public:
@@ -62,13 +70,16 @@ class MultiClosedLoop {
 
   /// One evaluation of the controllers and the coupled plant: the logged per-joint samples and
   /// the state derivative. d_i is the effective disturbance q_i'' - f_i(x_i) - g_i u_i (what
-  /// joint i's observer estimates: coupling, Coriolis, gravity, mismatch and tau_d).
+  /// joint i's observer estimates: coupling, Coriolis, gravity, mismatch and tau_d), u_i the
+  /// controller's command; with an input map the logged u is the torque applied and u_cmd the
+  /// command.
   using Evaluation = LoopEvaluation<double, kN, MState>;
   [[nodiscard]] Evaluation evaluate(double t, const MState& x, const Held& held) const noexcept {
     const std::array<ControlSignals, kN> cs = control(t, x, held);
-    Vec q, qd, u;
+    Vec q, qd, v;
     split(x, q, qd);
-    for (int i = 0; i < kN; ++i) u[i] = cs[static_cast<std::size_t>(i)].u;
+    for (int i = 0; i < kN; ++i) v[i] = cs[static_cast<std::size_t>(i)].u;
+    const Vec u = torque(x, q, v);
     const Vec qdd = plant_.accel(t, q, qd, u);  // the coupled truth
     Evaluation e;
     for (int i = 0; i < kN; ++i) {
@@ -77,11 +88,11 @@ class MultiClosedLoop {
       e.rate[base(i) + kX2] = qdd[i];
       e.rate.template segment<kNCtrl>(base(i) + kNPlant) = cs[k].rate;
       const Model& m = plant_.model(i);
-      const double d = qdd[i] - m.f(t, q[i], qd[i]) - m.g(t, q[i]) * u[i];
+      const double d = qdd[i] - m.f(t, q[i], qd[i]) - m.g(t, q[i]) * v[i];
       // No actuator or sensor model for several joints: the command is applied, q_i is measured.
       e.signals[k] =
           make_signals(t, q[i], qd[i], refs_[k](t), x.template segment<kNCtrl>(base(i) + kNPlant),
-                       d, cs[k], u[i], u[i], q[i]);
+                       d, cs[k], u[i], v[i], q[i]);
     }
     return e;
   }
@@ -93,13 +104,26 @@ class MultiClosedLoop {
       qd[i] = x[base(i) + kX2];
     }
   }
+  /// The torques of the commands v: v itself, or the plant's input map at the measured q and
+  /// the observers' x-hat2 (never the true q').
+  [[nodiscard]] Vec torque(const MState& x, const Vec& q, const Vec& v) const noexcept {
+    if constexpr (HasInputMap<P>) {
+      Vec qhat_dot;
+      for (int i = 0; i < kN; ++i) qhat_dot[i] = x[base(i) + kNPlant + kXh2];
+      return plant_.input_map(q, qhat_dot, v);
+    } else {
+      (void)x;
+      (void)q;
+      return v;
+    }
+  }
   /// DIAGNOSTIC ("oracle" source): true q_i', and q_i'' at u = 0 with the other joints' u = 0.
   /// Its u coefficient is the nominal g_i; labelled in every output.
   [[nodiscard]] DerivativeEstimate oracle(double t, const MState& x, int i) const noexcept {
     Vec q, qd;
     split(x, q, qd);
     const Model& m = plant_.model(i);
-    const Vec a0 = plant_.accel(t, q, qd, Vec::Zero());
+    const Vec a0 = plant_.accel(t, q, qd, torque(x, q, Vec::Zero()));
     DerivativeEstimate e;
     e.x1_dot = qd[i];
     e.x1_ddot = a0[i];
