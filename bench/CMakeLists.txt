@@ -23,6 +23,11 @@ target_link_libraries(bench_plants PRIVATE fxsmc benchmark::benchmark fxsmc_warn
 target_compile_definitions(bench_plants PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
 
+# A 10 s 6-DOF URDF run split into DART's dynamics and the controllers (docs/performance.md).
+add_executable(bench_robots bench_robots.cpp)
+target_link_libraries(bench_robots PRIVATE fxsmc benchmark::benchmark fxsmc_warnings)
+target_compile_definitions(bench_robots PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 add_executable(bench_sweep bench_sweep.cpp)
 target_link_libraries(bench_sweep PRIVATE fxsmc benchmark::benchmark fxsmc_warnings)
 target_compile_definitions(bench_sweep PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")

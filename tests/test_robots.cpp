@@ -278,8 +278,8 @@ TEST(Robots, Planar3UnactuatedConservesEnergy) {
 
 // plant.nominal = "computed-torque" with the exact model (scale 1) and exact observer states:
 // the joints' effective disturbances d_i = q_i'' - v_i vanish at t = 0 (no tau_d, no friction).
-// "diagonal" leaves the coupling: d = (M^-1 diag(M) - I) v, computed here from M. A scale of
-// 1.2 makes M-hat = 1.2 M and h-hat = 1.2 h.
+// "diagonal" leaves the coupling: d = (M^-1 D - I) v with D = diag(1 / [M^-1]_ii), computed
+// here from M. A scale of 1.2 makes M-hat = 1.2 M and h-hat = 1.2 h.
 TEST(Robots, VectorNominalModelsLeaveWhatTheyOmit) {
   const std::string base =
       "method = \"ffsmc\"\n[simulation]\nt_final = 0.01\n[plant]\nmodel = \"urdf\"\n"
@@ -301,8 +301,9 @@ TEST(Robots, VectorNominalModelsLeaveWhatTheyOmit) {
   const Eigen::Vector2d q(0.8, 1.7), v(dg[0].u_cmd, dg[1].u_cmd);
   Eigen::Matrix2d m;
   robot.mass_matrix(q.data(), m.data());
-  const Eigen::Vector2d d =
-      (m.inverse() * m.diagonal().asDiagonal() - Eigen::Matrix2d::Identity()) * v;
+  const Eigen::Matrix2d minv = m.inverse();
+  const Eigen::Vector2d dvec = minv.diagonal().cwiseInverse();
+  const Eigen::Vector2d d = (minv * dvec.asDiagonal() - Eigen::Matrix2d::Identity()) * v;
   EXPECT_NEAR(dg[0].d, d[0], 1e-9 * (1.0 + v.norm()));
   EXPECT_NEAR(dg[1].d, d[1], 1e-9 * (1.0 + v.norm()));
   EXPECT_GT(std::abs(d[0]), 1e-3);  // the coupling is there to be left out

@@ -12,12 +12,15 @@
 ///   acceleration v_i for the unit double integrator (f_i = 0, g_i = 1, B = 0, J = 1 in eq. 36)
 ///   and the input map turns v into the torque
 ///     tau = Mhat(q) v + hhat(q, qhat') + Bhat qhat'                  ("computed-torque")
-///     tau_i = Mhat_ii(q) v_i + hhat_i(q, qhat') + Bhat_i qhat'_i     ("diagonal"),
+///     tau_i = v_i / [Mhat(q)^-1]_ii + hhat_i(q, qhat') + Bhat_i qhat'_i  ("diagonal"),
 ///   Mhat, hhat = Chat qhat' + ghat evaluated by a second DART skeleton (every link's mass and
 ///   inertia x plant.nominal_scale) at the measured q and the observers' qhat' = x-hat2: the
 ///   true velocities, tau_d and the true inertia never enter it (input_map's arguments).
-///   "diagonal" is the per-joint f_i = -(hhat_i + Bhat_i xhat2_i) / Mhat_ii(q),
-///   g_i = 1 / Mhat_ii(q) of eq. (8) written as an input map.
+///   "diagonal" is the per-joint model of eq. (8), g_i = [Mhat(q)^-1]_ii (the diagonal of the
+///   input matrix M^-1, as the fixed model's 1 / Jbar_i but at the measured q) and
+///   f_i = -g_i (hhat_i + Bhat_i xhat2_i), written as an input map. (1 / Mhat_ii instead of
+///   [Mhat^-1]_ii overestimates each joint's effective inertia: the coupling left to the
+///   observers then exceeds the command and the 3-DOF arm diverges in 14 ms, docs/robots.md.)
 /// What the controllers do not know (coupling, the model error, friction mismatch, tau_d)
 /// reaches joint i only through its disturbance d_i = q_i'' - f_i - g_i u_i.
 #pragma once
@@ -141,7 +144,8 @@ class UrdfArm {
     if (kind_ == UrdfNominal::kComputedTorque) {
       tau = m * v + h;
     } else {
-      tau = m.diagonal().cwiseProduct(v) + h;
+      const Mat minv = m.inverse();
+      tau = v.cwiseQuotient(minv.diagonal()) + h;
     }
     for (int i = 0; i < N; ++i) tau[i] += joint(i).damping * qhat_dot[i];
     return tau;
