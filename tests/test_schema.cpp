@@ -66,7 +66,8 @@ TEST(ConfigSchema, EveryKeyHasAnAccessorAndEnumsTheirNames) {
       EXPECT_FALSE(k.choices.empty()) << k.name;
     }
     if (k.type == KeyType::kFloatArray || k.type == KeyType::kIntArray) {
-      EXPECT_GT(k.length, 0U) << k.name;
+      // length 0: one element per joint, only for plant.model = "urdf" (checked against the URDF)
+      EXPECT_TRUE(k.length > 0U || k.scope == KeyScope::kUrdf) << k.name;
     }
     if (!k.follows.empty()) {
       EXPECT_NE(find_key(k.follows), nullptr) << k.name;
