@@ -209,7 +209,7 @@ TEST(Robots, DartPumaMatchesKdl) {
   KDL::ChainDynParam dyn(chain, KDL::Vector(0.0, 0.0, -9.81));
   std::mt19937_64 rng(560);
   std::uniform_real_distribution<double> angle(-3.0, 3.0), rate(-3.0, 3.0);
-  double worst_m = 0.0, worst_c = 0.0, worst_g = 0.0;
+  double worst_m = 0.0, worst_c = 0.0, worst_g = 0.0, worst_id = 0.0;
   for (int k = 0; k < 100; ++k) {
     KDL::JntArray q(6), qd(6), cor(6), grav(6);
     KDL::JntSpaceInertiaMatrix mk(6);
@@ -230,12 +230,20 @@ TEST(Robots, DartPumaMatchesKdl) {
     worst_m = std::max(worst_m, (m - mk.data).cwiseAbs().maxCoeff() / sm);
     worst_c = std::max(worst_c, (c - cor.data).cwiseAbs().maxCoeff() / sc);
     worst_g = std::max(worst_g, (g - grav.data).cwiseAbs().maxCoeff() / sg);
+    // DART's inverse dynamics (the computed-torque map) against KDL's M qdd + C q' + g.
+    Eigen::Matrix<double, 6, 1> qdd, tau;
+    for (int i = 0; i < 6; ++i) qdd[i] = rate(rng);
+    robot.inverse_dynamics(qe.data(), qde.data(), qdd.data(), tau.data());
+    const Eigen::Matrix<double, 6, 1> tau_kdl = mk.data * qdd + cor.data + grav.data;
+    worst_id = std::max(
+        worst_id, (tau - tau_kdl).cwiseAbs().maxCoeff() / (1.0 + tau_kdl.cwiseAbs().maxCoeff()));
   }
-  std::printf("DART vs KDL, worst relative: M %.3g, C q' %.3g, g %.3g\n", worst_m, worst_c,
-              worst_g);
+  std::printf("DART vs KDL, worst relative: M %.3g, C q' %.3g, g %.3g, inverse dynamics %.3g\n",
+              worst_m, worst_c, worst_g, worst_id);
   EXPECT_LT(worst_m, 1e-9);
   EXPECT_LT(worst_c, 1e-9);
   EXPECT_LT(worst_g, 1e-9);
+  EXPECT_LT(worst_id, 1e-9);
 }
 
 // The unactuated, frictionless 3-DOF arm integrated by fxsmc's RK4 (sim/rk4.hpp) over 10 s at

@@ -235,6 +235,8 @@ KeyValue perturbed(const ConfigKey& k, const KeyValue& v, int which) {
       return e.empty() ? e : "(" + e + ") * " + (which == 0 ? "1.01" : "0.99");
     }
     case KeyType::kConstants:
+    case KeyType::kString:  // plant.urdf: a file name, not a number to perturb
+    case KeyType::kStringArray:
       break;
   }
   return v;

@@ -745,7 +745,7 @@ void read_key(Reader& r, const ConfigKey& k, RunConfig& c) {
     }
     case KeyType::kString: {
       auto x = std::get<std::string>(k.get(c));
-      r.string(name, x, !k.required.empty(), std::string(k.required));
+      r.string(name, x, false, "");  // plant.urdf: a missing one is reported by validate_urdf
       store(x);
       break;
     }
@@ -954,7 +954,11 @@ void validate_into(const RunConfig& c, Validator& v) {
 void validate_urdf(const RunConfig& c, Validator& v) {
   if (c.plant_kind != PlantKind::kUrdf) return;
   refuse_single_joint_only(c, v);
-  if (c.urdf.file.empty()) return;  // "is required" was reported
+  if (c.urdf.file.empty()) {
+    v.fail("plant.urdf", "(missing)",
+           "is required when plant.model = \"urdf\" (the robot's URDF file)");
+    return;
+  }
   const std::unique_ptr<UrdfRobot> robot = UrdfRobot::load(urdf_robot_spec(c), v);
   if (robot == nullptr) return;
   const UrdfConfig& u = c.urdf;

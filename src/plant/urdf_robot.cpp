@@ -264,6 +264,15 @@ void UrdfRobot::forward_dynamics(const double* q, const double* qd, const double
   for (int i = 0; i < m.n; ++i) qdd[i] = m.dof[static_cast<std::size_t>(i)]->getAcceleration();
 }
 
+void UrdfRobot::inverse_dynamics(const double* q, const double* qd, const double* qdd,
+                                 double* tau) const noexcept {
+  const Impl& m = *impl_;
+  m.set_state(q, qd);
+  for (int i = 0; i < m.n; ++i) m.dof[static_cast<std::size_t>(i)]->setAcceleration(qdd[i]);
+  m.skel->computeInverseDynamics(false, false, false);  // no external, damping, spring forces
+  for (int i = 0; i < m.n; ++i) tau[i] = m.dof[static_cast<std::size_t>(i)]->getForce();
+}
+
 void UrdfRobot::mass_matrix(const double* q, double* out) const noexcept {
   const Impl& m = *impl_;
   m.set_state(q, nullptr);

@@ -127,7 +127,7 @@ class UrdfArm {
   [[nodiscard]] Vec friction(const Vec& qd) const noexcept {
     Vec f;
     for (int i = 0; i < N; ++i) {
-      const double s = static_cast<double>((qd[i] > 0.0) - (qd[i] < 0.0));
+      const auto s = static_cast<double>((qd[i] > 0.0) - (qd[i] < 0.0));
       f[i] = joint(i).damping * qd[i] + joint(i).coulomb * s;
     }
     return f;
@@ -136,14 +136,15 @@ class UrdfArm {
   /// q and the observers' qhat' only; "fixed": tau = v.
   [[nodiscard]] Vec input_map(const Vec& q, const Vec& qhat_dot, const Vec& v) const noexcept {
     if (kind_ == UrdfNominal::kFixed) return v;
-    Mat m;
-    Vec h;
-    nominal_.mass_matrix(q.data(), m.data());
-    nominal_.bias(q.data(), qhat_dot.data(), h.data());
     Vec tau;
     if (kind_ == UrdfNominal::kComputedTorque) {
-      tau = m * v + h;
+      // M-hat v + h-hat in one inverse-dynamics pass (q'' = v)
+      nominal_.inverse_dynamics(q.data(), qhat_dot.data(), v.data(), tau.data());
     } else {
+      Mat m;
+      Vec h;
+      nominal_.mass_matrix(q.data(), m.data());
+      nominal_.bias(q.data(), qhat_dot.data(), h.data());
       const Mat minv = m.inverse();
       tau = v.cwiseQuotient(minv.diagonal()) + h;
     }

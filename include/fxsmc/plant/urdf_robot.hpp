@@ -54,6 +54,10 @@ class UrdfRobot {
   /// dofs() values.
   void forward_dynamics(const double* q, const double* qd, const double* tau,
                         double* qdd) const noexcept;
+  /// tau = M(q) qdd + C(q, q') q' + g(q): DART's inverse dynamics (one recursive Newton-Euler
+  /// pass), what the computed-torque input map needs.
+  void inverse_dynamics(const double* q, const double* qd, const double* qdd,
+                        double* tau) const noexcept;
   /// M(q), column-major dofs() x dofs().
   void mass_matrix(const double* q, double* m) const noexcept;
   /// C(q, q') q' + g(q) (DART's Coriolis and gravity forces).
