@@ -1,0 +1,171 @@
+/// @file
+/// A serial robot from its URDF as the N-joint plant of sim/multi_loop.hpp (docs/robots.md):
+///   M(q) q'' + C(q, q') q' + g(q) = tau + tau_d(t, q, q') - B q' - F sign(q'),
+/// M, C, g from DART (plant/urdf_robot.hpp, DART's forward dynamics), the friction and tau_d
+/// computed here, inside the RHS that fxsmc's RK4 integrates.
+///
+/// The controllers' knowledge (plant.nominal, docs/robots.md):
+/// - "fixed": joint i's controller knows a decoupled model of the two-link arm's form
+///   (plant/two_link.hpp): f_i(t, x) = -(B_i / Jbar_i) x2, g_i = 1 / Jbar_i,
+///   Jbar_i = 1 / [M(qbar)^-1]_ii at qbar = plant.nominal_q, delta1, delta2 of eq. (36)'s form.
+/// - "diagonal" and "computed-torque": a vector nominal model. Joint i's controller designs an
+///   acceleration v_i for the unit double integrator (f_i = 0, g_i = 1, B = 0, J = 1 in eq. 36)
+///   and the input map turns v into the torque
+///     tau = Mhat(q) v + hhat(q, qhat') + Bhat qhat'                  ("computed-torque")
+///     tau_i = v_i / [Mhat(q)^-1]_ii + hhat_i(q, qhat') + Bhat_i qhat'_i  ("diagonal"),
+///   Mhat, hhat = Chat qhat' + ghat evaluated by a second DART skeleton (every link's mass and
+///   inertia x plant.nominal_scale) at the measured q and the observers' qhat' = x-hat2: the
+///   true velocities, tau_d and the true inertia never enter it (input_map's arguments).
+///   "diagonal" is the per-joint model of eq. (8), g_i = [Mhat(q)^-1]_ii (the diagonal of the
+///   input matrix M^-1, as the fixed model's 1 / Jbar_i but at the measured q) and
+///   f_i = -g_i (hhat_i + Bhat_i xhat2_i), written as an input map. (1 / Mhat_ii instead of
+///   [Mhat^-1]_ii overestimates each joint's effective inertia: the coupling left to the
+///   observers then exceeds the command and the 3-DOF arm diverges in 14 ms, docs/robots.md.)
+/// What the controllers do not know (coupling, the model error, friction mismatch, tau_d)
+/// reaches joint i only through its disturbance d_i = q_i'' - f_i - g_i u_i.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+#include <array>
+#include <utility>
+#include <vector>
+
+#include "fxsmc/core/enum_names.hpp"
+#include "fxsmc/plant/concepts.hpp"
+#include "fxsmc/plant/expression.hpp"
+#include "fxsmc/plant/manipulator.hpp"
+#include "fxsmc/plant/two_link.hpp"
+#include "fxsmc/plant/urdf_robot.hpp"
+
+namespace fxsmc {
+
+/// Joint i's part of the arm: friction, its tau_d expression and its nominal model's numbers.
+struct UrdfJoint {
+  double damping{0.0};  ///< B_i, N m s/rad
+  double coulomb{0.0};  ///< F_i, N m
+  Expr tau_d;           ///< tau_d,i(t, q_i, dq_i), N m (an empty Expr: none)
+  bool has_tau_d{false};
+  double eta{1.0};
+  double d_dot_bound{1.1};
+  double nominal_q{0.0};
+  double c1{1e-4};  ///< joint i's observer gain c_1 (enters its delta2, eq. 36)
+};
+
+/// What the controllers know of the arm (plant.nominal).
+enum class UrdfNominal { kFixed, kDiagonal, kComputedTorque };
+template <>
+struct EnumNames<UrdfNominal> {
+  static constexpr std::array<EnumName<UrdfNominal>, 3> kList{
+      {{UrdfNominal::kFixed, "fixed"},
+       {UrdfNominal::kDiagonal, "diagonal"},
+       {UrdfNominal::kComputedTorque, "computed-torque"}}};
+};
+[[nodiscard]] inline std::string_view to_string(UrdfNominal v) noexcept { return enum_name(v); }
+
+/// Largest number of controlled joints a URDF configuration may have (the run path is compiled
+/// for 1..kMaxUrdfJoints joints).
+inline constexpr int kMaxUrdfJoints = 7;
+
+template <int N>
+class UrdfArm {
+ public:
+  static constexpr int kJoints = N;
+  using Vec = Eigen::Matrix<double, N, 1>;
+  using Mat = Eigen::Matrix<double, N, N>;
+  using Model = ManipulatorModel;
+
+  /// robot: the truth; nominal: the controllers' skeleton (its mass scale applied).
+  UrdfArm(UrdfRobot robot, UrdfRobot nominal, std::vector<UrdfJoint> joints, UrdfNominal kind)
+      : robot_(std::move(robot)),
+        nominal_(std::move(nominal)),
+        joints_(std::move(joints)),
+        kind_(kind) {
+    Vec qbar;
+    for (int i = 0; i < N; ++i) qbar[i] = joint(i).nominal_q;
+    Mat mbar;
+    nominal_.mass_matrix(qbar.data(), mbar.data());
+    const Mat minv = mbar.inverse();
+    const bool fixed = kind == UrdfNominal::kFixed;
+    for (int i = 0; i < N; ++i) {
+      const UrdfJoint& j = joint(i);
+      ManipulatorParams mp;
+      mp.J = fixed ? 1.0 / minv(i, i) : 1.0;  // Jbar_i = 1 / [M(qbar)^-1]_ii; else v_i = q_i''
+      mp.B = fixed ? j.damping : 0.0;
+      mp.MGL = 0.0;
+      mp.eta = j.eta;
+      mp.d_dot_bound = j.d_dot_bound;
+      models_[static_cast<std::size_t>(i)] = ManipulatorModel(mp, j.c1);
+      jbar_[static_cast<std::size_t>(i)] = mp.J;
+    }
+  }
+
+  [[nodiscard]] const Model& model(int i) const noexcept {
+    return models_[static_cast<std::size_t>(i)];
+  }
+  [[nodiscard]] double nominal_inertia(int i) const noexcept {
+    return jbar_[static_cast<std::size_t>(i)];
+  }
+  [[nodiscard]] const UrdfRobot& robot() const noexcept { return robot_; }
+  [[nodiscard]] UrdfNominal nominal() const noexcept { return kind_; }
+  [[nodiscard]] const UrdfJoint& joint(int i) const noexcept {
+    return joints_[static_cast<std::size_t>(i)];
+  }
+
+  [[nodiscard]] Mat mass(const Vec& q) const noexcept {
+    Mat m;
+    robot_.mass_matrix(q.data(), m.data());
+    return m;
+  }
+  /// tau_d(t, q, q'), the external torque (the truth; never given to a controller).
+  [[nodiscard]] Vec tau_d(double t, const Vec& q, const Vec& qd) const noexcept {
+    Vec d;
+    for (int i = 0; i < N; ++i) d[i] = joint(i).has_tau_d ? joint(i).tau_d(t, q[i], qd[i]) : 0.0;
+    return d;
+  }
+  /// The friction torque B q' + F sign(q') that opposes the motion.
+  [[nodiscard]] Vec friction(const Vec& qd) const noexcept {
+    Vec f;
+    for (int i = 0; i < N; ++i) {
+      const auto s = static_cast<double>((qd[i] > 0.0) - (qd[i] < 0.0));
+      f[i] = joint(i).damping * qd[i] + joint(i).coulomb * s;
+    }
+    return f;
+  }
+  /// The controllers' commands v -> the joint torques (see the file comment), from the measured
+  /// q and the observers' qhat' only; "fixed": tau = v.
+  [[nodiscard]] Vec input_map(const Vec& q, const Vec& qhat_dot, const Vec& v) const noexcept {
+    if (kind_ == UrdfNominal::kFixed) return v;
+    Vec tau;
+    if (kind_ == UrdfNominal::kComputedTorque) {
+      // M-hat v + h-hat in one inverse-dynamics pass (q'' = v)
+      nominal_.inverse_dynamics(q.data(), qhat_dot.data(), v.data(), tau.data());
+    } else {
+      Mat m;
+      Vec h;
+      nominal_.mass_matrix(q.data(), m.data());
+      nominal_.bias(q.data(), qhat_dot.data(), h.data());
+      const Mat minv = m.inverse();
+      tau = v.cwiseQuotient(minv.diagonal()) + h;
+    }
+    for (int i = 0; i < N; ++i) tau[i] += joint(i).damping * qhat_dot[i];
+    return tau;
+  }
+  /// q'' from DART's forward dynamics at the total joint torque tau + tau_d - friction.
+  [[nodiscard]] Vec accel(double t, const Vec& q, const Vec& qd, const Vec& tau) const noexcept {
+    const Vec total = tau + tau_d(t, q, qd) - friction(qd);
+    Vec qdd;
+    robot_.forward_dynamics(q.data(), qd.data(), total.data(), qdd.data());
+    return qdd;
+  }
+
+ private:
+  UrdfRobot robot_;
+  UrdfRobot nominal_;
+  std::vector<UrdfJoint> joints_;
+  UrdfNominal kind_{UrdfNominal::kFixed};
+  std::array<Model, static_cast<std::size_t>(N)> models_{};
+  std::array<double, static_cast<std::size_t>(N)> jbar_{};
+};
+
+}  // namespace fxsmc
