@@ -3,19 +3,25 @@
 #include <benchmark/benchmark.h>
 
 #include <cmath>
+#include <string>
 
 #include "fxsmc/control/sampled_controller.hpp"
 #include "fxsmc/io/config.hpp"
 
 namespace {
 
-void BM_SampledUpdate(benchmark::State& st, fxsmc::DerivativeSource src) {
-  const fxsmc::RunConfig cfg =
-      fxsmc::load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/paper/ffsmc.toml");
+void BM_SampledUpdate(benchmark::State& st, fxsmc::DerivativeSource src,
+                      fxsmc::Switching sw = fxsmc::Switching::kExplicit,
+                      const char* method = "ffsmc") {
+  std::string path = FXSMC_SOURCE_DIR "/configs/paper/";
+  path += method;
+  path += ".toml";
+  const fxsmc::RunConfig cfg = fxsmc::load_config(path);
   fxsmc::SampledControllerConfig sc;
   sc.controller = cfg.controller;
   sc.controller.derivatives = src;
   sc.sample_time = 1e-3;
+  sc.switching = sw;
   const fxsmc::ManipulatorModel model(cfg.plant, cfg.controller.gains.c[0]);
   fxsmc::SampledController<fxsmc::ManipulatorModel, fxsmc::SinusoidReference> ctrl(sc, model,
                                                                                    cfg.reference);
@@ -33,6 +39,19 @@ BENCHMARK_CAPTURE(BM_SampledUpdate, backward_difference,
                   fxsmc::DerivativeSource::kBackwardDifference);
 BENCHMARK_CAPTURE(BM_SampledUpdate, observer, fxsmc::DerivativeSource::kObserver);
 BENCHMARK_CAPTURE(BM_SampledUpdate, levant, fxsmc::DerivativeSource::kLevant);
+// simulation.switching = "implicit" (issue 16): the Newton steps of core/implicit.hpp included.
+BENCHMARK_CAPTURE(BM_SampledUpdate, implicit_backward_difference,
+                  fxsmc::DerivativeSource::kBackwardDifference, fxsmc::Switching::kImplicit);
+BENCHMARK_CAPTURE(BM_SampledUpdate, implicit_observer, fxsmc::DerivativeSource::kObserver,
+                  fxsmc::Switching::kImplicit);
+BENCHMARK_CAPTURE(BM_SampledUpdate, implicit_levant, fxsmc::DerivativeSource::kLevant,
+                  fxsmc::Switching::kImplicit);
+BENCHMARK_CAPTURE(BM_SampledUpdate, ofsmc_explicit_backward_difference,
+                  fxsmc::DerivativeSource::kBackwardDifference, fxsmc::Switching::kExplicit,
+                  "ofsmc");
+BENCHMARK_CAPTURE(BM_SampledUpdate, ofsmc_implicit_backward_difference,
+                  fxsmc::DerivativeSource::kBackwardDifference, fxsmc::Switching::kImplicit,
+                  "ofsmc");
 
 void BM_LevantUpdate(benchmark::State& st) {
   fxsmc::LevantParams p;

@@ -847,6 +847,11 @@ void validate_into(const RunConfig& c, Validator& v) {
   } else {
     v.require(s.sample_time == 0.0, "simulation.sample_time", s.sample_time,
               "is only used with simulation.controller_mode = \"sampled\"");
+    if (s.switching == Switching::kImplicit) {
+      v.fail("simulation.switching", "\"implicit\"",
+             "is only used with simulation.controller_mode = \"sampled\" (the continuous "
+             "controller has no sample to solve over)");
+    }
   }
   if (c.controller.derivatives == DerivativeSource::kLevant) {
     validate_controller_levant(c.extras.levant, v);

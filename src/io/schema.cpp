@@ -40,6 +40,7 @@ constexpr auto kMethods = enum_choices<Method>();
 constexpr auto kIntegrators = enum_choices<Integrator>();
 constexpr auto kDerivatives = enum_choices<DerivativeSource>();
 constexpr auto kModes = enum_choices<ControllerMode>();
+constexpr auto kSwitchings = enum_choices<Switching>();
 constexpr auto kPlants = enum_choices<PlantKind>();
 constexpr auto kEntries = enum_choices<DisturbanceEntry>();
 constexpr auto kReferences = enum_choices<ReferenceKind>();
@@ -262,6 +263,15 @@ const std::array kKeys{
               .rule = "a whole multiple of simulation.step; sampled mode only",
               .help = "controller period in sampled mode; 0 = simulation.step",
               FXSMC_KEY_F(sim.sample_time)},
+    ConfigKey{.name = "simulation.switching",
+              .type = T::kEnum,
+              .scope = S::kAll,
+              .rule = "\"implicit\" in sampled mode only",
+              .help = "sampled mode: the switching terms (OFSMC's reaching law, Q sign(sigma), "
+                      "u1', h1) by forward Euler over a sample (explicit) or solved at its end "
+                      "with the designer's model (implicit, docs/discretisation.md)",
+              .choices = kSwitchings,
+              FXSMC_KEY_E(to_string, parse_enum, sim.switching)},
     // [gains]: the default is the method's column of Table 1.
     FXSMC_GAIN_KEYS("gains.", S::kAll, controller.gains, ""),
     // [plant]

@@ -16,6 +16,7 @@
 #include "fxsmc/control/derivatives.hpp"
 #include "fxsmc/control/params.hpp"
 #include "fxsmc/control/surfaces.hpp"
+#include "fxsmc/core/implicit.hpp"
 #include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/math.hpp"
 #include "fxsmc/observer/disturbance_observer.hpp"
@@ -81,6 +82,19 @@ struct ControllerConfig {
   double u_limit{0.0};
 };
 
+/// OFSMC's reaching law (NOTE(interp-11)) by its implicit step: under the designer's model
+/// (f = f̂, d = d̂) the control law gives s1' = -(A2 + B2)(s1) + u_sw, so with A2 + B2 explicit
+/// (ab2 at s1_k) s1_{k+1} = s1_k - Ts ab2 + Ts u_sw, u_sw = -(δ1 + ι1|s1|^β1 + ι2|s1|^β2)
+/// Sgn(s1) at s1_{k+1} (docs/discretisation.md). Returns w = u_sw and the predicted s1_{k+1}.
+[[nodiscard]] inline ImplicitSwitch ofsmc_implicit_reaching(const Gains& g, double delta1,
+                                                            double s1, double ab2,
+                                                            double ts) noexcept {
+  ImplicitSwitch r = implicit_switch(s1 - ts * ab2, ts,
+                                     SwitchGain{delta1, g.iota[0], g.beta1, g.iota[1], g.beta2});
+  r.w = -r.w;
+  return r;
+}
+
 /// The laws for one run (V = double) or a batch of runs (one per lane, core/simd.hpp): the
 /// method, the derivative source and whether anti-windup is on are shared by the batch; gains,
 /// the model's parameters and u_limit are per lane.
@@ -122,6 +136,11 @@ class BasicObserverController {
   /// Lane 0's configuration (the shared method and derivative source; for double, the run's).
   [[nodiscard]] const ControllerConfig& config() const noexcept { return cfg_; }
   [[nodiscard]] const Model& model() const noexcept { return model_; }
+  /// Implicit switching at sample time ts (> 0; the sampled controller, simulation.switching =
+  /// "implicit"): the switching terms are solved at the end of the sample (core/implicit.hpp,
+  /// docs/discretisation.md). 0 (default): the laws as printed, sign() of the current value.
+  void set_implicit_step(double ts) noexcept requires kScalar<V> { its_ = ts; }
+  [[nodiscard]] double implicit_step() const noexcept { return its_; }
 
   /// Evaluates the laws. `est` is ignored by the observer derivative source.
   [[nodiscard]] BasicControlSignals<V> evaluate(
@@ -167,7 +186,13 @@ class BasicObserverController {
     o.Z = c[kH] - o.q;          // Z = h - q
     o.xi = o.Z + c[kXiInt];     // ξ = Z + ∫(A4 + B4) dt
     const V ab4 = surf_.AB(3, o.Z);
-    const V h1 = do_h1(g, ft, o.xi);
+    V h1(0.0);
+    if constexpr (kScalar<V>) {
+      // Implicit (sampled, simulation.switching = "implicit"): xi_{k+1} = xi_k + Ts h1(xi_{k+1}).
+      h1 = its_ > 0.0 ? -implicit_switch(o.xi, its_, do_switch_gain(g, ft)).w : do_h1(g, ft, o.xi);
+    } else {
+      h1 = do_h1(g, ft, o.xi);
+    }
     // NOTE(interp-7): with the observer source q' = (x̂2' - x2d') - p = -c1 x̂2: the u terms cancel
     // identically, so the DO receives no information about d.
     o.q_dot = obs ? V(-g.c[0] * xh2) : est.q_dot;
@@ -180,8 +205,17 @@ class BasicObserverController {
     } else {
       // NOTE(interp-11) OFSMC: conventional fixed-time reaching law on s1, switching applied
       // directly: -(delta1 + iota1 |s1|^beta1 + iota2 |s1|^beta2) sign(s1).
-      const auto ps1 = L::abs_pow_pair(o.s1, g.beta1, g.beta2);
-      u_sw = -(d1 + g.iota[0] * ps1.lo + g.iota[1] * ps1.hi) * L::sign(o.s1);
+      bool done = false;
+      if constexpr (kScalar<V>) {
+        if (its_ > 0.0) {
+          u_sw = ofsmc_implicit_reaching(g, d1, o.s1, ab2, its_).w;
+          done = true;
+        }
+      }
+      if (!done) {
+        const auto ps1 = L::abs_pow_pair(o.s1, g.beta1, g.beta2);
+        u_sw = -(d1 + g.iota[0] * ps1.lo + g.iota[1] * ps1.hi) * L::sign(o.s1);
+      }
     }
     // eq. (13): u = g^-1 (-f(t,x̂) + x2d' - Ȧ1 - Ḃ1 - A2(s1) - B2(s1) - d̂ + u1)
     o.u = (-f_hat + ref.x2d_dot - dab1 - ab2 - o.dhat + u_sw) / gg;
@@ -196,19 +230,43 @@ class BasicObserverController {
         obs ? V(xh2_dot - ref.x2d_dot) : V(est.x1_ddot + est.x1_ddot_per_u * u_in - ref.x2d_dot);
     o.s2 = (o.e1_ddot + dab1) + ab2;  // eq. (12): s2 = s1' + A2 + B2
 
-    const V Q = so_gain_Q(g, ft, o.sigma, xh2, o.dhat, d1, V(model_.eta()));
-    o.rate[kXh1] = xh1_dot;                             // eq. (14)
-    o.rate[kXh11] = Q * L::sign(o.sigma) + f_hat + gu;  // eq. (14)
-    o.rate[kXh2] = xh2_dot;                             // eq. (14)
-    if (tr_.integrated_switching) {
-      V k = d2;
-      if (ft) {
-        const auto ps2 = L::abs_pow_pair(o.s2, g.beta1, g.beta2);
-        k += g.iota[0] * ps2.lo + g.iota[1] * ps2.hi;  // eq. (13)
-      } else {
-        k += g.iota[0] * L::abs_pow(o.s2, g.beta1);  // eq. (26)
+    o.rate[kXh1] = xh1_dot;  // eq. (14)
+    bool sigma_done = false;
+    if constexpr (kScalar<V>) {
+      if (its_ > 0.0) {
+        // Implicit: sigma = x̂11 - x1'; under the designer's model sigma' = Q sign(sigma) - d̂
+        // (measured x1') or + c1 x̂2 (observer source: x1' = x̂2).
+        const double drift = obs ? g.c[0] * xh2 : -o.dhat;
+        const SwitchGain k = so_switch_gain(g, ft, xh2, o.dhat, d1, model_.eta());
+        o.rate[kXh11] = -implicit_switch(o.sigma + its_ * drift, its_, k).w + f_hat + gu;
+        sigma_done = true;
       }
-      o.rate[kU1] = -k * L::sign(o.s2);  // u1' = (-δ2 - ι1|s2|^β1 - ι2|s2|^β2) sign(s2)
+    }
+    if (!sigma_done) {
+      const V Q = so_gain_Q(g, ft, o.sigma, xh2, o.dhat, d1, V(model_.eta()));
+      o.rate[kXh11] = Q * L::sign(o.sigma) + f_hat + gu;  // eq. (14)
+    }
+    o.rate[kXh2] = xh2_dot;  // eq. (14)
+    if (tr_.integrated_switching) {
+      bool u1_done = false;
+      if constexpr (kScalar<V>) {
+        if (its_ > 0.0) {
+          // Implicit: under the designer's model s2 = u1, so s2_{k+1} = s2_k + Ts u1'.
+          const SwitchGain k{d2, g.iota[0], g.beta1, ft ? g.iota[1] : 0.0, g.beta2};
+          o.rate[kU1] = -implicit_switch(o.s2, its_, k).w;
+          u1_done = true;
+        }
+      }
+      if (!u1_done) {
+        V k = d2;
+        if (ft) {
+          const auto ps2 = L::abs_pow_pair(o.s2, g.beta1, g.beta2);
+          k += g.iota[0] * ps2.lo + g.iota[1] * ps2.hi;  // eq. (13)
+        } else {
+          k += g.iota[0] * L::abs_pow(o.s2, g.beta1);  // eq. (26)
+        }
+        o.rate[kU1] = -k * L::sign(o.s2);  // u1' = (-δ2 - ι1|s2|^β1 - ι2|s2|^β2) sign(s2)
+      }
       // Anti-windup: u1 enters u as u1/g; hold it while it would drive a saturated u further out.
       if (aw) {
         if constexpr (kScalar<V>) {
@@ -235,6 +293,7 @@ class BasicObserverController {
   std::conditional_t<kScalar<V>, Gains, LaneGains<V>> g_{};
   V u_limit_ = V(0.0);  ///< per lane; aw_ says whether anti-windup is on (for the whole batch)
   bool aw_{false};
+  double its_{0.0};  ///< implicit switching step Ts (scalar, sampled); 0 = explicit
 };
 
 template <class Model>

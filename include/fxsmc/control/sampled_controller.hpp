@@ -11,6 +11,9 @@
 ///    h = Ts: differences of the sampled x1 and of q), "observer" (the observer's x̂2), or "levant"
 ///    (LevantSource with tau = Ts). Never the true x2 or d ("oracle" is refused);
 ///  - u_k is applied over [t_k, t_k + Ts) (zero-order hold by the caller/actuator).
+///  - switching = kImplicit (simulation.switching = "implicit"): the switching terms (OFSMC's
+///    reaching law, Q sign(sigma), u1', h1) are solved at the end of the sample with the
+///    designer's model (core/implicit.hpp, docs/discretisation.md); the other terms stay explicit.
 ///
 /// Construction validates every parameter and throws ConfigError; update() is noexcept and
 /// performs no heap allocation (tests/test_sampled_no_alloc.cpp counts operator new).
@@ -22,6 +25,7 @@
 #include "fxsmc/control/controller.hpp"
 #include "fxsmc/control/derivatives.hpp"
 #include "fxsmc/control/levant.hpp"
+#include "fxsmc/control/switching.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/plant/concepts.hpp"
 #include "fxsmc/plant/reference.hpp"
@@ -29,10 +33,11 @@
 namespace fxsmc {
 
 struct SampledControllerConfig {
-  ControllerConfig controller{};         ///< method, gains, derivative source
-  double sample_time{1e-3};              ///< Ts, s
-  LevantParams levant{};                 ///< used when controller.derivatives = levant
-  CtrlState initial{CtrlState::Zero()};  ///< c(0): x̂1, x̂11, x̂2, u1, h, ∫p, ∫(A4+B4)
+  ControllerConfig controller{};              ///< method, gains, derivative source
+  double sample_time{1e-3};                   ///< Ts, s
+  LevantParams levant{};                      ///< used when controller.derivatives = levant
+  CtrlState initial{CtrlState::Zero()};       ///< c(0): x̂1, x̂11, x̂2, u1, h, ∫p, ∫(A4+B4)
+  Switching switching{Switching::kExplicit};  ///< discretisation of the switching terms
 };
 
 /// The rules of a SampledControllerConfig (also used by the config loader).
@@ -51,6 +56,7 @@ class SampledController {
         c_used_(cfg.initial) {
     if (cfg.controller.derivatives == DerivativeSource::kLevant)
       lev_.emplace(cfg.levant, cfg.sample_time);
+    if (cfg.switching == Switching::kImplicit) ctrl_.set_implicit_step(cfg.sample_time);
   }
 
   /// One sample at time t with the measured x1: returns u(t_k), to be held until t_k + Ts.

@@ -7,6 +7,7 @@
 #pragma once
 
 #include "fxsmc/control/params.hpp"
+#include "fxsmc/core/implicit.hpp"
 #include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/math.hpp"
 
@@ -19,6 +20,12 @@ template <class G, class V>
   if (!fixed_time) return -(g.r[0] * L::abs_pow(xi, g.beta1)) * L::sign(xi);  // eq. (28)
   const auto p = L::abs_pow_pair(xi, g.beta1, g.beta2);                       // one |xi| for both
   return -(g.r[0] * p.lo + g.r[1] * p.hi) * L::sign(xi);                      // eq. (15)
+}
+
+/// The gain of h1 = -K(|xi|) sign(xi) for its implicit step (core/implicit.hpp): under the
+/// designer's model xi' = h1 exactly (xi' = Z' + A4 + B4 = d̂ - q' + A4 + B4 = h1, eq. 15).
+[[nodiscard]] inline SwitchGain do_switch_gain(const Gains& g, bool fixed_time) noexcept {
+  return {0.0, g.r[0], g.beta1, fixed_time ? g.r[1] : 0.0, g.beta2};  // eq. (15) / (28)
 }
 
 /// d̂ = h1 - A4(Z) - B4(Z) + q̇ (eq. 15); ab4 = A4(Z) + B4(Z).

@@ -12,6 +12,7 @@
 #include <cmath>
 
 #include "fxsmc/control/params.hpp"
+#include "fxsmc/core/implicit.hpp"
 #include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/math.hpp"
 
@@ -34,6 +35,18 @@ template <class G, class V>
     q1 = -g.c[1] * L::abs_pow(sigma, g.beta1) - g.c[2] * L::pow_pos(w, g.beta1);  // eq. (27)
   }
   return V(-2.0) * (L::abs(dhat) + delta1) - L::abs(g.c[0] * xh2) + q1;  // eq. (14): Q
+}
+
+/// Q of eq. (14) / (27) as -K(|sigma|) (core/implicit.hpp) for the implicit step of
+/// Q sign(sigma): K(r) = k0 + c2 r^beta1 (+ c4 r^beta2, eq. 14), k0 = 2(|d̂| + delta1) + |c1 x̂2| +
+/// c3 w^beta1 (+ c5 w^beta2), w = |x̂2| + eta. so_gain_Q(...) = -K(|sigma|).
+[[nodiscard]] inline SwitchGain so_switch_gain(const Gains& g, bool fixed_time, double xh2,
+                                               double dhat, double delta1, double eta) noexcept {
+  const double w = std::abs(xh2) + eta;
+  double k0 =
+      2.0 * (std::abs(dhat) + delta1) + std::abs(g.c[0] * xh2) + g.c[2] * std::pow(w, g.beta1);
+  if (fixed_time) k0 += g.c[4] * std::pow(w, g.beta2);
+  return {k0, g.c[1], g.beta1, fixed_time ? g.c[3] : 0.0, g.beta2};
 }
 
 /// x̂̇2 = -c1 x̂2 + f(t,x̂) + g u (eq. 14, last line)

@@ -28,6 +28,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "fxsmc/control/switching.hpp"
 #include "fxsmc/core/enum_names.hpp"
 #include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/stop.hpp"
@@ -55,6 +56,8 @@ struct SimSettings {
   double max_abs{1e9};  ///< a state or output beyond this magnitude counts as diverged
   ControllerMode mode{ControllerMode::kContinuous};
   double sample_time{0.0};  ///< s, sampled mode only (a whole multiple of step); 0 = step
+  /// Sampled mode only: explicit or implicit switching terms (control/switching.hpp).
+  Switching switching{Switching::kExplicit};
   /// eq. (8) needs g(t,x1) != 0: |g| <= g_min at a step, or a sign change of g between two
   /// steps, stops the run (status kGVanished; the study layer turns it into a ConfigError).
   double g_min{1e-6};

@@ -76,6 +76,7 @@ class SampledSystem {
     scfg.sample_time = static_cast<double>(samples_per_period(set)) * set.step;
     scfg.levant = ex.levant;
     scfg.initial = initial;
+    scfg.switching = set.switching;
     return scfg;
   }
 
