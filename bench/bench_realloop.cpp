@@ -46,6 +46,9 @@ BENCHMARK_CAPTURE(BM_SampledUpdate, implicit_observer, fxsmc::DerivativeSource::
                   fxsmc::Switching::kImplicit);
 BENCHMARK_CAPTURE(BM_SampledUpdate, implicit_levant, fxsmc::DerivativeSource::kLevant,
                   fxsmc::Switching::kImplicit);
+BENCHMARK_CAPTURE(BM_SampledUpdate, known_input, fxsmc::DerivativeSource::kKnownInput);
+BENCHMARK_CAPTURE(BM_SampledUpdate, implicit_known_input, fxsmc::DerivativeSource::kKnownInput,
+                  fxsmc::Switching::kImplicit);
 BENCHMARK_CAPTURE(BM_SampledUpdate, ofsmc_explicit_backward_difference,
                   fxsmc::DerivativeSource::kBackwardDifference, fxsmc::Switching::kExplicit,
                   "ofsmc");

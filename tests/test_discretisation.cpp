@@ -8,9 +8,12 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "fxsmc/control/known_input.hpp"
 #include "fxsmc/control/sampled_controller.hpp"
 #include "fxsmc/control/surfaces.hpp"
 #include "fxsmc/core/implicit.hpp"
@@ -187,7 +190,7 @@ TEST(Discretisation, ImplicitUpdateDoesNotAllocate) {
   const ManipulatorModel model(mp, 1e-4);
   for (const Method m : {Method::kFfsmc, Method::kFtsmc, Method::kOfsmc}) {
     for (DerivativeSource src : {DerivativeSource::kBackwardDifference, DerivativeSource::kObserver,
-                                 DerivativeSource::kLevant}) {
+                                 DerivativeSource::kLevant, DerivativeSource::kKnownInput}) {
       SampledControllerConfig cfg;
       cfg.controller.method = m;
       cfg.controller.gains = table1_gains(m);
@@ -241,6 +244,127 @@ TEST(Discretisation, ImplicitSampledRunIsEchoedInMetricsJson) {
   fs::remove_all(out);
 }
 
+// ------------------------------------------ the known-input observer (derivatives = known-input)
+
+TEST(KnownInput, SinWithNoiseWithinItsDocumentedBound) {
+  // y = sin t + uniform noise |n| <= eps, no known input: the unknown part is w = x1'' = -sin t,
+  // |w'| <= 1 <= L. After the transient (t >= 10 s): |x̂2 - cos t| <= mu1 L rho^2 and
+  // |ŵ + sin t| <= mu2 L rho, rho = max(Ts, (eps/L)^(1/3)); and the bound is not loose by more
+  // than 20x (the constants are measured, docs/discretisation.md).
+  for (const double L : {1.0, 2.0}) {
+    for (const double tau : {1e-3, 5e-3}) {
+      for (const double eps : {0.0, 1e-4}) {
+        KnownInputParams p;
+        p.lipschitz = L;
+        p.noise = eps;
+        KnownInputObserver o(p, tau, 0.0);
+        std::mt19937_64 rng(3);
+        std::uniform_real_distribution<double> noise(-eps, eps);
+        double e2 = 0.0, ew = 0.0;
+        const long n = std::lround(20.0 / tau);
+        for (long k = 0; k <= n; ++k) {
+          const double t = static_cast<double>(k) * tau;
+          if (t >= 10.0) {
+            e2 = std::max(e2, std::abs(o.x2() - std::cos(t)));
+            ew = std::max(ew, std::abs(o.w() + std::sin(t)));
+          }
+          o.update(std::sin(t) + (eps > 0.0 ? noise(rng) : 0.0), 0.0);
+        }
+        const double b2 = known_input_x2_bound(p, tau), bw = known_input_w_bound(p, tau);
+        EXPECT_LE(e2, b2) << L << " " << tau << " " << eps;
+        EXPECT_LE(ew, bw) << L << " " << tau << " " << eps;
+        EXPECT_GE(e2, b2 / 20.0) << L << " " << tau << " " << eps;
+        EXPECT_GE(ew, bw / 20.0) << L << " " << tau << " " << eps;
+      }
+    }
+  }
+}
+
+TEST(KnownInput, TheKnownInputIsNotPartOfTheBound) {
+  // x1'' = a(t) + w with a large known a = 40 cos 3t and a small unknown w = -0.5 sin t: handed
+  // a, the observer meets the bound of L = 1 (|w'| <= 0.5); without it (a = 0) it cannot
+  // (the third derivative of x1 reaches 120 > L).
+  const double tau = 1e-3;
+  KnownInputParams p;
+  p.lipschitz = 1.0;
+  const auto x1 = [](double t) { return -40.0 / 9.0 * std::cos(3.0 * t) + 0.5 * std::sin(t); };
+  const auto run_with = [&](bool known) {
+    KnownInputObserver o(p, tau, 0.0);
+    double ew = 0.0;
+    for (long k = 0; k <= 20000; ++k) {
+      const double t = static_cast<double>(k) * tau;
+      if (t >= 10.0) ew = std::max(ew, std::abs(o.w() + 0.5 * std::sin(t)));
+      // the known acceleration over [t, t + tau): its mean, as for the sampled controller's held u
+      const double a = 40.0 / (3.0 * tau) * (std::sin(3.0 * (t + tau)) - std::sin(3.0 * t));
+      o.update(x1(t), known ? a : 0.0);
+    }
+    return ew;
+  };
+  EXPECT_LE(run_with(true), known_input_w_bound(p, tau));
+  EXPECT_GT(run_with(false), 10.0 * known_input_w_bound(p, tau));
+}
+
+TEST(KnownInput, AnAccuracyThatCannotBeMetIsAConfigError) {
+  KnownInputParams p;
+  p.noise = 1e-4;
+  p.accuracy = 0.01;  // the bound at 5 ms is 6 * 2 * (1e-4 / 2)^(1/3) = 0.44
+  try {
+    const KnownInputObserver o(p, 5e-3, 0.0);
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("known_input.accuracy"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("cannot be met"), std::string::npos) << e.what();
+  }
+  p.accuracy = 0.5;
+  EXPECT_NO_THROW(KnownInputObserver(p, 5e-3, 0.0));
+}
+
+/// IAE_e1 and u's TV/s of a paper configuration with `sets`.
+std::pair<double, double> iae_tv(const std::string& m, std::vector<std::string> sets) {
+  const RunOutput out = run(paper(m, std::move(sets)));
+  EXPECT_TRUE(out.sim.status.ok()) << m << ": " << out.sim.status.describe();
+  return {out.metrics.IAE_e1, out.metrics.chatter_u.tv_per_s};
+}
+
+TEST(KnownInput, FfsmcAndFtsmcMeetTheIssueGoalAt5msAnd1e4RadNoise) {
+  // Issue 16: IAE_e1 within 1.2x and u's TV/s within 10x of the noise-free continuous
+  // backward-difference run, at 5 ms and 1e-4 rad (configs/robustness/<m>_5ms_noise.toml).
+  for (const char* m : {"ffsmc", "ftsmc"}) {
+    const auto [iae0, tv0] = iae_tv(m, {"metrics.steady_from=1.0001"});
+    std::string path = FXSMC_SOURCE_DIR "/configs/robustness/";
+    path += m;
+    path += "_5ms_noise.toml";
+    const RunOutput out = run(load_config(path, {"metrics.steady_from=1.0001"}));
+    ASSERT_TRUE(out.sim.status.ok()) << m;
+    EXPECT_LE(out.metrics.IAE_e1, 1.2 * iae0) << m << " vs " << iae0;
+    EXPECT_LE(out.metrics.chatter_u.tv_per_s, 10.0 * tv0) << m << " vs " << tv0;
+  }
+}
+
+TEST(KnownInput, OfsmcImplicitAt1msMeetsTheIssueGoal) {
+  // Issue 16: OFSMC with implicit switching at 1 ms: u's TV/s at least 100x below explicit,
+  // IAE_e1 within 1.5x (no noise; the known-input source).
+  const std::vector<std::string> base = {"simulation.controller_mode=\"sampled\"",
+                                         "simulation.step=0.0001", "simulation.sample_time=0.001",
+                                         "simulation.derivatives=\"known-input\"",
+                                         "metrics.steady_from=1.0001"};
+  std::vector<std::string> imp = base;
+  imp.emplace_back("simulation.switching=\"implicit\"");
+  const auto [iae_e, tv_e] = iae_tv("ofsmc", base);
+  const auto [iae_i, tv_i] = iae_tv("ofsmc", imp);
+  EXPECT_LE(tv_i, tv_e / 100.0) << tv_i << " vs " << tv_e;
+  EXPECT_LE(iae_i, 1.5 * iae_e) << iae_i << " vs " << iae_e;
+}
+
+TEST(KnownInput, RefusedInContinuousMode) {
+  try {
+    (void)paper("ffsmc", {"simulation.derivatives=\"known-input\""});
+    FAIL() << "no error";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("known-input"), std::string::npos) << e.what();
+  }
+}
+
 // ------------------------------------------- configs/robustness/: 5 ms, 1e-4 rad, per method
 
 TEST(RobustnessConfigs, EachRunsToTFinalWithoutDiverging) {
@@ -253,6 +377,7 @@ TEST(RobustnessConfigs, EachRunsToTFinalWithoutDiverging) {
     EXPECT_EQ(cfg.sim.sample_time, 5e-3) << m;
     EXPECT_EQ(cfg.extras.measurement.noise_std, 1e-4) << m;
     EXPECT_EQ(cfg.sim.switching, Switching::kImplicit) << m;
+    EXPECT_EQ(cfg.controller.derivatives, DerivativeSource::kKnownInput) << m;
     const RunOutput out = run(cfg);
     EXPECT_TRUE(out.sim.status.ok()) << m << ": " << out.sim.status.describe();
     EXPECT_NEAR(out.metrics.t_final, cfg.sim.t_final, 1e-9) << m;

@@ -44,6 +44,8 @@ Ctrl make_controller(const Config& c, const py::object& sample_time) {
   s.sample_time = given ? real_arg(sample_time, kWhere, "sample_time")
                         : (rc.sim.sample_time > 0.0 ? rc.sim.sample_time : rc.sim.step);
   s.levant = rc.extras.levant;
+  s.known_input = rc.extras.known_input;
+  s.switching = rc.sim.switching;
   s.initial = ctrl_part(initial_state(rc));
   try {
     return {s, ManipulatorModel(rc.plant, rc.controller.gains.c[0]), rc.reference};

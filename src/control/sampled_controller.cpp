@@ -15,6 +15,9 @@ void validate(const SampledControllerConfig& c, Validator& v) {
   if (c.controller.derivatives == DerivativeSource::kLevant) {
     validate_controller_levant(c.levant, v);
   }
+  if (c.controller.derivatives == DerivativeSource::kKnownInput) {
+    validate(c.known_input, c.sample_time, v);
+  }
   for (int i = 0; i < kNCtrl; ++i) {
     v.require(std::isfinite(c.initial[i]), fmt::format("initial controller state [{}]", i),
               c.initial[i], "must be finite");

@@ -844,9 +844,17 @@ void validate_into(const RunConfig& c, Validator& v) {
              "is not allowed with simulation.controller_mode = \"sampled\" (the deployable "
              "controller never reads x2 or d)");
     }
+    if (c.controller.derivatives == DerivativeSource::kKnownInput && ts > 0.0) {
+      validate(c.extras.known_input, ts, v);
+    }
   } else {
     v.require(s.sample_time == 0.0, "simulation.sample_time", s.sample_time,
               "is only used with simulation.controller_mode = \"sampled\"");
+    if (c.controller.derivatives == DerivativeSource::kKnownInput) {
+      v.fail("simulation.derivatives", "\"known-input\"",
+             "is only available with simulation.controller_mode = \"sampled\" (the observer "
+             "runs at the sample time)");
+    }
     if (s.switching == Switching::kImplicit) {
       v.fail("simulation.switching", "\"implicit\"",
              "is only used with simulation.controller_mode = \"sampled\" (the continuous "

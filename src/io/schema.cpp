@@ -244,7 +244,7 @@ const std::array kKeys{
     ConfigKey{.name = "simulation.derivatives",
               .type = T::kEnum,
               .scope = S::kAll,
-              .rule = "not \"oracle\" in sampled mode",
+              .rule = "not \"oracle\" in sampled mode; \"known-input\" in sampled mode only",
               .help = "where the controller's x1', x1'' come from (interp-7); oracle reads the "
                       "true x2 and d (a diagnostic)",
               .choices = kDerivatives,
@@ -719,6 +719,30 @@ const std::array kKeys{
               .help = "homogeneous or euler",
               .choices = kDiscretisations,
               FXSMC_KEY_E(to_string, parse_levant_discretisation, extras.levant.discretisation)},
+    // [known_input]: simulation.derivatives = "known-input" (control/known_input.hpp).
+    ConfigKey{.name = "known_input.lipschitz",
+              .type = T::kFloat,
+              .scope = S::kAll,
+              .unit = "rad/s^3",
+              .rule = "> 0",
+              .help = "L bounds |w'|, w = f(x2) - f(x̂2) + d the part of x1'' the controller does "
+                      "not know (the paper: |d'| <= 1.1)",
+              FXSMC_KEY_F(extras.known_input.lipschitz)},
+    ConfigKey{.name = "known_input.noise",
+              .type = T::kFloat,
+              .scope = S::kAll,
+              .unit = "rad",
+              .rule = ">= 0",
+              .help = "the bound on the x1 measurement noise the observer is designed for "
+                      "(sets its accuracy bound; docs/discretisation.md)",
+              FXSMC_KEY_F(extras.known_input.noise)},
+    ConfigKey{
+        .name = "known_input.accuracy",
+        .type = T::kFloat,
+        .scope = S::kAll,
+        .rule = ">= 0; > 0: the derived bound 6 L max(Ts, (noise/L)^(1/3)) must not exceed it",
+        .help = "largest accepted error of the unknown-part estimate; 0 = no requirement",
+        FXSMC_KEY_F(extras.known_input.accuracy)},
     // [measurement]: the x1 sensor (all off by default).
     ConfigKey{.name = "measurement.noise",
               .type = T::kEnum,

@@ -16,16 +16,18 @@ enum class DerivativeSource {
   kBackwardDifference,  ///< differences of the sampled x1, once per step, held over RK4 stages
   kObserver,            ///< unknowns replaced by the observers' estimates only
   kOracle,              ///< DIAGNOSTIC: true x2, x2' (reads the plant; not a realisable controller)
-  kLevant,  ///< Levant's robust exact differentiator of the sampled x1 (control/levant.hpp)
+  kLevant,      ///< Levant's robust exact differentiator of the sampled x1 (control/levant.hpp)
+  kKnownInput,  ///< sampled mode: observer with the known input f̂ + g u (control/known_input.hpp)
 };
 
 template <>
 struct EnumNames<DerivativeSource> {
-  static constexpr std::array<EnumName<DerivativeSource>, 4> kList{
+  static constexpr std::array<EnumName<DerivativeSource>, 5> kList{
       {{DerivativeSource::kBackwardDifference, "backward-difference"},
        {DerivativeSource::kObserver, "observer"},
        {DerivativeSource::kOracle, "oracle"},
-       {DerivativeSource::kLevant, "levant"}}};
+       {DerivativeSource::kLevant, "levant"},
+       {DerivativeSource::kKnownInput, "known-input"}}};
 };
 [[nodiscard]] inline std::string_view to_string(DerivativeSource v) noexcept {
   return enum_name(v);

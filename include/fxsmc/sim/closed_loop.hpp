@@ -10,6 +10,7 @@
 
 #include "fxsmc/control/controller.hpp"
 #include "fxsmc/control/derivatives.hpp"
+#include "fxsmc/control/known_input.hpp"
 #include "fxsmc/control/levant.hpp"
 #include "fxsmc/plant/concepts.hpp"
 #include "fxsmc/plant/reference.hpp"
@@ -166,6 +167,7 @@ using ClosedLoop = BasicClosedLoop<P, Ref, double>;
 /// and the actuator. All defaults are the ideal loop.
 struct LoopExtras {
   LevantParams levant{};
+  KnownInputParams known_input{};  ///< sampled mode, derivatives = known-input
   MeasurementParams measurement{};
   ActuatorParams actuator{};
 };

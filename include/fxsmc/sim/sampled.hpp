@@ -77,6 +77,7 @@ class SampledSystem {
     scfg.levant = ex.levant;
     scfg.initial = initial;
     scfg.switching = set.switching;
+    scfg.known_input = ex.known_input;
     return scfg;
   }
 

@@ -1,0 +1,108 @@
+/// @file
+/// The "known-input" derivative source (issue 16 item 2): a second-order sliding-mode observer
+/// for the mechanical system x1' = x2, x2' = f(t, x1, x2) + g(t, x1) u + d that injects the part
+/// the controller knows, f(t, x1, x̂2) + g u, and only has to bound the unknown part
+/// w = f(t, x1, x2) - f(t, x1, x̂2) + d (|w'| <= L; the paper's case: |d'| <= 1.1). The idea is
+/// Davila, Fridman & Levant, "Second-order sliding-mode observer for mechanical systems", IEEE TAC
+/// 50(11), 2005; the form here is Levant's order-2 robust exact differentiator (control/levant.hpp)
+/// of the measured x1 with the known input added to its second state, so that the third state
+/// estimates w itself:
+///   e = x̂1 - y
+///   x̂1' = x̂2 - k0 L^{1/3} |e|^{2/3} sign(e)
+///   x̂2' = f(t, y, x̂2) + g u + ŵ - k1 L^{2/3} |e|^{1/3} sign(e)
+///   ŵ'  = -k2 L sign(e)                                   k = (2, 2.12, 1.1) (Levant 2003)
+/// discretised at the sample period tau = Ts by Livne & Levant's homogeneous scheme (Automatica
+/// 2014): explicit Euler plus the Taylor term tau^2/2 x̂2' in x̂1. With |noise| <= eps, after a
+/// finite transient (Levant 2003, Thm 6-7, rho = max(tau, (eps/L)^{1/3})):
+///   |x̂2 - x2| <= mu1 L rho^2,   |ŵ - w| <= mu2 L rho     (mu1, mu2: docs/discretisation.md)
+/// The estimates handed to the controller at t_k are the states formed from the samples up to
+/// t_{k-1} and the inputs u_0..u_{k-1} (as LevantSource): x1' = x̂2, x1'' = f(t, y, x̂2) + ŵ + g u
+/// (the u term by its known coefficient g, x1_ddot_per_u, evaluated with the current u inside the
+/// laws; it only enters s2, which only enters u1', so no algebraic loop), and the DO's
+/// q' = e1'' - p = f(t, y, x̂2) - f(t, y, x̂2_ctrl) + ŵ, in which u cancels exactly.
+/// Never reads the true x2 or d. update() is noexcept and allocation-free.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+#include "fxsmc/control/derivatives.hpp"
+#include "fxsmc/core/error.hpp"
+#include "fxsmc/core/math.hpp"
+
+namespace fxsmc {
+
+/// [known_input] section.
+struct KnownInputParams {
+  /// L: bound on |w'|, w = f(t,x1,x2) - f(t,x1,x̂2) + d the part of x1'' the controller does not
+  /// know (rad/s^3). Default 2: the paper's plant has |d'| <= 1.1 (eq. 36); after the start-up
+  /// transient x̂2 = x2 and w = d (L = 2 to 10 all work there, 2 chatters least:
+  /// docs/discretisation.md).
+  double lipschitz{2.0};
+  double noise{0.0};     ///< eps: the bound |noise| <= eps on the measured x1 the user states, rad
+  double accuracy{0.0};  ///< > 0: the largest |ŵ - w| accepted (N m for g = 1/J); 0 = none
+};
+
+/// The constants of the accuracy law |x̂2 - x2| <= mu1 L rho^2, |ŵ - w| <= mu2 L rho, measured
+/// on sin t with uniform noise (tests/test_discretisation.cpp, KnownInput.*;
+/// docs/discretisation.md). Measured maxima 10.1 and 4.9 over L = 1..10, tau = 0.1..10 ms, eps =
+/// 0..1e-3.
+inline constexpr double kKnownInputMu1 = 12.0;
+inline constexpr double kKnownInputMu2 = 6.0;
+
+/// rho = max(tau, (eps / L)^{1/3}).
+[[nodiscard]] inline double known_input_rho(const KnownInputParams& p, double tau) noexcept {
+  return std::max(tau, std::cbrt(p.noise / p.lipschitz));
+}
+/// The derived bounds on |x̂2 - x2| and |ŵ - w| at sample period tau.
+[[nodiscard]] inline double known_input_x2_bound(const KnownInputParams& p, double tau) noexcept {
+  const double r = known_input_rho(p, tau);
+  return kKnownInputMu1 * p.lipschitz * r * r;
+}
+[[nodiscard]] inline double known_input_w_bound(const KnownInputParams& p, double tau) noexcept {
+  return kKnownInputMu2 * p.lipschitz * known_input_rho(p, tau);
+}
+
+/// Rules of [known_input] at sample period tau: lipschitz > 0, noise >= 0, accuracy >= 0 and,
+/// when accuracy > 0, the derived bound mu2 L rho must not exceed it.
+void validate(const KnownInputParams& p, double tau, Validator& v);
+
+class KnownInputObserver {
+ public:
+  /// Throws ConfigError if the parameters break a rule.
+  KnownInputObserver(const KnownInputParams& p, double tau, double xh2_0);
+
+  /// The states at t_k (from the samples up to t_{k-1}); the first call sets x̂1 = y.
+  void start(double y) noexcept {
+    if (started_) return;
+    x1_ = y;
+    started_ = true;
+  }
+  /// One sample: y = y_k, a = f(t_k, y_k, x̂2) + g u_k the known acceleration over the sample.
+  void update(double y, double a) noexcept {
+    start(y);
+    const double e = x1_ - y;
+    const double se = sign(e);
+    const double ae = std::abs(e);
+    const double acc = a + w_;  // x1'' estimate over the sample
+    const double x1n = x1_ + tau_ * (x2_ - g0_ * std::pow(ae, 2.0 / 3.0) * se) + half_tau2_ * acc;
+    const double x2n = x2_ + tau_ * (acc - g1_ * std::cbrt(ae) * se);
+    w_ -= tau_ * g2_ * se;
+    x1_ = x1n;
+    x2_ = x2n;
+  }
+  [[nodiscard]] double x1() const noexcept { return x1_; }
+  [[nodiscard]] double x2() const noexcept { return x2_; }
+  /// ŵ: estimate of the unknown part of x1'' (d when x̂2 = x2).
+  [[nodiscard]] double w() const noexcept { return w_; }
+  [[nodiscard]] bool started() const noexcept { return started_; }
+
+ private:
+  double tau_, half_tau2_;
+  double g0_, g1_, g2_;  ///< k_i L^{(i+1)/3}
+  double x1_{0.0}, x2_{0.0}, w_{0.0};
+  bool started_{false};
+};
+
+}  // namespace fxsmc
