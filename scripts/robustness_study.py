@@ -7,6 +7,12 @@ saturation. Drives build/bin/fxsmc simulate with --set overrides and reads metri
 
 Writes docs/robustness_data.json, the tables between the TABLES markers of docs/robustness.md and
 docs/figures/robustness.png. Every number in those tables comes from this script.
+
+Issue 16 (docs/discretisation.md): the "discretisation" part runs every method x derivative source
+(with "known-input") x simulation.switching (explicit, implicit) over sample times 0.1-10 ms and
+noise 0-1e-3 rad in sampled mode, with the continuous noise-free backward-difference run as the
+yardstick, and reports the issue's goals; `--only-discretisation` re-runs that part alone and keeps
+the other tables from docs/robustness_data.json.
 """
 import argparse
 import json
@@ -21,6 +27,11 @@ SOURCES = ["backward-difference", "observer", "levant"]
 NOISE = [0.0, 1e-6, 1e-5, 1e-4, 1e-3]
 SAMPLE_TIMES = [1e-4, 5e-4, 1e-3, 2e-3, 5e-3, 1e-2]
 UMAX = [0.0, 20.0, 10.0, 5.0]
+# Issue 16: sampled mode, explicit vs implicit switching, with the known-input source.
+DISC_SOURCES = ["backward-difference", "observer", "levant", "known-input"]
+DISC_TS = [1e-4, 1e-3, 5e-3, 1e-2]
+DISC_NOISE = [0.0, 1e-4, 1e-3]
+SWITCHING = ["explicit", "implicit"]
 SEED = 1
 SENSORS = [("encoder 4096 counts/rev", ["measurement.counts_per_rev=4096"]),
            ("encoder 65536 counts/rev", ["measurement.counts_per_rev=65536"]),
@@ -32,7 +43,7 @@ LEVANT_LQ = 100.0  # levant.lipschitz_q (q' differentiator)
 def run(fx, method, sets, tmp):
     out = os.path.join(tmp, "run")
     cfg = os.path.join(ROOT, "configs", "paper", method + ".toml")
-    args = [fx, "simulate", cfg, "--out", out, "--set", "output.decimation=1000",
+    args = [fx, "simulate", cfg, "--out", out, "--force", "--set", "output.decimation=1000",
             "--set", f"levant.lipschitz={LEVANT_L}", "--set", f"levant.lipschitz_q={LEVANT_LQ}"]
     for s in sets:
         args += ["--set", s]
@@ -61,6 +72,29 @@ def saturation_runs(fx, m, tmp, data):
                 print("saturation", m, src, umax, aw, r, flush=True)
 
 
+def discretisation_runs(fx, tmp, data, quick=False):
+    """Issue 16: method x source x switching x sample time x noise (sampled), and the yardstick."""
+    data["discretisation"] = []
+    data["yardstick"] = []
+    for m in METHODS:
+        r = run(fx, m, ["metrics.steady_from=1.0001"], tmp)  # continuous, backward-difference, no noise
+        data["yardstick"].append({"method": m, **r})
+        print("yardstick", m, r, flush=True)
+        for src in DISC_SOURCES:
+            for sw in SWITCHING:
+                for ts in (DISC_TS[1::2] if quick else DISC_TS):
+                    for std in (DISC_NOISE[::2] if quick else DISC_NOISE):
+                        sets = [f'simulation.derivatives="{src}"', 'simulation.controller_mode="sampled"',
+                                "simulation.step=0.0001", f"simulation.sample_time={ts}",
+                                f'simulation.switching="{sw}"', "metrics.steady_from=1.0001"] + noise_sets(std)
+                        if src == "known-input":
+                            sets.append(f"known_input.noise={std}")
+                        r = run(fx, m, sets, tmp)
+                        data["discretisation"].append({"method": m, "source": src, "switching": sw,
+                                                       "sample_time": ts, "noise_std": std, **r})
+                        print("discretisation", m, src, sw, ts, std, r, flush=True)
+
+
 def noise_sets(std):
     return [] if std == 0 else ['measurement.noise="gaussian"', f"measurement.noise_std={std}",
                                 f"measurement.seed={SEED}"]
@@ -72,12 +106,22 @@ def main():
     ap.add_argument("--quick", action="store_true", help="fewer points (smoke test)")
     ap.add_argument("--only-saturation", action="store_true",
                     help="re-run the saturation table only; the other tables come from docs/robustness_data.json")
+    ap.add_argument("--only-discretisation", action="store_true",
+                    help="re-run the issue-16 part only; the other tables come from docs/robustness_data.json")
     ap.add_argument("--from-json", action="store_true",
                     help="no runs: rebuild the tables and the figure from docs/robustness_data.json")
     a = ap.parse_args()
     docs = os.path.join(ROOT, "docs")
     if a.from_json:
         data = json.load(open(os.path.join(docs, "robustness_data.json")))
+        write_tables(data, os.path.join(docs, "robustness.md"))
+        plot(data, os.path.join(docs, "figures", "robustness.png"))
+        return
+    if a.only_discretisation:
+        data = json.load(open(os.path.join(docs, "robustness_data.json")))
+        with tempfile.TemporaryDirectory() as tmp:
+            discretisation_runs(a.fx, tmp, data, a.quick)
+        json.dump(data, open(os.path.join(docs, "robustness_data.json"), "w"), indent=1)
         write_tables(data, os.path.join(docs, "robustness.md"))
         plot(data, os.path.join(docs, "figures", "robustness.png"))
         return
@@ -115,6 +159,7 @@ def main():
                     data["sensor"].append({"method": m, "source": src, "sensor": name, **r})
                     print("sensor", m, src, name, r, flush=True)
             saturation_runs(a.fx, m, tmp, data)
+        discretisation_runs(a.fx, tmp, data, a.quick)
     json.dump(data, open(os.path.join(docs, "robustness_data.json"), "w"), indent=1)
     write_tables(data, os.path.join(docs, "robustness.md"))
     plot(data, os.path.join(docs, "figures", "robustness.png"))
@@ -171,10 +216,96 @@ def write_tables(data, path):
         L.append(f"| {r['method']} | {r['source']}, {r['noise_std']:g} | {r['u_max']:g} | {aw} | {fmt(r, 'ISV_u')} | "
                  f"{fmt(r, 'IAE_e1')} | {fmt(r, 'IAE_e2')} | {fmt(r, 'tv_u')} |")
     L.append("")
+    if data.get("discretisation"):
+        L += discretisation_tables(data)
     text = open(path).read()
     b, e = "<!-- BEGIN TABLES (scripts/robustness_study.py) -->", "<!-- END TABLES -->"
     i, j = text.index(b) + len(b), text.index(e)
     open(path, "w").write(text[:i] + "\n" + "\n".join(L) + "\n" + text[j:])
+
+
+def discretisation_tables(data):
+    """Issue 16: the explicit/implicit tables and the goals, read from the runs."""
+    D = data["discretisation"]
+    tss = sorted({r["sample_time"] for r in D})
+    stds = sorted({r["noise_std"] for r in D})
+    cols = [(t, n) for t in tss for n in stds]
+    key = lambda r: (r["method"], r["source"], r["switching"], r["sample_time"], r["noise_std"])
+    idx = {key(r): r for r in D}
+    yard = {r["method"]: r for r in data["yardstick"]}
+    L = ["### Discretisation: explicit vs implicit switching (issue 16; sampled mode, plant RK4 at 0.1 ms)\n",
+         "`simulation.switching` and the `known-input` source: docs/discretisation.md. Columns: sample time / "
+         "noise std (rad); `known_input.noise` = the noise std, `known_input.lipschitz` = 2. Yardstick: the "
+         "continuous (h = 1 ms), noise-free backward-difference run of each method: "
+         + ", ".join(f"{m} IAE_e1 {yard[m]['IAE_e1']:.4g}, TV {yard[m]['tv_u']:.4g} /s" for m in METHODS) + ".\n"]
+    for k, name in (("ISV_u", "ISV_u"), ("IAE_e1", "IAE_e1"), ("tv_u", "chattering of u: total variation per s"),
+                    ("hf_u", "chattering of u: share of power above 50 Hz")):
+        L.append(f"**{name}**\n")
+        L.append("| method | source | switching | " + " | ".join(f"{t * 1e3:g} ms / {n:g}" for t, n in cols) + " |")
+        L.append("|---|---|---|" + "---|" * len(cols))
+        for m in METHODS:
+            for src in DISC_SOURCES:
+                for sw in SWITCHING:
+                    L.append(f"| {m} | {src} | {sw} | "
+                             + " | ".join(fmt(idx[(m, src, sw, t, n)], k) for t, n in cols) + " |")
+        L.append("")
+    L.append("**The goals of issue 16, read from the runs above**\n")
+    ok = lambda r: r["status"] == "ok"
+    div = [f"{m} {src} {sw} {t * 1e3:g} ms / {n:g}" for (m, src, sw, t, n), r in idx.items()
+           if src == "backward-difference" and sw == "explicit" and t <= 1e-2 and n <= 1e-4 and not ok(r)]
+    L.append("- No diverging run with the default sampled settings (backward-difference, explicit) up to 10 ms "
+             "and 1e-4 rad: " + ("**missed**, diverged: " + "; ".join(div) if div else "met") + ".")
+    best = {}
+    for (m, src, sw, t, n), r in idx.items():
+        if src == "known-input" and ok(r) and t <= 1e-2 and n <= 1e-4:
+            best.setdefault(m, []).append(r)
+    kdiv = [f"{m} {sw} {t * 1e3:g} ms / {n:g}" for (m, src, sw, t, n), r in idx.items()
+            if src == "known-input" and t <= 1e-2 and n <= 1e-4 and not ok(r)]
+    L.append("- No diverging run with `known-input` up to 10 ms and 1e-4 rad (either switching): "
+             + ("**missed**: " + "; ".join(kdiv) if kdiv else "met") + ".")
+    for m in ("ffsmc", "ftsmc"):
+        y = yard[m]
+        parts = []
+        for src in DISC_SOURCES:
+            for sw in SWITCHING:
+                r = idx.get((m, src, sw, 5e-3, 1e-4))
+                if r is None:
+                    continue
+                if not ok(r):
+                    parts.append(f"{src} {sw}: diverged")
+                    continue
+                ri, rt = r["IAE_e1"] / y["IAE_e1"], r["tv_u"] / y["tv_u"]
+                verdict = "met" if ri <= 1.2 and rt <= 10 else "missed"
+                parts.append(f"{src} {sw}: IAE_e1 {ri:.2f}x, TV {rt:.3g}x ({verdict})")
+        L.append(f"- {m} at 5 ms / 1e-4 rad, IAE_e1 within 1.2x and TV within 10x of the yardstick: "
+                 + "; ".join(parts) + ".")
+    parts = []
+    for src in DISC_SOURCES:
+        e, i = idx.get(("ofsmc", src, "explicit", 1e-3, 0.0)), idx.get(("ofsmc", src, "implicit", 1e-3, 0.0))
+        if e is None or i is None:
+            continue
+        if not (ok(e) and ok(i)):
+            parts.append(f"{src}: diverged")
+            continue
+        rt, ri = e["tv_u"] / i["tv_u"], i["IAE_e1"] / e["IAE_e1"]
+        verdict = "met" if rt >= 100 and ri <= 1.5 else "missed"
+        parts.append(f"{src}: TV {rt:.3g}x lower, IAE_e1 {ri:.3f}x ({verdict})")
+    L.append("- OFSMC implicit vs explicit at 1 ms (no noise), TV at least 100x lower and IAE_e1 within 1.5x: "
+             + "; ".join(parts) + ".")
+    parts = []
+    for src in ("observer", "known-input"):
+        for n in stds:
+            f_ = idx.get(("ffsmc", src, "explicit", 1e-3, n))
+            o_ = idx.get(("ofsmc", src, "implicit", 1e-3, n))
+            if f_ and o_ and ok(f_) and ok(o_):
+                parts.append(f"{src}, noise {n:g}: OFSMC implicit {o_['tv_u']:.4g} /s vs FFSMC {f_['tv_u']:.4g} /s")
+    L.append("- The reviewer's comparison (u's TV at 1 ms, FFSMC explicit vs OFSMC implicit): " + "; ".join(parts)
+             + ". Without noise the gap closes (the sampled sign()'s chattering was numerical); with noise FFSMC "
+             "keeps its advantage.")
+    L.append("- The disturbance check (IAE_e1 at least 10 % higher with d-hat forced to 0) is not run: there is no "
+             "key that forces d-hat to 0 (docs/discretisation.md, section 7).")
+    L.append("")
+    return L
 
 
 def plot(data, path):
