@@ -5,11 +5,14 @@ import fxsmc
 import pytest
 
 
-def test_controller_in_a_loop_matches_sampled_mode():
+@pytest.mark.parametrize("extra", [[], ["simulation.switching=\"implicit\"",
+                                         "simulation.derivatives=\"known-input\""]])
+def test_controller_in_a_loop_matches_sampled_mode(extra):
     # Drive the paper's manipulator by hand (RK4, u held) with fxsmc.Controller and compare with
     # the library's own sampled-mode run: identical equations and order -> agreement to 1e-9.
-    cfg = fxsmc.load_config("configs/paper/ffsmc.toml",
-                            ["simulation.controller_mode=\"sampled\"", "simulation.t_final=1"])
+    # With extra keys (issue 16): fxsmc.Controller honours switching and the known-input source.
+    sets = ["simulation.controller_mode=\"sampled\"", "simulation.t_final=1"] + extra
+    cfg = fxsmc.load_config("configs/paper/ffsmc.toml", sets)
     ref = fxsmc.simulate(cfg)
     ctrl = fxsmc.Controller(cfg)
     assert ctrl.sample_time == pytest.approx(1e-3)

@@ -85,7 +85,7 @@ class SampledController {
     }
     last_ = ctrl_.evaluate(Measurement{t, x1_measured}, r, c_, est);
     if (kio_) {
-      // the known acceleration over [t_k, t_k + Ts): f(t, y, x̂2) + g u, u as the plant gets it
+      // the known acceleration over [t_k, t_k + Ts): f(t, y, x̂2) + g u (sat(u) under anti-windup)
       const double ul = cfg_.controller.u_limit;
       const double u_in = ul > 0.0 ? std::clamp(last_.u, -ul, ul) : last_.u;
       const Model& m = ctrl_.model();
