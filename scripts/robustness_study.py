@@ -150,6 +150,7 @@ def main():
                 for ts in tss:
                     r = run(a.fx, m, [f'simulation.derivatives="{src}"', 'simulation.controller_mode="sampled"',
                                       "simulation.step=0.0001", f"simulation.sample_time={ts}",
+                                      'simulation.switching="explicit"',  # issue 8's table
                                       # 90000 = 2^4 3^2 5^4 samples in the chattering FFT (90001 is slow)
                                       "metrics.steady_from=1.0001"], tmp)
                     data["sampling"].append({"method": m, "source": src, "sample_time": ts, **r})
@@ -188,7 +189,7 @@ def write_tables(data, path):
                 rows = {r["noise_std"]: r for r in data["noise"] if r["method"] == m and r["source"] == src}
                 L.append(f"| {m} | {src} | " + " | ".join(fmt(rows[s], key) for s in stds) + " |")
         L.append("")
-    L.append("### Sample time (sampled mode, plant RK4 at 0.1 ms, u held, no noise)\n")
+    L.append("### Sample time (sampled mode, plant RK4 at 0.1 ms, u held, no noise, `switching = \"explicit\"`)\n")
     for key, name in (("ISV_u", "ISV_u"), ("IAE_e1", "IAE_e1"), ("tv_u", "chattering of u: total variation per s")):
         L.append(f"**{name}**\n")
         tss = sorted({r["sample_time"] for r in data["sampling"]})
@@ -252,8 +253,8 @@ def discretisation_tables(data):
     L.append("**The goals of issue 16, read from the runs above**\n")
     ok = lambda r: r["status"] == "ok"
     div = [f"{m} {src} {sw} {t * 1e3:g} ms / {n:g}" for (m, src, sw, t, n), r in idx.items()
-           if src == "backward-difference" and sw == "explicit" and t <= 1e-2 and n <= 1e-4 and not ok(r)]
-    L.append("- No diverging run with the default sampled settings (backward-difference, explicit) up to 10 ms "
+           if src == "backward-difference" and sw == "implicit" and t <= 1e-2 and n <= 1e-4 and not ok(r)]
+    L.append("- No diverging run with the default sampled settings (backward-difference, implicit) up to 10 ms "
              "and 1e-4 rad: " + ("**missed**, diverged: " + "; ".join(div) if div else "met") + ".")
     best = {}
     for (m, src, sw, t, n), r in idx.items():

@@ -244,6 +244,39 @@ TEST(Discretisation, ImplicitSampledRunIsEchoedInMetricsJson) {
   fs::remove_all(out);
 }
 
+TEST(Discretisation, SwitchingDefaultsToImplicitInSampledModeAndIsEchoed) {
+  // Issue 16 item 3: absent, simulation.switching follows controller_mode (docs/discretisation.md
+  // section 3): implicit in sampled mode for every derivative source, explicit in continuous mode.
+  for (const char* src : {"backward-difference", "observer", "levant", "known-input"}) {
+    const RunConfig c = paper("ofsmc", {"simulation.controller_mode=\"sampled\"",
+                                        std::string("simulation.derivatives=\"") + src + "\""});
+    EXPECT_EQ(c.sim.switching, Switching::kImplicit) << src;
+  }
+  EXPECT_EQ(paper("ofsmc").sim.switching, Switching::kExplicit);
+  // Given, it is the value given.
+  EXPECT_EQ(paper("ofsmc",
+                  {"simulation.controller_mode=\"sampled\"", "simulation.switching=\"explicit\""})
+                .sim.switching,
+            Switching::kExplicit);
+  const fs::path out =
+      fs::temp_directory_path() / ("fxsmc_disc_default_" + std::to_string(::getpid()));
+  fs::remove_all(out);
+  const test::Outcome o = test::run_cli(
+      {FXSMC_CLI, "simulate", FXSMC_SOURCE_DIR "/configs/paper/ffsmc.toml", "--out", out.string(),
+       "--set", "simulation.controller_mode=\"sampled\"", "--set", "simulation.t_final=0.5"});
+  ASSERT_TRUE(o.exited && o.code == 0) << o.describe();
+  std::ifstream in(out / "metrics.json");
+  const nlohmann::json j = nlohmann::json::parse(in);
+  EXPECT_EQ(j["run"]["simulation"]["switching"], "implicit");  // the value used
+  const auto& d = j["run"]["defaults"];
+  EXPECT_NE(std::find(d.begin(), d.end(), "simulation.switching"), d.end());
+  fs::remove_all(out);
+  // The schema's default text says so (docs/config.md).
+  EXPECT_NE(config_reference_markdown().find(
+                "`\"implicit\"` in sampled mode, `\"explicit\"` in continuous mode"),
+            std::string::npos);
+}
+
 // ------------------------------------------ the known-input observer (derivatives = known-input)
 
 TEST(KnownInput, SinWithNoiseWithinItsDocumentedBound) {
@@ -348,9 +381,11 @@ TEST(KnownInput, OfsmcImplicitAt1msMeetsTheIssueGoal) {
                                          "simulation.step=0.0001", "simulation.sample_time=0.001",
                                          "simulation.derivatives=\"known-input\"",
                                          "metrics.steady_from=1.0001"};
+  std::vector<std::string> expl = base;
+  expl.emplace_back("simulation.switching=\"explicit\"");
   std::vector<std::string> imp = base;
   imp.emplace_back("simulation.switching=\"implicit\"");
-  const auto [iae_e, tv_e] = iae_tv("ofsmc", base);
+  const auto [iae_e, tv_e] = iae_tv("ofsmc", expl);
   const auto [iae_i, tv_i] = iae_tv("ofsmc", imp);
   EXPECT_LE(tv_i, tv_e / 100.0) << tv_i << " vs " << tv_e;
   EXPECT_LE(iae_i, 1.5 * iae_e) << iae_i << " vs " << iae_e;

@@ -91,8 +91,10 @@ TEST(SampledMode, MatchesContinuousModeAtTsEqualH) {
   // IAE_xtilde1 and IAE_Z (the sign()-driven observer states), per method.
   for (const char* m : {"ffsmc", "ftsmc", "ofsmc"}) {
     const RunOutput c = run(paper(m));
-    const RunOutput s =
-        run(paper(m, {"simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.001"}));
+    const RunOutput s = run(paper(
+        m,
+        {"simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.001",
+         "simulation.switching=\"explicit\""}));  // forward Euler (the sampled default: implicit)
     ASSERT_TRUE(c.sim.status.ok());
     ASSERT_TRUE(s.sim.status.ok());
     ASSERT_EQ(c.sim.log.size(), s.sim.log.size());

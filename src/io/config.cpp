@@ -708,6 +708,12 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
       check_manipulator_keys_unused(r);
     }
   }
+  // simulation.switching absent: "implicit" in sampled mode, for every derivative source (the
+  // study, docs/discretisation.md section 3: never worse, chatters less); "explicit" in
+  // continuous mode, which has no sample to solve over. The echo shows the value used.
+  if (c.sim.mode == ControllerMode::kSampled && !given(root, "simulation.switching")) {
+    c.sim.switching = Switching::kImplicit;
+  }
   // anti_windup = true: the laws are told about the actuator limit (not the paper's).
   c.controller.u_limit = c.extras.actuator.anti_windup ? c.extras.actuator.u_max : 0.0;
   r.check_unknown(c);

@@ -269,7 +269,9 @@ const std::array kKeys{
               .rule = "\"implicit\" in sampled mode only",
               .help = "sampled mode: the switching terms (OFSMC's reaching law, Q sign(sigma), "
                       "u1', h1) by forward Euler over a sample (explicit) or solved at its end "
-                      "with the designer's model (implicit, docs/discretisation.md)",
+                      "with the designer's model (implicit, docs/discretisation.md); absent: "
+                      "implicit in sampled mode (every derivative source), explicit in "
+                      "continuous mode",
               .choices = kSwitchings,
               FXSMC_KEY_E(to_string, parse_enum, sim.switching)},
     // [gains]: the default is the method's column of Table 1.
@@ -963,6 +965,10 @@ std::string default_text(const ConfigKey& k) {
                       ? fmt::format("`{}`", f)
                       : fmt::format("ffsmc `{}`, ftsmc `{}`, ofsmc `{}`", f, t, o);
   if (!k.follows.empty()) s = fmt::format("`{}` ({})", k.follows, s);
+  // A default that follows controller_mode (read_all in io/config.cpp applies it).
+  if (k.name == "simulation.switching") {
+    s = "`\"implicit\"` in sampled mode, `\"explicit\"` in continuous mode";
+  }
   return s;
 }
 
