@@ -789,6 +789,12 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
       check_manipulator_keys_unused(r);
     }
   }
+  // simulation.switching absent: "implicit" in sampled mode, for every derivative source (the
+  // study, docs/discretisation.md section 3: never worse, chatters less); "explicit" in
+  // continuous mode, which has no sample to solve over. The echo shows the value used.
+  if (c.sim.mode == ControllerMode::kSampled && !given(root, "simulation.switching")) {
+    c.sim.switching = Switching::kImplicit;
+  }
   // anti_windup = true: the laws are told about the actuator limit (not the paper's).
   c.controller.u_limit = c.extras.actuator.anti_windup ? c.extras.actuator.u_max : 0.0;
   r.check_unknown(c);
@@ -935,9 +941,22 @@ void validate_into(const RunConfig& c, Validator& v) {
              "is not allowed with simulation.controller_mode = \"sampled\" (the deployable "
              "controller never reads x2 or d)");
     }
+    if (c.controller.derivatives == DerivativeSource::kKnownInput && ts > 0.0) {
+      validate(c.extras.known_input, ts, v);
+    }
   } else {
     v.require(s.sample_time == 0.0, "simulation.sample_time", s.sample_time,
               "is only used with simulation.controller_mode = \"sampled\"");
+    if (c.controller.derivatives == DerivativeSource::kKnownInput) {
+      v.fail("simulation.derivatives", "\"known-input\"",
+             "is only available with simulation.controller_mode = \"sampled\" (the observer "
+             "runs at the sample time)");
+    }
+    if (s.switching == Switching::kImplicit) {
+      v.fail("simulation.switching", "\"implicit\"",
+             "is only used with simulation.controller_mode = \"sampled\" (the continuous "
+             "controller has no sample to solve over)");
+    }
   }
   if (c.controller.derivatives == DerivativeSource::kLevant) {
     validate_controller_levant(c.extras.levant, v);

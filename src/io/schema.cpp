@@ -40,6 +40,7 @@ constexpr auto kMethods = enum_choices<Method>();
 constexpr auto kIntegrators = enum_choices<Integrator>();
 constexpr auto kDerivatives = enum_choices<DerivativeSource>();
 constexpr auto kModes = enum_choices<ControllerMode>();
+constexpr auto kSwitchings = enum_choices<Switching>();
 constexpr auto kPlants = enum_choices<PlantKind>();
 constexpr auto kEntries = enum_choices<DisturbanceEntry>();
 constexpr auto kReferences = enum_choices<ReferenceKind>();
@@ -261,7 +262,7 @@ const std::array kKeys{
     ConfigKey{.name = "simulation.derivatives",
               .type = T::kEnum,
               .scope = S::kAll,
-              .rule = "not \"oracle\" in sampled mode",
+              .rule = "not \"oracle\" in sampled mode; \"known-input\" in sampled mode only",
               .help = "where the controller's x1', x1'' come from (interp-7); oracle reads the "
                       "true x2 and d (a diagnostic)",
               .choices = kDerivatives,
@@ -280,6 +281,17 @@ const std::array kKeys{
               .rule = "a whole multiple of simulation.step; sampled mode only",
               .help = "controller period in sampled mode; 0 = simulation.step",
               FXSMC_KEY_F(sim.sample_time)},
+    ConfigKey{.name = "simulation.switching",
+              .type = T::kEnum,
+              .scope = S::kAll,
+              .rule = "\"implicit\" in sampled mode only",
+              .help = "sampled mode: the switching terms (OFSMC's reaching law, Q sign(sigma), "
+                      "u1', h1) by forward Euler over a sample (explicit) or solved at its end "
+                      "with the designer's model (implicit, docs/discretisation.md); absent: "
+                      "implicit in sampled mode (every derivative source), explicit in "
+                      "continuous mode",
+              .choices = kSwitchings,
+              FXSMC_KEY_E(to_string, parse_enum, sim.switching)},
     // [gains]: the default is the method's column of Table 1.
     FXSMC_GAIN_KEYS("gains.", S::kAll, controller.gains, ""),
     // [plant]
@@ -868,6 +880,30 @@ const std::array kKeys{
               .help = "homogeneous or euler",
               .choices = kDiscretisations,
               FXSMC_KEY_E(to_string, parse_levant_discretisation, extras.levant.discretisation)},
+    // [known_input]: simulation.derivatives = "known-input" (control/known_input.hpp).
+    ConfigKey{.name = "known_input.lipschitz",
+              .type = T::kFloat,
+              .scope = S::kAll,
+              .unit = "rad/s^3",
+              .rule = "> 0",
+              .help = "L bounds |w'|, w = f(x2) - f(x̂2) + d the part of x1'' the controller does "
+                      "not know (the paper: |d'| <= 1.1)",
+              FXSMC_KEY_F(extras.known_input.lipschitz)},
+    ConfigKey{.name = "known_input.noise",
+              .type = T::kFloat,
+              .scope = S::kAll,
+              .unit = "rad",
+              .rule = ">= 0",
+              .help = "the bound on the x1 measurement noise the observer is designed for "
+                      "(sets its accuracy bound; docs/discretisation.md)",
+              FXSMC_KEY_F(extras.known_input.noise)},
+    ConfigKey{
+        .name = "known_input.accuracy",
+        .type = T::kFloat,
+        .scope = S::kAll,
+        .rule = ">= 0; > 0: the derived bound 6 L max(Ts, (noise/L)^(1/3)) must not exceed it",
+        .help = "largest accepted error of the unknown-part estimate; 0 = no requirement",
+        FXSMC_KEY_F(extras.known_input.accuracy)},
     // [measurement]: the x1 sensor (all off by default).
     ConfigKey{.name = "measurement.noise",
               .type = T::kEnum,
@@ -1100,6 +1136,10 @@ std::string default_text(const ConfigKey& k) {
                       ? fmt::format("`{}`", f)
                       : fmt::format("ffsmc `{}`, ftsmc `{}`, ofsmc `{}`", f, t, o);
   if (!k.follows.empty()) s = fmt::format("`{}` ({})", k.follows, s);
+  // A default that follows controller_mode (read_all in io/config.cpp applies it).
+  if (k.name == "simulation.switching") {
+    s = "`\"implicit\"` in sampled mode, `\"explicit\"` in continuous mode";
+  }
   return s;
 }
 
