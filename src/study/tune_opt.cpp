@@ -405,12 +405,10 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
   std::string error;
   std::string ck_text;
   const bool has_ck = comm.root() && fs::exists(out / kCheckpoint);
-  if (!comm.root()) {
-    // rank 0 checks
-  } else if (fs::exists(out) && !fs::is_directory(out)) {
+  if (comm.root() && fs::exists(out) && !fs::is_directory(out)) {
     error = "is a file, not a folder";
-  } else if (opts.force) {
-    // start over (files of the earlier tune are replaced; others are left alone)
+  } else if (!comm.root() || opts.force) {
+    // rank 0 checks; --force starts over (files of the earlier tune are replaced, others kept)
   } else if (opts.resume && has_ck) {
     std::ifstream in(out / kCheckpoint);
     ck_text.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
