@@ -118,6 +118,20 @@ std::vector<std::pair<double, double>> front_points(const fs::path& csv, std::si
   return pts;
 }
 
+// ZDT1's front f2 = 1 - sqrt(f1), found and spread (not one corner): at least 20 points, within
+// 0.02 in f2 (the tolerance of the test below), reaching f1 < 0.05 and f1 > 0.9.
+void expect_zdt1_front(const std::vector<std::pair<double, double>>& pts) {
+  ASSERT_GE(pts.size(), 20U);
+  double lo = 1.0, hi = 0.0;
+  for (const auto& [f1, f2] : pts) {
+    EXPECT_NEAR(f2, 1.0 - std::sqrt(f1), 0.02) << "f1 = " << f1;
+    lo = std::min(lo, f1);
+    hi = std::max(hi, f1);
+  }
+  EXPECT_LT(lo, 0.05);
+  EXPECT_GT(hi, 0.9);
+}
+
 // The known front of ZDT1 through run_tune (the same optimiser, bfe and output code as
 // `fxsmc tune`). Tolerance 0.02 in f2: NSGA-II's front after 48 x 120 evaluations lies at
 // g - 1 = 9 mean(x2..x6) of a few 1e-3 (f2 - (1 - sqrt f1) ~ (g - 1)(1 - sqrt(f1)/2) for small g -
@@ -133,17 +147,7 @@ TEST(Tune, Zdt1FrontIsFound) {
   EXPECT_EQ(s.evaluations, 48 * (kZdtGens + 1));
   const auto pts = front_points(d / "pareto.csv", 6);
   ASSERT_FALSE(pts.empty());
-  if (kCheckFront) {
-    ASSERT_GE(pts.size(), 20U);
-    double lo = 1.0, hi = 0.0;
-    for (const auto& [f1, f2] : pts) {
-      EXPECT_NEAR(f2, 1.0 - std::sqrt(f1), 0.02) << "f1 = " << f1;
-      lo = std::min(lo, f1);
-      hi = std::max(hi, f1);
-    }
-    EXPECT_LT(lo, 0.05);  // the front is spread, not one corner
-    EXPECT_GT(hi, 0.9);
-  }
+  if (kCheckFront) expect_zdt1_front(pts);
   const nlohmann::json meta = nlohmann::json::parse(slurp((d / "tune.json").string()));
   const auto& hv = meta.at("hypervolume").at("per_generation");
   ASSERT_EQ(hv.size(), static_cast<std::size_t>(kZdtGens + 1));
@@ -176,17 +180,7 @@ TEST(Tune, ConstrainedFrontFoundWhenMostCandidatesInfeasible) {
   ASSERT_EQ(rows[0].back(), "g_mean");
   const auto pts = front_points(d / "pareto.csv", 6);
   for (std::size_t r = 1; r < rows.size(); ++r) EXPECT_LE(std::stod(rows[r].back()), 0.05);
-  if (kCheckFront) {
-    ASSERT_GE(pts.size(), 20U);
-    double lo = 1.0, hi = 0.0;
-    for (const auto& [f1, f2] : pts) {
-      EXPECT_NEAR(f2, 1.0 - std::sqrt(f1), 0.02) << "f1 = " << f1;
-      lo = std::min(lo, f1);
-      hi = std::max(hi, f1);
-    }
-    EXPECT_LT(lo, 0.05);
-    EXPECT_GT(hi, 0.9);
-  }
+  if (kCheckFront) expect_zdt1_front(pts);
   fs::remove_all(d);
 }
 
