@@ -126,12 +126,14 @@ class BasicSurfaces {
     const V db = L::exp((mn_[j] - V(1.0)) * l);
     return {L::select(k2, x * r, pb), L::select(k2, r, db)};
   }
+  // The zero lanes take log 1 instead of log 0 = -inf (their results are selected away): no
+  // exp(-inf), whose int64 reduction is undefined in xsimd's SSE2 exp (core/simd.hpp abs_pow).
   [[nodiscard]] Terms batch_terms(int j, V rho) const noexcept {
     const V x = L::abs(rho);
-    const V l = L::log(x);
+    const auto zero = x == V(0.0);
+    const V l = L::log(L::select(zero, V(1.0), x));
     const V pa = L::exp(pq_[j] * l);
     const V da = L::select(x >= eps_, pa / x, eps_pow_[j]);
-    const auto zero = x == V(0.0);
     const V s = L::sign(rho);
     if (!fixed_time_) {
       return {L::select(zero, V(0.0), s * a_[j] * pa), a_[j] * pq_[j] * da};
@@ -143,9 +145,9 @@ class BasicSurfaces {
   }
   [[nodiscard]] V batch_ab(int j, V rho) const noexcept {
     const V x = L::abs(rho);
-    const V l = L::log(x);
-    const V pa = L::exp(pq_[j] * l);
     const auto zero = x == V(0.0);
+    const V l = L::log(L::select(zero, V(1.0), x));
+    const V pa = L::exp(pq_[j] * l);
     if (!fixed_time_) return L::select(zero, V(0.0), L::sign(rho) * a_[j] * pa);
     return L::select(zero, V(0.0), L::sign(rho) * (a_[j] * pa + b_[j] * batch_pb(j, x, l, pa).pb));
   }

@@ -55,16 +55,19 @@ struct Lanes<xsimd::batch<double, A>> {
   [[nodiscard]] static B sign(const B& a) noexcept {
     return xsimd::select(a > B(0.0), B(1.0), B(0.0)) - xsimd::select(a < B(0.0), B(1.0), B(0.0));
   }
-  /// |a|^b, 0 at a = 0.
+  /// |a|^b, 0 at a = 0. The zero lanes take log 1 = 0 instead of log 0 = -inf: xsimd's exp
+  /// converts its reduction to int64 lane by lane on SSE2, and -inf -> int64 is undefined
+  /// (clang's UBSan, float-cast-overflow); the lane's result is discarded either way.
   [[nodiscard]] static B abs_pow(const B& a, const B& b) noexcept {
     const B x = xsimd::abs(a);
-    return xsimd::select(x == B(0.0), B(0.0), xsimd::exp(b * xsimd::log(x)));
+    const Mask zero = x == B(0.0);
+    return xsimd::select(zero, B(0.0), xsimd::exp(b * xsimd::log(xsimd::select(zero, B(1.0), x))));
   }
   /// |a|^e1 and |a|^e2 from one log (e1 = 1/2 in every lane: sqrt, as the scalar code).
   [[nodiscard]] static BasicPowPair<B> abs_pow_pair(const B& a, const B& e1, const B& e2) noexcept {
     const B x = xsimd::abs(a);
-    const B l = xsimd::log(x);
     const Mask zero = x == B(0.0);
+    const B l = xsimd::log(xsimd::select(zero, B(1.0), x));  // as abs_pow: no exp(-inf)
     // Lane by lane, never depending on the other lanes (results.csv must not depend on how runs
     // were grouped): sqrt where e1 = 1/2, exp elsewhere; the exp is skipped when no lane needs it.
     const Mask half = e1 == B(0.5);
