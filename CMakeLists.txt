@@ -58,6 +58,8 @@ target_compile_options(fxsmc_warnings INTERFACE
   $<$<BOOL:${FXSMC_WERROR}>:-Werror>)
 
 file(GLOB_RECURSE FXSMC_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
+# src/**/*_module.cpp are the optional back-ends, built as modules below, not into the library.
+list(FILTER FXSMC_SOURCES EXCLUDE REGEX "_module\\.cpp$")
 add_library(fxsmc ${FXSMC_SOURCES})
 add_library(fxsmc::fxsmc ALIAS fxsmc)
 # The batch engine's kernels, one per instruction set (study/batch.hpp picks one at run time);
@@ -88,11 +90,29 @@ target_compile_definitions(fxsmc PRIVATE FXSMC_VERSION="${PROJECT_VERSION}")
 target_compile_options(fxsmc PUBLIC -fno-math-errno)
 
 target_link_libraries(fxsmc PUBLIC Threads::Threads)
-# Only src/study/tune_opt.cpp uses pagmo (no public header includes it); the installed package
-# finds it again for the link (cmake/fxsmcConfig.cmake.in).
-target_link_libraries(fxsmc PRIVATE Pagmo::pagmo)
-# Only src/plant/urdf_robot.cpp includes DART (plant/urdf_robot.hpp is a pimpl), so PRIVATE.
-target_link_libraries(fxsmc PRIVATE dart dart-utils-urdf)
+# The heavy optional back-ends are modules that the library loads on first use (core/module.hpp,
+# docs/design.md): DART (plant.model = "urdf") and pagmo (`fxsmc tune`). Linked into every
+# program they cost ~70 ms of dynamic loading per process start (measured, ~60 libraries); as
+# modules only the runs that use them pay. They land in build/lib/fxsmc and <libdir>/fxsmc.
+include(GNUInstallDirs)
+set(FXSMC_MODULE_OUTPUT_DIR ${PROJECT_BINARY_DIR}/lib/fxsmc)
+function(fxsmc_add_module name src)
+  add_library(${name} MODULE ${src})
+  target_compile_features(${name} PRIVATE cxx_std_20)
+  target_link_libraries(${name} PRIVATE fxsmc_warnings ${ARGN})
+  set_target_properties(${name} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${FXSMC_MODULE_OUTPUT_DIR}
+                                           CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  add_dependencies(fxsmc ${name})  # built whenever the library is
+  install(TARGETS ${name} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}/fxsmc)
+endfunction()
+fxsmc_add_module(fxsmc_urdf src/plant/urdf_dart_module.cpp dart dart-utils-urdf)
+fxsmc_add_module(fxsmc_pagmo src/study/tune_pagmo_module.cpp Pagmo::pagmo)
+target_compile_definitions(fxsmc PRIVATE FXSMC_MODULE_DIR_BUILD="${FXSMC_MODULE_OUTPUT_DIR}"
+                           FXSMC_MODULE_DIR_INSTALL="${CMAKE_INSTALL_FULL_LIBDIR}/fxsmc"
+                           FXSMC_LIBDIR="${CMAKE_INSTALL_LIBDIR}")
+# The URDF checks before DART reads a file (src/plant/urdf_robot.cpp): tinyxml2, a DART dependency.
+find_library(FXSMC_TINYXML2 tinyxml2 REQUIRED)
+target_link_libraries(fxsmc PRIVATE ${FXSMC_TINYXML2} ${CMAKE_DL_LIBS})
 if(FXSMC_WITH_MPI)
   if(NOT MPI_CXX_FOUND)
     message(FATAL_ERROR "FXSMC_WITH_MPI=ON but no MPI was found (apt-get install libopenmpi-dev openmpi-bin)")

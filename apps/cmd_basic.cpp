@@ -4,9 +4,11 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "commands.hpp"
+#include "fxsmc/core/module.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/io/schema.hpp"
@@ -202,6 +204,16 @@ int run_version() {
 #endif
   fmt::print("  SIMD batches:     kernels {}; this CPU: {}; the rest built for: {}\n", kernels,
              to_string(detected_simd_level()), isa);
+  // The optional back-ends (core/module.hpp): found here, loaded only by the runs that use them.
+  for (const auto& [label, name, what] :
+       {std::tuple{"URDF module:", "fxsmc_urdf", "DART, for plant.model = \"urdf\""},
+        std::tuple{"tune module:", "fxsmc_pagmo", "pagmo2, for fxsmc tune"}}) {
+    std::string looked;
+    const std::string at = detail::find_module(name, looked);
+    fmt::print("  {:<18}{}\n", label,
+               at.empty() ? fmt::format("not found (looked in: {})", looked)
+                          : fmt::format("{} ({})", at, what));
+  }
   fmt::print("  compiler:         {}\n", compiler);
   return kExitOk;
 }

@@ -5,7 +5,8 @@ up): with FXSMC_CMAKE_BUILD_DIR set (absolute, or relative to the repository roo
 the module is built (`cmake --build DIR --target _fxsmc`: nothing to do when it is up to date)
 and taken from that existing build folder; without it a fresh Release build of the library and
 the module is configured in setuptools' temporary folder (slow: the whole library compiles).
-The wheel holds fxsmc/*.py, the module and the paper's configurations (configs/paper/*.toml).
+The wheel holds fxsmc/*.py, the module, the back-end modules (fxsmc_urdf.so, fxsmc_pagmo.so) and the
+paper's configurations (configs/paper/*.toml).
 """
 import os
 import pathlib
@@ -78,6 +79,10 @@ class CMakeBuild(build_ext):
         target = pathlib.Path(self.get_ext_fullpath(ext.name))
         target.parent.mkdir(parents=True, exist_ok=True)
         shutil.copyfile(module, target)
+        # The optional back-ends (fxsmc_urdf.so: DART; fxsmc_pagmo.so: pagmo2), built with the library and
+        # loaded on first use from beside the extension (include/fxsmc/core/module.hpp).
+        for m in sorted((build_dir / "lib" / "fxsmc").glob("fxsmc_*.so")):
+            shutil.copyfile(m, target.parent / m.name)
         configs = target.parent / "configs" / "paper"
         configs.mkdir(parents=True, exist_ok=True)
         for f in sorted((ROOT / "configs" / "paper").glob("*.toml")):

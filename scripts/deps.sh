@@ -8,7 +8,7 @@ PKGS=(build-essential cmake make pkg-config
       libgtest-dev libgmock-dev googletest libbenchmark-dev
       libmatio-dev libmuparser-dev
       libpagmo-dev  # fxsmc tune: pagmo2 optimisers (docs/tuning.md)
-      libdart-dev libdart-utils-urdf-dev  # plant.model = "urdf": DART dynamics (docs/robots.md)
+      libdart-dev libdart-utils-urdf-dev libtinyxml2-dev  # plant.model = "urdf": DART dynamics, URDF checks (docs/robots.md)
       liborocos-kdl-dev libkdl-parser-dev  # tests only: KDL checks DART (tests/test_robots.cpp)
       libxsimd-dev libsleef-dev libhwy-dev  # SIMD batches, vector math (bench/bench_vecmath.cpp, docs/vector-math.md)
       qemu-user  # scripts/qemu_check.sh: runs the binaries as CPUs without AVX / AVX-512

@@ -97,5 +97,40 @@ TEST(Cli, BoundsPrintsTheParts) {
   fs::remove(log);
 }
 
+// DART and pagmo are modules loaded on first use (core/module.hpp): the CLI does not link them,
+// a run that needs a missing module is a configuration error naming it and where it was looked
+// for, and the runs that do not need them are unaffected.
+TEST(Cli, HeavyBackEndsAreModulesNotLinkedIn) {
+  const fs::path out = temp_dir("ldd");
+  ASSERT_EQ(shell("ldd " + kCli + " > " + out.string()), 0);
+  const std::string libs = slurp(out.string());
+  EXPECT_EQ(libs.find("libdart"), std::string::npos) << libs;
+  EXPECT_EQ(libs.find("libpagmo"), std::string::npos) << libs;
+  fs::remove(out);
+}
+
+TEST(Cli, AMissingModuleIsAClearErrorOfTheRunThatNeedsIt) {
+  const fs::path err = temp_dir("nomodule");
+  const std::string env =
+      "FXSMC_MODULE_DIR=" + (fs::temp_directory_path() / "fxsmc_no_modules").string();
+  EXPECT_EQ(shell(env + " " + kCli + " validate " + kSrc + "/configs/robots/two_link.toml 2> " +
+                  err.string()),
+            2);
+  const std::string e = slurp(err.string());
+  EXPECT_NE(e.find("plant.model = \"urdf\""), std::string::npos) << e;
+  EXPECT_NE(e.find("fxsmc_urdf.so was not found (looked in: "), std::string::npos) << e;
+  EXPECT_NE(e.find("fxsmc_no_modules"), std::string::npos) << e;
+  EXPECT_EQ(shell(env + " " + kCli + " tune " + kSrc + "/tests/data/tune_small.toml --out " +
+                  (err.string() + ".d") + " 2> " + err.string()),
+            2);
+  const std::string t = slurp(err.string());
+  EXPECT_NE(t.find("fxsmc_pagmo.so was not found"), std::string::npos) << t;
+  EXPECT_FALSE(fs::exists(err.string() + ".d"));
+  // the paper's run needs neither module
+  EXPECT_EQ(shell(env + " " + kCli + " validate " + kSrc + "/configs/paper/ffsmc.toml > /dev/null"),
+            0);
+  fs::remove(err);
+}
+
 }  // namespace
 }  // namespace fxsmc

@@ -1,51 +1,28 @@
-// DART lives in this file only (plant/urdf_robot.hpp is its pimpl).
+// The URDF plant's checks and its front (plant/urdf_robot.hpp). DART itself lives in the
+// module fxsmc_urdf.so (src/plant/urdf_dart_module.cpp), loaded on first use (core/module.hpp).
 #include "fxsmc/plant/urdf_robot.hpp"
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 #include <tinyxml2.h>
 
-#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
-#include <dart/dynamics/BodyNode.hpp>
-#include <dart/dynamics/DegreeOfFreedom.hpp>
-#include <dart/dynamics/Joint.hpp>
-#include <dart/dynamics/Skeleton.hpp>
-#include <dart/dynamics/WeldJoint.hpp>
-#include <dart/utils/urdf/DartLoader.hpp>
 #include <fstream>
 #include <set>
 #include <sstream>
 
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/core/module.hpp"
+#include "urdf_module.hpp"
 
 namespace fxsmc {
 
 struct UrdfRobot::Impl {
-  dart::dynamics::SkeletonPtr skel;
+  std::unique_ptr<urdf_module::Dynamics> dyn;
   std::vector<std::string> names;
-  std::vector<dart::dynamics::DegreeOfFreedom*> dof;  ///< state order
   std::vector<double> damping, friction;
   int n{0};
-
-  /// Points dof at the skeleton's DOFs of the controlled joints (after a clone).
-  void bind() {
-    dof.clear();
-    for (const std::string& j : names) dof.push_back(skel->getJoint(j)->getDof(0));
-    n = static_cast<int>(dof.size());
-  }
-  void set_state(const double* q, const double* qd) const noexcept {
-    for (int i = 0; i < n; ++i) {
-      const auto k = static_cast<std::size_t>(i);
-      dof[k]->setPosition(q[i]);
-      dof[k]->setVelocity(qd != nullptr ? qd[i] : 0.0);
-    }
-  }
-  /// DART's index of controlled joint i (all DOFs of the skeleton are controlled ones).
-  [[nodiscard]] std::size_t index(int i) const noexcept {
-    return dof[static_cast<std::size_t>(i)]->getIndexInSkeleton();
-  }
 };
 
 namespace {
@@ -178,55 +155,31 @@ std::unique_ptr<UrdfRobot> UrdfRobot::load(const UrdfRobotSpec& s, Validator& v)
   }
   if (v.violations().size() != before) return nullptr;
 
-  dart::utils::DartLoader::Options opt;
-  opt.mDefaultRootJointType = dart::utils::DartLoader::RootJointType::FIXED;
-  // A link without <inertial> is massless (as URDF means it), not DART's default 1 kg.
-  // (Set element by element: DART's constructor warns about a zero moment.) DART still warns
-  // when it gives such a link to a body.
-  opt.mDefaultInertia.setMass(0.0);
-  for (const auto p : {dart::dynamics::Inertia::I_XX, dart::dynamics::Inertia::I_YY,
-                       dart::dynamics::Inertia::I_ZZ}) {
-    opt.mDefaultInertia.setParameter(p, 0.0);
-  }
-  dart::utils::DartLoader loader(opt);
-  auto impl = std::make_unique<Impl>();
-  impl->skel = loader.parseSkeletonString(text, dart::common::Uri::createFromPath(s.path));
-  if (impl->skel == nullptr) {
-    v.fail("plant.urdf", "\"" + s.shown + "\"",
-           fmt::format("could not be read as a URDF by DART ({}; its parser's message is above)",
-                       s.path));
+  std::string error;
+  const auto load_fn = reinterpret_cast<urdf_module::LoadFn>(
+      detail::module_symbol(urdf_module::kName, urdf_module::kEntry, error));
+  if (load_fn == nullptr) {
+    v.fail("plant.model", "\"urdf\"", "needs DART, which fxsmc loads from its module: " + error);
     return nullptr;
   }
-  // Lock (weld at q = 0) every joint with degrees of freedom that is not controlled.
-  std::vector<std::string> lock;
-  for (std::size_t i = 0; i < impl->skel->getNumJoints(); ++i) {
-    const dart::dynamics::Joint* j = impl->skel->getJoint(i);
-    if (j->getNumDofs() > 0 && std::find(names.begin(), names.end(), j->getName()) == names.end())
-      lock.push_back(j->getName());
+  urdf_module::LoadArgs args;
+  args.text = std::move(text);
+  args.path = s.path;
+  args.joints = names;
+  args.gravity = s.gravity;
+  args.mass_scale = s.mass_scale;
+  urdf_module::Loaded got;
+  load_fn(args, got);
+  if (got.dynamics == nullptr) {
+    v.fail("plant.urdf", "\"" + s.shown + "\"", got.error);
+    return nullptr;
   }
-  for (const std::string& j : lock) {
-    impl->skel->getJoint(j)->getChildBodyNode()->changeParentJointType<dart::dynamics::WeldJoint>();
-  }
-  impl->names = names;
-  impl->bind();
-  for (dart::dynamics::DegreeOfFreedom* d : impl->dof) {
-    impl->damping.push_back(d->getDampingCoefficient());
-    impl->friction.push_back(d->getCoulombFriction());
-    d->setDampingCoefficient(0.0);
-    d->setSpringStiffness(0.0);
-    d->setCoulombFriction(0.0);
-    d->getJoint()->setLimitEnforcement(false);
-  }
-  impl->skel->setGravity(Eigen::Vector3d(s.gravity[0], s.gravity[1], s.gravity[2]));
-  if (s.mass_scale != 1.0) {
-    for (std::size_t i = 0; i < impl->skel->getNumBodyNodes(); ++i) {
-      dart::dynamics::BodyNode* b = impl->skel->getBodyNode(i);
-      dart::dynamics::Inertia in = b->getInertia();
-      in.setMass(in.getMass() * s.mass_scale);
-      in.setMoment(in.getMoment() * s.mass_scale);
-      b->setInertia(in);
-    }
-  }
+  auto impl = std::make_unique<Impl>();
+  impl->dyn = std::move(got.dynamics);
+  impl->names = std::move(names);
+  impl->damping = std::move(got.damping);
+  impl->friction = std::move(got.friction);
+  impl->n = static_cast<int>(impl->names.size());
   return std::unique_ptr<UrdfRobot>(new UrdfRobot(std::move(impl)));
 }
 
@@ -238,10 +191,9 @@ UrdfRobot UrdfRobot::load(const UrdfRobotSpec& s) {
 }
 
 UrdfRobot::UrdfRobot(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
-UrdfRobot::UrdfRobot(const UrdfRobot& o) : impl_(std::make_unique<Impl>(*o.impl_)) {
-  impl_->skel = o.impl_->skel->cloneSkeleton();
-  impl_->bind();
-}
+UrdfRobot::UrdfRobot(const UrdfRobot& o)
+    : impl_(std::make_unique<Impl>(Impl{o.impl_->dyn->clone(), o.impl_->names, o.impl_->damping,
+                                        o.impl_->friction, o.impl_->n})) {}
 UrdfRobot& UrdfRobot::operator=(const UrdfRobot& o) {
   if (this != &o) *this = UrdfRobot(o);
   return *this;
@@ -257,63 +209,24 @@ const std::vector<double>& UrdfRobot::urdf_friction() const noexcept { return im
 
 void UrdfRobot::forward_dynamics(const double* q, const double* qd, const double* tau,
                                  double* qdd) const noexcept {
-  const Impl& m = *impl_;
-  m.set_state(q, qd);
-  for (int i = 0; i < m.n; ++i) m.dof[static_cast<std::size_t>(i)]->setForce(tau[i]);
-  m.skel->computeForwardDynamics();
-  for (int i = 0; i < m.n; ++i) qdd[i] = m.dof[static_cast<std::size_t>(i)]->getAcceleration();
+  impl_->dyn->forward_dynamics(q, qd, tau, qdd);
 }
-
 void UrdfRobot::inverse_dynamics(const double* q, const double* qd, const double* qdd,
                                  double* tau) const noexcept {
-  const Impl& m = *impl_;
-  m.set_state(q, qd);
-  for (int i = 0; i < m.n; ++i) m.dof[static_cast<std::size_t>(i)]->setAcceleration(qdd[i]);
-  m.skel->computeInverseDynamics(false, false, false);  // no external, damping, spring forces
-  for (int i = 0; i < m.n; ++i) tau[i] = m.dof[static_cast<std::size_t>(i)]->getForce();
+  impl_->dyn->inverse_dynamics(q, qd, qdd, tau);
 }
-
-void UrdfRobot::mass_matrix(const double* q, double* out) const noexcept {
-  const Impl& m = *impl_;
-  m.set_state(q, nullptr);
-  const Eigen::MatrixXd& mm = m.skel->getMassMatrix();
-  for (int c = 0; c < m.n; ++c) {
-    for (int r = 0; r < m.n; ++r) {
-      out[c * m.n + r] =
-          mm(static_cast<Eigen::Index>(m.index(r)), static_cast<Eigen::Index>(m.index(c)));
-    }
-  }
+void UrdfRobot::mass_matrix(const double* q, double* m) const noexcept {
+  impl_->dyn->mass_matrix(q, m);
 }
-
-namespace {
-void gather(const Eigen::VectorXd& x, const UrdfRobot::Impl& m, double* out) noexcept {
-  for (int i = 0; i < m.n; ++i) out[i] = x[static_cast<Eigen::Index>(m.index(i))];
-}
-}  // namespace
-
 void UrdfRobot::bias(const double* q, const double* qd, double* h) const noexcept {
-  impl_->set_state(q, qd);
-  gather(impl_->skel->getCoriolisAndGravityForces(), *impl_, h);
+  impl_->dyn->bias(q, qd, h);
 }
 void UrdfRobot::coriolis(const double* q, const double* qd, double* c) const noexcept {
-  impl_->set_state(q, qd);
-  gather(impl_->skel->getCoriolisForces(), *impl_, c);
+  impl_->dyn->coriolis(q, qd, c);
 }
-void UrdfRobot::gravity(const double* q, double* g) const noexcept {
-  impl_->set_state(q, nullptr);
-  gather(impl_->skel->getGravityForces(), *impl_, g);
-}
+void UrdfRobot::gravity(const double* q, double* g) const noexcept { impl_->dyn->gravity(q, g); }
 double UrdfRobot::energy(const double* q, const double* qd) const noexcept {
-  impl_->set_state(q, qd);
-  // The potential from each body's centre of mass: DART 6.12's BodyNode::computePotentialEnergy
-  // takes the body frame's origin instead (measured: 18.64 J for 31.39 J on planar3.urdf).
-  const dart::dynamics::Skeleton& sk = *impl_->skel;
-  double v = 0.0;
-  for (std::size_t i = 0; i < sk.getNumBodyNodes(); ++i) {
-    const dart::dynamics::BodyNode* b = sk.getBodyNode(i);
-    v -= b->getMass() * sk.getGravity().dot(b->getCOM());
-  }
-  return sk.computeKineticEnergy() + v;
+  return impl_->dyn->energy(q, qd);
 }
 
 }  // namespace fxsmc

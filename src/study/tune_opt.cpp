@@ -1,5 +1,6 @@
 // `fxsmc tune` optimiser and outputs (study/tune.hpp): pagmo2's algorithms, one generation per
-// evolve() call, a checkpoint after each, batch evaluation through a user-defined bfe.
+// evolve() call, a checkpoint after each, batch evaluation through a user-defined bfe. pagmo
+// itself is in the module fxsmc_pagmo.so (src/study/tune_pagmo_module.cpp, loaded on first use).
 // GCC 12 reports a false -Wrestrict inside std::string's operator+ (GCC bug 105329); it must be
 // disabled before the standard headers are included.
 #if defined(__GNUC__) && !defined(__clang__) && __GNUC__ == 12
@@ -9,8 +10,6 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
-#include <boost/archive/text_iarchive.hpp>
-#include <boost/archive/text_oarchive.hpp>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -18,35 +17,23 @@
 #include <fstream>
 #include <limits>
 #include <nlohmann/json.hpp>
-#include <pagmo/algorithm.hpp>
-#include <pagmo/algorithms/cmaes.hpp>
-#include <pagmo/algorithms/moead.hpp>
-#include <pagmo/algorithms/nsga2.hpp>
-#include <pagmo/algorithms/null_algorithm.hpp>
-#include <pagmo/algorithms/pso_gen.hpp>
-#include <pagmo/algorithms/sade.hpp>
-#include <pagmo/bfe.hpp>
-#include <pagmo/population.hpp>
-#include <pagmo/problem.hpp>
-#include <pagmo/rng.hpp>
-#include <pagmo/s11n.hpp>
-#include <pagmo/utils/generic.hpp>
-#include <pagmo/utils/hypervolume.hpp>
 #include <sstream>
 
 #include "comm.hpp"
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/core/module.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/io/schema.hpp"
 #include "fxsmc/study/sweep.hpp"
 #include "fxsmc/study/tune.hpp"
+#include "tune_module.hpp"
 
 namespace fxsmc {
 namespace {
 
 namespace fs = std::filesystem;
-using pagmo::vector_double;
+using vector_double = std::vector<double>;
 
 constexpr const char* kCheckpoint = "checkpoint.json";
 constexpr const char* kPareto = "pareto.csv";
@@ -125,73 +112,26 @@ struct Shared {
   }
 };
 
-/// The user-defined problem: bounds of the decision variables, the penalised objectives.
-struct TuneUdp {
-  std::shared_ptr<Shared> sh;
-  [[nodiscard]] vector_double fitness(const vector_double& x) const { return sh->run({x})[0]; }
-  [[nodiscard]] std::pair<vector_double, vector_double> get_bounds() const {
-    return {sh->lb, sh->ub};
-  }
-  [[nodiscard]] vector_double::size_type get_nobj() const { return sh->nobj; }
-  [[nodiscard]] std::string get_name() const { return "fxsmc tune"; }
-};
-
-/// The user-defined batch evaluator: every decision vector of a batch in one evaluate() call
-/// (threads inside; deterministic for any thread count).
-struct TuneBfe {
-  [[nodiscard]] vector_double operator()(const pagmo::problem& p, const vector_double& dvs) const {
-    const auto* u = p.extract<TuneUdp>();
-    const std::size_t dim = p.get_nx();
-    std::vector<vector_double> xs;
-    for (std::size_t i = 0; i + dim <= dvs.size(); i += dim)
-      xs.emplace_back(dvs.begin() + static_cast<std::ptrdiff_t>(i),
-                      dvs.begin() + static_cast<std::ptrdiff_t>(i + dim));
-    vector_double out;
-    for (const vector_double& f : u->sh->run(xs)) out.insert(out.end(), f.begin(), f.end());
-    return out;
-  }
-  [[nodiscard]] std::string get_name() const { return "fxsmc batch engine"; }
-};
-
-/// A constant problem for pagmo's dry run of the population rules.
-struct DryUdp {
-  std::size_t dim{1}, nobj{1};
-  [[nodiscard]] vector_double fitness(const vector_double& x) const {
-    vector_double f(nobj, 0.0);
-    for (std::size_t k = 0; k < nobj; ++k) f[k] = k == 0 ? x[0] : 1.0 - x[0];
-    return f;
-  }
-  [[nodiscard]] std::pair<vector_double, vector_double> get_bounds() const {
-    return {vector_double(dim, 0.0), vector_double(dim, 1.0)};
-  }
-  [[nodiscard]] vector_double::size_type get_nobj() const { return nobj; }
-};
-
-/// pagmo's one generation of `name` (the seed of the algorithm's own random engine).
-pagmo::algorithm make_algorithm(const std::string& name, std::size_t nobj, long pop, unsigned seed,
-                                bool with_bfe) {
-  if (name == "nsga2") {
-    pagmo::nsga2 a(1u, 0.95, 10., 0.01, 50., seed);
-    if (with_bfe) a.set_bfe(pagmo::bfe(TuneBfe{}));
-    return pagmo::algorithm(a);
-  }
-  if (name == "moead") {
-    // "grid" weights need C(H + M - 1, M - 1) individuals: any size for two objectives.
-    const auto nb = static_cast<pagmo::population::size_type>(std::clamp<long>(pop - 1, 2, 20));
-    return pagmo::algorithm(pagmo::moead(1u, nobj == 2 ? "grid" : "low discrepancy", "tchebycheff",
-                                         nb, 1.0, 0.5, 20., 0.9, 2u, true, seed));
-  }
-  if (name == "cmaes") {
-    // memory: the covariance, step size and mean carry over from one evolve() call to the next
-    return pagmo::algorithm(pagmo::cmaes(1u, -1, -1, -1, -1, 0.5, 1e-6, 1e-6, true, true, seed));
-  }
-  if (name == "pso") {
-    pagmo::pso_gen a(1u, 0.7298, 2.05, 2.05, 0.5, 5u, 2u, 4u, true, seed);
-    if (with_bfe) a.set_bfe(pagmo::bfe(TuneBfe{}));
-    return pagmo::algorithm(a);
-  }
-  if (name == "sade") return pagmo::algorithm(pagmo::sade(1u, 2u, 1u, 1e-6, 1e-6, true, seed));
-  return pagmo::algorithm(pagmo::null_algorithm{});  // random, lhs: sample_points()
+/// pagmo, from its module (loaded on first use; the error says where it was looked for).
+const tune_module::Api& pagmo_api() {
+  static const tune_module::Api api = [] {
+    std::string error;
+    const auto fn = reinterpret_cast<tune_module::ApiFn>(
+        detail::module_symbol(tune_module::kName, tune_module::kEntry, error));
+    tune_module::Api a;
+    if (fn != nullptr) fn(a);
+    if (fn != nullptr && a.abi != tune_module::kAbi) {
+      error = fmt::format("fxsmc_pagmo.so was built for another fxsmc (interface {}, needs {})",
+                          a.abi, tune_module::kAbi);
+    }
+    if (!error.empty()) {
+      throw ConfigError(
+          {Violation{"optimizer.algorithm", "(pagmo2's)",
+                     "needs pagmo2, which fxsmc loads from its module: " + error, ""}});
+    }
+    return a;
+  }();
+  return api;
 }
 
 /// The baselines of equal budget: every point of `total` at once. random: pagmo's own uniform
@@ -199,16 +139,11 @@ pagmo::algorithm make_algorithm(const std::string& name, std::size_t nobj, long 
 /// seeded by `seed`; lhs: a Latin hypercube over the whole budget (per variable, a random
 /// permutation of `total` equal strata and a uniform point in each; splitmix64 counters,
 /// study/sweep.hpp uniform01).
-std::vector<vector_double> sample_points(const std::string& name, const pagmo::problem& prob,
-                                         std::size_t total, unsigned seed) {
+std::vector<vector_double> sample_points(const std::string& name, const vector_double& lb,
+                                         const vector_double& ub, std::size_t total,
+                                         unsigned seed) {
+  if (name == "random") return pagmo_api().random_points(lb, ub, total, seed);
   std::vector<vector_double> pts;
-  const auto [lb, ub] = prob.get_bounds();
-  if (name == "random") {
-    pagmo::detail::random_engine_type e(seed);
-    pts.reserve(total);
-    for (std::size_t i = 0; i < total; ++i) pts.push_back(pagmo::random_decision_vector(prob, e));
-    return pts;
-  }
   const std::size_t dim = lb.size();
   pts.assign(total, vector_double(dim, 0.0));
   for (std::size_t d = 0; d < dim; ++d) {
@@ -226,14 +161,6 @@ std::vector<vector_double> sample_points(const std::string& name, const pagmo::p
     }
   }
   return pts;
-}
-
-/// pagmo's "what: ..." line of an exception message.
-std::string pagmo_what(const std::string& m) {
-  const std::size_t at = m.find("what: ");
-  std::string s = at == std::string::npos ? m : m.substr(at + 6);
-  while (!s.empty() && (s.back() == '\n' || s.back() == ' ')) s.pop_back();
-  return s;
 }
 
 bool dominates(const std::vector<double>& a, const std::vector<double>& b) {
@@ -379,15 +306,7 @@ std::string best_toml(const TuneSpec& spec, const Record& r, const std::string& 
 namespace detail {
 std::string pagmo_population_problem(const std::string& algorithm, std::size_t dim,
                                      std::size_t nobj, long size) {
-  try {
-    pagmo::algorithm a = make_algorithm(algorithm, nobj, size, 1u, false);
-    pagmo::population pop(pagmo::problem(DryUdp{dim, nobj}),
-                          static_cast<pagmo::population::size_type>(size), 1u);
-    (void)a.evolve(pop);
-  } catch (const std::exception& e) {
-    return pagmo_what(e.what());
-  }
-  return "";
+  return pagmo_api().population_problem(algorithm, dim, nobj, size);
 }
 }  // namespace detail
 
@@ -455,11 +374,11 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
     sh->lb.push_back(p.log ? std::log(p.low) : p.low);
     sh->ub.push_back(p.log ? std::log(p.high) : p.high);
   }
-  const pagmo::problem prob{TuneUdp{sh}};
   const auto alg_seed = static_cast<unsigned>(splitmix64(spec.seed) >> 32);
   const auto pop_seed = static_cast<unsigned>(splitmix64(spec.seed + 1) >> 32);
-  pagmo::algorithm algo = make_algorithm(spec.algorithm, nobj, spec.population, alg_seed, true);
-  pagmo::population pop;
+  const std::unique_ptr<tune_module::Optimiser> opt =
+      pagmo_api().make(spec.algorithm, nobj, spec.population, alg_seed, sh->lb, sh->ub,
+                       [sh](const tune_module::Points& xs) { return sh->run(xs); });
   long done = -1;  // generations done (0: the initial population)
   double seconds_before = 0.0;
   if (!ck.is_null()) {
@@ -468,15 +387,10 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
     seconds_before = ck.value("seconds", 0.0);
     for (const auto& r : ck.at("history")) sh->history.push_back(record_from(r));
     sh->next_index = static_cast<long>(sh->history.size());
-    std::istringstream is(ck.at("algorithm").get<std::string>());
-    boost::archive::text_iarchive ia(is);
-    ia >> algo;
-    if (auto* n = algo.extract<pagmo::nsga2>()) n->set_bfe(pagmo::bfe(TuneBfe{}));
-    if (auto* p = algo.extract<pagmo::pso_gen>()) p->set_bfe(pagmo::bfe(TuneBfe{}));
-    pop = pagmo::population(prob, 0u, pop_seed);
-    const auto& xs = ck.at("population").at("x");
-    const auto& fs_ = ck.at("population").at("f");
-    for (std::size_t k = 0; k < xs.size(); ++k) pop.push_back(from_nums(xs[k]), from_nums(fs_[k]));
+    tune_module::Points xs, fs_;
+    for (const auto& x : ck.at("population").at("x")) xs.push_back(from_nums(x));
+    for (const auto& f : ck.at("population").at("f")) fs_.push_back(from_nums(f));
+    opt->restore(ck.at("algorithm").get<std::string>(), xs, fs_, pop_seed);
   }
   if (comm.root()) fs::create_directories(out);
   if (comm.root()) mark_output_dir(out.string());
@@ -487,21 +401,9 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
   }
   const auto checkpoint = [&] {
     if (!comm.root()) return;
-    std::ostringstream os;
-    {
-      // The batch evaluator is not serialisable (it is this process's engine): store the
-      // algorithm with pagmo's default bfe; the resume puts ours back.
-      pagmo::algorithm copy = algo;
-      if (auto* n = copy.extract<pagmo::nsga2>()) n->set_bfe(pagmo::bfe{});
-      if (auto* p = copy.extract<pagmo::pso_gen>()) p->set_bfe(pagmo::bfe{});
-      boost::archive::text_oarchive oa(os);
-      oa << copy;
-    }
     nlohmann::json px = nlohmann::json::array(), pf = nlohmann::json::array();
-    for (std::size_t k = 0; k < pop.size(); ++k) {
-      px.push_back(nums(pop.get_x()[k]));
-      pf.push_back(nums(pop.get_f()[k]));
-    }
+    for (const vector_double& x : opt->x()) px.push_back(nums(x));
+    for (const vector_double& f : opt->f()) pf.push_back(nums(f));
     nlohmann::json hist = nlohmann::json::array();
     for (const Record& r : sh->history) hist.push_back(record_json(r));
     const double secs =
@@ -515,7 +417,7 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
         {"simd_level",
          to_string(opts.engine == EngineKind::kSimd ? simd_level() : SimdLevel::kScalar)},
         {"seconds", secs},
-        {"algorithm", os.str()},
+        {"algorithm", opt->save()},
         {"population", {{"x", px}, {"f", pf}}},
         {"history", hist}};
     atomic_write((out / kCheckpoint).string(), j.dump() + "\n");
@@ -534,7 +436,7 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
   std::vector<vector_double> samples;
   const auto sample_generation = [&](long g) {  // the baselines: generation g's slice
     if (samples.empty())
-      samples = sample_points(spec.algorithm, prob,
+      samples = sample_points(spec.algorithm, sh->lb, sh->ub,
                               static_cast<std::size_t>(spec.population * (spec.generations + 1)),
                               pop_seed);
     const auto from = static_cast<std::ptrdiff_t>(g * spec.population);
@@ -545,8 +447,7 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
     if (sampler) {
       sample_generation(0);
     } else {
-      pop = pagmo::population(prob, pagmo::bfe(TuneBfe{}),
-                              static_cast<pagmo::population::size_type>(spec.population), pop_seed);
+      opt->initial(spec.population, pop_seed);
     }
     done = 0;
     checkpoint();
@@ -563,7 +464,7 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
     if (sampler)
       sample_generation(done + 1);
     else
-      pop = algo.evolve(pop);
+      opt->evolve();
     ++done;
     ++this_call;
     checkpoint();
@@ -667,7 +568,7 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
       std::vector<vector_double> pts;
       pts.reserve(sofar.size());
       for (const std::size_t i : sofar) pts.push_back(h[i].eval.f);
-      per.push_back(pts.empty() ? 0.0 : pagmo::hypervolume(pts, false).compute(ref));
+      per.push_back(pts.empty() ? 0.0 : pagmo_api().hypervolume(pts, ref));
     }
     hv = {{"reference_point", ref},
           {"reference_rule",

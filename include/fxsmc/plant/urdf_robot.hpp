@@ -1,12 +1,14 @@
 /// @file
 /// A serial robot read from a URDF, its rigid-body dynamics computed by DART (docs/robots.md):
 ///   M(q) q'' + C(q, q') q' + g(q) = tau.
-/// DART stays behind this pimpl (src/plant/urdf_robot.cpp): no DART header reaches a public
-/// header. DART's own joint damping, springs, Coulomb friction and limits are zeroed: DART treats
-/// damping and springs implicitly with its time step and friction and limits only in
-/// World::step, which fxsmc does not use. The URDF's <dynamics damping friction> values are kept
-/// (urdf_damping, urdf_friction) for fxsmc to apply as torques in the RHS it integrates
-/// (plant/urdf_arm.hpp). Joints not controlled are locked at their URDF zero (welded).
+/// DART stays behind this pimpl, in the module fxsmc_urdf.so (src/plant/urdf_dart_module.cpp)
+/// that load() loads on first use (core/module.hpp): no DART header reaches a public header, and
+/// a process that reads no URDF never loads DART. DART's own joint damping, springs, Coulomb
+/// friction and limits are zeroed: DART treats damping and springs implicitly with its time step
+/// and friction and limits only in World::step, which fxsmc does not use. The URDF's <dynamics
+/// damping friction> values are kept (urdf_damping, urdf_friction) for fxsmc to apply as torques in
+/// the RHS it integrates (plant/urdf_arm.hpp). Joints not controlled are locked at their URDF zero
+/// (welded).
 ///
 /// Copies are independent (each owns a clone of the skeleton); one object must not be used from
 /// two threads at once (an evaluation writes the skeleton's state). Evaluations do not allocate.

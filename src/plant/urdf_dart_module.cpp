@@ -1,0 +1,165 @@
+// fxsmc_urdf.so: a URDF's dynamics by DART (src/plant/urdf_module.hpp). DART lives in this file
+// only; libfxsmc loads it on first use (core/module.hpp), so a process that never reads a URDF
+// never loads DART. DART's own joint damping, springs, Coulomb friction and limits are zeroed
+// (plant/urdf_robot.hpp says why).
+#include <Eigen/Core>
+#include <algorithm>
+#include <dart/dynamics/BodyNode.hpp>
+#include <dart/dynamics/DegreeOfFreedom.hpp>
+#include <dart/dynamics/Joint.hpp>
+#include <dart/dynamics/Skeleton.hpp>
+#include <dart/dynamics/WeldJoint.hpp>
+#include <dart/utils/urdf/DartLoader.hpp>
+
+#include "urdf_module.hpp"
+
+namespace fxsmc::urdf_module {
+namespace {
+
+class DartDynamics final : public Dynamics {
+ public:
+  DartDynamics(dart::dynamics::SkeletonPtr skel, std::vector<std::string> names)
+      : skel_(std::move(skel)), names_(std::move(names)) {
+    for (const std::string& j : names_) dof_.push_back(skel_->getJoint(j)->getDof(0));
+    n_ = static_cast<int>(dof_.size());
+  }
+  [[nodiscard]] std::unique_ptr<Dynamics> clone() const override {
+    return std::make_unique<DartDynamics>(skel_->cloneSkeleton(), names_);
+  }
+  [[nodiscard]] const std::vector<dart::dynamics::DegreeOfFreedom*>& dofs() const { return dof_; }
+
+  void forward_dynamics(const double* q, const double* qd, const double* tau,
+                        double* qdd) noexcept override {
+    set_state(q, qd);
+    for (int i = 0; i < n_; ++i) dof(i)->setForce(tau[i]);
+    skel_->computeForwardDynamics();
+    for (int i = 0; i < n_; ++i) qdd[i] = dof(i)->getAcceleration();
+  }
+  void inverse_dynamics(const double* q, const double* qd, const double* qdd,
+                        double* tau) noexcept override {
+    set_state(q, qd);
+    for (int i = 0; i < n_; ++i) dof(i)->setAcceleration(qdd[i]);
+    skel_->computeInverseDynamics(false, false, false);  // no external, damping, spring forces
+    for (int i = 0; i < n_; ++i) tau[i] = dof(i)->getForce();
+  }
+  void mass_matrix(const double* q, double* out) noexcept override {
+    set_state(q, nullptr);
+    const Eigen::MatrixXd& mm = skel_->getMassMatrix();
+    for (int c = 0; c < n_; ++c) {
+      for (int r = 0; r < n_; ++r) out[c * n_ + r] = mm(index(r), index(c));
+    }
+  }
+  void bias(const double* q, const double* qd, double* h) noexcept override {
+    set_state(q, qd);
+    gather(skel_->getCoriolisAndGravityForces(), h);
+  }
+  void coriolis(const double* q, const double* qd, double* c) noexcept override {
+    set_state(q, qd);
+    gather(skel_->getCoriolisForces(), c);
+  }
+  void gravity(const double* q, double* g) noexcept override {
+    set_state(q, nullptr);
+    gather(skel_->getGravityForces(), g);
+  }
+  double energy(const double* q, const double* qd) noexcept override {
+    set_state(q, qd);
+    // The potential from each body's centre of mass: DART 6.12's BodyNode::computePotentialEnergy
+    // takes the body frame's origin instead (measured: 18.64 J for 31.39 J on planar3.urdf).
+    const dart::dynamics::Skeleton& sk = *skel_;
+    double v = 0.0;
+    for (std::size_t i = 0; i < sk.getNumBodyNodes(); ++i) {
+      const dart::dynamics::BodyNode* b = sk.getBodyNode(i);
+      v -= b->getMass() * sk.getGravity().dot(b->getCOM());
+    }
+    return sk.computeKineticEnergy() + v;
+  }
+
+ private:
+  [[nodiscard]] dart::dynamics::DegreeOfFreedom* dof(int i) const noexcept {
+    return dof_[static_cast<std::size_t>(i)];
+  }
+  /// DART's index of controlled joint i (all DOFs of the skeleton are controlled ones).
+  [[nodiscard]] Eigen::Index index(int i) const noexcept {
+    return static_cast<Eigen::Index>(dof(i)->getIndexInSkeleton());
+  }
+  void set_state(const double* q, const double* qd) const noexcept {
+    for (int i = 0; i < n_; ++i) {
+      dof(i)->setPosition(q[i]);
+      dof(i)->setVelocity(qd != nullptr ? qd[i] : 0.0);
+    }
+  }
+  void gather(const Eigen::VectorXd& x, double* out) const noexcept {
+    for (int i = 0; i < n_; ++i) out[i] = x[index(i)];
+  }
+
+  dart::dynamics::SkeletonPtr skel_;
+  std::vector<std::string> names_;
+  std::vector<dart::dynamics::DegreeOfFreedom*> dof_;  ///< state order
+  int n_{0};
+};
+
+void load(const LoadArgs& a, Loaded& out) {
+  if (a.abi != kAbi) {
+    out.error = "fxsmc_urdf.so was built for another fxsmc (interface " + std::to_string(kAbi) +
+                ", asked for " + std::to_string(a.abi) + ")";
+    return;
+  }
+  dart::utils::DartLoader::Options opt;
+  opt.mDefaultRootJointType = dart::utils::DartLoader::RootJointType::FIXED;
+  // A link without <inertial> is massless (as URDF means it), not DART's default 1 kg.
+  // (Set element by element: DART's constructor warns about a zero moment.) DART still warns
+  // when it gives such a link to a body.
+  opt.mDefaultInertia.setMass(0.0);
+  for (const auto p : {dart::dynamics::Inertia::I_XX, dart::dynamics::Inertia::I_YY,
+                       dart::dynamics::Inertia::I_ZZ}) {
+    opt.mDefaultInertia.setParameter(p, 0.0);
+  }
+  dart::utils::DartLoader loader(opt);
+  dart::dynamics::SkeletonPtr skel =
+      loader.parseSkeletonString(a.text, dart::common::Uri::createFromPath(a.path));
+  if (skel == nullptr) {
+    out.error =
+        "could not be read as a URDF by DART (" + a.path + "; its parser's message is above)";
+    return;
+  }
+  // Lock (weld at q = 0) every joint with degrees of freedom that is not controlled.
+  std::vector<std::string> lock;
+  for (std::size_t i = 0; i < skel->getNumJoints(); ++i) {
+    const dart::dynamics::Joint* j = skel->getJoint(i);
+    if (j->getNumDofs() > 0 &&
+        std::find(a.joints.begin(), a.joints.end(), j->getName()) == a.joints.end())
+      lock.push_back(j->getName());
+  }
+  for (const std::string& j : lock) {
+    skel->getJoint(j)->getChildBodyNode()->changeParentJointType<dart::dynamics::WeldJoint>();
+  }
+  auto dyn = std::make_unique<DartDynamics>(skel, a.joints);
+  for (dart::dynamics::DegreeOfFreedom* d : dyn->dofs()) {
+    out.damping.push_back(d->getDampingCoefficient());
+    out.friction.push_back(d->getCoulombFriction());
+    d->setDampingCoefficient(0.0);
+    d->setSpringStiffness(0.0);
+    d->setCoulombFriction(0.0);
+    d->getJoint()->setLimitEnforcement(false);
+  }
+  skel->setGravity(Eigen::Vector3d(a.gravity[0], a.gravity[1], a.gravity[2]));
+  if (a.mass_scale != 1.0) {
+    for (std::size_t i = 0; i < skel->getNumBodyNodes(); ++i) {
+      dart::dynamics::BodyNode* b = skel->getBodyNode(i);
+      dart::dynamics::Inertia in = b->getInertia();
+      in.setMass(in.getMass() * a.mass_scale);
+      in.setMoment(in.getMoment() * a.mass_scale);
+      b->setInertia(in);
+    }
+  }
+  out.dynamics = std::move(dyn);
+}
+
+}  // namespace
+}  // namespace fxsmc::urdf_module
+
+// The module's one entry point (core/module.hpp looks it up by this name).
+extern "C" __attribute__((visibility("default"))) void fxsmc_urdf_load_v1(
+    const fxsmc::urdf_module::LoadArgs& args, fxsmc::urdf_module::Loaded& out) {
+  fxsmc::urdf_module::load(args, out);
+}
