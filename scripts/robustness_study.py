@@ -40,9 +40,9 @@ LEVANT_L = 1e4     # levant.lipschitz (x1 differentiator)
 LEVANT_LQ = 100.0  # levant.lipschitz_q (q' differentiator)
 
 
-def run(fx, method, sets, tmp):
+def run(fx, method, sets, tmp, cfg=None):
     out = os.path.join(tmp, "run")
-    cfg = os.path.join(ROOT, "configs", "paper", method + ".toml")
+    cfg = cfg or os.path.join(ROOT, "configs", "paper", method + ".toml")
     args = [fx, "simulate", cfg, "--out", out, "--force", "--set", "output.decimation=1000",
             "--set", f"levant.lipschitz={LEVANT_L}", "--set", f"levant.lipschitz_q={LEVANT_LQ}"]
     for s in sets:
@@ -55,7 +55,27 @@ def run(fx, method, sets, tmp):
            "tv_u": m["chattering"]["u"]["tv_per_s"], "hf_u": m["chattering"]["u"]["hf_share"]}
     if m["status"] != "ok":
         row["diverged_at"] = m["diverged"]["t"]
+    row["derivatives"] = m["run"]["simulation"]["derivatives"]
+    row["switching"] = m["run"]["simulation"]["switching"]
     return row
+
+
+def defaults_runs(fx, tmp, data):
+    """Issue 16's first goal as a user meets it: a configuration that names only the method (every
+    other key at fxsmc's default: the paper's plant, Table 1's gains) in sampled mode at each sample
+    time and noise level. The derivative source and switching are whatever fxsmc picks (recorded)."""
+    data["defaults"] = []
+    for m in METHODS:
+        cfg = os.path.join(tmp, f"only_{m}.toml")
+        with open(cfg, "w") as f:
+            f.write(f'method = "{m}"\n')
+        for ts in DISC_TS:
+            for std in DISC_NOISE:
+                sets = ['simulation.controller_mode="sampled"', "simulation.step=0.0001",
+                        f"simulation.sample_time={ts}", "metrics.steady_from=1.0001"] + noise_sets(std)
+                r = run(fx, m, sets, tmp, cfg)
+                data["defaults"].append({"method": m, "sample_time": ts, "noise_std": std, **r})
+                print("defaults", m, ts, std, r, flush=True)
 
 
 def saturation_runs(fx, m, tmp, data):
@@ -108,12 +128,22 @@ def main():
                     help="re-run the saturation table only; the other tables come from docs/robustness_data.json")
     ap.add_argument("--only-discretisation", action="store_true",
                     help="re-run the issue-16 part only; the other tables come from docs/robustness_data.json")
+    ap.add_argument("--only-defaults", action="store_true",
+                    help="re-run the default-settings runs only; the other tables come from docs/robustness_data.json")
     ap.add_argument("--from-json", action="store_true",
                     help="no runs: rebuild the tables and the figure from docs/robustness_data.json")
     a = ap.parse_args()
     docs = os.path.join(ROOT, "docs")
     if a.from_json:
         data = json.load(open(os.path.join(docs, "robustness_data.json")))
+        write_tables(data, os.path.join(docs, "robustness.md"))
+        plot(data, os.path.join(docs, "figures", "robustness.png"))
+        return
+    if a.only_defaults:
+        data = json.load(open(os.path.join(docs, "robustness_data.json")))
+        with tempfile.TemporaryDirectory() as tmp:
+            defaults_runs(a.fx, tmp, data)
+        json.dump(data, open(os.path.join(docs, "robustness_data.json"), "w"), indent=1)
         write_tables(data, os.path.join(docs, "robustness.md"))
         plot(data, os.path.join(docs, "figures", "robustness.png"))
         return
@@ -161,6 +191,7 @@ def main():
                     print("sensor", m, src, name, r, flush=True)
             saturation_runs(a.fx, m, tmp, data)
         discretisation_runs(a.fx, tmp, data, a.quick)
+        defaults_runs(a.fx, tmp, data)
     json.dump(data, open(os.path.join(docs, "robustness_data.json"), "w"), indent=1)
     write_tables(data, os.path.join(docs, "robustness.md"))
     plot(data, os.path.join(docs, "figures", "robustness.png"))
@@ -250,12 +281,32 @@ def discretisation_tables(data):
                     L.append(f"| {m} | {src} | {sw} | "
                              + " | ".join(fmt(idx[(m, src, sw, t, n)], k) for t, n in cols) + " |")
         L.append("")
+    if data.get("defaults"):
+        L.append("**Default sampled settings**: a configuration naming only the method, in sampled mode "
+                 "(fxsmc's defaults for every other key; source and switching as fxsmc chose them). "
+                 "IAE_e1, and u's TV per s in brackets.\n")
+        L.append("| method | source, switching | " + " | ".join(f"{t * 1e3:g} ms / {n:g}" for t, n in cols) + " |")
+        L.append("|---|---|" + "---|" * len(cols))
+        didx = {(r["method"], r["sample_time"], r["noise_std"]): r for r in data["defaults"]}
+        for m in METHODS:
+            rows = [didx.get((m, t, n)) for t, n in cols]
+            used = sorted({f'{r["derivatives"]}, {r["switching"]}' for r in rows if r})
+            L.append(f"| {m} | {' / '.join(used)} | " + " | ".join(
+                (fmt(r, "IAE_e1") + ("" if r["status"] != "ok" else f" ({r['tv_u']:.3g})")) if r else "-"
+                for r in rows) + " |")
+        L.append("")
     L.append("**The goals of issue 16, read from the runs above**\n")
     ok = lambda r: r["status"] == "ok"
-    div = [f"{m} {src} {sw} {t * 1e3:g} ms / {n:g}" for (m, src, sw, t, n), r in idx.items()
-           if src == "backward-difference" and sw == "implicit" and t <= 1e-2 and n <= 1e-4 and not ok(r)]
-    L.append("- No diverging run with the default sampled settings (backward-difference, implicit) up to 10 ms "
-             "and 1e-4 rad: " + ("**missed**, diverged: " + "; ".join(div) if div else "met") + ".")
+    dflt = [r for r in data.get("defaults", []) if r["sample_time"] <= 1e-2 and r["noise_std"] <= 1e-4]
+    used = sorted({f'{r["derivatives"]}, {r["switching"]}' for r in dflt})
+    div = [f'{r["method"]} {r["sample_time"] * 1e3:g} ms / {r["noise_std"]:g}' for r in dflt if not ok(r)]
+    L.append("- No diverging run with the default sampled settings (a configuration naming only the method, "
+             f"sampled: fxsmc chose {' / '.join(used) or '?'}) up to 10 ms and 1e-4 rad, {len(dflt)} runs: "
+             + ("**missed**, diverged: " + "; ".join(div) if div else "met") + ".")
+    bdiv = [f"{m} {t * 1e3:g} ms / {n:g}" for (m, src, sw, t, n), r in idx.items()
+            if src == "backward-difference" and sw == "implicit" and t <= 1e-2 and n <= 1e-4 and not ok(r)]
+    L.append("- The same with backward-difference (the default before issue 16's study; the paper's "
+             "configurations still name it), implicit: " + ("diverged: " + "; ".join(bdiv) if bdiv else "none diverged") + ".")
     best = {}
     for (m, src, sw, t, n), r in idx.items():
         if src == "known-input" and ok(r) and t <= 1e-2 and n <= 1e-4:

@@ -277,6 +277,38 @@ TEST(Discretisation, SwitchingDefaultsToImplicitInSampledModeAndIsEchoed) {
             std::string::npos);
 }
 
+TEST(Discretisation, DerivativesDefaultToKnownInputInSampledModeAndIsEchoed) {
+  // Issue 16 item 3: absent, simulation.derivatives is "known-input" in sampled mode (one joint)
+  // and "backward-difference" in continuous mode; given, it is the value given.
+  const std::string only = "method = \"ofsmc\"\n";
+  EXPECT_EQ(parse_config(only, "only.toml").controller.derivatives,
+            DerivativeSource::kBackwardDifference);
+  const RunConfig s = parse_config(only, "only.toml", {"simulation.controller_mode=\"sampled\""});
+  EXPECT_EQ(s.controller.derivatives, DerivativeSource::kKnownInput);
+  EXPECT_NE(std::find(s.defaulted.begin(), s.defaulted.end(), "simulation.derivatives"),
+            s.defaulted.end());
+  EXPECT_EQ(paper("ofsmc", {"simulation.controller_mode=\"sampled\""}).controller.derivatives,
+            DerivativeSource::kBackwardDifference);  // the paper's files name their source
+  EXPECT_NE(config_reference_markdown().find("`\"known-input\"` in sampled mode (one joint), "
+                                             "`\"backward-difference\"` otherwise"),
+            std::string::npos);
+  // Why: OFSMC at 10 ms with 1e-4 rad of noise. With the defaults it runs to t_f; with backward
+  // differences (the default before the study) it diverges (at 0.32 s, docs/robustness.md).
+  const std::vector<std::string> sets = {"simulation.controller_mode=\"sampled\"",
+                                         "simulation.sample_time=0.01",
+                                         "simulation.step=0.0001",
+                                         "simulation.t_final=2",
+                                         "measurement.noise=\"gaussian\"",
+                                         "measurement.noise_std=1e-4",
+                                         "measurement.seed=1"};
+  EXPECT_EQ(run_summary(parse_config(only, "only.toml", sets), false).status.reason,
+            SimStatus::Reason::kOk);
+  std::vector<std::string> bd = sets;
+  bd.emplace_back("simulation.derivatives=\"backward-difference\"");
+  EXPECT_NE(run_summary(parse_config(only, "only.toml", bd), false).status.reason,
+            SimStatus::Reason::kOk);
+}
+
 // ------------------------------------------ the known-input observer (derivatives = known-input)
 
 TEST(KnownInput, SinWithNoiseWithinItsDocumentedBound) {

@@ -795,6 +795,14 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
   if (c.sim.mode == ControllerMode::kSampled && !given(root, "simulation.switching")) {
     c.sim.switching = Switching::kImplicit;
   }
+  // simulation.derivatives absent in sampled mode (one joint): "known-input", the only source
+  // with which no method diverged up to 10 ms and 1e-4 rad (the study, docs/discretisation.md
+  // section 3; backward differences make OFSMC diverge from 5 ms). Continuous mode keeps
+  // "backward-difference" (interp-7's reproduction reading). The echo shows the value used.
+  if (c.sim.mode == ControllerMode::kSampled && !given(root, "simulation.derivatives") &&
+      (c.plant_kind == PlantKind::kManipulator || c.plant_kind == PlantKind::kExpression)) {
+    c.controller.derivatives = DerivativeSource::kKnownInput;
+  }
   // anti_windup = true: the laws are told about the actuator limit (not the paper's).
   c.controller.u_limit = c.extras.actuator.anti_windup ? c.extras.actuator.u_max : 0.0;
   r.check_unknown(c);

@@ -264,7 +264,8 @@ const std::array kKeys{
               .scope = S::kAll,
               .rule = "not \"oracle\" in sampled mode; \"known-input\" in sampled mode only",
               .help = "where the controller's x1', x1'' come from (interp-7); oracle reads the "
-                      "true x2 and d (a diagnostic)",
+                      "true x2 and d (a diagnostic); absent: known-input in sampled mode (one "
+                      "joint), backward-difference otherwise",
               .choices = kDerivatives,
               FXSMC_KEY_E(to_string, parse_derivative_source, controller.derivatives)},
     ConfigKey{.name = "simulation.controller_mode",
@@ -1139,6 +1140,9 @@ std::string default_text(const ConfigKey& k) {
   // A default that follows controller_mode (read_all in io/config.cpp applies it).
   if (k.name == "simulation.switching") {
     s = "`\"implicit\"` in sampled mode, `\"explicit\"` in continuous mode";
+  }
+  if (k.name == "simulation.derivatives") {
+    s = "`\"known-input\"` in sampled mode (one joint), `\"backward-difference\"` otherwise";
   }
   return s;
 }
