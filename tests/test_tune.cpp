@@ -409,6 +409,52 @@ TEST(Tune, KneeTomlReproducesItsParetoRow) {
   fs::remove_all(d);
 }
 
+// A multi-joint base (issue 17: URDF configurations): "<metric>_<j>" is joint j's metric, the
+// plain name the worst joint's; best/knee.toml runs from its own folder (the URDF path made
+// absolute) and reproduces the knee's row per joint. A joint the base does not have is refused.
+TEST(Tune, UrdfBaseTunesPerJointMetrics) {
+  const fs::path d = temp_dir("urdf");
+  fs::create_directories(d);
+  const std::string head = "base = \"" FXSMC_SOURCE_DIR
+                           "/configs/robots/two_link.toml\"\nseed = 3\n"
+                           "[optimizer]\nalgorithm = \"nsga2\"\npopulation = 8\ngenerations = 1\n"
+                           "[parameters]\n\"gains.a[0]\" = [5.0, 60.0]\n"
+                           "\"gains.iota[0]\" = { low = 0.1, high = 10.0, scale = \"log\" }\n"
+                           "[[scenario]]\n\"simulation.t_final\" = 0.5\n";
+  std::ofstream(d / "spec.toml") << head
+                                 << "[objectives]\nIAE_e1_1 = \"mean\"\nIAE_e1 = \"max\"\n"
+                                    "[constraints]\nISV_u_2 = { max = 1e9 }\n";
+  const fs::path out = d / "o";
+  ASSERT_EQ(shell(kCli + " tune " + (d / "spec.toml").string() + " --out " + out.string() +
+                  " --no-plot > /dev/null"),
+            0);
+  const auto rows = read_csv(out / "pareto.csv");
+  const std::vector<std::string> want = {"gains.a[0]", "gains.iota[0]", "IAE_e1_1", "IAE_e1",
+                                         "ISV_u_2"};
+  ASSERT_EQ(rows.front(), want);
+  const nlohmann::json knee =
+      nlohmann::json::parse(slurp((out / "tune.json").string())).at("best").at("knee");
+  const fs::path sd = d / "sim";
+  ASSERT_EQ(shell("cd " + (out / "best").string() + " && " + kCli + " simulate knee.toml --out " +
+                  sd.string() + " --set simulation.t_final=0.5 > /dev/null"),
+            0);
+  const nlohmann::json m = nlohmann::json::parse(slurp((sd / "metrics.json").string()));
+  const double j1 = m.at("joints").at(0).at("IAE_e1").get<double>();
+  const double j2 = m.at("joints").at(1).at("IAE_e1").get<double>();
+  EXPECT_EQ(knee.at("IAE_e1_1").get<double>(), j1);  // one scenario: the mean is the value
+  EXPECT_EQ(knee.at("IAE_e1").get<double>(), std::max(j1, j2));
+  EXPECT_EQ(knee.at("ISV_u_2").get<double>(), m.at("joints").at(1).at("ISV_u").get<double>());
+  EXPECT_NE(j1, j2);  // the two joints differ, so the suffix picks one
+  std::ofstream(d / "bad.toml") << head << "[objectives]\nIAE_e1_3 = \"mean\"\n";
+  const test::Outcome r =
+      test::run_cli({kCli, "tune", (d / "bad.toml").string(), "--out", (d / "o2").string()});
+  EXPECT_TRUE(r.exited && r.code == 2) << r.describe();
+  EXPECT_NE(r.err.find("objectives.IAE_e1_3 = 'mean' names joint 3; the base has joints 1 to 2"),
+            std::string::npos)
+      << r.err;
+  fs::remove_all(d);
+}
+
 TEST(Tune, MetricNamesResolveThroughTheMetricTable) {
   EXPECT_EQ(find_json_metric("IAE_e1"), find_metric("IAE_e1"));
   EXPECT_EQ(find_json_metric("convergence.e1"), find_metric("conv_e1"));

@@ -30,6 +30,19 @@ double metric_value(const MetricDef& d, const Metrics& m) {
   return v ? *v : kInf;
 }
 
+/// The metric of one run of a multi-joint plant or not: joint j's (j >= 0), else the single
+/// joint's, else the worst joint's (the largest, or with `largest` false the smallest).
+double metric_value(const MetricDef& d, const RunSummary& s, int joint, bool largest) {
+  if (joint >= 0) return metric_value(d, s.joints.at(static_cast<std::size_t>(joint)));
+  if (s.joints.size() <= 1) return metric_value(d, s.metrics);
+  double w = largest ? -kInf : kInf;
+  for (const Metrics& m : s.joints) {
+    const double x = metric_value(d, m);
+    w = largest ? std::max(w, x) : std::min(w, x);
+  }
+  return w;
+}
+
 // One rank's evaluations as bytes (doubles bit for bit), for the gather across MPI ranks.
 template <class T>
 void put(std::string& b, const T& v) {
@@ -205,7 +218,7 @@ std::vector<TuneEval> SpecEvaluator::evaluate_here(const std::vector<std::vector
       const TuneObjective& ob = spec_.objectives[k];
       double acc = ob.agg == TuneAggregate::kMax ? -kInf : 0.0;
       for (std::size_t s = 0; s < ns; ++s) {
-        const double x = metric_value(*ob.def, by_run[i * ns + s]->metrics);
+        const double x = metric_value(*ob.def, *by_run[i * ns + s], ob.joint, true);
         acc = ob.agg == TuneAggregate::kMax ? std::max(acc, x) : acc + x;
       }
       e.f[k] = ob.agg == TuneAggregate::kMax ? acc : acc / static_cast<double>(ns);
@@ -215,7 +228,7 @@ std::vector<TuneEval> SpecEvaluator::evaluate_here(const std::vector<std::vector
       const TuneConstraint& c = spec_.constraints[k];
       double worst = c.upper ? -kInf : kInf;
       for (std::size_t s = 0; s < ns; ++s) {
-        const double x = metric_value(*c.def, by_run[i * ns + s]->metrics);
+        const double x = metric_value(*c.def, *by_run[i * ns + s], c.joint, c.upper);
         worst = c.upper ? std::max(worst, x) : std::min(worst, x);
       }
       e.c[k] = worst;

@@ -261,6 +261,14 @@ std::string best_toml(const TuneSpec& spec, const Record& r, const std::string& 
       parse_config(spec.base_text, spec.base_path, param_overrides(spec, r.values));
   const nlohmann::json echo = config_echo(cfg);
   toml::table root = toml::parse(spec.base_text, spec.base_path);
+  // A relative plant.urdf is read from the base's folder: write the file's absolute path, so the
+  // configuration runs from its own folder (best/) or any other.
+  if (toml::table* plant = root["plant"].as_table()) {
+    if (const auto* u = plant->get_as<std::string>("urdf"); u && fs::path(u->get()).is_relative()) {
+      const fs::path f = fs::absolute(fs::path(spec.base_path).parent_path() / u->get());
+      plant->insert_or_assign("urdf", f.lexically_normal().string());
+    }
+  }
   for (const TuneParam& p : spec.params) {
     const std::string top = p.key.substr(0, p.key.find('['));
     std::string ptr = "/" + top;

@@ -68,6 +68,39 @@ std::string metric_list() {
   return s;
 }
 
+/// The metric of an objective or constraint name: a metrics.json name, or on a multi-joint base
+/// "<name>_<j>" for joint j (1-based, the sweep's column names). Fails into v otherwise.
+const MetricDef* find_tune_metric(const std::string& k, int joints, int& joint,
+                                  const std::string& key, const std::string& value, Validator& v) {
+  joint = -1;
+  if (const MetricDef* d = find_json_metric(k)) return d;
+  const std::size_t us = k.rfind('_');
+  const bool digits = us != std::string::npos && us + 1 < k.size() &&
+                      k.find_first_not_of("0123456789", us + 1) == std::string::npos;
+  if (digits) {
+    if (const MetricDef* d = find_json_metric(std::string_view(k).substr(0, us))) {
+      const long j = std::strtol(k.c_str() + us + 1, nullptr, 10);
+      if (joints == 1) {
+        v.fail(key, value,
+               fmt::format("names joint {} of {}, but the base has one joint (use {})", j,
+                           k.substr(0, us), k.substr(0, us)));
+        return nullptr;
+      }
+      if (j < 1 || j > joints) {
+        v.fail(key, value, fmt::format("names joint {}; the base has joints 1 to {}", j, joints));
+        return nullptr;
+      }
+      joint = static_cast<int>(j - 1);
+      return d;
+    }
+  }
+  v.fail(key, value,
+         fmt::format("is not a metric of metrics.json (one of: {}; on a multi-joint base also "
+                     "<metric>_<j> for joint j)",
+                     metric_list()));
+  return nullptr;
+}
+
 void parse_param(const std::string& key, const toml::node& n, TuneSpec& spec, Validator& v) {
   const std::string where = "parameters." + key;
   TuneParam p;
@@ -177,6 +210,7 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
   // base
   std::vector<Violation> base_problems;
   std::optional<RunConfig> base_cfg;
+  int joints = 1;  // of the base (two-link, URDF: per-joint metric names)
   if (const toml::node* b = root.get("base"); b == nullptr || !b->is_string()) {
     v.fail("base", b ? value_text(*b) : "(missing)",
            "must name the base run configuration (a path relative to the spec)");
@@ -192,10 +226,7 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
       spec.base_text = ss.str();
       try {
         base_cfg = parse_config(spec.base_text, spec.base_path);
-        if (joint_count(*base_cfg) != 1) {
-          v.fail("base", "\"" + spec.base_path + "\"",
-                 "is a two-link configuration; tune supports single-joint plants");
-        }
+        joints = joint_count(*base_cfg);
       } catch (const ConfigError& e) {
         base_problems = e.violations();
       }
@@ -290,10 +321,7 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
     for (const auto& [k, n] : leaves(*o->as_table(), [](const toml::table&) { return false; })) {
       TuneObjective ob;
       ob.metric = k;
-      ob.def = find_json_metric(k);
-      if (ob.def == nullptr)
-        v.fail("objectives." + k, value_text(*n),
-               fmt::format("is not a metric of metrics.json (one of: {})", metric_list()));
+      ob.def = find_tune_metric(k, joints, ob.joint, "objectives." + k, value_text(*n), v);
       const std::string agg = n->is_string() ? n->as_string()->get() : "";
       if (agg != "mean" && agg != "max")
         v.fail("objectives." + k, value_text(*n),
@@ -312,10 +340,9 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
       for (const auto& [k, n] : leaves(*c->as_table(), [](const toml::table& t) {
              return t.contains("max") || t.contains("min");
            })) {
-        const MetricDef* def = find_json_metric(k);
-        if (def == nullptr)
-          v.fail("constraints." + k, value_text(*n),
-                 fmt::format("is not a metric of metrics.json (one of: {})", metric_list()));
+        int joint = -1;
+        const MetricDef* def =
+            find_tune_metric(k, joints, joint, "constraints." + k, value_text(*n), v);
         const toml::table* t = n->as_table();
         if (t == nullptr) {
           v.fail("constraints." + k, value_text(*n), "must be { max = X }, { min = X } or both");
@@ -335,8 +362,8 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
                    "must be a finite number");
             continue;
           }
-          spec.constraints.push_back(
-              {k, both ? fmt::format("{}:{}", k, b) : k, def, std::string_view(b) == "max", *x});
+          spec.constraints.push_back({k, both ? fmt::format("{}:{}", k, b) : k, def,
+                                      std::string_view(b) == "max", *x, joint});
         }
       }
     }

@@ -45,9 +45,12 @@ enum class TuneAggregate { kMean, kMax };
 
 /// An objective: a metric of metrics.json (dotted path), aggregated over the scenarios.
 struct TuneObjective {
-  std::string metric;  ///< as written, e.g. "IAE_e1" or "chattering.u.tv_per_s"
+  std::string metric;  ///< as written, e.g. "IAE_e1", "chattering.u.tv_per_s" or "IAE_e1_2"
   const MetricDef* def{nullptr};
   TuneAggregate agg{TuneAggregate::kMean};
+  /// Multi-joint base (two-link, URDF): the 0-based joint of "<metric>_<j>" (j from 1, as the
+  /// sweep's columns), or -1 for the plain name: the worst joint (max over the joints).
+  int joint{-1};
 };
 
 /// One bound of a constraint: metric <= bound (upper) or metric >= bound, in every scenario. Its
@@ -59,6 +62,9 @@ struct TuneConstraint {
   const MetricDef* def{nullptr};
   bool upper{true};
   double bound{0.0};
+  /// As TuneObjective::joint; the plain name on a multi-joint base bounds every joint (max over
+  /// the joints for an upper bound, min for a lower one).
+  int joint{-1};
 };
 
 /// The algorithms tune accepts: pagmo2's nsga2 and moead (two objectives or more), cmaes, pso
