@@ -8,6 +8,10 @@ or a folder whose sub-folders (one or two levels down) are run folders (`fxsmc r
 a multi-joint run with joint1/, joint2/). Every run found is one line in every figure, with the
 same colour and line style in all figures. Several DIRs compare their runs.
 
+A multi-joint run (two-link, URDF: metrics.json has "joint_count") is drawn per joint: each
+quantity gets one row of panels per joint ("joint j" on its y-axis), each row with that joint's
+own reference, and the runs of several multi-joint DIRs are compared joint by joint.
+
 Figures (one PNG and one SVG each, FIGDIR/figN.{png,svg}):
   fig3 x1, x^1, x1d   fig4 x2, x^2, x2d   fig5 x~1, x~2   fig6 e1, e2
   fig7 Z              fig8 d^ against d   fig9 u
@@ -95,6 +99,7 @@ class Run:
         if os.path.exists(mj):
             with open(mj, encoding="utf-8") as f:
                 self.meta = json.load(f)
+        self.joint = None  # j (from 1) of a multi-joint run's joint<j>/ folder, drawn per joint
         self.method = self.meta.get("run", {}).get("method", "")
         self.partial = bool(self.meta.get("partial", False))
         self.color = None
@@ -155,10 +160,26 @@ def collect(dirs):
         prefix = len(dirs) > 1 and not is_run(d)
         base = os.path.basename(os.path.normpath(d))
         for path, label in found:
-            runs.append(Run(path, f"{base}/{label}" if prefix else label))
-    labels = [r.label for r in runs]
+            run = Run(path, f"{base}/{label}" if prefix else label)
+            parent = os.path.dirname(os.path.normpath(path))
+            leaf = os.path.basename(os.path.normpath(path))
+            if leaf.startswith("joint") and leaf[5:].isdigit() and not is_run(parent) \
+                    and os.path.isfile(os.path.join(parent, "metrics.json")):
+                run.joint = int(leaf[5:])  # the multi-joint run is one run, drawn per joint
+                up = os.path.dirname(label) if os.sep in label else ""
+                run.label = up or os.path.basename(parent) or parent
+                if prefix:
+                    run.label = f"{base}/{up}" if up else base
+            runs.append(run)
+    per_joint = bool(runs) and all(r.joint is not None for r in runs)
+    if not per_joint:  # mixed with single-joint runs: every joint is a run of its own
+        for r in runs:
+            if r.joint is not None:
+                r.label = f"{r.label}/joint{r.joint}"
+                r.joint = None
+    keys = [(r.label, r.joint) for r in runs]
     for r in runs:  # disambiguate equal labels by their folder
-        if labels.count(r.label) > 1:
+        if keys.count((r.label, r.joint)) > 1:
             r.label = os.path.normpath(r.path)
     used_colors, used_styles = set(), set()
     for r in runs:
@@ -170,9 +191,16 @@ def collect(dirs):
     free_c = [c for c in PALETTE if c not in used_colors] + PALETTE
     free_s = [s for s in STYLES if s not in used_styles] + STYLES
     k = 0
+    style_of = {}  # one colour and style per run label: a multi-joint run's joints share them
     for r in runs:
-        if r.color is None:
+        if r.color is not None:
+            style_of.setdefault(r.label, (r.color, r.style, r.lw, r.z))
+    for r in runs:
+        if r.label in style_of:
+            r.color, r.style, r.lw, r.z = style_of[r.label]
+        elif r.color is None:
             r.color, r.style = free_c[k % len(free_c)], free_s[k % len(free_s)]
+            style_of[r.label] = (r.color, r.style, r.lw, r.z)
             k += 1
     return runs
 
@@ -245,13 +273,25 @@ FIGURES = {
 
 def draw(name, runs, wins, out_dir, dpi, formats):
     title, rows = FIGURES[name]
+    # Per joint (multi-joint runs): each row once per joint, with that joint's runs only.
+    joints = sorted({r.joint for r in runs if r.joint is not None})
+    if joints:
+        rows = [(f"joint {j}: {ylabel}", series, j) for j in joints for ylabel, series in rows]
+        title += " (per joint)"
+    else:
+        rows = [(ylabel, series, None) for ylabel, series in rows]
+    labels_seen = []
+    for r in runs:
+        if r.label not in labels_seen:
+            labels_seen.append(r.label)
+    legend_runs = [next(r for r in runs if r.label == lab) for lab in labels_seen]
     nrows = len(rows)
     height = EXTRA_IN + ROW_IN * nrows
     (s0, s1), (w0, w1) = wins
     # legend layout: one column per run (main + estimate stacked), the reference first
-    n_per_run = max(sum(1 for _, role, _ in series if role != "ref") for _, series in rows)
-    has_ref = any(role == "ref" for _, series in rows for _, role, _ in series)
-    ncol = len(runs) + (1 if has_ref else 0)
+    n_per_run = max(sum(1 for _, role, _ in series if role != "ref") for _, series, _ in rows)
+    has_ref = any(role == "ref" for _, series, _ in rows for _, role, _ in series)
+    ncol = len(legend_runs) + (1 if has_ref else 0)
     leg_rows = n_per_run
     while ncol > 6:  # many runs: wrap
         ncol = (ncol + 1) // 2
@@ -261,13 +301,15 @@ def draw(name, runs, wins, out_dir, dpi, formats):
     gs = fig.add_gridspec(nrows, 3, width_ratios=[2.2, 1, 1], left=0.07, right=0.985,
                           bottom=0.55 / height, top=1.0 - top_in / height, hspace=0.45, wspace=0.22)
     ref_handles, run_handles = {}, {r.label: [] for r in runs}
-    for ri, (ylabel, series) in enumerate(rows):
+    for ri, (ylabel, series, joint) in enumerate(rows):
         spans = [None, (s0, s1), (w0, w1)]
         for ci in range(3):
             ax = fig.add_subplot(gs[ri, ci])
             shown, after = [], []
             ref_drawn = False
             for r in runs:
+                if r.joint != joint:
+                    continue
                 t = r.col["t"]
                 m = np.ones_like(t, dtype=bool) if spans[ci] is None else (t >= spans[ci][0]) & (t <= spans[ci][1])
                 if not m.any():
@@ -289,7 +331,7 @@ def draw(name, runs, wins, out_dir, dpi, formats):
                     else:
                         h, = ax.plot(tp, yp, color=r.color, lw=r.lw, ls=r.style, zorder=r.z)
                         key = f"{legend} {r.display}" if len(series) > 1 else r.display
-                    if role != "ref" and ri == 0 and ci == 0 and key not in [k for k, _ in run_handles[r.label]]:
+                    if role != "ref" and ci == 0 and key not in [k for k, _ in run_handles[r.label]]:
                         run_handles[r.label].append((key, h))
                     shown.append(y)
                     after.append(y[t[m] >= s1])
@@ -323,7 +365,7 @@ def draw(name, runs, wins, out_dir, dpi, formats):
         while len(handles) % n_per_run:
             handles.append(blank)
             labels.append("")
-    for r in runs:
+    for r in legend_runs:
         entries = run_handles[r.label]
         for k, h in entries:
             handles.append(h)
@@ -400,7 +442,7 @@ def main(argv):
         n = sum(len(draw_shared(name)) for name in names)
     print(f"fxsmc_plot: wrote {n} files ({', '.join(names[:1] + (['...', names[-1]] if len(names) > 1 else []))}"
           f" as {'/'.join(formats)}) to {a.out} for {len(runs)} run(s): "
-          f"{', '.join(r.display for r in runs)}")
+          f"{', '.join(r.display + ('' if r.joint is None else f' joint {r.joint}') for r in runs)}")
     return 0
 
 

@@ -57,3 +57,40 @@ def test_cli_plot_envelope_keeps_every_bins_extremes():
         assert seg.max() in yy[2 * b:2 * b + 2] and seg.min() in yy[2 * b:2 * b + 2]
     short_t, short_y = mod.envelope(t[:100], y[:100], 650)  # fewer than 4 samples a bin: as is
     np.testing.assert_array_equal(short_y, y[:100])
+
+
+def test_cli_plot_draws_a_multi_joint_run_per_joint(tmp_path):
+    """A multi-joint run folder (joint1/, joint2/) is drawn per joint: one row of panels per joint
+    and quantity, each with that joint's own run and reference, one legend entry per run."""
+    import importlib.util
+    import os
+    import pathlib
+    import subprocess
+
+    root = pathlib.Path(__file__).resolve().parents[2]
+    run = tmp_path / "two_link"
+    subprocess.run([os.environ["FXSMC_CLI"], "simulate", str(root / "configs/robots/two_link.toml"),
+                    "--out", str(run), "--set", "simulation.t_final=0.5"], check=True, capture_output=True)
+    spec = importlib.util.spec_from_file_location("fxsmc_plot_script", root / "scripts" / "fxsmc_plot.py")
+    mod = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(mod)
+    runs = mod.collect([str(run)])
+    assert [(r.label, r.joint) for r in runs] == [("two_link", 1), ("two_link", 2)]
+    assert runs[0].color == runs[1].color  # one run, one colour
+    captured = {}
+    real_close = mod.plt.close
+    mod.plt.close = lambda fig: captured.setdefault("fig", fig)
+    try:
+        mod.draw("fig3", runs, mod.windows(runs, 1.0, 0.1), str(tmp_path), 20, ["png"])
+    finally:
+        mod.plt.close = real_close
+    fig = captured["fig"]
+    assert fig.get_size_inches()[1] == mod.EXTRA_IN + 2 * mod.ROW_IN  # two joints x one row
+    whole = [ax for ax in fig.axes if ax.get_ylabel()]
+    assert [ax.get_ylabel().split(":")[0] for ax in whole] == ["joint 1", "joint 2"]
+    for ax, r in zip(whole, runs):  # each joint's row: its x1 and its own reference x1d
+        ys = [ln.get_ydata() for ln in ax.get_lines()]
+        assert any(np.array_equal(y, r.col["x1d"]) for y in ys)  # 501 samples at dpi 20: no envelope
+        assert any(np.array_equal(y, r.col["x1"]) for y in ys)
+    assert not np.allclose(runs[0].col["x1d"], runs[1].col["x1d"])
+    real_close(fig)
