@@ -5,6 +5,7 @@
 
 #include <unistd.h>
 #include <algorithm>
+#include <array>
 
 #include <cmath>
 #include <filesystem>
@@ -148,8 +149,8 @@ TEST(TwoLink, PerJointGainsOverrideTheCommonTable) {
 }
 
 TEST(TwoLink, RefusesSingleJointOnlyOptionsInsteadOfIgnoringThem) {
-  // The multi-joint loop has no sampled mode, Levant source, sensor or actuator model: each is an
-  // error naming the key, never silently dropped.
+  // The multi-joint loop has no sampled mode, Levant source or anti-windup: each is an error
+  // naming the key, never silently dropped (sensors and saturation it has: MultiJoint below).
   const std::string base = std::string(FXSMC_SOURCE_DIR) + "/configs/examples/two_link.toml";
   const auto message = [&](const std::string& set) {
     try {
@@ -162,12 +163,57 @@ TEST(TwoLink, RefusesSingleJointOnlyOptionsInsteadOfIgnoringThem) {
   for (const auto& [set, key] : std::vector<std::pair<std::string, std::string>>{
            {"simulation.controller_mode=\"sampled\"", "simulation.controller_mode"},
            {"simulation.derivatives=\"levant\"", "simulation.derivatives"},
-           {"measurement.counts_per_rev=4096", "[measurement]"},
-           {"actuator.u_max=5", "actuator.u_max"}}) {
+           {"actuator.anti_windup=true", "actuator.anti_windup"}}) {
     const std::string m = message(set);
     EXPECT_NE(m.find(key), std::string::npos) << set << ": " << m;
     EXPECT_NE(m.find("is not supported with plant.model = \"two-link\""), std::string::npos)
         << set << ": " << m;
+  }
+}
+
+// Issue 17: every joint has its own sensor (the [measurement] model, its own noise stream) and
+// the [actuator] limit on its torque, for the hand-written arm and a URDF robot alike.
+TEST(MultiJoint, EachJointHasItsOwnSensorAndTheTorqueLimit) {
+  for (const std::string& cfg : {std::string(FXSMC_SOURCE_DIR) + "/configs/examples/two_link.toml",
+                                 std::string(FXSMC_SOURCE_DIR) + "/configs/robots/two_link.toml"}) {
+    const std::vector<std::string> noisy = {"simulation.t_final=2",
+                                            "measurement.noise=\"gaussian\"",
+                                            "measurement.noise_std=1e-4", "measurement.seed=7"};
+    const MultiRunOutput r = run_multi(load_config(cfg, noisy));
+    ASSERT_TRUE(r.sim.status.ok()) << cfg << ": " << r.sim.status.describe();
+    ASSERT_EQ(r.sim.logs.size(), 2U);
+    // The measurement noise of each joint: x1_meas - x1, std 1e-4 (5 % over 2001 samples: the
+    // sample std of 2001 Gaussian draws is within 5 % with probability > 0.99), and the two
+    // joints' streams are independent (|correlation| < 0.1, about 4.5 standard errors).
+    std::array<std::vector<double>, 2> n;
+    for (std::size_t j = 0; j < 2; ++j) {
+      for (const Signals& x : r.sim.logs[j]) n[j].push_back(x.x1_meas - x.x1);
+      double ss = 0.0;
+      for (const double e : n[j]) ss += e * e;
+      EXPECT_NEAR(std::sqrt(ss / static_cast<double>(n[j].size())), 1e-4, 5e-6)
+          << cfg << " joint " << j;
+    }
+    double c = 0.0, a = 0.0, b = 0.0;
+    for (std::size_t k = 0; k < n[0].size(); ++k) {
+      c += n[0][k] * n[1][k];
+      a += n[0][k] * n[0][k];
+      b += n[1][k] * n[1][k];
+    }
+    EXPECT_LT(std::abs(c / std::sqrt(a * b)), 0.1) << cfg;
+    // The controllers see the measurement: the same run without noise differs.
+    const MultiRunOutput ideal = run_multi(load_config(cfg, {"simulation.t_final=2"}));
+    EXPECT_NE(ideal.sim.logs[0].back().u, r.sim.logs[0].back().u) << cfg;
+    EXPECT_EQ(ideal.sim.logs[0].back().x1_meas, ideal.sim.logs[0].back().x1) << cfg;
+    // Saturation: every applied torque within u_max.
+    const MultiRunOutput sat =
+        run_multi(load_config(cfg, {"simulation.t_final=2", "actuator.u_max=20"}));
+    ASSERT_FALSE(sat.sim.logs.empty()) << cfg;
+    double umax = 0.0;
+    for (const auto& log : sat.sim.logs) {
+      for (const Signals& x : log) umax = std::max(umax, std::abs(x.u));
+    }
+    EXPECT_LE(umax, 20.0) << cfg;
+    EXPECT_EQ(umax, 20.0) << cfg;  // the limit is reached (start-up torques are larger)
   }
 }
 

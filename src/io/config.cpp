@@ -862,8 +862,9 @@ void validate_two_link(const RunConfig& c, Validator& v) {
   refuse_single_joint_only(c, v);
 }
 
-// The multi-joint loop (sim/multi_loop.hpp) is continuous-mode with an ideal sensor and
-// actuator and backward-difference / observer / oracle sources: refuse, never ignore, the rest.
+// The multi-joint loop (sim/multi_loop.hpp) is continuous-mode, with backward-difference /
+// observer / oracle sources, a [measurement] sensor per joint and [actuator] u_max on every
+// joint's torque: refuse, never ignore, the rest.
 void refuse_single_joint_only(const RunConfig& c, Validator& v) {
   const std::string why = fmt::format(
       "is not supported with plant.model = \"{}\" (single-joint "
@@ -873,9 +874,11 @@ void refuse_single_joint_only(const RunConfig& c, Validator& v) {
     v.fail("simulation.controller_mode", "\"sampled\"", why);
   if (c.controller.derivatives == DerivativeSource::kLevant)
     v.fail("simulation.derivatives", "\"levant\"", why);
-  if (c.extras.measurement.active()) v.fail("[measurement]", "(a noise, encoder or delay)", why);
-  if (c.extras.actuator.u_max > 0.0) {
-    v.fail("actuator.u_max", format_value(c.extras.actuator.u_max), why);
+  if (c.extras.actuator.anti_windup) {
+    v.fail("actuator.anti_windup", "true",
+           why +
+               ": the saturation acts on each joint's torque, which the laws do not command "
+               "directly");
   }
 }
 

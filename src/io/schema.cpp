@@ -930,7 +930,7 @@ const std::array kKeys{
               .type = T::kInt,
               .scope = S::kAll,
               .rule = ">= 0",
-              .help = "noise seed",
+              .help = "noise seed (joint i of a multi-joint plant: seed + i - 1)",
               .get = [](const RunConfig& c) -> KeyValue {
                 return static_cast<int>(c.extras.measurement.seed);
               },

@@ -78,7 +78,9 @@ SimStatus drive_two_link(const RunConfig& cfg, const StopSource* stop, Sinks&...
   }
   const TwoLinkArm arm = two_link_arm(cfg);
   using Loop = TwoLinkSystem::Loop;
-  TwoLinkSystem sys(Loop(arm, cfg.two_link.reference, cc), cfg.sim.step);
+  Loop loop(arm, cfg.two_link.reference, cc);
+  loop.set_saturation(cfg.extras.actuator.u_max);
+  TwoLinkSystem sys(loop, cfg.sim.step, cfg.extras.measurement);
   Loop::MState x0;
   for (int i = 0; i < kTwoLinkJoints; ++i) {
     x0.segment<kNx>(Loop::base(i)) =

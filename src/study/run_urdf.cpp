@@ -56,7 +56,9 @@ SimStatus drive_urdf(const RunConfig& cfg, const UrdfRobot& robot, const StopSou
     jbar.push_back(arm.nominal_inertia(i));
     damping.push_back(arm.joint(i).damping);
   }
-  Sys sys(Loop(arm, refs, cc), cfg.sim.step);
+  Loop loop(arm, refs, cc);
+  loop.set_saturation(cfg.extras.actuator.u_max);
+  Sys sys(loop, cfg.sim.step, cfg.extras.measurement);
   return drive(sys, x0, cfg.sim, stop, sinks...)[0];
 }
 

@@ -4,7 +4,9 @@
 ///   X = [x1_1, x2_1, ctrl_1(7) | x1_2, x2_2, ctrl_2(7) | ...],  x1_i = q_i, x2_i = q_i'.
 /// Joint i's controller sees only its measured q_i, its reference and its own states; the plant
 /// integrates the coupled q'' = accel(t, q, q', u). Same RK4, same held backward differences per
-/// joint, same Signals per joint as the single-joint loop.
+/// joint, same Signals per joint as the single-joint loop. With a [measurement] model every joint
+/// has its own sensor (the same model, its own noise stream: seed + i for joint i + 1), sampled
+/// once per step as in the single-joint loop; [actuator] u_max saturates every joint's torque.
 #pragma once
 
 #include <Eigen/Core>
@@ -12,6 +14,7 @@
 #include <vector>
 
 #include "fxsmc/plant/two_link.hpp"
+#include "fxsmc/sim/measurement.hpp"
 #include "fxsmc/sim/signals.hpp"
 #include "fxsmc/sim/simulator.hpp"
 
@@ -34,6 +37,7 @@ class MultiClosedLoop {
   using Vec = typename P::Vec;
   using MState = Eigen::Matrix<double, kDim, 1>;
   using Held = std::array<DerivativeEstimate, kN>;
+  using Meas = std::array<double, kN>;  ///< the measured q_i (the sensors' outputs)
 
   MultiClosedLoop(const P& plant, const std::array<Ref, kN>& refs,
                   const std::array<ControllerConfig, kN>& cfg)
@@ -49,23 +53,40 @@ class MultiClosedLoop {
     return ctrl_[static_cast<std::size_t>(i)];
   }
   [[nodiscard]] static int base(int i) noexcept { return i * kNx; }
+  /// [actuator] u_max: every joint's torque within +-u_max (0: none).
+  void set_saturation(double u_max) noexcept { u_max_ = u_max; }
 
-  /// The joints' controls at (t, X); each controller gets its own measurement only.
-  [[nodiscard]] std::array<ControlSignals, kN> control(double t, const MState& x,
-                                                       const Held& held) const noexcept {
+  /// The ideal sensors' outputs: the true q_i.
+  [[nodiscard]] static Meas ideal(const MState& x) noexcept {
+    Meas y;
+    for (int i = 0; i < kN; ++i) y[static_cast<std::size_t>(i)] = x[base(i) + kX1];
+    return y;
+  }
+
+  /// The joints' controls at (t, X); each controller gets its own measurement y_i only.
+  [[nodiscard]] std::array<ControlSignals, kN> control(double t, const MState& x, const Held& held,
+                                                       const Meas& y) const noexcept {
     std::array<ControlSignals, kN> cs;
     for (int i = 0; i < kN; ++i) {
       const auto k = static_cast<std::size_t>(i);
       const CtrlState c = x.template segment<kNCtrl>(base(i) + kNPlant);
       DerivativeEstimate est = held[k];
       if (ctrl_[k].config().derivatives == DerivativeSource::kOracle) est = oracle(t, x, i);
-      cs[k] = ctrl_[k].evaluate(Measurement{t, x[base(i) + kX1]}, refs_[k](t), c, est);
+      cs[k] = ctrl_[k].evaluate(Measurement{t, y[k]}, refs_[k](t), c, est);
     }
     return cs;
+  }
+  [[nodiscard]] std::array<ControlSignals, kN> control(double t, const MState& x,
+                                                       const Held& held) const noexcept {
+    return control(t, x, held, ideal(x));
   }
 
   [[nodiscard]] MState rhs(double t, const MState& x, const Held& held) const noexcept {
     return evaluate(t, x, held).rate;
+  }
+  [[nodiscard]] MState rhs(double t, const MState& x, const Held& held,
+                           const Meas& y) const noexcept {
+    return evaluate(t, x, held, y).rate;
   }
 
   /// One evaluation of the controllers and the coupled plant: the logged per-joint samples and
@@ -75,12 +96,21 @@ class MultiClosedLoop {
   /// command.
   using Evaluation = LoopEvaluation<double, kN, MState>;
   [[nodiscard]] Evaluation evaluate(double t, const MState& x, const Held& held) const noexcept {
-    const std::array<ControlSignals, kN> cs = control(t, x, held);
-    Vec q, qd, v;
+    return evaluate(t, x, held, ideal(x));
+  }
+  /// The same with the sensors' outputs y (the measured q: the controllers' and the input map's).
+  [[nodiscard]] Evaluation evaluate(double t, const MState& x, const Held& held,
+                                    const Meas& y) const noexcept {
+    const std::array<ControlSignals, kN> cs = control(t, x, held, y);
+    Vec q, qd, v, qm;
     split(x, q, qd);
-    for (int i = 0; i < kN; ++i) v[i] = cs[static_cast<std::size_t>(i)].u;
-    const Vec u = torque(x, q, v);
-    const Vec qdd = plant_.accel(t, q, qd, u);  // the coupled truth
+    for (int i = 0; i < kN; ++i) {
+      v[i] = cs[static_cast<std::size_t>(i)].u;
+      qm[i] = y[static_cast<std::size_t>(i)];
+    }
+    Vec u = torque(x, qm, v);
+    if (u_max_ > 0.0) u = u.cwiseMax(-u_max_).cwiseMin(u_max_);  // [actuator]
+    const Vec qdd = plant_.accel(t, q, qd, u);                   // the coupled truth
     Evaluation e;
     for (int i = 0; i < kN; ++i) {
       const auto k = static_cast<std::size_t>(i);
@@ -89,10 +119,10 @@ class MultiClosedLoop {
       e.rate.template segment<kNCtrl>(base(i) + kNPlant) = cs[k].rate;
       const Model& m = plant_.model(i);
       const double d = qdd[i] - m.f(t, q[i], qd[i]) - m.g(t, q[i]) * v[i];
-      // No actuator or sensor model for several joints: the command is applied, q_i is measured.
+      // u: the torque applied (after the input map and the saturation); u_cmd: the command.
       e.signals[k] =
           make_signals(t, q[i], qd[i], refs_[k](t), x.template segment<kNCtrl>(base(i) + kNPlant),
-                       d, cs[k], u[i], v[i], q[i]);
+                       d, cs[k], u[i], v[i], qm[i]);
     }
     return e;
   }
@@ -140,6 +170,7 @@ class MultiClosedLoop {
   P plant_;
   std::array<Ref, kN> refs_;
   std::array<ObserverController<Model>, kN> ctrl_;
+  double u_max_{0.0};
 };
 
 /// The N-joint system of the engine: held backward differences per joint (continuous mode).
@@ -152,21 +183,36 @@ class MultiSystem {
   static constexpr int kJoints = Loop::kN;
   using Evaluation = LoopEvaluation<double, kJoints, StateVec>;
 
-  MultiSystem(const Loop& loop, double step)
-      : loop_(loop), bd_(static_cast<std::size_t>(kJoints), BackwardDifference(step)) {}
+  /// `m`: the sensor model of every joint (joint i + 1's noise seeded with m.seed + i).
+  MultiSystem(const Loop& loop, double step, const MeasurementParams& m = {})
+      : loop_(loop),
+        bd_(static_cast<std::size_t>(kJoints), BackwardDifference(step)),
+        sensed_(m.active()) {
+    sensors_.reserve(static_cast<std::size_t>(kJoints));
+    for (int i = 0; i < kJoints; ++i) {
+      MeasurementParams p = m;
+      p.seed = m.seed + static_cast<std::uint64_t>(i);
+      sensors_.emplace_back(p);
+    }
+  }
 
+  /// Held over step k: each joint's measured q_i (its sensor's output when a [measurement]
+  /// model is active) and its DO's own ∫p.
   void sample(long /*k*/, double t, const StateVec& x) {
     for (int i = 0; i < kJoints; ++i) {
       const auto j = static_cast<std::size_t>(i);
       const RefSample r = loop_.reference(i)(t);
-      held_[j] = bd_[j].push(x[Loop::base(i) + kX1], r.x2d, x[Loop::base(i) + kNPlant + kPInt]);
+      const double q = x[Loop::base(i) + kX1];
+      y_[j] = sensed_ ? sensors_[j].sample(q) : q;
+      held_[j] = bd_[j].push(y_[j], r.x2d, x[Loop::base(i) + kNPlant + kPInt]);
     }
   }
+  /// Without a sensor model the controllers see the stage values of q (as the single-joint loop).
   [[nodiscard]] Evaluation evaluate(double t, const StateVec& x) const noexcept {
-    return loop_.evaluate(t, x, held_);
+    return sensed_ ? loop_.evaluate(t, x, held_, y_) : loop_.evaluate(t, x, held_);
   }
   [[nodiscard]] StateVec rate(double t, const StateVec& x) const noexcept {
-    return loop_.rhs(t, x, held_);
+    return sensed_ ? loop_.rhs(t, x, held_, y_) : loop_.rhs(t, x, held_);
   }
   [[nodiscard]] double g(int joint, double t, const StateVec& x) const noexcept {
     return loop_.plant().model(joint).g(t, x1(joint, x));
@@ -185,7 +231,10 @@ class MultiSystem {
  private:
   Loop loop_;
   std::vector<BackwardDifference> bd_;  // allocated once, at construction
+  std::vector<Sensor> sensors_;         // one per joint, allocated once
+  bool sensed_{false};
   typename Loop::Held held_{};
+  typename Loop::Meas y_{};
 };
 
 /// Result of a multi-joint run: one log per joint (the single-joint Signals), one status.
