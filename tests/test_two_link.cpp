@@ -149,8 +149,8 @@ TEST(TwoLink, PerJointGainsOverrideTheCommonTable) {
 }
 
 TEST(TwoLink, RefusesSingleJointOnlyOptionsInsteadOfIgnoringThem) {
-  // The multi-joint loop has no sampled mode, Levant source or anti-windup: each is an error
-  // naming the key, never silently dropped (sensors and saturation it has: MultiJoint below).
+  // The multi-joint loops have no Levant source or anti-windup: each is an error naming the key,
+  // never silently dropped (sensors, saturation and sampled mode they have: MultiJoint below).
   const std::string base = std::string(FXSMC_SOURCE_DIR) + "/configs/examples/two_link.toml";
   const auto message = [&](const std::string& set) {
     try {
@@ -161,7 +161,6 @@ TEST(TwoLink, RefusesSingleJointOnlyOptionsInsteadOfIgnoringThem) {
     return std::string("(accepted)");
   };
   for (const auto& [set, key] : std::vector<std::pair<std::string, std::string>>{
-           {"simulation.controller_mode=\"sampled\"", "simulation.controller_mode"},
            {"simulation.derivatives=\"levant\"", "simulation.derivatives"},
            {"actuator.anti_windup=true", "actuator.anti_windup"}}) {
     const std::string m = message(set);
@@ -214,6 +213,40 @@ TEST(MultiJoint, EachJointHasItsOwnSensorAndTheTorqueLimit) {
     }
     EXPECT_LE(umax, 20.0) << cfg;
     EXPECT_EQ(umax, 20.0) << cfg;  // the limit is reached (start-up torques are larger)
+  }
+}
+
+// Issue 17: sampled mode per joint (sim/multi_sampled.hpp): each joint's deployable
+// SampledController updates every Ts from its own measurement and the torques are held (ZOH).
+TEST(MultiJoint, SampledModeHoldsTheTorquesAndAgreesWithContinuousAtTsEqualH) {
+  for (const std::string& cfg : {std::string(FXSMC_SOURCE_DIR) + "/configs/examples/two_link.toml",
+                                 std::string(FXSMC_SOURCE_DIR) + "/configs/robots/two_link.toml"}) {
+    const MultiRunOutput c = run_multi(load_config(cfg, {"simulation.t_final=3"}));
+    const MultiRunOutput s = run_multi(
+        load_config(cfg, {"simulation.t_final=3", "simulation.controller_mode=\"sampled\""}));
+    ASSERT_TRUE(c.sim.status.ok() && s.sim.status.ok()) << cfg << ": " << s.sim.status.describe();
+    for (std::size_t j = 0; j < 2; ++j) {
+      // Ts = h: the same loop up to the discretisation of the controller states (forward Euler
+      // at Ts instead of RK4 stages; the single-joint loop differs by ~0.5 % in IAE_e1, measured).
+      EXPECT_NEAR(s.metrics[j].IAE_e1, c.metrics[j].IAE_e1, 0.03 * c.metrics[j].IAE_e1)
+          << cfg << " joint " << j;
+      EXPECT_NE(s.metrics[j].IAE_e1, c.metrics[j].IAE_e1) << cfg;  // it is the sampled loop
+    }
+    // Ts = 10 h: every joint's torque changes only at the sample instants.
+    const MultiRunOutput z = run_multi(
+        load_config(cfg, {"simulation.t_final=1", "simulation.controller_mode=\"sampled\"",
+                          "simulation.step=0.0001", "simulation.sample_time=0.001"}));
+    ASSERT_TRUE(z.sim.status.ok()) << cfg << ": " << z.sim.status.describe();
+    for (const auto& log : z.sim.logs) {
+      int changes = 0;
+      for (std::size_t k = 1; k < log.size(); ++k) {
+        if (log[k].u != log[k - 1].u) {
+          ++changes;
+          EXPECT_EQ(k % 10, 0U) << cfg << " step " << k;
+        }
+      }
+      EXPECT_GT(changes, 900) << cfg;  // and it does change at (almost) every sample
+    }
   }
 }
 

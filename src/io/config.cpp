@@ -862,16 +862,14 @@ void validate_two_link(const RunConfig& c, Validator& v) {
   refuse_single_joint_only(c, v);
 }
 
-// The multi-joint loop (sim/multi_loop.hpp) is continuous-mode, with backward-difference /
-// observer / oracle sources, a [measurement] sensor per joint and [actuator] u_max on every
-// joint's torque: refuse, never ignore, the rest.
+// The multi-joint loops (sim/multi_loop.hpp, continuous; sim/multi_sampled.hpp, sampled) have
+// a [measurement] sensor per joint and [actuator] u_max on every joint's torque, and no Levant
+// source or anti-windup: refuse, never ignore, those.
 void refuse_single_joint_only(const RunConfig& c, Validator& v) {
   const std::string why = fmt::format(
       "is not supported with plant.model = \"{}\" (single-joint "
       "only)",
       to_string(c.plant_kind));
-  if (c.sim.mode == ControllerMode::kSampled)
-    v.fail("simulation.controller_mode", "\"sampled\"", why);
   if (c.controller.derivatives == DerivativeSource::kLevant)
     v.fail("simulation.derivatives", "\"levant\"", why);
   if (c.extras.actuator.anti_windup) {

@@ -6,6 +6,7 @@
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/sim/multi_loop.hpp"
+#include "fxsmc/sim/multi_sampled.hpp"
 #include "run_urdf.hpp"
 
 namespace fxsmc {
@@ -78,6 +79,19 @@ SimStatus drive_two_link(const RunConfig& cfg, const StopSource* stop, Sinks&...
   }
   const TwoLinkArm arm = two_link_arm(cfg);
   using Loop = TwoLinkSystem::Loop;
+  if (cfg.sim.mode == ControllerMode::kSampled) {
+    using SSys = MultiSampledSystem<TwoLinkArm, SinusoidReference>;
+    std::array<CtrlState, kTwoLinkJoints> c0;
+    SSys::StateVec z0;
+    for (int i = 0; i < kTwoLinkJoints; ++i) {
+      const State xi = initial_state(cfg.two_link.initial[static_cast<std::size_t>(i)]);
+      c0[static_cast<std::size_t>(i)] = ctrl_part(xi);
+      z0[i] = xi[kX1];
+      z0[kTwoLinkJoints + i] = xi[kX2];
+    }
+    SSys sys(arm, cfg.two_link.reference, cc, c0, cfg.sim, cfg.extras);
+    return drive(sys, z0, cfg.sim, stop, sinks...)[0];
+  }
   Loop loop(arm, cfg.two_link.reference, cc);
   loop.set_saturation(cfg.extras.actuator.u_max);
   TwoLinkSystem sys(loop, cfg.sim.step, cfg.extras.measurement);

@@ -7,6 +7,7 @@
 #include "fxsmc/control/bounds.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/sim/multi_loop.hpp"
+#include "fxsmc/sim/multi_sampled.hpp"
 
 namespace fxsmc {
 
@@ -55,6 +56,19 @@ SimStatus drive_urdf(const RunConfig& cfg, const UrdfRobot& robot, const StopSou
     x0.template segment<kNx>(Loop::base(i)) = initial_state(jc.initial);
     jbar.push_back(arm.nominal_inertia(i));
     damping.push_back(arm.joint(i).damping);
+  }
+  if (cfg.sim.mode == ControllerMode::kSampled) {
+    using SSys = MultiSampledSystem<Arm, SinusoidReference>;
+    std::array<CtrlState, N> c0;
+    typename SSys::StateVec z0;
+    for (int i = 0; i < N; ++i) {
+      const State xi = x0.template segment<kNx>(Loop::base(i));
+      c0[static_cast<std::size_t>(i)] = ctrl_part(xi);
+      z0[i] = xi[kX1];
+      z0[N + i] = xi[kX2];
+    }
+    SSys sys(arm, refs, cc, c0, cfg.sim, cfg.extras);
+    return drive(sys, z0, cfg.sim, stop, sinks...)[0];
   }
   Loop loop(arm, refs, cc);
   loop.set_saturation(cfg.extras.actuator.u_max);
