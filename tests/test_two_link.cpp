@@ -247,6 +247,14 @@ TEST(MultiJoint, SampledModeHoldsTheTorquesAndAgreesWithContinuousAtTsEqualH) {
       }
       EXPECT_GT(changes, 900) << cfg;  // and it does change at (almost) every sample
     }
+    // Every derivative source of the sampled controller, Levant's included, per joint.
+    for (const char* src : {"levant", "observer", "known-input"}) {
+      const MultiRunOutput o = run_multi(
+          load_config(cfg, {"simulation.t_final=2", "simulation.controller_mode=\"sampled\"",
+                            std::string("simulation.derivatives=\"") + src + "\""}));
+      EXPECT_TRUE(o.sim.status.ok()) << cfg << " " << src << ": " << o.sim.status.describe();
+      EXPECT_NE(o.metrics[0].IAE_e1, s.metrics[0].IAE_e1) << cfg << " " << src;
+    }
   }
 }
 

@@ -863,15 +863,22 @@ void validate_two_link(const RunConfig& c, Validator& v) {
 }
 
 // The multi-joint loops (sim/multi_loop.hpp, continuous; sim/multi_sampled.hpp, sampled) have
-// a [measurement] sensor per joint and [actuator] u_max on every joint's torque, and no Levant
-// source or anti-windup: refuse, never ignore, those.
+// a [measurement] sensor per joint and [actuator] u_max on every joint's torque; no Levant
+// source in continuous mode (the sampled controllers have it) and no anti-windup: refuse, never
+// ignore, those.
 void refuse_single_joint_only(const RunConfig& c, Validator& v) {
   const std::string why = fmt::format(
       "is not supported with plant.model = \"{}\" (single-joint "
       "only)",
       to_string(c.plant_kind));
-  if (c.controller.derivatives == DerivativeSource::kLevant)
-    v.fail("simulation.derivatives", "\"levant\"", why);
+  if (c.controller.derivatives == DerivativeSource::kLevant &&
+      c.sim.mode != ControllerMode::kSampled) {
+    v.fail("simulation.derivatives", "\"levant\"",
+           fmt::format("is not supported with plant.model = \"{}\" in continuous mode (the "
+                       "multi-joint loop holds backward differences; sampled mode has the Levant "
+                       "source)",
+                       to_string(c.plant_kind)));
+  }
   if (c.extras.actuator.anti_windup) {
     v.fail("actuator.anti_windup", "true",
            why +
