@@ -41,14 +41,8 @@ class MultiSampledSystem {
     sensors_.reserve(static_cast<std::size_t>(kJoints));
     for (int i = 0; i < kJoints; ++i) {
       const auto j = static_cast<std::size_t>(i);
-      SampledControllerConfig s;
-      s.controller = cc[j];
-      s.sample_time = static_cast<double>(m_) * set.step;
-      s.levant = ex.levant;
-      s.initial = initial[j];
-      s.switching = set.switching;
-      s.known_input = ex.known_input;
-      ctrl_.emplace_back(s, plant_.model(i), refs_[j]);
+      ctrl_.emplace_back(sampled_controller_config(cc[j], initial[j], set, ex), plant_.model(i),
+                         refs_[j]);
       MeasurementParams p = ex.measurement;
       p.seed = ex.measurement.seed + static_cast<std::uint64_t>(i);
       sensors_.emplace_back(p);

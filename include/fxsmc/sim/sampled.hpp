@@ -19,6 +19,22 @@ namespace fxsmc {
   return s.sample_time > 0.0 ? std::max(1L, std::lround(s.sample_time / s.step)) : 1L;
 }
 
+/// The deployable controller's configuration of a run: its laws, Ts = M h, the derivative
+/// source's parameters, its initial state and the switching discretisation.
+[[nodiscard]] inline SampledControllerConfig sampled_controller_config(const ControllerConfig& cc,
+                                                                       const CtrlState& initial,
+                                                                       const SimSettings& set,
+                                                                       const LoopExtras& ex) {
+  SampledControllerConfig scfg;
+  scfg.controller = cc;
+  scfg.sample_time = static_cast<double>(samples_per_period(set)) * set.step;
+  scfg.levant = ex.levant;
+  scfg.initial = initial;
+  scfg.switching = set.switching;
+  scfg.known_input = ex.known_input;
+  return scfg;
+}
+
 /// The sampled-data system of the engine: the plant state (x1, x2) is integrated; the controller
 /// is the deployable SampledController, updated in sample() every M steps.
 template <Plant P, class Ref>
@@ -33,7 +49,7 @@ class SampledSystem {
                 const CtrlState& initial, const SimSettings& set, const LoopExtras& ex)
       : plant_(plant),
         ref_(ref),
-        ctrl_(config_of(cc, initial, set, ex), plant.model(), ref),
+        ctrl_(sampled_controller_config(cc, initial, set, ex), plant.model(), ref),
         sensor_(ex.measurement),
         actuator_(ex.actuator),
         m_(samples_per_period(set)) {}
@@ -69,18 +85,6 @@ class SampledSystem {
   }
 
  private:
-  static SampledControllerConfig config_of(const ControllerConfig& cc, const CtrlState& initial,
-                                           const SimSettings& set, const LoopExtras& ex) {
-    SampledControllerConfig scfg;
-    scfg.controller = cc;
-    scfg.sample_time = static_cast<double>(samples_per_period(set)) * set.step;
-    scfg.levant = ex.levant;
-    scfg.initial = initial;
-    scfg.switching = set.switching;
-    scfg.known_input = ex.known_input;
-    return scfg;
-  }
-
   P plant_;
   Ref ref_;
   SampledController<typename P::Model, Ref> ctrl_;
