@@ -327,3 +327,78 @@ TEST(Robots, VectorNominalModelsLeaveWhatTheyOmit) {
                 1e-9 * std::abs(r1.sim.logs[j][0].u));
   }
 }
+
+// plant.limits = "spring": past a URDF <limit>, a one-sided spring-damper torque in the RHS that
+// fxsmc integrates (DART applies limits only in World::step, which is not used). A pendulum on
+// a hinge limited to [-0.5, 0.5] rad, released at q = 0 with q' = 3 rad/s against gravity-free
+// swing (no gravity): unlimited it passes 0.5 rad at once; with k = 400 N m/rad, b = 2 N m s/rad
+// it stops within the penetration of its kinetic energy (KE = 0.5 m l^2 q'^2 = 1.125 J:
+// sqrt(2 KE / k) = 0.075 rad at most) and comes back, slower (b dissipates).
+TEST(Robots, JointLimitsAreASpringPastTheLimit) {
+  const char* urdf = FXSMC_SOURCE_DIR "/tests/data/urdf/pendulum_limits.urdf";
+  const UrdfRobot robot = robot_of(urdf, {0.0, 0.0, 0.0});
+  ASSERT_EQ(robot.dofs(), 1);
+  EXPECT_EQ(robot.urdf_lower()[0], -0.5);
+  EXPECT_EQ(robot.urdf_upper()[0], 0.5);
+  const auto swing = [&](double k, double b) {
+    UrdfJoint j;
+    j.lower = robot.urdf_lower()[0];
+    j.upper = robot.urdf_upper()[0];
+    j.limit_k = k;
+    j.limit_b = b;
+    const UrdfArm<1> arm(robot, robot, {j}, UrdfNominal::kFixed);
+    using V = Eigen::Vector2d;
+    const auto rate = [&](double t, const V& x) {
+      const Eigen::Matrix<double, 1, 1> q(x[0]), qd(x[1]);
+      return V(x[1], arm.accel(t, q, qd, Eigen::Matrix<double, 1, 1>::Zero())[0]);
+    };
+    V x(0.0, 3.0);
+    double qmax = 0.0, qmin = 0.0, vmin = 0.0;
+    for (long k2 = 0; k2 < 1000; ++k2) {  // 1 s at h = 1 ms
+      x = rk4_step(rate, static_cast<double>(k2) * 1e-3, x, 1e-3);
+      qmax = std::max(qmax, x[0]);
+      qmin = std::min(qmin, x[0]);
+      vmin = std::min(vmin, x[1]);
+    }
+    return std::array{qmax, qmin, vmin};
+  };
+  const auto free = swing(0.0, 0.0);  // plant.limits = "ignore"
+  EXPECT_GT(free[0], 2.9);            // 3 rad/s for 1 s, nothing in the way
+  EXPECT_EQ(free[2], 0.0);            // never reverses
+  const auto lim = swing(400.0, 2.0);
+  EXPECT_GT(lim[0], 0.5);           // it does enter the spring
+  EXPECT_LT(lim[0], 0.5 + 0.075);   // within the energy bound
+  EXPECT_GT(lim[1], -0.5 - 0.075);  // and the lower limit holds too
+  EXPECT_LT(lim[2], -1.0);          // it came back
+  EXPECT_GT(lim[2], -3.0);          // having lost energy to b
+  // UrdfJoint::limit_torque never pulls a joint further out.
+  UrdfJoint j;
+  j.upper = 0.5;
+  j.lower = -0.5;
+  j.limit_k = 100.0;
+  j.limit_b = 10.0;
+  EXPECT_EQ(j.limit_torque(0.2, 5.0), 0.0);
+  EXPECT_DOUBLE_EQ(j.limit_torque(0.6, 0.0), -10.0);
+  EXPECT_EQ(j.limit_torque(0.6, -5.0), 0.0);  // leaving fast: -10 + 50 > 0 is clipped to 0
+  EXPECT_DOUBLE_EQ(j.limit_torque(-0.6, 0.0), 10.0);
+}
+
+// plant.limits = "spring" needs its stiffness (no default), and a URDF limit must be finite and
+// ordered.
+TEST(Robots, LimitSpringNeedsItsStiffness) {
+  const std::string base = std::string("method = \"ffsmc\"\n[plant]\nmodel = \"urdf\"\nurdf = \"") +
+                           FXSMC_SOURCE_DIR "/tests/data/urdf/pendulum_limits.urdf\"\n";
+  try {
+    (void)parse_config(base + "limits = \"spring\"\n", "cfg.toml");
+    ADD_FAILURE() << "accepted";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("plant.limit_stiffness = 0 must be positive with "
+                                         "plant.limits = \"spring\""),
+              std::string::npos)
+        << e.what();
+  }
+  const RunConfig c =
+      parse_config(base + "limits = \"spring\"\nlimit_stiffness = 400.0\n", "cfg.toml");
+  EXPECT_EQ(c.urdf.limits, UrdfLimits::kSpring);
+  EXPECT_EQ(parse_config(base, "cfg.toml").urdf.limits, UrdfLimits::kIgnore);  // the default
+}

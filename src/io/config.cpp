@@ -1030,6 +1030,13 @@ void validate_urdf(const RunConfig& c, Validator& v) {
   each("plant.d_dot_bound", u.d_dot_bound, nonneg, "must be non-negative (eq. 36)");
   each("plant.nominal_q", u.nominal_q, any, "");
   v.require(u.nominal_scale > 0.0, "plant.nominal_scale", u.nominal_scale, "must be positive");
+  v.require(u.limit_damping >= 0.0, "plant.limit_damping", u.limit_damping,
+            "must be non-negative (N m s/rad)");
+  if (u.limits == UrdfLimits::kSpring) {
+    v.require(u.limit_stiffness > 0.0, "plant.limit_stiffness", u.limit_stiffness,
+              "must be positive with plant.limits = \"spring\" (N m/rad; there is no default: "
+              "the spring's stiffness is the robot's, not fxsmc's)");
+  }
   each("reference.amplitude", u.amplitude, any, "");
   each("reference.omega", u.omega, nonneg, "must be non-negative");
   each("reference.phase", u.phase, any, "");

@@ -48,6 +48,7 @@ const std::array<std::string_view, 1> kSinusoid{"sinusoid"};
 constexpr auto kDiscretisations = enum_choices<LevantDiscretisation>();
 constexpr auto kNoises = enum_choices<NoiseKind>();
 constexpr auto kUrdfNominals = enum_choices<UrdfNominal>();
+constexpr auto kUrdfLimits = enum_choices<UrdfLimits>();
 
 template <class T, std::size_t N>
 std::vector<T> vec(const std::array<T, N>& a) {
@@ -575,6 +576,27 @@ const std::array kKeys{
               .help = "every link's mass and inertia x this in the controllers' model only (a "
                       "model error; 1: exact)",
               FXSMC_KEY_F(urdf.nominal_scale)},
+    ConfigKey{.name = "plant.limits",
+              .type = T::kEnum,
+              .scope = S::kUrdf,
+              .help = "the URDF's <limit lower upper> in the true dynamics: ignore (not applied), "
+                      "spring (past a limit, -k penetration - b q', never pulling outwards)",
+              .choices = kUrdfLimits,
+              FXSMC_KEY_E(to_string, parse_urdf_limits, urdf.limits)},
+    ConfigKey{.name = "plant.limit_stiffness",
+              .type = T::kFloat,
+              .scope = S::kUrdf,
+              .unit = "N m/rad",
+              .rule = "> 0 with plant.limits = \"spring\" (required there), else unused",
+              .help = "k of the joint-limit spring",
+              FXSMC_KEY_F(urdf.limit_stiffness)},
+    ConfigKey{.name = "plant.limit_damping",
+              .type = T::kFloat,
+              .scope = S::kUrdf,
+              .unit = "N m s/rad",
+              .rule = ">= 0",
+              .help = "b of the joint-limit spring (acts only past a limit)",
+              FXSMC_KEY_F(urdf.limit_damping)},
     // [jointN.gains]: default = the [gains] value (Table 1 of the method unless given).
     FXSMC_GAIN_KEYS("joint1.gains.", S::kTwoLink, two_link.gains[0], "gains."),
     FXSMC_GAIN_KEYS("joint2.gains.", S::kTwoLink, two_link.gains[1], "gains."),

@@ -9,8 +9,11 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <limits>
+#include <map>
 #include <set>
 #include <sstream>
+#include <utility>
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/core/module.hpp"
@@ -22,6 +25,7 @@ struct UrdfRobot::Impl {
   std::unique_ptr<urdf_module::Dynamics> dyn;
   std::vector<std::string> names;
   std::vector<double> damping, friction;
+  std::vector<double> lower, upper;
   int n{0};
 };
 
@@ -34,8 +38,12 @@ const std::set<std::string>& movable_types() {
 
 /// The URDF checked before DART reads it: DART prints a parser error and returns nothing, so
 /// the element at fault is named here (file, line, element). Returns the file's text.
+/// A joint's <limit lower upper> (both present and finite, lower <= upper; else none).
+using Limits = std::map<std::string, std::pair<double, double>>;
+
 bool check_urdf_xml(const UrdfRobotSpec& s, Validator& v, std::string& text,
-                    std::vector<std::string>& movable, std::vector<std::string>& all_joints) {
+                    std::vector<std::string>& movable, std::vector<std::string>& all_joints,
+                    Limits& limits) {
   const std::string shown = "\"" + s.shown + "\"";
   std::ifstream in(s.path, std::ios::binary);
   if (!in) {
@@ -122,6 +130,21 @@ bool check_urdf_xml(const UrdfRobotSpec& s, Validator& v, std::string& text,
     }
     all_joints.emplace_back(name);
     if (movable_types().contains(jt)) movable.emplace_back(name);
+    if (const auto* lim = j->FirstChildElement("limit"); lim != nullptr && jt != "continuous") {
+      double lo = 0.0, hi = 0.0;
+      if (lim->QueryDoubleAttribute("lower", &lo) == tinyxml2::XML_SUCCESS &&
+          lim->QueryDoubleAttribute("upper", &hi) == tinyxml2::XML_SUCCESS) {
+        if (!std::isfinite(lo) || !std::isfinite(hi) || lo > hi) {
+          v.fail("plant.urdf", shown,
+                 where(lim, fmt::format("<joint name=\"{}\"> <limit lower=\"{}\" upper=\"{}\">: "
+                                        "needs finite lower <= upper",
+                                        name, lo, hi)));
+          ok = false;
+        } else {
+          limits[name] = {lo, hi};
+        }
+      }
+    }
   }
   return ok;
 }
@@ -132,7 +155,8 @@ std::unique_ptr<UrdfRobot> UrdfRobot::load(const UrdfRobotSpec& s, Validator& v)
   const std::size_t before = v.violations().size();
   std::string text;
   std::vector<std::string> movable, all_joints;
-  if (!check_urdf_xml(s, v, text, movable, all_joints)) return nullptr;
+  Limits limits;
+  if (!check_urdf_xml(s, v, text, movable, all_joints, limits)) return nullptr;
   // The controlled joints: plant.joints, or every movable joint in file order.
   std::vector<std::string> names = s.joints.empty() ? movable : s.joints;
   for (std::size_t i = 0; i < s.joints.size(); ++i) {
@@ -180,6 +204,12 @@ std::unique_ptr<UrdfRobot> UrdfRobot::load(const UrdfRobotSpec& s, Validator& v)
   impl->damping = std::move(got.damping);
   impl->friction = std::move(got.friction);
   impl->n = static_cast<int>(impl->names.size());
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  for (const std::string& j : impl->names) {
+    const auto it = limits.find(j);
+    impl->lower.push_back(it == limits.end() ? -kInf : it->second.first);
+    impl->upper.push_back(it == limits.end() ? kInf : it->second.second);
+  }
   return std::unique_ptr<UrdfRobot>(new UrdfRobot(std::move(impl)));
 }
 
@@ -193,7 +223,8 @@ UrdfRobot UrdfRobot::load(const UrdfRobotSpec& s) {
 UrdfRobot::UrdfRobot(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 UrdfRobot::UrdfRobot(const UrdfRobot& o)
     : impl_(std::make_unique<Impl>(Impl{o.impl_->dyn->clone(), o.impl_->names, o.impl_->damping,
-                                        o.impl_->friction, o.impl_->n})) {}
+                                        o.impl_->friction, o.impl_->lower, o.impl_->upper,
+                                        o.impl_->n})) {}
 UrdfRobot& UrdfRobot::operator=(const UrdfRobot& o) {
   if (this != &o) *this = UrdfRobot(o);
   return *this;
@@ -206,6 +237,8 @@ int UrdfRobot::dofs() const noexcept { return impl_->n; }
 const std::vector<std::string>& UrdfRobot::joint_names() const noexcept { return impl_->names; }
 const std::vector<double>& UrdfRobot::urdf_damping() const noexcept { return impl_->damping; }
 const std::vector<double>& UrdfRobot::urdf_friction() const noexcept { return impl_->friction; }
+const std::vector<double>& UrdfRobot::urdf_lower() const noexcept { return impl_->lower; }
+const std::vector<double>& UrdfRobot::urdf_upper() const noexcept { return impl_->upper; }
 
 void UrdfRobot::forward_dynamics(const double* q, const double* qd, const double* tau,
                                  double* qdd) const noexcept {

@@ -28,6 +28,12 @@ std::vector<UrdfJoint> urdf_joints(const RunConfig& cfg, const UrdfRobot& robot)
     j.d_dot_bound = urdf_at(u.d_dot_bound, i, 1.1);
     j.nominal_q = urdf_at(u.nominal_q, i, 0.0);
     j.c1 = cfg.controller.gains.c[0];
+    j.lower = robot.urdf_lower()[k];
+    j.upper = robot.urdf_upper()[k];
+    if (u.limits == UrdfLimits::kSpring) {
+      j.limit_k = u.limit_stiffness;
+      j.limit_b = u.limit_damping;
+    }
   }
   return js;
 }

@@ -83,6 +83,9 @@ struct UrdfConfig {
   std::vector<double> nominal_q;    ///< configuration of the "fixed" nominal models; empty: 0
   UrdfNominal nominal{UrdfNominal::kFixed};  ///< what the controllers know (plant/urdf_arm.hpp)
   double nominal_scale{1.0};  ///< every link's mass and inertia x this in the controllers' model
+  UrdfLimits limits{UrdfLimits::kIgnore};  ///< the URDF's position limits in the true dynamics
+  double limit_stiffness{0.0};             ///< N m/rad (plant.limits = "spring": required, > 0)
+  double limit_damping{0.0};               ///< N m s/rad (>= 0)
   std::vector<double> amplitude, omega, phase, offset;  ///< q_id sinusoid; empty: 0
   std::vector<double> x1, x2, xhat1, xhat2;             ///< initial state; empty: 0
   /// The controlled joints' names, resolved from the URDF when the configuration is read (not a
@@ -139,6 +142,9 @@ void validate(const RunConfig& cfg);
 /// What DART is given for the robot of cfg (file, joints, gravity; mass scale 1).
 [[nodiscard]] UrdfRobotSpec urdf_robot_spec(const RunConfig& cfg);
 [[nodiscard]] inline bool parse_urdf_nominal(std::string_view s, UrdfNominal& out) noexcept {
+  return parse_enum(s, out);
+}
+[[nodiscard]] inline bool parse_urdf_limits(std::string_view s, UrdfLimits& out) noexcept {
   return parse_enum(s, out);
 }
 /// Element i of a per-joint array of plant.model = "urdf", or `empty_value` when it is empty.

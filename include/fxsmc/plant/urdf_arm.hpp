@@ -1,6 +1,6 @@
 /// @file
 /// A serial robot from its URDF as the N-joint plant of sim/multi_loop.hpp (docs/robots.md):
-///   M(q) q'' + C(q, q') q' + g(q) = tau + tau_d(t, q, q') - B q' - F sign(q'),
+///   M(q) q'' + C(q, q') q' + g(q) = tau + tau_d(t, q, q') - B q' - F sign(q') + tau_lim(q, q'),
 /// M, C, g from DART (plant/urdf_robot.hpp, DART's forward dynamics), the friction and tau_d
 /// computed here, inside the RHS that fxsmc's RK4 integrates.
 ///
@@ -27,7 +27,9 @@
 
 #include <Eigen/Core>
 #include <Eigen/LU>
+#include <algorithm>
 #include <array>
+#include <limits>
 #include <utility>
 #include <vector>
 
@@ -50,7 +52,31 @@ struct UrdfJoint {
   double d_dot_bound{1.1};
   double nominal_q{0.0};
   double c1{1e-4};  ///< joint i's observer gain c_1 (enters its delta2, eq. 36)
+  /// The URDF's <limit lower upper> (rad or m; +-inf: none) and, with plant.limits = "spring",
+  /// the limit's stiffness (N m/rad) and damping (N m s/rad); 0: the limit is not applied.
+  double lower{-std::numeric_limits<double>::infinity()};
+  double upper{std::numeric_limits<double>::infinity()};
+  double limit_k{0.0};
+  double limit_b{0.0};
+  /// The limit torque at (q, q'): past a limit, -k (penetration) - b q', never pulling the joint
+  /// further out (a one-sided penalty, as a contact); 0 inside [lower, upper].
+  [[nodiscard]] double limit_torque(double q, double qd) const noexcept {
+    if (limit_k <= 0.0) return 0.0;
+    if (q > upper) return std::min(0.0, -limit_k * (q - upper) - limit_b * qd);
+    if (q < lower) return std::max(0.0, -limit_k * (q - lower) - limit_b * qd);
+    return 0.0;
+  }
 };
+
+/// The URDF's joint position limits in the true dynamics (plant.limits): not applied, or a
+/// one-sided spring-damper past each limit.
+enum class UrdfLimits { kIgnore, kSpring };
+template <>
+struct EnumNames<UrdfLimits> {
+  static constexpr std::array<EnumName<UrdfLimits>, 2> kList{
+      {{UrdfLimits::kIgnore, "ignore"}, {UrdfLimits::kSpring, "spring"}}};
+};
+[[nodiscard]] inline std::string_view to_string(UrdfLimits v) noexcept { return enum_name(v); }
 
 /// What the controllers know of the arm (plant.nominal).
 enum class UrdfNominal { kFixed, kDiagonal, kComputedTorque };
@@ -151,9 +177,15 @@ class UrdfArm {
     for (int i = 0; i < N; ++i) tau[i] += joint(i).damping * qhat_dot[i];
     return tau;
   }
-  /// q'' from DART's forward dynamics at the total joint torque tau + tau_d - friction.
+  /// The joint-limit torques (plant.limits = "spring"; zero otherwise).
+  [[nodiscard]] Vec limits(const Vec& q, const Vec& qd) const noexcept {
+    Vec l;
+    for (int i = 0; i < N; ++i) l[i] = joint(i).limit_torque(q[i], qd[i]);
+    return l;
+  }
+  /// q'' from DART's forward dynamics at the total joint torque tau + tau_d - friction + limits.
   [[nodiscard]] Vec accel(double t, const Vec& q, const Vec& qd, const Vec& tau) const noexcept {
-    const Vec total = tau + tau_d(t, q, qd) - friction(qd);
+    const Vec total = tau + tau_d(t, q, qd) - friction(qd) + limits(q, qd);
     Vec qdd;
     robot_.forward_dynamics(q.data(), qd.data(), total.data(), qdd.data());
     return qdd;

@@ -51,6 +51,10 @@ class UrdfRobot {
   /// <dynamics damping> (N m s/rad) and <dynamics friction> (N m) of each controlled joint.
   [[nodiscard]] const std::vector<double>& urdf_damping() const noexcept;
   [[nodiscard]] const std::vector<double>& urdf_friction() const noexcept;
+  /// <limit lower upper> of each controlled joint (rad or m); +-inf where the joint has none
+  /// (continuous joints, or no <limit>).
+  [[nodiscard]] const std::vector<double>& urdf_lower() const noexcept;
+  [[nodiscard]] const std::vector<double>& urdf_upper() const noexcept;
 
   /// q'' from DART's forward dynamics (articulated-body algorithm) at (q, q', tau); arrays of
   /// dofs() values.
