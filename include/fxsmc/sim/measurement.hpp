@@ -65,6 +65,15 @@ struct ActuatorParams {
   }
 };
 
+/// Joint i's (0-based) sensor of a multi-joint plant: the same model, its own noise stream
+/// (seed + i).
+[[nodiscard]] inline MeasurementParams joint_measurement(const MeasurementParams& m,
+                                                         int i) noexcept {
+  MeasurementParams p = m;
+  p.seed = m.seed + static_cast<std::uint64_t>(i);
+  return p;
+}
+
 void validate(const MeasurementParams& p, Validator& v);
 void validate(const ActuatorParams& p, Validator& v);
 

@@ -189,11 +189,7 @@ class MultiSystem {
         bd_(static_cast<std::size_t>(kJoints), BackwardDifference(step)),
         sensed_(m.active()) {
     sensors_.reserve(static_cast<std::size_t>(kJoints));
-    for (int i = 0; i < kJoints; ++i) {
-      MeasurementParams p = m;
-      p.seed = m.seed + static_cast<std::uint64_t>(i);
-      sensors_.emplace_back(p);
-    }
+    for (int i = 0; i < kJoints; ++i) sensors_.emplace_back(joint_measurement(m, i));
   }
 
   /// Held over step k: each joint's measured q_i (its sensor's output when a [measurement]

@@ -43,9 +43,7 @@ class MultiSampledSystem {
       const auto j = static_cast<std::size_t>(i);
       ctrl_.emplace_back(sampled_controller_config(cc[j], initial[j], set, ex), plant_.model(i),
                          refs_[j]);
-      MeasurementParams p = ex.measurement;
-      p.seed = ex.measurement.seed + static_cast<std::uint64_t>(i);
-      sensors_.emplace_back(p);
+      sensors_.emplace_back(joint_measurement(ex.measurement, i));
     }
   }
 
