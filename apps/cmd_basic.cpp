@@ -160,8 +160,16 @@ Command add_validate(CLI::App& app) {
 Command add_config_reference(CLI::App& app) {
   CLI::App* sub = app.add_subcommand(
       "config-reference", "Print the reference of every configuration key (docs/config.md)");
-  return {sub, [] {
-            fmt::print("{}", config_reference_markdown());
+  auto json = std::make_shared<bool>(false);
+  sub->add_flag("--json", *json,
+                "The key table as JSON (name, type, rule, choices, explore interval...), as the "
+                "browser page reads it from the WebAssembly module");
+  return {sub, [json] {
+            if (*json) {
+              fmt::print("{}\n", schema_json().dump(2));
+            } else {
+              fmt::print("{}", config_reference_markdown());
+            }
             return kExitOk;
           }};
 }

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Lint step of CI (.ci/run): the layering check of #include lines, clang-format (no changes allowed) on every C++ file, then clang-tidy
+# Lint step of CI (.ci/run): the layering check of #include lines, the browser page's names check, clang-format (no changes allowed) on every C++ file, then clang-tidy
 # (.clang-tidy, clang-tidy 14) on src/ and apps/ using build/compile_commands.json.
 #   scripts/lint.sh            both
 #   scripts/lint.sh layers     the include-layering check only (scripts/check_layers.py)
@@ -14,7 +14,7 @@ FORMAT="${CLANG_FORMAT:-clang-format}"
 TIDY="${CLANG_TIDY:-clang-tidy}"
 BUILD="${BUILD_DIR:-build}"
 
-mapfile -t all_files < <(find include src apps tests bench examples fuzz -type f \( -name '*.cpp' -o -name '*.hpp' \) 2>/dev/null | sort)
+mapfile -t all_files < <(find include src apps tests bench examples fuzz web/wasm -type f \( -name '*.cpp' -o -name '*.hpp' \) 2>/dev/null | sort)
 rc=0
 if [ "$what" = all ] || [ "$what" = layers ]; then
   # Arrows run one way: core <- plant/control/observer <- sim <- metrics <- io <- study.
@@ -22,6 +22,8 @@ if [ "$what" = all ] || [ "$what" = layers ]; then
   # No AVX/AVX-512 instruction outside the batch kernels (issue 14; needs a build).
   if [ -x "$BUILD/bin/fxsmc" ]; then
     /usr/bin/python3 scripts/check_isa.py "$BUILD" "$BUILD/bin/fxsmc" || rc=1
+    # The browser page types no key, gain name or rule: they come from the schema (issue 18).
+    /usr/bin/python3 scripts/check_web_names.py "$BUILD/bin/fxsmc" web || rc=1
   fi
 fi
 if [ "$what" = all ] || [ "$what" = format ]; then

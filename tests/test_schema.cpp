@@ -3,6 +3,7 @@
 // the levant.order rule said once.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -81,6 +82,71 @@ TEST(ConfigSchema, EveryKeyHasAnAccessorAndEnumsTheirNames) {
     }
   }
   EXPECT_EQ(config_echo(c), config_echo(d));
+}
+
+// The browser page builds its sliders from the explore intervals (web/): every interval is
+// usable (lo < hi, log only for lo > 0, odd steps on odd ends) and each method's Table 1 value
+// of every gain lies inside it, so the paper's presets start on the sliders.
+TEST(ConfigSchema, ExploreIntervalsAreUsableAndHoldTable1) {
+  int with = 0;
+  for (const ConfigKey& k : config_keys()) {
+    const Explore& e = k.explore;
+    if (e.lo == e.hi) continue;
+    ++with;
+    SCOPED_TRACE(std::string(k.name));
+    EXPECT_LT(e.lo, e.hi);
+    EXPECT_TRUE(k.type == KeyType::kFloat || k.type == KeyType::kInt ||
+                k.type == KeyType::kFloatArray || k.type == KeyType::kIntArray);
+    if (e.log) {
+      EXPECT_GT(e.lo, 0.0);
+    }
+    if (e.step == 2) {
+      EXPECT_EQ(static_cast<long>(e.lo) % 2, 1);
+      EXPECT_EQ(static_cast<long>(e.hi) % 2, 1);
+    }
+    if (k.name.substr(0, 6) != "gains.") continue;
+    for (const Method m : {Method::kFfsmc, Method::kFtsmc, Method::kOfsmc}) {
+      const nlohmann::json v = to_json(k.get(default_config(m)));
+      for (const nlohmann::json& x : v.is_array() ? v : nlohmann::json::array({v})) {
+        EXPECT_GE(x.get<double>(), e.lo);
+        EXPECT_LE(x.get<double>(), e.hi);
+      }
+    }
+  }
+  EXPECT_GE(with, 12);  // every [gains] key at least
+}
+
+// schema_json() is the table, key for key (the page and `config-reference --json` read it).
+TEST(ConfigSchema, SchemaJsonListsEveryKeyWithItsRuleAndInterval) {
+  const nlohmann::json j = schema_json();
+  ASSERT_EQ(j.size(), config_keys().size());
+  for (std::size_t i = 0; i < j.size(); ++i) {
+    const ConfigKey& k = config_keys()[i];
+    EXPECT_EQ(j[i]["name"], std::string(k.name));
+    EXPECT_EQ(j[i]["rule"], std::string(k.rule));
+    EXPECT_EQ(j[i]["choices"].size(), k.choices.size());
+    EXPECT_EQ(j[i]["explore"].is_null(), k.explore.lo == k.explore.hi) << k.name;
+  }
+  const auto beta1 = std::find_if(
+      j.begin(), j.end(), [](const nlohmann::json& x) { return x["name"] == "gains.beta1"; });
+  ASSERT_NE(beta1, j.end());
+  EXPECT_EQ((*beta1)["type"], "float");
+  EXPECT_EQ((*beta1)["rule"], "0 < beta1 < 1 (eq. 13)");
+}
+
+// The applied TOML (the page's "Download config") is the file with the overrides: read back, it
+// is the same configuration, key for key.
+TEST(ConfigSchema, AppliedTomlReadsBackAsTheSameConfiguration) {
+  const std::string text = slurp_file(fs::path(FXSMC_SOURCE_DIR) / "configs/paper/ofsmc.toml");
+  std::string applied;
+  const RunConfig a = parse_config(
+      text, "ofsmc.toml",
+      {"gains.a[1]=12.5", "gains.beta1=0.6", "simulation.controller_mode=\"sampled\""}, applied);
+  const RunConfig b = parse_config(applied, "applied.toml");
+  EXPECT_EQ(config_echo(a), config_echo(b));
+  EXPECT_EQ(b.controller.gains.a[1], 12.5);
+  EXPECT_EQ(b.sim.mode, ControllerMode::kSampled);
+  EXPECT_NE(config_echo(a), config_echo(parse_config(text, "ofsmc.toml")));
 }
 
 TEST(ConfigSchema, ElementAddressingChangesOneElement) {

@@ -1094,7 +1094,7 @@ std::string_view spec_kind(const toml::table& root, std::string& keys) {
 }
 
 RunConfig parse_table(toml::table root, const std::string& name,
-                      const std::vector<std::string>& overrides) {
+                      const std::vector<std::string>& overrides, std::string* applied_toml) {
   Validator v;
   std::string keys;
   if (const std::string_view kind = spec_kind(root, keys); !kind.empty()) {
@@ -1121,6 +1121,11 @@ RunConfig parse_table(toml::table root, const std::string& name,
   v.throw_if_any();
   if (c.plant_kind == PlantKind::kUrdf)
     c.urdf.names = UrdfRobot::load(urdf_robot_spec(c)).joint_names();
+  if (applied_toml != nullptr) {
+    std::ostringstream os;
+    os << root;
+    *applied_toml = os.str() + "\n";
+  }
   return c;
 }
 
@@ -1160,8 +1165,9 @@ std::string syntax_hint(const std::string& text, std::size_t line) {
 
 }  // namespace
 
-RunConfig parse_config(const std::string& text, const std::string& name,
-                       const std::vector<std::string>& overrides) {
+namespace {
+RunConfig parse_text(const std::string& text, const std::string& name,
+                     const std::vector<std::string>& overrides, std::string* applied_toml) {
   if (const std::size_t line = overly_dotted_line(text); line != 0) {
     Validator v;
     v.fail("(syntax)", fmt::format("line {}", line),
@@ -1176,7 +1182,18 @@ RunConfig parse_config(const std::string& text, const std::string& name,
   } catch (const toml::parse_error& e) {
     throw_parse_error(e, name, text);
   }
-  return parse_table(std::move(root), name, overrides);
+  return parse_table(std::move(root), name, overrides, applied_toml);
+}
+}  // namespace
+
+RunConfig parse_config(const std::string& text, const std::string& name,
+                       const std::vector<std::string>& overrides) {
+  return parse_text(text, name, overrides, nullptr);
+}
+
+RunConfig parse_config(const std::string& text, const std::string& name,
+                       const std::vector<std::string>& overrides, std::string& applied_toml) {
+  return parse_text(text, name, overrides, &applied_toml);
 }
 
 RunConfig load_config(const std::string& path, const std::vector<std::string>& overrides) {

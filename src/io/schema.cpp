@@ -133,7 +133,8 @@ using T = KeyType;
             .rule = "each > 0 (eq. 12)",                                                      \
             .help = "a_1..a_4 of A_j(rho) = a_j rho^(p_j/q_j)",                               \
             .follows = FXSMC_FOLLOWS(follow, "a"),                                            \
-            FXSMC_KEY_A(g.a)},                                                                \
+            FXSMC_KEY_A(g.a),                                                                 \
+            .explore = Explore{0.1, 100.0, true, 0}},                                         \
       ConfigKey{.name = pre "b",                                                              \
                 .type = T::kFloatArray,                                                       \
                 .length = 4,                                                                  \
@@ -141,7 +142,8 @@ using T = KeyType;
                 .rule = "each > 0 (eq. 12)",                                                  \
                 .help = "b_1..b_4 of B_j(rho) = b_j rho^(m_j/n_j) (FTSMC does not use them)", \
                 .follows = FXSMC_FOLLOWS(follow, "b"),                                        \
-                FXSMC_KEY_A(g.b)},                                                            \
+                FXSMC_KEY_A(g.b),                                                             \
+                .explore = Explore{0.1, 100.0, true, 0}},                                     \
       ConfigKey{.name = pre "p",                                                              \
                 .type = T::kIntArray,                                                         \
                 .length = 4,                                                                  \
@@ -149,7 +151,8 @@ using T = KeyType;
                 .rule = "odd, 0 < p_j < q_j (Remark 7)",                                      \
                 .help = "numerators of p_j/q_j",                                              \
                 .follows = FXSMC_FOLLOWS(follow, "p"),                                        \
-                FXSMC_KEY_A(g.p)},                                                            \
+                FXSMC_KEY_A(g.p),                                                             \
+                .explore = Explore{1, 201, false, 2}},                                        \
       ConfigKey{.name = pre "q",                                                              \
                 .type = T::kIntArray,                                                         \
                 .length = 4,                                                                  \
@@ -157,7 +160,8 @@ using T = KeyType;
                 .rule = "odd (Remark 7)",                                                     \
                 .help = "denominators of p_j/q_j",                                            \
                 .follows = FXSMC_FOLLOWS(follow, "q"),                                        \
-                FXSMC_KEY_A(g.q)},                                                            \
+                FXSMC_KEY_A(g.q),                                                             \
+                .explore = Explore{1, 201, false, 2}},                                        \
       ConfigKey{.name = pre "m",                                                              \
                 .type = T::kIntArray,                                                         \
                 .length = 4,                                                                  \
@@ -165,7 +169,8 @@ using T = KeyType;
                 .rule = "odd, n_j < m_j < 2 n_j (Remark 7)",                                  \
                 .help = "numerators of m_j/n_j",                                              \
                 .follows = FXSMC_FOLLOWS(follow, "m"),                                        \
-                FXSMC_KEY_A(g.m)},                                                            \
+                FXSMC_KEY_A(g.m),                                                             \
+                .explore = Explore{1, 301, false, 2}},                                        \
       ConfigKey{.name = pre "n",                                                              \
                 .type = T::kIntArray,                                                         \
                 .length = 4,                                                                  \
@@ -173,7 +178,8 @@ using T = KeyType;
                 .rule = "odd, positive (Remark 7)",                                           \
                 .help = "denominators of m_j/n_j",                                            \
                 .follows = FXSMC_FOLLOWS(follow, "n"),                                        \
-                FXSMC_KEY_A(g.n)},                                                            \
+                FXSMC_KEY_A(g.n),                                                             \
+                .explore = Explore{1, 201, false, 2}},                                        \
       ConfigKey{.name = pre "iota",                                                           \
                 .type = T::kFloatArray,                                                       \
                 .length = 2,                                                                  \
@@ -181,7 +187,8 @@ using T = KeyType;
                 .rule = "each > 0 (eq. 13)",                                                  \
                 .help = "iota_1, iota_2 of eq. (13) (\"t_i\")",                               \
                 .follows = FXSMC_FOLLOWS(follow, "iota"),                                     \
-                FXSMC_KEY_A(g.iota)},                                                         \
+                FXSMC_KEY_A(g.iota),                                                          \
+                .explore = Explore{1e-3, 10.0, true, 0}},                                     \
       ConfigKey{.name = pre "r",                                                              \
                 .type = T::kFloatArray,                                                       \
                 .length = 2,                                                                  \
@@ -189,7 +196,8 @@ using T = KeyType;
                 .rule = "each > 0 (eq. 15)",                                                  \
                 .help = "r_1, r_2 of the disturbance observer",                               \
                 .follows = FXSMC_FOLLOWS(follow, "r"),                                        \
-                FXSMC_KEY_A(g.r)},                                                            \
+                FXSMC_KEY_A(g.r),                                                             \
+                .explore = Explore{1e-3, 10.0, true, 0}},                                     \
       ConfigKey{.name = pre "c",                                                              \
                 .type = T::kFloatArray,                                                       \
                 .length = 5,                                                                  \
@@ -197,25 +205,31 @@ using T = KeyType;
                 .rule = "each > 0 (eq. 14)",                                                  \
                 .help = "c_1..c_5 of the state observer (\"c_v\")",                           \
                 .follows = FXSMC_FOLLOWS(follow, "c"),                                        \
-                FXSMC_KEY_A(g.c)},                                                            \
+                FXSMC_KEY_A(g.c),                                                             \
+                .explore = Explore{1e-6, 1.0, true, 0}},                                      \
       ConfigKey{.name = pre "beta1",                                                          \
                 .type = T::kFloat,                                                            \
                 .scope = sc,                                                                  \
                 .rule = "0 < beta1 < 1 (eq. 13)",                                             \
                 .help = "beta1 of the reaching law",                                          \
                 .follows = FXSMC_FOLLOWS(follow, "beta1"),                                    \
-                FXSMC_KEY_F(g.beta1)},                                                        \
+                FXSMC_KEY_F(g.beta1),                                                         \
+                .explore = Explore{0.01, 0.99, false, 0}},                                    \
       ConfigKey{.name = pre "beta2",                                                          \
                 .type = T::kFloat,                                                            \
                 .scope = sc,                                                                  \
                 .rule = "beta2 > 1 (eq. 13)",                                                 \
                 .help = "beta2 of the reaching law",                                          \
                 .follows = FXSMC_FOLLOWS(follow, "beta2"),                                    \
-                FXSMC_KEY_F(g.beta2)},                                                        \
+                FXSMC_KEY_F(g.beta2),                                                         \
+                .explore = Explore{1.01, 3.0, false, 0}},                                     \
       ConfigKey {                                                                             \
     .name = pre "singularity_eps", .type = T::kFloat, .scope = sc, .rule = "> 0",             \
     .help = "|e1| floor inside dA1/dt (interp-9, not in the paper)",                          \
-    .follows = FXSMC_FOLLOWS(follow, "singularity_eps"), FXSMC_KEY_F(g.singularity_eps)       \
+    .follows = FXSMC_FOLLOWS(follow, "singularity_eps"), FXSMC_KEY_F(g.singularity_eps),      \
+    .explore = Explore {                                                                      \
+      1e-12, 1e-3, true, 0                                                                    \
+    }                                                                                         \
   }
 
 // NOLINTEND(bugprone-macro-parentheses)
@@ -240,14 +254,16 @@ const std::array kKeys{
               .unit = "s",
               .rule = "> t0 and > 0",
               .help = "end time t_f (the paper never states it, interp-6)",
-              FXSMC_KEY_F(sim.t_final)},
+              FXSMC_KEY_F(sim.t_final),
+              .explore = Explore{1.0, 30.0, false, 0}},
     ConfigKey{.name = "simulation.step",
               .type = T::kFloat,
               .scope = S::kAll,
               .unit = "s",
               .rule = "> 0, divides t_final - t0, at most 1e7 steps",
               .help = "fixed step (Section 5: ode4, 0.001)",
-              FXSMC_KEY_F(sim.step)},
+              FXSMC_KEY_F(sim.step),
+              .explore = Explore{1e-4, 1e-2, true, 0}},
     ConfigKey{.name = "simulation.max_abs",
               .type = T::kFloat,
               .scope = S::kAll,
@@ -282,7 +298,8 @@ const std::array kKeys{
               .unit = "s",
               .rule = "a whole multiple of simulation.step; sampled mode only",
               .help = "controller period in sampled mode; 0 = simulation.step",
-              FXSMC_KEY_F(sim.sample_time)},
+              FXSMC_KEY_F(sim.sample_time),
+              .explore = Explore{1e-4, 5e-2, true, 0}},
     ConfigKey{.name = "simulation.switching",
               .type = T::kEnum,
               .scope = S::kAll,
@@ -316,51 +333,59 @@ const std::array kKeys{
               .unit = "kg m^2",
               .rule = "> 0 (g = 1/J, eq. 8)",
               .help = "rotation inertia, eq. (32)",
-              FXSMC_KEY_F(plant.J)},
+              FXSMC_KEY_F(plant.J),
+              .explore = Explore{0.1, 10.0, true, 0}},
     ConfigKey{.name = "plant.B",
               .type = T::kFloat,
               .scope = S::kManipulator,
               .unit = "N m s/rad",
               .rule = ">= 0",
               .help = "damping, eq. (32)",
-              FXSMC_KEY_F(plant.B)},
+              FXSMC_KEY_F(plant.B),
+              .explore = Explore{0.0, 10.0, false, 0}},
     ConfigKey{.name = "plant.MGL",
               .type = T::kFloat,
               .scope = S::kManipulator,
               .unit = "kg m^2/s^2",
               .help = "M G L, eq. (32)",
-              FXSMC_KEY_F(plant.MGL)},
+              FXSMC_KEY_F(plant.MGL),
+              .explore = Explore{0.0, 50.0, false, 0}},
     ConfigKey{.name = "plant.eta",
               .type = T::kFloat,
               .scope = S::kManipulator,
               .unit = "rad/s",
               .rule = "> 0 (Assumption 1)",
               .help = "bound on |x2| (Table 1)",
-              FXSMC_KEY_F(plant.eta)},
+              FXSMC_KEY_F(plant.eta),
+              .explore = Explore{0.1, 10.0, true, 0}},
     ConfigKey{.name = "plant.d_dot_bound",
               .type = T::kFloat,
               .scope = S::kManipulator,
               .rule = ">= 0 (eq. 36)",
               .help = "|d'| bound in delta2 (interp-5)",
-              FXSMC_KEY_F(plant.d_dot_bound)},
+              FXSMC_KEY_F(plant.d_dot_bound),
+              .explore = Explore{0.1, 10.0, true, 0}},
     ConfigKey{.name = "plant.d_norm_gain",
               .type = T::kFloat,
               .scope = S::kManipulator,
               .help = "d = d_norm_gain ||x|| + d_sin_amp sin(d_sin_freq t), eq. (35)",
-              FXSMC_KEY_F(plant.d_norm_gain)},
+              FXSMC_KEY_F(plant.d_norm_gain),
+              .explore = Explore{0.0, 1.0, false, 0}},
     ConfigKey{.name = "plant.d_sin_amp",
               .type = T::kFloat,
               .scope = S::kManipulator,
               .unit = "N m",
               .help = "eq. (35)",
-              FXSMC_KEY_F(plant.d_sin_amp)},
+              FXSMC_KEY_F(plant.d_sin_amp),
+              .explore = Explore{0.0, 1.0, false, 0}},
     ConfigKey{.name = "plant.d_sin_freq",
               .type = T::kFloat,
               .scope = S::kManipulator,
               .unit = "rad/s",
               .rule = ">= 0",
               .help = "eq. (35)",
-              FXSMC_KEY_F(plant.d_sin_freq)},
+              FXSMC_KEY_F(plant.d_sin_freq),
+              .explore = Explore{0.1, 100.0, true, 0}},
     ConfigKey{.name = "plant.disturbance_entry",
               .type = T::kEnum,
               .scope = S::kManipulator,
@@ -404,7 +429,8 @@ const std::array kKeys{
               .unit = "rad/s",
               .rule = "> 0 (Assumption 1)",
               .help = "bound on |x2|",
-              FXSMC_KEY_F(expression_plant.eta)},
+              FXSMC_KEY_F(expression_plant.eta),
+              .explore = Explore{0.1, 10.0, true, 0}},
     ConfigKey{.name = "plant.m",
               .type = T::kFloatArray,
               .length = 2,
@@ -465,27 +491,31 @@ const std::array kKeys{
               .unit = "rad/s",
               .rule = "> 0 (Assumption 1)",
               .help = "|q_i'| bounds",
-              FXSMC_KEY_A(two_link.params.eta)},
+              FXSMC_KEY_A(two_link.params.eta),
+              .explore = Explore{0.1, 10.0, true, 0}},
     ConfigKey{.name = "plant.d_dot_bound",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .rule = ">= 0 (eq. 36)",
               .help = "|d'| term of delta2",
-              FXSMC_KEY_A(two_link.params.d_dot_bound)},
+              FXSMC_KEY_A(two_link.params.d_dot_bound),
+              .explore = Explore{0.1, 10.0, true, 0}},
     ConfigKey{.name = "plant.d_norm_gain",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .help = "torque d_norm_gain ||(q_i, q_i')||, eq. (35) form",
-              FXSMC_KEY_A(two_link.params.d_norm_gain)},
+              FXSMC_KEY_A(two_link.params.d_norm_gain),
+              .explore = Explore{0.0, 1.0, false, 0}},
     ConfigKey{.name = "plant.d_sin_amp",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .unit = "N m",
               .help = "torque d_sin_amp sin(d_sin_freq t)",
-              FXSMC_KEY_A(two_link.params.d_sin_amp)},
+              FXSMC_KEY_A(two_link.params.d_sin_amp),
+              .explore = Explore{0.0, 1.0, false, 0}},
     ConfigKey{.name = "plant.d_sin_freq",
               .type = T::kFloatArray,
               .length = 2,
@@ -493,7 +523,8 @@ const std::array kKeys{
               .unit = "rad/s",
               .rule = ">= 0",
               .help = "eq. (35) form",
-              FXSMC_KEY_A(two_link.params.d_sin_freq)},
+              FXSMC_KEY_A(two_link.params.d_sin_freq),
+              .explore = Explore{0.1, 100.0, true, 0}},
     // plant.model = "urdf" (docs/robots.md): arrays have one element per controlled joint; an
     // empty array (the default) gives every joint the value in its help.
     ConfigKey{.name = "plant.urdf",
@@ -546,13 +577,15 @@ const std::array kKeys{
               .unit = "rad/s",
               .rule = "> 0 (Assumption 1)",
               .help = "bound on |dq_i| (empty: 1)",
-              FXSMC_KEY_A(urdf.eta)},
+              FXSMC_KEY_A(urdf.eta),
+              .explore = Explore{0.1, 10.0, true, 0}},
     ConfigKey{.name = "plant.d_dot_bound",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
               .rule = ">= 0 (eq. 36)",
               .help = "|d'| term of delta2, eq. (36) form (empty: 1.1)",
-              FXSMC_KEY_A(urdf.d_dot_bound)},
+              FXSMC_KEY_A(urdf.d_dot_bound),
+              .explore = Explore{0.1, 10.0, true, 0}},
     ConfigKey{.name = "plant.nominal_q",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
@@ -606,7 +639,8 @@ const std::array kKeys{
               .scope = S::kTwoLink,
               .unit = "rad",
               .help = "q_id = offset + amplitude cos(omega t + phase)",
-              FXSMC_KEY_J(two_link.reference, amplitude)},
+              FXSMC_KEY_J(two_link.reference, amplitude),
+              .explore = Explore{0.0, 3.0, false, 0}},
     ConfigKey{.name = "reference.omega",
               .type = T::kFloatArray,
               .length = 2,
@@ -614,46 +648,53 @@ const std::array kKeys{
               .unit = "rad/s",
               .rule = ">= 0",
               .help = "per joint",
-              FXSMC_KEY_J(two_link.reference, omega)},
+              FXSMC_KEY_J(two_link.reference, omega),
+              .explore = Explore{0.1, 10.0, true, 0}},
     ConfigKey{.name = "reference.phase",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .unit = "rad",
               .help = "per joint",
-              FXSMC_KEY_J(two_link.reference, phase)},
+              FXSMC_KEY_J(two_link.reference, phase),
+              .explore = Explore{-3.15, 3.15, false, 0}},
     ConfigKey{.name = "reference.offset",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .unit = "rad",
               .help = "per joint",
-              FXSMC_KEY_J(two_link.reference, offset)},
+              FXSMC_KEY_J(two_link.reference, offset),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "reference.amplitude",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
               .unit = "rad",
               .help = "per joint (empty: 0)",
-              FXSMC_KEY_A(urdf.amplitude)},
+              FXSMC_KEY_A(urdf.amplitude),
+              .explore = Explore{0.0, 3.0, false, 0}},
     ConfigKey{.name = "reference.omega",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
               .unit = "rad/s",
               .rule = ">= 0",
               .help = "per joint (empty: 0)",
-              FXSMC_KEY_A(urdf.omega)},
+              FXSMC_KEY_A(urdf.omega),
+              .explore = Explore{0.1, 10.0, true, 0}},
     ConfigKey{.name = "reference.phase",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
               .unit = "rad",
               .help = "per joint (empty: 0)",
-              FXSMC_KEY_A(urdf.phase)},
+              FXSMC_KEY_A(urdf.phase),
+              .explore = Explore{-3.15, 3.15, false, 0}},
     ConfigKey{.name = "reference.offset",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
               .unit = "rad",
               .help = "per joint (empty: 0)",
-              FXSMC_KEY_A(urdf.offset)},
+              FXSMC_KEY_A(urdf.offset),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "constants",
               .type = T::kConstants,
               .scope = S::kAll,
@@ -698,20 +739,23 @@ const std::array kKeys{
               .unit = "rad",
               .rule = "|amplitude| <= simulation.max_abs",
               .help = "eq. (35)",
-              FXSMC_KEY_F(reference.amplitude)},
+              FXSMC_KEY_F(reference.amplitude),
+              .explore = Explore{0.0, 3.0, false, 0}},
     ConfigKey{.name = "reference.omega",
               .type = T::kFloat,
               .scope = S::kPaperReference,
               .unit = "rad/s",
               .rule = ">= 0",
               .help = "eq. (35)",
-              FXSMC_KEY_F(reference.omega)},
+              FXSMC_KEY_F(reference.omega),
+              .explore = Explore{0.1, 10.0, true, 0}},
     ConfigKey{.name = "reference.phase",
               .type = T::kFloat,
               .scope = S::kPaperReference,
               .unit = "rad",
               .help = "eq. (35)",
-              FXSMC_KEY_F(reference.phase)},
+              FXSMC_KEY_F(reference.phase),
+              .explore = Explore{-3.15, 3.15, false, 0}},
     ConfigKey{.name = "reference.x1d",
               .type = T::kExpression,
               .scope = S::kExpressionReference,
@@ -738,32 +782,37 @@ const std::array kKeys{
               .unit = "rad",
               .rule = "|x| <= simulation.max_abs",
               .help = "q(0)",
-              FXSMC_KEY_J(two_link.initial, x1)},
+              FXSMC_KEY_J(two_link.initial, x1),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "initial.x2",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .unit = "rad/s",
               .help = "q'(0)",
-              FXSMC_KEY_J(two_link.initial, x2)},
+              FXSMC_KEY_J(two_link.initial, x2),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "initial.xhat1",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .help = "observer state",
-              FXSMC_KEY_J(two_link.initial, xhat1)},
+              FXSMC_KEY_J(two_link.initial, xhat1),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "initial.xhat2",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .help = "observer state",
-              FXSMC_KEY_J(two_link.initial, xhat2)},
+              FXSMC_KEY_J(two_link.initial, xhat2),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "initial.h",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .help = "disturbance observer state",
-              FXSMC_KEY_J(two_link.initial, h)},
+              FXSMC_KEY_J(two_link.initial, h),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "initial.xhat11",
               .type = T::kFloatArray,
               .length = 2,
@@ -783,54 +832,63 @@ const std::array kKeys{
               .unit = "rad",
               .rule = "|x| <= simulation.max_abs",
               .help = "q(0) (empty: 0); the controllers' other states start at 0",
-              FXSMC_KEY_A(urdf.x1)},
+              FXSMC_KEY_A(urdf.x1),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "initial.x2",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
               .unit = "rad/s",
               .rule = "|x| <= simulation.max_abs",
               .help = "q'(0) (empty: 0)",
-              FXSMC_KEY_A(urdf.x2)},
+              FXSMC_KEY_A(urdf.x2),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "initial.xhat1",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
               .rule = "|x| <= simulation.max_abs",
               .help = "x-hat1(0) (empty: 0)",
-              FXSMC_KEY_A(urdf.xhat1)},
+              FXSMC_KEY_A(urdf.xhat1),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "initial.xhat2",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
               .rule = "|x| <= simulation.max_abs",
               .help = "x-hat2(0), also x-hat11(0) (empty: 0)",
-              FXSMC_KEY_A(urdf.xhat2)},
+              FXSMC_KEY_A(urdf.xhat2),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "initial.x1",
               .type = T::kFloat,
               .scope = S::kSingleJoint,
               .unit = "rad",
               .rule = "|x| <= simulation.max_abs (also every other initial value)",
               .help = "x1(0), eq. (34)",
-              FXSMC_KEY_F(initial.x1)},
+              FXSMC_KEY_F(initial.x1),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "initial.x2",
               .type = T::kFloat,
               .scope = S::kSingleJoint,
               .unit = "rad/s",
               .help = "x2(0), eq. (34)",
-              FXSMC_KEY_F(initial.x2)},
+              FXSMC_KEY_F(initial.x2),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "initial.xhat1",
               .type = T::kFloat,
               .scope = S::kSingleJoint,
               .help = "x-hat1(0), eq. (34)",
-              FXSMC_KEY_F(initial.xhat1)},
+              FXSMC_KEY_F(initial.xhat1),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "initial.xhat2",
               .type = T::kFloat,
               .scope = S::kSingleJoint,
               .help = "x-hat2(0), eq. (34)",
-              FXSMC_KEY_F(initial.xhat2)},
+              FXSMC_KEY_F(initial.xhat2),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "initial.h",
               .type = T::kFloat,
               .scope = S::kSingleJoint,
               .help = "h(0), eq. (34)",
-              FXSMC_KEY_F(initial.h)},
+              FXSMC_KEY_F(initial.h),
+              .explore = Explore{-3.0, 3.0, false, 0}},
     ConfigKey{.name = "initial.xhat11",
               .type = T::kFloat,
               .scope = S::kSingleJoint,
@@ -848,7 +906,8 @@ const std::array kKeys{
               .scope = S::kAll,
               .rule = "> 0",
               .help = "|error| <= tol from then on counts as converged (interp-10)",
-              FXSMC_KEY_F(metrics.convergence_tol)},
+              FXSMC_KEY_F(metrics.convergence_tol),
+              .explore = Explore{1e-4, 0.1, true, 0}},
     ConfigKey{.name = "metrics.hf_cutoff_hz",
               .type = T::kFloat,
               .scope = S::kAll,
@@ -890,7 +949,8 @@ const std::array kKeys{
               .unit = "rad/s^(n+1)",
               .rule = "> 0",
               .help = "L bounds |x1^(order+1)|",
-              FXSMC_KEY_F(extras.levant.lipschitz)},
+              FXSMC_KEY_F(extras.levant.lipschitz),
+              .explore = Explore{1.0, 1e6, true, 0}},
     ConfigKey{.name = "levant.lipschitz_q",
               .type = T::kFloat,
               .scope = S::kAll,
@@ -911,7 +971,8 @@ const std::array kKeys{
               .rule = "> 0",
               .help = "L bounds |w'|, w = f(x2) - f(x̂2) + d the part of x1'' the controller does "
                       "not know (the paper: |d'| <= 1.1)",
-              FXSMC_KEY_F(extras.known_input.lipschitz)},
+              FXSMC_KEY_F(extras.known_input.lipschitz),
+              .explore = Explore{0.1, 100.0, true, 0}},
     ConfigKey{.name = "known_input.noise",
               .type = T::kFloat,
               .scope = S::kAll,
@@ -940,14 +1001,16 @@ const std::array kKeys{
               .unit = "rad",
               .rule = ">= 0",
               .help = "gaussian noise standard deviation",
-              FXSMC_KEY_F(extras.measurement.noise_std)},
+              FXSMC_KEY_F(extras.measurement.noise_std),
+              .explore = Explore{0.0, 1e-2, false, 0}},
     ConfigKey{.name = "measurement.noise_bound",
               .type = T::kFloat,
               .scope = S::kAll,
               .unit = "rad",
               .rule = ">= 0",
               .help = "uniform noise bound",
-              FXSMC_KEY_F(extras.measurement.noise_bound)},
+              FXSMC_KEY_F(extras.measurement.noise_bound),
+              .explore = Explore{0.0, 1e-2, false, 0}},
     ConfigKey{.name = "measurement.seed",
               .type = T::kInt,
               .scope = S::kAll,
@@ -979,7 +1042,8 @@ const std::array kKeys{
               .scope = S::kAll,
               .rule = "whole samples, bounded",
               .help = "x1 sensor delay",
-              FXSMC_KEY_I(extras.measurement.delay_samples)},
+              FXSMC_KEY_I(extras.measurement.delay_samples),
+              .explore = Explore{0, 20, false, 1}},
     // [actuator]
     ConfigKey{.name = "actuator.u_max",
               .type = T::kFloat,
@@ -987,7 +1051,8 @@ const std::array kKeys{
               .unit = "N m",
               .rule = ">= 0",
               .help = "saturation |u| <= u_max; 0 = off",
-              FXSMC_KEY_F(extras.actuator.u_max)},
+              FXSMC_KEY_F(extras.actuator.u_max),
+              .explore = Explore{0.0, 500.0, false, 0}},
     ConfigKey{.name = "actuator.anti_windup",
               .type = T::kBool,
               .scope = S::kAll,
@@ -1170,6 +1235,40 @@ std::string default_text(const ConfigKey& k) {
 }
 
 }  // namespace
+
+nlohmann::json schema_json() {
+  static constexpr std::array<std::string_view, 10> kTypeNames{
+      "float",     "int",        "bool",      "enum",   "float_array",
+      "int_array", "expression", "constants", "string", "string_array"};
+  static_assert(static_cast<std::size_t>(KeyType::kStringArray) + 1 == kTypeNames.size());
+  static constexpr std::array<std::string_view, 8> kScopeNames{
+      "all",  "manipulator",  "expression-plant", "two-link",
+      "urdf", "single-joint", "paper-reference",  "expression-reference"};
+  static_assert(static_cast<std::size_t>(KeyScope::kExpressionReference) + 1 == kScopeNames.size());
+  nlohmann::json keys = nlohmann::json::array();
+  for (const ConfigKey& k : kKeys) {
+    nlohmann::json j{{"name", k.name},
+                     {"type", kTypeNames.at(static_cast<std::size_t>(k.type))},
+                     {"length", k.length},
+                     {"scope", kScopeNames.at(static_cast<std::size_t>(k.scope))},
+                     {"applies_when", scope_condition(k.scope)},
+                     {"unit", k.unit},
+                     {"rule", k.rule},
+                     {"help", k.help},
+                     {"choices", std::vector<std::string_view>(k.choices.begin(), k.choices.end())},
+                     {"follows", k.follows},
+                     {"required", k.required},
+                     {"alias_of", k.alias_of},
+                     {"default", default_text(k)}};
+    j["explore"] = k.explore.lo == k.explore.hi ? nlohmann::json(nullptr)
+                                                : nlohmann::json{{"lo", k.explore.lo},
+                                                                 {"hi", k.explore.hi},
+                                                                 {"log", k.explore.log},
+                                                                 {"step", k.explore.step}};
+    keys.push_back(std::move(j));
+  }
+  return keys;
+}
 
 std::string config_reference_markdown() {
   std::string md =

@@ -124,6 +124,13 @@ struct RunConfig {
 [[nodiscard]] RunConfig parse_config(const std::string& text, const std::string& name,
                                      const std::vector<std::string>& overrides = {});
 
+/// Same, and `applied_toml` receives the configuration as TOML text: the file with the overrides
+/// applied (comments dropped), which `fxsmc simulate` accepts as it is (the browser page's
+/// "Download config").
+[[nodiscard]] RunConfig parse_config(const std::string& text, const std::string& name,
+                                     const std::vector<std::string>& overrides,
+                                     std::string& applied_toml);
+
 /// Validation of a programmatically built configuration (the same rules as the loader).
 void validate(const RunConfig& cfg);
 

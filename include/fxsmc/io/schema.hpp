@@ -48,6 +48,16 @@ enum class KeyScope {
   kExpressionReference,  ///< reference.model = "expression"
 };
 
+/// The interval an interactive explorer offers for a numeric key (each element of an array key):
+/// the browser page's sliders (web/). lo == hi: none (a numeric field only). Not a rule: values
+/// outside it are accepted when the rule holds.
+struct Explore {
+  double lo{0.0};
+  double hi{0.0};
+  bool log{false};  ///< logarithmic slider (lo > 0)
+  int step{0};      ///< 0: continuous, 1: integers, 2: odd integers
+};
+
 struct ConfigKey {
   std::string_view name{};  ///< the dotted TOML key, e.g. "gains.a"
   KeyType type{KeyType::kFloat};
@@ -63,6 +73,7 @@ struct ConfigKey {
   KeyValue (*get)(const RunConfig&){nullptr};
   /// Stores a value of this key's type; returns the rule it breaks, or "" when stored.
   std::string_view (*set)(RunConfig&, const KeyValue&){nullptr};
+  Explore explore{};
 };
 
 /// Every key, in reading order (plant.model before the [plant] keys it selects).
@@ -89,6 +100,10 @@ struct ConfigKey {
 [[nodiscard]] nlohmann::json to_json(const KeyValue& v);
 /// The configuration echo: every key that applies to `c`, nested by section, with its value.
 [[nodiscard]] nlohmann::json config_echo(const RunConfig& c);
+/// The key table as JSON for programs (the browser page, `fxsmc config-reference --json`): every
+/// key with its type, length, scope, unit, rule, help, choices, follows, required, alias_of and
+/// explore interval.
+[[nodiscard]] nlohmann::json schema_json();
 /// docs/config.md: the reference page of every key, generated from the table.
 [[nodiscard]] std::string config_reference_markdown();
 

@@ -1,0 +1,91 @@
+// The browser build's stand-ins for the two parts of the library whose libraries exist only as
+// native code in Debian (web/CMakeLists.txt): expression plants and references (muParser,
+// src/plant/expression.cpp) and URDF robots (tinyxml2 + DART, src/plant/urdf_robot.cpp). Every
+// entry point refuses: a configuration that asks for them gets a ConfigError naming the key and
+// why, as any other broken rule (docs/web.md, "What the page runs"). Nothing here computes.
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "fxsmc/core/error.hpp"
+#include "fxsmc/plant/expression.hpp"
+#include "fxsmc/plant/urdf_robot.hpp"
+
+namespace fxsmc {
+
+namespace {
+constexpr const char* kNoMuParser =
+    "is not available in the browser build: expression plants and references need muParser, "
+    "which Debian ships only as a native library (run it with fxsmc simulate)";
+constexpr const char* kNoDart =
+    "is not available in the browser build: URDF robots need DART and tinyxml2, which Debian "
+    "ships only as native libraries (run it with fxsmc simulate)";
+
+[[noreturn]] void refuse(const std::string& key, const std::string& value, const char* why) {
+  Validator v;
+  v.fail(key, value, why);
+  v.throw_if_any();
+  throw ConfigError({});  // not reached: throw_if_any() throws
+}
+}  // namespace
+
+// ---- muParser expressions ----
+struct Expr::Impl {
+  std::string text;
+  std::vector<std::string> vars;
+};
+Expr::Expr() = default;
+Expr::Expr(std::string text, std::vector<std::string> /*vars*/,
+           const ExprConstants& /*constants*/) {
+  refuse("(expression)", "\"" + text + "\"", kNoMuParser);
+}
+Expr::Expr(const Expr& o) : impl_(o.impl_ ? std::make_unique<Impl>(*o.impl_) : nullptr) {}
+Expr& Expr::operator=(const Expr& o) {
+  impl_ = o.impl_ ? std::make_unique<Impl>(*o.impl_) : nullptr;
+  return *this;
+}
+Expr::Expr(Expr&&) noexcept = default;
+Expr& Expr::operator=(Expr&&) noexcept = default;
+Expr::~Expr() = default;
+// An Expr is never compiled in this build (the constructor above refuses), so none is evaluated.
+double Expr::operator()(double /*a*/, double /*b*/, double /*c*/) const noexcept {
+  return __builtin_nan("");
+}
+
+std::string ExpressionPlant::first_non_finite() const { return {}; }
+std::string ExpressionReference::first_non_finite() const { return {}; }
+
+ExpressionPlant make_expression_plant(const ExpressionPlantSpec& /*s*/, const ExprProbe& /*p*/,
+                                      Validator& v) {
+  v.fail("plant.model", "\"expression\"", kNoMuParser);
+  return {};
+}
+ExpressionReference make_expression_reference(const ExpressionReferenceSpec& /*s*/, double /*t0*/,
+                                              Validator& v) {
+  v.fail("reference.model", "\"expression\"", kNoMuParser);
+  return {};
+}
+ExpressionPlant make_expression_plant(const ExpressionPlantSpec& /*s*/, const ExprProbe& /*p*/) {
+  refuse("plant.model", "\"expression\"", kNoMuParser);
+}
+ExpressionReference make_expression_reference(const ExpressionReferenceSpec& /*s*/, double /*t0*/) {
+  refuse("reference.model", "\"expression\"", kNoMuParser);
+}
+
+// ---- URDF robots ----
+struct UrdfRobot::Impl {
+  std::vector<std::string> names;
+};
+std::unique_ptr<UrdfRobot> UrdfRobot::load(const UrdfRobotSpec& s, Validator& v) {
+  v.fail("plant.urdf", "\"" + s.shown + "\"", kNoDart);
+  return nullptr;
+}
+UrdfRobot UrdfRobot::load(const UrdfRobotSpec& s) {
+  refuse("plant.urdf", "\"" + s.shown + "\"", kNoDart);
+}
+UrdfRobot::~UrdfRobot() = default;
+// No UrdfRobot is ever made in this build (load() refuses): these only complete the class.
+int UrdfRobot::dofs() const noexcept { return 0; }
+const std::vector<std::string>& UrdfRobot::joint_names() const noexcept { return impl_->names; }
+
+}  // namespace fxsmc
