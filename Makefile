@@ -1,4 +1,4 @@
-# fxsmc entry points: make deps | build | test | reproduce (and docs | bench | lint | asan)
+# fxsmc entry points: make deps | build | test | reproduce (and docs | bench | lint | asan | web)
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 OUT ?= results/paper
 
@@ -6,7 +6,7 @@ BENCH_OUT ?= results/bench
 BENCH_ARGS ?=
 FUZZ_SECONDS ?= 60
 
-.PHONY: deps build test reproduce docs bench bench-deps lint asan fuzz clean
+.PHONY: deps build test reproduce docs bench bench-deps lint asan fuzz clean web web-deps web-serve web-test
 
 deps:
 	./scripts/deps.sh
@@ -48,5 +48,24 @@ fuzz: deps
 	cmake --build --preset fuzz -j $(JOBS)
 	./scripts/fuzz.sh $(FUZZ_SECONDS)
 
+# The browser explorer (docs/web.md): the library compiled to WebAssembly by Debian's emscripten,
+# the page bundled by esbuild into web/dist/ (static files, no CDN). NODE_PATH: Debian's
+# emscripten finds its acorn (node-acorn) there.
+WEB_OUT ?= results/web
+web-deps:
+	./scripts/deps.sh --web
+
+web: web-deps
+	cd web && NODE_PATH=/usr/share/nodejs cmake --preset wasm && NODE_PATH=/usr/share/nodejs cmake --build --preset wasm -j $(JOBS)
+	node web/build.mjs
+
+web-serve: web
+	node web/serve.mjs --dir web/dist --port 8000
+
+# Headless Chromium (puppeteer-core) against the native CLI: writes $(WEB_OUT)/web-test.json and a
+# screenshot.
+web-test: web build
+	node web/tests/browser.test.mjs --dist web/dist --cli build/bin/fxsmc --out $(WEB_OUT)
+
 clean:
-	rm -rf build build-dev build-asan build-fuzz
+	rm -rf build build-dev build-asan build-fuzz web/build web/dist

@@ -20,12 +20,30 @@ PKGS=(build-essential cmake make pkg-config
 if [ "${1:-}" = "--bench" ]; then
   PKGS=(octave)
 fi
+# `make web` (scripts/deps.sh --web): emscripten (em++; node-acorn is its JS optimiser), Chromium
+# for the browser tests, Node.js and npm (Debian's, unless a node with npm is already installed);
+# then the page's npm packages, exactly as web/package-lock.json pins them.
+if [ "${1:-}" = "--web" ]; then
+  PKGS=(emscripten node-acorn chromium)
+  command -v npm > /dev/null 2>&1 || PKGS+=(nodejs npm)
+fi
+web_npm() {
+  [ "${1:-}" = "--web" ] || return 0
+  cd "$(dirname "$0")/../web"
+  # npm ci only when the installed tree is not the locked one.
+  if ! cmp -s package-lock.json node_modules/.fxsmc-lock 2>/dev/null; then
+    echo "deps: npm ci in web/ (web/package-lock.json)"
+    npm ci --no-audit --no-fund
+    cp package-lock.json node_modules/.fxsmc-lock
+  fi
+}
 missing=()
 for p in "${PKGS[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -eq 0 ]; then
   echo "deps: all Debian packages present"
+  web_npm "${1:-}"
   exit 0
 fi
 echo "deps: installing ${missing[*]}"
@@ -33,3 +51,4 @@ SUDO=""
 [ "$(id -u)" -ne 0 ] && SUDO="sudo"
 $SUDO apt-get update
 DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y --no-install-recommends "${missing[@]}"
+web_npm "${1:-}"

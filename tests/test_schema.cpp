@@ -147,6 +147,11 @@ TEST(ConfigSchema, AppliedTomlReadsBackAsTheSameConfiguration) {
   EXPECT_EQ(b.controller.gains.a[1], 12.5);
   EXPECT_EQ(b.sim.mode, ControllerMode::kSampled);
   EXPECT_NE(config_echo(a), config_echo(parse_config(text, "ofsmc.toml")));
+  // Floats in their shortest form (not toml++'s 17 digits), still floats.
+  EXPECT_NE(applied.find("beta2 = 1.1\n"), std::string::npos) << applied;
+  EXPECT_NE(applied.find("12.5"), std::string::npos);
+  EXPECT_EQ(applied.find("00000000"), std::string::npos) << applied;
+  EXPECT_NE(applied.find("J = 1.0\n"), std::string::npos) << applied;
 }
 
 TEST(ConfigSchema, ElementAddressingChangesOneElement) {

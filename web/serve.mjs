@@ -20,8 +20,11 @@ const TYPES = {
   '.svg': 'image/svg+xml',
 };
 
-/** Starts serving `dir`; resolves to the http.Server once it listens (port 0: any free port). */
-export function serve(dir, { port = 8000, host = '127.0.0.1' } = {}) {
+/**
+ * Starts serving `dir`; resolves to the http.Server once it listens (port 0: any free port).
+ * onSend({path, bytes, raw}) is told of every file sent (bytes on the wire, raw file size).
+ */
+export function serve(dir, { port = 8000, host = '127.0.0.1', onSend = () => {} } = {}) {
   const root = resolve(dir);
   const gz = new Map(); // path -> {mtime, body}: each file compressed once
   const server = createServer(async (req, res) => {
@@ -55,6 +58,7 @@ export function serve(dir, { port = 8000, host = '127.0.0.1' } = {}) {
         headers.Vary = 'Accept-Encoding';
       }
       headers['Content-Length'] = body.length;
+      onSend({ path: url.pathname, bytes: body.length, raw: st.size });
       res.writeHead(200, headers);
       res.end(req.method === 'HEAD' ? undefined : body);
     } catch (e) {

@@ -1093,6 +1093,69 @@ std::string_view spec_kind(const toml::table& root, std::string& keys) {
   return {};
 }
 
+/// toml++ writes every float with 17 significant digits (0.1 as 0.10000000000000001): each
+/// float outside a string becomes its shortest form that reads back as the same double (fmt's
+/// "{}"), so a written configuration reads like a hand-written one and parses to the same values.
+std::string shortest_floats(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  char quote = 0;  // the open string's quote character, 0 outside strings
+  for (std::size_t i = 0; i < text.size();) {
+    const char ch = text[i];
+    if (quote != 0) {
+      if (ch == '\\' && quote == '"' && i + 1 < text.size()) {
+        out += text.substr(i, 2);
+        i += 2;
+        continue;
+      }
+      if (ch == quote) quote = 0;
+      out += ch;
+      ++i;
+      continue;
+    }
+    if (ch == '"' || ch == '\'') {
+      quote = ch;
+      out += ch;
+      ++i;
+      continue;
+    }
+    if (ch == '#') {  // a comment runs to the end of the line
+      const std::size_t end = std::min(text.find('\n', i), text.size());
+      out += text.substr(i, end - i);
+      i = end;
+      continue;
+    }
+    const char prev = i == 0 ? ' ' : text[i - 1];
+    const bool starts =
+        (std::isdigit(static_cast<unsigned char>(ch)) != 0 || ch == '-' || ch == '+') &&
+        std::isalnum(static_cast<unsigned char>(prev)) == 0 && prev != '_' && prev != '.';
+    if (!starts) {
+      out += ch;
+      ++i;
+      continue;
+    }
+    std::size_t j = i + 1;
+    while (j < text.size() &&
+           (std::isalnum(static_cast<unsigned char>(text[j])) != 0 || text[j] == '.' ||
+            text[j] == '-' || text[j] == '+' || text[j] == '_'))
+      ++j;
+    const std::string token = text.substr(i, j - i);
+    const bool is_float = token.find_first_of(".eE") != std::string::npos &&
+                          token.find_first_not_of("0123456789.eE+-") == std::string::npos;
+    char* end = nullptr;
+    const double v = is_float ? std::strtod(token.c_str(), &end) : 0.0;
+    if (is_float && end == token.c_str() + token.size() && std::isfinite(v)) {
+      std::string s = fmt::format("{}", v);
+      if (s.find_first_of(".e") == std::string::npos) s += ".0";  // stays a TOML float
+      out += s;
+    } else {
+      out += token;
+    }
+    i = j;
+  }
+  return out;
+}
+
 RunConfig parse_table(toml::table root, const std::string& name,
                       const std::vector<std::string>& overrides, std::string* applied_toml) {
   Validator v;
@@ -1124,7 +1187,7 @@ RunConfig parse_table(toml::table root, const std::string& name,
   if (applied_toml != nullptr) {
     std::ostringstream os;
     os << root;
-    *applied_toml = os.str() + "\n";
+    *applied_toml = shortest_floats(os.str()) + "\n";
   }
   return c;
 }

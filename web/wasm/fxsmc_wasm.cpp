@@ -95,11 +95,14 @@ std::string schema() {
                        {"label", d.label},
                        {"table2_row", d.table2_row}});
   }
+  json units = json::object();
+  for (const fxsmc::SignalColumn& c : fxsmc::kSignalColumns) units[std::string(c.name)] = c.unit;
   const auto methods = fxsmc::enum_choices<fxsmc::Method>();
   return json{{"version", FXSMC_VERSION},
               {"keys", fxsmc::schema_json()},
               {"metrics", metrics},
               {"signals", fxsmc::timeseries_columns()},
+              {"signal_units", units},
               {"methods", std::vector<std::string_view>(methods.begin(), methods.end())}}
       .dump();
 }
@@ -109,9 +112,11 @@ std::string resolve(const std::string& toml, const std::string& name,
   try {
     std::string text;
     const fxsmc::RunConfig cfg = configuration(toml, name, overrides, text);
+    std::string head = "# Saved by the fxsmc browser page (fxsmc " FXSMC_VERSION "): " + name;
+    for (const std::string& o : overrides_of(overrides)) head += "\n#   --set " + o;
     return json{{"ok", true},
                 {"config", fxsmc::config_echo(cfg)},
-                {"toml", text},
+                {"toml", head + "\n" + text},
                 {"defaulted", cfg.defaulted}}
         .dump();
   } catch (const fxsmc::ConfigError& e) {

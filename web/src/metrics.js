@@ -1,0 +1,93 @@
+// The metrics table, generated from schema().metrics: one row per metric, grouped by kind,
+// values read from simulate()'s metrics by each metric's '/'-path; a second column for the
+// pinned run. Above it: the run's status (ok / diverged and why).
+
+import { getJsonPath } from './schema.js';
+
+const KIND_TITLES = {
+  integral: 'Integrals (Table 2)',
+  convergence: 'Convergence times',
+  chattering: 'Chattering',
+  time: 'Run',
+};
+
+// The settling-time bounds of metrics.json's "bounds" shown first (the others follow).
+const MAIN_BOUNDS = ['T1', 'T2', 'T'];
+
+function fmt(v) {
+  if (v === undefined) return '';
+  if (v === null) return '\u2014';
+  if (typeof v === 'number') {
+    if (v === 0) return '0';
+    const a = Math.abs(v);
+    return a >= 1e6 || a < 1e-4 ? v.toExponential(4) : String(Number(v.toPrecision(6)));
+  }
+  if (typeof v === 'object') return JSON.stringify(v);
+  return String(v);
+}
+
+function statusText(m) {
+  if (!m) return '';
+  let s = String(m.status ?? '');
+  if (m.diverged !== undefined && m.diverged !== null) {
+    const d = m.diverged;
+    s += `: ${typeof d === 'object' ? (d.message || JSON.stringify(d)) : d}`;
+  }
+  if (m.partial) s += ' (partial)';
+  return s;
+}
+
+export class MetricsTable {
+  constructor(container, metricsSchema) {
+    this.container = container;
+    this.schema = metricsSchema || [];
+  }
+
+  render(current, pinned) {
+    const kinds = [];
+    for (const m of this.schema) if (!kinds.includes(m.kind)) kinds.push(m.kind);
+    const rows = [];
+    const head = pinned ? '<th>current</th><th class="pin">pinned</th>' : '<th>value</th>';
+    rows.push(`<tr class="status"><th>status</th><td class="${current && current.status}">` +
+      `${esc(statusText(current))}</td>${pinned ? `<td class="pin ${pinned.status}">${esc(statusText(pinned))}</td>` : ''}</tr>`);
+    const metricsOf = (kind) => this.schema.filter((x) => x.kind === kind && x.json);
+    for (const kind of kinds) {
+      if (!metricsOf(kind).length) continue;
+      rows.push(`<tr class="kind"><th colspan="${pinned ? 3 : 2}">${esc(KIND_TITLES[kind] || kind)}` +
+        `</th></tr>`);
+      for (const m of metricsOf(kind)) {
+        const title = [m.name, m.equation && `eq. ${m.equation}`, m.table2_row &&
+          `Table 2: ${m.table2_row}`, `metrics.json: ${m.json}`].filter(Boolean).join('\n');
+        const unit = m.unit ? ` <span class="unit">[${esc(m.unit)}]</span>` : '';
+        const v = current ? getJsonPath(current, m.json) : undefined;
+        let cells = `<td class="val" data-json="${esc(m.json)}">${esc(fmt(v))}</td>`;
+        if (pinned) cells += `<td class="val pin">${esc(fmt(getJsonPath(pinned, m.json)))}</td>`;
+        rows.push(`<tr title="${esc(title)}"><th>${esc(m.label || m.name)}${unit}</th>${cells}</tr>`);
+      }
+    }
+    rows.push(...boundRows(current, pinned));
+    this.container.innerHTML = `<table class="metrics"><thead><tr><th>metric</th>${head}</tr>` +
+      `</thead><tbody>${rows.join('')}</tbody></table>`;
+  }
+}
+
+// Rows of the scalar settling-time bounds (metrics.json "bounds"): T1, T2, T, then the others.
+function boundRows(current, pinned) {
+  const b = (current && current.bounds) || {};
+  const pb = (pinned && pinned.bounds) || {};
+  const names = [...MAIN_BOUNDS.filter((k) => k in b),
+    ...Object.keys(b).filter((k) => !MAIN_BOUNDS.includes(k) && typeof b[k] !== 'object')];
+  if (!names.length) return [];
+  const rows = [`<tr class="kind"><th colspan="${pinned ? 3 : 2}">Settling-time bounds</th></tr>`];
+  for (const k of names) {
+    const cls = MAIN_BOUNDS.includes(k) ? '' : ' class="minor"';
+    let cells = `<td class="val" data-json="bounds/${esc(k)}">${esc(fmt(b[k]))}</td>`;
+    if (pinned) cells += `<td class="val pin">${esc(fmt(pb[k]))}</td>`;
+    rows.push(`<tr${cls} title="metrics.json: bounds/${esc(k)}"><th>${esc(k)}</th>${cells}</tr>`);
+  }
+  return rows;
+}
+
+function esc(s) {
+  return String(s).replace(/[&<>"]/g, (c) => ({ '&': '&amp;', '<': '&lt;', '>': '&gt;', '"': '&quot;' })[c]);
+}
