@@ -128,10 +128,66 @@ template <class M>
 concept CanEvaluateAccel = requires(const M& m) {
   m.accel(0.0, 0.0, 0.0, 0.0);
 };
+// plant.delta1 / plant.delta2 (Assumption 2): the designer's bounds as expressions in (t, x1,
+// xhat2) replace the derived ones of joint i's model (UrdfJointModel) and leave f, g, eta as
+// they are; the observers use them (a larger delta1 raises Q of eq. 14, so the run changes); a
+// bad or negative bound is an error naming the element.
+TEST(Robots, DeltaBoundsAsExpressionsPerJoint) {
+  const UrdfRobot robot = two_link_robot();
+  std::vector<UrdfJoint> given(2), derived(2);
+  for (std::size_t i = 0; i < 2; ++i) given[i].damping = derived[i].damping = 1.0;
+  given[0].delta1 = Expr("0.5 + abs(xhat2)", {"t", "x1", "xhat2"}, {});
+  given[0].has_delta1 = true;
+  given[1].delta2 = Expr("3 * abs(x1) + t", {"t", "x1", "xhat2"}, {});
+  given[1].has_delta2 = true;
+  const UrdfArm<2> a(robot, robot, given, UrdfNominal::kFixed);
+  const UrdfArm<2> b(robot, robot, derived, UrdfNominal::kFixed);
+  // Exact (tolerance 0): the expressions are what is evaluated.
+  EXPECT_EQ(a.model(0).delta1(0.3, 0.2, -1.5), 2.0);
+  EXPECT_DOUBLE_EQ(a.model(1).delta2(0.3, 0.2, -1.5), 0.9);
+  // The other bounds stay derived, eq. (36)'s form: delta1 = |theta1| (|xhat2| + eta).
+  EXPECT_EQ(a.model(1).delta1(0.3, 0.2, -1.5), b.model(1).delta1(0.3, 0.2, -1.5));
+  EXPECT_EQ(a.model(0).delta2(0.3, 0.2, -1.5), b.model(0).delta2(0.3, 0.2, -1.5));
+  const double theta1 = 1.0 / b.nominal_inertia(1);  // |B / Jbar| with B = 1
+  EXPECT_DOUBLE_EQ(b.model(1).delta1(0.3, 0.2, -1.5), theta1 * (1.5 + 1.0));
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_EQ(a.model(i).f(0.3, 0.2, -1.5), b.model(i).f(0.3, 0.2, -1.5));
+    EXPECT_EQ(a.model(i).g(0.3, 0.2), b.model(i).g(0.3, 0.2));
+    EXPECT_EQ(a.model(i).eta(), b.model(i).eta());
+  }
+  // Through the configuration: delta1 enters the state observer's Q (eq. 14: x-hat1 changes),
+  // delta2 the control law (eq. 13: the torque changes).
+  const std::vector<std::string> t1 = {"simulation.t_final=1"};
+  std::vector<std::string> t2 = t1, t3 = t1;
+  t2.emplace_back("plant.delta1=[\"5\", \"5\"]");
+  t3.emplace_back("plant.delta2=[\"5\", \"5\"]");
+  const MultiRunOutput r0 = run_multi(load_config(kTwoLinkUrdfToml, t1));
+  const MultiRunOutput r1 = run_multi(load_config(kTwoLinkUrdfToml, t2));
+  const MultiRunOutput r2 = run_multi(load_config(kTwoLinkUrdfToml, t3));
+  ASSERT_TRUE(r1.sim.status.ok()) << r1.sim.status.describe();
+  ASSERT_TRUE(r2.sim.status.ok()) << r2.sim.status.describe();
+  for (std::size_t j = 0; j < 2; ++j) {
+    EXPECT_NE(r0.metrics[j].IAE_xtilde1, r1.metrics[j].IAE_xtilde1) << "joint " << j + 1;
+    EXPECT_NE(r0.metrics[j].ISV_u, r2.metrics[j].ISV_u) << "joint " << j + 1;
+  }
+  for (const auto& [set, key] : std::vector<std::pair<std::string, std::string>>{
+           {"plant.delta1=[\"1 +\", \"1\"]", "plant.delta1[0] = \"1 +\" is not a valid expression"},
+           {"plant.delta2=[\"1\", \"-1\"]", "plant.delta2[1] = \"-1\" returned -1"},
+           {"plant.delta1=[\"1\"]", "plant.delta1 = (1 elements) must have one element per"}}) {
+    try {
+      (void)load_config(kTwoLinkUrdfToml, {set});
+      ADD_FAILURE() << set << " was accepted";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << set << ": " << e.what();
+    }
+  }
+}
+
 TEST(Robots, ControllersCannotSeeTheTruth) {
   using Arm = UrdfArm<2>;
   static_assert(MultiPlant<Arm>);
-  static_assert(std::is_same_v<Arm::Model, ManipulatorModel>);
+  static_assert(std::is_same_v<Arm::Model, UrdfJointModel>);
+  static_assert(NominalModel<Arm::Model>);
   static_assert(!CanEvaluateD<Arm::Model>, "the designer's model must not expose d");
   static_assert(!CanEvaluateAccel<Arm::Model>, "the designer's model must not expose q''");
   static_assert(!NominalModel<Arm>, "the arm (truth) is not a model a controller can take");
@@ -141,7 +197,7 @@ TEST(Robots, ControllersCannotSeeTheTruth) {
   static_assert(!HasInputMap<TwoLinkArm>);
   using Loop = MultiClosedLoop<Arm, SinusoidReference>;
   static_assert(std::is_same_v<std::remove_cvref_t<decltype(std::declval<Loop>().controller(0))>,
-                               ObserverController<ManipulatorModel>>);
+                               ObserverController<UrdfJointModel>>);
   SUCCEED();
 }
 

@@ -149,8 +149,8 @@ TEST(TwoLink, PerJointGainsOverrideTheCommonTable) {
 }
 
 TEST(TwoLink, RefusesSingleJointOnlyOptionsInsteadOfIgnoringThem) {
-  // The multi-joint loops have no Levant source or anti-windup: each is an error naming the key,
-  // never silently dropped (sensors, saturation and sampled mode they have: MultiJoint below).
+  // The multi-joint loops have no anti-windup: an error naming the key, never silently dropped
+  // (sensors, saturation, sampled mode and every derivative source they have: MultiJoint below).
   const std::string base = std::string(FXSMC_SOURCE_DIR) + "/configs/examples/two_link.toml";
   const auto message = [&](const std::string& set) {
     try {
@@ -161,7 +161,6 @@ TEST(TwoLink, RefusesSingleJointOnlyOptionsInsteadOfIgnoringThem) {
     return std::string("(accepted)");
   };
   for (const auto& [set, key] : std::vector<std::pair<std::string, std::string>>{
-           {"simulation.derivatives=\"levant\"", "simulation.derivatives"},
            {"actuator.anti_windup=true", "actuator.anti_windup"}}) {
     const std::string m = message(set);
     EXPECT_NE(m.find(key), std::string::npos) << set << ": " << m;
@@ -254,6 +253,37 @@ TEST(MultiJoint, SampledModeHoldsTheTorquesAndAgreesWithContinuousAtTsEqualH) {
                             std::string("simulation.derivatives=\"") + src + "\""}));
       EXPECT_TRUE(o.sim.status.ok()) << cfg << " " << src << ": " << o.sim.status.describe();
       EXPECT_NE(o.metrics[0].IAE_e1, s.metrics[0].IAE_e1) << cfg << " " << src;
+    }
+  }
+}
+
+// The Levant source in continuous mode, per joint (sim/multi_loop.hpp MultiSystem): it is used
+// (the run differs from backward differences), it tracks (every joint's |e1| below 0.05 rad after
+// 2 s, where the backward-difference run is below 0.01), and it agrees with the sampled
+// controllers' Levant source at Ts = h (the same differentiator on the same samples; the
+// sampled loop holds the torque over the step where the continuous one re-evaluates the law in
+// every RK4 stage, so IAE_e1 agrees to 5 %, as the backward-difference pair does to 3 % above).
+TEST(MultiJoint, LevantSourceInContinuousModePerJoint) {
+  for (const std::string& cfg : {std::string(FXSMC_SOURCE_DIR) + "/configs/examples/two_link.toml",
+                                 std::string(FXSMC_SOURCE_DIR) + "/configs/robots/two_link.toml"}) {
+    const std::vector<std::string> lev = {"simulation.t_final=4",
+                                          "simulation.derivatives=\"levant\""};
+    const MultiRunOutput c = run_multi(load_config(cfg, lev));
+    ASSERT_TRUE(c.sim.status.ok()) << cfg << ": " << c.sim.status.describe();
+    const MultiRunOutput bd = run_multi(load_config(cfg, {"simulation.t_final=4"}));
+    std::vector<std::string> samp = lev;
+    samp.emplace_back("simulation.controller_mode=\"sampled\"");
+    const MultiRunOutput s = run_multi(load_config(cfg, samp));
+    ASSERT_TRUE(s.sim.status.ok()) << cfg << ": " << s.sim.status.describe();
+    for (std::size_t j = 0; j < 2; ++j) {
+      EXPECT_NE(c.metrics[j].IAE_e1, bd.metrics[j].IAE_e1) << cfg << " joint " << j + 1;
+      double worst = 0.0;
+      for (const Signals& x : c.sim.logs[j]) {
+        if (x.t >= 2.0) worst = std::max(worst, std::abs(x.e1));
+      }
+      EXPECT_LT(worst, 0.05) << cfg << " joint " << j + 1;
+      EXPECT_NEAR(c.metrics[j].IAE_e1, s.metrics[j].IAE_e1, 0.05 * s.metrics[j].IAE_e1)
+          << cfg << " joint " << j + 1;
     }
   }
 }

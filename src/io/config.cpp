@@ -863,22 +863,13 @@ void validate_two_link(const RunConfig& c, Validator& v) {
 }
 
 // The multi-joint loops (sim/multi_loop.hpp, continuous; sim/multi_sampled.hpp, sampled) have
-// a [measurement] sensor per joint and [actuator] u_max on every joint's torque; no Levant
-// source in continuous mode (the sampled controllers have it) and no anti-windup: refuse, never
-// ignore, those.
+// a [measurement] sensor per joint, [actuator] u_max on every joint's torque and every derivative
+// source; no anti-windup: refuse, never ignore, it.
 void refuse_single_joint_only(const RunConfig& c, Validator& v) {
   const std::string why = fmt::format(
       "is not supported with plant.model = \"{}\" (single-joint "
       "only)",
       to_string(c.plant_kind));
-  if (c.controller.derivatives == DerivativeSource::kLevant &&
-      c.sim.mode != ControllerMode::kSampled) {
-    v.fail("simulation.derivatives", "\"levant\"",
-           fmt::format("is not supported with plant.model = \"{}\" in continuous mode (the "
-                       "multi-joint loop holds backward differences; sampled mode has the Levant "
-                       "source)",
-                       to_string(c.plant_kind)));
-  }
   if (c.extras.actuator.anti_windup) {
     v.fail("actuator.anti_windup", "true",
            why +
@@ -1065,6 +1056,31 @@ void validate_urdf(const RunConfig& c, Validator& v) {
     } catch (const std::invalid_argument& e) {
       v.fail(key, "\"" + u.tau_d[i] + "\"",
              fmt::format("is not a valid expression in t, q_{0}, dq_{0}: {1}", j, e.what()));
+    }
+  }
+  // delta1_i, delta2_i: compiled and probed at the initial state (x1 = q_i(0), xhat2 =
+  // xhat2_i(0)), as an expression plant's delta1 / delta2.
+  for (const auto& [name, exprs] :
+       {std::pair<const char*, const std::vector<std::string>*>{"plant.delta1", &u.delta1},
+        {"plant.delta2", &u.delta2}}) {
+    if (!sized(name, exprs->size())) continue;
+    for (std::size_t i = 0; i < exprs->size(); ++i) {
+      const std::string key = fmt::format("{}[{}]", name, i);
+      const std::string& text = (*exprs)[i];
+      try {
+        const Expr e(text, {"t", "x1", "xhat2"}, c.expression_plant.constants);
+        const int k = static_cast<int>(i);
+        const double x = e(c.sim.t0, urdf_at(u.x1, k, 0.0), urdf_at(u.xhat2, k, 0.0));
+        if (!std::isfinite(x) || x < 0.0) {
+          v.fail(key, "\"" + text + "\"",
+                 fmt::format("returned {} at the initial state (t = {}, x1 and xhat2 from "
+                             "[initial]); a bound must be finite and non-negative",
+                             format_value(x), format_value(c.sim.t0)));
+        }
+      } catch (const std::invalid_argument& e) {
+        v.fail(key, "\"" + text + "\"",
+               fmt::format("is not a valid expression in t, x1, xhat2: {}", e.what()));
+      }
     }
   }
 }

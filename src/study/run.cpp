@@ -94,7 +94,7 @@ SimStatus drive_two_link(const RunConfig& cfg, const StopSource* stop, Sinks&...
   }
   Loop loop(arm, cfg.two_link.reference, cc);
   loop.set_saturation(cfg.extras.actuator.u_max);
-  TwoLinkSystem sys(loop, cfg.sim.step, cfg.extras.measurement);
+  TwoLinkSystem sys(loop, cfg.sim.step, cfg.extras.measurement, cfg.extras.levant);
   Loop::MState x0;
   for (int i = 0; i < kTwoLinkJoints; ++i) {
     x0.segment<kNx>(Loop::base(i)) =

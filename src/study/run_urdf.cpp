@@ -24,6 +24,14 @@ std::vector<UrdfJoint> urdf_joints(const RunConfig& cfg, const UrdfRobot& robot)
                      cfg.expression_plant.constants);
       j.has_tau_d = true;
     }
+    if (!u.delta1.empty()) {
+      j.delta1 = Expr(u.delta1[k], {"t", "x1", "xhat2"}, cfg.expression_plant.constants);
+      j.has_delta1 = true;
+    }
+    if (!u.delta2.empty()) {
+      j.delta2 = Expr(u.delta2[k], {"t", "x1", "xhat2"}, cfg.expression_plant.constants);
+      j.has_delta2 = true;
+    }
     j.eta = urdf_at(u.eta, i, 1.0);
     j.d_dot_bound = urdf_at(u.d_dot_bound, i, 1.1);
     j.nominal_q = urdf_at(u.nominal_q, i, 0.0);
@@ -78,7 +86,7 @@ SimStatus drive_urdf(const RunConfig& cfg, const UrdfRobot& robot, const StopSou
   }
   Loop loop(arm, refs, cc);
   loop.set_saturation(cfg.extras.actuator.u_max);
-  Sys sys(loop, cfg.sim.step, cfg.extras.measurement);
+  Sys sys(loop, cfg.sim.step, cfg.extras.measurement, cfg.extras.levant);
   return drive(sys, x0, cfg.sim, stop, sinks...)[0];
 }
 

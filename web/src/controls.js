@@ -215,6 +215,7 @@ export class Controls {
   buildRow({ key, value }) {
     const row = el('div', { class: `row type-${key.type}`, dataset: { key: key.name } });
     const tip = [key.help, key.rule && `rule: ${key.rule}`, key.unit && `unit: ${key.unit}`,
+      key.default && `default: ${key.default.replace(/`/g, '')}`,
       key.applies_when && `applies when ${key.applies_when}`].filter(Boolean).join('\n');
     row.title = `${key.name}\n${tip}`;
     const baseId = idFor(key.name);

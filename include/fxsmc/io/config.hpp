@@ -80,7 +80,10 @@ struct UrdfConfig {
   std::vector<std::string> tau_d;   ///< tau_d,i(t, q_i, dq_i), N m; empty: none
   std::vector<double> eta;          ///< Assumption 1 per joint; empty: 1
   std::vector<double> d_dot_bound;  ///< |d'| term of delta2 (eq. 36 form); empty: 1.1
-  std::vector<double> nominal_q;    ///< configuration of the "fixed" nominal models; empty: 0
+  /// delta1_i, delta2_i (Assumption 2) as expressions in t, x1, xhat2; empty: derived from the
+  /// nominal model (eq. 36's form; 0 for "diagonal" and "computed-torque", whose f_i = 0).
+  std::vector<std::string> delta1, delta2;
+  std::vector<double> nominal_q;  ///< configuration of the "fixed" nominal models; empty: 0
   UrdfNominal nominal{UrdfNominal::kFixed};  ///< what the controllers know (plant/urdf_arm.hpp)
   double nominal_scale{1.0};  ///< every link's mass and inertia x this in the controllers' model
   UrdfLimits limits{UrdfLimits::kIgnore};  ///< the URDF's position limits in the true dynamics

@@ -58,6 +58,9 @@ struct UrdfJoint {
   double upper{std::numeric_limits<double>::infinity()};
   double limit_k{0.0};
   double limit_b{0.0};
+  /// plant.delta1 / plant.delta2: the designer's bounds as expressions in (t, x1, xhat2).
+  Expr delta1, delta2;
+  bool has_delta1{false}, has_delta2{false};
   /// The limit torque at (q, q'): past a limit, -k (penetration) - b q', never pulling the joint
   /// further out (a one-sided penalty, as a contact); 0 inside [lower, upper].
   [[nodiscard]] double limit_torque(double q, double qd) const noexcept {
@@ -93,13 +96,38 @@ struct EnumNames<UrdfNominal> {
 /// for 1..kMaxUrdfJoints joints).
 inline constexpr int kMaxUrdfJoints = 7;
 
+/// Joint i's nominal model (what its controller knows): f_i, g_i and eta_i of the manipulator
+/// form, and delta1_i, delta2_i of Assumption 2 either derived from it (eq. 36's form: the
+/// manipulator model's own) or, where plant.delta1 / plant.delta2 give them, the designer's
+/// expressions in (t, x1, xhat2).
+class UrdfJointModel {
+ public:
+  UrdfJointModel() = default;
+  UrdfJointModel(const ManipulatorModel& m, const UrdfJoint& j)
+      : m_(m), d1_(j.delta1), d2_(j.delta2), has_d1_(j.has_delta1), has_d2_(j.has_delta2) {}
+  [[nodiscard]] double f(double t, double x1, double x2) const noexcept { return m_.f(t, x1, x2); }
+  [[nodiscard]] double g(double t, double x1) const noexcept { return m_.g(t, x1); }
+  [[nodiscard]] double delta1(double t, double x1, double xh2) const noexcept {
+    return has_d1_ ? d1_(t, x1, xh2) : m_.delta1(t, x1, xh2);
+  }
+  [[nodiscard]] double delta2(double t, double x1, double xh2) const noexcept {
+    return has_d2_ ? d2_(t, x1, xh2) : m_.delta2(t, x1, xh2);
+  }
+  [[nodiscard]] double eta() const noexcept { return m_.eta(); }
+
+ private:
+  ManipulatorModel m_;
+  Expr d1_, d2_;
+  bool has_d1_{false}, has_d2_{false};
+};
+
 template <int N>
 class UrdfArm {
  public:
   static constexpr int kJoints = N;
   using Vec = Eigen::Matrix<double, N, 1>;
   using Mat = Eigen::Matrix<double, N, N>;
-  using Model = ManipulatorModel;
+  using Model = UrdfJointModel;
 
   /// robot: the truth; nominal: the controllers' skeleton (its mass scale applied).
   UrdfArm(UrdfRobot robot, UrdfRobot nominal, std::vector<UrdfJoint> joints, UrdfNominal kind)
@@ -121,7 +149,7 @@ class UrdfArm {
       mp.MGL = 0.0;
       mp.eta = j.eta;
       mp.d_dot_bound = j.d_dot_bound;
-      models_[static_cast<std::size_t>(i)] = ManipulatorModel(mp, j.c1);
+      models_[static_cast<std::size_t>(i)] = UrdfJointModel(ManipulatorModel(mp, j.c1), j);
       jbar_[static_cast<std::size_t>(i)] = mp.J;
     }
   }

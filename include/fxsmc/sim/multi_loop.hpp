@@ -3,16 +3,18 @@
 /// joint with exactly the single-joint layout of closed_loop.hpp:
 ///   X = [x1_1, x2_1, ctrl_1(7) | x1_2, x2_2, ctrl_2(7) | ...],  x1_i = q_i, x2_i = q_i'.
 /// Joint i's controller sees only its measured q_i, its reference and its own states; the plant
-/// integrates the coupled q'' = accel(t, q, q', u). Same RK4, same held backward differences per
-/// joint, same Signals per joint as the single-joint loop. With a [measurement] model every joint
-/// has its own sensor (the same model, its own noise stream: seed + i for joint i + 1), sampled
-/// once per step as in the single-joint loop; [actuator] u_max saturates every joint's torque.
+/// integrates the coupled q'' = accel(t, q, q', u). Same RK4, same held derivative sources per
+/// joint (backward differences or Levant's), same Signals per joint as the single-joint loop. With
+/// a [measurement] model every joint has its own sensor (the same model, its own noise stream: seed
+/// + i for joint i + 1), sampled once per step as in the single-joint loop; [actuator] u_max
+/// saturates every joint's torque.
 #pragma once
 
 #include <Eigen/Core>
 #include <array>
 #include <vector>
 
+#include "fxsmc/control/levant.hpp"
 #include "fxsmc/plant/two_link.hpp"
 #include "fxsmc/sim/measurement.hpp"
 #include "fxsmc/sim/signals.hpp"
@@ -173,7 +175,9 @@ class MultiClosedLoop {
   double u_max_{0.0};
 };
 
-/// The N-joint system of the engine: held backward differences per joint (continuous mode).
+/// The N-joint system of the engine (continuous mode): per joint a held derivative source, the
+/// backward differences or (simulation.derivatives = "levant") a Levant differentiator on the
+/// joint's measured q_i, as the single-joint loop (closed_loop.hpp BasicContinuousSystem).
 template <MultiPlant P, class Ref>
 class MultiSystem {
  public:
@@ -183,13 +187,18 @@ class MultiSystem {
   static constexpr int kJoints = Loop::kN;
   using Evaluation = LoopEvaluation<double, kJoints, StateVec>;
 
-  /// `m`: the sensor model of every joint (joint i + 1's noise seeded with m.seed + i).
-  MultiSystem(const Loop& loop, double step, const MeasurementParams& m = {})
+  /// `m`: the sensor model of every joint (joint i + 1's noise seeded with m.seed + i); `lp`:
+  /// the Levant parameters of every joint, used when the controllers' derivative source is
+  /// DerivativeSource::kLevant.
+  MultiSystem(const Loop& loop, double step, const MeasurementParams& m = {},
+              const LevantParams& lp = {})
       : loop_(loop),
         bd_(static_cast<std::size_t>(kJoints), BackwardDifference(step)),
-        sensed_(m.active()) {
+        sensed_(m.active()),
+        levant_(loop.controller(0).config().derivatives == DerivativeSource::kLevant) {
     sensors_.reserve(static_cast<std::size_t>(kJoints));
     for (int i = 0; i < kJoints; ++i) sensors_.emplace_back(joint_measurement(m, i));
+    if (levant_) lev_.assign(static_cast<std::size_t>(kJoints), LevantSource(lp, step));
   }
 
   /// Held over step k: each joint's measured q_i (its sensor's output when a [measurement]
@@ -200,7 +209,8 @@ class MultiSystem {
       const RefSample r = loop_.reference(i)(t);
       const double q = x[Loop::base(i) + kX1];
       y_[j] = sensed_ ? sensors_[j].sample(q) : q;
-      held_[j] = bd_[j].push(y_[j], r.x2d, x[Loop::base(i) + kNPlant + kPInt]);
+      const double p_int = x[Loop::base(i) + kNPlant + kPInt];
+      held_[j] = levant_ ? lev_[j].push(y_[j], r.x1d, p_int) : bd_[j].push(y_[j], r.x2d, p_int);
     }
   }
   /// Without a sensor model the controllers see the stage values of q (as the single-joint loop).
@@ -227,8 +237,10 @@ class MultiSystem {
  private:
   Loop loop_;
   std::vector<BackwardDifference> bd_;  // allocated once, at construction
+  std::vector<LevantSource> lev_;       // one per joint with the Levant source, else empty
   std::vector<Sensor> sensors_;         // one per joint, allocated once
   bool sensed_{false};
+  bool levant_{false};
   typename Loop::Held held_{};
   typename Loop::Meas y_{};
 };
