@@ -183,6 +183,30 @@ TEST(Robots, DeltaBoundsAsExpressionsPerJoint) {
   }
 }
 
+// Issue 17's goal: the PUMA 560 (configs/robots/puma560.toml) tracks every joint's 0.5 rad,
+// 0.5 Hz reference with |e1_i| < 1e-3 rad after 1 s under a 20 % model error
+// (computed-torque, nominal_scale = 1.2, continuous mode), with the shipped observer gain
+// c1 = 5. With Table 1's c1 = 1e-4, x-hat2 integrates the model error open-loop (eq. 14 has no
+// measurement in x-hat2'), the input map's Coriolis term at x-hat2 grows with it and the run
+// diverges before 2 s (docs/robots.md, "The observer's c1").
+TEST(Robots, PumaTracksUnderTwentyPercentModelError) {
+  const std::string cfg = std::string(FXSMC_SOURCE_DIR) + "/configs/robots/puma560.toml";
+  const MultiRunOutput r = run_multi(load_config(cfg, {"plant.nominal_scale=1.2"}));
+  ASSERT_TRUE(r.sim.status.ok()) << r.sim.status.describe();
+  ASSERT_EQ(r.sim.logs.size(), 6U);
+  for (std::size_t j = 0; j < 6; ++j) {
+    double worst = 0.0;
+    for (const Signals& x : r.sim.logs[j]) {
+      if (x.t >= 1.0) worst = std::max(worst, std::abs(x.e1));
+    }
+    EXPECT_LT(worst, 1e-3) << "joint " << j + 1;
+  }
+  const MultiRunOutput t1 =
+      run_multi(load_config(cfg, {"plant.nominal_scale=1.2", "gains.c[0]=1e-4"}));
+  EXPECT_TRUE(t1.sim.status.diverged());
+  EXPECT_LT(t1.sim.status.t, 2.0);
+}
+
 TEST(Robots, ControllersCannotSeeTheTruth) {
   using Arm = UrdfArm<2>;
   static_assert(MultiPlant<Arm>);
