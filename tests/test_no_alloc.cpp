@@ -11,6 +11,7 @@
 
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/sim/multi_loop.hpp"
+#include "fxsmc/sim/multi_sampled.hpp"
 #include "fxsmc/study/run.hpp"
 
 #include "support/alloc_counter.hpp"
@@ -90,6 +91,36 @@ TEST(Engine, TwoLinkLoopDoesNotAllocate) {
     x.segment<kNx>(Sys::Loop::base(i)) =
         initial_state(cfg.two_link.initial[static_cast<std::size_t>(i)]);
   expect_no_allocation(sys, x, one_second(cfg));
+}
+
+// The multi-joint loops with what they allocate at construction: a Levant source and a noisy
+// sensor per joint (continuous), and the sampled controllers per joint (MultiSampledSystem).
+TEST(Engine, TwoLinkLevantAndSampledLoopsDoNotAllocate) {
+  const RunConfig cfg =
+      load_config(FXSMC_SOURCE_DIR "/configs/examples/two_link.toml",
+                  {"simulation.derivatives=\"levant\"", "measurement.noise=\"gaussian\"",
+                   "measurement.noise_std=1e-5"});
+  const TwoLinkArm arm(cfg.two_link.params, {1e-4, 1e-4});
+  using Sys = MultiSystem<TwoLinkArm, SinusoidReference>;
+  Sys sys(Sys::Loop(arm, cfg.two_link.reference, {cfg.controller, cfg.controller}), cfg.sim.step,
+          cfg.extras.measurement, cfg.extras.levant);
+  Sys::StateVec x = Sys::StateVec::Zero();
+  std::array<CtrlState, 2> c0;
+  Eigen::Vector4d z0;
+  for (int i = 0; i < 2; ++i) {
+    const State xi = initial_state(cfg.two_link.initial[static_cast<std::size_t>(i)]);
+    x.segment<kNx>(Sys::Loop::base(i)) = xi;
+    c0[static_cast<std::size_t>(i)] = ctrl_part(xi);
+    z0[i] = xi[kX1];
+    z0[2 + i] = xi[kX2];
+  }
+  expect_no_allocation(sys, x, one_second(cfg));
+
+  RunConfig sc = cfg;
+  sc.sim.mode = ControllerMode::kSampled;
+  using SSys = MultiSampledSystem<TwoLinkArm, SinusoidReference>;
+  SSys ssys(arm, sc.two_link.reference, {sc.controller, sc.controller}, c0, sc.sim, sc.extras);
+  expect_no_allocation(ssys, z0, one_second(sc));
 }
 
 TEST(NoAlloc, CounterSeesAllocations) {
