@@ -228,6 +228,40 @@ TEST(Check, TwoLinkIsCheckedPerJoint) {
   fs::remove_all(out);
 }
 
+// URDF robots are checked per joint with their controllers' models (UrdfJointModel): the
+// two-link URDF with the fixed model is the hand-written arm's run (1e-11, docs/robots.md), so
+// every ratio equals the hand-written arm's check to 1e-6 relative (the runs' difference, ~1e-11,
+// enters the differenced delta2 and d' checks amplified by 1/h); the keys are the URDF's, and a
+// delta1 given as an expression is named as such.
+TEST(Check, UrdfRobotIsCheckedPerJointLikeTheHandWrittenArm) {
+  const fs::path out = temp_dir("urdf"), ref = temp_dir("urdf_ref");
+  nlohmann::json j, k;
+  const test::Outcome o = check(FXSMC_SOURCE_DIR "/configs/robots/two_link.toml", out,
+                                {"--set", "simulation.t_final=1"}, j);
+  ASSERT_TRUE(j.is_object()) << o.describe();
+  (void)check(kTwoLink, ref, {"--set", "simulation.t_final=1"}, k);
+  ASSERT_TRUE(k.is_object());
+  ASSERT_EQ(j["checks"].size(), k["checks"].size());
+  for (std::size_t i = 0; i < j["checks"].size(); ++i) {
+    const double a = j["checks"][i]["max_ratio"].get<double>();
+    const double b = k["checks"][i]["max_ratio"].get<double>();
+    EXPECT_NEAR(a, b, 1e-6 * std::abs(b))
+        << j["checks"][i]["name"] << " joint " << j["checks"][i]["joint"];
+    EXPECT_EQ(j["checks"][i]["violations"], k["checks"][i]["violations"]);
+  }
+  EXPECT_EQ(entry(j, "eta", 2)["key"], "plant.eta[1]");
+  EXPECT_EQ(j["plant"], "urdf");
+  nlohmann::json g;
+  (void)check(FXSMC_SOURCE_DIR "/configs/robots/two_link.toml", temp_dir("urdf_given"),
+              {"--set", "simulation.t_final=1", "--set", "plant.delta1=[\"100\", \"100\"]"}, g);
+  ASSERT_TRUE(g.is_object());
+  EXPECT_EQ(entry(g, "delta1", 2)["key"], "plant.delta1[1]");
+  EXPECT_FALSE(entry(g, "delta1", 1)["violated"].get<bool>());
+  EXPECT_DOUBLE_EQ(entry(g, "delta1", 1)["bound_at_max"].get<double>(), 100.0);
+  fs::remove_all(out);
+  fs::remove_all(ref);
+}
+
 // A diverged run is checked on its samples before the bad one; the divergence is reported too.
 TEST(Check, DivergedRunIsCheckedUpToTheBadSample) {
   const fs::path out = temp_dir("diverged");

@@ -7,6 +7,7 @@
 
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/study/run.hpp"
+#include "run_urdf.hpp"
 
 namespace fxsmc {
 
@@ -54,6 +55,20 @@ struct Keys {
 Keys keys_of(const RunConfig& cfg, int joint) {
   if (cfg.plant_kind == PlantKind::kExpression) {
     return {"plant.eta", "plant.delta1", "plant.delta2", ""};
+  }
+  if (cfg.plant_kind == PlantKind::kUrdf) {
+    const std::string i = fmt::format("[{}]", joint - 1);
+    const std::string form =
+        cfg.urdf.nominal == UrdfNominal::kFixed
+            ? "eq. (36) form of the fixed model: plant.damping" + i + ", plant.eta" + i
+            : fmt::format("derived: 0 (plant.nominal = \"{}\" has f_i = 0)",
+                          to_string(cfg.urdf.nominal));
+    return {"plant.eta" + i, cfg.urdf.delta1.empty() ? form : "plant.delta1" + i,
+            cfg.urdf.delta2.empty() ? form + (cfg.urdf.nominal == UrdfNominal::kFixed
+                                                  ? ", plant.d_dot_bound" + i + ", gains.c[0]"
+                                                  : "")
+                                    : "plant.delta2" + i,
+            "plant.d_dot_bound" + i};
   }
   if (cfg.plant_kind == PlantKind::kTwoLink) {
     const std::string i = fmt::format("[{}]", joint - 1);
@@ -124,9 +139,21 @@ CheckReport check_assumptions(const RunConfig& cfg, const StopSource* stop) {
   r.step = cfg.sim.step;
   r.lag = cfg.sim.mode == ControllerMode::kSampled ? samples_per_period(cfg.sim) : 1;
   if (cfg.plant_kind == PlantKind::kUrdf) {
-    throw ConfigError(
-        {Violation{"plant.model", "\"urdf\"",
-                   "is not supported by `fxsmc check` yet (docs/robots.md)", cfg.source}});
+    const MultiRunOutput run = run_multi(cfg, stop);
+    r.status = run.sim.status;
+    if (r.status.interrupted()) throw Interrupted(stop != nullptr ? stop->signal() : 0);
+    const std::vector<UrdfJointModel> models = urdf_joint_models(cfg);
+    for (std::size_t i = 0; i < models.size(); ++i) {
+      const int k = static_cast<int>(i);
+      // |d'| enters a bound only through eq. (36)'s delta2 of the fixed model (theta1 != 0).
+      const bool d_dot = cfg.urdf.nominal == UrdfNominal::kFixed && cfg.urdf.delta2.empty();
+      check_joint(
+          models[i], run.sim.logs[i], good_samples(run.sim.logs[i], r.status), r.lag, r.step, k + 1,
+          keys_of(cfg, k + 1),
+          d_dot ? std::optional<double>(urdf_at(cfg.urdf.d_dot_bound, k, 1.1)) : std::nullopt,
+          r.checks);
+    }
+    return r;
   }
   if (is_multi_joint(cfg)) {
     const MultiRunOutput run = run_multi(cfg, stop);

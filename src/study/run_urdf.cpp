@@ -110,6 +110,20 @@ auto with_joint_count(int n, F&& f) {
 
 }  // namespace
 
+std::vector<UrdfJointModel> urdf_joint_models(const RunConfig& cfg) {
+  const UrdfRobot robot = UrdfRobot::load(urdf_robot_spec(cfg));
+  return with_joint_count(robot.dofs(), [&](auto nc) {
+    constexpr int kN = decltype(nc)::value;
+    UrdfRobotSpec ns = urdf_robot_spec(cfg);
+    ns.mass_scale = cfg.urdf.nominal_scale;
+    const UrdfArm<kN> arm(robot, UrdfRobot::load(ns), urdf_joints(cfg, robot), cfg.urdf.nominal);
+    std::vector<UrdfJointModel> m;
+    m.reserve(static_cast<std::size_t>(kN));
+    for (int i = 0; i < kN; ++i) m.push_back(arm.model(i));
+    return m;
+  });
+}
+
 MultiRunOutput run_multi_urdf(const RunConfig& cfg, const StopSource* stop) {
   const UrdfRobot robot = UrdfRobot::load(urdf_robot_spec(cfg));
   return with_joint_count(robot.dofs(), [&](auto nc) {

@@ -11,6 +11,9 @@ namespace fxsmc {
 /// The joints of the URDF arm of cfg (friction, tau_d, the nominal models' numbers).
 [[nodiscard]] std::vector<UrdfJoint> urdf_joints(const RunConfig& cfg, const UrdfRobot& robot);
 
+/// Joint i's nominal model, as the run of cfg gives it to joint i's controller (`fxsmc check`).
+[[nodiscard]] std::vector<UrdfJointModel> urdf_joint_models(const RunConfig& cfg);
+
 /// run_multi(cfg) and run_summary(cfg) for plant.model = "urdf".
 [[nodiscard]] MultiRunOutput run_multi_urdf(const RunConfig& cfg, const StopSource* stop);
 [[nodiscard]] RunSummary run_summary_urdf(const RunConfig& cfg, bool keep_spectrum,
