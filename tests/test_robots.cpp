@@ -207,6 +207,30 @@ TEST(Robots, PumaTracksUnderTwentyPercentModelError) {
   EXPECT_LT(t1.sim.status.t, 2.0);
 }
 
+// The second goal: sampled mode at Ts = 1 ms through the "diagonal" model with the same 20 %
+// error (configs/robots/puma560_sampled.toml: Levant source, c1 = 20): every |e1_i| < 1e-3 rad
+// after 1 s. With backward differences it diverges within 0.3 s (the input-gain error makes
+// each joint's d depend on its own command, docs/robots.md).
+TEST(Robots, PumaSampledDiagonalTracksUnderTwentyPercentModelError) {
+  const std::string cfg = std::string(FXSMC_SOURCE_DIR) + "/configs/robots/puma560_sampled.toml";
+  const RunConfig c = load_config(cfg);
+  ASSERT_EQ(c.sim.mode, ControllerMode::kSampled);
+  ASSERT_EQ(c.urdf.nominal, UrdfNominal::kDiagonal);
+  ASSERT_EQ(c.urdf.nominal_scale, 1.2);
+  const MultiRunOutput r = run_multi(c);
+  ASSERT_TRUE(r.sim.status.ok()) << r.sim.status.describe();
+  for (std::size_t j = 0; j < 6; ++j) {
+    double worst = 0.0;
+    for (const Signals& x : r.sim.logs[j]) {
+      if (x.t >= 1.0) worst = std::max(worst, std::abs(x.e1));
+    }
+    EXPECT_LT(worst, 1e-3) << "joint " << j + 1;
+  }
+  const MultiRunOutput bd = run_multi(
+      load_config(cfg, {"simulation.t_final=1", "simulation.derivatives=\"backward-difference\""}));
+  EXPECT_TRUE(bd.sim.status.diverged());
+}
+
 TEST(Robots, ControllersCannotSeeTheTruth) {
   using Arm = UrdfArm<2>;
   static_assert(MultiPlant<Arm>);
