@@ -1038,51 +1038,40 @@ void validate_urdf(const RunConfig& c, Validator& v) {
   each("initial.x2", u.x2, bounded, within.c_str());
   each("initial.xhat1", u.xhat1, bounded, within.c_str());
   each("initial.xhat2", u.xhat2, bounded, within.c_str());
-  if (!sized("plant.tau_d", u.tau_d.size())) return;
-  for (std::size_t i = 0; i < u.tau_d.size(); ++i) {
-    const int j = static_cast<int>(i) + 1;
-    const std::string key = fmt::format("plant.tau_d[{}]", i);
-    try {
-      const Expr e(u.tau_d[i], {"t", fmt::format("q_{}", j), fmt::format("dq_{}", j)},
-                   c.expression_plant.constants);
+  // Per-joint expressions, each compiled and probed once at joint j's initial state (a, b:
+  // the values of its second and third variable there): tau_d in (t, q_j, dq_j); delta1,
+  // delta2 in (t, x1, xhat2), which must also be non-negative (Assumption 2), as an expression
+  // plant's.
+  const auto exprs = [&](const char* key, const std::vector<std::string>& texts, bool bound,
+                         const std::vector<double>& a, const std::vector<double>& b) {
+    if (!sized(key, texts.size())) return;
+    for (std::size_t i = 0; i < texts.size(); ++i) {
       const int k = static_cast<int>(i);
-      const double x = e(c.sim.t0, urdf_at(u.x1, k, 0.0), urdf_at(u.x2, k, 0.0));
-      if (!std::isfinite(x)) {
-        v.fail(key, "\"" + u.tau_d[i] + "\"",
-               fmt::format("returned {} at the initial state (t = {}, q_{} and dq_{} from "
-                           "[initial])",
-                           format_value(x), format_value(c.sim.t0), j, j));
-      }
-    } catch (const std::invalid_argument& e) {
-      v.fail(key, "\"" + u.tau_d[i] + "\"",
-             fmt::format("is not a valid expression in t, q_{0}, dq_{0}: {1}", j, e.what()));
-    }
-  }
-  // delta1_i, delta2_i: compiled and probed at the initial state (x1 = q_i(0), xhat2 =
-  // xhat2_i(0)), as an expression plant's delta1 / delta2.
-  for (const auto& [name, exprs] :
-       {std::pair<const char*, const std::vector<std::string>*>{"plant.delta1", &u.delta1},
-        {"plant.delta2", &u.delta2}}) {
-    if (!sized(name, exprs->size())) continue;
-    for (std::size_t i = 0; i < exprs->size(); ++i) {
-      const std::string key = fmt::format("{}[{}]", name, i);
-      const std::string& text = (*exprs)[i];
+      const std::vector<std::string> vars =
+          bound ? std::vector<std::string>{"t", "x1", "xhat2"}
+                : std::vector<std::string>{"t", fmt::format("q_{}", k + 1),
+                                           fmt::format("dq_{}", k + 1)};
+      const std::string at = fmt::format("{}[{}]", key, i), shown = "\"" + texts[i] + "\"";
       try {
-        const Expr e(text, {"t", "x1", "xhat2"}, c.expression_plant.constants);
-        const int k = static_cast<int>(i);
-        const double x = e(c.sim.t0, urdf_at(u.x1, k, 0.0), urdf_at(u.xhat2, k, 0.0));
-        if (!std::isfinite(x) || x < 0.0) {
-          v.fail(key, "\"" + text + "\"",
-                 fmt::format("returned {} at the initial state (t = {}, x1 and xhat2 from "
-                             "[initial]); a bound must be finite and non-negative",
-                             format_value(x), format_value(c.sim.t0)));
+        const Expr e(texts[i], vars, c.expression_plant.constants);
+        const double x = e(c.sim.t0, urdf_at(a, k, 0.0), urdf_at(b, k, 0.0));
+        if (!std::isfinite(x) || (bound && x < 0.0)) {
+          v.fail(at, shown,
+                 fmt::format("returned {} at the initial state (t = {}, {} and {} from "
+                             "[initial]){}",
+                             format_value(x), format_value(c.sim.t0), vars[1], vars[2],
+                             bound ? "; a bound must be finite and non-negative" : ""));
         }
       } catch (const std::invalid_argument& e) {
-        v.fail(key, "\"" + text + "\"",
-               fmt::format("is not a valid expression in t, x1, xhat2: {}", e.what()));
+        v.fail(
+            at, shown,
+            fmt::format("is not a valid expression in t, {}, {}: {}", vars[1], vars[2], e.what()));
       }
     }
-  }
+  };
+  exprs("plant.tau_d", u.tau_d, false, u.x1, u.x2);
+  exprs("plant.delta1", u.delta1, true, u.x1, u.xhat2);
+  exprs("plant.delta2", u.delta2, true, u.x1, u.xhat2);
 }
 
 /// A sweep or settle spec given where a run configuration belongs (simulate, validate): every

@@ -138,35 +138,33 @@ CheckReport check_assumptions(const RunConfig& cfg, const StopSource* stop) {
   CheckReport r;
   r.step = cfg.sim.step;
   r.lag = cfg.sim.mode == ControllerMode::kSampled ? samples_per_period(cfg.sim) : 1;
-  if (cfg.plant_kind == PlantKind::kUrdf) {
-    const MultiRunOutput run = run_multi(cfg, stop);
-    r.status = run.sim.status;
-    if (r.status.interrupted()) throw Interrupted(stop != nullptr ? stop->signal() : 0);
-    const std::vector<UrdfJointModel> models = urdf_joint_models(cfg);
-    for (std::size_t i = 0; i < models.size(); ++i) {
-      const int k = static_cast<int>(i);
-      // |d'| enters a bound only through eq. (36)'s delta2 of the fixed model (theta1 != 0).
-      const bool d_dot = cfg.urdf.nominal == UrdfNominal::kFixed && cfg.urdf.delta2.empty();
-      check_joint(
-          models[i], run.sim.logs[i], good_samples(run.sim.logs[i], r.status), r.lag, r.step, k + 1,
-          keys_of(cfg, k + 1),
-          d_dot ? std::optional<double>(urdf_at(cfg.urdf.d_dot_bound, k, 1.1)) : std::nullopt,
-          r.checks);
-    }
-    return r;
-  }
   if (is_multi_joint(cfg)) {
     const MultiRunOutput run = run_multi(cfg, stop);
     r.status = run.sim.status;
     if (r.status.interrupted()) throw Interrupted(stop != nullptr ? stop->signal() : 0);
     if (r.status.reason == SimStatus::Reason::kGVanished) throw_g_vanished(cfg, r.status);
-    const TwoLinkArm arm(cfg.two_link.params,
-                         {cfg.two_link.gains[0].c[0], cfg.two_link.gains[1].c[0]});
-    for (int i = 0; i < TwoLinkArm::kJoints; ++i) {
+    const auto joint = [&](int i, const auto& model, std::optional<double> d_dot_bound) {
       const auto& log = run.sim.logs[static_cast<std::size_t>(i)];
-      check_joint(arm.model(i), log, good_samples(log, r.status), r.lag, r.step, i + 1,
-                  keys_of(cfg, i + 1), cfg.two_link.params.d_dot_bound[static_cast<std::size_t>(i)],
-                  r.checks);
+      check_joint(model, log, good_samples(log, r.status), r.lag, r.step, i + 1,
+                  keys_of(cfg, i + 1), d_dot_bound, r.checks);
+    };
+    if (cfg.plant_kind == PlantKind::kUrdf) {
+      // |d'| enters a bound only through eq. (36)'s delta2 of the fixed model (theta1 != 0).
+      const bool d_dot = cfg.urdf.nominal == UrdfNominal::kFixed && cfg.urdf.delta2.empty();
+      const std::vector<UrdfJointModel> models = urdf_joint_models(cfg);
+      for (std::size_t i = 0; i < models.size(); ++i) {
+        const int k = static_cast<int>(i);
+        joint(k, models[i],
+              d_dot
+                  ? std::optional<double>(urdf_at(cfg.urdf.d_dot_bound, k, UrdfJoint{}.d_dot_bound))
+                  : std::nullopt);
+      }
+    } else {
+      const TwoLinkArm arm(cfg.two_link.params,
+                           {cfg.two_link.gains[0].c[0], cfg.two_link.gains[1].c[0]});
+      for (int i = 0; i < TwoLinkArm::kJoints; ++i) {
+        joint(i, arm.model(i), cfg.two_link.params.d_dot_bound[static_cast<std::size_t>(i)]);
+      }
     }
     return r;
   }

@@ -4,9 +4,9 @@
 
 #include <stdexcept>
 
+#include "drive_arm.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/sim/multi_loop.hpp"
-#include "fxsmc/sim/multi_sampled.hpp"
 #include "run_urdf.hpp"
 
 namespace fxsmc {
@@ -77,30 +77,9 @@ SimStatus drive_two_link(const RunConfig& cfg, const StopSource* stop, Sinks&...
     cc[i] = cfg.controller;
     cc[i].gains = cfg.two_link.gains[i];
   }
-  const TwoLinkArm arm = two_link_arm(cfg);
-  using Loop = TwoLinkSystem::Loop;
-  if (cfg.sim.mode == ControllerMode::kSampled) {
-    using SSys = MultiSampledSystem<TwoLinkArm, SinusoidReference>;
-    std::array<CtrlState, kTwoLinkJoints> c0;
-    SSys::StateVec z0;
-    for (int i = 0; i < kTwoLinkJoints; ++i) {
-      const State xi = initial_state(cfg.two_link.initial[static_cast<std::size_t>(i)]);
-      c0[static_cast<std::size_t>(i)] = ctrl_part(xi);
-      z0[i] = xi[kX1];
-      z0[kTwoLinkJoints + i] = xi[kX2];
-    }
-    SSys sys(arm, cfg.two_link.reference, cc, c0, cfg.sim, cfg.extras);
-    return drive(sys, z0, cfg.sim, stop, sinks...)[0];
-  }
-  Loop loop(arm, cfg.two_link.reference, cc);
-  loop.set_saturation(cfg.extras.actuator.u_max);
-  TwoLinkSystem sys(loop, cfg.sim.step, cfg.extras.measurement, cfg.extras.levant);
-  Loop::MState x0;
-  for (int i = 0; i < kTwoLinkJoints; ++i) {
-    x0.segment<kNx>(Loop::base(i)) =
-        initial_state(cfg.two_link.initial[static_cast<std::size_t>(i)]);
-  }
-  return drive(sys, x0, cfg.sim, stop, sinks...)[0];
+  std::array<State, kTwoLinkJoints> x0;
+  for (std::size_t i = 0; i < x0.size(); ++i) x0[i] = initial_state(cfg.two_link.initial[i]);
+  return drive_arm(two_link_arm(cfg), cfg.two_link.reference, cc, x0, cfg, stop, sinks...);
 }
 
 }  // namespace

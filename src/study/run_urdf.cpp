@@ -4,10 +4,9 @@
 
 #include <utility>
 
+#include "drive_arm.hpp"
 #include "fxsmc/control/bounds.hpp"
 #include "fxsmc/core/error.hpp"
-#include "fxsmc/sim/multi_loop.hpp"
-#include "fxsmc/sim/multi_sampled.hpp"
 
 namespace fxsmc {
 
@@ -32,9 +31,9 @@ std::vector<UrdfJoint> urdf_joints(const RunConfig& cfg, const UrdfRobot& robot)
       j.delta2 = Expr(u.delta2[k], {"t", "x1", "xhat2"}, cfg.expression_plant.constants);
       j.has_delta2 = true;
     }
-    j.eta = urdf_at(u.eta, i, 1.0);
-    j.d_dot_bound = urdf_at(u.d_dot_bound, i, 1.1);
-    j.nominal_q = urdf_at(u.nominal_q, i, 0.0);
+    j.eta = urdf_at(u.eta, i, j.eta);
+    j.d_dot_bound = urdf_at(u.d_dot_bound, i, j.d_dot_bound);
+    j.nominal_q = urdf_at(u.nominal_q, i, j.nominal_q);
     j.c1 = cfg.controller.gains.c[0];
     j.lower = robot.urdf_lower()[k];
     j.upper = robot.urdf_upper()[k];
@@ -55,39 +54,21 @@ template <int N, class... Sinks>
 SimStatus drive_urdf(const RunConfig& cfg, const UrdfRobot& robot, const StopSource* stop,
                      std::vector<double>& jbar, std::vector<double>& damping, Sinks&... sinks) {
   using Arm = UrdfArm<N>;
-  using Sys = MultiSystem<Arm, SinusoidReference>;
-  using Loop = typename Sys::Loop;
   UrdfRobotSpec ns = urdf_robot_spec(cfg);
   ns.mass_scale = cfg.urdf.nominal_scale;
   const Arm arm(robot, UrdfRobot::load(ns), urdf_joints(cfg, robot), cfg.urdf.nominal);
   std::array<ControllerConfig, N> cc;
   std::array<SinusoidReference, N> refs;
-  typename Loop::MState x0;
+  std::array<State, N> x0;
   for (int i = 0; i < N; ++i) {
     const RunConfig jc = joint_config(cfg, i);
     cc[static_cast<std::size_t>(i)] = cfg.controller;
     refs[static_cast<std::size_t>(i)] = jc.reference;
-    x0.template segment<kNx>(Loop::base(i)) = initial_state(jc.initial);
+    x0[static_cast<std::size_t>(i)] = initial_state(jc.initial);
     jbar.push_back(arm.nominal_inertia(i));
     damping.push_back(arm.joint(i).damping);
   }
-  if (cfg.sim.mode == ControllerMode::kSampled) {
-    using SSys = MultiSampledSystem<Arm, SinusoidReference>;
-    std::array<CtrlState, N> c0;
-    typename SSys::StateVec z0;
-    for (int i = 0; i < N; ++i) {
-      const State xi = x0.template segment<kNx>(Loop::base(i));
-      c0[static_cast<std::size_t>(i)] = ctrl_part(xi);
-      z0[i] = xi[kX1];
-      z0[N + i] = xi[kX2];
-    }
-    SSys sys(arm, refs, cc, c0, cfg.sim, cfg.extras);
-    return drive(sys, z0, cfg.sim, stop, sinks...)[0];
-  }
-  Loop loop(arm, refs, cc);
-  loop.set_saturation(cfg.extras.actuator.u_max);
-  Sys sys(loop, cfg.sim.step, cfg.extras.measurement, cfg.extras.levant);
-  return drive(sys, x0, cfg.sim, stop, sinks...)[0];
+  return drive_arm(arm, refs, cc, x0, cfg, stop, sinks...);
 }
 
 /// Calls f(std::integral_constant<int, N>) for the robot's joint count N.
