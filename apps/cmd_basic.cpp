@@ -78,9 +78,11 @@ int simulate_multi_joint(const RunConfig& cfg, const std::string& out) {
   fmt::print("  wrote {0}/timeseries.csv, {0}/metrics.json, {0}/joint1..{1}/\n", out,
              r.metrics.size());
   if (!r.sim.status.ok()) {
-    std::cerr << "fxsmc: " << r.sim.status.describe()
-              << "; the time series up to then is kept and metrics.json says \"partial\": true\n";
-    return kExitDiverged;
+    std::cerr << fmt::format(
+        "fxsmc: {}; the time series up to then is kept and metrics.json says \"status\": "
+        "\"{}\", \"partial\": true\n",
+        stop_message(cfg, r.sim.status), r.sim.status.word());
+    return kExitStopped;
   }
   return kExitOk;
 }
@@ -104,6 +106,7 @@ Command add_simulate(CLI::App& app) {
             prepare_output_dir(*out, *force);  // io/output.hpp: refuse foreign folders, mark ours
             if (is_multi_joint(cfg)) return simulate_multi_joint(cfg, *out);
             const RunOutput r = run_to_folder(cfg, *out, &cli_stop());
+            if (r.sim.status.interrupted()) throw Interrupted(cli_stop().signal());
             const Metrics& m = r.metrics;
             fmt::print("{} ({} derivatives{}), t_f = {:g} s, h = {:g} s: {}\n",
                        to_string(cfg.controller.method), to_string(cfg.controller.derivatives),
@@ -120,11 +123,12 @@ Command add_simulate(CLI::App& app) {
                        cfg.output.mat ? fmt::format(", {}/timeseries.mat", *out) : "");
             if (!r.sim.status.ok()) {
               std::cerr << fmt::format(
-                  "fxsmc: {}; the time series up to then is kept (its status column marks the bad "
-                  "last row) "
-                  "and every metric is partial (t <= {:g} s, metrics.json \"partial\": true)\n",
-                  r.sim.status.describe(), m.t_final);
-              return kExitDiverged;
+                  "fxsmc: {}; the time series up to then is kept{} and every metric is partial "
+                  "(t <= {:g} s, metrics.json \"status\": \"{}\", \"partial\": true)\n",
+                  stop_message(cfg, r.sim.status),
+                  r.sim.status.diverged() ? " (its status column marks the bad last row)" : "",
+                  m.t_final, r.sim.status.word());
+              return kExitStopped;
             }
             return kExitOk;
           }};

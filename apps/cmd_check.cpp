@@ -10,14 +10,10 @@
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/study/check.hpp"
+#include "fxsmc/study/run.hpp"
 #include "interrupt.hpp"
 
 namespace fxsmc::cli {
-namespace {
-/// A stated bound was violated along the run (docs/plants.md, "Choosing δ1, δ2 and η").
-constexpr int kExitBoundViolated = 4;
-}  // namespace
-
 Command add_check(CLI::App& app) {
   auto config = std::make_shared<std::string>();
   auto sets = std::make_shared<std::vector<std::string>>();
@@ -37,6 +33,7 @@ Command add_check(CLI::App& app) {
             const RunConfig cfg = load_config(*config, *sets);
             if (!out->empty()) prepare_output_dir(*out, *force);
             const CheckReport r = check_assumptions(cfg, &cli_stop());
+            if (r.status.interrupted()) throw Interrupted(cli_stop().signal());
             if (!out->empty()) {
               FileSet files;
               files.add(*out + "/check.json", check_json(cfg, r).dump(2) + "\n");
@@ -54,7 +51,7 @@ Command add_check(CLI::App& app) {
             if (!r.status.ok()) {
               std::cerr << fmt::format(
                   "fxsmc: check: {}; only the samples before it were checked\n",
-                  r.status.describe());
+                  stop_message(cfg, r.status));
             }
             if (n_bad > 0) {
               std::cerr << fmt::format(
@@ -62,7 +59,7 @@ Command add_check(CLI::App& app) {
                   r.checks.size(), bad);
               return kExitBoundViolated;
             }
-            if (!r.status.ok()) return kExitDiverged;
+            if (!r.status.ok()) return kExitStopped;
             return kExitOk;
           }};
 }

@@ -76,11 +76,12 @@ int cmd_sweep(const SweepArgs& a) {
     return 128 + (sig != 0 ? sig : SIGINT);
   }
   fmt::print(
-      "sweep {}: {} runs ({} ok, {} diverged, {} invalid); {} computed now{} in {:.2f} s on {} "
+      "sweep {}: {} runs ({} ok, {} diverged, {}{} invalid); {} computed now{} in {:.2f} s on {} "
       "({:.1f} runs/s)\n  wrote {}/results.csv\n",
-      a.spec, s.total, s.ok, s.diverged, s.invalid, s.computed,
-      s.done_before > 0 ? fmt::format(", {} resumed", s.done_before) : "", s.seconds, ran, rate,
-      a.out);
+      a.spec, s.total, s.ok, s.diverged,
+      s.g_failure > 0 ? fmt::format("{} g-failure (eq. 8), ", s.g_failure) : "", s.invalid,
+      s.computed, s.done_before > 0 ? fmt::format(", {} resumed", s.done_before) : "", s.seconds,
+      ran, rate, a.out);
   std::vector<std::pair<std::string, std::string>> first;
   for (const auto& [i, why] : s.invalid_runs) first.emplace_back(fmt::format("run {}", i), why);
   return report_invalid_runs("sweep", s.invalid, s.total, first,

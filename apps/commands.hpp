@@ -20,7 +20,12 @@ inline constexpr int kExitError = 1;  ///< runtime / I/O error
 /// Configuration or command line breaks a rule; also a sweep / settle study with invalid runs
 /// (unless --allow-invalid): their configurations break a rule.
 inline constexpr int kExitBadInput = 2;
-inline constexpr int kExitDiverged = 3;  ///< a simulation diverged (partial output kept)
+/// A run stopped before t_final: it diverged, or its g broke eq. (8) (g-failure). Its partial,
+/// marked output is kept (metrics.json "status" says which). Studies (sweep, settle, tune) keep
+/// such runs as rows marked partial and do not exit with it.
+inline constexpr int kExitStopped = 3;
+/// `fxsmc check`: a stated bound (Assumptions 1-2) is violated along the run.
+inline constexpr int kExitBoundViolated = 4;
 /// Interrupted by SIGINT / SIGTERM (nothing new written): 128 + signal number, as shells do.
 [[nodiscard]] inline int exit_interrupted(int signo) { return 128 + signo; }
 

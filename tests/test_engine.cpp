@@ -142,8 +142,12 @@ x2d_dot = "-cos(t)"
   for (const auto& sets : {std::vector<std::string>{}, sampled}) {
     SCOPED_TRACE(sets.size());
     const RunConfig cfg = parse_config(text, "g.toml", sets);
-    EXPECT_THAT([&] { (void)run(cfg); },
-                ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("plant.g")));
+    const RunOutput r = run(cfg);  // the outcome says how the run ended; nothing is thrown
+    EXPECT_EQ(r.sim.status.reason, SimStatus::Reason::kGVanished);
+    EXPECT_EQ(r.sim.status.word(), "g-failure");
+    EXPECT_NEAR(r.sim.status.t, 1.0, 1e-3);  // g = 1 - t reaches g_min near t = 1
+    EXPECT_TRUE(r.metrics.partial);
+    EXPECT_THAT(stop_message(cfg, r.sim.status), ::testing::HasSubstr("plant.g"));
   }
 }
 

@@ -245,8 +245,9 @@ TEST(ExpressionConfig, ReferenceErrors) {
   }
 }
 
-// g = x1 with a reference at 0: x1 -> 0 makes g vanish during the run (eq. 8). The error names
-// plant.g, t, x1 and the value; the value is within g_min of 0 and x1 equals it.
+// g = x1 with a reference at 0: x1 -> 0 makes g vanish during the run (eq. 8). The run stops with
+// status g-failure (nothing is thrown: the front ends decide); its message names plant.g, t, x1 and
+// the value; the value is within g_min of 0 and x1 equals it.
 TEST(ExpressionRun, GReachingZeroStopsWithAClearError) {
   const std::string text =
       "[plant]\nmodel = \"expression\"\nf = \"-2*x2\"\ng = \"x1\"\nd = \"0\"\n"
@@ -255,18 +256,18 @@ TEST(ExpressionRun, GReachingZeroStopsWithAClearError) {
       "[reference]\nmodel = \"expression\"\nx1d = \"0\"\nx2d = \"0\"\nx2d_dot = \"0\"\n"
       "[initial]\nx1 = 1.0\nx2 = 0.0\n";
   const RunConfig cfg = parse_config(text, "g.toml");
-  try {
-    (void)run(cfg);
-    FAIL() << "the run went through g = 0";
-  } catch (const ConfigError& e) {
-    ASSERT_EQ(e.violations().size(), 1u);
-    const Violation& v = e.violations()[0];
-    EXPECT_EQ(v.key, "plant.g");
-    EXPECT_EQ(v.value, "\"x1\"");
-    EXPECT_NE(v.rule.find("at t = "), std::string::npos) << v.rule;
-    EXPECT_NE(v.rule.find("x1 = "), std::string::npos) << v.rule;
-    EXPECT_NE(v.rule.find("plant.g_min = 0.001"), std::string::npos) << v.rule;
-  }
+  const RunOutput r = run(cfg);
+  ASSERT_EQ(r.sim.status.reason, SimStatus::Reason::kGVanished) << r.sim.status.describe();
+  EXPECT_LE(std::abs(r.sim.status.value), 0.001);
+  EXPECT_EQ(r.sim.status.value, r.sim.status.x1);  // g = x1
+  EXPECT_TRUE(r.metrics.partial);
+  EXPECT_LT(r.metrics.t_final, r.sim.status.t);  // the metrics stop before the failing step
+  const Violation v = g_failure_violation(cfg, r.sim.status);
+  EXPECT_EQ(v.key, "plant.g");
+  EXPECT_EQ(v.value, "\"x1\"");
+  EXPECT_NE(v.rule.find("at t = "), std::string::npos) << v.rule;
+  EXPECT_NE(v.rule.find("x1 = "), std::string::npos) << v.rule;
+  EXPECT_NE(v.rule.find("plant.g_min = 0.001"), std::string::npos) << v.rule;
   // At load already when g vanishes at the initial conditions.
   EXPECT_THROW((void)parse_config(text + "", "g.toml", {"initial.x1=0.0005"}), ConfigError);
 }
@@ -278,7 +279,9 @@ TEST(ExpressionRun, SignChangeOfGBetweenStepsIsCaught) {
   EXPECT_EQ(check_g(1.0, 0.1, 1e-7, 0.4, 1e-6).reason, SimStatus::Reason::kGVanished);
 }
 
-TEST(ExpressionCli, BadExpressionAndVanishingGExitTwoAndWriteNothing) {
+// Bad input: exit 2, nothing written. A g that vanishes during the run: the run stopped early,
+// exit 3 (the one exit-code rule, as for a divergence), its partial output kept and marked.
+TEST(ExpressionCli, BadExpressionExitsTwoAndVanishingGExitsThreeWithPartialOutput) {
   const fs::path cfg = temp("bad.toml");
   const fs::path out = temp("bad_out");
   std::ofstream(cfg) << base_plant("d", "0.1*x3");
@@ -293,10 +296,12 @@ TEST(ExpressionCli, BadExpressionAndVanishingGExitTwoAndWriteNothing) {
          "x1d = \"0\"\nx2d = \"0\"\nx2d_dot = \"0\"\n[initial]\nx1 = 1.0\nx2 = 0.0\n";
   EXPECT_EQ(shell(kCli + " simulate " + cfg.string() + " --out " + out.string() + " 2> " +
                   out.string() + ".err"),
-            2);
-  EXPECT_FALSE(fs::exists(out));
+            3);
   const std::string err = slurp(out.string() + ".err");
   EXPECT_NE(err.find("plant.g = \"x1\" reached g = "), std::string::npos) << err;
+  EXPECT_NE(slurp((out / "metrics.json").string()).find("\"status\": \"g-failure\""),
+            std::string::npos);
+  fs::remove_all(out);
   fs::remove(cfg);
   fs::remove(out.string() + ".err");
 }

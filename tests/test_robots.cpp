@@ -98,7 +98,7 @@ TEST(Robots, TwoLinkUrdfClosedLoopMatchesHandWritten) {
   ASSERT_EQ(a.sim.logs.size(), 2U);
   double worst = 0.0;
   for (std::size_t j = 0; j < 2; ++j) {
-    EXPECT_NEAR(a.nominal_inertia[j], b.nominal_inertia[j], 1e-12 * b.nominal_inertia[j]);
+    EXPECT_NEAR(a.nominal[j].J, b.nominal[j].J, 1e-12 * b.nominal[j].J);
     const auto& la = a.sim.logs[j];
     const auto& lb = b.sim.logs[j];
     ASSERT_EQ(la.size(), lb.size());

@@ -162,7 +162,7 @@ TEST(SimdLanes, IndependentOfGrouping) {
 
 TEST(SimdLanes, MismatchNamesTheField) {
   EXPECT_EQ(batch_mismatch(paper("ffsmc"), paper("ffsmc", {"initial.x1=1.0"})), "");
-  EXPECT_EQ(batch_mismatch(paper("ffsmc"), paper("ftsmc")), "controller.method");
+  EXPECT_EQ(batch_mismatch(paper("ffsmc"), paper("ftsmc")), "method");
   EXPECT_EQ(batch_mismatch(paper("ffsmc"), paper("ffsmc", {"simulation.step=0.0005"})),
             "simulation.step");
 }

@@ -1,8 +1,10 @@
 // fxsmc simulate streams timeseries.csv (io/output.hpp CsvStreamSink, study/run.hpp
-// run_to_folder): the file equals the one formatted from the stored log, byte for byte, and a run
-// that ends without output (stop request, eq. 8 broken) leaves nothing behind.
+// run_to_folder): the file equals the one formatted from the stored log, byte for byte; a stop
+// request leaves nothing behind, a run whose g broke eq. (8) keeps its partial, marked output.
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
 
 #include <csignal>
 #include <filesystem>
@@ -76,18 +78,31 @@ TEST(StreamedCsv, StopRequestLeavesNoFolder) {
   const fs::path top = fresh("stop");
   StopSource stop;
   stop.request(SIGINT);
-  EXPECT_THROW((void)run_to_folder(cfg, (top / "a" / "b").string(), &stop), Interrupted);
+  EXPECT_TRUE(run_to_folder(cfg, (top / "a" / "b").string(), &stop).sim.status.interrupted());
   EXPECT_FALSE(fs::exists(top));
 }
 
-TEST(StreamedCsv, BrokenEq8LeavesNoFolderAndNamesPlantG) {
+// The one finishing rule: a g-failure is written like a divergence, marked with its own status.
+TEST(StreamedCsv, BrokenEq8KeepsThePartialRunMarkedGFailure) {
   const RunConfig cfg =
       load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/examples/manipulator_expression.toml",
                   {"plant.g=\"1 - t\"", "simulation.t_final=2"});
   const fs::path top = fresh("g");
-  EXPECT_THAT([&] { (void)run_to_folder(cfg, (top / "run").string()); },
-              ::testing::ThrowsMessage<ConfigError>(::testing::HasSubstr("plant.g")));
-  EXPECT_FALSE(fs::exists(top));
+  const RunOutput r = run_to_folder(cfg, (top / "run").string());
+  ASSERT_EQ(r.sim.status.word(), "g-failure");
+  const nlohmann::json m = nlohmann::json::parse(slurp(top / "run" / "metrics.json"));
+  EXPECT_EQ(m["status"], "g-failure");
+  EXPECT_EQ(m["partial"], true);
+  EXPECT_EQ(m["stopped"]["status"], "g-failure");
+  EXPECT_DOUBLE_EQ(m["stopped"]["t"].get<double>(), r.sim.status.t);
+  EXPECT_FALSE(m.contains("diverged"));
+  EXPECT_TRUE(m["convergence"]["e1"].is_null());  // no convergence time for a cut-short run
+  // The CSV ends with the last sample before the stop (g <= g_min at t_stop is never logged).
+  const std::string csv = slurp(top / "run" / "timeseries.csv");
+  const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+  EXPECT_LT(std::stod(last), r.sim.status.t);
+  EXPECT_NEAR(std::stod(last), r.sim.status.t - cfg.sim.step, 1e-12);
+  fs::remove_all(top);
 }
 
 }  // namespace

@@ -110,7 +110,7 @@ TEST(Sweep, SingleJointColumnsAreTheContract) {
   std::string cols;
   for (const std::string& c : sweep_columns(s)) cols += c + ",";
   EXPECT_EQ(cols,
-            "run,method,status,derivatives,t_end,ISV_u,IAE_e1,IAE_e2,IAE_ehat1,IAE_ehat2,"
+            "run,method,status,partial,derivatives,t_end,ISV_u,IAE_e1,IAE_e2,IAE_ehat1,IAE_ehat2,"
             "IAE_xtilde1,IAE_xtilde2,IAE_Z,IAE_dtilde,conv_xtilde1,conv_xtilde2,conv_e1,conv_e2,"
             "conv_Z,conv_dtilde,conv_s1,conv_s2,conv_sigma,conv_xi,tv_u,hf_u,tv_dhat,hf_dhat,");
   EXPECT_EQ(split_cells(sweep_row(s, 1)).size(), sweep_columns(s).size());
@@ -128,7 +128,7 @@ method = ["ffsmc", "ofsmc"]
   ASSERT_EQ(sweep_joints(s), 2);
   const std::vector<std::string> cols = sweep_columns(s);
   EXPECT_EQ(std::count(cols.begin(), cols.end(), "IAE_e1"), 0);
-  ASSERT_EQ(cols.size(), 4 + 2 * kMetricTable.size());  // run, method, status, derivatives
+  ASSERT_EQ(cols.size(), 5 + 2 * kMetricTable.size());  // run, method, status, partial, derivatives
   for (long i = 0; i < s.runs(); ++i) {
     const std::vector<std::string> cells = split_cells(sweep_row(s, i));
     ASSERT_EQ(cells.size(), cols.size());

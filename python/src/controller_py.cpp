@@ -5,13 +5,16 @@
 #include <pybind11/stl.h>
 
 #include <cmath>
+#include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "bindings.hpp"
 #include "fxsmc/control/sampled_controller.hpp"
 #include "fxsmc/plant/manipulator.hpp"
 #include "fxsmc/sim/closed_loop.hpp"
+#include "fxsmc/study/system.hpp"
 
 namespace fxsmc::py_bind {
 namespace {
@@ -23,13 +26,26 @@ constexpr const char* kWhere = "fxsmc.Controller";
 Ctrl make_controller(const Config& c, const py::object& sample_time) {
   const RunConfig& rc = c.run_config();
   std::vector<Violation> unsupported;
-  if (rc.plant_kind != PlantKind::kManipulator) {
+  const auto refuse_plant = [&] {
     unsupported.push_back({"plant.model", fmt::format("\"{}\"", to_string(rc.plant_kind)),
                            "is not supported by fxsmc.Controller (it runs plant.model = "
                            "\"manipulator\" with reference.model = \"paper\"; use the C++ "
                            "SampledController for other plants)",
                            rc.source});
-  }
+  };
+  // The controller's nominal model from the plant the one builder makes of the configuration
+  // (study/system.hpp visit_plant): the manipulator's model is the only one this class holds.
+  std::optional<ManipulatorModel> model;
+  visit_plant(
+      rc,
+      [&](const auto& plant) {
+        if constexpr (std::is_same_v<std::decay_t<decltype(plant)>, Manipulator>) {
+          model = plant.model();
+        } else {
+          refuse_plant();
+        }
+      },
+      refuse_plant);
   if (rc.reference_kind != ReferenceKind::kPaper) {
     unsupported.push_back({"reference.model", fmt::format("\"{}\"", to_string(rc.reference_kind)),
                            "is not supported by fxsmc.Controller (it runs reference.model = "
@@ -48,7 +64,7 @@ Ctrl make_controller(const Config& c, const py::object& sample_time) {
   s.switching = rc.sim.switching;
   s.initial = ctrl_part(initial_state(rc));
   try {
-    return {s, ManipulatorModel(rc.plant, rc.controller.gains.c[0]), rc.reference};
+    return {s, *model, rc.reference};
   } catch (const ConfigError& e) {
     // SampledController's own rules (control/sampled_controller.cpp); a sample time given here
     // is the argument, not the configuration's key.

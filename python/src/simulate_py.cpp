@@ -186,8 +186,9 @@ Returns a Result: NumPy views of the log (result.t, result.x1, ... shape (n,), n
 + 1 samples; result.table shape (n, len(result.names))), result.metrics (dict, the keys and values of
 metrics.json) and result.status. SI units throughout (s, rad, rad/s, N m).
 
-A diverging run is not an exception: it returns the samples computed so far, with
-result.status == 'diverged' and result.metrics['partial'] == True (the CLI exits with 3 there);
+A run that stops early is not an exception: a diverging run, or one whose g broke eq. (8),
+returns the samples computed so far, with result.status == 'diverged' or 'g-failure' and
+result.metrics['partial'] == True (the CLI exits with 3 there);
 fxsmc.simulate also issues a fxsmc.DivergenceWarning. Raises fxsmc.ConfigError on a bad
 configuration, with the CLI's messages.)doc";
 
@@ -294,11 +295,14 @@ copy.)doc");
           "dict with the keys and values of the CLI's metrics.json (Table 2 indexes at top level, "
           "convergence, chattering, bounds, status, run).")
       .def_property_readonly(
-          "status", [](const Result& r) { return r.out.sim.status.ok() ? "ok" : "diverged"; })
+          "status", [](const Result& r) { return std::string(r.out.sim.status.word()); },
+          "'ok', 'diverged' or 'g-failure' (g broke eq. 8): how the run ended (metrics.json "
+          "\"status\").")
       .def_property_readonly("ok", [](const Result& r) { return r.out.sim.status.ok(); })
       .def_property_readonly(
-          "message", [](const Result& r) { return r.out.sim.status.describe(); },
-          "'ok' or the divergence message (time and signal).")
+          "message",
+          [](const Result& r) { return stop_message(r.config.run_config(), r.out.sim.status); },
+          "'ok' or why the run stopped early (time and signal; for a g-failure the plant.g rule).")
       .def_property_readonly(
           "config", [](const Result& r) { return r.config; }, "The Config that was run.")
       .def_property_readonly(

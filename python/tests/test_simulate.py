@@ -122,6 +122,23 @@ def test_divergence_returns_the_partial_result_like_the_cli(tmp_path):
     assert len(r) == round(m["diverged"]["t"] / 0.001) + 1 < 10001
 
 
+def test_g_failure_returns_the_partial_result_like_the_cli(tmp_path):
+    # g = (x1 + 0.2)/J changes sign as x1 rises from -1 (eq. 8): the one outcome, not an exception
+    ov = ['plant.g="(x1 + 0.2)/J"']
+    p, out = cli_simulate(tmp_path, "configs/examples/user_pendulum.toml", ov)
+    assert p.returncode == 3, p.stderr
+    assert 'plant.g = "(x1 + 0.2)/J" reached g = ' in p.stderr
+    with pytest.warns(fxsmc.DivergenceWarning):
+        r = fxsmc.simulate("configs/examples/user_pendulum.toml", ov)
+    assert r.status == "g-failure" and not r.ok
+    m = load_json(out / "metrics.json")
+    assert r.metrics == m and m["status"] == "g-failure" and m["partial"] is True
+    assert "diverged" not in m and m["stopped"]["status"] == "g-failure"
+    assert 'plant.g = "(x1 + 0.2)/J" reached g = ' in r.message
+    # the failing step is not logged: the samples end one step before the stop
+    assert len(r) == round(m["stopped"]["t"] / 0.001)
+
+
 def test_bounds_equal_metrics_json_and_the_closed_form(tmp_path):
     p, out = cli_simulate(tmp_path, "configs/paper/ffsmc.toml", ["simulation.t_final=0.1"])
     assert p.returncode == 0

@@ -157,18 +157,29 @@ nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out) {
   nlohmann::json j = metrics_json(out.metrics);
   j["bounds"] = bounds_json(out.bounds);
   const bool oracle = cfg.controller.derivatives == DerivativeSource::kOracle;
-  j["status"] = out.sim.status.ok() ? "ok" : "diverged";
-  if (!out.sim.status.ok()) {
-    j["diverged"] = {{"t", out.sim.status.t},
-                     {"signal", out.sim.status.signal},
-                     {"message", out.sim.status.describe()}};
-    j["partial"] = true;
+  // The one finishing rule (metrics/metrics.hpp finish_run): every early stop is partial and says
+  // which it was; "diverged" keeps its object of old.
+  const SimStatus& st = out.sim.status;
+  j["status"] = std::string(st.word());
+  j["partial"] = st.partial();
+  if (st.partial()) {
+    nlohmann::json at = {{"status", std::string(st.word())},
+                         {"t", st.t},
+                         {"signal", st.signal},
+                         {"message", st.describe()}};
+    if (st.reason == SimStatus::Reason::kGVanished) {
+      at["x1"] = st.x1;
+      at["g"] = st.value;
+    }
+    j["stopped"] = at;
+    if (st.diverged())
+      j["diverged"] = {{"t", st.t}, {"signal", st.signal}, {"message", st.describe()}};
     j["partial_note"] = fmt::format(
-        "{}: every index covers t in [{}, {}] only (the samples before the bad one); convergence "
-        "times are null; timeseries.csv has a status column, its last row is the bad sample",
-        out.sim.status.describe(), cfg.sim.t0, out.metrics.t_final);
-  } else {
-    j["partial"] = false;
+        "{}: every index covers t in [{}, {}] only (the samples before the stop); convergence "
+        "times are null{}",
+        st.describe(), cfg.sim.t0, out.metrics.t_final,
+        st.diverged() ? "; timeseries.csv has a status column, its last row is the bad sample"
+                      : "; timeseries.csv ends with the last sample before the stop");
   }
   j["run"] = {{"method", std::string(to_string(cfg.controller.method))},
               {"derivatives", std::string(to_string(cfg.controller.derivatives))},
@@ -515,6 +526,25 @@ std::string multi_csv(const MultiRunOutput& out, int decimation, bool oracle) {
   return csv;
 }
 
+/// What joint i's controller knew (study/run.cpp, run_urdf.cpp fill it from the model that ran).
+nlohmann::json nominal_json(const NominalEcho& e) {
+  nlohmann::json j = {{"form", e.form}, {"Jbar", e.J}, {"g", 1.0 / e.J}, {"theta1", -e.B / e.J}};
+  if (e.form == "diagonal" || e.form == "computed-torque") {
+    j["Bhat"] = e.input_map_damping;
+    j["nominal_scale"] = e.mass_scale;
+    j["note"] = e.form == "diagonal"
+                    ? "f_i = 0, g_i = 1 (v_i = q_i''); tau_i = v_i / [Mhat(q)^-1]_ii + "
+                      "hhat_i(q, xhat2) + Bhat_i xhat2_i, Mhat and hhat from the URDF with every "
+                      "link's mass and inertia x nominal_scale"
+                    : "f_i = 0, g_i = 1 (v_i = q_i''); tau = Mhat(q) v + hhat(q, xhat2) + Bhat "
+                      "xhat2, Mhat and hhat from the URDF with every link's mass and inertia x "
+                      "nominal_scale";
+  } else {
+    j["note"] = "f_i = theta1 x2, g_i = 1/Jbar_i, Jbar_i = 1/[M(qbar)^-1]_ii";
+  }
+  return j;
+}
+
 nlohmann::json two_link_json(const TwoLinkParams& p) {
   return {{"m", p.m},
           {"l", p.l},
@@ -548,12 +578,7 @@ void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRu
     nlohmann::json jm = metrics_json(jo.metrics);
     jm["joint"] = i + 1;
     jm["bounds"] = bounds_json(jo.bounds);
-    const double jbar = out.nominal_inertia[static_cast<std::size_t>(i)];
-    const nlohmann::json nominal = {
-        {"Jbar", jbar},
-        {"g", 1.0 / jbar},
-        {"theta1", -out.nominal_damping[static_cast<std::size_t>(i)] / jbar},
-        {"note", "f_i = theta1 x2, g_i = 1/Jbar_i, Jbar_i = 1/[M(qbar)^-1]_ii"}};
+    const nlohmann::json nominal = nominal_json(out.nominal[static_cast<std::size_t>(i)]);
     jm["nominal_model"] = nominal;
     joints.push_back(jm);
     nlohmann::json single = run_json(jc, jo);  // exactly the single-joint format, plus labels
@@ -567,7 +592,8 @@ void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRu
   }
   top["joints"] = joints;
   const nlohmann::json run0 = run_json(cfg, joint_output(out, 0));
-  for (const char* k : {"status", "partial", "diverged", "run", "ORACLE_DIAGNOSTIC"}) {
+  for (const char* k :
+       {"status", "partial", "stopped", "diverged", "partial_note", "run", "ORACLE_DIAGNOSTIC"}) {
     if (run0.contains(k)) top[k] = run0[k];
   }
   if (cfg.plant_kind == PlantKind::kTwoLink) {

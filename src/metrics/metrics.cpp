@@ -179,7 +179,7 @@ Metrics compute_metrics(const std::vector<Signals>& log, double h, const Metrics
 
 Metrics finish_run(const MetricsAccumulator& acc, const SimStatus& status) {
   Metrics m = acc.finish();
-  if (status.diverged()) {
+  if (status.partial()) {
     m.partial = true;
     // Unknown: the run ended before it could be seen to stay within the tolerance.
     m.conv_xtilde1 = m.conv_xtilde2 = m.conv_e1 = m.conv_e2 = m.conv_Z = m.conv_dtilde =
@@ -192,8 +192,10 @@ Metrics finish_run(const MetricsAccumulator& acc, const SimStatus& status) {
 namespace {
 /// Metrics of log[0, n) of a stored run; a diverged run's bad last sample never enters.
 Metrics metrics_of_prefix(const SimResult& sim, std::size_t n, const MetricsSettings& ms) {
-  const bool stopped_inside = sim.status.diverged() && n >= sim.log.size();
-  if (stopped_inside) n = sim.log.size() - 1;  // the bad sample (it may be inf / NaN)
+  const bool stopped_inside = sim.status.partial() && n >= sim.log.size();
+  // A diverged run's last sample is the bad one (it may be inf / NaN); a g-failure logs nothing
+  // at its step.
+  if (stopped_inside && sim.status.diverged() && n > 0) n = sim.log.size() - 1;
   MetricsAccumulator acc(sim.step, ms);
   acc.reserve(n);
   for (std::size_t i = 0; i < n; ++i) acc.add(sim.log[i]);

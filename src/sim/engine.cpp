@@ -4,6 +4,21 @@
 
 namespace fxsmc {
 
+std::string_view SimStatus::word() const noexcept {
+  switch (reason) {
+    case Reason::kOk:
+      return "ok";
+    case Reason::kNonFinite:
+    case Reason::kExceeded:
+      return "diverged";
+    case Reason::kGVanished:
+      return "g-failure";
+    case Reason::kInterrupted:
+      return "interrupted";
+  }
+  return "?";
+}
+
 std::string SimStatus::describe() const {
   switch (reason) {
     case Reason::kOk:
@@ -14,8 +29,10 @@ std::string SimStatus::describe() const {
       return fmt::format("diverged at t = {:.6g} s in {} (|value| > max_abs)", t, signal);
     case Reason::kGVanished:
       return fmt::format(
-          "g(t, x1) = {:.6g} at t = {:.6g} s, x1 = {:.6g}: g came too close to 0 (eq. 8)", value, t,
-          x1);
+          "g(t, x1) = {:.6g} at t = {:.6g} s, x1 = {:.6g}: g came within g_min of 0 or changed "
+          "sign "
+          "(eq. 8)",
+          value, t, x1);
     case Reason::kInterrupted:
       return fmt::format("interrupted by {} at t = {:.6g} s", signal, t);
   }

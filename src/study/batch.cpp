@@ -7,8 +7,11 @@
 #include <cstdlib>
 #include <map>
 #include <mutex>
+#include <stdexcept>
+#include <type_traits>
 
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/io/schema.hpp"
 #include "fxsmc/study/run.hpp"
 
 namespace fxsmc {
@@ -74,40 +77,36 @@ int simd_width(SimdLevel l) noexcept {
 }
 
 bool batchable(const RunConfig& cfg) noexcept {
-  return !is_multi_joint(cfg) && cfg.sim.mode == ControllerMode::kContinuous;
+  if (cfg.sim.mode != ControllerMode::kContinuous) return false;
+  // The plants the lane kernels are compiled for (batch_kernel.hpp with_plant). No default: a
+  // new plant kind does not compile until it is placed here.
+  switch (cfg.plant_kind) {
+    case PlantKind::kManipulator:
+    case PlantKind::kExpression:
+      return true;
+    case PlantKind::kTwoLink:
+    case PlantKind::kUrdf:
+      return false;
+  }
+  return false;
 }
 
 std::string batch_mismatch(const RunConfig& a, const RunConfig& b) {
-  // The structure a batch shares. Everything else (initial state, gains, the plant's parameters
-  // and expressions, sensor, differentiator, u_max, u_limit, t_final) is per lane.
-  if (!batchable(a) || !batchable(b)) return "simulation.controller_mode";
-  if (a.controller.method != b.controller.method) return "controller.method";
-  if (a.controller.derivatives != b.controller.derivatives) return "simulation.derivatives";
-  if ((a.controller.u_limit > 0.0) != (b.controller.u_limit > 0.0)) return "actuator.anti_windup";
-  if (a.plant_kind != b.plant_kind) return "plant.model";
-  if (a.plant.entry != b.plant.entry) return "plant.disturbance_entry";
-  if (a.reference_kind != b.reference_kind) return "reference.model";
-  const SinusoidReference &ra = a.reference, &rb = b.reference;
-  if (a.reference_kind == ReferenceKind::kPaper &&
-      (ra.amplitude != rb.amplitude || ra.omega != rb.omega || ra.phase != rb.phase ||
-       ra.offset != rb.offset))
-    return "reference";
-  const ExpressionReferenceSpec &ea = a.expression_reference, &eb = b.expression_reference;
-  if (a.reference_kind == ReferenceKind::kExpression &&
-      (ea.x1d != eb.x1d || ea.x2d != eb.x2d || ea.x2d_dot != eb.x2d_dot ||
-       ea.constants != eb.constants))
-    return "reference";
-  const SimSettings &sa = a.sim, &sb = b.sim;
-  if (sa.t0 != sb.t0) return "simulation.t0";
-  if (sa.step != sb.step) return "simulation.step";
-  if (sa.integrator != sb.integrator) return "simulation.integrator";
-  if (sa.max_abs != sb.max_abs) return "simulation.max_abs";
-  if (sa.g_min != sb.g_min) return "plant.g_min";
-  if (a.extras.measurement.active() != b.extras.measurement.active()) return "measurement";
-  const MetricsSettings &ma = a.metrics, &mb = b.metrics;
-  if (ma.convergence_tol != mb.convergence_tol || ma.hf_cutoff_hz != mb.hf_cutoff_hz ||
-      ma.steady_from != mb.steady_from)
-    return "metrics";
+  // The structure a batch shares is what the schema marks structural (io/schema.hpp); every
+  // other key (initial state, gains, the plant's parameters and expressions, sensor levels,
+  // differentiator, u_max, t_final) is per lane.
+  if (!batchable(a) || !batchable(b))
+    return batchable(a) ? "plant.model" : "simulation.controller_mode";
+  for (const ConfigKey& k : config_keys()) {
+    if (!k.structural && k.structural_value == nullptr) continue;
+    const bool in_a = applies(k, a), in_b = applies(k, b);
+    if (!in_a && !in_b) continue;
+    if (in_a != in_b) return std::string(k.name);
+    const auto shared = [&k](const RunConfig& c) {
+      return k.structural_value != nullptr ? k.structural_value(c) : k.get(c);
+    };
+    if (!(shared(a) == shared(b))) return std::string(k.name);
+  }
   return "";
 }
 
@@ -116,6 +115,9 @@ void sink_add(MetricsSink<1>& m, int lane, const std::array<Signals, 1>& s, bool
   m.add(lane, s, good);
 }
 void sink_end(MetricsSink<1>& m, int lane, const SimStatus& st) { m.end(lane, st); }
+void no_lane_kernel() {
+  throw std::logic_error("batch engine: a plant kind without a lane kernel");
+}
 }  // namespace detail
 
 namespace {
@@ -132,11 +134,21 @@ void run_one_batch(const std::vector<const RunConfig*>& group, SimdLevel level, 
   std::vector<ExpressionPlant> expr;
   std::vector<double> x0;
   for (const RunConfig* c : group) {
-    if (c->plant_kind == PlantKind::kExpression) {
-      expr.push_back(make_expression_plant(c->expression_plant, expression_probe(*c)));
-    } else {
-      manip.emplace_back(c->plant, c->controller.gains.c[0]);
-    }
+    // Each lane's plant from the one builder (study/system.hpp); batchable() admits only the
+    // kinds the lane kernels have.
+    visit_plant(
+        *c,
+        [&](auto&& plant) {
+          using P = std::decay_t<decltype(plant)>;
+          if constexpr (std::is_same_v<P, ExpressionPlant>) {
+            expr.push_back(std::forward<decltype(plant)>(plant));
+          } else if constexpr (std::is_same_v<P, Manipulator>) {
+            manip.push_back(std::forward<decltype(plant)>(plant));
+          } else {
+            detail::no_lane_kernel();
+          }
+        },
+        [] { detail::no_lane_kernel(); });
     const State s = initial_state(*c);
     x0.insert(x0.end(), s.data(), s.data() + kNx);
   }

@@ -73,15 +73,26 @@ void drive_job(const BatchJob& job, const P& plant, const Ref& ref) {
 template <class Ref>
 void with_plant(const BatchJob& job, const Ref& ref) {
   const auto lane = [&](int w) -> int { return w < job.n ? w : job.n - 1; };
-  if (job.cfgs[0]->plant_kind == PlantKind::kExpression) {
-    const LanePlants<ExpressionPlant, V> plant(
-        [&](int w) -> const ExpressionPlant& { return job.expressions[lane(w)]; });
-    drive_job(job, plant, ref);
-  } else {
-    const BasicManipulator<V> plant(
-        [&](int w) -> const Manipulator& { return job.manipulators[lane(w)]; });
-    drive_job(job, plant, ref);
+  // The lane plants; batch.cpp batchable() admits these kinds only (no default: a new kind must
+  // be placed in both).
+  switch (job.cfgs[0]->plant_kind) {
+    case PlantKind::kExpression: {
+      const LanePlants<ExpressionPlant, V> plant(
+          [&](int w) -> const ExpressionPlant& { return job.expressions[lane(w)]; });
+      drive_job(job, plant, ref);
+      return;
+    }
+    case PlantKind::kManipulator: {
+      const BasicManipulator<V> plant(
+          [&](int w) -> const Manipulator& { return job.manipulators[lane(w)]; });
+      drive_job(job, plant, ref);
+      return;
+    }
+    case PlantKind::kTwoLink:
+    case PlantKind::kUrdf:
+      break;
   }
+  no_lane_kernel();
 }
 
 }  // namespace

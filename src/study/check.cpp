@@ -138,50 +138,42 @@ CheckReport check_assumptions(const RunConfig& cfg, const StopSource* stop) {
   CheckReport r;
   r.step = cfg.sim.step;
   r.lag = cfg.sim.mode == ControllerMode::kSampled ? samples_per_period(cfg.sim) : 1;
-  if (is_multi_joint(cfg)) {
-    const MultiRunOutput run = run_multi(cfg, stop);
-    r.status = run.sim.status;
-    if (r.status.interrupted()) throw Interrupted(stop != nullptr ? stop->signal() : 0);
-    if (r.status.reason == SimStatus::Reason::kGVanished) throw_g_vanished(cfg, r.status);
-    const auto joint = [&](int i, const auto& model, std::optional<double> d_dot_bound) {
-      const auto& log = run.sim.logs[static_cast<std::size_t>(i)];
-      check_joint(model, log, good_samples(log, r.status), r.lag, r.step, i + 1,
-                  keys_of(cfg, i + 1), d_dot_bound, r.checks);
-    };
-    if (cfg.plant_kind == PlantKind::kUrdf) {
-      // |d'| enters a bound only through eq. (36)'s delta2 of the fixed model (theta1 != 0).
-      const bool d_dot = cfg.urdf.nominal == UrdfNominal::kFixed && cfg.urdf.delta2.empty();
-      const std::vector<UrdfJointModel> models = urdf_joint_models(cfg);
-      for (std::size_t i = 0; i < models.size(); ++i) {
-        const int k = static_cast<int>(i);
-        joint(k, models[i],
-              d_dot
-                  ? std::optional<double>(urdf_at(cfg.urdf.d_dot_bound, k, UrdfJoint{}.d_dot_bound))
-                  : std::nullopt);
-      }
-    } else {
-      const TwoLinkArm arm(cfg.two_link.params,
-                           {cfg.two_link.gains[0].c[0], cfg.two_link.gains[1].c[0]});
-      for (int i = 0; i < TwoLinkArm::kJoints; ++i) {
-        joint(i, arm.model(i), cfg.two_link.params.d_dot_bound[static_cast<std::size_t>(i)]);
-      }
-    }
-    return r;
-  }
-  const RunOutput run = fxsmc::run(cfg, stop);
-  r.status = run.sim.status;
-  if (r.status.interrupted()) throw Interrupted(stop != nullptr ? stop->signal() : 0);
-  const std::size_t n = good_samples(run.sim.log, r.status);
-  if (cfg.plant_kind == PlantKind::kExpression) {
-    const ExpressionPlant plant =
-        make_expression_plant(cfg.expression_plant, expression_probe(cfg));
-    check_joint(plant.model(), run.sim.log, n, r.lag, r.step, 1, keys_of(cfg, 1), std::nullopt,
-                r.checks);
-  } else {
-    const Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
-    check_joint(plant.model(), run.sim.log, n, r.lag, r.step, 1, keys_of(cfg, 1),
-                cfg.plant.d_dot_bound, r.checks);
-  }
+  const RunOutcome run = run_configured(cfg, {true, true, nullptr, nullptr}, stop);
+  r.status = run.status;
+  if (r.status.interrupted()) return r;  // the front end reports the stop; nothing to check
+  const auto joint = [&](int i, const auto& model, std::optional<double> d_dot_bound) {
+    const auto& log = run.logs[static_cast<std::size_t>(i)];
+    check_joint(model, log, good_samples(log, r.status), r.lag, r.step, i + 1, keys_of(cfg, i + 1),
+                d_dot_bound, r.checks);
+  };
+  // Each joint against the nominal model its controller ran with (visit_plant builds the same
+  // plant the run had).
+  visit_plant(
+      cfg,
+      [&](const auto& plant) {
+        using P = std::decay_t<decltype(plant)>;
+        if constexpr (std::is_same_v<P, TwoLinkArm>) {
+          for (int i = 0; i < TwoLinkArm::kJoints; ++i) {
+            joint(i, plant.model(i), cfg.two_link.params.d_dot_bound[static_cast<std::size_t>(i)]);
+          }
+        } else if constexpr (std::is_same_v<P, Manipulator>) {
+          joint(0, plant.model(), cfg.plant.d_dot_bound);
+        } else {
+          joint(0, plant.model(), std::nullopt);
+        }
+      },
+      [&] {
+        // |d'| enters a bound only through eq. (36)'s delta2 of the fixed model (theta1 != 0).
+        const bool d_dot = cfg.urdf.nominal == UrdfNominal::kFixed && cfg.urdf.delta2.empty();
+        const std::vector<UrdfJointModel> models = urdf_joint_models(cfg);
+        for (std::size_t i = 0; i < models.size(); ++i) {
+          const int k = static_cast<int>(i);
+          joint(k, models[i],
+                d_dot ? std::optional<double>(
+                            urdf_at(cfg.urdf.d_dot_bound, k, UrdfJoint{}.d_dot_bound))
+                      : std::nullopt);
+        }
+      });
   return r;
 }
 
@@ -196,7 +188,8 @@ nlohmann::json check_json(const RunConfig& cfg, const CheckReport& r) {
   j["controller_mode"] = to_string(cfg.sim.mode);
   j["step"] = r.step;
   j["difference_lag_steps"] = r.lag;
-  j["status"] = r.status.ok() ? "ok" : r.status.describe();
+  j["status"] = std::string(r.status.word());
+  j["status_message"] = stop_message(cfg, r.status);
   j["violated"] = r.violated();
   nlohmann::json list = nlohmann::json::array();
   for (const BoundCheck& c : r.checks) {

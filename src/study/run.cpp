@@ -4,24 +4,27 @@
 
 #include <stdexcept>
 
-#include "drive_arm.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/sim/multi_loop.hpp"
 #include "run_urdf.hpp"
 
 namespace fxsmc {
 
-void throw_g_vanished(const RunConfig& cfg, const SimStatus& st) {
+Violation g_failure_violation(const RunConfig& cfg, const SimStatus& st) {
   const std::string value = cfg.plant_kind == PlantKind::kExpression
                                 ? "\"" + cfg.expression_plant.g + "\""
                                 : format_value(st.value);
-  Violation v{"plant.g", value,
-              fmt::format("reached g = {:.6g} at t = {:.6g} s, x1 = {:.6g}; |g| must stay above "
-                          "plant.g_min = {} and "
-                          "keep its sign (eq. 8: g invertible). The run was stopped at that step",
-                          st.value, st.t, st.x1, format_value(cfg.sim.g_min)),
-              cfg.source};
-  throw ConfigError({v});
+  return {"plant.g", value,
+          fmt::format("reached g = {:.6g} at t = {:.6g} s, x1 = {:.6g}; |g| must stay above "
+                      "plant.g_min = {} and "
+                      "keep its sign (eq. 8: g invertible). The run was stopped at that step",
+                      st.value, st.t, st.x1, format_value(cfg.sim.g_min)),
+          cfg.source};
+}
+
+std::string stop_message(const RunConfig& cfg, const SimStatus& st) {
+  if (st.reason == SimStatus::Reason::kGVanished) return g_failure_violation(cfg, st).message();
+  return st.describe();
 }
 
 /// A non-finite value in the run: when an expression of cfg produced it (from finite variables),
@@ -39,39 +42,47 @@ void name_non_finite_expression(const RunConfig& cfg, const ExpressionPlant* pla
   if (!cause.empty()) st.signal += " after " + cause;
 }
 
-namespace {
-
-/// The built-in single-joint plant of cfg ([plant] model: the manipulator of eq. (31)-(36), or an
-/// expression plant, docs/plants.md), handed to f.
-SimStatus& status_of(SimStatus& s) { return s; }
-SimStatus& status_of(RunOutput& o) { return o.sim.status; }
-
-template <class F>
-auto with_builtin_plant(const RunConfig& cfg, F&& f) {
-  if (cfg.plant_kind == PlantKind::kExpression) {
-    const ExpressionPlant plant =
-        make_expression_plant(cfg.expression_plant, expression_probe(cfg));
-    auto out = f(plant);
-    name_non_finite_expression(cfg, &plant, status_of(out));
-    return out;
-  }
-  auto out = f(Manipulator(cfg.plant, cfg.controller.gains.c[0]));
-  name_non_finite_expression(cfg, nullptr, status_of(out));
-  return out;
-}
-
-using TwoLinkSystem = MultiSystem<TwoLinkArm, SinusoidReference>;
-constexpr int kTwoLinkJoints = TwoLinkSystem::kJoints;
-
-/// The arm of cfg; c1 of each joint enters that joint's delta2 (eq. 36).
 TwoLinkArm two_link_arm(const RunConfig& cfg) {
   return TwoLinkArm(cfg.two_link.params, {cfg.two_link.gains[0].c[0], cfg.two_link.gains[1].c[0]});
 }
 
+RunOutput single_output(RunOutcome&& o) {
+  RunOutput r;
+  r.sim.status = std::move(o.status);
+  r.sim.step = o.step;
+  if (!o.logs.empty()) r.sim.log = std::move(o.logs.front());
+  r.metrics = o.metrics.front();
+  r.bounds = o.bounds.front();
+  return r;
+}
+
+MultiRunOutput multi_output(RunOutcome&& o) {
+  MultiRunOutput r;
+  r.sim.status = std::move(o.status);
+  r.sim.step = o.step;
+  r.sim.logs = std::move(o.logs);
+  r.metrics = std::move(o.metrics);
+  r.bounds = std::move(o.bounds);
+  r.nominal = std::move(o.nominal);
+  return r;
+}
+
+RunSummary summary_of(RunOutcome&& o) {
+  RunSummary r;
+  r.status = std::move(o.status);
+  r.joints = std::move(o.metrics);
+  r.metrics = r.joints.front();
+  return r;
+}
+
+namespace {
+
+constexpr int kTwoLinkJoints = TwoLinkArm::kJoints;
+
 /// The two-link arm of cfg, one controller per joint (the joint's gains, the common method and
-/// derivative source), driven into `sinks`.
-template <class... Sinks>
-SimStatus drive_two_link(const RunConfig& cfg, const StopSource* stop, Sinks&... sinks) {
+/// derivative source).
+void run_two_link(const TwoLinkArm& arm, const RunConfig& cfg, const RunRequest& req,
+                  const StopSource* stop, RunOutcome& out) {
   std::array<ControllerConfig, kTwoLinkJoints> cc;
   for (std::size_t i = 0; i < cc.size(); ++i) {
     cc[i] = cfg.controller;
@@ -79,10 +90,40 @@ SimStatus drive_two_link(const RunConfig& cfg, const StopSource* stop, Sinks&...
   }
   std::array<State, kTwoLinkJoints> x0;
   for (std::size_t i = 0; i < x0.size(); ++i) x0[i] = initial_state(cfg.two_link.initial[i]);
-  return drive_arm(two_link_arm(cfg), cfg.two_link.reference, cc, x0, cfg, stop, sinks...);
+  with_arm_system(arm, cfg.two_link.reference, cc, x0, cfg,
+                  [&](auto& sys, const auto& x) { drive_into(sys, x, cfg, req, stop, out); });
+  for (int i = 0; i < kTwoLinkJoints; ++i) {
+    const auto k = static_cast<std::size_t>(i);
+    out.bounds.push_back(compute_bounds(cfg.controller.method, cfg.two_link.gains[k]));
+    out.nominal.push_back(
+        {"two-link", arm.nominal_inertia(i), cfg.two_link.params.damping[k], 0.0, 1.0});
+  }
 }
 
 }  // namespace
+
+RunOutcome run_configured(const RunConfig& cfg, const RunRequest& req, const StopSource* stop) {
+  RunOutcome out;
+  visit_plant(
+      cfg,
+      [&](const auto& plant) {
+        using P = std::decay_t<decltype(plant)>;
+        if constexpr (std::is_same_v<P, TwoLinkArm>) {
+          run_two_link(plant, cfg, req, stop, out);
+        } else {
+          with_system(plant, cfg,
+                      [&](auto& sys, const auto& x0) { drive_into(sys, x0, cfg, req, stop, out); });
+          if constexpr (std::is_same_v<P, ExpressionPlant>) {
+            name_non_finite_expression(cfg, &plant, out.status);
+          } else {
+            name_non_finite_expression(cfg, nullptr, out.status);
+          }
+          out.bounds = {compute_bounds(cfg.controller.method, cfg.controller.gains)};
+        }
+      },
+      [&] { out = run_configured_urdf(cfg, req, stop); });
+  return out;
+}
 
 int joint_count(const RunConfig& cfg) noexcept {
   if (cfg.plant_kind == PlantKind::kUrdf) return static_cast<int>(cfg.urdf.names.size());
@@ -92,30 +133,13 @@ int joint_count(const RunConfig& cfg) noexcept {
 RunOutput run(const RunConfig& cfg, const StopSource* stop) {
   if (is_multi_joint(cfg))
     throw std::invalid_argument("run(): a multi-joint configuration needs run_multi()");
-  return with_builtin_plant(cfg,
-                            [&](const auto& plant) { return run_with_plant(plant, cfg, stop); });
+  return single_output(run_configured(cfg, {true, true, nullptr, nullptr}, stop));
 }
 
 MultiRunOutput run_multi(const RunConfig& cfg, const StopSource* stop) {
   if (!is_multi_joint(cfg))
     throw std::invalid_argument("run_multi(): not a multi-joint configuration");
-  if (cfg.plant_kind == PlantKind::kUrdf) return run_multi_urdf(cfg, stop);
-  const auto n = static_cast<std::size_t>(step_count(cfg.sim) + 1);
-  LogSink<kTwoLinkJoints> log(1, n);
-  MetricsSink<kTwoLinkJoints> met(1, cfg.sim.step, cfg.metrics, true, n);
-  MultiRunOutput out;
-  out.sim.step = cfg.sim.step;
-  out.sim.status = drive_two_link(cfg, stop, log, met);
-  const TwoLinkArm arm = two_link_arm(cfg);
-  for (int i = 0; i < kTwoLinkJoints; ++i) {
-    const auto k = static_cast<std::size_t>(i);
-    out.sim.logs.push_back(std::move(log.log(0, i)));
-    out.metrics.push_back(met.metrics(0, i));
-    out.bounds.push_back(compute_bounds(cfg.controller.method, cfg.two_link.gains[k]));
-    out.nominal_inertia.push_back(arm.nominal_inertia(i));
-    out.nominal_damping.push_back(cfg.two_link.params.damping[k]);
-  }
-  return out;
+  return multi_output(run_configured(cfg, {true, true, nullptr, nullptr}, stop));
 }
 
 RunOutput run_to_folder(const RunConfig& cfg, const std::string& dir, const StopSource* stop) {
@@ -124,18 +148,12 @@ RunOutput run_to_folder(const RunConfig& cfg, const std::string& dir, const Stop
   const bool oracle = cfg.controller.derivatives == DerivativeSource::kOracle;
   const int every = cfg.output.decimation;
   const auto n = static_cast<std::size_t>(step_count(cfg.sim) + 1);
-  MetricsSink<1> met(1, cfg.sim.step, cfg.metrics, true, n);
   CsvStreamSink csv(dir + "/timeseries.csv", every, oracle);
   MatColumnsSink mat(cfg.output.mat ? every : 0,
                      cfg.output.mat ? n / static_cast<std::size_t>(every) + 1 : 0);
-  RunOutput out;
-  out.sim.step = cfg.sim.step;
-  out.sim.status = with_builtin_plant(
-      cfg, [&](const auto& plant) { return drive_config(plant, cfg, stop, met, csv, mat); });
-  if (out.sim.status.interrupted()) throw Interrupted(stop != nullptr ? stop->signal() : 0);
-  if (out.sim.status.reason == SimStatus::Reason::kGVanished) throw_g_vanished(cfg, out.sim.status);
-  out.metrics = met.metrics(0, 0);
-  out.bounds = compute_bounds(cfg.controller.method, cfg.controller.gains);
+  RunOutput out = single_output(
+      run_configured(cfg, {false, true, &csv, cfg.output.mat ? &mat : nullptr}, stop));
+  if (out.sim.status.interrupted()) return out;  // nothing is written: the caller was stopped
   FileSet files;
   csv.stage(files);
   if (cfg.output.mat) files.add(dir + "/timeseries.mat", mat.bytes(oracle));
@@ -145,21 +163,7 @@ RunOutput run_to_folder(const RunConfig& cfg, const std::string& dir, const Stop
 }
 
 RunSummary run_summary(const RunConfig& cfg, bool keep_spectrum, const StopSource* stop) {
-  const auto n = keep_spectrum ? static_cast<std::size_t>(step_count(cfg.sim) + 1) : 0;
-  if (cfg.plant_kind == PlantKind::kUrdf) return run_summary_urdf(cfg, keep_spectrum, stop);
-  RunSummary out;
-  if (is_multi_joint(cfg)) {
-    MetricsSink<kTwoLinkJoints> met(1, cfg.sim.step, cfg.metrics, keep_spectrum, n);
-    out.status = drive_two_link(cfg, stop, met);
-    for (int i = 0; i < kTwoLinkJoints; ++i) out.joints.push_back(met.metrics(0, i));
-  } else {
-    MetricsSink<1> met(1, cfg.sim.step, cfg.metrics, keep_spectrum, n);
-    out.status = with_builtin_plant(
-        cfg, [&](const auto& plant) { return drive_config(plant, cfg, stop, met); });
-    out.joints.push_back(met.metrics(0, 0));
-  }
-  out.metrics = out.joints.front();
-  return out;
+  return summary_of(run_configured(cfg, {false, keep_spectrum, nullptr, nullptr}, stop));
 }
 
 }  // namespace fxsmc

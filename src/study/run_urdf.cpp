@@ -4,7 +4,6 @@
 
 #include <utility>
 
-#include "drive_arm.hpp"
 #include "fxsmc/control/bounds.hpp"
 #include "fxsmc/core/error.hpp"
 
@@ -47,28 +46,22 @@ std::vector<UrdfJoint> urdf_joints(const RunConfig& cfg, const UrdfRobot& robot)
 
 namespace {
 
-/// The arm of cfg with N joints, one controller per joint ([gains] for every joint, the common
-/// method and derivative source), driven into `sinks`; jbar and damping receive the nominal
-/// models' Jbar_i and B_i.
-template <int N, class... Sinks>
-SimStatus drive_urdf(const RunConfig& cfg, const UrdfRobot& robot, const StopSource* stop,
-                     std::vector<double>& jbar, std::vector<double>& damping, Sinks&... sinks) {
-  using Arm = UrdfArm<N>;
+/// The arm of cfg with N joints (the truth, and the controllers' skeleton with
+/// plant.nominal_scale).
+template <int N>
+UrdfArm<N> urdf_arm(const RunConfig& cfg, const UrdfRobot& robot) {
   UrdfRobotSpec ns = urdf_robot_spec(cfg);
   ns.mass_scale = cfg.urdf.nominal_scale;
-  const Arm arm(robot, UrdfRobot::load(ns), urdf_joints(cfg, robot), cfg.urdf.nominal);
-  std::array<ControllerConfig, N> cc;
-  std::array<SinusoidReference, N> refs;
-  std::array<State, N> x0;
-  for (int i = 0; i < N; ++i) {
-    const RunConfig jc = joint_config(cfg, i);
-    cc[static_cast<std::size_t>(i)] = cfg.controller;
-    refs[static_cast<std::size_t>(i)] = jc.reference;
-    x0[static_cast<std::size_t>(i)] = initial_state(jc.initial);
-    jbar.push_back(arm.nominal_inertia(i));
-    damping.push_back(arm.joint(i).damping);
-  }
-  return drive_arm(arm, refs, cc, x0, cfg, stop, sinks...);
+  return UrdfArm<N>(robot, UrdfRobot::load(ns), urdf_joints(cfg, robot), cfg.urdf.nominal);
+}
+
+/// Joint i's nominal model as it ran, for the echo: the fixed model's J_i, B_i, or the vector
+/// models' unit double integrator and their input map's damping and mass scale.
+template <int N>
+NominalEcho nominal_echo(const UrdfArm<N>& arm, int i, const RunConfig& cfg) {
+  const bool fixed = arm.nominal() == UrdfNominal::kFixed;
+  return {std::string(to_string(arm.nominal())), arm.nominal_inertia(i), arm.nominal_damping(i),
+          fixed ? 0.0 : arm.joint(i).damping, fixed ? 1.0 : cfg.urdf.nominal_scale};
 }
 
 /// Calls f(std::integral_constant<int, N>) for the robot's joint count N.
@@ -95,9 +88,7 @@ std::vector<UrdfJointModel> urdf_joint_models(const RunConfig& cfg) {
   const UrdfRobot robot = UrdfRobot::load(urdf_robot_spec(cfg));
   return with_joint_count(robot.dofs(), [&](auto nc) {
     constexpr int kN = decltype(nc)::value;
-    UrdfRobotSpec ns = urdf_robot_spec(cfg);
-    ns.mass_scale = cfg.urdf.nominal_scale;
-    const UrdfArm<kN> arm(robot, UrdfRobot::load(ns), urdf_joints(cfg, robot), cfg.urdf.nominal);
+    const UrdfArm<kN> arm = urdf_arm<kN>(cfg, robot);
     std::vector<UrdfJointModel> m;
     m.reserve(static_cast<std::size_t>(kN));
     for (int i = 0; i < kN; ++i) m.push_back(arm.model(i));
@@ -105,37 +96,30 @@ std::vector<UrdfJointModel> urdf_joint_models(const RunConfig& cfg) {
   });
 }
 
-MultiRunOutput run_multi_urdf(const RunConfig& cfg, const StopSource* stop) {
+RunOutcome run_configured_urdf(const RunConfig& cfg, const RunRequest& req,
+                               const StopSource* stop) {
   const UrdfRobot robot = UrdfRobot::load(urdf_robot_spec(cfg));
   return with_joint_count(robot.dofs(), [&](auto nc) {
     constexpr int kN = decltype(nc)::value;
-    const auto n = static_cast<std::size_t>(step_count(cfg.sim) + 1);
-    LogSink<kN> log(1, n);
-    MetricsSink<kN> met(1, cfg.sim.step, cfg.metrics, true, n);
-    MultiRunOutput out;
-    out.sim.step = cfg.sim.step;
-    out.sim.status =
-        drive_urdf<kN>(cfg, robot, stop, out.nominal_inertia, out.nominal_damping, log, met);
+    const UrdfArm<kN> arm = urdf_arm<kN>(cfg, robot);
+    // One controller per joint ([gains] for every joint, the common method and derivative
+    // source); joint i's reference and initial state from the per-joint arrays.
+    std::array<ControllerConfig, kN> cc;
+    std::array<SinusoidReference, kN> refs;
+    std::array<State, kN> x0;
     for (int i = 0; i < kN; ++i) {
-      out.sim.logs.push_back(std::move(log.log(0, i)));
-      out.metrics.push_back(met.metrics(0, i));
-      out.bounds.push_back(compute_bounds(cfg.controller.method, cfg.controller.gains));
+      const RunConfig jc = joint_config(cfg, i);
+      cc[static_cast<std::size_t>(i)] = cfg.controller;
+      refs[static_cast<std::size_t>(i)] = jc.reference;
+      x0[static_cast<std::size_t>(i)] = initial_state(jc.initial);
     }
-    return out;
-  });
-}
-
-RunSummary run_summary_urdf(const RunConfig& cfg, bool keep_spectrum, const StopSource* stop) {
-  const UrdfRobot robot = UrdfRobot::load(urdf_robot_spec(cfg));
-  return with_joint_count(robot.dofs(), [&](auto nc) {
-    constexpr int kN = decltype(nc)::value;
-    const auto n = keep_spectrum ? static_cast<std::size_t>(step_count(cfg.sim) + 1) : 0;
-    MetricsSink<kN> met(1, cfg.sim.step, cfg.metrics, keep_spectrum, n);
-    RunSummary out;
-    std::vector<double> jbar, damping;
-    out.status = drive_urdf<kN>(cfg, robot, stop, jbar, damping, met);
-    for (int i = 0; i < kN; ++i) out.joints.push_back(met.metrics(0, i));
-    out.metrics = out.joints.front();
+    RunOutcome out;
+    with_arm_system(arm, refs, cc, x0, cfg,
+                    [&](auto& sys, const auto& x) { drive_into(sys, x, cfg, req, stop, out); });
+    for (int i = 0; i < kN; ++i) {
+      out.bounds.push_back(compute_bounds(cfg.controller.method, cfg.controller.gains));
+      out.nominal.push_back(nominal_echo(arm, i, cfg));
+    }
     return out;
   });
 }

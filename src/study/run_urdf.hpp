@@ -5,6 +5,7 @@
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/metrics/run_result.hpp"
 #include "fxsmc/plant/urdf_arm.hpp"
+#include "fxsmc/study/system.hpp"
 
 namespace fxsmc {
 
@@ -14,9 +15,8 @@ namespace fxsmc {
 /// Joint i's nominal model, as the run of cfg gives it to joint i's controller (`fxsmc check`).
 [[nodiscard]] std::vector<UrdfJointModel> urdf_joint_models(const RunConfig& cfg);
 
-/// run_multi(cfg) and run_summary(cfg) for plant.model = "urdf".
-[[nodiscard]] MultiRunOutput run_multi_urdf(const RunConfig& cfg, const StopSource* stop);
-[[nodiscard]] RunSummary run_summary_urdf(const RunConfig& cfg, bool keep_spectrum,
-                                          const StopSource* stop);
+/// run_configured(cfg, req, stop) for plant.model = "urdf" (study/run.hpp).
+[[nodiscard]] RunOutcome run_configured_urdf(const RunConfig& cfg, const RunRequest& req,
+                                             const StopSource* stop);
 
 }  // namespace fxsmc

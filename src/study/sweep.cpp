@@ -228,11 +228,13 @@ std::vector<std::string> split_csv(const std::string& line) {
 
 bool g_mpi_inited = false;
 
-enum class RowKind { kOk, kDiverged, kInvalid };
+enum class RowKind { kOk, kDiverged, kGFailure, kInvalid };
 
+/// The kind of a row from its status cell (SimStatus::describe() or "invalid: ...").
 RowKind kind_of_status(const std::string& s) {
   if (s == "ok") return RowKind::kOk;
   if (s.rfind("diverged", 0) == 0) return RowKind::kDiverged;
+  if (s.rfind("g(t, x1) = ", 0) == 0) return RowKind::kGFailure;
   return RowKind::kInvalid;
 }
 
@@ -488,6 +490,7 @@ std::vector<std::string> sweep_columns(const SweepSpec& spec) {
   for (const SweepAxis& a : spec.grid) c.push_back(a.name);
   for (const RandomKey& r : spec.random) c.push_back(r.key);
   c.emplace_back("status");
+  c.emplace_back("partial");
   c.emplace_back("derivatives");
   const int joints = sweep_joints(spec);
   for (int j = 0; j < joints; ++j) {
@@ -534,7 +537,8 @@ PreparedRun prepare_run(const SweepSpec& spec, long i) {
     std::string row = fmt::format("{}", i);
     for (const std::string& c : r.point.cells) row += "," + csv_cell(c);
     row += "," + csv_cell("invalid: " + msg);
-    row.append(1 + joints * kMetricTable.size(), ',');  // derivatives and every metric cell empty
+    // partial, derivatives and every metric cell empty: nothing ran
+    row.append(2 + joints * kMetricTable.size(), ',');
     r.invalid_row = row;
   }
   return r;
@@ -545,6 +549,9 @@ std::string format_row(const SweepSpec& spec, long i, const PreparedRun& r, cons
   for (const std::string& c : r.point.cells) row += "," + csv_cell(c);
   const auto joints = static_cast<std::size_t>(sweep_joints(spec));
   row += "," + csv_cell(s.status.describe());
+  // The one partial-run rule (finish_run): a run that stopped early keeps the indexes of the
+  // samples before the stop, and says so here.
+  row += s.status.partial() ? ",true" : ",false";
   row += fmt::format(",{}", to_string(r.cfg.controller.derivatives));
   for (std::size_t j = 0; j < joints; ++j) {
     for (const MetricDef& d : kMetricTable) {
@@ -635,6 +642,7 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const St
         {"complete", complete},
         {"ok", sum.ok},
         {"diverged", sum.diverged},
+        {"g_failure", sum.g_failure},
         {"invalid", sum.invalid},
         {"engine", to_string(opts.engine)},
         {"simd_level",
@@ -799,6 +807,9 @@ SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const St
         break;
       case RowKind::kDiverged:
         ++sum.diverged;
+        break;
+      case RowKind::kGFailure:
+        ++sum.g_failure;
         break;
       case RowKind::kInvalid: {
         ++sum.invalid;

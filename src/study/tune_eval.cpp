@@ -206,8 +206,8 @@ std::vector<TuneEval> SpecEvaluator::evaluate_here(const std::vector<std::vector
     for (std::size_t s = 0; s < ns && e.status.empty(); ++s) {
       const SimStatus& st = by_run[i * ns + s]->status;
       if (!st.ok()) {
-        e.status = fmt::format("{}: scenario {}: {}", st.diverged() ? "diverged" : "invalid", s + 1,
-                               st.describe());
+        // "diverged" or "g-failure" (eq. 8): the scenario's run stopped early (SimStatus::word)
+        e.status = fmt::format("{}: scenario {}: {}", st.word(), s + 1, st.describe());
       }
     }
     if (!e.status.empty()) {

@@ -485,8 +485,8 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
   for (const Record& r : h) {
     if (r.eval.feasible)
       ++sum.feasible;
-    else if (r.eval.status.rfind("diverged", 0) == 0)
-      ++sum.diverged;
+    else if (r.eval.status.rfind("diverged", 0) == 0 || r.eval.status.rfind("g-failure", 0) == 0)
+      ++sum.diverged;  // a scenario stopped early (diverged or eq. 8 broken)
     else if (r.eval.status.rfind("invalid", 0) == 0)
       ++sum.invalid;
     else

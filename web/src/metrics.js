@@ -1,6 +1,6 @@
 // The metrics table, generated from schema().metrics: one row per metric, grouped by kind,
 // values read from simulate()'s metrics by each metric's '/'-path; a second column for the
-// pinned run. Above it: the run's status (ok / diverged and why).
+// pinned run. Above it: the run's status (ok / diverged / g-failure and why).
 
 import { getJsonPath } from './schema.js';
 
@@ -29,8 +29,9 @@ function fmt(v) {
 function statusText(m) {
   if (!m) return '';
   let s = String(m.status ?? '');
-  if (m.diverged !== undefined && m.diverged !== null) {
-    const d = m.diverged;
+  // Every early stop (diverged, g-failure) carries "stopped" with its message (metrics.json).
+  const d = m.stopped ?? m.diverged;
+  if (d !== undefined && d !== null) {
     s += `: ${typeof d === 'object' ? (d.message || JSON.stringify(d)) : d}`;
   }
   if (m.partial) s += ' (partial)';

@@ -74,6 +74,13 @@ struct ConfigKey {
   /// Stores a value of this key's type; returns the rule it breaks, or "" when stored.
   std::string_view (*set)(RunConfig&, const KeyValue&){nullptr};
   Explore explore{};
+  /// The batch engine (study/batch.hpp): true when the runs of one batch must share this key's
+  /// value (the structure of the lane-templated system: method, time grid, reference, ...);
+  /// false: each lane has its own (gains, plant parameters, initial state, sensor, ...).
+  bool structural{false};
+  /// Where the lanes share something derived from the key rather than its value (e.g. whether
+  /// the sensor is active at all, not its noise level): that value. Implies structural.
+  KeyValue (*structural_value)(const RunConfig&){nullptr};
 };
 
 /// Every key, in reading order (plant.model before the [plant] keys it selects).

@@ -69,9 +69,10 @@ class MetricsAccumulator {
   std::vector<double> u_, dhat_;                         // only with keep_spectrum
 };
 
-/// The partial-run rule, the one place it is written: a run that stopped on a bad value
-/// (status.diverged()) has metrics over the samples before the bad one (the caller never adds the
-/// bad one) and is marked partial, without convergence times.
+/// The partial-run rule, the one place it is written, for every early stop (status.partial():
+/// diverged, g-failure, interrupted): the metrics cover the samples before the stop (a diverged
+/// run's bad sample and a g-failure's step are never added), are marked partial, and have no
+/// convergence times (the run ended before it could be seen to stay within the tolerance).
 [[nodiscard]] Metrics finish_run(const MetricsAccumulator& acc, const SimStatus& status);
 
 /// Metrics of a stored run under the same rule (the bad last sample of a diverged run is left

@@ -151,6 +151,7 @@ class UrdfArm {
       mp.d_dot_bound = j.d_dot_bound;
       models_[static_cast<std::size_t>(i)] = UrdfJointModel(ManipulatorModel(mp, j.c1), j);
       jbar_[static_cast<std::size_t>(i)] = mp.J;
+      bbar_[static_cast<std::size_t>(i)] = mp.B;
     }
   }
 
@@ -159,6 +160,11 @@ class UrdfArm {
   }
   [[nodiscard]] double nominal_inertia(int i) const noexcept {
     return jbar_[static_cast<std::size_t>(i)];
+  }
+  /// B_i of joint i's model (the fixed model's damping; 0 for the vector models, whose input map
+  /// adds the damping torque instead).
+  [[nodiscard]] double nominal_damping(int i) const noexcept {
+    return bbar_[static_cast<std::size_t>(i)];
   }
   [[nodiscard]] const UrdfRobot& robot() const noexcept { return robot_; }
   [[nodiscard]] UrdfNominal nominal() const noexcept { return kind_; }
@@ -226,6 +232,7 @@ class UrdfArm {
   UrdfNominal kind_{UrdfNominal::kFixed};
   std::array<Model, static_cast<std::size_t>(N)> models_{};
   std::array<double, static_cast<std::size_t>(N)> jbar_{};
+  std::array<double, static_cast<std::size_t>(N)> bbar_{};
 };
 
 }  // namespace fxsmc

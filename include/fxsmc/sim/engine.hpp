@@ -77,6 +77,12 @@ struct SimStatus {
     return reason == Reason::kNonFinite || reason == Reason::kExceeded;
   }
   [[nodiscard]] bool interrupted() const noexcept { return reason == Reason::kInterrupted; }
+  /// The run ended before t_final, whatever stopped it: every metric covers the samples before
+  /// the stop only (the one partial-run rule, metrics/metrics.hpp finish_run).
+  [[nodiscard]] bool partial() const noexcept { return reason != Reason::kOk; }
+  /// The outcome's name in every output (metrics.json "status", results.csv, check, Python, the
+  /// browser): "ok", "diverged" (kNonFinite, kExceeded), "g-failure" (eq. 8), "interrupted".
+  [[nodiscard]] std::string_view word() const noexcept;
   [[nodiscard]] std::string describe() const;
 };
 

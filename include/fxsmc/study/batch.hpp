@@ -37,6 +37,8 @@ struct EnumNames<EngineKind> {
       {{EngineKind::kScalar, "scalar"}, {EngineKind::kSimd, "simd"}}};
 };
 [[nodiscard]] inline std::string_view to_string(EngineKind e) noexcept { return enum_name(e); }
+/// The engine of every sweep, settle and tune API and command unless one is named (--engine).
+inline constexpr EngineKind kDefaultEngine = EngineKind::kSimd;
 
 /// The instruction-set levels of the batch engine, narrowest first.
 enum class SimdLevel { kScalar, kSse2, kAvx2, kAvx512 };
@@ -94,6 +96,8 @@ struct BatchJob {
 /// The metric sink's calls, out of line (the kernels call them; they are compiled once).
 void sink_add(MetricsSink<1>& m, int lane, const std::array<Signals, 1>& s, bool good);
 void sink_end(MetricsSink<1>& m, int lane, const SimStatus& st);
+/// A batch of a plant kind without a lane kernel (batchable() keeps them out): logic_error.
+[[noreturn]] void no_lane_kernel();
 void run_batch_sse2(const BatchJob& job);
 void run_batch_avx2(const BatchJob& job);
 void run_batch_avx512(const BatchJob& job);

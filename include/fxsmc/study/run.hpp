@@ -1,75 +1,64 @@
 /// @file
-/// One configured run, composed once: the system the configuration describes (plant, reference,
-/// controller mode; sim/closed_loop.hpp, sim/sampled.hpp, sim/multi_loop.hpp), driven by the
-/// engine (sim/engine.hpp) into the sinks the caller wants. run(), run_multi(), run_summary() and
-/// the Python plant adapter are this composition with different sinks, so every command agrees
-/// to the bit on status, t_f, partial and every metric.
+/// One configured run, composed once (study/system.hpp): the plant, reference and system the
+/// configuration describes, driven by the engine (sim/engine.hpp) into the sinks the caller
+/// wants. run(), run_multi(), run_summary(), run_to_folder() and run_with_plant() are views of
+/// run_configured() with different sinks, so every command agrees to the bit on status, t_f,
+/// partial and every metric. None of them throws on how a run ended: the status says it (ok,
+/// diverged, g-failure, interrupted, with where it stopped) and the front ends (apps/, python/,
+/// web/wasm) decide what to raise and which exit code to use.
 #pragma once
 
-#include <Eigen/Core>
+#include <string>
 #include <type_traits>
 
 #include "fxsmc/control/bounds.hpp"
+#include "fxsmc/core/error.hpp"
 #include "fxsmc/core/stop.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/metrics/metrics.hpp"
 #include "fxsmc/metrics/run_result.hpp"
-#include "fxsmc/sim/closed_loop.hpp"
-#include "fxsmc/sim/engine.hpp"
-#include "fxsmc/sim/sampled.hpp"
+#include "fxsmc/study/system.hpp"
 
 namespace fxsmc {
 
-/// eq. (8) broken during a run: a ConfigError on plant.g naming t, x1 and the value (nothing is
-/// returned, so nothing is written).
-[[noreturn]] void throw_g_vanished(const RunConfig& cfg, const SimStatus& st);
+/// eq. (8) broken during a run (status g-failure), as a violation of plant.g naming t, x1 and the
+/// value: what the front ends print.
+[[nodiscard]] Violation g_failure_violation(const RunConfig& cfg, const SimStatus& st);
+
+/// The one sentence a front end prints for a run that stopped early: describe() for a diverged
+/// or interrupted run, g_failure_violation()'s message for a g-failure.
+[[nodiscard]] std::string stop_message(const RunConfig& cfg, const SimStatus& st);
 
 /// A non-finite value in a run of cfg: when an expression of cfg produced it, st.signal gains
 /// "after <key = text returned nan at ...>" (`plant`: the run's expression plant, or nullptr).
 void name_non_finite_expression(const RunConfig& cfg, const ExpressionPlant* plant, SimStatus& st);
 
-/// Drives the single-joint system of cfg with `plant` (the reference from [reference], the mode
-/// from simulation.controller_mode) into `sinks`. Returns the status.
-template <Plant P, class... Sinks>
-SimStatus drive_config(const P& plant, const RunConfig& cfg, const StopSource* stop,
-                       Sinks&... sinks) {
-  const State x0 = initial_state(cfg);
-  const auto go = [&](const auto& ref) -> SimStatus {
-    using R = std::decay_t<decltype(ref)>;
-    if (cfg.sim.mode == ControllerMode::kSampled) {
-      SampledSystem<P, R> sys(plant, ref, cfg.controller, ctrl_part(x0), cfg.sim, cfg.extras);
-      return drive(sys, Eigen::Vector2d(x0[kX1], x0[kX2]), cfg.sim, stop, sinks...)[0];
-    }
-    ContinuousSystem<P, R> sys(ClosedLoop<P, R>(plant, ref, cfg.controller), cfg.sim.step,
-                               cfg.extras);
-    return drive(sys, x0, cfg.sim, stop, sinks...)[0];
-  };
-  if (cfg.reference_kind == ReferenceKind::kExpression) {
-    return go(make_expression_reference(cfg.expression_reference, cfg.sim.t0));
-  }
-  return go(cfg.reference);
-}
+/// The views of an outcome: one joint with its samples, several joints with theirs, the summary.
+[[nodiscard]] RunOutput single_output(RunOutcome&& o);
+[[nodiscard]] MultiRunOutput multi_output(RunOutcome&& o);
+[[nodiscard]] RunSummary summary_of(RunOutcome&& o);
 
-/// The stored run of cfg with `plant` (any Plant: built-in, expression, C++ or Python).
+/// The run of cfg: its plant built by visit_plant, its system by with_system / with_arm_system,
+/// driven once into the sinks `req` asks for. Every run function below is this one.
+[[nodiscard]] RunOutcome run_configured(const RunConfig& cfg, const RunRequest& req,
+                                        const StopSource* stop = nullptr);
+
+/// The stored run of cfg with `plant` (any Plant: built-in, expression, C++ or Python) in place
+/// of the configuration's plant: the same system, sinks and outcome as run().
 template <Plant P>
 [[nodiscard]] RunOutput run_with_plant(const P& plant, const RunConfig& cfg,
                                        const StopSource* stop = nullptr) {
-  const auto n = static_cast<std::size_t>(step_count(cfg.sim) + 1);
-  LogSink<1> log(1, n);
-  MetricsSink<1> met(1, cfg.sim.step, cfg.metrics, true, n);
-  RunOutput out;
-  out.sim.step = cfg.sim.step;
-  out.sim.status = drive_config(plant, cfg, stop, log, met);
-  if (out.sim.status.reason == SimStatus::Reason::kGVanished) throw_g_vanished(cfg, out.sim.status);
-  out.sim.log = std::move(log.log(0, 0));
-  out.metrics = met.metrics(0, 0);
-  out.bounds = compute_bounds(cfg.controller.method, cfg.controller.gains);
-  return out;
+  RunOutcome o;
+  const RunRequest req{true, true, nullptr, nullptr};
+  with_system(plant, cfg,
+              [&](auto& sys, const auto& x0) { drive_into(sys, x0, cfg, req, stop, o); });
+  o.bounds = {compute_bounds(cfg.controller.method, cfg.controller.gains)};
+  return single_output(std::move(o));
 }
 
-/// Single-joint plants (plant.model = "manipulator" | "expression"). Throws ConfigError naming
-/// plant.g, t, x1 and the value when g(t, x1) comes too close to 0 during the run (eq. 8).
+/// Single-joint plants (plant.model = "manipulator" | "expression"): every sample, the metrics
+/// and the bounds. A run that stopped early (status) keeps what it computed.
 [[nodiscard]] RunOutput run(const RunConfig& cfg, const StopSource* stop = nullptr);
 
 /// Joints of the plant of cfg: 2 for plant.model = "two-link", the controlled joints of the
@@ -81,9 +70,8 @@ template <Plant P>
 
 /// `fxsmc simulate`: the run of cfg (single joint) streamed into DIR: timeseries.csv as the run
 /// goes (io/output.hpp CsvStreamSink, memory independent of the run's length), metrics.json and,
-/// with cfg.output.mat, timeseries.mat, committed together. Returns the status, metrics and
-/// bounds; sim.log stays empty. Throws Interrupted on a stop request and ConfigError when eq. (8)
-/// fails; nothing is written then.
+/// with cfg.output.mat, timeseries.mat, committed together for every status but interrupted
+/// (nothing is written then). Returns the status, metrics and bounds; sim.log stays empty.
 [[nodiscard]] RunOutput run_to_folder(const RunConfig& cfg, const std::string& dir,
                                       const StopSource* stop = nullptr);
 

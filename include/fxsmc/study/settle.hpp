@@ -52,7 +52,7 @@ struct SettleRow {
 /// A stop request ends the runs in flight with status "interrupted" (the caller writes nothing).
 [[nodiscard]] std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads,
                                                 const StopSource* stop = nullptr,
-                                                EngineKind engine = EngineKind::kSimd);
+                                                EngineKind engine = kDefaultEngine);
 
 /// settle.csv; a `joint` column (after method) only when a row is a joint of a multi-joint plant.
 [[nodiscard]] std::string settle_csv(const std::vector<SettleRow>& rows);

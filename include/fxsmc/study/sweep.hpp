@@ -87,15 +87,17 @@ struct RunPoint {
 /// Joints of the widest base (with the spec's fixed overrides): 2 when a base is a two-link arm.
 [[nodiscard]] int sweep_joints(const SweepSpec& spec);
 
-/// results.csv columns: run, the varied columns, status, derivatives, then every index of
+/// results.csv columns: run, the varied columns, status, partial, derivatives, then every index of
 /// metrics/metric_table.hpp (t_end, integrals, times, chattering). With several joints, the
 /// indexes of joint 1 suffixed _1, then joint 2's suffixed _2 (as the two-link timeseries.csv).
 [[nodiscard]] std::vector<std::string> sweep_columns(const SweepSpec& spec);
 
 /// Runs run i and formats its CSV row (no newline). Never throws for a bad or diverging run:
-/// status is "ok", "diverged at t = ... in SIGNAL (...)" or "invalid: MESSAGE".
+/// status is "ok", "diverged at t = ... in SIGNAL (...)", "g(t, x1) = ... (eq. 8)" or
+/// "invalid: MESSAGE"; partial is true for every early stop (the indexes cover the samples
+/// before it), false for an ok run and empty for an invalid one.
 [[nodiscard]] std::string sweep_row(const SweepSpec& spec, long i,
-                                    EngineKind engine = EngineKind::kScalar);
+                                    EngineKind engine = kDefaultEngine);
 /// The rows of several runs at once, in the order given, batched by `engine` (study/batch.hpp):
 /// byte-identical to sweep_row() of each run with the same engine.
 [[nodiscard]] std::vector<std::string> sweep_rows(const SweepSpec& spec,
@@ -113,7 +115,7 @@ struct SweepOptions {
   bool resume{false};
   bool force{false};
   /// `--engine`: batches of runs in SIMD lanes (default) or one run at a time.
-  EngineKind engine{EngineKind::kSimd};
+  EngineKind engine{kDefaultEngine};
   /// Called on the writing rank after each batch: (runs done, total, seconds since start).
   std::function<void(long, long, double)> progress;
 };
@@ -124,9 +126,11 @@ inline constexpr std::size_t kInvalidListed = 5;
 struct SweepSummary {
   bool writer{true};  ///< false on MPI ranks other than 0 (they print nothing)
   long total{0};
-  long done_before{0};                  ///< finished rows found by --resume
-  long computed{0};                     ///< runs computed now
-  long ok{0}, diverged{0}, invalid{0};  ///< over all rows (after the sweep)
+  long done_before{0};  ///< finished rows found by --resume
+  long computed{0};     ///< runs computed now
+  /// Over all rows (after the sweep). g_failure: stopped when g broke eq. (8); like a diverged
+  /// row it is marked partial (results.csv `partial`) and keeps the indexes up to the stop.
+  long ok{0}, diverged{0}, g_failure{0}, invalid{0};
   /// The first kInvalidListed invalid rows (resumed ones included), in run order: (run, reason).
   std::vector<std::pair<long, std::string>> invalid_runs;
   bool interrupted{false};

@@ -121,7 +121,8 @@ struct TuneEval {
   std::vector<double> c;
   bool feasible{false};
   double violation{0.0};  ///< normalised, >= 0; kViolationCap for invalid / diverged candidates
-  std::string status;     ///< "ok", "infeasible: ...", "invalid: ...", "diverged: ..."
+  std::string
+      status;  ///< "ok", "infeasible: ...", "invalid: ...", "diverged: ...", "g-failure: ..."
 };
 
 inline constexpr double kPenaltyBase = 1e30;
@@ -166,7 +167,7 @@ struct TuneOptions {
   int threads{1};
   bool resume{false};
   bool force{false};
-  EngineKind engine{EngineKind::kSimd};
+  EngineKind engine{kDefaultEngine};
   /// Stop (as if interrupted) after this many generations of this call; 0: no limit (tests).
   long stop_after{0};
   /// Called after each generation: (generation done, generations, front size, seconds).
@@ -176,6 +177,7 @@ struct TuneOptions {
 struct TuneSummary {
   long generations_done{0};
   long evaluations{0};
+  /// diverged: a scenario stopped early (diverged or g-failure, eq. 8)
   long feasible{0}, infeasible{0}, invalid{0}, diverged{0};
   std::size_t front{0};
   bool interrupted{false};
