@@ -128,8 +128,25 @@ set_target_properties(fxsmc_cli PROPERTIES OUTPUT_NAME fxsmc)
 target_link_libraries(fxsmc_cli PRIVATE fxsmc CLI11::CLI11 fxsmc_warnings)
 set(FXSMC_DEFAULT_PYTHON "/usr/bin/python3" CACHE STRING
     "Interpreter for the plotting scripts when FXSMC_PYTHON is unset (python3 on PATH if missing)")
-target_compile_definitions(fxsmc_cli PRIVATE FXSMC_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
-                                             FXSMC_DEFAULT_PYTHON="${FXSMC_DEFAULT_PYTHON}")
+target_compile_definitions(fxsmc_cli PRIVATE FXSMC_DEFAULT_PYTHON="${FXSMC_DEFAULT_PYTHON}")
+# The CLI's data files (apps/data_dir.hpp): the plotting scripts of `fxsmc plot`, `settle` and
+# `tune`, and the paper's configurations that `fxsmc reproduce` runs. The CLI finds them relative
+# to its own executable, <bindir>/FXSMC_DATA_FROM_BIN (../share/fxsmc): installed in
+# <datadir>/fxsmc, and in the build tree the same layout, build/share/fxsmc/*, as links to the
+# source files (edits take effect without a build), so that both find them by one rule.
+set(FXSMC_DATA_FILES scripts/fxsmc_plot.py scripts/plot_settle.py scripts/plot_tune.py
+                     configs/paper/ffsmc.toml configs/paper/ftsmc.toml configs/paper/ofsmc.toml)
+file(RELATIVE_PATH FXSMC_DATA_FROM_BIN ${CMAKE_INSTALL_FULL_BINDIR} ${CMAKE_INSTALL_FULL_DATADIR}/fxsmc)
+cmake_path(ABSOLUTE_PATH FXSMC_DATA_FROM_BIN BASE_DIRECTORY ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}
+           NORMALIZE OUTPUT_VARIABLE FXSMC_DATA_DIR_BUILD)
+foreach(f ${FXSMC_DATA_FILES})
+  cmake_path(GET f PARENT_PATH sub)
+  file(MAKE_DIRECTORY ${FXSMC_DATA_DIR_BUILD}/${sub})
+  file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${f} ${FXSMC_DATA_DIR_BUILD}/${f} COPY_ON_ERROR SYMBOLIC)
+  install(FILES ${PROJECT_SOURCE_DIR}/${f} DESTINATION ${CMAKE_INSTALL_DATADIR}/fxsmc/${sub})
+endforeach()
+target_compile_definitions(fxsmc_cli PRIVATE FXSMC_DATA_FROM_BIN="${FXSMC_DATA_FROM_BIN}"
+                           FXSMC_DATA_DIR_INSTALL="${CMAKE_INSTALL_FULL_DATADIR}/fxsmc")
 # `fxsmc --version`: the version, build type and the features this build has.
 if(FXSMC_WITH_MPI)
   set(FXSMC_MPI_01 1)
@@ -168,7 +185,7 @@ if(FXSMC_BUILD_FUZZ)
 endif()
 
 # `cmake --install build --prefix P`: the library, the public headers (include/fxsmc/**), the CLI
-# and a CMake package (P/lib/cmake/fxsmc: find_package(fxsmc CONFIG) -> fxsmc::fxsmc, its
+# with its data files (P/share/fxsmc, FXSMC_DATA_FILES above) and a CMake package (P/lib/cmake/fxsmc: find_package(fxsmc CONFIG) -> fxsmc::fxsmc, its
 # dependencies found again by cmake/fxsmcConfig.cmake.in). tests/consumer builds against it.
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)

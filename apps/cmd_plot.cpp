@@ -15,9 +15,11 @@
 #include <memory>
 #include <sstream>
 #include <string>
+#include <system_error>
 #include <vector>
 
 #include "commands.hpp"
+#include "data_dir.hpp"
 #include "fxsmc/io/output.hpp"
 #include "plot.hpp"
 
@@ -64,6 +66,10 @@ ScriptResult run_script(const std::string& script, const std::vector<std::string
                         bool capture_err) {
   ScriptResult r;
   r.python = plot_python();
+  if (std::error_code ec; !std::filesystem::is_regular_file(script, ec)) {
+    r.error = fmt::format("the plotting script {} was not found", script);
+    return r;
+  }
   if (::access(r.python.c_str(), X_OK) != 0) {
     r.error = fmt::format("{} is not an executable Python ({})", r.python, std::strerror(errno));
     return r;
@@ -121,12 +127,9 @@ ScriptResult run_script(const std::string& script, const std::vector<std::string
 }
 
 std::string find_plot_script() {
-  namespace fs = std::filesystem;
   const char* p = std::getenv("FXSMC_PLOT_SCRIPT");
   if (p != nullptr && *p != '\0') return p;
-  std::string src = std::string(FXSMC_SOURCE_DIR) + "/scripts/fxsmc_plot.py";
-  if (fs::exists(src)) return src;
-  return "scripts/fxsmc_plot.py";
+  return data_file("scripts/fxsmc_plot.py");
 }
 
 namespace {

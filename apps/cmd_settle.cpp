@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "commands.hpp"
+#include "data_dir.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/study/settle.hpp"
@@ -91,9 +92,7 @@ int cmd_settle(const SettleArgs& a) {
   for (const SettleRow& r : rows) runs += r.joint > 1 ? 0 : 1;
   const int rc = report_invalid_runs("settle study", invalid, runs, first, csv, a.allow_invalid);
   if (!a.plot) return rc;
-  const std::string script = fs::exists("scripts/plot_settle.py")
-                                 ? std::string("scripts/plot_settle.py")
-                                 : std::string(FXSMC_SOURCE_DIR) + "/scripts/plot_settle.py";
+  const std::string script = data_file("scripts/plot_settle.py");
   const std::string stem = (fs::path(a.out) / "settle").string();
   const ScriptResult r = run_script(script, {csv, stem});
   if (!r.started || r.status != 0) {

@@ -4,12 +4,12 @@
 
 #include <algorithm>
 #include <csignal>
-#include <filesystem>
 #include <memory>
 #include <string>
 #include <thread>
 
 #include "commands.hpp"
+#include "data_dir.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/study/tune.hpp"
 #include "interrupt.hpp"
@@ -28,7 +28,6 @@ struct TuneArgs {
 };
 
 int cmd_tune(const TuneArgs& a) {
-  namespace fs = std::filesystem;
   const MpiScope mpi;
   reject_folder_as_input(a.spec, "tune spec");
   const TuneSpec spec = load_tune_spec(a.spec);
@@ -77,9 +76,7 @@ int cmd_tune(const TuneArgs& a) {
                a.out);
   }
   if (!a.plot || s.front == 0) return kExitOk;
-  const std::string script = fs::exists("scripts/plot_tune.py")
-                                 ? std::string("scripts/plot_tune.py")
-                                 : std::string(FXSMC_SOURCE_DIR "/scripts/plot_tune.py");
+  const std::string script = data_file("scripts/plot_tune.py");
   const ScriptResult r = run_script(script, {a.out});
   if (!r.started || r.status != 0) {
     fmt::print(stderr,

@@ -34,11 +34,12 @@ struct ScriptResult {
   std::string err;      ///< its stderr, when run_script was asked to capture it
 };
 /// Runs plot_python() SCRIPT ARGS... (posix_spawn, argument vector: no shell, no quoting) and
-/// waits for it. Never throws.
+/// waits for it; a `script` that is not a file is an error before anything starts. Never throws.
 /// capture_err: its stderr goes to a temporary file and comes back in ScriptResult::err.
 ScriptResult run_script(const std::string& script, const std::vector<std::string>& args,
                         bool capture_err = false);
-/// The script: $FXSMC_PLOT_SCRIPT, else the source tree's scripts/fxsmc_plot.py, else ./scripts/.
+/// The script: $FXSMC_PLOT_SCRIPT when set (a file to use instead), else
+/// data_file("scripts/fxsmc_plot.py") (data_dir.hpp: beside the executable, never ./scripts/).
 std::string find_plot_script();
 /// Runs the script with run_script(). Its own error lines ("fxsmc_plot: error: ...") are passed on
 /// to stderr as "fxsmc: error: ..."; when it rejected its input (rc kExitBadInput) that line is

@@ -3,13 +3,13 @@
 #include <memory>
 
 #include "commands.hpp"
+#include "data_dir.hpp"
 #include "interrupt.hpp"
 
 #include <fmt/format.h>
 
 #include <array>
 #include <cmath>
-#include <filesystem>
 
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/study/reproduce.hpp"
@@ -20,10 +20,7 @@
 namespace fxsmc::cli {
 
 std::string find_paper_configs(const std::string& hint) {
-  namespace fs = std::filesystem;
-  if (!hint.empty()) return hint;
-  if (fs::exists("configs/paper/ffsmc.toml")) return "configs/paper";
-  return std::string(FXSMC_SOURCE_DIR) + "/configs/paper";
+  return hint.empty() ? data_file("configs/paper") : hint;
 }
 
 std::string format_bounds(const RunConfig& cfg, const Bounds& b) {
@@ -189,7 +186,9 @@ Command add_reproduce(CLI::App& app) {
   sub->add_option("--out", o->out, "Output folder")->required();
   sub->add_option("--tf", o->t_final, "Final time t_f in s (the paper does not state it)");
   sub->add_option("--at", o->extra_tf, "Also report Table 2 at these t_f (s), e.g. --at 1 2 5");
-  sub->add_option("--configs", o->config_dir, "Folder with ffsmc.toml, ftsmc.toml, ofsmc.toml");
+  sub->add_option("--configs", o->config_dir,
+                  "Folder with ffsmc.toml, ftsmc.toml, ofsmc.toml (default: the paper's, installed "
+                  "with fxsmc in share/fxsmc/configs/paper)");
   sub->add_option("--set", o->sets, "Override a key in all three configurations");
   sub->add_flag("!--no-mat", o->mat, "Do not write */timeseries.mat");
   sub->add_flag("!--no-figures", o->figures, "Do not draw figures/ (report.md is still written)");

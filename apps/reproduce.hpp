@@ -22,7 +22,8 @@ struct ReproduceOptions {
 
 int cmd_reproduce(const ReproduceOptions& o);
 std::string format_bounds(const RunConfig& cfg, const Bounds& b);
-/// configs/paper relative to the working directory, else the source tree's.
+/// `hint` (--configs) when given, else data_file("configs/paper") (data_dir.hpp: the copy beside
+/// the executable, never ./configs/paper).
 std::string find_paper_configs(const std::string& hint);
 
 }  // namespace fxsmc::cli
