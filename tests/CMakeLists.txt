@@ -95,3 +95,12 @@ add_test(NAME Docs.ExamplesMatch
                  --fxsmc $<TARGET_FILE:fxsmc_cli>
          WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 set_tests_properties(Docs.ExamplesMatch PROPERTIES TIMEOUT 300 COST 200)
+
+# The installed CLI draws its figures: `cmake --install` into a temporary prefix, then from a
+# folder outside the source and build trees `fxsmc plot`, `settle`, `tune` and `reproduce` (its
+# paper configurations) use the scripts and configurations installed in P/share/fxsmc, found
+# relative to the executable (apps/data_dir.hpp; tests/install_plot.sh).
+add_test(NAME Install.DrawsFigures
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_plot.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
+                 ${PROJECT_SOURCE_DIR} ${FXSMC_DEFAULT_PYTHON})
+set_tests_properties(Install.DrawsFigures PROPERTIES TIMEOUT 120 COST 100 SKIP_RETURN_CODE 77)
