@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <array>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -113,6 +115,85 @@ TEST(ExpressionPlant, CopiesAreIndependent) {
   EXPECT_DOUBLE_EQ(copy(0.0, 5.0, 6.0), 65.0);
   Expr moved = Expr(copy);
   EXPECT_DOUBLE_EQ(moved(0.0, 1.0, 1.0), 11.0);
+}
+
+// Issue 27: copies share no fault record. Three copies of sqrt(x1) evaluated at once on three
+// threads, 20 000 times each: one meets x1 < 0 at step 5 000, one at step 12 000 with other
+// values, one never. Each reports its own first fault (t, x1 as it was fed), the clean copy and
+// the never-evaluated original none. (A record shared by the copies would hold one fault for all.)
+TEST(ExpressionPlant, CopiesOnThreadsReportTheirOwnFaults) {
+  const Expr orig("sqrt(x1) + t", {"t", "x1"}, {});
+  std::array<Expr, 3> copy{orig, orig, orig};
+  const std::array<long, 3> bad_at = {5000, 12000, -1};  // -1: never
+  std::array<double, 3> sum{};
+  std::vector<std::thread> th;
+  for (std::size_t c = 0; c < copy.size(); ++c) {
+    th.emplace_back([&, c] {
+      for (long k = 0; k < 20000; ++k) {
+        const double t = 1e-3 * static_cast<double>(k) + static_cast<double>(c);
+        const double x1 = k == bad_at[c] ? -0.5 - static_cast<double>(c) : 1.0 + t;
+        const double v = copy[c](t, x1);
+        if (std::isfinite(v)) sum[c] += v;
+      }
+    });
+  }
+  for (auto& t : th) t.join();
+  for (std::size_t c = 0; c < 2; ++c) {
+    const ExprFault* f = copy[c].fault();
+    ASSERT_NE(f, nullptr) << c;
+    EXPECT_TRUE(std::isnan(f->value)) << c;
+    EXPECT_EQ(f->vars[0], 1e-3 * static_cast<double>(bad_at[c]) + static_cast<double>(c)) << c;
+    EXPECT_EQ(f->vars[1], -0.5 - static_cast<double>(c)) << c;
+  }
+  EXPECT_EQ(copy[2].fault(), nullptr);
+  EXPECT_EQ(orig.fault(), nullptr);
+  EXPECT_GT(sum[2], sum[0]);  // the evaluations were not optimised away
+}
+
+// The same for whole plants: two copies of one ExpressionPlant (d = log(x1)) integrated at once
+// on two threads; the one driven to x1 <= 0 names its own t and x1, the other names nothing.
+TEST(ExpressionPlant, PlantCopiesOnThreadsNameTheirOwnNonFiniteExpression) {
+  ExpressionPlantSpec s;
+  s.d = "log(x1)";
+  const ExpressionPlant orig = make_expression_plant(s, ExprProbe{0.0, 1.0, 0.0, 0.0});
+  std::array<ExpressionPlant, 2> copy{orig, orig};
+  std::array<std::string, 2> named;
+  std::vector<std::thread> th;
+  for (std::size_t c = 0; c < copy.size(); ++c) {
+    th.emplace_back([&, c] {
+      // copy 0: x1 = 1 - t reaches 0 at t = 1 (log(0) = -inf); copy 1: x1 = 1 + t.
+      for (int k = 0; k <= 2000; ++k) {
+        const double t = 1e-3 * k;
+        (void)copy[c].accel(t, c == 0 ? 1.0 - t : 1.0 + t, 0.0, 0.0);
+      }
+      named[c] = copy[c].first_non_finite();
+    });
+  }
+  for (auto& t : th) t.join();
+  EXPECT_EQ(named[0], "plant.d = \"log(x1)\" returned -inf at t = 1 s, x1 = 0, x2 = 0");
+  EXPECT_EQ(named[1], "");
+  EXPECT_EQ(orig.first_non_finite(), "");
+}
+
+// A run evaluates copies of one plant (the loop's, the controller's model): first_non_finite
+// over them names the fault the run met first (ExprFault::order), as one shared record did.
+TEST(ExpressionPlant, RunCopiesAreMergedInTheOrderTheyFaulted) {
+  ExpressionPlantSpec s;
+  s.f = "sqrt(x1)";
+  const ExpressionPlant p = make_expression_plant(s, ExprProbe{0.0, 1.0, 0.0, 0.0});
+  for (const bool controller_first : {true, false}) {
+    const ExpressionPlant loop = p;          // the loop's plant
+    const ExpressionModel ctrl = p.model();  // the controller's model
+    const auto bad = [&](bool c) {
+      return c ? ctrl.f(0.5, -1.0, 3.0) : loop.accel(0.5, -2.0, 4.0, 0.0);
+    };
+    (void)bad(controller_first);
+    (void)bad(!controller_first);
+    EXPECT_EQ(loop.first_non_finite({&ctrl}),
+              controller_first
+                  ? "plant.f = \"sqrt(x1)\" returned nan at t = 0.5 s, x1 = -1, x2 = 3"
+                  : "plant.f = \"sqrt(x1)\" returned nan at t = 0.5 s, x1 = -2, x2 = 4");
+  }
 }
 
 // A sweep builds one plant per thread: four concurrent runs give the single-thread result.

@@ -5,19 +5,23 @@
 
 #include <array>
 #include <cmath>
+#include <cstdint>
+#include <initializer_list>
 #include <stdexcept>
 
 #include "fxsmc/core/error.hpp"
 
 namespace fxsmc {
 
+// Owned by one Expr (never shared with its copies). Expr holds it const: the text, variables and
+// constants are fixed at compile time; the `mutable` members are what a const evaluation writes.
 struct Expr::Impl {
   std::string text;
   std::vector<std::string> vars;
   ExprConstants constants;
-  std::array<double, 3> slot{0.0, 0.0, 0.0};  // muParser holds pointers to these
-  mu::Parser parser;
-  std::shared_ptr<ExprFault> fault = std::make_shared<ExprFault>();  // shared with the copies
+  mutable std::array<double, 3> slot{0.0, 0.0, 0.0};  // muParser holds pointers to these
+  mutable mu::Parser parser;                          // Eval() reads slot, updates its stack
+  mutable ExprFault fault;                            // this object's first non-finite value
 
   Impl(std::string tx, std::vector<std::string> vs, ExprConstants cs)
       : text(std::move(tx)), vars(std::move(vs)), constants(std::move(cs)) {
@@ -33,6 +37,10 @@ struct Expr::Impl {
 };
 
 namespace {
+// Faults recorded by this thread so far: ExprFault::order, which merges a run's copies
+// (ExpressionPlant::first_non_finite). Per thread, so copies on other threads never touch it.
+thread_local std::uint64_t t_faults_recorded = 0;
+
 std::unique_ptr<Expr::Impl> build(std::string text, std::vector<std::string> vars,
                                   ExprConstants cs) {
   try {
@@ -51,17 +59,20 @@ std::unique_ptr<Expr::Impl> build(std::string text, std::vector<std::string> var
 Expr::Expr() = default;
 Expr::Expr(std::string text, std::vector<std::string> vars, const ExprConstants& constants)
     : impl_(build(std::move(text), std::move(vars), constants)) {}
-// A copy compiles its own parser bound to its own slots (never shares the source's pointers).
-// The fault record is shared: a run of the copy is reported through the original.
-Expr::Expr(const Expr& o)
-    : impl_(o.impl_ ? build(o.impl_->text, o.impl_->vars, o.impl_->constants) : nullptr) {
-  if (impl_) impl_->fault = o.impl_->fault;
+namespace {
+// A deep copy: its own parser bound to its own slots (never the source's pointers) and a copy
+// of the source's fault record, which the two then keep apart.
+std::unique_ptr<Expr::Impl> copy_of(const std::unique_ptr<const Expr::Impl>& o) {
+  if (!o) return nullptr;
+  std::unique_ptr<Expr::Impl> c = build(o->text, o->vars, o->constants);
+  c->fault = o->fault;
+  return c;
 }
+}  // namespace
+
+Expr::Expr(const Expr& o) : impl_(copy_of(o.impl_)) {}
 Expr& Expr::operator=(const Expr& o) {
-  if (this != &o) {
-    impl_ = o.impl_ ? build(o.impl_->text, o.impl_->vars, o.impl_->constants) : nullptr;
-    if (impl_) impl_->fault = o.impl_->fault;
-  }
+  if (this != &o) impl_ = copy_of(o.impl_);
   return *this;
 }
 Expr::Expr(Expr&&) noexcept = default;
@@ -80,9 +91,10 @@ double Expr::operator()(double a, double b, double c) const noexcept {
     r = std::nan("");  // cannot happen after a successful compile; reported as divergence
   }
   if (!std::isfinite(r)) [[unlikely]] {
-    ExprFault& f = *impl_->fault;
+    ExprFault& f = impl_->fault;
     if (!f.seen && std::isfinite(a) && std::isfinite(b) && std::isfinite(c)) {
       f.seen = true;
+      f.order = t_faults_recorded++;
       f.vars = impl_->slot;
       f.value = r;
     }
@@ -91,7 +103,7 @@ double Expr::operator()(double a, double b, double c) const noexcept {
 }
 
 const ExprFault* Expr::fault() const noexcept {
-  return impl_ && impl_->fault->seen ? impl_->fault.get() : nullptr;
+  return impl_ && impl_->fault.seen ? &impl_->fault : nullptr;
 }
 
 const std::vector<std::string>& Expr::vars() const noexcept {
@@ -154,6 +166,13 @@ void probe_finite(const std::string& key, const Expr& e, double value, const std
   }
 }
 
+/// Of two copies of one expression, the one whose fault the thread recorded first
+/// (ExprFault::order), i.e. the first fault of the run that evaluated both.
+const Expr* first_faulted(const Expr* a, const Expr* b) {
+  const ExprFault *fa = a->fault(), *fb = b->fault();
+  return fb != nullptr && (fa == nullptr || fb->order < fa->order) ? b : a;
+}
+
 /// The earliest (in t, the first variable of every expression) recorded fault among `es`.
 template <std::size_t N>
 std::string earliest_fault(const std::array<std::pair<const char*, const Expr*>, N>& es) {
@@ -176,8 +195,13 @@ std::string earliest_fault(const std::array<std::pair<const char*, const Expr*>,
 
 }  // namespace
 
-std::string ExpressionPlant::first_non_finite() const {
-  const auto m = model_.exprs();
+std::string ExpressionPlant::first_non_finite(
+    std::initializer_list<const ExpressionModel*> copies) const {
+  auto m = model_.exprs();
+  for (std::size_t k = 0; k < m.size(); ++k) {
+    for (const ExpressionModel* c : copies)
+      m[k].second = first_faulted(m[k].second, c->exprs()[k].second);
+  }
   return earliest_fault(std::array<std::pair<const char*, const Expr*>, 5>{
       {m[0], m[1], {"plant.d", &d_}, m[2], m[3]}});
 }

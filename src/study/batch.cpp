@@ -116,6 +116,10 @@ void sink_add(MetricsSink<1>& m, int lane, const std::array<Signals, 1>& s, bool
   m.add(lane, s, good);
 }
 void sink_end(MetricsSink<1>& m, int lane, const SimStatus& st) { m.end(lane, st); }
+void record_plant_cause(const BatchJob& job, int lane, const ExpressionPlant& plant,
+                        const ExpressionModel& batch_model, const ExpressionModel& ctrl_model) {
+  job.plant_cause[lane] = plant.first_non_finite({&batch_model, &ctrl_model});
+}
 }  // namespace detail
 
 namespace {
@@ -148,8 +152,9 @@ void run_one_batch(const std::vector<const RunConfig*>& group, SimdLevel level, 
   const auto reserve = keep_spectrum ? static_cast<std::size_t>(longest + 1) : 0;
   MetricsSink<1> met(w, c0.sim.step, c0.metrics, keep_spectrum, reserve);
   std::vector<SimStatus> status(static_cast<std::size_t>(n));
-  const detail::BatchJob job{group.data(), n,    manip.data(), expr.data(),  ref ? &*ref : nullptr,
-                             x0.data(),    &met, stop,         status.data()};
+  std::vector<std::string> cause(static_cast<std::size_t>(n));
+  const detail::BatchJob job{group.data(), n,    manip.data(), expr.data(),   ref ? &*ref : nullptr,
+                             x0.data(),    &met, stop,         status.data(), cause.data()};
   switch (level) {
     case SimdLevel::kAvx512:
       detail::run_batch_avx512(job);
@@ -165,9 +170,7 @@ void run_one_batch(const std::vector<const RunConfig*>& group, SimdLevel level, 
   for (int i = 0; i < n; ++i) {
     const RunConfig& c = *group[static_cast<std::size_t>(i)];
     SimStatus& st = status[static_cast<std::size_t>(i)];
-    name_non_finite_expression(
-        c, c.plant_kind == PlantKind::kExpression ? &expr[static_cast<std::size_t>(i)] : nullptr,
-        st);
+    name_non_finite_expression(c, cause[static_cast<std::size_t>(i)], st);
     RunSummary s;
     s.status = st;
     s.metrics = met.metrics(i, 0);

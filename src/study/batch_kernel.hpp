@@ -7,6 +7,7 @@
 /// scalar function is emitted here with wider instructions (scripts/check_isa.py).
 #include <array>
 #include <cstddef>
+#include <type_traits>
 
 #include "fxsmc/core/simd.hpp"
 #include "fxsmc/plant/lane_plants.hpp"
@@ -68,6 +69,15 @@ void drive_job(const BatchJob& job, const P& plant, const Ref& ref) {
   ForwardSink sink{job.metrics};
   const auto st = drive(sys, x0, c0.sim, job.stop, sink);
   for (int w = 0; w < job.n; ++w) job.status[w] = st[static_cast<std::size_t>(w)];
+  if constexpr (std::is_same_v<P, LanePlants<ExpressionPlant, V>>) {
+    // Each copy keeps its own fault record: lane w's plant, its model in the batch plant and in
+    // the controllers.
+    for (int w = 0; w < job.n; ++w) {
+      if (job.status[w].reason != SimStatus::Reason::kNonFinite) continue;
+      record_plant_cause(job, w, sys.loop().plant().lane(w), sys.loop().plant().model().lane(w),
+                         sys.loop().controller().model().lane(w));
+    }
+  }
 }
 
 template <class Ref>

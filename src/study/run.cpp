@@ -26,11 +26,13 @@ void throw_g_vanished(const RunConfig& cfg, const SimStatus& st) {
 
 /// A non-finite value in the run: when an expression of cfg produced it (from finite variables),
 /// the status names that key, its text, t and the variables (the engine only sees the state go
-/// bad). The plant's expressions record their first fault as they run; the reference depends on
-/// t alone and is evaluated again over the stage times of the bad step.
-void name_non_finite_expression(const RunConfig& cfg, const ExpressionPlant* plant, SimStatus& st) {
+/// bad). The plant's expressions record their first fault as they run (plant_cause, from the
+/// run's copies); the reference depends on t alone and is evaluated again over the stage times
+/// of the bad step.
+void name_non_finite_expression(const RunConfig& cfg, const std::string& plant_cause,
+                                SimStatus& st) {
   if (st.reason != SimStatus::Reason::kNonFinite) return;
-  std::string cause = plant != nullptr ? plant->first_non_finite() : std::string();
+  std::string cause = plant_cause;
   if (cause.empty() && cfg.reference_kind == ReferenceKind::kExpression) {
     const ExpressionReference ref = make_expression_reference(cfg.expression_reference, cfg.sim.t0);
     for (const double t : {st.t - cfg.sim.step, st.t - 0.5 * cfg.sim.step, st.t}) (void)ref(t);
@@ -42,22 +44,13 @@ void name_non_finite_expression(const RunConfig& cfg, const ExpressionPlant* pla
 namespace {
 
 /// The built-in single-joint plant of cfg ([plant] model: the manipulator of eq. (31)-(36), or an
-/// expression plant, docs/plants.md), handed to f.
-SimStatus& status_of(SimStatus& s) { return s; }
-SimStatus& status_of(RunOutput& o) { return o.sim.status; }
-
+/// expression plant, docs/plants.md), handed to f (drive_config names a non-finite value).
 template <class F>
 auto with_builtin_plant(const RunConfig& cfg, F&& f) {
   if (cfg.plant_kind == PlantKind::kExpression) {
-    const ExpressionPlant plant =
-        make_expression_plant(cfg.expression_plant, expression_probe(cfg));
-    auto out = f(plant);
-    name_non_finite_expression(cfg, &plant, status_of(out));
-    return out;
+    return f(make_expression_plant(cfg.expression_plant, expression_probe(cfg)));
   }
-  auto out = f(Manipulator(cfg.plant, cfg.controller.gains.c[0]));
-  name_non_finite_expression(cfg, nullptr, status_of(out));
-  return out;
+  return f(Manipulator(cfg.plant, cfg.controller.gains.c[0]));
 }
 
 using TwoLinkSystem = MultiSystem<TwoLinkArm, SinusoidReference>;

@@ -52,7 +52,10 @@ double Expr::operator()(double /*a*/, double /*b*/, double /*c*/) const noexcept
   return __builtin_nan("");
 }
 
-std::string ExpressionPlant::first_non_finite() const { return {}; }
+std::string ExpressionPlant::first_non_finite(
+    std::initializer_list<const ExpressionModel*> /*copies*/) const {
+  return {};
+}
 std::string ExpressionReference::first_non_finite() const { return {}; }
 
 ExpressionPlant make_expression_plant(const ExpressionPlantSpec& /*s*/, const ExprProbe& /*p*/,

@@ -107,6 +107,8 @@ class SampledController {
   [[nodiscard]] const CtrlState& state() const noexcept { return c_; }
   [[nodiscard]] double sample_time() const noexcept { return cfg_.sample_time; }
   [[nodiscard]] const SampledControllerConfig& config() const noexcept { return cfg_; }
+  /// The designer's model the laws evaluate (this controller's own copy).
+  [[nodiscard]] const Model& model() const noexcept { return ctrl_.model(); }
 
  private:
   static const SampledControllerConfig& checked(const SampledControllerConfig& c) {

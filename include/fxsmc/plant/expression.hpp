@@ -10,13 +10,17 @@
 /// Split as the compiled plants are: `ExpressionModel` (f, g, delta1, delta2, eta) is all the
 /// controller receives and cannot evaluate d; `ExpressionPlant` adds d for the simulator.
 ///
-/// Copies are independent: every copy owns its own parsers and variable storage (muParser binds
-/// variables by address), so a sweep may build one plant per thread. One object must not be used
-/// from two threads at once (evaluation writes the object's own variable slots).
-/// Evaluation does not allocate (the byte code is built when the expression is compiled).
+/// An object may be used by one thread at a time; copies are independent and may be used on
+/// different threads (a sweep builds one plant per thread). Copies share nothing mutable: every
+/// copy owns its own parser, variable slots (muParser binds variables by address) and fault
+/// record. Evaluation is const but writes these (the `mutable` members of Expr::Impl,
+/// src/plant/expression.cpp). Evaluation does not allocate (the byte code is built when the
+/// expression is compiled).
 #pragma once
 
 #include <array>
+#include <cstdint>
+#include <initializer_list>
 #include <map>
 #include <memory>
 #include <string>
@@ -32,12 +36,16 @@ class Validator;
 /// Named numbers usable in every expression ([constants] table).
 using ExprConstants = std::map<std::string, double>;
 
-/// The first evaluation of an expression that returned a non-finite value from finite variables
-/// (sqrt of a negative, log of 0, ...). Shared by an Expr and its copies, so that the study
-/// layer can name the expression after a run of a copy (study/run.cpp). Written, never
-/// allocated, in the evaluation path, and only when the value is not finite.
+/// The first evaluation of one Expr object that returned a non-finite value from finite
+/// variables (sqrt of a negative, log of 0, ...). A copy starts with a copy of the record and
+/// then keeps its own; the study layer merges the copies a run drove (ExpressionPlant::
+/// first_non_finite). Written, never allocated, in the evaluation path, and only when the value
+/// is not finite.
 struct ExprFault {
   bool seen{false};
+  /// When it was recorded: the count of faults the evaluating thread had recorded before, so the
+  /// copies that one run drove on its thread can be merged in the order they faulted.
+  std::uint64_t order{0};
   std::array<double, 3> vars{0.0, 0.0, 0.0};  ///< the variable values, in the Expr's order
   double value{0.0};                          ///< what it returned (nan, inf, -inf)
 };
@@ -58,15 +66,16 @@ class Expr {
   /// Evaluates at the given variable values (unused trailing values are ignored).
   [[nodiscard]] double operator()(double a, double b = 0.0, double c = 0.0) const noexcept;
   [[nodiscard]] const std::string& text() const noexcept;
-  /// The first non-finite value from finite variables of this Expr and its copies, or nullptr.
+  /// The first non-finite value from finite variables of this object (not of its copies), or
+  /// nullptr.
   [[nodiscard]] const ExprFault* fault() const noexcept;
   /// The variable names the Expr was compiled with.
   [[nodiscard]] const std::vector<std::string>& vars() const noexcept;
 
-  struct Impl;  ///< parser + variable slots (src/expression.cpp)
+  struct Impl;  ///< parser, variable slots, fault record (src/plant/expression.cpp)
 
  private:
-  std::unique_ptr<Impl> impl_;
+  std::unique_ptr<const Impl> impl_;  ///< const: only Impl's `mutable` members change
 };
 
 /// The [plant] model = "expression" keys (strings as written; compiled by make_*).
@@ -131,10 +140,13 @@ class ExpressionPlant {
   [[nodiscard]] double d_effective(double t, double x1, double x2) const noexcept {
     return d_(t, x1, x2);
   }
-  /// The expression of this plant (or of a copy of it, e.g. the one a run drove) that first
-  /// returned a non-finite value from finite variables, as a message: `plant.d = "sqrt(x1)"
-  /// returned nan at t = 1.5 s, x1 = -0.01, x2 = 0.2`; "" when none did.
-  [[nodiscard]] std::string first_non_finite() const;
+  /// The expression of this plant that first returned a non-finite value from finite variables,
+  /// as a message: `plant.d = "sqrt(x1)" returned nan at t = 1.5 s, x1 = -0.01, x2 = 0.2`; ""
+  /// when none did. `copies`: copies of model() that the same run evaluated on the same thread
+  /// (its controller's), each with its own records: per key the fault recorded first
+  /// (ExprFault::order) counts, then the earliest in t across keys.
+  [[nodiscard]] std::string first_non_finite(
+      std::initializer_list<const ExpressionModel*> copies = {}) const;
 
  private:
   Model model_;

@@ -64,6 +64,10 @@ class LanePlants {
       });
     }
     [[nodiscard]] V eta() const noexcept { return eta_; }
+    /// Lane w's model (a copy of plant_of(w).model()).
+    [[nodiscard]] const typename P::Model& lane(int w) const noexcept {
+      return m_[static_cast<std::size_t>(w)];
+    }
 
    private:
     std::array<typename P::Model, kW> m_{};
@@ -91,7 +95,8 @@ class LanePlants {
       return static_cast<double>(p_[i].d_effective(t, a[i], b[i]));
     });
   }
-  /// Lane w's plant (its expressions record their first non-finite value).
+  /// Lane w's plant (a copy of plant_of(w); its expressions record their own first non-finite
+  /// value).
   [[nodiscard]] const P& lane(int w) const noexcept { return p_[static_cast<std::size_t>(w)]; }
 
  private:

@@ -289,6 +289,8 @@ class BasicContinuousSystem {
   [[nodiscard]] V g(int /*joint*/, double t, const StateVec& x) const noexcept {
     return loop_.plant().model().g(t, x[kX1]);
   }
+  /// The loop this system drives (its plant and controller are the run's copies).
+  [[nodiscard]] const Loop& loop() const noexcept { return loop_; }
   [[nodiscard]] static V x1(int /*joint*/, const StateVec& x) noexcept { return x[kX1]; }
   template <class F>
   [[gnu::always_inline]] void for_each_checked(const Evaluation& ev, const StateVec& x,

@@ -76,6 +76,11 @@ class SampledSystem {
     return plant_.model().g(t, x[0]);
   }
   [[nodiscard]] static double x1(int /*joint*/, const StateVec& x) noexcept { return x[0]; }
+  /// The run's copies of the plant and of the controller (which holds its own model).
+  [[nodiscard]] const P& plant() const noexcept { return plant_; }
+  [[nodiscard]] const SampledController<typename P::Model, Ref>& controller() const noexcept {
+    return ctrl_;
+  }
   /// The plant state and the controller's state after its latest update.
   template <class F>
   void for_each_checked(const Evaluation& ev, const StateVec& x, F&& f) const {

@@ -89,11 +89,16 @@ struct BatchJob {
   const double* x0;                      ///< per run, its kNx initial values (eq. 34)
   MetricsSink<1>* metrics;               ///< lanes = W
   const StopSource* stop;
-  SimStatus* status;  ///< per run
+  SimStatus* status;         ///< per run
+  std::string* plant_cause;  ///< per run: what its lane's copies of the expression plant recorded
 };
 /// The metric sink's calls, out of line (the kernels call them; they are compiled once).
 void sink_add(MetricsSink<1>& m, int lane, const std::array<Signals, 1>& s, bool good);
 void sink_end(MetricsSink<1>& m, int lane, const SimStatus& st);
+/// job.plant_cause[lane] = plant.first_non_finite over lane's copies (its plant, the lane models
+/// of the batch plant and of the controllers), out of line.
+void record_plant_cause(const BatchJob& job, int lane, const ExpressionPlant& plant,
+                        const ExpressionModel& batch_model, const ExpressionModel& ctrl_model);
 void run_batch_sse2(const BatchJob& job);
 void run_batch_avx2(const BatchJob& job);
 void run_batch_avx512(const BatchJob& job);

@@ -26,11 +26,28 @@ namespace fxsmc {
 [[noreturn]] void throw_g_vanished(const RunConfig& cfg, const SimStatus& st);
 
 /// A non-finite value in a run of cfg: when an expression of cfg produced it, st.signal gains
-/// "after <key = text returned nan at ...>" (`plant`: the run's expression plant, or nullptr).
-void name_non_finite_expression(const RunConfig& cfg, const ExpressionPlant* plant, SimStatus& st);
+/// "after <key = text returned nan at ...>". `plant_cause`: what the run's copies of its
+/// expression plant recorded (ExpressionPlant::first_non_finite), "" for other plants; when it
+/// is "", the reference's expressions are evaluated again over the stage times of the bad step.
+void name_non_finite_expression(const RunConfig& cfg, const std::string& plant_cause,
+                                SimStatus& st);
+
+/// name_non_finite_expression for a run of a built-in plant, from the copies that ran it: the
+/// system's `plant` and its controller's `model` (each Expr copy keeps its own fault record).
+/// Other plants (C++, Python) are left as they are.
+template <class P, class M>
+void name_non_finite_run(const RunConfig& cfg, const P& plant, const M& model, SimStatus& st) {
+  if (st.reason != SimStatus::Reason::kNonFinite) return;
+  if constexpr (std::is_same_v<P, ExpressionPlant>) {
+    name_non_finite_expression(cfg, plant.first_non_finite({&model}), st);
+  } else if constexpr (std::is_same_v<P, Manipulator>) {
+    name_non_finite_expression(cfg, {}, st);
+  }
+}
 
 /// Drives the single-joint system of cfg with `plant` (the reference from [reference], the mode
-/// from simulation.controller_mode) into `sinks`. Returns the status.
+/// from simulation.controller_mode) into `sinks`. Returns the status, a non-finite value of a
+/// built-in plant's run named in it (name_non_finite_run).
 template <Plant P, class... Sinks>
 SimStatus drive_config(const P& plant, const RunConfig& cfg, const StopSource* stop,
                        Sinks&... sinks) {
@@ -39,11 +56,15 @@ SimStatus drive_config(const P& plant, const RunConfig& cfg, const StopSource* s
     using R = std::decay_t<decltype(ref)>;
     if (cfg.sim.mode == ControllerMode::kSampled) {
       SampledSystem<P, R> sys(plant, ref, cfg.controller, ctrl_part(x0), cfg.sim, cfg.extras);
-      return drive(sys, Eigen::Vector2d(x0[kX1], x0[kX2]), cfg.sim, stop, sinks...)[0];
+      SimStatus st = drive(sys, Eigen::Vector2d(x0[kX1], x0[kX2]), cfg.sim, stop, sinks...)[0];
+      name_non_finite_run(cfg, sys.plant(), sys.controller().model(), st);
+      return st;
     }
     ContinuousSystem<P, R> sys(ClosedLoop<P, R>(plant, ref, cfg.controller), cfg.sim.step,
                                cfg.extras);
-    return drive(sys, x0, cfg.sim, stop, sinks...)[0];
+    SimStatus st = drive(sys, x0, cfg.sim, stop, sinks...)[0];
+    name_non_finite_run(cfg, sys.loop().plant(), sys.loop().controller().model(), st);
+    return st;
   };
   if (cfg.reference_kind == ReferenceKind::kExpression) {
     return go(make_expression_reference(cfg.expression_reference, cfg.sim.t0));
