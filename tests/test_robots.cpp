@@ -16,6 +16,7 @@
 #include <cstdio>
 #include <random>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "fxsmc/core/error.hpp"
@@ -348,6 +349,46 @@ TEST(Robots, DartPumaMatchesKdl) {
   EXPECT_LT(worst_c, 1e-9);
   EXPECT_LT(worst_g, 1e-9);
   EXPECT_LT(worst_id, 1e-9);
+}
+
+// Issue 27: a copy owns its own skeleton. The PUMA's original and a copy evaluated at the same
+// time on two threads, over the same 200 random states in opposite orders (so the two skeletons
+// hold different states at once), give the same M(q), C(q, q') q' + g(q) and q'' to the bit.
+TEST(Robots, CopyOnAnotherThreadGivesTheSameDynamicsBitForBit) {
+  const UrdfRobot robot = robot_of(kPumaUrdf, {0.0, 0.0, -9.81});
+  const UrdfRobot copy(robot);
+  constexpr int kStates = 200;
+  using V6 = std::array<double, 6>;
+  std::vector<V6> q(kStates), qd(kStates), tau(kStates);
+  std::mt19937_64 rng(27);
+  std::uniform_real_distribution<double> angle(-3.0, 3.0), rate(-3.0, 3.0), torque(-50.0, 50.0);
+  for (int k = 0; k < kStates; ++k) {
+    for (std::size_t i = 0; i < 6; ++i) {
+      q[k][i] = angle(rng);
+      qd[k][i] = rate(rng);
+      tau[k][i] = torque(rng);
+    }
+  }
+  struct Out {
+    std::vector<std::array<double, 36>> m{kStates};
+    std::vector<V6> h{kStates}, qdd{kStates};
+  };
+  const auto eval = [&](const UrdfRobot& r, Out& o, bool reverse) {
+    for (int j = 0; j < kStates; ++j) {
+      const auto k = static_cast<std::size_t>(reverse ? kStates - 1 - j : j);
+      r.mass_matrix(q[k].data(), o.m[k].data());
+      r.bias(q[k].data(), qd[k].data(), o.h[k].data());
+      r.forward_dynamics(q[k].data(), qd[k].data(), tau[k].data(), o.qdd[k].data());
+    }
+  };
+  Out a, b;
+  std::thread other([&] { eval(copy, b, true); });
+  eval(robot, a, false);
+  other.join();
+  EXPECT_EQ(a.m, b.m);
+  EXPECT_EQ(a.h, b.h);
+  EXPECT_EQ(a.qdd, b.qdd);
+  EXPECT_NE(a.m[0], a.m[1]);  // the states differ, so the comparison means something
 }
 
 // The unactuated, frictionless 3-DOF arm integrated by fxsmc's RK4 (sim/rk4.hpp) over 10 s at

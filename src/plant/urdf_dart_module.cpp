@@ -82,7 +82,8 @@ class DartDynamics final : public Dynamics {
   [[nodiscard]] Eigen::Index index(int i) const noexcept {
     return static_cast<Eigen::Index>(dof(i)->getIndexInSkeleton());
   }
-  void set_state(const double* q, const double* qd) const noexcept {
+  /// Writes the skeleton's positions and velocities (the non-const evaluations above only).
+  void set_state(const double* q, const double* qd) noexcept {
     for (int i = 0; i < n_; ++i) {
       dof(i)->setPosition(q[i]);
       dof(i)->setVelocity(qd != nullptr ? qd[i] : 0.0);

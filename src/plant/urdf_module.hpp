@@ -15,7 +15,8 @@ inline constexpr const char* kName = "fxsmc_urdf";
 inline constexpr const char* kEntry = "fxsmc_urdf_load_v1";
 
 /// One robot's rigid-body dynamics (plant/urdf_robot.hpp documents each call). One indirect call
-/// per evaluation, against DART's own O(n) recursions behind it.
+/// per evaluation, against DART's own O(n) recursions behind it. The evaluations are non-const:
+/// each sets the skeleton's state first; clone() gives an independent skeleton.
 class Dynamics {
  public:
   Dynamics() = default;

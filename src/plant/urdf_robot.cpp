@@ -22,6 +22,8 @@
 namespace fxsmc {
 
 struct UrdfRobot::Impl {
+  // This copy's own skeleton (cloned on copy, never shared). UrdfRobot's const evaluations set
+  // its state before DART computes: the state behind const that one thread at a time may use.
   std::unique_ptr<urdf_module::Dynamics> dyn;
   std::vector<std::string> names;
   std::vector<double> damping, friction;

@@ -10,8 +10,11 @@
 /// the RHS it integrates (plant/urdf_arm.hpp). Joints not controlled are locked at their URDF zero
 /// (welded).
 ///
-/// Copies are independent (each owns a clone of the skeleton); one object must not be used from
-/// two threads at once (an evaluation writes the skeleton's state). Evaluations do not allocate.
+/// An object may be used by one thread at a time; copies are independent and may be used on
+/// different threads. Each copy owns its own DART skeleton (copy-construction clones it), and
+/// the const evaluations below write that skeleton's state (q, q', tau) before DART computes:
+/// the one mutation behind const (UrdfRobot::Impl::dyn, src/plant/urdf_robot.cpp).
+/// Evaluations do not allocate.
 #pragma once
 
 #include <array>
