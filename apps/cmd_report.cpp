@@ -7,10 +7,12 @@
 #include <array>
 #include <cerrno>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -111,8 +113,8 @@ Input load_input(const std::string& dir) {
 std::string verdict_rule() {
   return fmt::format(
       "verdict: *agrees* when |ours − paper| <= {:g} % of the paper's number, else *differs*, with "
-      "the known reason (apps/cmd_report.cpp known_differences(); docs/reproduction.md explains "
-      "each).",
+      "the known reason and the numbers of this run it rests on (apps/cmd_report.cpp "
+      "known_differences() states each rule; docs/reproduction.md explains each).",
       100 * kAgreeTolerance);
 }
 
@@ -125,6 +127,90 @@ bool applies(const KnownDifference& k, const std::string& metric, std::size_t me
   const std::string methods = k.methods;
   return methods == "*" ||
          ("," + methods + ",").find(std::string(",") + kMethods[method] + ",") != std::string::npos;
+}
+
+/// Means over the second half (t >= (t0 + t_f) / 2) of x̃2, d and d̂ in `file` (a
+/// timeseries.csv whose last row is at t_f); empty when the file does not exist.
+std::optional<ReportNumbers::Means> second_half_means(const std::string& file, double t_f) {
+  std::ifstream in(file);
+  if (!in) return std::nullopt;
+  std::string line;
+  std::getline(in, line);
+  std::vector<std::string> cols;
+  std::stringstream hs(line);
+  for (std::string c; std::getline(hs, c, ',');) cols.push_back(c);
+  const auto col = [&](const char* name) {
+    const auto it = std::find(cols.begin(), cols.end(), name);
+    if (it == cols.end()) throw ReportInputError(fmt::format("{} has no column {}", file, name));
+    return static_cast<std::size_t>(it - cols.begin());
+  };
+  const std::size_t ct = col("t"), cx = col("xtilde2"), cd = col("d"), cdh = col("dhat");
+  ReportNumbers::Means sum;
+  long n = 0;
+  std::optional<double> t0;
+  std::vector<double> v(cols.size());
+  while (std::getline(in, line)) {
+    std::size_t k = 0;
+    const char* p = line.c_str();
+    while (k < v.size() && *p != '\0') {
+      char* end = nullptr;
+      v[k++] = std::strtod(p, &end);
+      p = *end == ',' ? end + 1 : end;
+    }
+    if (k < v.size()) continue;  // a short row
+    if (!t0) t0 = v[ct];
+    if (v[ct] < 0.5 * (*t0 + t_f)) continue;
+    sum.xtilde2 += v[cx];
+    sum.d += v[cd];
+    sum.dhat += v[cdh];
+    ++n;
+  }
+  if (n == 0) throw ReportInputError(fmt::format("{} has no sample in its second half", file));
+  const auto dn = static_cast<double>(n);
+  return ReportNumbers::Means{sum.xtilde2 / dn, sum.d / dn, sum.dhat / dn};
+}
+
+ReportNumbers numbers_of(const Input& in) {
+  ReportNumbers n;
+  const std::string& f = in.table2_file;
+  n.t_final = num(in.table2, "t_final", f);
+  for (const MetricDef* ix : table2_metrics()) {
+    auto& ours = n.ours[std::string(ix->name)];
+    auto& pap = n.paper[std::string(ix->name)];
+    for (std::size_t i = 0; i < 3; ++i) {
+      ours[i] = num(in.table2, fmt::format("{}/{}", kMethods[i], ix->json), f);
+      pap[i] =
+          paper::kTable2[i].*paper::kTable2Rows.at(static_cast<std::size_t>(ix->table2_row)).value;
+    }
+  }
+  for (const MetricDef* r : section5_metrics()) {
+    const auto bullet = paper::kConvergenceBullets.at(static_cast<std::size_t>(r->section5_bullet));
+    auto& ours = n.ours[std::string(r->name)];
+    auto& pap = n.paper[std::string(r->name)];
+    for (std::size_t i = 0; i < 3; ++i) {
+      ours[i] = opt_num(in.m[i], std::string(r->json), in.files[i]);
+      pap[i] = paper::kConvergence[i].*bullet;
+    }
+  }
+  const json& by = at(in.table2, "by_t_final", f);
+  if (by.is_object()) {
+    for (const auto& [tf, rowj] : by.items()) {
+      auto& row = n.by_t_final[std::stod(tf)];
+      for (const MetricDef* ix : table2_metrics()) {
+        for (std::size_t i = 0; i < 3; ++i) {
+          row[std::string(ix->name)][i] = num(rowj, fmt::format("{}/{}", kMethods[i], ix->json),
+                                              fmt::format("{} by_t_final/{}", f, tf));
+        }
+      }
+    }
+  }
+  for (std::size_t i = 0; i < 3; ++i) {
+    n.second_half[i] = second_half_means(fmt::format("{}/{}/timeseries.csv", in.dir, kMethods[i]),
+                                         num(in.m[i], "t_final", in.files[i]));
+    n.dhat_hf_share[i] = num(in.m[i], "chattering/dhat/hf_share", in.files[i]);
+  }
+  n.hf_cutoff_hz = num(in.m[0], "run/hf_cutoff_hz", in.files[0]);
+  return n;
 }
 
 // ---- blocks ----
@@ -169,7 +255,7 @@ std::string settings_block(const Input& in) {
   return s;
 }
 
-std::string table2_block(const Input& in) {
+std::string table2_block(const Input& in, const ReportNumbers& n) {
   std::string s;
   auto o = std::back_inserter(s);
   const std::string& f = in.table2_file;
@@ -185,17 +271,12 @@ std::string table2_block(const Input& in) {
   fmt::format_to(o, "---|\n");
   for (const MetricDef* ix : table2_metrics()) {
     fmt::format_to(o, "| {} |", ix->label);
-    std::array<std::optional<double>, 3> ours_all;
-    std::array<double, 3> paper_all{};
+    const std::string name(ix->name);
     for (std::size_t i = 0; i < 3; ++i) {
-      const double ours = num(in.table2, fmt::format("{}/{}", kMethods[i], ix->json), f);
-      const double pap =
-          paper::kTable2[i].*paper::kTable2Rows.at(static_cast<std::size_t>(ix->table2_row)).value;
+      const double ours = *n.ours.at(name)[i], pap = n.paper.at(name)[i];
       fmt::format_to(o, " {} | {} | {} |", g5(ours), g5(pap), g5(ours / pap));
-      ours_all[i] = ours;
-      paper_all[i] = pap;
     }
-    fmt::format_to(o, " {} |\n", verdict_cell(std::string(ix->name), ours_all, paper_all));
+    fmt::format_to(o, " {} |\n", verdict_cell(n, name));
   }
   const double r_ours = num(in.table2, "ofsmc/ISV_u", f) / num(in.table2, "ffsmc/ISV_u", f);
   const double r_paper = paper::kTable2[2].ISV_u_printed / paper::kTable2[0].ISV_u_printed;
@@ -230,7 +311,7 @@ std::string table2_block(const Input& in) {
   return s;
 }
 
-std::string convergence_block(const Input& in) {
+std::string convergence_block(const Input& in, const ReportNumbers& n) {
   std::string s;
   auto o = std::back_inserter(s);
   fmt::format_to(
@@ -246,15 +327,11 @@ std::string convergence_block(const Input& in) {
   fmt::format_to(o, "---|\n");
   for (const MetricDef* r : section5_metrics()) {
     fmt::format_to(o, "| {} |", r->label);
-    const auto bullet = paper::kConvergenceBullets.at(static_cast<std::size_t>(r->section5_bullet));
-    std::array<std::optional<double>, 3> ours;
-    std::array<double, 3> pap{};
+    const std::string name(r->name);
     for (std::size_t i = 0; i < 3; ++i) {
-      ours[i] = opt_num(in.m[i], std::string(r->json), in.files[i]);
-      pap[i] = paper::kConvergence[i].*bullet;
-      fmt::format_to(o, " {} | {} |", g5(ours[i]), g5(pap[i]));
+      fmt::format_to(o, " {} | {} |", g5(n.ours.at(name)[i]), g5(n.paper.at(name)[i]));
     }
-    fmt::format_to(o, " {} |\n", verdict_cell(std::string(r->name), ours, pap));
+    fmt::format_to(o, " {} |\n", verdict_cell(n, name));
   }
   return s;
 }
@@ -392,72 +469,315 @@ std::string figures_block(const Input& in, const std::string& fig_abs, const std
 
 }  // namespace
 
+namespace {
+
+// ---- the known differences' lines, each computed from the report's numbers ----
+
+using Group = std::vector<std::size_t>;  // methods (indexes into kMethods)
+
+/// Rounding of the verdicts' prose: 3 significant digits.
+std::string g3(double v) { return fmt::format("{:.3g}", v); }
+std::string secs(const std::optional<double>& v) { return v ? g3(*v) + " s" : "never"; }
+
+std::string names(const Group& g) {
+  std::string s;
+  for (const std::size_t i : g) s += (s.empty() ? "" : ", ") + std::string(kUpper[i]);
+  return s;
+}
+
+/// "f(i) (FFSMC), f(j) (FTSMC)" over the methods of g.
+template <class F>
+std::string per_method(const Group& g, F&& f) {
+  std::string s;
+  for (const std::size_t i : g) {
+    s += fmt::format("{}{} ({})", s.empty() ? "" : ", ", f(i), kUpper[i]);
+  }
+  return s;
+}
+
+Group methods_of(const KnownDifference& k) {
+  Group g;
+  for (std::size_t i = 0; i < 3; ++i) {
+    if (applies(k, k.metric, i)) g.push_back(i);
+  }
+  return g;
+}
+
+/// ours / paper of a Table 2 row (always present there).
+double ratio(const ReportNumbers& n, const std::string& metric, std::size_t i) {
+  return *n.ours.at(metric)[i] / n.paper.at(metric)[i];
+}
+std::string ratios(const ReportNumbers& n, const std::string& metric, const Group& g) {
+  return "ours/paper = " + per_method(g, [&](std::size_t i) { return g3(ratio(n, metric, i)); });
+}
+
+/// Methods of g whose convergence time `metric` was reached (true) or never (false).
+Group reached(const ReportNumbers& n, const char* metric, const Group& g, bool yes) {
+  Group r;
+  for (const std::size_t i : g) {
+    if (n.ours.at(metric)[i].has_value() == yes) r.push_back(i);
+  }
+  return r;
+}
+std::string times(const ReportNumbers& n, const char* metric, const Group& g) {
+  return per_method(g, [&](std::size_t i) { return secs(n.ours.at(metric)[i]); });
+}
+
+/// "x̃1 converges at 0.092 s, later than FFSMC's 0.089 s": convergence time `metric` of method
+/// i against method j's.
+std::string against(const ReportNumbers& n, const char* metric, const char* what, std::size_t i,
+                    std::size_t j) {
+  const auto a = n.ours.at(metric)[i], b = n.ours.at(metric)[j];
+  if (!a) return fmt::format("{} never converges ({}'s: {})", what, kUpper[j], secs(b));
+  if (!b) return fmt::format("{} converges at {} ({}'s: never)", what, secs(a), kUpper[j]);
+  const char* rel = *a < *b ? "sooner than" : *a > *b ? "later than" : "as soon as";
+  return fmt::format("{} converges at {}, {} {}'s {}", what, secs(a), rel, kUpper[j], secs(b));
+}
+
+std::string within() { return fmt::format("within {:g} %", 100 * kAgreeTolerance); }
+
+// Table 2, ISV_u: ours / printed under either reading of the row's "× 10^6".
+std::string why_isv(const ReportNumbers& n, const std::string& metric, const Group& g) {
+  Group up, down;  // methods where printed × 10^6, printed × 10^-6 is within the tolerance
+  for (const std::size_t i : g) {
+    if (agrees(n.ours.at(metric)[i], n.paper.at(metric)[i] * 1e6)) up.push_back(i);
+    if (agrees(n.ours.at(metric)[i], n.paper.at(metric)[i] * 1e-6)) down.push_back(i);
+  }
+  std::string s = fmt::format(
+      "ours / printed = {}; the paper labels the row \"ISV_u × 10^6\" (an ambiguous scaling)",
+      per_method(g, [&](std::size_t i) { return g3(ratio(n, metric, i)); }));
+  if (up.empty() && down.empty()) {
+    return s +
+           fmt::format(" and neither printed × 10^6 nor printed × 10^-6 is {} of ours", within());
+  }
+  if (!up.empty()) s += fmt::format("; printed × 10^6 is {} of ours for {}", within(), names(up));
+  if (!down.empty()) {
+    s += fmt::format("; printed × 10^-6 is {} of ours for {}", within(), names(down));
+  }
+  return s;
+}
+
+// Table 2, the transient rows of FFSMC, FTSMC (and IAE_e2 of OFSMC): one factor on all of
+// them, i.e. the largest ratio at most (1 + kAgreeTolerance) x the smallest, while the x̃1 and
+// e1 convergence times (the transients' length) agree with the paper's.
+std::string why_uniform_factor(const ReportNumbers& n, const std::string& metric, const Group& g) {
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  std::vector<std::pair<std::string, std::string>> rows;  // (methods "A/B", metrics), in order
+  for (const KnownDifference& k : known_differences()) {
+    if (k.why != &why_uniform_factor) continue;
+    const Group m = methods_of(k);
+    std::string who;
+    for (const std::size_t i : m) {
+      who += (who.empty() ? "" : "/") + std::string(kUpper[i]);
+      lo = std::min(lo, ratio(n, k.metric, i));
+      hi = std::max(hi, ratio(n, k.metric, i));
+    }
+    const auto same =
+        std::find_if(rows.begin(), rows.end(), [&](const auto& r) { return r.first == who; });
+    if (same != rows.end()) {
+      same->second += std::string(", ") + k.metric;
+    } else {
+      rows.emplace_back(who, k.metric);
+    }
+  }
+  std::string covered;
+  for (const auto& [who, metrics] : rows) {
+    covered += fmt::format("{}{} of {}", covered.empty() ? "" : " and ", metrics, who);
+  }
+  const double spread = hi / lo, limit = 1.0 + kAgreeTolerance;
+  std::string s = fmt::format("{} on this row and {}-{} on all the rows this line covers ({})",
+                              ratios(n, metric, g), g3(lo), g3(hi), covered);
+  s += spread <= limit
+           ? fmt::format(
+                 ": one factor (largest / smallest = {} <= {:g}), an unstated "
+                 "scaling of the paper's integrals",
+                 g3(spread), limit)
+           : fmt::format(": not one factor (largest / smallest = {} > {:g})", g3(spread), limit);
+  bool times_agree = true;
+  for (const char* c : {"conv_xtilde1", "conv_e1"}) {
+    for (const std::size_t i : {std::size_t{0}, std::size_t{1}}) {
+      times_agree = times_agree && agrees(n.ours.at(c)[i], n.paper.at(c)[i]);
+    }
+  }
+  return s + fmt::format("; the x̃1 and e1 convergence times of FFSMC, FTSMC {} the paper's",
+                         times_agree ? "agree with" : "do not all agree with");
+}
+
+// OFSMC's Table 2 rows: its x̃1 and e1 convergence times against FFSMC's.
+std::string why_ofsmc_reading(const ReportNumbers& n, const std::string& /*metric*/,
+                              const Group& g) {
+  std::string s =
+      "our OFSMC is a reading of a method described only in words (interpretation.md#11)";
+  for (const std::size_t i : g) {
+    const std::string whose = g.size() == 1 ? "its" : std::string(kUpper[i]) + "'s";
+    s += fmt::format("; {} {}, {} {}", whose, against(n, "conv_xtilde1", "x̃1", i, 0), whose,
+                     against(n, "conv_e1", "e1", i, 0));
+  }
+  return s;
+}
+
+// OFSMC's x̃1 and e1 convergence times against the paper's.
+std::string why_ofsmc_conv(const ReportNumbers& n, const std::string& metric, const Group& g) {
+  return "our OFSMC reading (interpretation.md#11) converges " + per_method(g, [&](std::size_t i) {
+           const auto a = n.ours.at(metric)[i];
+           const double p = n.paper.at(metric)[i];
+           if (!a) return fmt::format("never (the paper's ≈{} s)", g3(p));
+           return fmt::format("at {}, {} the paper's ≈{} s", secs(a),
+                              *a < p   ? "sooner than"
+                              : *a > p ? "later than"
+                                       : "as soon as",
+                              g3(p));
+         });
+}
+
+std::string why_ehat1(const ReportNumbers& /*n*/, const std::string& /*metric*/,
+                      const Group& /*g*/) {
+  return "ê = e + x̃: follows from the e1, x̃1 and x̃2 rows";
+}
+std::string why_ehat2(const ReportNumbers& /*n*/, const std::string& /*metric*/,
+                      const Group& /*g*/) {
+  return "ê = e + x̃: follows from the e2 and x̃2 rows";
+}
+
+// IAE_x̃2: whether x̃2 converged, and the growth of its integral per second of t_f between the
+// shortest t_f of "by_t_final" and t_f.
+std::string why_xtilde2_iae(const ReportNumbers& n, const std::string& metric, const Group& g) {
+  const Group never = reached(n, "conv_xtilde2", g, false);
+  std::string s = never.empty()
+                      ? fmt::format("x̃2 converges (x̂2 → x2 at {})", times(n, "conv_xtilde2", g))
+                      : fmt::format("x̃2 does not converge for {} (x̂2 → x2: never)", names(never));
+  if (n.by_t_final.empty() || n.by_t_final.begin()->first >= n.t_final) return s;
+  const auto& [t0, row] = *n.by_t_final.begin();
+  bool grows = true;
+  const auto rate = [&](std::size_t i) {
+    return (*n.ours.at(metric)[i] - row.at(metric)[i]) / (n.t_final - t0);
+  };
+  for (const std::size_t i : g) grows = grows && rate(i) > 0.0;
+  return s + fmt::format(
+                 "; its integral {} by {} per second of t_f from {} s to {} s "
+                 "(table2.json \"by_t_final\")",
+                 grows ? "grows" : "changes",
+                 per_method(g, [&](std::size_t i) { return g3(rate(i)); }), g3(t0), g3(n.t_final));
+}
+
+// IAE_Z of FFSMC, FTSMC: whether Z converged, and the ratio.
+std::string why_z_iae(const ReportNumbers& n, const std::string& metric, const Group& g) {
+  const Group never = reached(n, "conv_Z", g, false);
+  return fmt::format("Z = h − q {} in our runs (Z → 0 at {}); {}",
+                     never.empty() ? "converges" : "does not converge for " + names(never),
+                     times(n, "conv_Z", g), ratios(n, metric, g));
+}
+
+// IAE_Z of OFSMC: d̂ chatters when more than half of its power lies above the cutoff.
+std::string why_ofsmc_z(const ReportNumbers& n, const std::string& /*metric*/, const Group& g) {
+  bool chatters = true;
+  for (const std::size_t i : g) chatters = chatters && n.dhat_hf_share[i] > 0.5;
+  return fmt::format(
+      "our OFSMC is a reading of a method described only in words (interpretation.md#11); its d̂ "
+      "{}: the share of its power above {} Hz is {} (chattering: above 0.5)",
+      chatters ? "chatters" : "does not chatter", g3(n.hf_cutoff_hz),
+      per_method(g, [&](std::size_t i) { return fmt::format("{:.4g}", n.dhat_hf_share[i]); }));
+}
+
+/// Whether every method of g has its second-half means (a timeseries.csv).
+bool have_means(const ReportNumbers& n, const Group& g) {
+  return std::all_of(g.begin(), g.end(),
+                     [&](std::size_t i) { return n.second_half[i].has_value(); });
+}
+
+// x̂2 → x2: where x̃2 settles (its mean over the second half of the run) against −d/2 there.
+std::string why_xtilde2_conv(const ReportNumbers& n, const std::string& /*metric*/,
+                             const Group& g) {
+  const std::string s = "x̃2 is a stable filter of −d (eq. 14, 33)";
+  if (!have_means(n, g)) return s + " (no timeseries.csv to measure where it settles)";
+  bool at_half = true;
+  for (const std::size_t i : g) {
+    const ReportNumbers::Means& m = *n.second_half[i];
+    at_half = at_half && std::abs(m.xtilde2 + 0.5 * m.d) <= kAgreeTolerance * std::abs(0.5 * m.d);
+  }
+  return s + fmt::format(
+                 " and {} −d/2: over the second half of the run mean x̃2 = {} rad/s, −d/2 = {} ({})",
+                 at_half ? "settles at" : "does not settle at",
+                 per_method(g, [&](std::size_t i) { return g3(n.second_half[i]->xtilde2); }),
+                 per_method(g, [&](std::size_t i) { return g3(-0.5 * n.second_half[i]->d); }),
+                 at_half ? within() + " of each other" : "not " + within() + " of each other");
+}
+
+// d̂ → d: the means of d̂ and d over the second half of the run, and whether Z converged instead.
+std::string why_dtilde_conv(const ReportNumbers& n, const std::string& /*metric*/, const Group& g) {
+  std::string s = "d̂ estimates d + f(x) − f(x̂), not d (eq. 15 with exact derivatives)";
+  if (have_means(n, g)) {
+    s += fmt::format(": over the second half of the run mean d̂ = {}, mean d = {}",
+                     per_method(g, [&](std::size_t i) { return g3(n.second_half[i]->dhat); }),
+                     per_method(g, [&](std::size_t i) { return g3(n.second_half[i]->d); }));
+  }
+  const Group never = reached(n, "conv_Z", g, false);
+  return s + (never.empty()
+                  ? fmt::format("; Z converges instead (Z → 0 at {})", times(n, "conv_Z", g))
+                  : fmt::format("; Z → 0 at {}", times(n, "conv_Z", g)));
+}
+
+// Z → 0 read against the d̂ → d bullet: whether our d̂ reached d.
+std::string why_z_conv(const ReportNumbers& n, const std::string& /*metric*/, const Group& g) {
+  const Group never = reached(n, "conv_dtilde", g, false);
+  const Group yes = reached(n, "conv_dtilde", g, true);
+  std::string s = "the paper's bullet is for d̂ → d (\"i.e. Z = 0\")";
+  if (!never.empty()) s += fmt::format(", which our d̂ does not do ({}: never)", names(never));
+  if (!yes.empty()) s += fmt::format(", which our d̂ does for {}", names(yes));
+  return s + "; Z is the nearest quantity";
+}
+
+}  // namespace
+
 const std::vector<KnownDifference>& known_differences() {
   // Each line summarises the explanation in docs/reproduction.md ("Row by row", "Convergence
-  // times", "Why x̂2 does not converge to x2, and d̂ not to d").
-  static constexpr const char* kUniformFactor =
-      "the same ≈0.26× factor on every transient row: an unstated scaling of the paper's "
-      "integrals (the convergence times agree)";
-  static constexpr const char* kOfsmcReading =
-      "our OFSMC is a reading of a method described only in words (interpretation.md#11); with "
-      "Table 1's a = 35 it converges faster than FFSMC";
-  static constexpr const char* kOfsmcFaster =
-      "our OFSMC reading (interpretation.md#11) with Table 1's a = 35 converges faster";
+  // times", "Why x̂2 does not converge to x2, and d̂ not to d") with the numbers it rests on.
   static const std::vector<KnownDifference> kKnown = {
-      {"ISV_u", "*",
-       "the paper's row \"ISV_u × 10^6\" has an ambiguous scaling; ∫u² dt over 10 s is "
-       "necessarily 10²-10³ N²m²s for this plant"},
-      {"IAE_e1", "ffsmc,ftsmc", kUniformFactor},
-      {"IAE_e2", "*", kUniformFactor},
-      {"IAE_xtilde1", "ffsmc,ftsmc", kUniformFactor},
-      {"IAE_ehat1", "ffsmc,ftsmc", "ê = e + x̃: follows from the e1, x̃1 and x̃2 rows"},
-      {"IAE_ehat2", "*", "ê = e + x̃: follows from the e2 and x̃2 rows"},
-      {"IAE_xtilde2", "*",
-       "x̃2 does not converge (it settles at ≈ −d/2), so its integral grows with t_f"},
-      {"IAE_Z", "ffsmc,ftsmc", "Z = h − q converges in our runs; ≈0.15× the paper's"},
-      {"IAE_e1", "ofsmc", kOfsmcReading},
-      {"IAE_ehat1", "ofsmc", kOfsmcReading},
-      {"IAE_xtilde1", "ofsmc", kOfsmcReading},
-      {"IAE_Z", "ofsmc",
-       "our OFSMC is a reading of a method described only in words (interpretation.md#11); its "
-       "d̂ chatters"},
-      {"conv_xtilde1", "ofsmc", kOfsmcFaster},
-      {"conv_e1", "ofsmc", kOfsmcFaster},
-      {"conv_xtilde2", "*",
-       "x̃2 is a stable filter of −d (eq. 14, 33) and settles at ≈ −d/2 ≈ −0.05 rad/s"},
-      {"conv_dtilde", "*",
-       "d̂ estimates d + f(x) − f(x̂) ≈ 0, not d (eq. 15 with exact derivatives); Z converges "
-       "instead"},
-      {"conv_Z", "*",
-       "the paper's bullet is for d̂ → d (\"i.e. Z = 0\"), which our d̂ does not do; Z is the "
-       "nearest quantity"},
+      {"ISV_u", "*", &why_isv},
+      {"IAE_e1", "ffsmc,ftsmc", &why_uniform_factor},
+      {"IAE_e2", "*", &why_uniform_factor},
+      {"IAE_xtilde1", "ffsmc,ftsmc", &why_uniform_factor},
+      {"IAE_ehat1", "ffsmc,ftsmc", &why_ehat1},
+      {"IAE_ehat2", "*", &why_ehat2},
+      {"IAE_xtilde2", "*", &why_xtilde2_iae},
+      {"IAE_Z", "ffsmc,ftsmc", &why_z_iae},
+      {"IAE_e1", "ofsmc", &why_ofsmc_reading},
+      {"IAE_ehat1", "ofsmc", &why_ofsmc_reading},
+      {"IAE_xtilde1", "ofsmc", &why_ofsmc_reading},
+      {"IAE_Z", "ofsmc", &why_ofsmc_z},
+      {"conv_xtilde1", "ofsmc", &why_ofsmc_conv},
+      {"conv_e1", "ofsmc", &why_ofsmc_conv},
+      {"conv_xtilde2", "*", &why_xtilde2_conv},
+      {"conv_dtilde", "*", &why_dtilde_conv},
+      {"conv_Z", "*", &why_z_conv},
   };
   return kKnown;
 }
 
-std::string verdict_cell(const std::string& metric,
-                         const std::array<std::optional<double>, 3>& ours,
-                         const std::array<double, 3>& paper) {
+std::string verdict_cell(const ReportNumbers& n, const std::string& metric) {
+  const auto& ours = n.ours.at(metric);
+  const auto& paper = n.paper.at(metric);
   std::string agree;
-  std::vector<std::pair<std::string, std::string>> differ;  // (methods, why), in method order
+  // (known difference or nullptr: no known explanation, its methods), in method order
+  std::vector<std::pair<const KnownDifference*, Group>> differ;
   for (std::size_t i = 0; i < 3; ++i) {
     if (agrees(ours[i], paper[i])) {
       agree += (agree.empty() ? "" : ", ") + std::string(kUpper[i]);
       continue;
     }
-    std::string why = "no known explanation";
+    const KnownDifference* why = nullptr;
     for (const KnownDifference& k : known_differences()) {
       if (applies(k, metric, i)) {
-        why = k.why;
+        why = &k;
         break;
       }
     }
     const auto same =
-        std::find_if(differ.begin(), differ.end(), [&](const auto& d) { return d.second == why; });
+        std::find_if(differ.begin(), differ.end(), [&](const auto& d) { return d.first == why; });
     if (same != differ.end()) {
-      same->first += ", " + std::string(kUpper[i]);
+      same->second.push_back(i);
     } else {
-      differ.emplace_back(kUpper[i], why);
+      differ.emplace_back(why, Group{i});
     }
   }
   if (differ.empty()) return "agrees";
@@ -466,7 +786,9 @@ std::string verdict_cell(const std::string& metric,
   };
   std::string s = agree.empty() ? "" : verb(agree, "agree") + "; ";
   for (std::size_t k = 0; k < differ.size(); ++k) {
-    s += fmt::format("{}{}: {}", k ? "; " : "", verb(differ[k].first, "differ"), differ[k].second);
+    const auto& [why, group] = differ[k];
+    s += fmt::format("{}{}: {}", k ? "; " : "", verb(names(group), "differ"),
+                     why != nullptr ? why->why(n, metric, group) : "no known explanation");
   }
   return s;
 }
@@ -474,10 +796,11 @@ std::string verdict_cell(const std::string& metric,
 ReportBlocks report_blocks(const std::string& dir, const std::string& fig_abs,
                            const std::string& fig_rel, bool link_svg) {
   const Input in = load_input(dir);
+  const ReportNumbers n = numbers_of(in);
   ReportBlocks b;
   b["settings"] = settings_block(in);
-  b["table2"] = table2_block(in);
-  b["convergence"] = convergence_block(in);
+  b["table2"] = table2_block(in, n);
+  b["convergence"] = convergence_block(in, n);
   b["bounds"] = bounds_block(in);
   b["chattering"] = chattering_block(in);
   b["figures"] = figures_block(in, fig_abs, fig_rel, link_svg);

@@ -4,10 +4,15 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <array>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "support/process.hpp"
 
@@ -75,11 +80,76 @@ TEST(ReportVerdict, Table2AndConvergenceCarryAVerdictByTheStatedRule) {
   EXPECT_NE(row(rep, "e2 → 0 (x̂2 → x2 → x2d)").find("differ: no known explanation"),
             std::string::npos)
       << row(rep, "e2 → 0 (x̂2 → x2 → x2d)");
-  EXPECT_NE(row(rep, "IAE e1 (eq. 29)").find("FFSMC, FTSMC differ: the same ≈0.26× factor"),
+  EXPECT_NE(row(rep, "IAE e1 (eq. 29)").find("FFSMC, FTSMC differ: ours/paper = "),
             std::string::npos)
       << row(rep, "IAE e1 (eq. 29)");
   EXPECT_NE(row(rep, "IAE e1 (eq. 29)").find("; OFSMC differs: our OFSMC is a reading"),
             std::string::npos);
+  // No verdict states a fixed factor or value any more (issue 27): they are computed.
+  for (const char* fixed : {"≈0.26×", "≈0.15×", "≈ −d/2", "converges faster"}) {
+    EXPECT_EQ(rep.find(fixed), std::string::npos) << fixed;
+  }
+}
+
+namespace {
+
+/// printf's %.3g: the verdicts' rounding (3 significant digits).
+std::string g3(double v) {
+  std::array<char, 32> b{};
+  std::snprintf(b.data(), b.size(), "%.3g", v);
+  return b.data();
+}
+
+/// ours / paper of `metric` for `method` in a reproduce folder's table2.json.
+double ratio(const nlohmann::json& t2, const std::string& metric, const std::string& method) {
+  return t2[method][metric].get<double>() / t2["paper_as_printed"][method][metric].get<double>();
+}
+
+/// The transient rows' verdict must quote ours/paper of this row and the range over every row
+/// it covers (IAE_e1, IAE_xtilde1 of FFSMC/FTSMC, IAE_e2 of all three), computed here from
+/// table2.json; returns the range's largest / smallest.
+double expect_transient_verdict(const fs::path& dir, const std::string& rep) {
+  std::ifstream in(dir / "table2.json");
+  const nlohmann::json t2 = nlohmann::json::parse(in);
+  double lo = 1e300, hi = 0.0;
+  for (const auto& [metric, methods] :
+       std::vector<std::pair<std::string, std::vector<std::string>>>{
+           {"IAE_e1", {"ffsmc", "ftsmc"}},
+           {"IAE_e2", {"ffsmc", "ftsmc", "ofsmc"}},
+           {"IAE_xtilde1", {"ffsmc", "ftsmc"}}}) {
+    for (const std::string& m : methods) {
+      lo = std::min(lo, ratio(t2, metric, m));
+      hi = std::max(hi, ratio(t2, metric, m));
+    }
+  }
+  const std::string e2 = row(rep, "IAE e2");
+  EXPECT_NE(e2.find("ours/paper = " + g3(ratio(t2, "IAE_e2", "ffsmc")) + " (FFSMC), " +
+                    g3(ratio(t2, "IAE_e2", "ftsmc")) + " (FTSMC), " +
+                    g3(ratio(t2, "IAE_e2", "ofsmc")) + " (OFSMC) on this row and " + g3(lo) + "-" +
+                    g3(hi) + " on all the rows this line covers"),
+            std::string::npos)
+      << e2;
+  EXPECT_NE(e2.find("largest / smallest = " + g3(hi / lo)), std::string::npos) << e2;
+  return hi / lo;
+}
+
+}  // namespace
+
+// The transient rows' factor is the one this run computed: ours / paper from table2.json.
+TEST(ReportVerdict, TransientFactorIsTheRatioOfTheReportedNumbers) {
+  const fs::path d = reproduced();
+  const auto r = run_cli({FXSMC_CLI, "report", d.string()});
+  ASSERT_TRUE(r.exited && r.code == 0) << r.describe();
+  const std::string rep = slurp((d / "report.md").string());
+  EXPECT_LE(expect_transient_verdict(d, rep), 1.25);
+  EXPECT_NE(row(rep, "IAE e2").find(": one factor ("), std::string::npos) << row(rep, "IAE e2");
+  std::ifstream in(d / "table2.json");
+  const nlohmann::json t2 = nlohmann::json::parse(in);
+  EXPECT_NE(row(rep, "IAE e1 (eq. 29)")
+                .find("FFSMC, FTSMC differ: ours/paper = " + g3(ratio(t2, "IAE_e1", "ffsmc")) +
+                      " (FFSMC), " + g3(ratio(t2, "IAE_e1", "ftsmc")) + " (FTSMC) on this row"),
+            std::string::npos)
+      << row(rep, "IAE e1 (eq. 29)");
 }
 
 TEST(ReportVerdict, VerdictFollowsTheNumbersNotAFixedText) {
@@ -108,6 +178,9 @@ TEST(ReportVerdict, VerdictFollowsTheNumbersNotAFixedText) {
   EXPECT_NE(row(rep, "x̂1 → x1 (x̃1)").find("| FTSMC agrees; FFSMC differs: no known explanation"),
             std::string::npos)
       << row(rep, "x̂1 → x1 (x̃1)");
+  // FFSMC's IAE_e1 ratio is now 1.2: the transient rows are no longer one factor.
+  EXPECT_GT(expect_transient_verdict(d, rep), 1.25);
+  EXPECT_NE(row(rep, "IAE e2").find(": not one factor ("), std::string::npos) << row(rep, "IAE e2");
 }
 
 TEST(ReportVerdict, ReproductionMdTablesComeFromTheSameCode) {
