@@ -647,7 +647,8 @@ std::string why_xtilde2_iae(const ReportNumbers& n, const std::string& metric, c
                       ? fmt::format("x̃2 converges (x̂2 → x2 at {})", times(n, "conv_xtilde2", g))
                       : fmt::format("x̃2 does not converge for {} (x̂2 → x2: never)", names(never));
   if (n.by_t_final.empty() || n.by_t_final.begin()->first >= n.t_final) return s;
-  const auto& [t0, row] = *n.by_t_final.begin();
+  const double t0 = n.by_t_final.begin()->first;
+  const auto& row = n.by_t_final.begin()->second;
   bool grows = true;
   const auto rate = [&](std::size_t i) {
     return (*n.ours.at(metric)[i] - row.at(metric)[i]) / (n.t_final - t0);

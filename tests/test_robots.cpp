@@ -370,8 +370,8 @@ TEST(Robots, CopyOnAnotherThreadGivesTheSameDynamicsBitForBit) {
     }
   }
   struct Out {
-    std::vector<std::array<double, 36>> m{kStates};
-    std::vector<V6> h{kStates}, qdd{kStates};
+    std::vector<std::array<double, 36>> m = std::vector<std::array<double, 36>>(kStates);
+    std::vector<V6> h = std::vector<V6>(kStates), qdd = std::vector<V6>(kStates);
   };
   const auto eval = [&](const UrdfRobot& r, Out& o, bool reverse) {
     for (int j = 0; j < kStates; ++j) {
