@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cmath>
+#include <filesystem>
 
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/study/reproduce.hpp"
@@ -20,7 +21,12 @@
 namespace fxsmc::cli {
 
 std::string find_paper_configs(const std::string& hint) {
-  return hint.empty() ? data_file("configs/paper") : hint;
+  // --configs; else a checkout's configs/paper in the current folder (as fxsmc.reproduce in
+  // Python: a user's edited copy is what they mean to run, and the echo stays relative); else the
+  // copy installed beside the executable (data_dir.hpp).
+  if (!hint.empty()) return hint;
+  if (std::filesystem::exists("configs/paper/ffsmc.toml")) return "configs/paper";
+  return data_file("configs/paper");
 }
 
 std::string format_bounds(const RunConfig& cfg, const Bounds& b) {
@@ -187,8 +193,8 @@ Command add_reproduce(CLI::App& app) {
   sub->add_option("--tf", o->t_final, "Final time t_f in s (the paper does not state it)");
   sub->add_option("--at", o->extra_tf, "Also report Table 2 at these t_f (s), e.g. --at 1 2 5");
   sub->add_option("--configs", o->config_dir,
-                  "Folder with ffsmc.toml, ftsmc.toml, ofsmc.toml (default: the paper's, installed "
-                  "with fxsmc in share/fxsmc/configs/paper)");
+                  "Folder with ffsmc.toml, ftsmc.toml, ofsmc.toml (default: ./configs/paper if it "
+                  "exists, else the paper's, installed with fxsmc in share/fxsmc/configs/paper)");
   sub->add_option("--set", o->sets, "Override a key in all three configurations");
   sub->add_flag("!--no-mat", o->mat, "Do not write */timeseries.mat");
   sub->add_flag("!--no-figures", o->figures, "Do not draw figures/ (report.md is still written)");

@@ -29,11 +29,13 @@ std::string stop_message(const RunConfig& cfg, const SimStatus& st) {
 
 /// A non-finite value in the run: when an expression of cfg produced it (from finite variables),
 /// the status names that key, its text, t and the variables (the engine only sees the state go
-/// bad). The plant's expressions record their first fault as they run; the reference depends on
-/// t alone and is evaluated again over the stage times of the bad step.
-void name_non_finite_expression(const RunConfig& cfg, const ExpressionPlant* plant, SimStatus& st) {
+/// bad). The plant's expressions record their first fault as they run (plant_cause, from the
+/// run's copies); the reference depends on t alone and is evaluated again over the stage times
+/// of the bad step.
+void name_non_finite_expression(const RunConfig& cfg, const std::string& plant_cause,
+                                SimStatus& st) {
   if (st.reason != SimStatus::Reason::kNonFinite) return;
-  std::string cause = plant != nullptr ? plant->first_non_finite() : std::string();
+  std::string cause = plant_cause;
   if (cause.empty() && cfg.reference_kind == ReferenceKind::kExpression) {
     const ExpressionReference ref = make_expression_reference(cfg.expression_reference, cfg.sim.t0);
     for (const double t : {st.t - cfg.sim.step, st.t - 0.5 * cfg.sim.step, st.t}) (void)ref(t);
@@ -111,13 +113,10 @@ RunOutcome run_configured(const RunConfig& cfg, const RunRequest& req, const Sto
         if constexpr (std::is_same_v<P, TwoLinkArm>) {
           run_two_link(plant, cfg, req, stop, out);
         } else {
-          with_system(plant, cfg,
-                      [&](auto& sys, const auto& x0) { drive_into(sys, x0, cfg, req, stop, out); });
-          if constexpr (std::is_same_v<P, ExpressionPlant>) {
-            name_non_finite_expression(cfg, &plant, out.status);
-          } else {
-            name_non_finite_expression(cfg, nullptr, out.status);
-          }
+          with_system(plant, cfg, [&](auto& sys, const auto& x0) {
+            drive_into(sys, x0, cfg, req, stop, out);
+            name_non_finite_run(cfg, sys, out.status);  // from the system's own copies
+          });
           out.bounds = {compute_bounds(cfg.controller.method, cfg.controller.gains)};
         }
       },

@@ -31,13 +31,40 @@ namespace fxsmc {
 [[nodiscard]] std::string stop_message(const RunConfig& cfg, const SimStatus& st);
 
 /// A non-finite value in a run of cfg: when an expression of cfg produced it, st.signal gains
-/// "after <key = text returned nan at ...>" (`plant`: the run's expression plant, or nullptr).
-void name_non_finite_expression(const RunConfig& cfg, const ExpressionPlant* plant, SimStatus& st);
+/// "after <key = text returned nan at ...>". `plant_cause`: what the run's copies of its
+/// expression plant recorded (ExpressionPlant::first_non_finite), "" for other plants; when it
+/// is "", the reference's expressions are evaluated again over the stage times of the bad step.
+void name_non_finite_expression(const RunConfig& cfg, const std::string& plant_cause,
+                                SimStatus& st);
+
+/// name_non_finite_expression for a run of a built-in plant, from the copies that ran it: the
+/// system's `plant` and its controller's `model` (each Expr copy keeps its own fault record).
+/// Other plants (C++, Python) are left as they are.
+template <class P, class M>
+void name_non_finite_run(const RunConfig& cfg, const P& plant, const M& model, SimStatus& st) {
+  if (st.reason != SimStatus::Reason::kNonFinite) return;
+  if constexpr (std::is_same_v<P, ExpressionPlant>) {
+    name_non_finite_expression(cfg, plant.first_non_finite({&model}), st);
+  } else if constexpr (std::is_same_v<P, Manipulator>) {
+    name_non_finite_expression(cfg, {}, st);
+  }
+}
 
 /// The views of an outcome: one joint with its samples, several joints with theirs, the summary.
 [[nodiscard]] RunOutput single_output(RunOutcome&& o);
 [[nodiscard]] MultiRunOutput multi_output(RunOutcome&& o);
 [[nodiscard]] RunSummary summary_of(RunOutcome&& o);
+
+/// name_non_finite_run for a single-joint system (study/system.hpp): from its own copies of the
+/// plant and of the controller's model.
+template <class P, class R>
+void name_non_finite_run(const RunConfig& cfg, const SampledSystem<P, R>& sys, SimStatus& st) {
+  name_non_finite_run(cfg, sys.plant(), sys.controller().model(), st);
+}
+template <class P, class R>
+void name_non_finite_run(const RunConfig& cfg, const ContinuousSystem<P, R>& sys, SimStatus& st) {
+  name_non_finite_run(cfg, sys.loop().plant(), sys.loop().controller().model(), st);
+}
 
 /// The run of cfg: its plant built by visit_plant, its system by with_system / with_arm_system,
 /// driven once into the sinks `req` asks for. Every run function below is this one.
@@ -51,8 +78,10 @@ template <Plant P>
                                        const StopSource* stop = nullptr) {
   RunOutcome o;
   const RunRequest req{true, true, nullptr, nullptr};
-  with_system(plant, cfg,
-              [&](auto& sys, const auto& x0) { drive_into(sys, x0, cfg, req, stop, o); });
+  with_system(plant, cfg, [&](auto& sys, const auto& x0) {
+    drive_into(sys, x0, cfg, req, stop, o);
+    name_non_finite_run(cfg, sys, o.status);
+  });
   o.bounds = {compute_bounds(cfg.controller.method, cfg.controller.gains)};
   return single_output(std::move(o));
 }
