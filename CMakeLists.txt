@@ -80,8 +80,16 @@ endif()
 target_compile_features(fxsmc PUBLIC cxx_std_20)
 target_include_directories(fxsmc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)
 target_include_directories(fxsmc SYSTEM PRIVATE ${XSIMD_INCLUDE_DIR})
-target_link_libraries(fxsmc PUBLIC Eigen3::Eigen fmt::fmt nlohmann_json::nlohmann_json
-                      PRIVATE tomlplusplus::tomlplusplus PkgConfig::MATIO PkgConfig::MUPARSER fxsmc_warnings)
+# nlohmann/json is private (header-only, BUILD_INTERFACE: not in the exported link interface):
+# the installed headers name no JSON library. The in-tree JSON API (fxsmc/io/json.hpp,
+# fxsmc/study/json.hpp, not installed) is for the CLI, Python, the browser build and the tests,
+# which link fxsmc_json.
+target_link_libraries(fxsmc PUBLIC Eigen3::Eigen fmt::fmt
+                      PRIVATE $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>
+                              tomlplusplus::tomlplusplus PkgConfig::MATIO PkgConfig::MUPARSER
+                              fxsmc_warnings)
+add_library(fxsmc_json INTERFACE)
+target_link_libraries(fxsmc_json INTERFACE fxsmc nlohmann_json::nlohmann_json)
 target_compile_definitions(fxsmc PRIVATE FXSMC_VERSION="${PROJECT_VERSION}")
 # -fno-math-errno (docs/performance.md): libm calls stop setting errno, which fxsmc never reads.
 # Results are bit-identical (sqrt becomes the IEEE sqrtsd instruction, correctly rounded either
@@ -125,7 +133,7 @@ endif()
 file(GLOB FXSMC_CLI_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/apps/*.cpp)
 add_executable(fxsmc_cli ${FXSMC_CLI_SOURCES})
 set_target_properties(fxsmc_cli PROPERTIES OUTPUT_NAME fxsmc)
-target_link_libraries(fxsmc_cli PRIVATE fxsmc CLI11::CLI11 fxsmc_warnings)
+target_link_libraries(fxsmc_cli PRIVATE fxsmc fxsmc_json CLI11::CLI11 fxsmc_warnings)
 set(FXSMC_DEFAULT_PYTHON "/usr/bin/python3" CACHE STRING
     "Interpreter for the plotting scripts when FXSMC_PYTHON is unset (python3 on PATH if missing)")
 target_compile_definitions(fxsmc_cli PRIVATE FXSMC_DEFAULT_PYTHON="${FXSMC_DEFAULT_PYTHON}")
@@ -197,7 +205,16 @@ install(TARGETS fxsmc fxsmc_warnings EXPORT fxsmcTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
         LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(TARGETS fxsmc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/fxsmc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# In-tree headers, not installed: the JSON API (nlohmann is private) and the SIMD lane type of
+# the batch kernels (xsimd). Every other installed header includes only the standard library,
+# Eigen and fmt (scripts/check_layers.py reads this list and checks it).
+set(FXSMC_IN_TREE_HEADERS io/json.hpp study/json.hpp core/simd.hpp)
+set(FXSMC_HEADER_EXCLUDES)
+foreach(h ${FXSMC_IN_TREE_HEADERS})
+  list(APPEND FXSMC_HEADER_EXCLUDES REGEX "/fxsmc/${h}$" EXCLUDE)
+endforeach()
+install(DIRECTORY ${PROJECT_SOURCE_DIR}/include/fxsmc DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        ${FXSMC_HEADER_EXCLUDES})
 install(EXPORT fxsmcTargets NAMESPACE fxsmc:: DESTINATION ${FXSMC_CMAKE_INSTALL_DIR})
 configure_package_config_file(${PROJECT_SOURCE_DIR}/cmake/fxsmcConfig.cmake.in
                               ${PROJECT_BINARY_DIR}/fxsmcConfig.cmake

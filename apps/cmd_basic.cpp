@@ -10,6 +10,7 @@
 #include "commands.hpp"
 #include "fxsmc/core/module.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/io/json.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/io/schema.hpp"
 #include "fxsmc/study/run.hpp"

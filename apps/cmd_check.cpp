@@ -10,6 +10,7 @@
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/study/check.hpp"
+#include "fxsmc/study/json.hpp"
 #include "fxsmc/study/run.hpp"
 #include "interrupt.hpp"
 

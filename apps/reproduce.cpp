@@ -13,6 +13,7 @@
 #include <filesystem>
 
 #include "fxsmc/io/output.hpp"
+#include "fxsmc/study/json.hpp"
 #include "fxsmc/study/reproduce.hpp"
 #include "fxsmc/study/run.hpp"
 #include "plot.hpp"

@@ -11,7 +11,7 @@ target_link_libraries(bench_muparser_bulk PRIVATE benchmark::benchmark PkgConfig
 
 # fxsmc's side of `make bench` (bench/compare.py): in-process timing, agreement metrics, throughput.
 add_executable(fxsmc_timed fxsmc_timed.cpp)
-target_link_libraries(fxsmc_timed PRIVATE fxsmc CLI11::CLI11 fxsmc_warnings)
+target_link_libraries(fxsmc_timed PRIVATE fxsmc fxsmc_json CLI11::CLI11 fxsmc_warnings)
 
 # LD_PRELOAD libm call counter for the optimised binaries (bench/compare.py, docs/performance.md).
 add_library(libm_count MODULE libm_count.cpp)

@@ -8,7 +8,7 @@ set(FXSMC_PY_PKG ${PROJECT_BINARY_DIR}/python/fxsmc)
 
 file(GLOB FXSMC_PY_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 pybind11_add_module(_fxsmc MODULE ${FXSMC_PY_SOURCES})
-target_link_libraries(_fxsmc PRIVATE fxsmc fxsmc_warnings)
+target_link_libraries(_fxsmc PRIVATE fxsmc fxsmc_json fxsmc_warnings)
 target_compile_definitions(_fxsmc PRIVATE FXSMC_VERSION="${PROJECT_VERSION}")
 set_target_properties(_fxsmc PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${FXSMC_PY_PKG})
 # The static core library goes into a shared module: position-independent code.

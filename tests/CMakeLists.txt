@@ -10,7 +10,7 @@ set(FXSMC_TEST_PCH_FROM "")
 function(add_fxsmc_test src)
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
-  target_link_libraries(${name} PRIVATE fxsmc GTest::gtest GTest::gmock GTest::gtest_main
+  target_link_libraries(${name} PRIVATE fxsmc fxsmc_json GTest::gtest GTest::gmock GTest::gtest_main
                         PkgConfig::MATIO fxsmc_warnings)
   target_include_directories(${name} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_include_directories(${name} SYSTEM PRIVATE ${XSIMD_INCLUDE_DIR})

@@ -16,6 +16,7 @@
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/io/json.hpp"
 #include "fxsmc/io/schema.hpp"
 #include "fxsmc/study/run.hpp"
 #include "fxsmc/study/sweep.hpp"

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "fxsmc/io/json.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/io/paper.hpp"
 #include "fxsmc/metrics/metric_table.hpp"

@@ -16,6 +16,7 @@
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/core/stop.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/io/json.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/study/run.hpp"
 #include "support/compare.hpp"

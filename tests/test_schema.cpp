@@ -14,6 +14,7 @@
 #include "fxsmc/control/sampled_controller.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/io/json.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/io/schema.hpp"
 #include "fxsmc/study/run.hpp"

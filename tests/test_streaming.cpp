@@ -51,7 +51,7 @@ TEST_P(StreamedCsv, EqualsTheCsvOfTheStoredLog) {
   const bool oracle = cfg.controller.derivatives == DerivativeSource::kOracle;
   EXPECT_EQ(slurp(out / "timeseries.csv"),
             timeseries_csv(stored.sim.log, cfg.output.decimation, oracle, stored.sim.status));
-  EXPECT_EQ(slurp(out / "metrics.json"), run_json(cfg, stored).dump(2) + "\n");
+  EXPECT_EQ(slurp(out / "metrics.json"), run_json_text(cfg, stored) + "\n");
   EXPECT_TRUE(streamed.sim.log.empty());  // nothing stored
   EXPECT_TRUE(is_fxsmc_output_dir(out.string()));
   for (const auto& e : fs::directory_iterator(out)) {

@@ -3,6 +3,7 @@
 
 #include "bindings.hpp"
 #include "fxsmc/control/bounds.hpp"
+#include "fxsmc/io/json.hpp"
 #include "fxsmc/io/output.hpp"
 
 namespace fxsmc::py_bind {

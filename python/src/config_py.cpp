@@ -9,6 +9,7 @@
 
 #include "bindings.hpp"
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/io/json.hpp"
 #include "fxsmc/io/schema.hpp"
 
 namespace fxsmc::py_bind {

@@ -15,9 +15,11 @@
 #include <vector>
 
 #include "bindings.hpp"
+#include "fxsmc/io/json.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/plant/concepts.hpp"
+#include "fxsmc/study/json.hpp"
 #include "fxsmc/study/reproduce.hpp"
 
 namespace fxsmc::py_bind {

@@ -13,6 +13,7 @@
 #include <stdexcept>
 
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/io/json.hpp"
 #include "fxsmc/io/schema.hpp"
 #include "fxsmc/metrics/metric_table.hpp"
 
@@ -607,6 +608,10 @@ void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRu
   FileSet set;
   for (auto& [path, content] : files) set.add(std::move(path), std::move(content));
   set.commit(stop);
+}
+
+std::string run_json_text(const RunConfig& cfg, const RunOutput& out) {
+  return run_json(cfg, out).dump(2);
 }
 
 }  // namespace fxsmc

@@ -1,4 +1,5 @@
 #include "fxsmc/io/schema.hpp"
+#include "fxsmc/io/json.hpp"
 
 #include <fmt/format.h>
 
@@ -1368,5 +1369,7 @@ std::string config_reference_markdown() {
   }
   return md;
 }
+
+std::string schema_json_text() { return schema_json().dump(2); }
 
 }  // namespace fxsmc

@@ -6,6 +6,7 @@
 #include <limits>
 
 #include "fxsmc/io/output.hpp"
+#include "fxsmc/study/json.hpp"
 #include "fxsmc/study/run.hpp"
 #include "run_urdf.hpp"
 
@@ -242,6 +243,10 @@ std::string format_check(const RunConfig& cfg, const CheckReport& r) {
     }
   }
   return s;
+}
+
+std::string check_json_text(const RunConfig& cfg, const CheckReport& r) {
+  return check_json(cfg, r).dump(2);
 }
 
 }  // namespace fxsmc

@@ -5,9 +5,11 @@
 #include <iterator>
 #include <optional>
 
+#include "fxsmc/io/json.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/io/paper.hpp"
 #include "fxsmc/metrics/metric_table.hpp"
+#include "fxsmc/study/json.hpp"
 #include "fxsmc/study/run.hpp"
 
 namespace fxsmc {
@@ -144,6 +146,11 @@ std::string reproduce_text(const ReproduceSettings& s, const std::array<RunConfi
   }
   fmt::format_to(out, "\n");
   return txt;
+}
+
+std::string table2_json_text(const ReproduceSettings& s, const std::array<RunConfig, 3>& cfgs,
+                             const std::array<RunOutput, 3>& runs) {
+  return table2_json(s, cfgs, runs).dump(2);
 }
 
 }  // namespace fxsmc

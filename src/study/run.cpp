@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/io/json.hpp"
 #include "fxsmc/sim/multi_loop.hpp"
 #include "run_urdf.hpp"
 

@@ -23,6 +23,7 @@
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/core/module.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/io/json.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/io/schema.hpp"
 #include "fxsmc/study/sweep.hpp"

@@ -15,6 +15,7 @@
 #include "fxsmc/core/enum_names.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/io/json.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/io/schema.hpp"
 #include "fxsmc/metrics/metric_table.hpp"

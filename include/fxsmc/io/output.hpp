@@ -6,7 +6,6 @@
 
 #include <array>
 #include <cstdio>
-#include <nlohmann/json.hpp>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -29,12 +28,10 @@ void atomic_write(const std::string& path, const std::string& content);
 [[nodiscard]] std::string timeseries_csv(const std::vector<Signals>& log, int decimation,
                                          bool oracle, const SimStatus& status = {});
 
-[[nodiscard]] nlohmann::json metrics_json(const Metrics& m);
-[[nodiscard]] nlohmann::json bounds_json(const Bounds& b);
-
-/// metrics.json: the Table 2 keys at top level, convergence, bounds, chattering, status, run
-/// settings.
-[[nodiscard]] nlohmann::json run_json(const RunConfig& cfg, const RunOutput& out);
+/// metrics.json as text (indented by 2): the Table 2 keys at top level, convergence, bounds,
+/// chattering, status, run settings. The JSON values themselves are in-tree API
+/// (fxsmc/io/json.hpp, not installed: the installed headers name no JSON library).
+[[nodiscard]] std::string run_json_text(const RunConfig& cfg, const RunOutput& out);
 
 /// timeseries.mat (MAT v5, libmatio): one double column vector named after each CSV column, the
 /// same samples as timeseries.csv (every `decimation`-th); ORACLE_DIAGNOSTIC = 1s when oracle.

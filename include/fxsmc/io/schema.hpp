@@ -5,8 +5,6 @@
 /// metrics.json ("run"), Python's Config.get/set and the reference page docs/config.md.
 #pragma once
 
-#include <nlohmann/json.hpp>
-
 #include <cstddef>
 #include <span>
 #include <string>
@@ -103,14 +101,9 @@ struct ConfigKey {
 /// A RunConfig with every default of method `m` (its Table 1 gains).
 [[nodiscard]] RunConfig default_config(Method m);
 
-/// The value as JSON (numbers, booleans, strings, arrays; [constants] as an object).
-[[nodiscard]] nlohmann::json to_json(const KeyValue& v);
-/// The configuration echo: every key that applies to `c`, nested by section, with its value.
-[[nodiscard]] nlohmann::json config_echo(const RunConfig& c);
-/// The key table as JSON for programs (the browser page, `fxsmc config-reference --json`): every
-/// key with its type, length, scope, unit, rule, help, choices, follows, required, alias_of and
-/// explore interval.
-[[nodiscard]] nlohmann::json schema_json();
+/// The key table as JSON text for programs (`fxsmc config-reference --json`); the JSON values
+/// (to_json, config_echo, schema_json) are in-tree API, fxsmc/io/json.hpp.
+[[nodiscard]] std::string schema_json_text();
 /// docs/config.md: the reference page of every key, generated from the table.
 [[nodiscard]] std::string config_reference_markdown();
 

@@ -13,7 +13,6 @@
 /// sampled mode the controller period Ts / h, as x̂2 is held between samples).
 #pragma once
 
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -49,12 +48,13 @@ struct CheckReport {
   [[nodiscard]] bool violated() const noexcept;
 };
 
-/// Runs cfg (any plant model, continuous or sampled) and checks its stated bounds. Throws
-/// Interrupted on a stop request and ConfigError when eq. (8) fails (as run() does).
+/// Runs cfg (any plant model, continuous or sampled) and checks its stated bounds over the
+/// samples before any early stop (r.status says how the run ended; an interrupted run has no
+/// checks). Throws nothing for how the run ended: the front end decides.
 [[nodiscard]] CheckReport check_assumptions(const RunConfig& cfg, const StopSource* stop = nullptr);
 
-/// check.json: the same numbers as the text report (a non-finite ratio is null).
-[[nodiscard]] nlohmann::json check_json(const RunConfig& cfg, const CheckReport& r);
+/// check.json as text (indented by 2); the JSON value is check_json (fxsmc/study/json.hpp).
+[[nodiscard]] std::string check_json_text(const RunConfig& cfg, const CheckReport& r);
 
 /// The text report (labelled as a diagnostic that reads the true state).
 [[nodiscard]] std::string format_check(const RunConfig& cfg, const CheckReport& r);

@@ -7,7 +7,6 @@
 
 #include <array>
 #include <cstddef>
-#include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
@@ -45,11 +44,10 @@ struct ReproduceRuns {
 [[nodiscard]] ReproduceRuns run_reproduce(const std::array<RunConfig, 3>& cfgs,
                                           const StopSource* stop = nullptr);
 
-/// table2.json: per method metrics.json's indexes, t_final, derivatives, by_t_final (the same
-/// indexes of each run integrated up to each t_f of s.at) and paper_as_printed.
-[[nodiscard]] nlohmann::json table2_json(const ReproduceSettings& s,
-                                         const std::array<RunConfig, 3>& cfgs,
-                                         const std::array<RunOutput, 3>& runs);
+/// table2.json as text (indented by 2); the JSON value is table2_json (fxsmc/study/json.hpp).
+[[nodiscard]] std::string table2_json_text(const ReproduceSettings& s,
+                                           const std::array<RunConfig, 3>& cfgs,
+                                           const std::array<RunOutput, 3>& runs);
 
 /// The text `fxsmc reproduce` prints: Table 2 beside the paper, the convergence times beside the
 /// section-5 bullets, chattering and the bounds.
