@@ -4,13 +4,16 @@
 #pragma once
 
 #include <cmath>
+#include <concepts>
 
 namespace fxsmc {
 
 /// eq. (1): sign(0) = 0 exactly (not copysign); sign(NaN) = 0. Branch-free (issue 6): the
 /// switching signals s2, sigma, xi chatter around 0, where a branch would be mispredicted.
-[[nodiscard]] constexpr double sign(double a) noexcept {
-  return static_cast<double>(static_cast<int>(a > 0.0) - static_cast<int>(a < 0.0));
+/// T: double (the engine) or float (core/lanes.hpp).
+template <std::floating_point T>
+[[nodiscard]] constexpr T sign(T a) noexcept {
+  return static_cast<T>(static_cast<int>(a > T(0)) - static_cast<int>(a < T(0)));
 }
 
 /// Definition 1: sig^b(a) = |a|^b sign(a). Finite for every finite a and b > 0.
@@ -19,23 +22,29 @@ namespace fxsmc {
 }
 
 /// |a|^b with |0|^b = 0 for b > 0 (the |s|^beta factors of eq. 13-15).
-[[nodiscard]] inline double abs_pow(double a, double b) noexcept {
-  return a == 0.0 ? 0.0 : std::pow(std::abs(a), b);
+template <std::floating_point T>
+[[nodiscard]] T abs_pow(T a, T b) noexcept {
+  return a == T(0) ? T(0) : std::pow(std::abs(a), b);
 }
 
-/// |a|^e1 and |a|^e2 of one base, both 0 at a = 0 (the |s|^beta1, |s|^beta2 pairs of eq. 13-15).
-struct PowPair {
-  double lo{0.0};  ///< |a|^e1
-  double hi{0.0};  ///< |a|^e2
+/// |a|^e1 and |a|^e2 of one base (the |s|^beta1, |s|^beta2 pairs of eq. 13-15), for value type V
+/// (a batch: core/lanes.hpp).
+template <class V>
+struct BasicPowPair {
+  V lo = V(0.0);  ///< |a|^e1
+  V hi = V(0.0);  ///< |a|^e2
 };
+using PowPair = BasicPowPair<double>;
 
 /// One base, two exponents, the fewest transcendental calls (issue 6): e1 = 1/2 (Table 1's
 /// beta1) is sqrt, which is correctly rounded; glibc's pow(x, 0.5) is within 1 ulp of it
 /// (pow's bound is 0.52 ulp), so the pair differs from two pow calls by at most 1 ulp each.
-[[nodiscard]] inline PowPair abs_pow_pair(double a, double e1, double e2) noexcept {
-  if (a == 0.0) return {};
-  const double x = std::abs(a);
-  return {e1 == 0.5 ? std::sqrt(x) : std::pow(x, e1), std::pow(x, e2)};
+/// Both 0 at a = 0.
+template <std::floating_point T>
+[[nodiscard]] BasicPowPair<T> abs_pow_pair(T a, T e1, T e2) noexcept {
+  if (a == T(0)) return {};
+  const T x = std::abs(a);
+  return {e1 == T(0.5) ? std::sqrt(x) : std::pow(x, e1), std::pow(x, e2)};
 }
 
 /// A ratio of two odd positive integers (p/q or m/n of eq. 12). With both odd, rho^(p/q) is the
