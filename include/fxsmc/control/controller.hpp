@@ -60,16 +60,6 @@ struct BasicControlSignals {
 };
 using ControlSignals = BasicControlSignals<double>;
 
-/// The gains the laws read per evaluation, one value per lane of a batch (Gains for double).
-template <class V>
-struct LaneGains {
-  std::array<V, 5> c{};
-  std::array<V, 2> iota{};
-  std::array<V, 2> r{};
-  V beta1 = V(0.5);
-  V beta2 = V(1.1);
-};
-
 struct ControllerConfig {
   Method method{Method::kFfsmc};
   Gains gains{};
@@ -110,7 +100,7 @@ class BasicObserverController {
         tr_(traits_of(cfg.method)),
         surf_(cfg.gains, tr_.fixed_time),
         model_(model),
-        g_(cfg.gains),
+        g_(lane_gains<V>([&](int /*lane*/) -> const Gains& { return cfg.gains; })),
         u_limit_(cfg.u_limit),
         aw_(cfg.u_limit > 0.0) {}
   /// A batch: lane w runs cfg_of(w) (same method, derivative source and anti-windup on/off in
@@ -121,17 +111,9 @@ class BasicObserverController {
         tr_(traits_of(cfg_.method)),
         surf_([&](int w) { return cfg_of(w).gains; }, tr_.fixed_time),
         model_(model),
+        g_(lane_gains<V>([&](int w) { return cfg_of(w).gains; })),
         u_limit_(L::make([&](int w) { return cfg_of(w).u_limit; })),
-        aw_(cfg_.u_limit > 0.0) {
-    for (std::size_t i = 0; i < 5; ++i)
-      g_.c[i] = L::make([&](int w) { return cfg_of(w).gains.c[i]; });
-    for (std::size_t i = 0; i < 2; ++i) {
-      g_.iota[i] = L::make([&](int w) { return cfg_of(w).gains.iota[i]; });
-      g_.r[i] = L::make([&](int w) { return cfg_of(w).gains.r[i]; });
-    }
-    g_.beta1 = L::make([&](int w) { return cfg_of(w).gains.beta1; });
-    g_.beta2 = L::make([&](int w) { return cfg_of(w).gains.beta2; });
-  }
+        aw_(cfg_.u_limit > 0.0) {}
 
   /// Lane 0's configuration (the shared method and derivative source; for double, the run's).
   [[nodiscard]] const ControllerConfig& config() const noexcept { return cfg_; }
@@ -290,7 +272,7 @@ class BasicObserverController {
   MethodTraits tr_;
   BasicSurfaces<V> surf_;
   Model model_;
-  std::conditional_t<kScalar<V>, Gains, LaneGains<V>> g_{};
+  GainsT<V> g_{};
   V u_limit_ = V(0.0);  ///< per lane; aw_ says whether anti-windup is on (for the whole batch)
   bool aw_{false};
   double its_{0.0};  ///< implicit switching step Ts (scalar, sampled); 0 = explicit

@@ -6,10 +6,12 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <string>
 #include <string_view>
 
 #include "fxsmc/core/enum_names.hpp"
+#include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/math.hpp"
 
 namespace fxsmc {
@@ -44,23 +46,58 @@ struct EnumNames<Method> {
   return parse_enum(s, out);
 }
 
-/// Table 1. Index j = 0..3 is the paper's j = 1..4 (s1, s2, sigma, xi surfaces).
-struct Gains {
-  std::array<double, 4> a{7, 7, 30, 10};     ///< a_j of A_j(rho) = a_j rho^(p_j/q_j), eq. (12)
-  std::array<double, 4> b{7, 7, 30, 10};     ///< b_j of B_j(rho) = b_j rho^(m_j/n_j), eq. (12)
-  std::array<int, 4> p{101, 101, 101, 101};  ///< odd, 0 < p_j < q_j
-  std::array<int, 4> q{103, 103, 103, 103};  ///< odd
-  std::array<int, 4> m{105, 105, 105, 105};  ///< odd, n_j < m_j < 2 n_j
-  std::array<int, 4> n{103, 103, 103, 103};  ///< odd
-  std::array<double, 2> iota{0.1, 0.1};      ///< iota_1, iota_2 of eq. (13) ("t_i" in Table 1)
-  std::array<double, 2> r{0.1, 0.1};         ///< r_1, r_2 of eq. (15)
-  std::array<double, 5> c{1e-4, 1e-4, 1e-4, 1e-4, 1e-4};  ///< c_1..c_5 of eq. (14) ("c_v")
-  double beta1{0.5};                                      ///< 0 < beta1 < 1
-  double beta2{1.1};                                      ///< beta2 > 1
+/// Table 1, for value type V: Gains (double) for one run, GainsT<float> for the laws in single
+/// precision, a batch type with one run's gains per lane (lane_gains). Index j = 0..3 is the
+/// paper's j = 1..4 (s1, s2, sigma, xi surfaces). The integer exponents stay int: in a batch they
+/// are lane 0's, and the laws read every lane's p/q, m/n from BasicSurfaces.
+template <class V>
+struct GainsT {
+  std::array<V, 4> a{V(7), V(7), V(30), V(10)};  ///< a_j of A_j(rho) = a_j rho^(p_j/q_j), eq. (12)
+  std::array<V, 4> b{V(7), V(7), V(30), V(10)};  ///< b_j of B_j(rho) = b_j rho^(m_j/n_j), eq. (12)
+  std::array<int, 4> p{101, 101, 101, 101};      ///< odd, 0 < p_j < q_j
+  std::array<int, 4> q{103, 103, 103, 103};      ///< odd
+  std::array<int, 4> m{105, 105, 105, 105};      ///< odd, n_j < m_j < 2 n_j
+  std::array<int, 4> n{103, 103, 103, 103};      ///< odd
+  std::array<V, 2> iota{V(0.1), V(0.1)};         ///< iota_1, iota_2 of eq. (13) ("t_i" in Table 1)
+  std::array<V, 2> r{V(0.1), V(0.1)};            ///< r_1, r_2 of eq. (15)
+  std::array<V, 5> c{V(1e-4), V(1e-4), V(1e-4), V(1e-4),
+                     V(1e-4)};  ///< c_1..c_5 of eq. (14) ("c_v")
+  V beta1 = V(0.5);             ///< 0 < beta1 < 1
+  V beta2 = V(1.1);             ///< beta2 > 1
   /// Lower clamp on |e1| inside dA1/dt = a1 (p/q) |e1|^(p/q-1) e1' (negative exponent).
   /// NOTE(interp-9): a named, validated guard, not a bare literal.
-  double singularity_eps{1e-9};
+  V singularity_eps = V(1e-9);
 };
+using Gains = GainsT<double>;
+
+/// The gains of value type V whose lane w is gains_of(w) (a Gains); for a scalar V, gains_of(0)
+/// rounded to V (the identity for double).
+template <class V, class F>
+[[nodiscard]] GainsT<V> lane_gains(F&& gains_of) {
+  using L = Lanes<V>;
+  const auto zip = [&](auto field) {
+    return L::make([&](int w) { return field(static_cast<const Gains&>(gains_of(w))); });
+  };
+  GainsT<V> out;
+  for (std::size_t j = 0; j < 4; ++j) {
+    out.a[j] = zip([j](const Gains& g) { return g.a[j]; });
+    out.b[j] = zip([j](const Gains& g) { return g.b[j]; });
+  }
+  const Gains& g0 = gains_of(0);
+  out.p = g0.p;
+  out.q = g0.q;
+  out.m = g0.m;
+  out.n = g0.n;
+  for (std::size_t i = 0; i < 2; ++i) {
+    out.iota[i] = zip([i](const Gains& g) { return g.iota[i]; });
+    out.r[i] = zip([i](const Gains& g) { return g.r[i]; });
+  }
+  for (std::size_t i = 0; i < 5; ++i) out.c[i] = zip([i](const Gains& g) { return g.c[i]; });
+  out.beta1 = zip([](const Gains& g) { return g.beta1; });
+  out.beta2 = zip([](const Gains& g) { return g.beta2; });
+  out.singularity_eps = zip([](const Gains& g) { return g.singularity_eps; });
+  return out;
+}
 
 /// Returns the ratio p_j/q_j and m_j/n_j as OddRatio.
 [[nodiscard]] inline OddRatio pq_ratio(const Gains& g, int j) { return {g.p[j], g.q[j]}; }

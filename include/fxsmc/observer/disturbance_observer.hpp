@@ -13,7 +13,7 @@
 
 namespace fxsmc {
 
-/// h1 of eq. (15) / (28). G: Gains, or LaneGains<V> of a batch.
+/// h1 of eq. (15) / (28). G: GainsT<V> (Gains for double).
 template <class G, class V>
 [[nodiscard]] V do_h1(const G& g, bool fixed_time, V xi) noexcept {
   using L = Lanes<V>;

@@ -19,7 +19,7 @@
 namespace fxsmc {
 
 /// Q of eq. (14) / (27). NOTE(interp-3): the unbalanced bar of eq. (14) is read as eq. (27)
-/// prints it, c3 ||xhat2| + eta|^beta1. G: Gains, or LaneGains<V> of a batch (one run per lane).
+/// prints it, c3 ||xhat2| + eta|^beta1. G: GainsT<V> (one run per lane).
 template <class G, class V>
 [[nodiscard]] V so_gain_Q(const G& g, bool fixed_time, V sigma, V xh2, V dhat, V delta1,
                           V eta) noexcept {
