@@ -72,15 +72,44 @@ struct ControllerConfig {
   double u_limit{0.0};
 };
 
-/// OFSMC's reaching law (NOTE(interp-11)) by its implicit step: under the designer's model
-/// (f = f̂, d = d̂) the control law gives s1' = -(A2 + B2)(s1) + u_sw, so with A2 + B2 explicit
-/// (ab2 at s1_k) s1_{k+1} = s1_k - Ts ab2 + Ts u_sw, u_sw = -(δ1 + ι1|s1|^β1 + ι2|s1|^β2)
-/// Sgn(s1) at s1_{k+1} (docs/discretisation.md). Returns w = u_sw and the predicted s1_{k+1}.
-[[nodiscard]] inline ImplicitSwitch ofsmc_implicit_reaching(const Gains& g, double delta1,
-                                                            double s1, double ab2,
-                                                            double ts) noexcept {
-  ImplicitSwitch r = implicit_switch(s1 - ts * ab2, ts,
-                                     SwitchGain{delta1, g.iota[0], g.beta1, g.iota[1], g.beta2});
+/// The gain of u1' = -K(|s2|) sign(s2), eq. (13) / (26): K(r) = delta2 + iota1 r^beta1 +
+/// iota2 r^beta2 (no iota2 term in eq. 26). Under the designer's model s2 = u1, so its implicit
+/// step is s2_{k+1} = s2_k + Ts u1'.
+template <class V>
+[[nodiscard]] BasicSwitchGain<V> u1_switch_gain(const GainsT<V>& g, bool fixed_time,
+                                                V delta2) noexcept {
+  return {delta2, g.iota[0], g.beta1, fixed_time ? g.iota[1] : V(0.0), g.beta2, fixed_time};
+}
+
+/// u1' of eq. (13) / (26), the explicit law: -(delta2 + K0(|s2|)) sign(s2), K0 the gain above
+/// without delta2 (k0 = -0; delta2 added last: the order of the sums the results were recorded
+/// with).
+template <class V>
+[[nodiscard]] V u1_rate(const GainsT<V>& g, bool fixed_time, V delta2, V s2) noexcept {
+  return -(delta2 + u1_switch_gain(g, fixed_time, V(-0.0)).at(s2)) * Lanes<V>::sign(s2);
+}
+
+/// The gain of OFSMC's reaching law u_sw = -K(|s1|) sign(s1) (NOTE(interp-11), Remark 5):
+/// K(r) = delta1 + iota1 r^beta1 + iota2 r^beta2.
+template <class V>
+[[nodiscard]] BasicSwitchGain<V> ofsmc_switch_gain(const GainsT<V>& g, V delta1) noexcept {
+  return {delta1, g.iota[0], g.beta1, g.iota[1], g.beta2, true};
+}
+
+/// OFSMC's reaching law, explicit: u_sw = -K(|s1|) sign(s1).
+template <class V>
+[[nodiscard]] V ofsmc_switching(const GainsT<V>& g, V delta1, V s1) noexcept {
+  return -ofsmc_switch_gain(g, delta1).at(s1) * Lanes<V>::sign(s1);
+}
+
+/// OFSMC's reaching law by its implicit step: under the designer's model (f = f̂, d = d̂) the
+/// control law gives s1' = -(A2 + B2)(s1) + u_sw, so with A2 + B2 explicit (ab2 at s1_k)
+/// s1_{k+1} = s1_k - Ts ab2 + Ts u_sw, u_sw = -K(|s1_{k+1}|) Sgn(s1_{k+1})
+/// (docs/discretisation.md). Returns w = u_sw and the predicted s1_{k+1}.
+template <class V>
+[[nodiscard]] BasicImplicitSwitch<V> ofsmc_implicit_reaching(const GainsT<V>& g, V delta1, V s1,
+                                                             V ab2, LaneScalar<V> ts) noexcept {
+  BasicImplicitSwitch<V> r = implicit_switch(s1 - V(ts) * ab2, ts, ofsmc_switch_gain(g, delta1));
   r.w = -r.w;
   return r;
 }
@@ -92,6 +121,7 @@ template <class Model, class V = double>
 requires NominalModelFor<Model, V>
 class BasicObserverController {
   using L = Lanes<V>;
+  using S = LaneScalar<V>;
 
  public:
   using Value = V;
@@ -120,8 +150,9 @@ class BasicObserverController {
   [[nodiscard]] const Model& model() const noexcept { return model_; }
   /// Implicit switching at sample time ts (> 0; the sampled controller, simulation.switching =
   /// "implicit"): the switching terms are solved at the end of the sample (core/implicit.hpp,
-  /// docs/discretisation.md). 0 (default): the laws as printed, sign() of the current value.
-  void set_implicit_step(double ts) noexcept requires kScalar<V> { its_ = ts; }
+  /// docs/discretisation.md; a batch lane by lane). 0 (default): the laws as printed, sign() of
+  /// the current value.
+  void set_implicit_step(double ts) noexcept { its_ = ts; }
   [[nodiscard]] double implicit_step() const noexcept { return its_; }
 
   /// Evaluates the laws. `est` is ignored by the observer derivative source.
@@ -139,6 +170,7 @@ class BasicObserverController {
     const bool ft = tr_.fixed_time;
     const double t = y.t;
     const V x1 = y.x1;
+    const V x1d = V(ref.x1d), x2d = V(ref.x2d), x2d_dot = V(ref.x2d_dot);
     const V xh1 = c[kXh1], xh11 = c[kXh11], xh2 = c[kXh2];
     const V f_hat = model_.f(t, x1, xh2);  // f(t, x̂), x̂ = [x1, x̂2] (Assumption 2)
     const V gg = model_.g(t, x1);
@@ -149,8 +181,8 @@ class BasicObserverController {
     BasicControlSignals<V> o;
     // NOTE(interp-7): x1' is replaced by x̂2 (observer) or by the source's estimate.
     o.x1_dot_est = obs ? xh2 : est.x1_dot;
-    o.e1 = x1 - ref.x1d;                   // eq. (10)
-    o.e1_dot = o.x1_dot_est - ref.x2d;     // e1' = x1' - x2d
+    o.e1 = x1 - x1d;                       // eq. (10)
+    o.e1_dot = o.x1_dot_est - x2d;         // e1' = x1' - x2d
     const auto t1 = surf_.terms(0, o.e1);  // one |e1| evaluation for A1, B1, Ȧ1, Ḃ1
     o.s1 = o.e1_dot + t1.ab;               // eq. (12): s1 = e1' + A1(e1) + B1(e1)
     const V dab1 =
@@ -168,13 +200,9 @@ class BasicObserverController {
     o.Z = c[kH] - o.q;          // Z = h - q
     o.xi = o.Z + c[kXiInt];     // ξ = Z + ∫(A4 + B4) dt
     const V ab4 = surf_.AB(3, o.Z);
-    V h1(0.0);
-    if constexpr (kScalar<V>) {
-      // Implicit (sampled, simulation.switching = "implicit"): xi_{k+1} = xi_k + Ts h1(xi_{k+1}).
-      h1 = its_ > 0.0 ? -implicit_switch(o.xi, its_, do_switch_gain(g, ft)).w : do_h1(g, ft, o.xi);
-    } else {
-      h1 = do_h1(g, ft, o.xi);
-    }
+    // Implicit (sampled, simulation.switching = "implicit"): xi_{k+1} = xi_k + Ts h1(xi_{k+1}).
+    const V h1 = its_ > 0.0 ? V(-implicit_switch(o.xi, S(its_), do_switch_gain(g, ft)).w)
+                            : do_h1(g, ft, o.xi);  // eq. (15) / (28)
     // NOTE(interp-7): with the observer source q' = (x̂2' - x2d') - p = -c1 x̂2: the u terms cancel
     // identically, so the DO receives no information about d.
     o.q_dot = obs ? V(-g.c[0] * xh2) : est.q_dot;
@@ -187,20 +215,11 @@ class BasicObserverController {
     } else {
       // NOTE(interp-11) OFSMC: conventional fixed-time reaching law on s1, switching applied
       // directly: -(delta1 + iota1 |s1|^beta1 + iota2 |s1|^beta2) sign(s1).
-      bool done = false;
-      if constexpr (kScalar<V>) {
-        if (its_ > 0.0) {
-          u_sw = ofsmc_implicit_reaching(g, d1, o.s1, ab2, its_).w;
-          done = true;
-        }
-      }
-      if (!done) {
-        const auto ps1 = L::abs_pow_pair(o.s1, g.beta1, g.beta2);
-        u_sw = -(d1 + g.iota[0] * ps1.lo + g.iota[1] * ps1.hi) * L::sign(o.s1);
-      }
+      u_sw = its_ > 0.0 ? ofsmc_implicit_reaching(g, d1, o.s1, ab2, S(its_)).w
+                        : ofsmc_switching(g, d1, o.s1);
     }
     // eq. (13): u = g^-1 (-f(t,x̂) + x2d' - Ȧ1 - Ḃ1 - A2(s1) - B2(s1) - d̂ + u1)
-    o.u = (-f_hat + ref.x2d_dot - dab1 - ab2 - o.dhat + u_sw) / gg;
+    o.u = (-f_hat + x2d_dot - dab1 - ab2 - o.dhat + u_sw) / gg;
     // The input the plant receives: the command, or sat(u) under anti-windup (u_limit > 0).
     const bool aw = aw_;
     const V u_in = aw ? L::clamp(o.u, -u_limit_, u_limit_) : o.u;
@@ -208,51 +227,30 @@ class BasicObserverController {
 
     const V xh2_dot = so_xh2_dot(g, xh2, f_hat, gu);  // eq. (14)
     // e1'' for s2: observer -> x̂2' - x2d'; held/oracle -> estimate (+ oracle's u term).
-    o.e1_ddot =
-        obs ? V(xh2_dot - ref.x2d_dot) : V(est.x1_ddot + est.x1_ddot_per_u * u_in - ref.x2d_dot);
+    o.e1_ddot = obs ? V(xh2_dot - x2d_dot) : V(est.x1_ddot + est.x1_ddot_per_u * u_in - x2d_dot);
     o.s2 = (o.e1_ddot + dab1) + ab2;  // eq. (12): s2 = s1' + A2 + B2
 
     o.rate[kXh1] = xh1_dot;  // eq. (14)
-    bool sigma_done = false;
-    if constexpr (kScalar<V>) {
-      if (its_ > 0.0) {
-        // Implicit: sigma = x̂11 - x1'; under the designer's model sigma' = Q sign(sigma) - d̂
-        // (measured x1') or + c1 x̂2 (observer source: x1' = x̂2).
-        const double drift = obs ? g.c[0] * xh2 : -o.dhat;
-        const SwitchGain k = so_switch_gain(g, ft, xh2, o.dhat, d1, model_.eta());
-        o.rate[kXh11] = -implicit_switch(o.sigma + its_ * drift, its_, k).w + f_hat + gu;
-        sigma_done = true;
-      }
-    }
-    if (!sigma_done) {
+    if (its_ > 0.0) {
+      // Implicit: sigma = x̂11 - x1'; under the designer's model sigma' = Q sign(sigma) - d̂
+      // (measured x1') or + c1 x̂2 (observer source: x1' = x̂2).
+      const V drift = obs ? V(g.c[0] * xh2) : V(-o.dhat);
+      const auto k = so_switch_gain(g, ft, xh2, o.dhat, d1, V(model_.eta()));
+      o.rate[kXh11] = -implicit_switch(o.sigma + V(its_) * drift, S(its_), k).w + f_hat + gu;
+    } else {
       const V Q = so_gain_Q(g, ft, o.sigma, xh2, o.dhat, d1, V(model_.eta()));
       o.rate[kXh11] = Q * L::sign(o.sigma) + f_hat + gu;  // eq. (14)
     }
     o.rate[kXh2] = xh2_dot;  // eq. (14)
     if (tr_.integrated_switching) {
-      bool u1_done = false;
-      if constexpr (kScalar<V>) {
-        if (its_ > 0.0) {
-          // Implicit: under the designer's model s2 = u1, so s2_{k+1} = s2_k + Ts u1'.
-          const SwitchGain k{d2, g.iota[0], g.beta1, ft ? g.iota[1] : 0.0, g.beta2};
-          o.rate[kU1] = -implicit_switch(o.s2, its_, k).w;
-          u1_done = true;
-        }
-      }
-      if (!u1_done) {
-        V k = d2;
-        if (ft) {
-          const auto ps2 = L::abs_pow_pair(o.s2, g.beta1, g.beta2);
-          k += g.iota[0] * ps2.lo + g.iota[1] * ps2.hi;  // eq. (13)
-        } else {
-          k += g.iota[0] * L::abs_pow(o.s2, g.beta1);  // eq. (26)
-        }
-        o.rate[kU1] = -k * L::sign(o.s2);  // u1' = (-δ2 - ι1|s2|^β1 - ι2|s2|^β2) sign(s2)
-      }
+      // u1' = (-δ2 - ι1|s2|^β1 - ι2|s2|^β2) sign(s2), eq. (13) / (26); implicit: s2_{k+1} =
+      // s2_k + Ts u1' (under the designer's model s2 = u1).
+      o.rate[kU1] = its_ > 0.0 ? V(-implicit_switch(o.s2, S(its_), u1_switch_gain(g, ft, d2)).w)
+                               : u1_rate(g, ft, d2, o.s2);
       // Anti-windup: u1 enters u as u1/g; hold it while it would drive a saturated u further out.
       if (aw) {
         if constexpr (kScalar<V>) {
-          if (u_in != o.u && o.rate[kU1] * o.u / gg > 0.0) o.rate[kU1] = 0.0;
+          if (u_in != o.u && o.rate[kU1] * o.u / gg > V(0.0)) o.rate[kU1] = V(0.0);
         } else {
           o.rate[kU1] =
               L::select((u_in != o.u) & (o.rate[kU1] * o.u / gg > V(0.0)), V(0.0), o.rate[kU1]);
@@ -261,9 +259,9 @@ class BasicObserverController {
     } else {
       o.rate[kU1] = V(0.0);
     }
-    o.rate[kH] = o.dhat;                       // h' = d̂, eq. (15)
-    o.rate[kPInt] = f_hat + gu - ref.x2d_dot;  // p = f(t,x̂) + g u - x2d'
-    o.rate[kXiInt] = ab4;                      // (A4 + B4)(Z)
+    o.rate[kH] = o.dhat;                   // h' = d̂, eq. (15)
+    o.rate[kPInt] = f_hat + gu - x2d_dot;  // p = f(t,x̂) + g u - x2d'
+    o.rate[kXiInt] = ab4;                  // (A4 + B4)(Z)
     return o;
   }
 
@@ -275,7 +273,7 @@ class BasicObserverController {
   GainsT<V> g_{};
   V u_limit_ = V(0.0);  ///< per lane; aw_ says whether anti-windup is on (for the whole batch)
   bool aw_{false};
-  double its_{0.0};  ///< implicit switching step Ts (scalar, sampled); 0 = explicit
+  double its_{0.0};  ///< implicit switching step Ts (sampled); 0 = explicit
 };
 
 template <class Model>

@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <type_traits>
 
 #include "fxsmc/control/params.hpp"
 #include "fxsmc/core/lanes.hpp"
@@ -16,7 +17,8 @@
 
 namespace fxsmc {
 
-/// V = double: one run; a batch (core/simd.hpp): one run per lane, each with its own gains.
+/// V = double: one run (float: in single precision); a batch (core/simd.hpp): one run per lane,
+/// each with its own gains.
 template <class V = double>
 class BasicSurfaces {
   using L = Lanes<V>;
@@ -24,8 +26,8 @@ class BasicSurfaces {
  public:
   BasicSurfaces() = default;
   /// fixed_time = false drops every B_j (FTSMC, eq. 25).
-  BasicSurfaces(const Gains& g, bool fixed_time) requires kScalar<V> : fixed_time_(fixed_time),
-                                                                       eps_(g.singularity_eps) {
+  BasicSurfaces(const Gains& g, bool fixed_time) requires std::is_same_v<V, double>
+      : fixed_time_(fixed_time), eps_(g.singularity_eps) {
     for (int j = 0; j < 4; ++j) {
       a_[j] = g.a[j];
       b_[j] = fixed_time ? g.b[j] : 0.0;
@@ -38,6 +40,20 @@ class BasicSurfaces {
       const long den = static_cast<long>(g.q[j]) * g.n[j];
       k_[j] = (den > 0 && num % den == 0 && num / den <= kMaxK) ? static_cast<int>(num / den) : 0;
     }
+  }
+  /// Single precision (V = float): the double surfaces' constants rounded to V.
+  BasicSurfaces(const Gains& g, bool fixed_time) requires(kScalar<V> && !std::is_same_v<V, double>)
+      : fixed_time_(fixed_time) {
+    const BasicSurfaces<double> s(g, fixed_time);
+    eps_ = static_cast<V>(s.eps_);
+    for (std::size_t j = 0; j < 4; ++j) {
+      a_[j] = static_cast<V>(s.a_[j]);
+      b_[j] = static_cast<V>(s.b_[j]);
+      pq_[j] = static_cast<V>(s.pq_[j]);
+      mn_[j] = static_cast<V>(s.mn_[j]);
+      eps_pow_[j] = static_cast<V>(s.eps_pow_[j]);
+    }
+    k_ = s.k_;
   }
   /// A batch: lane w has the surfaces of gains_of(w). The k = 2 shortcut of batch_pb() is taken
   /// when every lane has k = 2.
@@ -88,23 +104,23 @@ class BasicSurfaces {
   }
 
  private:
-  [[nodiscard]] Terms scalar_terms(int j, double rho) const noexcept {
-    const double x = std::abs(rho);
-    if (x == 0.0) return {0.0, a_[j] * pq_[j] * eps_pow_[j]};
-    const double pa = std::pow(x, pq_[j]);               // |rho|^(p/q)
-    const double da = x >= eps_ ? pa / x : eps_pow_[j];  // max(|rho|, eps)^(p/q-1)
+  [[nodiscard]] Terms scalar_terms(int j, V rho) const noexcept {
+    using Lim = std::numeric_limits<V>;
+    const V x = std::abs(rho);
+    if (x == V(0.0)) return {V(0.0), a_[j] * pq_[j] * eps_pow_[j]};
+    const V pa = std::pow(x, pq_[j]);               // |rho|^(p/q)
+    const V da = x >= eps_ ? pa / x : eps_pow_[j];  // max(|rho|, eps)^(p/q-1)
     if (!fixed_time_) return {sign(rho) * a_[j] * pa, a_[j] * pq_[j] * da};
-    const double pb = pow_mn(j, x, pa);  // |rho|^(m/n)
-    const bool pb_normal =
-        pb >= std::numeric_limits<double>::min() && pb <= std::numeric_limits<double>::max();
-    const double db = pb_normal ? pb / x : std::pow(x, mn_[j] - 1.0);  // |rho|^(m/n-1)
+    const V pb = pow_mn(j, x, pa);  // |rho|^(m/n)
+    const bool pb_normal = pb >= Lim::min() && pb <= Lim::max();
+    const V db = pb_normal ? pb / x : std::pow(x, mn_[j] - V(1.0));  // |rho|^(m/n-1)
     return {sign(rho) * (a_[j] * pa + b_[j] * pb), a_[j] * pq_[j] * da + b_[j] * mn_[j] * db};
   }
 
-  [[nodiscard]] double scalar_ab(int j, double rho) const noexcept {
-    const double x = std::abs(rho);
-    if (x == 0.0) return 0.0;
-    const double pa = std::pow(x, pq_[j]);
+  [[nodiscard]] V scalar_ab(int j, V rho) const noexcept {
+    const V x = std::abs(rho);
+    if (x == V(0.0)) return V(0.0);
+    const V pa = std::pow(x, pq_[j]);
     if (!fixed_time_) return sign(rho) * a_[j] * pa;
     return sign(rho) * (a_[j] * pa + b_[j] * pow_mn(j, x, pa));
   }
@@ -155,21 +171,23 @@ class BasicSurfaces {
  public:
   // The literal transcriptions of eq. (12)-(13); the reference of tests/test_fast_terms.cpp.
   /// A_j(rho) = a_j sig^(p_j/q_j)(rho), eq. (12)
-  [[nodiscard]] double A(int j, double rho) const noexcept requires kScalar<V> {
+  [[nodiscard]] double A(int j, double rho) const noexcept requires std::is_same_v<V, double> {
     return a_[j] * sig(rho, pq_[j]);
   }
   /// B_j(rho) = b_j sig^(m_j/n_j)(rho), eq. (12); 0 without fixed-time terms (eq. 25)
-  [[nodiscard]] double B(int j, double rho) const noexcept requires kScalar<V> {
+  [[nodiscard]] double B(int j, double rho) const noexcept requires std::is_same_v<V, double> {
     return fixed_time_ ? b_[j] * sig(rho, mn_[j]) : 0.0;
   }
   /// d/dt A_j = a_j (p/q) |rho|^(p/q-1) rho'. p/q < 1 makes the power singular at rho = 0;
   /// |rho| is clamped below by singularity_eps. NOTE(interp-9).
-  [[nodiscard]] double dA(int j, double rho, double rho_dot) const noexcept requires kScalar<V> {
+  [[nodiscard]] double dA(int j, double rho,
+                          double rho_dot) const noexcept requires std::is_same_v<V, double> {
     const double r = std::max(std::abs(rho), eps_);
     return a_[j] * pq_[j] * std::pow(r, pq_[j] - 1.0) * rho_dot;
   }
   /// d/dt B_j = b_j (m/n) |rho|^(m/n-1) rho' (m/n > 1: no singularity).
-  [[nodiscard]] double dB(int j, double rho, double rho_dot) const noexcept requires kScalar<V> {
+  [[nodiscard]] double dB(int j, double rho,
+                          double rho_dot) const noexcept requires std::is_same_v<V, double> {
     return fixed_time_ ? b_[j] * mn_[j] * abs_pow(rho, mn_[j] - 1.0) * rho_dot : 0.0;
   }
   [[nodiscard]] bool fixed_time() const noexcept { return fixed_time_; }
@@ -178,15 +196,13 @@ class BasicSurfaces {
   static constexpr long kMaxK = 4;
   /// |rho|^(m/n) given pa = |rho|^(p/q): |rho|^k / pa when k > 0 and |rho|^k is a normal number
   /// (no underflow/overflow), else pow.
-  [[nodiscard]] double pow_mn(int j, double x, double pa) const noexcept {
+  [[nodiscard]] V pow_mn(int j, V x, V pa) const noexcept {
+    using Lim = std::numeric_limits<V>;
     const int k = k_[j];
     if (k > 0) {
-      double xk = x;
+      V xk = x;
       for (int i = 1; i < k; ++i) xk *= x;
-      if (xk >= std::numeric_limits<double>::min() && xk <= std::numeric_limits<double>::max() &&
-          pa >= std::numeric_limits<double>::min()) {
-        return xk / pa;
-      }
+      if (xk >= Lim::min() && xk <= Lim::max() && pa >= Lim::min()) return xk / pa;
     }
     return std::pow(x, mn_[j]);
   }
@@ -201,7 +217,7 @@ class BasicSurfaces {
   std::array<V, 4> pq_{};
   std::array<V, 4> mn_{};
   std::array<V, 4> eps_pow_{};    ///< eps^(p/q - 1), the clamped value of |rho|^(p/q-1)
-  std::array<int, 4> k_{};        ///< p/q + m/n when an integer <= kMaxK, else 0 (double)
+  std::array<int, 4> k_{};        ///< p/q + m/n when an integer <= kMaxK, else 0 (scalar)
   std::array<V, 4> k2_{};         ///< batch: 1 in the lanes where k = 2, else 0
   std::array<bool, 4> k2_all_{};  ///< batch: k = 2 in every lane
 };

@@ -4,14 +4,20 @@
 /// docs/discretisation.md). A sample of x' = -K(|x|) Sgn(x) + (terms kept explicit) is taken as
 ///   x_{k+1} = y - Ts K(|x_{k+1}|) Sgn(x_{k+1}),   y = x_k + Ts (explicit terms),
 /// with Sgn the set-valued sign (Sgn(0) = [-1, 1]) and K(r) = k0 + k1 r^e1 + k2 r^e2 >= 0
-/// nondecreasing. The unique solution: x_{k+1} = 0 when |y| <= Ts k0 (the switching term is then
-/// y / Ts, inside [-k0, k0]), else x_{k+1} = sign(y) r with r > 0 the root of the monotone
-/// r + Ts (k1 r^e1 + k2 r^e2) = |y| - Ts k0. Scalar, noexcept, no allocation.
+/// nondecreasing (BasicSwitchGain). The unique solution: x_{k+1} = 0 when |y| <= Ts k0 (the
+/// switching term is then y / Ts, inside [-k0, k0]), else x_{k+1} = sign(y) r with r > 0 the root
+/// of the monotone r + Ts (k1 r^e1 + k2 r^e2) = |y| - Ts k0. Any value type (a batch lane by
+/// lane), noexcept, no allocation.
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <concepts>
+#include <limits>
+#include <type_traits>
 
+#include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/math.hpp"
 
 namespace fxsmc {
@@ -19,78 +25,131 @@ namespace fxsmc {
 /// The unique v in Sgn(y - a v) for a >= 0: the projection of y / a onto [-1, 1] (a > 0), or
 /// sign(y) (a = 0; then Sgn(y) is single-valued for y != 0, and 0 is taken at y = 0). With a =
 /// gain * Ts this is the implicit step of x' = -gain Sgn(x): x_{k+1} = y - a v.
-[[nodiscard]] inline double implicit_sign(double y, double a) noexcept {
-  if (!(a > 0.0)) return sign(y);
-  return std::clamp(y / a, -1.0, 1.0);
+template <std::floating_point S>
+[[nodiscard]] S implicit_sign(S y, S a) noexcept {
+  if (!(a > S(0))) return sign(y);
+  return std::clamp(y / a, S(-1), S(1));
 }
 
-/// K(r) = k0 + k1 r^e1 + k2 r^e2 (r >= 0), the gain of a switching term; k_i >= 0, e_i > 0.
-struct SwitchGain {
-  double k0{0.0};
-  double k1{0.0};
-  double e1{0.5};
-  double k2{0.0};
-  double e2{1.0};
-  [[nodiscard]] double operator()(double r) const noexcept {
-    return k0 + k1 * abs_pow(r, e1) + k2 * abs_pow(r, e2);
+/// K(r) = k0 + k1 r^e1 + k2 r^e2 (r >= 0), the gain of a switching term -K(|x|) Sgn(x) of
+/// eq. (13)-(15); k_i >= 0, e_i > 0. The one formulation of each law's gain: the explicit law is
+/// K(|x|) sign(x) (implicit_switch with ts = 0), the implicit step solves with the same K.
+/// V: double, float or a batch (one law per lane). fixed_time = false (eq. 26-28): no k2 term,
+/// and |x|^e2 is not evaluated (0 * inf would make K NaN where the power overflows). A law
+/// without k0 takes k0 = -0: -0 + x = x for every x, so the sum folds away.
+template <class V>
+struct BasicSwitchGain {
+  V k0 = V(0.0);
+  V k1 = V(0.0);
+  V e1 = V(0.5);
+  V k2 = V(0.0);
+  V e2 = V(1.0);
+  bool fixed_time{true};
+
+  /// K given the powers p = {r^e1, r^e2} (p.hi unused without the fixed-time term).
+  [[nodiscard]] V of(const BasicPowPair<V>& p) const noexcept {
+    return fixed_time ? k0 + k1 * p.lo + k2 * p.hi : k0 + k1 * p.lo;
+  }
+  /// |x|^e1, |x|^e2 as the explicit laws take them (issue 6): one pair (sqrt for e1 = 1/2), or
+  /// |x|^e1 alone without the fixed-time term.
+  [[nodiscard]] BasicPowPair<V> powers(V x) const noexcept {
+    using L = Lanes<V>;
+    if (fixed_time) return L::abs_pow_pair(x, e1, e2);
+    return {L::abs_pow(x, e1), V(0.0)};
+  }
+  /// K(|x|) of the explicit laws.
+  [[nodiscard]] V at(V x) const noexcept { return of(powers(x)); }
+  /// K(r) of the implicit solve: each power by abs_pow (pow(r, 1/2), not sqrt: the implicit
+  /// results as they were; within 1 ulp of at(r) per power, equal to it for e1 != 1/2).
+  [[nodiscard]] V operator()(V r) const noexcept {
+    using L = Lanes<V>;
+    return of({L::abs_pow(r, e1), fixed_time ? L::abs_pow(r, e2) : V(0.0)});
   }
 };
+using SwitchGain = BasicSwitchGain<double>;
 
 /// The result of one implicit switching step.
-struct ImplicitSwitch {
-  double w{0.0};      ///< the switching term K(|x_{k+1}|) Sgn(x_{k+1}) applied over the sample
-  double next{0.0};   ///< x_{k+1} = y - ts w
-  int iterations{0};  ///< Newton/bisection steps taken (0: closed form)
+template <class V>
+struct BasicImplicitSwitch {
+  V w = V(0.0);       ///< the switching term K(|x_{k+1}|) Sgn(x_{k+1}) applied over the sample
+  V next = V(0.0);    ///< x_{k+1} = y - ts w
+  int iterations{0};  ///< Newton/bisection steps taken (0: closed form; a batch: its most)
 };
+using ImplicitSwitch = BasicImplicitSwitch<double>;
 
 /// The most Newton/bisection steps implicit_switch takes (each halves the bracket at worst).
 inline constexpr int kImplicitMaxIterations = 60;
 
+/// The relative step at which the Newton iteration stops: 4e-16 for double (~2 ulp), 2 ulp else.
+template <std::floating_point S>
+inline constexpr S kImplicitTolerance = std::is_same_v<S, double>
+                                            ? S(4e-16)
+                                            : S(2) * std::numeric_limits<S>::epsilon();
+
 /// Solves x = y - ts K(|x|) Sgn(x) (above) for x and w = (y - x) / ts (= K(|x|) sign(x), x != 0).
-/// ts = 0 gives the explicit value w = K(|y|) sign(y). Closed form when k1 = k2 = 0 (projection) or
+/// ts = 0 gives the explicit law w = K.at(y) sign(y). Closed form when k1 = k2 = 0 (projection) or
 /// k2 = 0 and e1 = 1/2 (a quadratic in sqrt(r)); else a safeguarded Newton iteration on the bracket
 /// [0, |y| - ts k0] (keeps the root bracketed, bisects when Newton leaves it), at most
-/// kImplicitMaxIterations steps and in practice 3-6.
-[[nodiscard]] inline ImplicitSwitch implicit_switch(double y, double ts,
-                                                    const SwitchGain& k) noexcept {
-  if (!(ts > 0.0)) return {k(std::abs(y)) * sign(y), y, 0};
-  const double ay = std::abs(y);
-  const double c = ay - ts * k.k0;
-  if (!(c > 0.0)) return {y / ts, 0.0, 0};  // |y| <= ts k0: x_{k+1} = 0 (or y is NaN)
-  const double a1 = ts * k.k1;
-  const double a2 = ts * k.k2;
-  double r = c;   // the root when a1 = a2 = 0
-  double hi = c;  // phi(c) >= 0
-  int it = 0;
-  const bool sqrt_form = a1 > 0.0 && k.e1 == 0.5;
-  if (sqrt_form) {
-    const double z = 2.0 * c / (a1 + std::sqrt(a1 * a1 + 4.0 * c));  // z^2 + a1 z = c, z = sqrt r
-    r = std::min(z * z, c);
-    hi = r;  // the root without the a2 term: an upper bound of the root with it
-  } else if (a1 > 0.0) {
-    r = c / (1.0 + a1);  // a starting point inside (0, c]
-  }
-  if (a2 > 0.0 || (a1 > 0.0 && !sqrt_form)) {
-    // phi(r) = r + a1 r^e1 + a2 r^e2 - c: increasing, phi(0) = -c < 0, phi(hi) >= 0.
-    double lo = 0.0;
-    for (; it < kImplicitMaxIterations; ++it) {
-      const double p1 = abs_pow(r, k.e1), p2 = abs_pow(r, k.e2);
-      const double phi = r + a1 * p1 + a2 * p2 - c;
-      if (phi == 0.0) break;
-      (phi > 0.0 ? hi : lo) = r;
-      const double dphi = 1.0 + (r > 0.0 ? (a1 * k.e1 * p1 + a2 * k.e2 * p2) / r : 0.0);
-      double rn = r - phi / dphi;
-      if (!(rn > lo && rn < hi)) rn = 0.5 * (lo + hi);
-      if (std::abs(rn - r) <= 4e-16 * r || hi - lo <= 4e-16 * hi) {
-        r = rn;
-        ++it;
-        break;
-      }
-      r = rn;
+/// kImplicitMaxIterations steps and in practice 3-6. A batch is solved lane by lane, each lane
+/// as the scalar step of its own values.
+template <class V>
+[[nodiscard]] BasicImplicitSwitch<V> implicit_switch(V y, LaneScalar<V> ts,
+                                                     const BasicSwitchGain<V>& k) noexcept {
+  using L = Lanes<V>;
+  using S = LaneScalar<V>;
+  if (!(ts > S(0))) return {k.at(y) * L::sign(y), y, 0};  // the explicit law
+  if constexpr (!kScalar<V>) {
+    std::array<BasicImplicitSwitch<S>, static_cast<std::size_t>(L::kWidth)> r;
+    int it = 0;
+    for (int w = 0; w < L::kWidth; ++w) {
+      const BasicSwitchGain<S> kw{L::get(k.k0, w), L::get(k.k1, w), L::get(k.e1, w),
+                                  L::get(k.k2, w), L::get(k.e2, w), k.fixed_time};
+      auto& rw = r[static_cast<std::size_t>(w)];
+      rw = implicit_switch(L::get(y, w), ts, kw);
+      it = std::max(it, rw.iterations);
     }
+    return {L::make([&](int w) { return r[static_cast<std::size_t>(w)].w; }),
+            L::make([&](int w) { return r[static_cast<std::size_t>(w)].next; }), it};
+  } else {
+    const S ay = std::abs(y);
+    const S c = ay - ts * k.k0;
+    if (!(c > S(0))) return {y / ts, S(0), 0};  // |y| <= ts k0: x_{k+1} = 0 (or y is NaN)
+    const S a1 = ts * k.k1;
+    const S a2 = ts * k.k2;
+    S r = c;   // the root when a1 = a2 = 0
+    S hi = c;  // phi(c) >= 0
+    int it = 0;
+    const bool sqrt_form = a1 > S(0) && k.e1 == S(0.5);
+    if (sqrt_form) {
+      const S z = S(2) * c / (a1 + std::sqrt(a1 * a1 + S(4) * c));  // z^2 + a1 z = c, z = sqrt r
+      r = std::min(z * z, c);
+      hi = r;  // the root without the a2 term: an upper bound of the root with it
+    } else if (a1 > S(0)) {
+      r = c / (S(1) + a1);  // a starting point inside (0, c]
+    }
+    if (a2 > S(0) || (a1 > S(0) && !sqrt_form)) {
+      // phi(r) = r + a1 r^e1 + a2 r^e2 - c: increasing, phi(0) = -c < 0, phi(hi) >= 0.
+      constexpr S kTol = kImplicitTolerance<S>;
+      S lo = S(0);
+      for (; it < kImplicitMaxIterations; ++it) {
+        const S p1 = abs_pow(r, k.e1), p2 = a2 > S(0) ? abs_pow(r, k.e2) : S(0);
+        const S phi = r + a1 * p1 + a2 * p2 - c;
+        if (phi == S(0)) break;
+        (phi > S(0) ? hi : lo) = r;
+        const S dphi = S(1) + (r > S(0) ? (a1 * k.e1 * p1 + a2 * k.e2 * p2) / r : S(0));
+        S rn = r - phi / dphi;
+        if (!(rn > lo && rn < hi)) rn = S(0.5) * (lo + hi);
+        if (std::abs(rn - r) <= kTol * r || hi - lo <= kTol * hi) {
+          r = rn;
+          ++it;
+          break;
+        }
+        r = rn;
+      }
+    }
+    // w = K(r) sign(y) evaluated directly: (|y| - r) / ts would cancel when ts K << |y|.
+    return {std::copysign(k(r), y), std::copysign(r, y), it};
   }
-  // w = K(r) sign(y) evaluated directly: (|y| - r) / ts would cancel when ts K << |y|.
-  return {std::copysign(k(r), y), std::copysign(r, y), it};
 }
 
 }  // namespace fxsmc

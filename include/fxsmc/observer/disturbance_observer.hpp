@@ -13,19 +13,18 @@
 
 namespace fxsmc {
 
-/// h1 of eq. (15) / (28). G: GainsT<V> (Gains for double).
-template <class G, class V>
-[[nodiscard]] V do_h1(const G& g, bool fixed_time, V xi) noexcept {
-  using L = Lanes<V>;
-  if (!fixed_time) return -(g.r[0] * L::abs_pow(xi, g.beta1)) * L::sign(xi);  // eq. (28)
-  const auto p = L::abs_pow_pair(xi, g.beta1, g.beta2);                       // one |xi| for both
-  return -(g.r[0] * p.lo + g.r[1] * p.hi) * L::sign(xi);                      // eq. (15)
+/// The gain of h1 = -K(|xi|) sign(xi), eq. (15) / (28): K(r) = r1 r^beta1 + r2 r^beta2 (no r2
+/// term in eq. 28). Under the designer's model xi' = h1 exactly (xi' = Z' + A4 + B4 = d̂ - q' +
+/// A4 + B4 = h1, eq. 15): the equation of its implicit step (core/implicit.hpp). k0 = -0: no k0.
+template <class V>
+[[nodiscard]] BasicSwitchGain<V> do_switch_gain(const GainsT<V>& g, bool fixed_time) noexcept {
+  return {V(-0.0), g.r[0], g.beta1, fixed_time ? g.r[1] : V(0.0), g.beta2, fixed_time};
 }
 
-/// The gain of h1 = -K(|xi|) sign(xi) for its implicit step (core/implicit.hpp): under the
-/// designer's model xi' = h1 exactly (xi' = Z' + A4 + B4 = d̂ - q' + A4 + B4 = h1, eq. 15).
-[[nodiscard]] inline SwitchGain do_switch_gain(const Gains& g, bool fixed_time) noexcept {
-  return {0.0, g.r[0], g.beta1, fixed_time ? g.r[1] : 0.0, g.beta2};  // eq. (15) / (28)
+/// h1 of eq. (15) / (28), the explicit law: -K(|xi|) sign(xi), one |xi| for both powers.
+template <class V>
+[[nodiscard]] V do_h1(const GainsT<V>& g, bool fixed_time, V xi) noexcept {
+  return -do_switch_gain(g, fixed_time).at(xi) * Lanes<V>::sign(xi);
 }
 
 /// d̂ = h1 - A4(Z) - B4(Z) + q̇ (eq. 15); ab4 = A4(Z) + B4(Z).

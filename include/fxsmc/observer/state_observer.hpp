@@ -19,9 +19,9 @@
 namespace fxsmc {
 
 /// Q of eq. (14) / (27). NOTE(interp-3): the unbalanced bar of eq. (14) is read as eq. (27)
-/// prints it, c3 ||xhat2| + eta|^beta1. G: GainsT<V> (one run per lane).
-template <class G, class V>
-[[nodiscard]] V so_gain_Q(const G& g, bool fixed_time, V sigma, V xh2, V dhat, V delta1,
+/// prints it, c3 ||xhat2| + eta|^beta1. V: double, float or a batch (one run per lane).
+template <class V>
+[[nodiscard]] V so_gain_Q(const GainsT<V>& g, bool fixed_time, V sigma, V xh2, V dhat, V delta1,
                           V eta) noexcept {
   using L = Lanes<V>;
   const V w = L::abs(xh2) + eta;  // >= 0
@@ -39,19 +39,21 @@ template <class G, class V>
 
 /// Q of eq. (14) / (27) as -K(|sigma|) (core/implicit.hpp) for the implicit step of
 /// Q sign(sigma): K(r) = k0 + c2 r^beta1 (+ c4 r^beta2, eq. 14), k0 = 2(|d̂| + delta1) + |c1 x̂2| +
-/// c3 w^beta1 (+ c5 w^beta2), w = |x̂2| + eta. so_gain_Q(...) = -K(|sigma|).
-[[nodiscard]] inline SwitchGain so_switch_gain(const Gains& g, bool fixed_time, double xh2,
-                                               double dhat, double delta1, double eta) noexcept {
-  const double w = std::abs(xh2) + eta;
-  double k0 =
-      2.0 * (std::abs(dhat) + delta1) + std::abs(g.c[0] * xh2) + g.c[2] * std::pow(w, g.beta1);
-  if (fixed_time) k0 += g.c[4] * std::pow(w, g.beta2);
-  return {k0, g.c[1], g.beta1, fixed_time ? g.c[3] : 0.0, g.beta2};
+/// c3 w^beta1 (+ c5 w^beta2), w = |x̂2| + eta. so_gain_Q(...) = -K(|sigma|) up to the order of
+/// the sums (a few ulp): so_gain_Q shares one power of w between both exponents (issue 6).
+template <class V>
+[[nodiscard]] BasicSwitchGain<V> so_switch_gain(const GainsT<V>& g, bool fixed_time, V xh2, V dhat,
+                                                V delta1, V eta) noexcept {
+  using L = Lanes<V>;
+  const V w = L::abs(xh2) + eta;
+  V k0 = V(2.0) * (L::abs(dhat) + delta1) + L::abs(g.c[0] * xh2) + g.c[2] * L::pow_pos(w, g.beta1);
+  if (fixed_time) k0 += g.c[4] * L::pow_pos(w, g.beta2);
+  return {k0, g.c[1], g.beta1, fixed_time ? g.c[3] : V(0.0), g.beta2, fixed_time};
 }
 
 /// x̂̇2 = -c1 x̂2 + f(t,x̂) + g u (eq. 14, last line)
-template <class G, class V>
-[[nodiscard]] V so_xh2_dot(const G& g, V xh2, V f_hat, V gu) noexcept {
+template <class V>
+[[nodiscard]] V so_xh2_dot(const GainsT<V>& g, V xh2, V f_hat, V gu) noexcept {
   return -g.c[0] * xh2 + f_hat + gu;
 }
 
