@@ -19,6 +19,7 @@
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/schema.hpp"
 #include "fxsmc/plant/urdf_arm.hpp"
+#include "number_text.hpp"
 
 namespace fxsmc {
 namespace {
@@ -1150,9 +1151,7 @@ std::string shortest_floats(const std::string& text) {
     char* end = nullptr;
     const double v = is_float ? std::strtod(token.c_str(), &end) : 0.0;
     if (is_float && end == token.c_str() + token.size() && std::isfinite(v)) {
-      std::string s = fmt::format("{}", v);
-      if (s.find_first_of(".e") == std::string::npos) s += ".0";  // stays a TOML float
-      out += s;
+      out += detail::float_text(v);  // stays a TOML float
     } else {
       out += token;
     }

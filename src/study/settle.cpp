@@ -14,6 +14,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../io/toml_text.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/schema.hpp"
@@ -22,20 +23,9 @@
 #include "spec_toml.hpp"
 
 namespace fxsmc {
-namespace {
 
-std::string num(double v) {
-  if (std::isnan(v)) return "nan";
-  return fmt::format("{}", v);
-}
-
-std::string text_of(const toml::node& n) {
-  std::ostringstream os;
-  n.visit([&os](const auto& v) { os << v; });
-  return os.str();
-}
-
-}  // namespace
+using detail::number_text;
+using detail::toml_text;
 
 SettleSpec load_settle_spec(const std::string& path) {
   Validator v;
@@ -72,22 +62,22 @@ SettleSpec load_settle_spec(const std::string& path) {
   for (const auto& [k, n] : root) {
     const std::string key(k.str());
     if (key != "methods" && key != "set" && key != "e1" && key != "e2_ratio" && key != "observer") {
-      v.fail(key, text_of(n), "is not a settle spec key (methods, set, e1, e2_ratio, observer)");
+      v.fail(key, toml_text(n), "is not a settle spec key (methods, set, e1, e2_ratio, observer)");
     }
   }
   const toml::array* m = root["methods"].as_array();
   if (m == nullptr || m->empty()) {
-    v.fail("methods", root.contains("methods") ? text_of(*root.get("methods")) : "(missing)",
+    v.fail("methods", root.contains("methods") ? toml_text(*root.get("methods")) : "(missing)",
            "must be a non-empty array of configuration paths (relative to the spec)");
   } else {
     for (const toml::node& e : *m) {
       if (!e.is_string()) {
-        v.fail("methods", text_of(e), "must be a configuration path (string)");
+        v.fail("methods", toml_text(e), "must be a configuration path (string)");
         continue;
       }
       const std::string p = (dir / e.as_string()->get()).lexically_normal().string();
       if (!std::filesystem::exists(p))
-        v.fail("methods", text_of(e), "names a file that does not exist");
+        v.fail("methods", toml_text(e), "names a file that does not exist");
       s.methods.push_back(p);
     }
   }
@@ -96,18 +86,19 @@ SettleSpec load_settle_spec(const std::string& path) {
       if (e.is_string())
         s.sets.push_back(e.as_string()->get());
       else
-        v.fail("set", text_of(e), "must be a \"key=value\" string");
+        v.fail("set", toml_text(e), "must be a \"key=value\" string");
     }
   } else if (root.contains("set")) {
-    v.fail("set", text_of(*root.get("set")), "must be an array of \"key=value\" strings");
+    v.fail("set", toml_text(*root.get("set")), "must be an array of \"key=value\" strings");
   }
   if (const toml::table* e1 = root["e1"].as_table()) {
     const auto f = (*e1)["from"].value<double>(), t = (*e1)["to"].value<double>();
     const auto n = (*e1)["num"].value<int64_t>();
     if (!f || !(*f > 0.0) || !std::isfinite(*f))
-      v.fail("e1.from", f ? num(*f) : "(missing)", "must be a positive number");
+      v.fail("e1.from", f ? number_text(*f) : "(missing)", "must be a positive number");
     if (!t || !(*t > (f ? *f : 0.0)) || !std::isfinite(*t)) {
-      v.fail("e1.to", t ? num(*t) : "(missing)", "must be a finite number greater than e1.from");
+      v.fail("e1.to", t ? number_text(*t) : "(missing)",
+             "must be a finite number greater than e1.from");
     }
     if (!n || *n < 2 || *n > 10000)
       v.fail("e1.num", n ? fmt::format("{}", *n) : "(missing)",
@@ -116,19 +107,19 @@ SettleSpec load_settle_spec(const std::string& path) {
     if (t) s.e1_to = *t;
     if (n) s.num = static_cast<int>(*n);
   } else if (root.contains("e1")) {
-    v.fail("e1", text_of(*root.get("e1")), "must be a table { from, to, num } (log spaced)");
+    v.fail("e1", toml_text(*root.get("e1")), "must be a table { from, to, num } (log spaced)");
   }
   if (const toml::node* r = root.get("e2_ratio")) {
     const auto d = r->value<double>();
     if (!d || !std::isfinite(*d))
-      v.fail("e2_ratio", text_of(*r), "must be a finite number");
+      v.fail("e2_ratio", toml_text(*r), "must be a finite number");
     else
       s.e2_ratio = *d;
   }
   if (const toml::node* o = root.get("observer")) {
     const auto str = o->value<std::string>();
     if (!str || (*str != "origin" && *str != "exact"))
-      v.fail("observer", text_of(*o), "must be \"origin\" or \"exact\"");
+      v.fail("observer", toml_text(*o), "must be \"origin\" or \"exact\"");
     else
       s.observer_exact = *str == "exact";
   }
@@ -142,9 +133,9 @@ namespace {
 
 /// "[a, b]" (TOML array) for several joints, "a" for one.
 std::string value_of(const std::vector<double>& v) {
-  if (v.size() == 1) return num(v[0]);
+  if (v.size() == 1) return number_text(v[0]);
   std::string s = "[";
-  for (std::size_t j = 0; j < v.size(); ++j) s += (j ? ", " : "") + num(v[j]);
+  for (std::size_t j = 0; j < v.size(); ++j) s += (j ? ", " : "") + number_text(v[j]);
   return s + "]";
 }
 
@@ -261,18 +252,21 @@ std::string settle_csv(const std::vector<SettleRow>& rows) {
                          : "method,config,e1_0,e2_0,x1_0,x2_0,x0_norm,status,t_end,tol";
   for (const char* n : kSettleSignals) s += fmt::format(",T_{}", n);
   s += ",T_all,bound_T_paper,bound_T_exact,bound_T1_paper,bound_T1_exact\n";
-  const auto opt = [](const std::optional<double>& x) { return x ? num(*x) : std::string(); };
+  const auto opt = [](const std::optional<double>& x) {
+    return x ? number_text(*x) : std::string();
+  };
   for (const SettleRow& r : rows) {
     s += r.method;
     if (joints) s += r.joint > 0 ? fmt::format(",{}", r.joint) : std::string(",");
-    s += fmt::format(",{},{},{},{},{},{},{},{},{}", csv_cell(r.config), num(r.e1_0), num(r.e2_0),
-                     num(r.x1_0), num(r.x2_0), num(r.x0_norm), csv_cell(r.status), num(r.t_final),
-                     num(r.tol));
+    s += fmt::format(",{},{},{},{},{},{},{},{},{}", csv_cell(r.config), number_text(r.e1_0),
+                     number_text(r.e2_0), number_text(r.x1_0), number_text(r.x2_0),
+                     number_text(r.x0_norm), csv_cell(r.status), number_text(r.t_final),
+                     number_text(r.tol));
     for (const auto& t : r.T) s += "," + opt(t);
     s += "," + opt(r.T_all);
     if (r.bounds.applicable) {
-      s += fmt::format(",{},{},{},{}\n", num(r.bounds.T), num(r.bounds.T_exact), num(r.bounds.T1),
-                       num(r.bounds.T1_exact));
+      s += fmt::format(",{},{},{},{}\n", number_text(r.bounds.T), number_text(r.bounds.T_exact),
+                       number_text(r.bounds.T1), number_text(r.bounds.T1_exact));
     } else {
       s += ",,,,\n";
     }

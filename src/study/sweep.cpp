@@ -29,6 +29,7 @@
 #include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/study/run.hpp"
 
+#include "../io/toml_text.hpp"
 #include "comm.hpp"
 #include "spec_toml.hpp"
 
@@ -68,40 +69,12 @@ std::uint64_t fnv1a(std::uint64_t h, const std::string& s) {
   return h;
 }
 
-/// Shortest round-trip form: the same double always prints the same text.
-std::string num(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return fmt::format("{}", v);
-}
-
-std::string node_toml(const toml::node& n) {
-  if (n.is_string()) {
-    std::ostringstream os;
-    os << *n.as_string();  // toml++ quotes and escapes
-    return os.str();
-  }
-  if (n.is_integer()) return fmt::format("{}", n.as_integer()->get());
-  if (n.is_floating_point()) {
-    const double v = n.as_floating_point()->get();
-    std::string s = num(v);
-    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a TOML float
-    return s;
-  }
-  if (n.is_boolean()) return n.as_boolean()->get() ? "true" : "false";
-  if (n.is_array()) {
-    std::string s = "[";
-    const toml::array& a = *n.as_array();
-    for (std::size_t i = 0; i < a.size(); ++i) s += (i ? ", " : "") + node_toml(a[i]);
-    return s + "]";
-  }
-  std::ostringstream os;
-  n.visit([&os](const auto& v) { os << v; });
-  return os.str();
-}
+using detail::finite_number;
+using detail::number_text;
+using detail::toml_text;
 
 std::string node_label(const toml::node& n) {
-  return n.is_string() ? n.as_string()->get() : node_toml(n);
+  return n.is_string() ? n.as_string()->get() : toml_text(n);
 }
 
 void read_text(const std::string& path, std::string& out, Validator& v, const std::string& key) {
@@ -118,13 +91,6 @@ void read_text(const std::string& path, std::string& out, Validator& v, const st
 /// A sweep table holding `from` is a value (a range), not nesting.
 bool is_range(const toml::table& t) { return t.contains("from"); }
 
-std::optional<double> as_number(const toml::node* n) {
-  if (n == nullptr || !(n->is_integer() || n->is_floating_point())) return std::nullopt;
-  const double d = *n->value<double>();
-  if (!std::isfinite(d)) return std::nullopt;
-  return d;
-}
-
 SweepAxis grid_axis(const std::string& key, const toml::node& n, Validator& v) {
   SweepAxis ax;
   ax.name = key;
@@ -133,14 +99,14 @@ SweepAxis grid_axis(const std::string& key, const toml::node& n, Validator& v) {
   if (const toml::array* a = n.as_array()) {
     if (a->empty()) v.fail(gk, "[]", "must list at least one value");
     for (const toml::node& e : *a) {
-      ax.values.push_back({node_toml(e)});
+      ax.values.push_back({toml_text(e)});
       ax.labels.push_back(node_label(e));
     }
     return ax;
   }
   const toml::table* t = n.as_table();
   if (t == nullptr) {
-    v.fail(gk, node_toml(n), "must be an array of values or a range { from, to, num, scale }");
+    v.fail(gk, toml_text(n), "must be an array of values or a range { from, to, num, scale }");
     return ax;
   }
   for (const auto& [k, _] : *t) {
@@ -149,33 +115,33 @@ SweepAxis grid_axis(const std::string& key, const toml::node& n, Validator& v) {
       v.fail(fmt::format("{}.{}", gk, s), "", "is not a range key (from, to, num, scale)");
     }
   }
-  const auto from = as_number(t->get("from"));
-  const auto to = as_number(t->get("to"));
+  const auto from = finite_number(t->get("from"));
+  const auto to = finite_number(t->get("to"));
   const toml::node* numn = t->get("num");
   std::string scale = "lin";
   if (const toml::node* sc = t->get("scale")) {
     if (!sc->is_string() || (sc->as_string()->get() != "lin" && sc->as_string()->get() != "log")) {
-      v.fail(gk + ".scale", node_toml(*sc), "must be \"lin\" or \"log\"");
+      v.fail(gk + ".scale", toml_text(*sc), "must be \"lin\" or \"log\"");
     } else {
       scale = sc->as_string()->get();
     }
   }
   if (!from)
-    v.fail(gk + ".from", t->get("from") ? node_toml(*t->get("from")) : "(missing)",
+    v.fail(gk + ".from", t->get("from") ? toml_text(*t->get("from")) : "(missing)",
            "must be a finite number");
   if (!to)
-    v.fail(gk + ".to", t->get("to") ? node_toml(*t->get("to")) : "(missing)",
+    v.fail(gk + ".to", t->get("to") ? toml_text(*t->get("to")) : "(missing)",
            "must be a finite number");
   long count = 0;
   if (numn == nullptr || !numn->is_integer() || numn->as_integer()->get() < 1 ||
       numn->as_integer()->get() > 100000000) {
-    v.fail(gk + ".num", numn ? node_toml(*numn) : "(missing)", "must be an integer from 1 to 1e8");
+    v.fail(gk + ".num", numn ? toml_text(*numn) : "(missing)", "must be an integer from 1 to 1e8");
   } else {
     count = static_cast<long>(numn->as_integer()->get());
   }
   if (!from || !to || count == 0) return ax;
   if (scale == "log" && !(*from > 0.0 && *to > 0.0)) {
-    v.fail(gk, node_toml(n), "with scale = \"log\" needs from > 0 and to > 0");
+    v.fail(gk, toml_text(n), "with scale = \"log\" needs from > 0 and to > 0");
     return ax;
   }
   for (long i = 0; i < count; ++i) {
@@ -184,10 +150,8 @@ SweepAxis grid_axis(const std::string& key, const toml::node& n, Validator& v) {
                               : *from + f * (*to - *from);
     if (i == count - 1) x = *to;
     if (i == 0) x = *from;
-    std::string s = num(x);
-    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";
-    ax.values.push_back({s});
-    ax.labels.push_back(num(x));
+    ax.values.push_back({detail::float_text(x)});
+    ax.labels.push_back(number_text(x));
   }
   return ax;
 }
@@ -285,7 +249,7 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name,
   for (const auto& [k, n] : root) {
     const std::string s(k.str());
     if (std::find(kTop.begin(), kTop.end(), s) == kTop.end()) {
-      v.fail(s, node_toml(n),
+      v.fail(s, toml_text(n),
              "is not a sweep spec key (base, set, seed, runs, hf_share, [grid], [random])");
     }
   }
@@ -301,10 +265,10 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name,
       if (e.is_string())
         base_labels.push_back(e.as_string()->get());
       else
-        v.fail("base", node_toml(*base), "must be a string or an array of strings");
+        v.fail("base", toml_text(*base), "must be a string or an array of strings");
     }
   } else {
-    v.fail("base", node_toml(*base), "must be a string or a non-empty array of strings");
+    v.fail("base", toml_text(*base), "must be a string or a non-empty array of strings");
   }
   for (const std::string& l : base_labels) {
     SweepBase b;
@@ -316,39 +280,39 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name,
   if (const toml::node* s = root.get("set")) {
     const toml::array* a = s->as_array();
     if (a == nullptr)
-      v.fail("set", node_toml(*s), "must be an array of \"key=value\" strings");
+      v.fail("set", toml_text(*s), "must be an array of \"key=value\" strings");
     else
       for (const toml::node& e : *a) {
         if (e.is_string())
           spec.sets.push_back(e.as_string()->get());
         else
-          v.fail("set", node_toml(e), "must be a \"key=value\" string");
+          v.fail("set", toml_text(e), "must be a \"key=value\" string");
       }
   }
   if (const toml::node* s = root.get("seed")) {
     if (!s->is_integer() || s->as_integer()->get() < 0)
-      v.fail("seed", node_toml(*s), "must be a non-negative integer");
+      v.fail("seed", toml_text(*s), "must be a non-negative integer");
     else
       spec.seed = static_cast<std::uint64_t>(s->as_integer()->get());
   }
   if (const toml::node* s = root.get("hf_share")) {
     if (!s->is_boolean())
-      v.fail("hf_share", node_toml(*s), "must be true or false");
+      v.fail("hf_share", toml_text(*s), "must be true or false");
     else
       spec.hf_share = s->as_boolean()->get();
   }
   std::vector<std::string> varied;
   if (const toml::node* r = root.get("random")) {
     if (!r->is_table()) {
-      v.fail("random", node_toml(*r), "must be a table of key = [lo, hi]");
+      v.fail("random", toml_text(*r), "must be a table of key = [lo, hi]");
     } else {
       const detail::SpecLeaves keys = detail::spec_leaves(*r->as_table(), is_range);
       for (const auto& [k, n] : keys) {
         const toml::array* a = n->as_array();
-        const auto lo = a && a->size() == 2 ? as_number(a->get(0)) : std::nullopt;
-        const auto hi = a && a->size() == 2 ? as_number(a->get(1)) : std::nullopt;
+        const auto lo = a && a->size() == 2 ? finite_number(a->get(0)) : std::nullopt;
+        const auto hi = a && a->size() == 2 ? finite_number(a->get(1)) : std::nullopt;
         if (!lo || !hi || *lo > *hi) {
-          v.fail("random." + k, node_toml(*n), "must be [lo, hi] with finite numbers lo <= hi");
+          v.fail("random." + k, toml_text(*n), "must be [lo, hi] with finite numbers lo <= hi");
           continue;
         }
         spec.random.push_back({k, *lo, *hi});
@@ -367,7 +331,7 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name,
   }
   if (const toml::node* g = root.get("grid")) {
     if (!g->is_table()) {
-      v.fail("grid", node_toml(*g),
+      v.fail("grid", toml_text(*g),
              "must be a table of key = [values] or { from, to, num, scale }");
     } else {
       const detail::SpecLeaves keys = detail::spec_leaves(*g->as_table(), is_range);
@@ -379,12 +343,12 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name,
   }
   if (const toml::node* r = root.get("runs")) {
     if (!r->is_integer() || r->as_integer()->get() < 1 || r->as_integer()->get() > 100000000) {
-      v.fail("runs", node_toml(*r),
+      v.fail("runs", toml_text(*r),
              "must be an integer from 1 to 1e8 (random draws per grid point)");
     } else {
       spec.draws = static_cast<long>(r->as_integer()->get());
       if (spec.random.empty() && spec.draws != 1) {
-        v.fail("runs", node_toml(*r),
+        v.fail("runs", toml_text(*r),
                "must be 1 (or absent) without a [random] table: the runs would be identical");
       }
     }
@@ -420,7 +384,7 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name,
       }
     }
   };
-  for (const RandomKey& r : spec.random) probe(r.key, num(r.lo), "random." + r.key);
+  for (const RandomKey& r : spec.random) probe(r.key, number_text(r.lo), "random." + r.key);
   for (const SweepAxis& a : spec.grid) {
     if (a.keys.empty() || a.values.empty()) continue;
     probe(a.keys[0], a.values[0][0], "grid." + a.keys[0]);
@@ -466,7 +430,7 @@ RunPoint run_point(const SweepSpec& spec, long i) {
     const double u = uniform01(spec.seed, k, static_cast<std::uint64_t>(r));
     double x = rk.lo + (rk.hi - rk.lo) * u;
     if (x > rk.hi) x = rk.hi;
-    const std::string s = num(x);
+    const std::string s = number_text(x);
     p.overrides.push_back(rk.key + "=" + s);
     p.cells.push_back(s);
   }
@@ -558,7 +522,7 @@ std::string format_row(const SweepSpec& spec, long i, const PreparedRun& r, cons
       row += ',';
       if (j >= s.joints.size()) continue;  // a single-joint base in a sweep with a two-link one
       const std::optional<double> v = d.get(s.joints[j]);
-      if (v) row += num(*v);
+      if (v) row += number_text(*v);
     }
   }
   return row;

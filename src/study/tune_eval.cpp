@@ -6,6 +6,7 @@
 #include <cstring>
 #include <limits>
 
+#include "../io/number_text.hpp"
 #include "comm.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
@@ -18,11 +19,7 @@ namespace {
 constexpr double kInf = std::numeric_limits<double>::infinity();
 constexpr long kChunk = 16;  // runs per task: two 8-lane batches (as the sweep)
 
-std::string float_text(double v) {
-  std::string s = fmt::format("{}", v);
-  if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // a TOML float
-  return s;
-}
+using detail::float_text;
 
 /// The metric of one run; a convergence time that never came is +inf.
 double metric_value(const MetricDef& d, const Metrics& m) {

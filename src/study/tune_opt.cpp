@@ -19,6 +19,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "../io/number_text.hpp"
 #include "comm.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/core/module.hpp"
@@ -41,15 +42,11 @@ constexpr const char* kHistory = "history.csv";
 constexpr const char* kMeta = "tune.json";
 
 /// Shortest round-trip text ("nan", "inf" included): checkpoints keep every bit.
-std::string num(double v) {
-  if (std::isnan(v)) return "nan";
-  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
-  return fmt::format("{}", v);
-}
+using detail::number_text;
 double parse_num(const std::string& s) { return std::strtod(s.c_str(), nullptr); }
 nlohmann::json nums(const std::vector<double>& v) {
   nlohmann::json a = nlohmann::json::array();
-  for (const double x : v) a.push_back(num(x));
+  for (const double x : v) a.push_back(number_text(x));
   return a;
 }
 std::vector<double> from_nums(const nlohmann::json& a) {
@@ -58,7 +55,7 @@ std::vector<double> from_nums(const nlohmann::json& a) {
   return v;
 }
 /// A CSV cell of a number: empty for NaN (no value).
-std::string cell(double v) { return std::isnan(v) ? std::string() : num(v); }
+std::string cell(double v) { return std::isnan(v) ? std::string() : number_text(v); }
 
 /// One evaluation, as history.csv writes it.
 struct Record {
@@ -75,7 +72,7 @@ nlohmann::json record_json(const Record& r) {
           {"f", nums(r.eval.f)},
           {"c", nums(r.eval.c)},
           {"feasible", r.eval.feasible},
-          {"violation", num(r.eval.violation)},
+          {"violation", number_text(r.eval.violation)},
           {"status", r.eval.status}};
 }
 Record record_from(const nlohmann::json& j) {
@@ -235,7 +232,7 @@ std::size_t knee_of(const std::vector<Record>& h, const std::vector<std::size_t>
 }
 
 nlohmann::json json_number(double v) {
-  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(num(v));
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(number_text(v));
 }
 
 /// toml++ node of a JSON value of the configuration echo.
@@ -295,7 +292,7 @@ std::string best_toml(const TuneSpec& spec, const Record& r, const std::string& 
       fmt::format("# fxsmc tune: {} of {} (spec hash {}): the base {} with the tuned parameters\n",
                   what, spec.source, spec.hash, spec.base_path);
   for (std::size_t i = 0; i < spec.params.size(); ++i)
-    head += fmt::format("#   {} = {}\n", spec.params[i].key, num(r.values[i]));
+    head += fmt::format("#   {} = {}\n", spec.params[i].key, number_text(r.values[i]));
   head += "# The scenario overrides are not applied here (run it once per scenario with --set):\n";
   for (std::size_t s = 0; s < spec.scenarios.size(); ++s) {
     std::string o;

@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "../io/toml_text.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/schema.hpp"
@@ -18,35 +19,12 @@
 namespace fxsmc {
 namespace {
 
-/// A TOML value as override text ("key=TEXT" is parsed as TOML by io/config.hpp).
-std::string value_text(const toml::node& n) {
-  if (n.is_floating_point()) {
-    std::string s = fmt::format("{}", n.as_floating_point()->get());
-    if (s.find_first_of(".eEn") == std::string::npos) s += ".0";  // keep it a TOML float
-    return s;
-  }
-  if (n.is_integer()) return fmt::format("{}", n.as_integer()->get());
-  if (n.is_boolean()) return n.as_boolean()->get() ? "true" : "false";
-  if (const toml::array* a = n.as_array()) {
-    std::string s = "[";
-    for (std::size_t i = 0; i < a->size(); ++i) s += (i ? ", " : "") + value_text((*a)[i]);
-    return s + "]";
-  }
-  std::ostringstream os;
-  n.visit([&os](const auto& v) { os << v; });  // strings: toml++ quotes and escapes
-  return os.str();
-}
+using detail::finite_number;
+using detail::toml_text;
 
 using Leaves = detail::SpecLeaves;
 Leaves leaves(const toml::table& t, const std::function<bool(const toml::table&)>& leaf) {
   return detail::spec_leaves(t, leaf);
-}
-
-std::optional<double> finite_number(const toml::node* n) {
-  if (n == nullptr || !(n->is_integer() || n->is_floating_point())) return std::nullopt;
-  const double d = *n->value<double>();
-  if (!std::isfinite(d)) return std::nullopt;
-  return d;
 }
 
 std::uint64_t fnv1a(std::uint64_t h, const std::string& s) {
@@ -125,23 +103,23 @@ void parse_param(const std::string& key, const toml::node& n, TuneSpec& spec, Va
     if (const toml::node* sc = t->get("scale")) {
       const std::string s = sc->is_string() ? sc->as_string()->get() : "";
       if (s != "lin" && s != "log")
-        v.fail(where + ".scale", value_text(*sc), "must be \"lin\" or \"log\"");
+        v.fail(where + ".scale", toml_text(*sc), "must be \"lin\" or \"log\"");
       p.log = s == "log";
     }
   } else {
-    v.fail(where, value_text(n),
+    v.fail(where, toml_text(n),
            "must be [low, high], { low, high, scale = \"log\" } or the key of another parameter "
            "(a tie)");
     return;
   }
   if (!lo || !hi) {
-    v.fail(where, value_text(n), "needs finite numbers low and high");
+    v.fail(where, toml_text(n), "needs finite numbers low and high");
     return;
   }
   p.low = *lo;
   p.high = *hi;
-  if (!(p.low < p.high)) v.fail(where, value_text(n), "needs low < high");
-  if (p.log && p.low <= 0.0) v.fail(where, value_text(n), "with scale = \"log\" needs low > 0");
+  if (!(p.low < p.high)) v.fail(where, toml_text(n), "needs low < high");
+  if (p.log && p.low <= 0.0) v.fail(where, toml_text(n), "with scale = \"log\" needs low > 0");
   spec.params.push_back(p);
 }
 
@@ -202,7 +180,7 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
   for (const auto& [k, n] : root) {
     const std::string s(k.str());
     if (std::find(kTop.begin(), kTop.end(), s) == kTop.end()) {
-      v.fail(s, value_text(n),
+      v.fail(s, toml_text(n),
              "is not a tune spec key (base, seed, [optimizer], [parameters], [[scenario]], "
              "[objectives], [constraints])");
     }
@@ -212,7 +190,7 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
   std::optional<RunConfig> base_cfg;
   int joints = 1;  // of the base (two-link, URDF: per-joint metric names)
   if (const toml::node* b = root.get("base"); b == nullptr || !b->is_string()) {
-    v.fail("base", b ? value_text(*b) : "(missing)",
+    v.fail("base", b ? toml_text(*b) : "(missing)",
            "must name the base run configuration (a path relative to the spec)");
   } else {
     spec.base_path =
@@ -234,7 +212,7 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
   }
   if (const toml::node* s = root.get("seed")) {
     if (!s->is_integer() || s->as_integer()->get() < 0)
-      v.fail("seed", value_text(*s), "must be a non-negative integer");
+      v.fail("seed", toml_text(*s), "must be a non-negative integer");
     else
       spec.seed = static_cast<std::uint64_t>(s->as_integer()->get());
   }
@@ -246,13 +224,13 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
     for (const auto& [k, n] : *opt) {
       const std::string s(k.str());
       if (s != "algorithm" && s != "population" && s != "generations")
-        v.fail("optimizer." + s, value_text(n),
+        v.fail("optimizer." + s, toml_text(n),
                "is not an optimizer key (algorithm, population, generations)");
     }
     const toml::node* a = opt->get("algorithm");
     const std::string alg = a && a->is_string() ? a->as_string()->get() : "";
     if (std::find(kTuneAlgorithms.begin(), kTuneAlgorithms.end(), alg) == kTuneAlgorithms.end()) {
-      v.fail("optimizer.algorithm", a ? value_text(*a) : "(missing)",
+      v.fail("optimizer.algorithm", a ? toml_text(*a) : "(missing)",
              "must be one of \"nsga2\", \"moead\" (several objectives), \"cmaes\", \"pso\", "
              "\"sade\" (one objective), \"random\", \"lhs\" (baselines)");
       spec.algorithm.clear();
@@ -263,7 +241,7 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
       const toml::node* n = opt->get(key);
       if (n == nullptr || !n->is_integer() || n->as_integer()->get() < 1 ||
           n->as_integer()->get() > max) {
-        v.fail(fmt::format("optimizer.{}", key), n ? value_text(*n) : "(missing)",
+        v.fail(fmt::format("optimizer.{}", key), n ? toml_text(*n) : "(missing)",
                fmt::format("must be an integer from 1 to {}", max));
       } else {
         out = static_cast<long>(n->as_integer()->get());
@@ -274,7 +252,7 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
   }
   // [parameters]
   if (const toml::node* p = root.get("parameters"); p == nullptr || !p->is_table()) {
-    v.fail("parameters", p ? value_text(*p) : "(missing)",
+    v.fail("parameters", p ? toml_text(*p) : "(missing)",
            "must be a table of key = [low, high] (at least one parameter)");
   } else {
     const Leaves ps = leaves(*p->as_table(), [](const toml::table& t) {
@@ -301,12 +279,12 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
   if (const toml::node* s = root.get("scenario")) {
     const toml::array* a = s->as_array();
     if (a == nullptr || !a->is_array_of_tables() || a->empty()) {
-      v.fail("scenario", value_text(*s), "must be [[scenario]] tables of overrides of the base");
+      v.fail("scenario", toml_text(*s), "must be [[scenario]] tables of overrides of the base");
     } else {
       for (const toml::node& t : *a) {
         std::vector<std::string> o;
         for (const auto& [k, n] : leaves(*t.as_table(), [](const toml::table&) { return false; }))
-          o.push_back(k + "=" + value_text(*n));
+          o.push_back(k + "=" + toml_text(*n));
         spec.scenarios.push_back(std::move(o));
       }
     }
@@ -315,16 +293,16 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
   }
   // [objectives]
   if (const toml::node* o = root.get("objectives"); o == nullptr || !o->is_table()) {
-    v.fail("objectives", o ? value_text(*o) : "(missing)",
+    v.fail("objectives", o ? toml_text(*o) : "(missing)",
            "must be a table of metric = \"mean\" | \"max\" (at least one objective)");
   } else {
     for (const auto& [k, n] : leaves(*o->as_table(), [](const toml::table&) { return false; })) {
       TuneObjective ob;
       ob.metric = k;
-      ob.def = find_tune_metric(k, joints, ob.joint, "objectives." + k, value_text(*n), v);
+      ob.def = find_tune_metric(k, joints, ob.joint, "objectives." + k, toml_text(*n), v);
       const std::string agg = n->is_string() ? n->as_string()->get() : "";
       if (agg != "mean" && agg != "max")
-        v.fail("objectives." + k, value_text(*n),
+        v.fail("objectives." + k, toml_text(*n),
                "must be \"mean\" or \"max\" (over the scenarios)");
       ob.agg = agg == "max" ? TuneAggregate::kMax : TuneAggregate::kMean;
       spec.objectives.push_back(ob);
@@ -334,18 +312,17 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
   // [constraints]
   if (const toml::node* c = root.get("constraints")) {
     if (!c->is_table()) {
-      v.fail("constraints", value_text(*c),
-             "must be a table of metric = { max = X } / { min = X }");
+      v.fail("constraints", toml_text(*c), "must be a table of metric = { max = X } / { min = X }");
     } else {
       for (const auto& [k, n] : leaves(*c->as_table(), [](const toml::table& t) {
              return t.contains("max") || t.contains("min");
            })) {
         int joint = -1;
         const MetricDef* def =
-            find_tune_metric(k, joints, joint, "constraints." + k, value_text(*n), v);
+            find_tune_metric(k, joints, joint, "constraints." + k, toml_text(*n), v);
         const toml::table* t = n->as_table();
         if (t == nullptr) {
-          v.fail("constraints." + k, value_text(*n), "must be { max = X }, { min = X } or both");
+          v.fail("constraints." + k, toml_text(*n), "must be { max = X }, { min = X } or both");
           continue;
         }
         for (const auto& [b, _] : *t) {
@@ -358,7 +335,7 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
           if (bn == nullptr) continue;
           const auto x = finite_number(bn);
           if (!x) {
-            v.fail(fmt::format("constraints.{}.{}", k, b), value_text(*bn),
+            v.fail(fmt::format("constraints.{}.{}", k, b), toml_text(*bn),
                    "must be a finite number");
             continue;
           }
@@ -415,8 +392,7 @@ TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const
                       [&](const Violation& x) { return x.key == pk; }))
         continue;  // its bounds are already wrong
       for (const double bound : {p.low, p.high}) {
-        std::string val = fmt::format("{}", bound);
-        if (val.find_first_of(".eEn") == std::string::npos) val += ".0";
+        const std::string val = detail::float_text(bound);
         try {
           (void)parse_config(spec.base_text, spec.base_path, {p.key + "=" + val});
         } catch (const ConfigError& e) {
