@@ -169,8 +169,7 @@ TEST(NewcomerCli, SweepGivenARunConfigurationOrASettleSpecSaysSo) {
   const fs::path out = temp("sweep_cfg");
   auto o = run_cli({kCli, "sweep", kPaper, "--out", out.string()});
   EXPECT_EQ(o.code, 2) << o.describe();
-  EXPECT_NE(o.err.find("is a run configuration (use `fxsmc simulate CONFIG --out DIR`), not a "
-                       "sweep spec"),
+  EXPECT_NE(o.err.find("is a run configuration, not a sweep spec: run it with `fxsmc simulate"),
             std::string::npos)
       << o.err;
   EXPECT_EQ(o.err.find("beta1 = 0.5"), std::string::npos) << "dumps the [gains] table\n" << o.err;
@@ -178,7 +177,9 @@ TEST(NewcomerCli, SweepGivenARunConfigurationOrASettleSpecSaysSo) {
   o = run_cli(
       {kCli, "sweep", FXSMC_SOURCE_DIR "/configs/sweeps/settle.toml", "--out", out.string()});
   EXPECT_EQ(o.code, 2) << o.describe();
-  EXPECT_NE(o.err.find("is a settle spec"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("is a settle spec, not a sweep spec: run it with `fxsmc settle"),
+            std::string::npos)
+      << o.err;
   EXPECT_FALSE(fs::exists(out));
 }
 
@@ -186,8 +187,7 @@ TEST(NewcomerCli, SettleGivenARunConfigurationOrASweepSpecSaysSo) {
   const fs::path out = temp("settle_cfg");
   auto o = run_cli({kCli, "settle", kPaper, "--out", out.string()});
   EXPECT_EQ(o.code, 2) << o.describe();
-  EXPECT_NE(o.err.find("is a run configuration (use `fxsmc simulate CONFIG --out DIR`), not a "
-                       "settle spec"),
+  EXPECT_NE(o.err.find("is a run configuration, not a settle spec: run it with `fxsmc simulate"),
             std::string::npos)
       << o.err;
   EXPECT_EQ(o.err.find("is not a settle spec key"), std::string::npos) << "lists its keys\n"
@@ -195,7 +195,9 @@ TEST(NewcomerCli, SettleGivenARunConfigurationOrASweepSpecSaysSo) {
   o = run_cli(
       {kCli, "settle", FXSMC_SOURCE_DIR "/tests/data/sweep_small.toml", "--out", out.string()});
   EXPECT_EQ(o.code, 2) << o.describe();
-  EXPECT_NE(o.err.find("is a sweep spec (use `fxsmc sweep"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("is a sweep spec, not a settle spec: run it with `fxsmc sweep"),
+            std::string::npos)
+      << o.err;
   EXPECT_FALSE(fs::exists(out));
 }
 

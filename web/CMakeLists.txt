@@ -30,7 +30,7 @@ set(FXSMC_WEB_SOURCES
     control/sampled_controller.cpp
     sim/engine.cpp sim/measurement.cpp
     metrics/metrics.cpp
-    io/config.cpp io/output.cpp io/schema.cpp
+    io/config.cpp io/file_kind.cpp io/output.cpp io/schema.cpp
     study/run.cpp study/run_urdf.cpp)
 list(TRANSFORM FXSMC_WEB_SOURCES PREPEND ${FXSMC_ROOT}/src/)
 

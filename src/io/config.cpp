@@ -16,6 +16,7 @@
 #include <span>
 #include <sstream>
 
+#include "file_kind.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/schema.hpp"
 #include "fxsmc/plant/urdf_arm.hpp"
@@ -1075,30 +1076,6 @@ void validate_urdf(const RunConfig& c, Validator& v) {
   exprs("plant.delta2", u.delta2, true, u.x1, u.xhat2);
 }
 
-/// A sweep or settle spec given where a run configuration belongs (simulate, validate): every
-/// top-level key is a spec key and one of them only a spec has. Returns "sweep", "settle" or "".
-std::string_view spec_kind(const toml::table& root, std::string& keys) {
-  static constexpr std::array<std::string_view, 7> kSweep = {"base",     "set",  "seed",  "runs",
-                                                             "hf_share", "grid", "random"};
-  static constexpr std::array<std::string_view, 5> kSettle = {"methods", "set", "e1", "e2_ratio",
-                                                              "observer"};
-  const auto has = [](const auto& list, std::string_view k) {
-    return std::find(list.begin(), list.end(), k) != list.end();
-  };
-  bool sweep = !root.empty(), settle = !root.empty(), marker_sweep = false, marker_settle = false;
-  for (const auto& [k, n] : root) {
-    const std::string_view s = k.str();
-    keys += (keys.empty() ? "" : ", ") + std::string(s);
-    sweep = sweep && has(kSweep, s);
-    settle = settle && has(kSettle, s);
-    marker_sweep = marker_sweep || (has(kSweep, s) && s != "set");
-    marker_settle = marker_settle || (has(kSettle, s) && s != "set");
-  }
-  if (sweep && marker_sweep) return "sweep";
-  if (settle && marker_settle) return "settle";
-  return {};
-}
-
 /// toml++ writes every float with 17 significant digits (0.1 as 0.10000000000000001): each
 /// float outside a string becomes its shortest form that reads back as the same double (fmt's
 /// "{}"), so a written configuration reads like a hand-written one and parses to the same values.
@@ -1162,17 +1139,8 @@ std::string shortest_floats(const std::string& text) {
 
 RunConfig parse_table(toml::table root, const std::string& name,
                       const std::vector<std::string>& overrides, std::string* applied_toml) {
+  detail::require_file_kind(root, detail::FileKind::kRunConfig, name);
   Validator v;
-  std::string keys;
-  if (const std::string_view kind = spec_kind(root, keys); !kind.empty()) {
-    v.fail("(file)", "(keys " + keys + ")",
-           fmt::format("is a {0} spec, not a run configuration: run it with `fxsmc {0} {1} --out "
-                       "DIR` ({2}); simulate and validate take a run configuration such as "
-                       "configs/paper/ffsmc.toml",
-                       kind, name, kind == "sweep" ? "docs/sweeps.md" : "docs/fixed-time.md"));
-    v.set_where(name);
-    v.throw_if_any();
-  }
   // An empty (or comment-only) file would silently run every default: refuse it.
   if (root.empty()) {
     v.fail("(file)", "(empty)",

@@ -14,10 +14,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "../io/file_kind.hpp"
 #include "../io/toml_text.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
-#include "fxsmc/io/schema.hpp"
 #include "fxsmc/study/run.hpp"
 #include "fxsmc/study/sweep.hpp"
 #include "spec_toml.hpp"
@@ -37,33 +37,14 @@ SettleSpec load_settle_spec(const std::string& path) {
   std::ostringstream ss;
   ss << in.rdbuf();
   const toml::table root = detail::parse_spec_toml(ss.str(), path);
-  // A run configuration or a sweep spec given to settle: say so instead of listing its keys.
-  if (!root.contains("methods")) {
-    std::string what;
-    for (const auto& [k, n] : root) {
-      if (is_run_config_name(k.str()))
-        what = "a run configuration (use `fxsmc simulate CONFIG --out DIR`)";
-    }
-    if (root.contains("base"))
-      what = "a sweep spec (use `fxsmc sweep SPEC --out DIR`, docs/sweeps.md)";
-    if (!what.empty()) {
-      v.fail("(file)", "(no methods)",
-             fmt::format("is {}, not a settle spec: a settle spec lists its configurations "
-                         "(methods = [\"ffsmc.toml\", ...]) and the initial errors (e1; "
-                         "docs/fixed-time.md)",
-                         what));
-      v.set_where(path);
-      v.throw_if_any();
-    }
-  }
+  detail::require_file_kind(root, detail::FileKind::kSettleSpec, path);
   SettleSpec s;
   s.source = path;
   const std::filesystem::path dir = std::filesystem::path(path).parent_path();
   for (const auto& [k, n] : root) {
-    const std::string key(k.str());
-    if (key != "methods" && key != "set" && key != "e1" && key != "e2_ratio" && key != "observer") {
-      v.fail(key, toml_text(n), "is not a settle spec key (methods, set, e1, e2_ratio, observer)");
-    }
+    if (!detail::is_spec_key(detail::FileKind::kSettleSpec, k.str()))
+      v.fail(std::string(k.str()), toml_text(n),
+             detail::not_a_spec_key(detail::FileKind::kSettleSpec));
   }
   const toml::array* m = root["methods"].as_array();
   if (m == nullptr || m->empty()) {

@@ -25,10 +25,10 @@
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
-#include "fxsmc/io/schema.hpp"
 #include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/study/run.hpp"
 
+#include "../io/file_kind.hpp"
 #include "../io/toml_text.hpp"
 #include "comm.hpp"
 #include "spec_toml.hpp"
@@ -223,35 +223,13 @@ SweepSpec parse_sweep_spec(const std::string& text, const std::string& name,
                            const std::string& dir) {
   Validator v;
   const toml::table root = detail::parse_spec_toml(text, name);
-  // A run configuration or a settle spec given to sweep: say so instead of listing its tables.
-  if (!root.contains("base")) {
-    std::string what;
-    for (const auto& [k, n] : root) {
-      if (is_run_config_name(k.str()))
-        what = "a run configuration (use `fxsmc simulate CONFIG --out DIR`)";
-    }
-    if (root.contains("methods"))
-      what = "a settle spec (use `fxsmc settle SPEC --out DIR`, docs/fixed-time.md)";
-    if (!what.empty()) {
-      v.fail("(file)", "(no base)",
-             fmt::format("is {}, not a sweep spec: a sweep spec names its base configuration "
-                         "(base = \"run.toml\") and the keys it varies ([grid], [random]; "
-                         "docs/sweeps.md)",
-                         what));
-      v.set_where(name);
-      v.throw_if_any();
-    }
-  }
+  detail::require_file_kind(root, detail::FileKind::kSweepSpec, name);
   SweepSpec spec;
   spec.source = name;
-  static const std::vector<std::string> kTop = {"base",     "set",  "seed",  "runs",
-                                                "hf_share", "grid", "random"};
   for (const auto& [k, n] : root) {
-    const std::string s(k.str());
-    if (std::find(kTop.begin(), kTop.end(), s) == kTop.end()) {
-      v.fail(s, toml_text(n),
-             "is not a sweep spec key (base, set, seed, runs, hf_share, [grid], [random])");
-    }
+    if (!detail::is_spec_key(detail::FileKind::kSweepSpec, k.str()))
+      v.fail(std::string(k.str()), toml_text(n),
+             detail::not_a_spec_key(detail::FileKind::kSweepSpec));
   }
   // base: one path or several (then a `base` grid axis)
   const toml::node* base = root.get("base");

@@ -8,10 +8,10 @@
 #include <fstream>
 #include <sstream>
 
+#include "../io/file_kind.hpp"
 #include "../io/toml_text.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
-#include "fxsmc/io/schema.hpp"
 #include "fxsmc/study/run.hpp"
 #include "fxsmc/study/tune.hpp"
 #include "spec_toml.hpp"
@@ -154,36 +154,14 @@ std::vector<std::string> TuneSpec::constraint_columns() const {
 TuneSpec parse_tune_spec(const std::string& text, const std::string& name, const std::string& dir) {
   Validator v;
   const toml::table root = detail::parse_spec_toml(text, name);
-  // A run configuration or a sweep spec given to tune: say so instead of listing its tables.
-  if (!root.contains("optimizer")) {
-    std::string what;
-    for (const auto& [k, n] : root) {
-      if (is_run_config_name(k.str()) && !root.contains("base"))
-        what = "a run configuration (use `fxsmc simulate CONFIG --out DIR`)";
-    }
-    if (root.contains("grid") || root.contains("random") || root.contains("set"))
-      what = "a sweep spec (use `fxsmc sweep SPEC --out DIR`, docs/sweeps.md)";
-    if (!what.empty()) {
-      v.fail("(file)", "(no [optimizer])",
-             fmt::format("is {}, not a tune spec: a tune spec names its base configuration, "
-                         "[optimizer], [parameters] and [objectives] (docs/tuning.md)",
-                         what));
-      v.set_where(name);
-      v.throw_if_any();
-    }
-  }
+  detail::require_file_kind(root, detail::FileKind::kTuneSpec, name);
   TuneSpec spec;
   spec.source = name;
   spec.echo = text;
-  static const std::vector<std::string> kTop = {
-      "base", "seed", "optimizer", "parameters", "scenario", "objectives", "constraints"};
   for (const auto& [k, n] : root) {
-    const std::string s(k.str());
-    if (std::find(kTop.begin(), kTop.end(), s) == kTop.end()) {
-      v.fail(s, toml_text(n),
-             "is not a tune spec key (base, seed, [optimizer], [parameters], [[scenario]], "
-             "[objectives], [constraints])");
-    }
+    if (!detail::is_spec_key(detail::FileKind::kTuneSpec, k.str()))
+      v.fail(std::string(k.str()), toml_text(n),
+             detail::not_a_spec_key(detail::FileKind::kTuneSpec));
   }
   // base
   std::vector<Violation> base_problems;

@@ -95,7 +95,7 @@ struct ConfigKey {
 /// Some key called `name` (any scope), or nullptr.
 [[nodiscard]] const ConfigKey* find_key(std::string_view name) noexcept;
 /// True when `top` (a top-level TOML key or table name) is a key or section of a run
-/// configuration: how sweep and settle recognise a run configuration given in place of a spec.
+/// configuration: how the file-kind recogniser (src/io/file_kind.hpp) tells a run configuration.
 [[nodiscard]] bool is_run_config_name(std::string_view top) noexcept;
 
 /// Table 1 of the paper, the column of method `m` (the default [gains] of that method).
