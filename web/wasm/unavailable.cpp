@@ -87,8 +87,30 @@ UrdfRobot UrdfRobot::load(const UrdfRobotSpec& s) {
   refuse("plant.urdf", "\"" + s.shown + "\"", kNoDart);
 }
 UrdfRobot::~UrdfRobot() = default;
-// No UrdfRobot is ever made in this build (load() refuses): these only complete the class.
+// No UrdfRobot is ever made in this build (load() refuses): these only complete the class, which
+// the one run path (study/run.cpp run_configured, plant.model = "urdf") references.
+UrdfRobot::UrdfRobot(const UrdfRobot& o)
+    : impl_(o.impl_ ? std::make_unique<Impl>(*o.impl_) : nullptr) {}
+UrdfRobot& UrdfRobot::operator=(const UrdfRobot& o) {
+  impl_ = o.impl_ ? std::make_unique<Impl>(*o.impl_) : nullptr;
+  return *this;
+}
+UrdfRobot::UrdfRobot(UrdfRobot&&) noexcept = default;
+UrdfRobot& UrdfRobot::operator=(UrdfRobot&&) noexcept = default;
 int UrdfRobot::dofs() const noexcept { return 0; }
 const std::vector<std::string>& UrdfRobot::joint_names() const noexcept { return impl_->names; }
+namespace {
+const std::vector<double> kNone;
+}  // namespace
+const std::vector<double>& UrdfRobot::urdf_damping() const noexcept { return kNone; }
+const std::vector<double>& UrdfRobot::urdf_friction() const noexcept { return kNone; }
+const std::vector<double>& UrdfRobot::urdf_lower() const noexcept { return kNone; }
+const std::vector<double>& UrdfRobot::urdf_upper() const noexcept { return kNone; }
+void UrdfRobot::forward_dynamics(const double* /*q*/, const double* /*qd*/, const double* /*tau*/,
+                                 double* /*qdd*/) const noexcept {}
+void UrdfRobot::inverse_dynamics(const double* /*q*/, const double* /*qd*/, const double* /*qdd*/,
+                                 double* /*tau*/) const noexcept {}
+void UrdfRobot::mass_matrix(const double* /*q*/, double* /*m*/) const noexcept {}
+void UrdfRobot::bias(const double* /*q*/, const double* /*qd*/, double* /*h*/) const noexcept {}
 
 }  // namespace fxsmc
