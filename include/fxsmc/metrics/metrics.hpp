@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/sim/engine.hpp"
 #include "fxsmc/sim/signals.hpp"
 #include "fxsmc/sim/simulator.hpp"
@@ -20,42 +21,27 @@ struct MetricsSettings {
   double steady_from{1.0};       ///< s; chattering indexes use t >= steady_from (if < t_final)
 };
 
-struct ChatterIndex {
-  double tv_per_s{0.0};  ///< total variation per second, sum |x_{k+1} - x_k| / T
-  double hf_share{0.0};  ///< share of (mean-removed) power above hf_cutoff_hz, in [0, 1]
-};
-
-struct Metrics {
-  double t_final{0.0};  ///< the t_f the integrals run to (the last logged sample)
-  double ISV_u{0.0};    ///< eq. (30): ∫ u^2 dt
-  double IAE_e1{0.0}, IAE_e2{0.0}, IAE_ehat1{0.0}, IAE_ehat2{0.0};  ///< eq. (29)
-  double IAE_xtilde1{0.0}, IAE_xtilde2{0.0}, IAE_Z{0.0};
-  double IAE_dtilde{0.0};
-  /// Convergence times (s), nullopt when the error is outside tol at t_final.
-  std::optional<double> conv_xtilde1, conv_xtilde2, conv_e1, conv_e2, conv_Z, conv_dtilde;
-  /// The surfaces of the proof (eq. 12-15), same rule and tolerance (fxsmc settle).
-  std::optional<double> conv_s1, conv_s2, conv_sigma, conv_xi;
-  ChatterIndex chatter_u, chatter_dhat;
-  /// The run diverged before t_final: every index covers [t0, t_final] only (the samples
-  /// before the bad one) and the convergence times are unknown (nullopt).
-  bool partial{false};
-};
-
 /// Streaming form of compute_metrics (the one implementation): add() every sample of a uniformly
 /// sampled run in time order, then finish(). Keeps O(1) state, plus the u and d̂ columns when the
 /// spectral chattering share is wanted (it needs an FFT over the steady part). With
 /// keep_spectrum = false, hf_share is NaN and tv_per_s is still exact.
-class MetricsAccumulator {
+/// The integrals and convergence trackers are those of the rows of M's table
+/// (metric_table.hpp); the definitions are in metrics/accumulator_impl.hpp, instantiated for
+/// Metrics in metrics.cpp.
+template <class M>
+class BasicMetricsAccumulator {
  public:
-  MetricsAccumulator(double step, const MetricsSettings& ms, bool keep_spectrum = true);
+  BasicMetricsAccumulator(double step, const MetricsSettings& ms, bool keep_spectrum = true);
   /// Reserve room for n samples of the u and d̂ columns (no allocation inside add() then).
   void reserve(std::size_t n);
   void add(const Signals& s);
-  [[nodiscard]] Metrics finish() const;
+  [[nodiscard]] M finish() const;
 
  private:
-  static constexpr std::size_t kNInt = 9;    // ISV_u and the 8 IAE integrands
-  static constexpr std::size_t kNConv = 10;  // signals with a convergence time
+  static constexpr auto kIntegrals = metric_rows_of_kind<M, MetricKind::kIntegral>();
+  static constexpr auto kTrackers = metric_rows_of_kind<M, MetricKind::kConvergence>();
+  static constexpr std::size_t kNInt = kIntegrals.size();  // eq. (30) ISV_u, eq. (29) IAE_*
+  static constexpr std::size_t kNConv = kTrackers.size();  // signals with a convergence time
   double h_;
   MetricsSettings ms_;
   bool keep_spectrum_;
@@ -68,6 +54,8 @@ class MetricsAccumulator {
   std::array<double, 2> prev_{}, tv_all_{}, tv_from_{};  // u, d̂: streaming total variation
   std::vector<double> u_, dhat_;                         // only with keep_spectrum
 };
+using MetricsAccumulator = BasicMetricsAccumulator<Metrics>;
+extern template class BasicMetricsAccumulator<Metrics>;
 
 /// The partial-run rule, the one place it is written, for every early stop (status.partial():
 /// diverged, g-failure, interrupted): the metrics cover the samples before the stop (a diverged
