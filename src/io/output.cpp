@@ -99,20 +99,6 @@ std::string timeseries_csv(const std::vector<Signals>& log, int decimation, bool
   return out;
 }
 
-nlohmann::json metrics_json(const Metrics& m) {
-  // Every index of metrics/metric_table.hpp that has a metrics.json path, nested by '/'.
-  nlohmann::json j;
-  for (const MetricDef& d : kMetricTable) {
-    if (d.json.empty()) continue;
-    const std::optional<double> v = d.get(m);
-    std::string path(1, '/');
-    path += d.json;
-    j[nlohmann::json::json_pointer(path)] = v ? nlohmann::json(*v) : nlohmann::json(nullptr);
-  }
-  j["partial"] = m.partial;  // true: the run diverged, every index above covers [t0, t_final] only
-  return j;
-}
-
 nlohmann::json bounds_json(const Bounds& b) {
   nlohmann::json j;
   if (!b.applicable) {

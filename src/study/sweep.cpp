@@ -485,22 +485,6 @@ int sweep_joints(const SweepSpec& spec) {
   return n;
 }
 
-std::vector<std::string> sweep_columns(const SweepSpec& spec) {
-  std::vector<std::string> c = {"run"};
-  for (const SweepAxis& a : spec.grid) c.push_back(a.name);
-  for (const RandomKey& r : spec.random) c.push_back(r.key);
-  c.emplace_back("status");
-  c.emplace_back("partial");
-  c.emplace_back("derivatives");
-  const int joints = sweep_joints(spec);
-  for (int j = 0; j < joints; ++j) {
-    for (const MetricDef& d : kMetricTable) {
-      c.push_back(joints == 1 ? std::string(d.name) : fmt::format("{}_{}", d.name, j + 1));
-    }
-  }
-  return c;
-}
-
 std::string csv_cell(const std::string& s) {
   if (s.find_first_of(",\"\n\r") == std::string::npos) return s;
   std::string q = "\"";

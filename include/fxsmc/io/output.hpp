@@ -7,6 +7,7 @@
 #include <array>
 #include <cstdio>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -14,6 +15,7 @@
 
 #include "fxsmc/core/stop.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/metrics/run_result.hpp"
 
 namespace fxsmc {
@@ -29,7 +31,21 @@ void atomic_write(const std::string& path, const std::string& content);
 [[nodiscard]] std::string timeseries_csv(const std::vector<Signals>& log, int decimation,
                                          bool oracle, const SimStatus& status = {});
 
-[[nodiscard]] nlohmann::json metrics_json(const Metrics& m);
+/// metrics.json's indexes: every row of M's table (metrics/metric_table.hpp; kMetricTable for
+/// Metrics) that has a metrics.json path, nested by '/', and "partial".
+template <MetricValues M>
+[[nodiscard]] nlohmann::json metrics_json(const M& m) {
+  nlohmann::json j;
+  for (const auto& d : MetricTableOf<M>::rows) {
+    if (d.json.empty()) continue;
+    const std::optional<double> v = d.get(m);
+    std::string path(1, '/');
+    path += d.json;
+    j[nlohmann::json::json_pointer(path)] = v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  }
+  j["partial"] = m.partial;  // true: the run diverged, every index above covers [t0, t_final] only
+  return j;
+}
 [[nodiscard]] nlohmann::json bounds_json(const Bounds& b);
 
 /// metrics.json: the Table 2 keys at top level, convergence, bounds, chattering, status, run

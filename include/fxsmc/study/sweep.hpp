@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "fxsmc/core/stop.hpp"
+#include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/study/batch.hpp"
 
 namespace fxsmc {
@@ -88,9 +89,26 @@ struct RunPoint {
 [[nodiscard]] int sweep_joints(const SweepSpec& spec);
 
 /// results.csv columns: run, the varied columns, status, partial, derivatives, then every index of
-/// metrics/metric_table.hpp (t_end, integrals, times, chattering). With several joints, the
-/// indexes of joint 1 suffixed _1, then joint 2's suffixed _2 (as the two-link timeseries.csv).
-[[nodiscard]] std::vector<std::string> sweep_columns(const SweepSpec& spec);
+/// M's table (metrics/metric_table.hpp: t_end, integrals, times, chattering). With several
+/// joints, the indexes of joint 1 suffixed _1, then joint 2's suffixed _2 (as the two-link
+/// timeseries.csv).
+template <MetricValues M = Metrics>
+[[nodiscard]] std::vector<std::string> sweep_columns(const SweepSpec& spec) {
+  std::vector<std::string> c = {"run"};
+  for (const SweepAxis& a : spec.grid) c.push_back(a.name);
+  for (const RandomKey& r : spec.random) c.push_back(r.key);
+  c.emplace_back("status");
+  c.emplace_back("partial");
+  c.emplace_back("derivatives");
+  const int joints = sweep_joints(spec);
+  for (int j = 0; j < joints; ++j) {
+    for (const auto& d : MetricTableOf<M>::rows) {
+      c.push_back(joints == 1 ? std::string(d.name)
+                              : std::string(d.name) + "_" + std::to_string(j + 1));
+    }
+  }
+  return c;
+}
 
 /// Runs run i and formats its CSV row (no newline). Never throws for a bad or diverging run:
 /// status is "ok", "diverged at t = ... in SIGNAL (...)", "g(t, x1) = ... (eq. 8)" or
