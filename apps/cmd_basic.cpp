@@ -3,6 +3,7 @@
 
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <string>
 #include <tuple>
 #include <vector>
@@ -12,6 +13,7 @@
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
 #include "fxsmc/io/schema.hpp"
+#include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/study/run.hpp"
 #include "interrupt.hpp"
 #include "reproduce.hpp"
@@ -54,6 +56,19 @@ std::string defaulted_gains_note(const RunConfig& cfg) {
                      to_string(cfg.controller.method), list,
                      none_given ? ", ... (every gain in metrics.json \"run\")" : "");
 }
+/// The indexes simulate's summary prints, by name (metrics/metric_table.hpp), and how a joint's
+/// line says when e1 settled.
+constexpr auto kSummaryMetrics =
+    metrics_named({"ISV_u", "IAE_e1", "IAE_e2", "IAE_xtilde1", "IAE_Z"});
+constexpr const MetricDef* kE1Settles = metrics_named({"conv_e1"})[0];
+/// "  ISV_u = 756.92  IAE_e1 = 0.14208 ..." (6 significant digits).
+std::string summary_indexes(const Metrics& m) {
+  std::string s;
+  for (const MetricDef* d : kSummaryMetrics) {
+    s += fmt::format("  {} = {:.6g}", d->name, d->get(m).value());
+  }
+  return s;
+}
 /// plant.model = "two-link": one controller per joint; per-joint columns, metrics and folders.
 int simulate_multi_joint(const RunConfig& cfg, const std::string& out) {
   const MultiRunOutput r = run_multi(cfg, &cli_stop());
@@ -68,12 +83,9 @@ int simulate_multi_joint(const RunConfig& cfg, const std::string& out) {
              plant, r.metrics.size(), cfg.sim.step, r.sim.status.describe());
   for (std::size_t i = 0; i < r.metrics.size(); ++i) {
     const Metrics& m = r.metrics[i];
-    fmt::print(
-        "  joint {}: t_f = {:g} s  ISV_u = {:.6g}  IAE_e1 = {:.6g}  IAE_e2 = {:.6g}  IAE_xtilde1 = "
-        "{:.6g}  "
-        "IAE_Z = {:.6g}  e1 settles at {}\n",
-        i + 1, m.t_final, m.ISV_u, m.IAE_e1, m.IAE_e2, m.IAE_xtilde1, m.IAE_Z,
-        m.conv_e1 ? fmt::format("{:.3f} s", *m.conv_e1) : "never");
+    const std::optional<double> settles = kE1Settles->get(m);
+    fmt::print("  joint {}: t_f = {:g} s{}  e1 settles at {}\n", i + 1, m.t_final,
+               summary_indexes(m), settles ? fmt::format("{:.3f} s", *settles) : "never");
   }
   fmt::print("  wrote {0}/timeseries.csv, {0}/metrics.json, {0}/joint1..{1}/\n", out,
              r.metrics.size());
@@ -114,10 +126,7 @@ Command add_simulate(CLI::App& app) {
                            ? ", ORACLE DIAGNOSTIC"
                            : "",
                        m.t_final, cfg.sim.step, r.sim.status.describe());
-            fmt::print(
-                "  ISV_u = {:.6g}  IAE_e1 = {:.6g}  IAE_e2 = {:.6g}  IAE_xtilde1 = {:.6g}  IAE_Z = "
-                "{:.6g}\n",
-                m.ISV_u, m.IAE_e1, m.IAE_e2, m.IAE_xtilde1, m.IAE_Z);
+            fmt::print("{}\n", summary_indexes(m));
             fmt::print("{}", defaulted_gains_note(cfg));
             fmt::print("  wrote {}/timeseries.csv, {}/metrics.json{}\n", *out, *out,
                        cfg.output.mat ? fmt::format(", {}/timeseries.mat", *out) : "");

@@ -207,7 +207,7 @@ ReportNumbers numbers_of(const Input& in) {
   for (std::size_t i = 0; i < 3; ++i) {
     n.second_half[i] = second_half_means(fmt::format("{}/{}/timeseries.csv", in.dir, kMethods[i]),
                                          num(in.m[i], "t_final", in.files[i]));
-    n.dhat_hf_share[i] = num(in.m[i], "chattering/dhat/hf_share", in.files[i]);
+    n.dhat_hf_share[i] = num(in.m[i], std::string(find_metric("hf_dhat")->json), in.files[i]);
   }
   n.hf_cutoff_hz = num(in.m[0], "run/hf_cutoff_hz", in.files[0]);
   return n;
@@ -407,20 +407,22 @@ std::string chattering_block(const Input& in) {
                  "share > {} Hz |\n"
                  "|---|---:|---:|---:|---:|\n",
                  g5(cut), g5(cut));
-  for (std::size_t i = 0; i < 3; ++i) {
-    const json& c = at(in.m[i], "chattering", in.files[i]);
-    fmt::format_to(o, "| {} | {} | {} | {} | {} |\n", kUpper[i],
-                   g5(num(c, "u/tv_per_s", in.files[i])), g5(num(c, "u/hf_share", in.files[i])),
-                   g5(num(c, "dhat/tv_per_s", in.files[i])),
-                   g5(num(c, "dhat/hf_share", in.files[i])));
-  }
-  const auto tv = [&](std::size_t i, const char* sig) {
-    return num(in.m[i], fmt::format("chattering/{}/tv_per_s", sig), in.files[i]);
+  // The table's columns, by name in metrics/metric_table.hpp (read at their metrics.json paths).
+  constexpr auto kCols = metrics_named({"tv_u", "hf_u", "tv_dhat", "hf_dhat"});
+  const auto val = [&](std::size_t i, const MetricDef* d) {
+    return num(in.m[i], std::string(d->json), in.files[i]);
   };
+  for (std::size_t i = 0; i < 3; ++i) {
+    fmt::format_to(o, "| {} |", kUpper[i]);
+    for (const MetricDef* d : kCols) fmt::format_to(o, " {} |", g5(val(i, d)));
+    fmt::format_to(o, "\n");
+  }
+  const MetricDef* tv_u = kCols[0];
+  const MetricDef* tv_dhat = kCols[2];
   fmt::format_to(
       o, "\nTotal variation of u, OFSMC / FFSMC = {}, OFSMC / FTSMC = {}; of d̂: {} and {}.\n",
-      g5(tv(2, "u") / tv(0, "u")), g5(tv(2, "u") / tv(1, "u")), g5(tv(2, "dhat") / tv(0, "dhat")),
-      g5(tv(2, "dhat") / tv(1, "dhat")));
+      g5(val(2, tv_u) / val(0, tv_u)), g5(val(2, tv_u) / val(1, tv_u)),
+      g5(val(2, tv_dhat) / val(0, tv_dhat)), g5(val(2, tv_dhat) / val(1, tv_dhat)));
   return s;
 }
 

@@ -52,7 +52,7 @@ int cmd_settle(const SettleArgs& a) {
       "Settling time (s) after which |error| <= tol for good (tol = metrics.convergence_tol); "
       "\"never\" = not within t_end\n");
   fmt::print("{:<6} {:>10} {:>9}", "method", "|e1(0)|", "|x(0)|");
-  for (const char* n : kSettleSignals) fmt::print(" {:>8}", n);
+  for (const std::string_view n : kSettleSignals) fmt::print(" {:>8}", n);
   fmt::print(" {:>8}  {}\n", "all", "status");
   // A joint of a multi-joint plant (two-link) is labelled METHOD.JOINT.
   const auto label = [](const SettleRow& r) {

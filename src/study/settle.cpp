@@ -238,7 +238,7 @@ std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads, const Sto
         rj.status = s.status.describe();
         rj.t_final = m.t_final;
         if (!s.status.ok()) continue;  // times of a diverged run mean nothing: left empty
-        rj.T = {m.conv_e1, m.conv_xtilde1, m.conv_Z, m.conv_s1, m.conv_s2, m.conv_sigma, m.conv_xi};
+        for (std::size_t i = 0; i < rj.T.size(); ++i) rj.T[i] = kSettleMetrics[i]->get(m);
         double mx = 0.0;
         bool all = true;
         for (const auto& t : rj.T) {
@@ -259,7 +259,7 @@ std::string settle_csv(const std::vector<SettleRow>& rows) {
       std::any_of(rows.begin(), rows.end(), [](const SettleRow& r) { return r.joint > 0; });
   std::string s = joints ? "method,joint,config,e1_0,e2_0,x1_0,x2_0,x0_norm,status,t_end,tol"
                          : "method,config,e1_0,e2_0,x1_0,x2_0,x0_norm,status,t_end,tol";
-  for (const char* n : kSettleSignals) s += fmt::format(",T_{}", n);
+  for (const std::string_view n : kSettleSignals) s += fmt::format(",T_{}", n);
   s += ",T_all,bound_T_paper,bound_T_exact,bound_T1_paper,bound_T1_exact\n";
   const auto opt = [](const std::optional<double>& x) { return x ? num(*x) : std::string(); };
   for (const SettleRow& r : rows) {

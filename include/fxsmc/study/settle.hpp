@@ -7,12 +7,15 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "fxsmc/control/bounds.hpp"
 #include "fxsmc/core/stop.hpp"
+#include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/study/batch.hpp"
 
 namespace fxsmc {
@@ -30,8 +33,18 @@ struct SettleSpec {
 /// Throws ConfigError (key, value, rule); paths relative to the spec file.
 [[nodiscard]] SettleSpec load_settle_spec(const std::string& path);
 
-inline constexpr std::array<const char*, 7> kSettleSignals = {"e1", "xtilde1", "Z", "s1",
-                                                              "s2", "sigma",   "xi"};
+/// The settling times measured: convergence rows of metrics/metric_table.hpp, by name.
+inline constexpr auto kSettleMetrics = metrics_named(
+    {"conv_e1", "conv_xtilde1", "conv_Z", "conv_s1", "conv_s2", "conv_sigma", "conv_xi"});
+/// Their errors (the names after "conv_"): settle.csv's T_<error> columns.
+inline constexpr auto kSettleSignals = [] {
+  std::array<std::string_view, kSettleMetrics.size()> out{};
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const std::string_view name = kSettleMetrics[i]->name;
+    out[i] = name.substr(name.find('_') + 1);
+  }
+  return out;
+}();
 
 struct SettleRow {
   std::string method;  ///< ffsmc / ftsmc / ofsmc (+ the config path in `config`)
@@ -40,8 +53,8 @@ struct SettleRow {
   double e1_0{0}, e2_0{0}, x1_0{0}, x2_0{0}, x0_norm{0};
   std::string status;  ///< ok / diverged at t = ... / invalid: ...
   double t_final{0};
-  std::array<std::optional<double>, 7> T{};  ///< settling times in kSettleSignals order
-  std::optional<double> T_all;               ///< max of the seven (none if one never settles)
+  std::array<std::optional<double>, kSettleMetrics.size()> T{};  ///< in kSettleSignals order
+  std::optional<double> T_all;  ///< max of the seven (none if one never settles)
   Bounds bounds;
   double tol{0};
 };
