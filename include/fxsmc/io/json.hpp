@@ -6,6 +6,8 @@
 #pragma once
 
 #include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
 
 #include "fxsmc/control/bounds.hpp"
 #include "fxsmc/io/config.hpp"
@@ -15,7 +17,21 @@
 
 namespace fxsmc {
 
-[[nodiscard]] nlohmann::json metrics_json(const Metrics& m);
+/// metrics.json's indexes: every row of M's table (metrics/metric_table.hpp; kMetricTable for
+/// Metrics) that has a metrics.json path, nested by '/', and "partial".
+template <MetricValues M>
+[[nodiscard]] nlohmann::json metrics_json(const M& m) {
+  nlohmann::json j;
+  for (const auto& d : MetricTableOf<M>::rows) {
+    if (d.json.empty()) continue;
+    const std::optional<double> v = d.get(m);
+    std::string path(1, '/');
+    path += d.json;
+    j[nlohmann::json::json_pointer(path)] = v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+  }
+  j["partial"] = m.partial;  // true: the run stopped early; every index covers [t0, t_final] only
+  return j;
+}
 [[nodiscard]] nlohmann::json bounds_json(const Bounds& b);
 
 /// metrics.json: the Table 2 keys at top level, convergence, bounds, chattering, status, run

@@ -13,6 +13,7 @@
 
 #include "fxsmc/core/stop.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/metrics/run_result.hpp"
 
 namespace fxsmc {
