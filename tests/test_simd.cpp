@@ -163,6 +163,13 @@ TEST(SimdLanes, IndependentOfGrouping) {
 TEST(SimdLanes, MismatchNamesTheField) {
   EXPECT_EQ(batch_mismatch(paper("ffsmc"), paper("ffsmc", {"initial.x1=1.0"})), "");
   EXPECT_EQ(batch_mismatch(paper("ffsmc"), paper("ftsmc")), "method");
+  // a run the batch engine does not take is named by the key that keeps it out
+  EXPECT_EQ(
+      batch_mismatch(paper("ffsmc"), paper("ffsmc", {"simulation.controller_mode=\"sampled\""})),
+      "simulation.controller_mode");
+  EXPECT_EQ(batch_mismatch(load_config(FXSMC_SOURCE_DIR "/configs/examples/two_link.toml"),
+                           paper("ffsmc")),
+            "plant.model");
   EXPECT_EQ(batch_mismatch(paper("ffsmc"), paper("ffsmc", {"simulation.step=0.0005"})),
             "simulation.step");
 }

@@ -95,8 +95,13 @@ std::string batch_mismatch(const RunConfig& a, const RunConfig& b) {
   // The structure a batch shares is what the schema marks structural (io/schema.hpp); every
   // other key (initial state, gains, the plant's parameters and expressions, sensor levels,
   // differentiator, u_max, t_final) is per lane.
-  if (!batchable(a) || !batchable(b))
-    return batchable(a) ? "plant.model" : "simulation.controller_mode";
+  // A run the batch engine does not take: the key that keeps it out.
+  for (const RunConfig* c : {&a, &b}) {
+    if (!batchable(*c)) {
+      return c->sim.mode != ControllerMode::kContinuous ? "simulation.controller_mode"
+                                                        : "plant.model";
+    }
+  }
   for (const ConfigKey& k : config_keys()) {
     if (!k.structural && k.structural_value == nullptr) continue;
     const bool in_a = applies(k, a), in_b = applies(k, b);
