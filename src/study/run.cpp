@@ -114,11 +114,7 @@ RunOutcome run_configured(const RunConfig& cfg, const RunRequest& req, const Sto
         if constexpr (std::is_same_v<P, TwoLinkArm>) {
           run_two_link(plant, cfg, req, stop, out);
         } else {
-          with_system(plant, cfg, [&](auto& sys, const auto& x0) {
-            drive_into(sys, x0, cfg, req, stop, out);
-            name_non_finite_run(cfg, sys, out.status);  // from the system's own copies
-          });
-          out.bounds = {compute_bounds(cfg.controller.method, cfg.controller.gains)};
+          out = run_plant(plant, cfg, req, stop);
         }
       },
       [&] { out = run_configured_urdf(cfg, req, stop); });

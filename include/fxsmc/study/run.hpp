@@ -71,19 +71,27 @@ void name_non_finite_run(const RunConfig& cfg, const ContinuousSystem<P, R>& sys
 [[nodiscard]] RunOutcome run_configured(const RunConfig& cfg, const RunRequest& req,
                                         const StopSource* stop = nullptr);
 
-/// The stored run of cfg with `plant` (any Plant: built-in, expression, C++ or Python) in place
-/// of the configuration's plant: the same system, sinks and outcome as run().
+/// The single-joint run of cfg around `plant` (any Plant: built-in, expression, C++ or Python):
+/// with_system, drive_into the sinks `req` asks for, a non-finite value named from the system's
+/// own copies, the bounds. run_configured() runs the built-in single-joint plants through it.
 template <Plant P>
-[[nodiscard]] RunOutput run_with_plant(const P& plant, const RunConfig& cfg,
-                                       const StopSource* stop = nullptr) {
+[[nodiscard]] RunOutcome run_plant(const P& plant, const RunConfig& cfg, const RunRequest& req,
+                                   const StopSource* stop) {
   RunOutcome o;
-  const RunRequest req{true, true, nullptr, nullptr};
   with_system(plant, cfg, [&](auto& sys, const auto& x0) {
     drive_into(sys, x0, cfg, req, stop, o);
     name_non_finite_run(cfg, sys, o.status);
   });
   o.bounds = {compute_bounds(cfg.controller.method, cfg.controller.gains)};
-  return single_output(std::move(o));
+  return o;
+}
+
+/// The stored run of cfg with `plant` in place of the configuration's plant: the same system,
+/// sinks and outcome as run().
+template <Plant P>
+[[nodiscard]] RunOutput run_with_plant(const P& plant, const RunConfig& cfg,
+                                       const StopSource* stop = nullptr) {
+  return single_output(run_plant(plant, cfg, {true, true, nullptr, nullptr}, stop));
 }
 
 /// Single-joint plants (plant.model = "manipulator" | "expression"): every sample, the metrics
