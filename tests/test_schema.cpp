@@ -1,6 +1,7 @@
 // The configuration key table (io/schema.hpp): one table behind the reader, --set (element
 // addressing), the metrics.json echo and docs/config.md; method-dependent defaults (Table 1);
 // the levant.order rule said once.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -124,7 +125,7 @@ TEST(ConfigSchema, SchemaJsonListsEveryKeyWithItsRuleAndInterval) {
   for (std::size_t i = 0; i < j.size(); ++i) {
     const ConfigKey& k = config_keys()[i];
     EXPECT_EQ(j[i]["name"], std::string(k.name));
-    EXPECT_EQ(j[i]["rule"], std::string(k.rule));
+    EXPECT_EQ(j[i]["rule"], key_rule(k));
     EXPECT_EQ(j[i]["choices"].size(), k.choices.size());
     EXPECT_EQ(j[i]["explore"].is_null(), k.explore.lo == k.explore.hi) << k.name;
   }
@@ -137,6 +138,115 @@ TEST(ConfigSchema, SchemaJsonListsEveryKeyWithItsRuleAndInterval) {
 
 // The applied TOML (the page's "Download config") is the file with the overrides: read back, it
 // is the same configuration, key for key.
+// Issue 28: a key's rule and its message come from one declaration (ConfigKey::check). Every
+// key with a rule declares a value that breaks it (ConfigKey::breaks); this walks the table,
+// breaks each rule once in a shipped configuration of the key's scope, and expects a violation
+// naming that key, with the check's own message for the declared checks.
+struct Base {
+  const char* name;
+  std::string path;  // "" : the built-in default (the paper's manipulator)
+};
+
+std::vector<Base> rule_bases() {
+  const fs::path src(FXSMC_SOURCE_DIR);
+  return {
+      {"default", ""},
+      {"expression plant and reference", (src / "configs/examples/user_pendulum.toml").string()},
+      {"two-link", (src / "configs/examples/two_link.toml").string()},
+      {"urdf", (src / "configs/robots/planar3.toml").string()}};
+}
+
+RunConfig load_base(const Base& b, const std::vector<std::string>& overrides) {
+  return b.path.empty() ? parse_config("method = \"ffsmc\"\n", "", overrides)
+                        : load_config(b.path, overrides);
+}
+
+std::vector<std::string> split_overrides(std::string_view s) {
+  std::vector<std::string> out;
+  while (!s.empty()) {
+    const std::size_t at = s.find("; ");
+    out.emplace_back(s.substr(0, at));
+    s = at == std::string_view::npos ? std::string_view() : s.substr(at + 2);
+  }
+  return out;
+}
+
+TEST(ConfigRules, EveryRuleIsBrokenOnceWithItsDeclaredMessage) {
+  const std::vector<Base> bases = rule_bases();
+  int walked = 0;
+  for (const ConfigKey& k : config_keys()) {
+    if (k.breaks.empty()) {
+      // A rule nobody can break through the table would be prose only: every stated rule has
+      // its breaking value (aliases are checked under the key they name; [constants] is a table).
+      EXPECT_TRUE(key_rule(k).empty() || !k.alias_of.empty() || k.type == KeyType::kConstants)
+          << k.name << " states the rule \"" << key_rule(k) << "\" but no value that breaks it";
+      continue;
+    }
+    ++walked;
+    bool broke = false;
+    std::string seen;
+    for (const Base& b : bases) {
+      const RunConfig base = load_base(b, {});
+      if (!applies(k, base)) continue;
+      std::vector<std::string> ov = split_overrides(k.breaks_with);
+      ov.push_back(fmt::format("{}={}", k.name, k.breaks));
+      try {
+        (void)load_base(b, ov);
+        seen += fmt::format("\n  {}: accepted", b.name);
+      } catch (const ConfigError& e) {
+        const std::string expected = check_message(k.check, base);
+        for (const Violation& v : e.violations()) {
+          const bool names_key = v.key == k.name || v.key.rfind(fmt::format("{}[", k.name), 0) == 0;
+          seen += fmt::format("\n  {}: {} = {} {}", b.name, v.key, v.value, v.rule);
+          if (names_key && (expected.empty() || v.rule == expected)) broke = true;
+        }
+      }
+      if (broke) break;
+    }
+    EXPECT_TRUE(broke) << k.name << " = " << k.breaks << " did not break its rule \"" << key_rule(k)
+                       << "\" with its message; got:" << seen;
+  }
+  EXPECT_GE(walked, 90);  // every [gains] and [jointN.gains] key, the plant's, the sim's, ...
+}
+
+// One declaration: a declared check words its own rule; prose is for the rest.
+TEST(ConfigRules, ACheckedKeyHasNoSecondWordingOfItsRule) {
+  for (const ConfigKey& k : config_keys()) {
+    const bool simple =
+        k.check.kind != KeyCheck::Kind::kNone && k.check.kind != KeyCheck::Kind::kRelation;
+    if (simple) {
+      EXPECT_TRUE(k.rule.empty()) << k.name << " words its check twice";
+    }
+    if (k.check.kind == KeyCheck::Kind::kRelation) {
+      EXPECT_NE(k.check.relation, nullptr) << k.name;
+      EXPECT_FALSE(k.rule.empty()) << k.name << ": a relation's rule needs its summary";
+    }
+  }
+  // The same key of every plant kind holds the same check (plant.eta: Assumption 1).
+  for (const ConfigKey& a : config_keys()) {
+    for (const ConfigKey& b : config_keys()) {
+      if (a.name != b.name || a.check.kind == KeyCheck::Kind::kNone ||
+          b.check.kind == KeyCheck::Kind::kNone)
+        continue;
+      EXPECT_EQ(key_rule(a), key_rule(b)) << a.name;
+    }
+  }
+}
+
+// A rule the table states for a plant kind is enforced there too: the two-link arm's initial
+// state was stated as |x| <= simulation.max_abs and never checked before issue 28.
+TEST(ConfigRules, TwoLinkInitialStateIsBoundedByMaxAbs) {
+  const fs::path f = fs::path(FXSMC_SOURCE_DIR) / "configs/examples/two_link.toml";
+  try {
+    (void)load_config(f.string(), {"initial.x2=[0, 1e12]"});
+    FAIL() << "accepted";
+  } catch (const ConfigError& e) {
+    ASSERT_EQ(e.violations().size(), 1u);
+    EXPECT_EQ(e.violations()[0].key, "initial.x2[1]");
+    EXPECT_EQ(e.violations()[0].rule.rfind("must not exceed simulation.max_abs = ", 0), 0u);
+  }
+}
+
 TEST(ConfigSchema, AppliedTomlReadsBackAsTheSameConfiguration) {
   const std::string text = slurp_file(fs::path(FXSMC_SOURCE_DIR) / "configs/paper/ofsmc.toml");
   std::string applied;

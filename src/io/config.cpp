@@ -785,6 +785,12 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
     }
     read_key(r, k, c);
     if (k.alias_of.empty() && !given(root, k.name)) c.defaulted.emplace_back(k.name);
+    if (!k.alias_of.empty() && given(root, k.name)) {
+      // The file named the setting by its other name: it is not a default, and messages about
+      // it use the name the file used.
+      std::erase(c.defaulted, std::string(k.alias_of));
+      c.aliased.emplace_back(k.name);
+    }
     // A config without [gains] runs its method's column of Table 1.
     if (k.name == "method") c.controller.gains = table1_gains(c.controller.method);
     if (k.name == "plant.eta" && c.plant_kind == PlantKind::kExpression) {
@@ -813,8 +819,6 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
 // ---- expression plant / reference: compile, probe at the initial conditions, g away from 0 ----
 void validate_expressions(const RunConfig& c, Validator& v) {
   if (c.plant_kind == PlantKind::kExpression) {
-    v.require(c.expression_plant.eta > 0.0, "plant.eta", c.expression_plant.eta,
-              "must be positive (Assumption 1)");
     const ExprProbe p = expression_probe(c);
     const std::size_t before = v.violations().size();
     const ExpressionPlant plant = make_expression_plant(c.expression_plant, p, v);
@@ -834,145 +838,34 @@ void validate_expressions(const RunConfig& c, Validator& v) {
   }
 }
 
-void refuse_single_joint_only(const RunConfig& c, Validator& v);
 void validate_urdf(const RunConfig& c, Validator& v);
 
-// ---- two-link: physical parameters, per-joint gains and reference ----
+// ---- two-link: per-joint gains (the plant's and reference's rules are the schema's) ----
 void validate_two_link(const RunConfig& c, Validator& v) {
   if (c.plant_kind != PlantKind::kTwoLink) return;
-  const TwoLinkParams& p = c.two_link.params;
   for (std::size_t i = 0; i < 2; ++i) {
-    const auto key = [&](const char* k) { return fmt::format("plant.{}[{}]", k, i); };
-    v.require(p.m[i] > 0.0, key("m"), p.m[i], "must be positive (kg)");
-    v.require(p.l[i] > 0.0, key("l"), p.l[i], "must be positive (m)");
-    v.require(p.lc[i] >= 0.0 && p.lc[i] <= p.l[i], key("lc"), p.lc[i],
-              fmt::format("must lie in [0, plant.l[{}] = {}] (m)", i, p.l[i]));
-    v.require(p.I[i] >= 0.0, key("I"), p.I[i], "must be non-negative (kg m^2)");
-    v.require(p.m[i] <= 0.0 || p.I[i] < 0.0 || p.m[i] * p.lc[i] * p.lc[i] + p.I[i] > 0.0, key("I"),
-              p.I[i], "and m lc^2 must not both be 0 (the link needs inertia about its joint)");
-    v.require(p.damping[i] >= 0.0, key("damping"), p.damping[i],
-              "must be non-negative (N m s/rad)");
-    v.require(p.eta[i] > 0.0, key("eta"), p.eta[i], "must be positive (Assumption 1)");
-    v.require(p.d_dot_bound[i] >= 0.0, key("d_dot_bound"), p.d_dot_bound[i],
-              "must be non-negative (eq. 36)");
-    v.require(p.d_sin_freq[i] >= 0.0, key("d_sin_freq"), p.d_sin_freq[i], "must be non-negative");
-    v.require(c.two_link.reference[i].omega >= 0.0, fmt::format("reference.omega[{}]", i),
-              c.two_link.reference[i].omega, "must be non-negative");
     validate(c.two_link.gains[i], v, fmt::format("joint{}.gains", i + 1));
   }
-  v.require(p.gravity >= 0.0, "plant.gravity", p.gravity, "must be non-negative (m/s^2)");
-  refuse_single_joint_only(c, v);
 }
 
-// The multi-joint loops (sim/multi_loop.hpp, continuous; sim/multi_sampled.hpp, sampled) have
-// a [measurement] sensor per joint, [actuator] u_max on every joint's torque and every derivative
-// source; no anti-windup: refuse, never ignore, it.
-void refuse_single_joint_only(const RunConfig& c, Validator& v) {
-  const std::string why = fmt::format(
-      "is not supported with plant.model = \"{}\" (single-joint "
-      "only)",
-      to_string(c.plant_kind));
-  if (c.extras.actuator.anti_windup) {
-    v.fail("actuator.anti_windup", "true",
-           why +
-               ": the saturation acts on each joint's torque, which the laws do not command "
-               "directly");
-  }
-}
-
-/// Upper bound on the number of steps of one run (the log is kept in memory).
-constexpr double kMaxSteps = 1e7;
-
+// Every per-key rule is declared with its key (io/schema.cpp, KeyCheck) and enforced by
+// check_keys(); what stays here are the parameter structs' own checks (the library's, run at
+// construction too) and what needs more than the values: expressions compiled and probed, the
+// URDF read.
 void validate_into(const RunConfig& c, Validator& v) {
   validate(c.controller.gains, v, "gains");
+  check_keys(c, v);
   const SimSettings& s = c.sim;
-  v.require(s.step > 0.0, "simulation.step", s.step, "must be positive");
-  v.require(s.t_final > s.t0, "simulation.t_final", s.t_final,
-            fmt::format("must be greater than simulation.t0 = {}", s.t0));
-  v.require(s.t_final <= s.t0 || s.t_final > 0.0, "simulation.t_final", s.t_final,
-            "must be positive (t_f > 0)");
-  if (s.step > 0.0 && s.t_final > s.t0) {
-    const double span = s.t_final - s.t0;
-    v.require(s.step <= span, "simulation.step", s.step,
-              fmt::format("must not exceed t_final - t0 = {}", span));
-    const double n = std::round(span / s.step);
-    v.require(std::abs(n * s.step - span) <= 1e-9 * span, "simulation.step", s.step,
-              fmt::format("must divide t_final - t0 = {} into a whole number of steps", span));
-    // Every sample is kept in memory (about 200 bytes each): cap the run at 1e7 steps (~2 GB).
-    v.require(n <= kMaxSteps, "simulation.step", s.step,
-              fmt::format("gives {:.3g} steps over t_final - t0 = {}; at most {:g} are allowed", n,
-                          span, kMaxSteps));
-  }
-  v.require(s.max_abs > 0.0, "simulation.max_abs", s.max_abs, "must be positive");
-  // Initial conditions (eq. 34): finite (checked by the reader) and inside the divergence bound,
-  // or the run would stop at t0.
-  const InitialConditions& ic = c.initial;
-  for (const auto& [name, x] :
-       {std::pair{"initial.x1", ic.x1}, std::pair{"initial.x2", ic.x2},
-        std::pair{"initial.xhat1", ic.xhat1}, std::pair{"initial.xhat2", ic.xhat2},
-        std::pair{"initial.h", ic.h}, std::pair{"initial.xhat11", ic.xhat11},
-        std::pair{"initial.u1", ic.u1}}) {
-    v.require(std::abs(x) <= s.max_abs, name, x,
-              fmt::format("must not exceed simulation.max_abs = {} in magnitude", s.max_abs));
-  }
-  const ManipulatorParams& p = c.plant;
-  v.require(p.J > 0.0, "plant.J", p.J, "must be positive (g = 1/J must not vanish, eq. 8)");
-  v.require(p.B >= 0.0, "plant.B", p.B, "must be non-negative");
-  v.require(p.eta > 0.0, "plant.eta", p.eta, "must be positive (Assumption 1)");
-  v.require(p.d_dot_bound >= 0.0, "plant.d_dot_bound", p.d_dot_bound,
-            "must be non-negative (eq. 36)");
-  v.require(p.d_sin_freq >= 0.0, "plant.d_sin_freq", p.d_sin_freq, "must be non-negative");
-  v.require(c.reference.omega >= 0.0, "reference.omega", c.reference.omega, "must be non-negative");
-  v.require(c.metrics.convergence_tol > 0.0, "metrics.convergence_tol", c.metrics.convergence_tol,
-            "must be positive");
-  v.require(c.metrics.hf_cutoff_hz > 0.0, "metrics.hf_cutoff_hz", c.metrics.hf_cutoff_hz,
-            "must be positive");
-  v.require(c.metrics.steady_from >= 0.0, "metrics.steady_from", c.metrics.steady_from,
-            "must be non-negative");
-  v.require(std::abs(c.reference.amplitude) <= s.max_abs, "reference.amplitude",
-            c.reference.amplitude,
-            fmt::format("must not exceed simulation.max_abs = {} in magnitude", s.max_abs));
-  v.require_int(c.output.decimation >= 1, "output.decimation", c.output.decimation,
-                "must be at least 1");
-  // Issue 8: sampled mode, [levant], [measurement], [actuator].
-  if (s.mode == ControllerMode::kSampled) {
+  if (s.mode == ControllerMode::kSampled &&
+      c.controller.derivatives == DerivativeSource::kKnownInput) {
     const double ts = s.sample_time == 0.0 ? s.step : s.sample_time;
-    v.require(ts > 0.0, "simulation.sample_time", s.sample_time, "must be positive (s)");
-    if (ts > 0.0 && s.step > 0.0) {
-      const double m = std::round(ts / s.step);
-      v.require(
-          m >= 1.0 && std::abs(m * s.step - ts) <= 1e-9 * ts, "simulation.sample_time",
-          s.sample_time,
-          fmt::format("must be a whole multiple of simulation.step = {}", format_value(s.step)));
-    }
-    if (c.controller.derivatives == DerivativeSource::kOracle) {
-      v.fail("simulation.derivatives", "\"oracle\"",
-             "is not allowed with simulation.controller_mode = \"sampled\" (the deployable "
-             "controller never reads x2 or d)");
-    }
-    if (c.controller.derivatives == DerivativeSource::kKnownInput && ts > 0.0) {
-      validate(c.extras.known_input, ts, v);
-    }
-  } else {
-    v.require(s.sample_time == 0.0, "simulation.sample_time", s.sample_time,
-              "is only used with simulation.controller_mode = \"sampled\"");
-    if (c.controller.derivatives == DerivativeSource::kKnownInput) {
-      v.fail("simulation.derivatives", "\"known-input\"",
-             "is only available with simulation.controller_mode = \"sampled\" (the observer "
-             "runs at the sample time)");
-    }
-    if (s.switching == Switching::kImplicit) {
-      v.fail("simulation.switching", "\"implicit\"",
-             "is only used with simulation.controller_mode = \"sampled\" (the continuous "
-             "controller has no sample to solve over)");
-    }
+    if (ts > 0.0) validate(c.extras.known_input, ts, v);
   }
   if (c.controller.derivatives == DerivativeSource::kLevant) {
     validate_controller_levant(c.extras.levant, v);
   }
   validate(c.extras.measurement, v);
   validate(c.extras.actuator, v);
-  v.require(c.sim.g_min >= 0.0, "plant.g_min", c.sim.g_min, "must be non-negative");
   validate_expressions(c, v);
   validate_two_link(c, v);
   validate_urdf(c, v);
@@ -981,7 +874,6 @@ void validate_into(const RunConfig& c, Validator& v) {
 // ---- urdf: the file, the joints, one element per joint in every per-joint array ----
 void validate_urdf(const RunConfig& c, Validator& v) {
   if (c.plant_kind != PlantKind::kUrdf) return;
-  refuse_single_joint_only(c, v);
   if (c.urdf.file.empty()) {
     v.fail("plant.urdf", "(missing)",
            "is required when plant.model = \"urdf\" (the robot's URDF file)");
@@ -1006,40 +898,18 @@ void validate_urdf(const RunConfig& c, Validator& v) {
     }
     return true;
   };
-  const auto each = [&](const char* key, const std::vector<double>& x, auto ok, const char* rule) {
-    if (!sized(key, x.size())) return;
-    for (std::size_t i = 0; i < x.size(); ++i) {
-      v.require(ok(x[i]), fmt::format("{}[{}]", key, i), x[i], rule);
-    }
-  };
-  const auto any = [](double) { return true; };
-  const auto nonneg = [](double x) { return x >= 0.0; };
-  const double lim = c.sim.max_abs;
-  const auto bounded = [lim](double x) { return std::abs(x) <= lim; };
-  each("plant.damping", u.damping, nonneg, "must be non-negative (N m s/rad)");
-  each("plant.coulomb", u.coulomb, nonneg, "must be non-negative (N m)");
-  each(
-      "plant.eta", u.eta, [](double x) { return x > 0.0; }, "must be positive (Assumption 1)");
-  each("plant.d_dot_bound", u.d_dot_bound, nonneg, "must be non-negative (eq. 36)");
-  each("plant.nominal_q", u.nominal_q, any, "");
-  v.require(u.nominal_scale > 0.0, "plant.nominal_scale", u.nominal_scale, "must be positive");
-  v.require(u.limit_damping >= 0.0, "plant.limit_damping", u.limit_damping,
-            "must be non-negative (N m s/rad)");
-  if (u.limits == UrdfLimits::kSpring) {
-    v.require(u.limit_stiffness > 0.0, "plant.limit_stiffness", u.limit_stiffness,
-              "must be positive with plant.limits = \"spring\" (N m/rad; there is no default: "
-              "the spring's stiffness is the robot's, not fxsmc's)");
+  // The values' rules are the schema's (check_keys); here each array's length.
+  for (const auto& [key, size] :
+       {std::pair{"plant.damping", u.damping.size()}, std::pair{"plant.coulomb", u.coulomb.size()},
+        std::pair{"plant.eta", u.eta.size()}, std::pair{"plant.d_dot_bound", u.d_dot_bound.size()},
+        std::pair{"plant.nominal_q", u.nominal_q.size()},
+        std::pair{"reference.amplitude", u.amplitude.size()},
+        std::pair{"reference.omega", u.omega.size()}, std::pair{"reference.phase", u.phase.size()},
+        std::pair{"reference.offset", u.offset.size()}, std::pair{"initial.x1", u.x1.size()},
+        std::pair{"initial.x2", u.x2.size()}, std::pair{"initial.xhat1", u.xhat1.size()},
+        std::pair{"initial.xhat2", u.xhat2.size()}}) {
+    (void)sized(key, size);
   }
-  each("reference.amplitude", u.amplitude, any, "");
-  each("reference.omega", u.omega, nonneg, "must be non-negative");
-  each("reference.phase", u.phase, any, "");
-  each("reference.offset", u.offset, any, "");
-  const std::string within =
-      fmt::format("must satisfy |x| <= simulation.max_abs = {}", format_value(lim));
-  each("initial.x1", u.x1, bounded, within.c_str());
-  each("initial.x2", u.x2, bounded, within.c_str());
-  each("initial.xhat1", u.xhat1, bounded, within.c_str());
-  each("initial.xhat2", u.xhat2, bounded, within.c_str());
   // Per-joint expressions, each compiled and probed once at joint j's initial state (a, b:
   // the values of its second and third variable there): tau_d in (t, q_j, dq_j); delta1,
   // delta2 in (t, x1, xhat2), which must also be non-negative (Assumption 2), as an expression

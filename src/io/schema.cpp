@@ -5,6 +5,9 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
+#include <iterator>
+#include <type_traits>
 
 namespace fxsmc {
 
@@ -121,6 +124,124 @@ namespace {
 
 using S = KeyScope;
 using T = KeyType;
+using C = KeyCheck::Kind;
+using Broken = std::vector<std::string>;
+
+// ---- Relations: the rules that compare a key with others (KeyCheck::kRelation) ----
+
+/// Upper bound on the number of steps of one run (every sample is kept in memory, about 200
+/// bytes each: 1e7 steps are ~2 GB).
+constexpr double kMaxSteps = 1e7;
+
+void t_final_rule(const RunConfig& c, std::size_t /*i*/, Broken& out) {
+  const SimSettings& s = c.sim;
+  if (!(s.t_final > s.t0)) {
+    out.push_back(fmt::format("must be greater than simulation.t0 = {}", s.t0));
+  } else if (!(s.t_final > 0.0)) {
+    out.emplace_back("must be positive (t_f > 0)");
+  }
+}
+
+void step_rule(const RunConfig& c, std::size_t /*i*/, Broken& out) {
+  const SimSettings& s = c.sim;
+  if (!(s.step > 0.0)) out.emplace_back("must be positive");
+  if (!(s.step > 0.0 && s.t_final > s.t0)) return;
+  const double span = s.t_final - s.t0;
+  if (!(s.step <= span)) out.push_back(fmt::format("must not exceed t_final - t0 = {}", span));
+  const double n = std::round(span / s.step);
+  if (!(std::abs(n * s.step - span) <= 1e-9 * span)) {
+    out.push_back(fmt::format("must divide t_final - t0 = {} into a whole number of steps", span));
+  }
+  if (!(n <= kMaxSteps)) {
+    out.push_back(fmt::format("gives {:.3g} steps over t_final - t0 = {}; at most {:g} are allowed",
+                              n, span, kMaxSteps));
+  }
+}
+
+// Sampled mode (issue 8): the controller's period; continuous mode has none.
+void sample_time_rule(const RunConfig& c, std::size_t /*i*/, Broken& out) {
+  const SimSettings& s = c.sim;
+  if (s.mode != ControllerMode::kSampled) {
+    if (s.sample_time != 0.0)
+      out.emplace_back("is only used with simulation.controller_mode = \"sampled\"");
+    return;
+  }
+  const double ts = s.sample_time == 0.0 ? s.step : s.sample_time;
+  if (!(ts > 0.0)) out.emplace_back("must be positive (s)");
+  if (ts > 0.0 && s.step > 0.0) {
+    const double m = std::round(ts / s.step);
+    if (!(m >= 1.0 && std::abs(m * s.step - ts) <= 1e-9 * ts)) {
+      out.push_back(
+          fmt::format("must be a whole multiple of simulation.step = {}", format_value(s.step)));
+    }
+  }
+}
+
+void derivatives_rule(const RunConfig& c, std::size_t /*i*/, Broken& out) {
+  const bool sampled = c.sim.mode == ControllerMode::kSampled;
+  if (sampled && c.controller.derivatives == DerivativeSource::kOracle) {
+    out.emplace_back(
+        "is not allowed with simulation.controller_mode = \"sampled\" (the deployable "
+        "controller never reads x2 or d)");
+  }
+  if (!sampled && c.controller.derivatives == DerivativeSource::kKnownInput) {
+    out.emplace_back(
+        "is only available with simulation.controller_mode = \"sampled\" (the observer "
+        "runs at the sample time)");
+  }
+}
+
+void switching_rule(const RunConfig& c, std::size_t /*i*/, Broken& out) {
+  if (c.sim.mode != ControllerMode::kSampled && c.sim.switching == Switching::kImplicit) {
+    out.emplace_back(
+        "is only used with simulation.controller_mode = \"sampled\" (the continuous "
+        "controller has no sample to solve over)");
+  }
+}
+
+void lc_rule(const RunConfig& c, std::size_t i, Broken& out) {
+  const TwoLinkParams& p = c.two_link.params;
+  if (!(p.lc[i] >= 0.0 && p.lc[i] <= p.l[i]))
+    out.push_back(fmt::format("must lie in [0, plant.l[{}] = {}] (m)", i, p.l[i]));
+}
+
+void link_inertia_rule(const RunConfig& c, std::size_t i, Broken& out) {
+  const TwoLinkParams& p = c.two_link.params;
+  if (!(p.I[i] >= 0.0)) out.emplace_back("must be non-negative (kg m^2)");
+  if (!(p.m[i] <= 0.0 || p.I[i] < 0.0 || p.m[i] * p.lc[i] * p.lc[i] + p.I[i] > 0.0))
+    out.emplace_back("and m lc^2 must not both be 0 (the link needs inertia about its joint)");
+}
+
+// The multi-joint loops (sim/multi_loop.hpp, sim/multi_sampled.hpp) have no anti-windup: refuse,
+// never ignore, it.
+void anti_windup_rule(const RunConfig& c, std::size_t /*i*/, Broken& out) {
+  const bool multi = c.plant_kind == PlantKind::kTwoLink || c.plant_kind == PlantKind::kUrdf;
+  if (multi && c.extras.actuator.anti_windup) {
+    out.push_back(fmt::format(
+        "is not supported with plant.model = \"{}\" (single-joint only): the saturation acts "
+        "on each joint's torque, which the laws do not command directly",
+        to_string(c.plant_kind)));
+  }
+}
+
+void limit_stiffness_rule(const RunConfig& c, std::size_t /*i*/, Broken& out) {
+  if (c.urdf.limits == UrdfLimits::kSpring && !(c.urdf.limit_stiffness > 0.0)) {
+    out.emplace_back(
+        "must be positive with plant.limits = \"spring\" (N m/rad; there is no default: the "
+        "spring's stiffness is the robot's, not fxsmc's)");
+  }
+}
+
+constexpr KeyCheck kPositive{C::kPositive};
+constexpr KeyCheck kNonNegative{C::kNonNegative};
+constexpr KeyCheck kWithinMaxAbs{C::kWithinMaxAbs};
+// The keys every plant kind declares (each kind's row holds its accessor and default).
+constexpr KeyCheck kEtaCheck{C::kPositive, "(Assumption 1)"};
+constexpr KeyCheck kDDotCheck{C::kNonNegative, "(eq. 36)"};
+constexpr KeyCheck kDampingCheck{C::kNonNegative, "(N m s/rad)"};
+constexpr KeyCheck relation(void (*f)(const RunConfig&, std::size_t, Broken&)) {
+  return KeyCheck{C::kRelation, {}, f};
+}
 
 // [jointN.gains] follow [gains]: `follow` is "gains." there and "" for [gains] itself.
 #define FXSMC_FOLLOWS(follow, x) \
@@ -135,7 +256,8 @@ using T = KeyType;
             .help = "a_1..a_4 of A_j(rho) = a_j rho^(p_j/q_j)",                               \
             .follows = FXSMC_FOLLOWS(follow, "a"),                                            \
             FXSMC_KEY_A(g.a),                                                                 \
-            .explore = Explore{0.1, 100.0, true, 0}},                                         \
+            .explore = Explore{0.1, 100.0, true, 0},                                          \
+            .breaks = "[0, 1, 1, 1]"},                                                        \
       ConfigKey{.name = pre "b",                                                              \
                 .type = T::kFloatArray,                                                       \
                 .length = 4,                                                                  \
@@ -144,7 +266,8 @@ using T = KeyType;
                 .help = "b_1..b_4 of B_j(rho) = b_j rho^(m_j/n_j) (FTSMC does not use them)", \
                 .follows = FXSMC_FOLLOWS(follow, "b"),                                        \
                 FXSMC_KEY_A(g.b),                                                             \
-                .explore = Explore{0.1, 100.0, true, 0}},                                     \
+                .explore = Explore{0.1, 100.0, true, 0},                                      \
+                .breaks = "[0, 1, 1, 1]"},                                                    \
       ConfigKey{.name = pre "p",                                                              \
                 .type = T::kIntArray,                                                         \
                 .length = 4,                                                                  \
@@ -153,7 +276,8 @@ using T = KeyType;
                 .help = "numerators of p_j/q_j",                                              \
                 .follows = FXSMC_FOLLOWS(follow, "p"),                                        \
                 FXSMC_KEY_A(g.p),                                                             \
-                .explore = Explore{1, 201, false, 2}},                                        \
+                .explore = Explore{1, 201, false, 2},                                         \
+                .breaks = "[2, 1, 1, 1]"},                                                    \
       ConfigKey{.name = pre "q",                                                              \
                 .type = T::kIntArray,                                                         \
                 .length = 4,                                                                  \
@@ -162,7 +286,8 @@ using T = KeyType;
                 .help = "denominators of p_j/q_j",                                            \
                 .follows = FXSMC_FOLLOWS(follow, "q"),                                        \
                 FXSMC_KEY_A(g.q),                                                             \
-                .explore = Explore{1, 201, false, 2}},                                        \
+                .explore = Explore{1, 201, false, 2},                                         \
+                .breaks = "[2, 103, 103, 103]"},                                              \
       ConfigKey{.name = pre "m",                                                              \
                 .type = T::kIntArray,                                                         \
                 .length = 4,                                                                  \
@@ -171,7 +296,8 @@ using T = KeyType;
                 .help = "numerators of m_j/n_j",                                              \
                 .follows = FXSMC_FOLLOWS(follow, "m"),                                        \
                 FXSMC_KEY_A(g.m),                                                             \
-                .explore = Explore{1, 301, false, 2}},                                        \
+                .explore = Explore{1, 301, false, 2},                                         \
+                .breaks = "[2, 1, 1, 1]"},                                                    \
       ConfigKey{.name = pre "n",                                                              \
                 .type = T::kIntArray,                                                         \
                 .length = 4,                                                                  \
@@ -180,7 +306,8 @@ using T = KeyType;
                 .help = "denominators of m_j/n_j",                                            \
                 .follows = FXSMC_FOLLOWS(follow, "n"),                                        \
                 FXSMC_KEY_A(g.n),                                                             \
-                .explore = Explore{1, 201, false, 2}},                                        \
+                .explore = Explore{1, 201, false, 2},                                         \
+                .breaks = "[-1, 1, 1, 1]"},                                                   \
       ConfigKey{.name = pre "iota",                                                           \
                 .type = T::kFloatArray,                                                       \
                 .length = 2,                                                                  \
@@ -189,7 +316,8 @@ using T = KeyType;
                 .help = "iota_1, iota_2 of eq. (13) (\"t_i\")",                               \
                 .follows = FXSMC_FOLLOWS(follow, "iota"),                                     \
                 FXSMC_KEY_A(g.iota),                                                          \
-                .explore = Explore{1e-3, 10.0, true, 0}},                                     \
+                .explore = Explore{1e-3, 10.0, true, 0},                                      \
+                .breaks = "[0, 1]"},                                                          \
       ConfigKey{.name = pre "r",                                                              \
                 .type = T::kFloatArray,                                                       \
                 .length = 2,                                                                  \
@@ -198,7 +326,8 @@ using T = KeyType;
                 .help = "r_1, r_2 of the disturbance observer",                               \
                 .follows = FXSMC_FOLLOWS(follow, "r"),                                        \
                 FXSMC_KEY_A(g.r),                                                             \
-                .explore = Explore{1e-3, 10.0, true, 0}},                                     \
+                .explore = Explore{1e-3, 10.0, true, 0},                                      \
+                .breaks = "[0, 1]"},                                                          \
       ConfigKey{.name = pre "c",                                                              \
                 .type = T::kFloatArray,                                                       \
                 .length = 5,                                                                  \
@@ -207,7 +336,8 @@ using T = KeyType;
                 .help = "c_1..c_5 of the state observer (\"c_v\")",                           \
                 .follows = FXSMC_FOLLOWS(follow, "c"),                                        \
                 FXSMC_KEY_A(g.c),                                                             \
-                .explore = Explore{1e-6, 1.0, true, 0}},                                      \
+                .explore = Explore{1e-6, 1.0, true, 0},                                       \
+                .breaks = "[0, 1, 1, 1, 1]"},                                                 \
       ConfigKey{.name = pre "beta1",                                                          \
                 .type = T::kFloat,                                                            \
                 .scope = sc,                                                                  \
@@ -215,7 +345,8 @@ using T = KeyType;
                 .help = "beta1 of the reaching law",                                          \
                 .follows = FXSMC_FOLLOWS(follow, "beta1"),                                    \
                 FXSMC_KEY_F(g.beta1),                                                         \
-                .explore = Explore{0.01, 0.99, false, 0}},                                    \
+                .explore = Explore{0.01, 0.99, false, 0},                                     \
+                .breaks = "1"},                                                               \
       ConfigKey{.name = pre "beta2",                                                          \
                 .type = T::kFloat,                                                            \
                 .scope = sc,                                                                  \
@@ -223,14 +354,13 @@ using T = KeyType;
                 .help = "beta2 of the reaching law",                                          \
                 .follows = FXSMC_FOLLOWS(follow, "beta2"),                                    \
                 FXSMC_KEY_F(g.beta2),                                                         \
-                .explore = Explore{1.01, 3.0, false, 0}},                                     \
+                .explore = Explore{1.01, 3.0, false, 0},                                      \
+                .breaks = "1"},                                                               \
       ConfigKey {                                                                             \
     .name = pre "singularity_eps", .type = T::kFloat, .scope = sc, .rule = "> 0",             \
     .help = "|e1| floor inside dA1/dt (interp-9, not in the paper)",                          \
     .follows = FXSMC_FOLLOWS(follow, "singularity_eps"), FXSMC_KEY_F(g.singularity_eps),      \
-    .explore = Explore {                                                                      \
-      1e-12, 1e-3, true, 0                                                                    \
-    }                                                                                         \
+    .explore = Explore{1e-12, 1e-3, true, 0}, .breaks = "0"                                   \
   }
 
 // NOLINTEND(bugprone-macro-parentheses)
@@ -258,7 +388,9 @@ const std::array kKeys{
               .rule = "> t0 and > 0",
               .help = "end time t_f (the paper never states it, interp-6)",
               FXSMC_KEY_F(sim.t_final),
-              .explore = Explore{1.0, 30.0, false, 0}},
+              .explore = Explore{1.0, 30.0, false, 0},
+              .check = relation(t_final_rule),
+              .breaks = "0"},
     ConfigKey{.name = "simulation.step",
               .type = T::kFloat,
               .scope = S::kAll,
@@ -267,14 +399,17 @@ const std::array kKeys{
               .help = "fixed step (Section 5: ode4, 0.001)",
               FXSMC_KEY_F(sim.step),
               .explore = Explore{1e-4, 1e-2, true, 0},
-              .structural = true},
+              .structural = true,
+              .check = relation(step_rule),
+              .breaks = "0.3"},
     ConfigKey{.name = "simulation.max_abs",
               .type = T::kFloat,
               .scope = S::kAll,
-              .rule = "> 0",
               .help = "a state or output beyond this magnitude counts as diverged",
               FXSMC_KEY_F(sim.max_abs),
-              .structural = true},
+              .structural = true,
+              .check = kPositive,
+              .breaks = "0"},
     ConfigKey{.name = "simulation.integrator",
               .type = T::kEnum,
               .scope = S::kAll,
@@ -291,7 +426,9 @@ const std::array kKeys{
                       "joint), backward-difference otherwise",
               .choices = kDerivatives,
               FXSMC_KEY_E(to_string, parse_derivative_source, controller.derivatives),
-              .structural = true},
+              .structural = true,
+              .check = relation(derivatives_rule),
+              .breaks = "\"known-input\""},
     ConfigKey{.name = "simulation.controller_mode",
               .type = T::kEnum,
               .scope = S::kAll,
@@ -307,7 +444,9 @@ const std::array kKeys{
               .rule = "a whole multiple of simulation.step; sampled mode only",
               .help = "controller period in sampled mode; 0 = simulation.step",
               FXSMC_KEY_F(sim.sample_time),
-              .explore = Explore{1e-4, 5e-2, true, 0}},
+              .explore = Explore{1e-4, 5e-2, true, 0},
+              .check = relation(sample_time_rule),
+              .breaks = "0.01"},
     ConfigKey{.name = "simulation.switching",
               .type = T::kEnum,
               .scope = S::kAll,
@@ -318,7 +457,9 @@ const std::array kKeys{
                       "implicit in sampled mode (every derivative source), explicit in "
                       "continuous mode",
               .choices = kSwitchings,
-              FXSMC_KEY_E(to_string, parse_enum, sim.switching)},
+              FXSMC_KEY_E(to_string, parse_enum, sim.switching),
+              .check = relation(switching_rule),
+              .breaks = "\"implicit\""},
     // [gains]: the default is the method's column of Table 1.
     FXSMC_GAIN_KEYS("gains.", S::kAll, controller.gains, ""),
     // [plant]
@@ -333,26 +474,29 @@ const std::array kKeys{
     ConfigKey{.name = "plant.g_min",
               .type = T::kFloat,
               .scope = S::kAll,
-              .rule = ">= 0",
               .help = "|g| <= g_min stops the run (eq. 8: g invertible)",
               FXSMC_KEY_F(sim.g_min),
-              .structural = true},
+              .structural = true,
+              .check = kNonNegative,
+              .breaks = "-1"},
     ConfigKey{.name = "plant.J",
               .type = T::kFloat,
               .scope = S::kManipulator,
               .unit = "kg m^2",
-              .rule = "> 0 (g = 1/J, eq. 8)",
               .help = "rotation inertia, eq. (32)",
               FXSMC_KEY_F(plant.J),
-              .explore = Explore{0.1, 10.0, true, 0}},
+              .explore = Explore{0.1, 10.0, true, 0},
+              .check = KeyCheck{C::kPositive, "(g = 1/J must not vanish, eq. 8)"},
+              .breaks = "0"},
     ConfigKey{.name = "plant.B",
               .type = T::kFloat,
               .scope = S::kManipulator,
               .unit = "N m s/rad",
-              .rule = ">= 0",
               .help = "damping, eq. (32)",
               FXSMC_KEY_F(plant.B),
-              .explore = Explore{0.0, 10.0, false, 0}},
+              .explore = Explore{0.0, 10.0, false, 0},
+              .check = kNonNegative,
+              .breaks = "-1"},
     ConfigKey{.name = "plant.MGL",
               .type = T::kFloat,
               .scope = S::kManipulator,
@@ -364,17 +508,19 @@ const std::array kKeys{
               .type = T::kFloat,
               .scope = S::kManipulator,
               .unit = "rad/s",
-              .rule = "> 0 (Assumption 1)",
               .help = "bound on |x2| (Table 1)",
               FXSMC_KEY_F(plant.eta),
-              .explore = Explore{0.1, 10.0, true, 0}},
+              .explore = Explore{0.1, 10.0, true, 0},
+              .check = kEtaCheck,
+              .breaks = "0"},
     ConfigKey{.name = "plant.d_dot_bound",
               .type = T::kFloat,
               .scope = S::kManipulator,
-              .rule = ">= 0 (eq. 36)",
               .help = "|d'| bound in delta2 (interp-5)",
               FXSMC_KEY_F(plant.d_dot_bound),
-              .explore = Explore{0.1, 10.0, true, 0}},
+              .explore = Explore{0.1, 10.0, true, 0},
+              .check = kDDotCheck,
+              .breaks = "-1"},
     ConfigKey{.name = "plant.d_norm_gain",
               .type = T::kFloat,
               .scope = S::kManipulator,
@@ -392,10 +538,11 @@ const std::array kKeys{
               .type = T::kFloat,
               .scope = S::kManipulator,
               .unit = "rad/s",
-              .rule = ">= 0",
               .help = "eq. (35)",
               FXSMC_KEY_F(plant.d_sin_freq),
-              .explore = Explore{0.1, 100.0, true, 0}},
+              .explore = Explore{0.1, 100.0, true, 0},
+              .check = kNonNegative,
+              .breaks = "-1"},
     ConfigKey{.name = "plant.disturbance_entry",
               .type = T::kEnum,
               .scope = S::kManipulator,
@@ -415,7 +562,8 @@ const std::array kKeys{
               .rule = "|g| > plant.g_min (eq. 8)",
               .help = "g(t, x1) of eq. (8)",
               .required = "when plant.model = \"expression\" (g in t, x1)",
-              FXSMC_KEY_S(expression_plant.g)},
+              FXSMC_KEY_S(expression_plant.g),
+              .breaks = "\"0\""},
     ConfigKey{.name = "plant.d",
               .type = T::kExpression,
               .scope = S::kExpressionPlant,
@@ -438,26 +586,29 @@ const std::array kKeys{
               .type = T::kFloat,
               .scope = S::kExpressionPlant,
               .unit = "rad/s",
-              .rule = "> 0 (Assumption 1)",
               .help = "bound on |x2|",
               FXSMC_KEY_F(expression_plant.eta),
-              .explore = Explore{0.1, 10.0, true, 0}},
+              .explore = Explore{0.1, 10.0, true, 0},
+              .check = kEtaCheck,
+              .breaks = "0"},
     ConfigKey{.name = "plant.m",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .unit = "kg",
-              .rule = "> 0",
               .help = "link masses",
-              FXSMC_KEY_A(two_link.params.m)},
+              FXSMC_KEY_A(two_link.params.m),
+              .check = KeyCheck{C::kPositive, "(kg)"},
+              .breaks = "[0, 1]"},
     ConfigKey{.name = "plant.l",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .unit = "m",
-              .rule = "> 0",
               .help = "link lengths",
-              FXSMC_KEY_A(two_link.params.l)},
+              FXSMC_KEY_A(two_link.params.l),
+              .check = KeyCheck{C::kPositive, "(m)"},
+              .breaks = "[0, 1]"},
     ConfigKey{.name = "plant.lc",
               .type = T::kFloatArray,
               .length = 2,
@@ -465,7 +616,9 @@ const std::array kKeys{
               .unit = "m",
               .rule = "in [0, plant.l]",
               .help = "joint to centre of mass",
-              FXSMC_KEY_A(two_link.params.lc)},
+              FXSMC_KEY_A(two_link.params.lc),
+              .check = relation(lc_rule),
+              .breaks = "[5, 0.1]"},
     ConfigKey{.name = "plant.I",
               .type = T::kFloatArray,
               .length = 2,
@@ -473,22 +626,26 @@ const std::array kKeys{
               .unit = "kg m^2",
               .rule = ">= 0; m lc^2 + I > 0",
               .help = "link inertia about its centre of mass",
-              FXSMC_KEY_A(two_link.params.I)},
+              FXSMC_KEY_A(two_link.params.I),
+              .check = relation(link_inertia_rule),
+              .breaks = "[-1, 0.1]"},
     ConfigKey{.name = "plant.damping",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .unit = "N m s/rad",
-              .rule = ">= 0",
               .help = "viscous joint friction",
-              FXSMC_KEY_A(two_link.params.damping)},
+              FXSMC_KEY_A(two_link.params.damping),
+              .check = kDampingCheck,
+              .breaks = "[-1, 0]"},
     ConfigKey{.name = "plant.gravity",
               .type = T::kFloat,
               .scope = S::kTwoLink,
               .unit = "m/s^2",
-              .rule = ">= 0",
               .help = "0: horizontal plane",
-              FXSMC_KEY_F(two_link.params.gravity)},
+              FXSMC_KEY_F(two_link.params.gravity),
+              .check = KeyCheck{C::kNonNegative, "(m/s^2)"},
+              .breaks = "-1"},
     ConfigKey{.name = "plant.nominal_q2",
               .type = T::kFloat,
               .scope = S::kTwoLink,
@@ -500,18 +657,20 @@ const std::array kKeys{
               .length = 2,
               .scope = S::kTwoLink,
               .unit = "rad/s",
-              .rule = "> 0 (Assumption 1)",
               .help = "|q_i'| bounds",
               FXSMC_KEY_A(two_link.params.eta),
-              .explore = Explore{0.1, 10.0, true, 0}},
+              .explore = Explore{0.1, 10.0, true, 0},
+              .check = kEtaCheck,
+              .breaks = "[0, 1]"},
     ConfigKey{.name = "plant.d_dot_bound",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
-              .rule = ">= 0 (eq. 36)",
               .help = "|d'| term of delta2",
               FXSMC_KEY_A(two_link.params.d_dot_bound),
-              .explore = Explore{0.1, 10.0, true, 0}},
+              .explore = Explore{0.1, 10.0, true, 0},
+              .check = kDDotCheck,
+              .breaks = "[-1, 1]"},
     ConfigKey{.name = "plant.d_norm_gain",
               .type = T::kFloatArray,
               .length = 2,
@@ -532,10 +691,11 @@ const std::array kKeys{
               .length = 2,
               .scope = S::kTwoLink,
               .unit = "rad/s",
-              .rule = ">= 0",
               .help = "eq. (35) form",
               FXSMC_KEY_A(two_link.params.d_sin_freq),
-              .explore = Explore{0.1, 100.0, true, 0}},
+              .explore = Explore{0.1, 100.0, true, 0},
+              .check = kNonNegative,
+              .breaks = "[-1, 1]"},
     // plant.model = "urdf" (docs/robots.md): arrays have one element per controlled joint; an
     // empty array (the default) gives every joint the value in its help.
     ConfigKey{.name = "plant.urdf",
@@ -544,14 +704,16 @@ const std::array kKeys{
               .rule = "a readable URDF file",
               .help = "the robot's URDF, relative to the configuration file's folder",
               .required = "when plant.model = \"urdf\" (the robot's URDF file)",
-              FXSMC_KEY_S(urdf.file)},
+              FXSMC_KEY_S(urdf.file),
+              .breaks = "\"no_such_robot.urdf\""},
     ConfigKey{.name = "plant.joints",
               .type = T::kStringArray,
               .scope = S::kUrdf,
               .rule = "revolute, continuous or prismatic joints of the URDF, each once",
               .help = "joints to control, in state order; the others are locked at their zero "
                       "(empty: every movable joint in file order)",
-              FXSMC_KEY_SA(urdf.joints)},
+              FXSMC_KEY_SA(urdf.joints),
+              .breaks = "[\"no_such_joint\"]"},
     ConfigKey{.name = "plant.gravity",
               .type = T::kFloatArray,
               .length = 3,
@@ -559,29 +721,33 @@ const std::array kKeys{
               .unit = "m/s^2",
               .rule = "finite",
               .help = "gravity in the URDF's world frame",
-              FXSMC_KEY_A(urdf.gravity)},
+              FXSMC_KEY_A(urdf.gravity),
+              .breaks = "[nan, 0, 0]"},
     ConfigKey{.name = "plant.damping",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
               .unit = "N m s/rad",
-              .rule = ">= 0",
               .help = "viscous joint friction B_i, also in the nominal f_i (empty: the URDF's "
                       "<dynamics damping>)",
-              FXSMC_KEY_A(urdf.damping)},
+              FXSMC_KEY_A(urdf.damping),
+              .check = kDampingCheck,
+              .breaks = "[-1]"},
     ConfigKey{.name = "plant.coulomb",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
               .unit = "N m",
-              .rule = ">= 0",
               .help = "Coulomb friction F_i sign(dq_i) (empty: the URDF's <dynamics friction>)",
-              FXSMC_KEY_A(urdf.coulomb)},
+              FXSMC_KEY_A(urdf.coulomb),
+              .check = KeyCheck{C::kNonNegative, "(N m)"},
+              .breaks = "[-1]"},
     ConfigKey{.name = "plant.tau_d",
               .type = T::kStringArray,
               .scope = S::kUrdf,
               .unit = "N m",
               .rule = "expressions in t, q_i, dq_i (i: the joint's number)",
               .help = "external torque per joint, the truth (empty: none)",
-              FXSMC_KEY_SA(urdf.tau_d)},
+              FXSMC_KEY_SA(urdf.tau_d),
+              .breaks = "[\"q_1 +\"]"},
     ConfigKey{.name = "plant.delta1",
               .type = T::kStringArray,
               .scope = S::kUrdf,
@@ -589,7 +755,8 @@ const std::array kKeys{
               .rule = "expressions in t, x1, xhat2, non-negative (Assumption 2)",
               .help = "delta1_i >= |f_i(t, xhat) - f_i(t, x)| per joint (empty: derived from the "
                       "nominal model, eq. 36's form)",
-              FXSMC_KEY_SA(urdf.delta1)},
+              FXSMC_KEY_SA(urdf.delta1),
+              .breaks = "[\"-1\"]"},
     ConfigKey{.name = "plant.delta2",
               .type = T::kStringArray,
               .scope = S::kUrdf,
@@ -597,22 +764,25 @@ const std::array kKeys{
               .rule = "expressions in t, x1, xhat2, non-negative (Assumption 2)",
               .help = "delta2_i >= |f_i'(t, xhat) - f_i'(t, x)| per joint (empty: derived from "
                       "the nominal model, eq. 36's form)",
-              FXSMC_KEY_SA(urdf.delta2)},
+              FXSMC_KEY_SA(urdf.delta2),
+              .breaks = "[\"-1\"]"},
     ConfigKey{.name = "plant.eta",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
               .unit = "rad/s",
-              .rule = "> 0 (Assumption 1)",
               .help = "bound on |dq_i| (empty: 1)",
               FXSMC_KEY_A(urdf.eta),
-              .explore = Explore{0.1, 10.0, true, 0}},
+              .explore = Explore{0.1, 10.0, true, 0},
+              .check = kEtaCheck,
+              .breaks = "[0]"},
     ConfigKey{.name = "plant.d_dot_bound",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
-              .rule = ">= 0 (eq. 36)",
               .help = "|d'| term of delta2, eq. (36) form (empty: 1.1)",
               FXSMC_KEY_A(urdf.d_dot_bound),
-              .explore = Explore{0.1, 10.0, true, 0}},
+              .explore = Explore{0.1, 10.0, true, 0},
+              .check = kDDotCheck,
+              .breaks = "[-1]"},
     ConfigKey{.name = "plant.nominal_q",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
@@ -620,7 +790,8 @@ const std::array kKeys{
               .rule = "finite",
               .help = "configuration qbar of the nominal models Jbar_i = 1/[M(qbar)^-1]_ii "
                       "(empty: 0)",
-              FXSMC_KEY_A(urdf.nominal_q)},
+              FXSMC_KEY_A(urdf.nominal_q),
+              .breaks = "[nan]"},
     ConfigKey{.name = "plant.nominal",
               .type = T::kEnum,
               .scope = S::kUrdf,
@@ -632,10 +803,11 @@ const std::array kKeys{
     ConfigKey{.name = "plant.nominal_scale",
               .type = T::kFloat,
               .scope = S::kUrdf,
-              .rule = "> 0",
               .help = "every link's mass and inertia x this in the controllers' model only (a "
                       "model error; 1: exact)",
-              FXSMC_KEY_F(urdf.nominal_scale)},
+              FXSMC_KEY_F(urdf.nominal_scale),
+              .check = kPositive,
+              .breaks = "0"},
     ConfigKey{.name = "plant.limits",
               .type = T::kEnum,
               .scope = S::kUrdf,
@@ -649,14 +821,18 @@ const std::array kKeys{
               .unit = "N m/rad",
               .rule = "> 0 with plant.limits = \"spring\" (required there), else unused",
               .help = "k of the joint-limit spring",
-              FXSMC_KEY_F(urdf.limit_stiffness)},
+              FXSMC_KEY_F(urdf.limit_stiffness),
+              .check = relation(limit_stiffness_rule),
+              .breaks = "0",
+              .breaks_with = "plant.limits=\"spring\""},
     ConfigKey{.name = "plant.limit_damping",
               .type = T::kFloat,
               .scope = S::kUrdf,
               .unit = "N m s/rad",
-              .rule = ">= 0",
               .help = "b of the joint-limit spring (acts only past a limit)",
-              FXSMC_KEY_F(urdf.limit_damping)},
+              FXSMC_KEY_F(urdf.limit_damping),
+              .check = kDampingCheck,
+              .breaks = "-1"},
     // [jointN.gains]: default = the [gains] value (Table 1 of the method unless given).
     FXSMC_GAIN_KEYS("joint1.gains.", S::kTwoLink, two_link.gains[0], "gains."),
     FXSMC_GAIN_KEYS("joint2.gains.", S::kTwoLink, two_link.gains[1], "gains."),
@@ -673,10 +849,11 @@ const std::array kKeys{
               .length = 2,
               .scope = S::kTwoLink,
               .unit = "rad/s",
-              .rule = ">= 0",
               .help = "per joint",
               FXSMC_KEY_J(two_link.reference, omega),
-              .explore = Explore{0.1, 10.0, true, 0}},
+              .explore = Explore{0.1, 10.0, true, 0},
+              .check = kNonNegative,
+              .breaks = "[-1, 1]"},
     ConfigKey{.name = "reference.phase",
               .type = T::kFloatArray,
               .length = 2,
@@ -704,10 +881,11 @@ const std::array kKeys{
               .type = T::kFloatArray,
               .scope = S::kUrdf,
               .unit = "rad/s",
-              .rule = ">= 0",
               .help = "per joint (empty: 0)",
               FXSMC_KEY_A(urdf.omega),
-              .explore = Explore{0.1, 10.0, true, 0}},
+              .explore = Explore{0.1, 10.0, true, 0},
+              .check = kNonNegative,
+              .breaks = "[-1]"},
     ConfigKey{.name = "reference.phase",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
@@ -776,20 +954,22 @@ const std::array kKeys{
               .type = T::kFloat,
               .scope = S::kPaperReference,
               .unit = "rad",
-              .rule = "|amplitude| <= simulation.max_abs",
               .help = "eq. (35)",
               FXSMC_KEY_F(reference.amplitude),
               .explore = Explore{0.0, 3.0, false, 0},
-              .structural = true},
+              .structural = true,
+              .check = kWithinMaxAbs,
+              .breaks = "1e12"},
     ConfigKey{.name = "reference.omega",
               .type = T::kFloat,
               .scope = S::kPaperReference,
               .unit = "rad/s",
-              .rule = ">= 0",
               .help = "eq. (35)",
               FXSMC_KEY_F(reference.omega),
               .explore = Explore{0.1, 10.0, true, 0},
-              .structural = true},
+              .structural = true,
+              .check = kNonNegative,
+              .breaks = "-1"},
     ConfigKey{.name = "reference.phase",
               .type = T::kFloat,
               .scope = S::kPaperReference,
@@ -825,10 +1005,11 @@ const std::array kKeys{
               .length = 2,
               .scope = S::kTwoLink,
               .unit = "rad",
-              .rule = "|x| <= simulation.max_abs",
               .help = "q(0)",
               FXSMC_KEY_J(two_link.initial, x1),
-              .explore = Explore{-3.0, 3.0, false, 0}},
+              .explore = Explore{-3.0, 3.0, false, 0},
+              .check = kWithinMaxAbs,
+              .breaks = "[1e12, 0]"},
     ConfigKey{.name = "initial.x2",
               .type = T::kFloatArray,
               .length = 2,
@@ -836,161 +1017,196 @@ const std::array kKeys{
               .unit = "rad/s",
               .help = "q'(0)",
               FXSMC_KEY_J(two_link.initial, x2),
-              .explore = Explore{-3.0, 3.0, false, 0}},
+              .explore = Explore{-3.0, 3.0, false, 0},
+              .check = kWithinMaxAbs,
+              .breaks = "[1e12, 0]"},
     ConfigKey{.name = "initial.xhat1",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .help = "observer state",
               FXSMC_KEY_J(two_link.initial, xhat1),
-              .explore = Explore{-3.0, 3.0, false, 0}},
+              .explore = Explore{-3.0, 3.0, false, 0},
+              .check = kWithinMaxAbs,
+              .breaks = "[1e12, 0]"},
     ConfigKey{.name = "initial.xhat2",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .help = "observer state",
               FXSMC_KEY_J(two_link.initial, xhat2),
-              .explore = Explore{-3.0, 3.0, false, 0}},
+              .explore = Explore{-3.0, 3.0, false, 0},
+              .check = kWithinMaxAbs,
+              .breaks = "[1e12, 0]"},
     ConfigKey{.name = "initial.h",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .help = "disturbance observer state",
               FXSMC_KEY_J(two_link.initial, h),
-              .explore = Explore{-3.0, 3.0, false, 0}},
+              .explore = Explore{-3.0, 3.0, false, 0},
+              .check = kWithinMaxAbs,
+              .breaks = "[1e12, 0]"},
     ConfigKey{.name = "initial.xhat11",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .help = "x-hat11 (estimates x2; interp-8)",
               .follows = "initial.xhat2",
-              FXSMC_KEY_J(two_link.initial, xhat11)},
+              FXSMC_KEY_J(two_link.initial, xhat11),
+              .check = kWithinMaxAbs,
+              .breaks = "[1e12, 0]"},
     ConfigKey{.name = "initial.u1",
               .type = T::kFloatArray,
               .length = 2,
               .scope = S::kTwoLink,
               .help = "integral part of u (interp-8)",
-              FXSMC_KEY_J(two_link.initial, u1)},
+              FXSMC_KEY_J(two_link.initial, u1),
+              .check = kWithinMaxAbs,
+              .breaks = "[1e12, 0]"},
     ConfigKey{.name = "initial.x1",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
               .unit = "rad",
-              .rule = "|x| <= simulation.max_abs",
               .help = "q(0) (empty: 0); the controllers' other states start at 0",
               FXSMC_KEY_A(urdf.x1),
-              .explore = Explore{-3.0, 3.0, false, 0}},
+              .explore = Explore{-3.0, 3.0, false, 0},
+              .check = kWithinMaxAbs,
+              .breaks = "[1e12]"},
     ConfigKey{.name = "initial.x2",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
               .unit = "rad/s",
-              .rule = "|x| <= simulation.max_abs",
               .help = "q'(0) (empty: 0)",
               FXSMC_KEY_A(urdf.x2),
-              .explore = Explore{-3.0, 3.0, false, 0}},
+              .explore = Explore{-3.0, 3.0, false, 0},
+              .check = kWithinMaxAbs,
+              .breaks = "[1e12]"},
     ConfigKey{.name = "initial.xhat1",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
-              .rule = "|x| <= simulation.max_abs",
               .help = "x-hat1(0) (empty: 0)",
               FXSMC_KEY_A(urdf.xhat1),
-              .explore = Explore{-3.0, 3.0, false, 0}},
+              .explore = Explore{-3.0, 3.0, false, 0},
+              .check = kWithinMaxAbs,
+              .breaks = "[1e12]"},
     ConfigKey{.name = "initial.xhat2",
               .type = T::kFloatArray,
               .scope = S::kUrdf,
-              .rule = "|x| <= simulation.max_abs",
               .help = "x-hat2(0), also x-hat11(0) (empty: 0)",
               FXSMC_KEY_A(urdf.xhat2),
-              .explore = Explore{-3.0, 3.0, false, 0}},
+              .explore = Explore{-3.0, 3.0, false, 0},
+              .check = kWithinMaxAbs,
+              .breaks = "[1e12]"},
     ConfigKey{.name = "initial.x1",
               .type = T::kFloat,
               .scope = S::kSingleJoint,
               .unit = "rad",
-              .rule = "|x| <= simulation.max_abs (also every other initial value)",
               .help = "x1(0), eq. (34)",
               FXSMC_KEY_F(initial.x1),
-              .explore = Explore{-3.0, 3.0, false, 0}},
+              .explore = Explore{-3.0, 3.0, false, 0},
+              .check = kWithinMaxAbs,
+              .breaks = "1e12"},
     ConfigKey{.name = "initial.x2",
               .type = T::kFloat,
               .scope = S::kSingleJoint,
               .unit = "rad/s",
               .help = "x2(0), eq. (34)",
               FXSMC_KEY_F(initial.x2),
-              .explore = Explore{-3.0, 3.0, false, 0}},
+              .explore = Explore{-3.0, 3.0, false, 0},
+              .check = kWithinMaxAbs,
+              .breaks = "1e12"},
     ConfigKey{.name = "initial.xhat1",
               .type = T::kFloat,
               .scope = S::kSingleJoint,
               .help = "x-hat1(0), eq. (34)",
               FXSMC_KEY_F(initial.xhat1),
-              .explore = Explore{-3.0, 3.0, false, 0}},
+              .explore = Explore{-3.0, 3.0, false, 0},
+              .check = kWithinMaxAbs,
+              .breaks = "1e12"},
     ConfigKey{.name = "initial.xhat2",
               .type = T::kFloat,
               .scope = S::kSingleJoint,
               .help = "x-hat2(0), eq. (34)",
               FXSMC_KEY_F(initial.xhat2),
-              .explore = Explore{-3.0, 3.0, false, 0}},
+              .explore = Explore{-3.0, 3.0, false, 0},
+              .check = kWithinMaxAbs,
+              .breaks = "1e12"},
     ConfigKey{.name = "initial.h",
               .type = T::kFloat,
               .scope = S::kSingleJoint,
               .help = "h(0), eq. (34)",
               FXSMC_KEY_F(initial.h),
-              .explore = Explore{-3.0, 3.0, false, 0}},
+              .explore = Explore{-3.0, 3.0, false, 0},
+              .check = kWithinMaxAbs,
+              .breaks = "1e12"},
     ConfigKey{.name = "initial.xhat11",
               .type = T::kFloat,
               .scope = S::kSingleJoint,
               .help = "x-hat11(0), not in the paper (interp-8)",
               .follows = "initial.xhat2",
-              FXSMC_KEY_F(initial.xhat11)},
+              FXSMC_KEY_F(initial.xhat11),
+              .check = kWithinMaxAbs,
+              .breaks = "1e12"},
     ConfigKey{.name = "initial.u1",
               .type = T::kFloat,
               .scope = S::kSingleJoint,
               .help = "u1(0), not in the paper (interp-8)",
-              FXSMC_KEY_F(initial.u1)},
+              FXSMC_KEY_F(initial.u1),
+              .check = kWithinMaxAbs,
+              .breaks = "1e12"},
     // [metrics]
     ConfigKey{.name = "metrics.convergence_tol",
               .type = T::kFloat,
               .scope = S::kAll,
-              .rule = "> 0",
               .help = "|error| <= tol from then on counts as converged (interp-10)",
               FXSMC_KEY_F(metrics.convergence_tol),
               .explore = Explore{1e-4, 0.1, true, 0},
-              .structural = true},
+              .structural = true,
+              .check = kPositive,
+              .breaks = "0"},
     ConfigKey{.name = "metrics.hf_cutoff_hz",
               .type = T::kFloat,
               .scope = S::kAll,
               .unit = "Hz",
-              .rule = "> 0",
               .help = "chattering: share of power above this frequency",
               FXSMC_KEY_F(metrics.hf_cutoff_hz),
-              .structural = true},
+              .structural = true,
+              .check = kPositive,
+              .breaks = "0"},
     ConfigKey{.name = "metrics.steady_from",
               .type = T::kFloat,
               .scope = S::kAll,
               .unit = "s",
-              .rule = ">= 0",
               .help = "chattering indexes use t >= steady_from",
               FXSMC_KEY_F(metrics.steady_from),
-              .structural = true},
+              .structural = true,
+              .check = kNonNegative,
+              .breaks = "-1"},
     // [output]
     ConfigKey{.name = "output.every",
               .type = T::kInt,
               .scope = S::kAll,
-              .rule = ">= 1",
               .help = "keep every N-th sample in the written time series (metrics use all)",
-              FXSMC_KEY_I(output.decimation)},
+              FXSMC_KEY_I(output.decimation),
+              .check = KeyCheck{C::kAtLeastOne},
+              .breaks = "0"},
     ConfigKey{.name = "output.decimation",
               .type = T::kInt,
               .scope = S::kAll,
-              .rule = ">= 1",
               .help = "the former name of output.every",
               .alias_of = "output.every",
-              FXSMC_KEY_I(output.decimation)},
+              FXSMC_KEY_I(output.decimation),
+              .check = KeyCheck{C::kAtLeastOne}},
     // [levant]: simulation.derivatives = "levant" (Levant's robust exact differentiator).
     ConfigKey{.name = "levant.order",
               .type = T::kInt,
               .scope = S::kAll,
               .rule = "2..5 (s2 needs x1''; Levant's coefficient table)",
               .help = "differentiator order",
-              FXSMC_KEY_I(extras.levant.order)},
+              FXSMC_KEY_I(extras.levant.order),
+              .breaks = "1",
+              .breaks_with = "simulation.derivatives=\"levant\""},
     ConfigKey{.name = "levant.lipschitz",
               .type = T::kFloat,
               .scope = S::kAll,
@@ -998,13 +1214,17 @@ const std::array kKeys{
               .rule = "> 0",
               .help = "L bounds |x1^(order+1)|",
               FXSMC_KEY_F(extras.levant.lipschitz),
-              .explore = Explore{1.0, 1e6, true, 0}},
+              .explore = Explore{1.0, 1e6, true, 0},
+              .breaks = "0",
+              .breaks_with = "simulation.derivatives=\"levant\""},
     ConfigKey{.name = "levant.lipschitz_q",
               .type = T::kFloat,
               .scope = S::kAll,
               .rule = ">= 0",
               .help = "L of the q' differentiator; 0 = levant.lipschitz",
-              FXSMC_KEY_F(extras.levant.lipschitz_q)},
+              FXSMC_KEY_F(extras.levant.lipschitz_q),
+              .breaks = "-1",
+              .breaks_with = "simulation.derivatives=\"levant\""},
     ConfigKey{.name = "levant.discretisation",
               .type = T::kEnum,
               .scope = S::kAll,
@@ -1020,7 +1240,10 @@ const std::array kKeys{
               .help = "L bounds |w'|, w = f(x2) - f(x̂2) + d the part of x1'' the controller does "
                       "not know (the paper: |d'| <= 1.1)",
               FXSMC_KEY_F(extras.known_input.lipschitz),
-              .explore = Explore{0.1, 100.0, true, 0}},
+              .explore = Explore{0.1, 100.0, true, 0},
+              .breaks = "0",
+              .breaks_with =
+                  "simulation.controller_mode=\"sampled\"; simulation.derivatives=\"known-input\""},
     ConfigKey{.name = "known_input.noise",
               .type = T::kFloat,
               .scope = S::kAll,
@@ -1028,14 +1251,20 @@ const std::array kKeys{
               .rule = ">= 0",
               .help = "the bound on the x1 measurement noise the observer is designed for "
                       "(sets its accuracy bound; docs/discretisation.md)",
-              FXSMC_KEY_F(extras.known_input.noise)},
+              FXSMC_KEY_F(extras.known_input.noise),
+              .breaks = "-1",
+              .breaks_with =
+                  "simulation.controller_mode=\"sampled\"; simulation.derivatives=\"known-input\""},
     ConfigKey{
         .name = "known_input.accuracy",
         .type = T::kFloat,
         .scope = S::kAll,
         .rule = ">= 0; > 0: the derived bound 6 L max(Ts, (noise/L)^(1/3)) must not exceed it",
         .help = "largest accepted error of the unknown-part estimate; 0 = no requirement",
-        FXSMC_KEY_F(extras.known_input.accuracy)},
+        FXSMC_KEY_F(extras.known_input.accuracy),
+        .breaks = "1e-9",
+        .breaks_with =
+            "simulation.controller_mode=\"sampled\"; simulation.derivatives=\"known-input\""},
     // [measurement]: the x1 sensor (all off by default).
     ConfigKey{.name = "measurement.noise",
               .type = T::kEnum,
@@ -1055,7 +1284,8 @@ const std::array kKeys{
               .rule = ">= 0",
               .help = "gaussian noise standard deviation",
               FXSMC_KEY_F(extras.measurement.noise_std),
-              .explore = Explore{0.0, 1e-2, false, 0}},
+              .explore = Explore{0.0, 1e-2, false, 0},
+              .breaks = "-1"},
     ConfigKey{.name = "measurement.noise_bound",
               .type = T::kFloat,
               .scope = S::kAll,
@@ -1063,7 +1293,8 @@ const std::array kKeys{
               .rule = ">= 0",
               .help = "uniform noise bound",
               FXSMC_KEY_F(extras.measurement.noise_bound),
-              .explore = Explore{0.0, 1e-2, false, 0}},
+              .explore = Explore{0.0, 1e-2, false, 0},
+              .breaks = "-1"},
     ConfigKey{.name = "measurement.seed",
               .type = T::kInt,
               .scope = S::kAll,
@@ -1077,7 +1308,8 @@ const std::array kKeys{
                 if (s < 0) return "must be non-negative";
                 c.extras.measurement.seed = static_cast<std::uint64_t>(s);
                 return {};
-              }},
+              },
+              .breaks = "-1"},
     ConfigKey{.name = "measurement.counts_per_rev",
               .type = T::kInt,
               .scope = S::kAll,
@@ -1089,14 +1321,16 @@ const std::array kKeys{
               .set = [](RunConfig& c, const KeyValue& v) -> std::string_view {
                 c.extras.measurement.counts_per_rev = std::get<int>(v);
                 return {};
-              }},
+              },
+              .breaks = "-1"},
     ConfigKey{.name = "measurement.delay_samples",
               .type = T::kInt,
               .scope = S::kAll,
               .rule = "whole samples, bounded",
               .help = "x1 sensor delay",
               FXSMC_KEY_I(extras.measurement.delay_samples),
-              .explore = Explore{0, 20, false, 1}},
+              .explore = Explore{0, 20, false, 1},
+              .breaks = "-1"},
     // [actuator]
     ConfigKey{.name = "actuator.u_max",
               .type = T::kFloat,
@@ -1105,16 +1339,20 @@ const std::array kKeys{
               .rule = ">= 0",
               .help = "saturation |u| <= u_max; 0 = off",
               FXSMC_KEY_F(extras.actuator.u_max),
-              .explore = Explore{0.0, 500.0, false, 0}},
+              .explore = Explore{0.0, 500.0, false, 0},
+              .breaks = "-1"},
     ConfigKey{.name = "actuator.anti_windup",
               .type = T::kBool,
               .scope = S::kAll,
+              .rule = "false with plant.model = \"two-link\" or \"urdf\" (single-joint only)",
               .help = "the observers see sat(u), u1 integrates conditionally (not the paper's)",
               FXSMC_KEY_B(extras.actuator.anti_windup),
               // a batch shares whether the laws run anti-windup (u_limit > 0); u_max is per lane
               .structural_value = [](const RunConfig& c) -> KeyValue {
                 return c.controller.u_limit > 0.0;
-              }},
+              },
+              .check = relation(anti_windup_rule),
+              .breaks = "true"},
     ConfigKey{.name = "output.mat",
               .type = T::kBool,
               .scope = S::kAll,
@@ -1310,7 +1548,7 @@ nlohmann::json schema_json() {
                      {"scope", kScopeNames.at(static_cast<std::size_t>(k.scope))},
                      {"applies_when", scope_condition(k.scope)},
                      {"unit", k.unit},
-                     {"rule", k.rule},
+                     {"rule", key_rule(k)},
                      {"help", k.help},
                      {"choices", std::vector<std::string_view>(k.choices.begin(), k.choices.end())},
                      {"follows", k.follows},
@@ -1364,12 +1602,138 @@ std::string config_reference_markdown() {
       if (const std::string_view s = scope_condition(k.scope); !s.empty())
         help += fmt::format(" ({})", s);
       md += fmt::format("| `{}` | {} | {} | {} | {} | {} |\n", k.name, type_text(k), k.unit,
-                        default_text(k), k.rule, help);
+                        default_text(k), key_rule(k), help);
     }
   }
   return md;
 }
 
 std::string schema_json_text() { return schema_json().dump(2); }
+
+std::string check_message(const KeyCheck& check, const RunConfig& c) {
+  std::string m;
+  switch (check.kind) {
+    case C::kNone:
+    case C::kRelation:
+      return {};
+    case C::kPositive:
+      m = "must be positive";
+      break;
+    case C::kNonNegative:
+      m = "must be non-negative";
+      break;
+    case C::kAtLeastOne:
+      m = "must be at least 1";
+      break;
+    case C::kWithinMaxAbs:
+      m = fmt::format("must not exceed simulation.max_abs = {} in magnitude", c.sim.max_abs);
+      break;
+  }
+  if (!check.why.empty()) fmt::format_to(std::back_inserter(m), " {}", check.why);
+  return m;
+}
+
+std::string key_rule(const ConfigKey& k) {
+  std::string r;
+  switch (k.check.kind) {
+    case C::kNone:
+    case C::kRelation:
+      return std::string(k.rule);
+    case C::kPositive:
+      r = "> 0";
+      break;
+    case C::kNonNegative:
+      r = ">= 0";
+      break;
+    case C::kAtLeastOne:
+      r = ">= 1";
+      break;
+    case C::kWithinMaxAbs:
+      r = "|x| <= simulation.max_abs";
+      break;
+  }
+  if (!k.check.why.empty()) fmt::format_to(std::back_inserter(r), " {}", k.check.why);
+  return r;
+}
+
+namespace {
+
+bool holds(C kind, double x, const RunConfig& c) {
+  switch (kind) {
+    case C::kPositive:
+      return x > 0.0;
+    case C::kNonNegative:
+      return x >= 0.0;
+    case C::kAtLeastOne:
+      return x >= 1.0;
+    case C::kWithinMaxAbs:
+      return std::abs(x) <= c.sim.max_abs;
+    case C::kNone:
+    case C::kRelation:
+      break;
+  }
+  return true;
+}
+
+/// The elements of a key's value as numbers and as the messages print them.
+struct Element {
+  double x{0.0};
+  std::string text;
+};
+
+std::vector<Element> elements(const KeyValue& value) {
+  std::vector<Element> out;
+  const auto number = [&](double x) { out.push_back({x, format_value(x)}); };
+  const auto integer = [&](int n) { out.push_back({static_cast<double>(n), std::to_string(n)}); };
+  std::visit(
+      [&](const auto& x) {
+        using V = std::decay_t<decltype(x)>;
+        if constexpr (std::is_same_v<V, double>) {
+          number(x);
+        } else if constexpr (std::is_same_v<V, int>) {
+          integer(x);
+        } else if constexpr (std::is_same_v<V, bool>) {
+          out.push_back({x ? 1.0 : 0.0, x ? "true" : "false"});
+        } else if constexpr (std::is_same_v<V, std::string>) {
+          out.push_back({0.0, fmt::format("\"{}\"", x)});
+        } else if constexpr (std::is_same_v<V, std::vector<double>>) {
+          for (const double e : x) number(e);
+        } else if constexpr (std::is_same_v<V, std::vector<int>>) {
+          for (const int e : x) integer(e);
+        } else {
+          for (const std::string& e : x) out.push_back({0.0, fmt::format("\"{}\"", e)});
+        }
+      },
+      value);
+  return out;
+}
+
+}  // namespace
+
+void check_keys(const RunConfig& c, Validator& v) {
+  Broken broken;
+  for (const ConfigKey& k : kKeys) {
+    // An alias is the same value as the key it names: checked once, under that key's name.
+    if (k.check.kind == C::kNone || !k.alias_of.empty() || !applies(k, c)) continue;
+    const std::vector<Element> xs = elements(k.get(c));
+    const bool array = k.type == KeyType::kFloatArray || k.type == KeyType::kIntArray ||
+                       k.type == KeyType::kStringArray;
+    std::string_view shown = k.name;  // the name the file used
+    for (const std::string& a : c.aliased) {
+      if (const ConfigKey* alias = find_key(a); alias != nullptr && alias->alias_of == k.name)
+        shown = alias->name;
+    }
+    for (std::size_t i = 0; i < xs.size(); ++i) {
+      const std::string name = array ? fmt::format("{}[{}]", shown, i) : std::string(shown);
+      if (k.check.kind == C::kRelation) {
+        broken.clear();
+        k.check.relation(c, i, broken);
+        for (const std::string& m : broken) v.fail(name, xs[i].text, m);
+      } else if (!holds(k.check.kind, xs[i].x, c)) {
+        v.fail(name, xs[i].text, check_message(k.check, c));
+      }
+    }
+  }
+}
 
 }  // namespace fxsmc

@@ -116,6 +116,8 @@ struct RunConfig {
   /// Keys that took their default (neither the file nor --set gave them), in schema order; the
   /// metrics.json echo lists them under "run"."defaults". Empty for a programmatic configuration.
   std::vector<std::string> defaulted;
+  /// Other names of keys (ConfigKey::alias_of) the file or --set used: messages name them.
+  std::vector<std::string> aliased;
 };
 
 /// Loads `path`, applies `overrides` ("key=value", value in TOML syntax), validates.

@@ -12,6 +12,7 @@
 #include <variant>
 #include <vector>
 
+#include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
 
 namespace fxsmc {
@@ -56,13 +57,33 @@ struct Explore {
   int step{0};      ///< 0: continuous, 1: integers, 2: odd integers
 };
 
+/// A key's rule as a check (issue 28): validate() enforces it and prints its message, and the
+/// reference pages print its rule, from this one declaration. Array keys are checked element by
+/// element (the message names "plant.m[1]").
+struct KeyCheck {
+  enum class Kind {
+    kNone,          ///< ConfigKey::rule is prose, enforced where it says (the reader, the library)
+    kPositive,      ///< > 0: "must be positive"
+    kNonNegative,   ///< >= 0: "must be non-negative"
+    kAtLeastOne,    ///< >= 1 (a count): "must be at least 1"
+    kWithinMaxAbs,  ///< |x| <= simulation.max_abs: the run would stop at t0
+    kRelation,      ///< `relation` decides and words it; ConfigKey::rule is its summary
+  };
+  Kind kind{Kind::kNone};
+  std::string_view why{};  ///< after the message and the rule: "(Assumption 1)"
+  /// kRelation: adds to `broken` the messages that element i of the key's value in `c` breaks.
+  void (*relation)(const RunConfig& c, std::size_t i, std::vector<std::string>& broken){nullptr};
+};
+
 struct ConfigKey {
   std::string_view name{};  ///< the dotted TOML key, e.g. "gains.a"
   KeyType type{KeyType::kFloat};
   std::size_t length{0};  ///< array keys: the number of elements (0: one per joint)
   KeyScope scope{KeyScope::kAll};
   std::string_view unit{};
-  std::string_view rule{};  ///< what validate() requires, with the equation it comes from
+  /// kNone and kRelation checks: what validate() requires, with the equation it comes from; the
+  /// other checks word their own rule (key_rule()).
+  std::string_view rule{};
   std::string_view help{};
   std::span<const std::string_view> choices{};  ///< kEnum: the accepted names, message order
   std::string_view follows{};   ///< absent: this key takes that key's value (xhat11 = xhat2)
@@ -79,6 +100,13 @@ struct ConfigKey {
   /// Where the lanes share something derived from the key rather than its value (e.g. whether
   /// the sensor is active at all, not its noise level): that value. Implies structural.
   KeyValue (*structural_value)(const RunConfig&){nullptr};
+  KeyCheck check{};
+  /// A TOML value that breaks the key's rule in the shipped configuration of its scope: the
+  /// schema-walking test (tests/test_schema.cpp) sets it and expects the rule's message.
+  std::string_view breaks{};
+  /// Other `--set` overrides under which `breaks` breaks the rule, "; "-separated (a levant key's
+  /// rule holds only with simulation.derivatives = "levant").
+  std::string_view breaks_with{};
 };
 
 /// Every key, in reading order (plant.model before the [plant] keys it selects).
@@ -95,6 +123,15 @@ struct ConfigKey {
 /// True when `top` (a top-level TOML key or table name) is a key or section of a run
 /// configuration: how the file-kind recogniser (src/io/file_kind.hpp) tells a run configuration.
 [[nodiscard]] bool is_run_config_name(std::string_view top) noexcept;
+
+/// The rule of `k` as the reference pages print it: a check's own wording ("> 0 (Assumption 1)")
+/// or the prose of ConfigKey::rule.
+[[nodiscard]] std::string key_rule(const ConfigKey& k);
+/// The message a broken simple check prints ("must be positive (Assumption 1)"); "" for kNone
+/// and kRelation.
+[[nodiscard]] std::string check_message(const KeyCheck& check, const RunConfig& c);
+/// Enforces the declared check of every key that applies to `c`, in table order.
+void check_keys(const RunConfig& c, Validator& v);
 
 /// Table 1 of the paper, the column of method `m` (the default [gains] of that method).
 [[nodiscard]] Gains table1_gains(Method m) noexcept;
