@@ -44,3 +44,59 @@ def test_controller_rejects_oracle_with_the_cli_message():
     cfg = fxsmc.load_config("configs/paper/ffsmc.toml", ["simulation.derivatives=\"oracle\""])
     with pytest.raises(fxsmc.ConfigError, match="oracle"):
         fxsmc.Controller(cfg)
+
+
+# Issue 30 item 5: every single-joint plant and reference the CLI takes. The measured x1 column
+# of a sampled `fxsmc simulate` (sensor noise and encoder included) fed to fxsmc.Controller at the
+# run's sample times gives back the run's u_cmd column to the bit (u, after the actuator, too
+# when no [actuator] limit is set).
+SAMPLED = ["simulation.controller_mode=\"sampled\"", "simulation.t_final=2",
+           "simulation.sample_time=0.002"]
+SENSOR = ["measurement.noise=\"gaussian\"", "measurement.noise_std=1e-4",
+          "measurement.counts_per_rev=4096"]
+
+
+@pytest.mark.parametrize("path,extra", [
+    ("configs/examples/manipulator_expression.toml", []),            # expression plant + ref
+    ("configs/examples/manipulator_expression.toml", SENSOR + ["simulation.derivatives=\"known-input\"",
+                                                               "method=\"ofsmc\""]),
+    ("configs/examples/user_pendulum.toml", []),                     # another expression plant
+    ("configs/paper/ffsmc.toml", SENSOR),                            # the paper case
+    ("configs/paper/ftsmc.toml", ["simulation.derivatives=\"levant\""]),
+    ("configs/paper/ofsmc.toml", ["simulation.switching=\"implicit\"",
+                                  "reference.model=\"expression\"", "reference.x1d=\"sin(2*t)\"",
+                                  "reference.x2d=\"2*cos(2*t)\"", "reference.x2d_dot=\"-4*sin(2*t)\""]),
+])
+def test_controller_returns_the_cli_u_column_to_the_bit(tmp_path, path, extra):
+    import numpy as np
+    from test_simulate import cli_simulate
+    sets = SAMPLED + extra
+    p, out = cli_simulate(tmp_path, path, sets)
+    assert p.returncode == 0, p.stderr
+    csv = np.genfromtxt(out / "timeseries.csv", delimiter=",", names=True)
+    cfg = fxsmc.load_config(path, sets)
+    ctrl = fxsmc.Controller(cfg)
+    assert ctrl.plant_model == cfg.get("plant.model")
+    assert ctrl.reference_model == cfg.get("reference.model")
+    m = round(ctrl.sample_time / cfg.get("simulation.step"))
+    assert m == 2
+    n = 0
+    for k in range(0, len(csv), m):
+        u = ctrl.update(float(csv["t"][k]), float(csv["x1_meas"][k]))
+        assert u == csv["u_cmd"][k], (k, u, csv["u_cmd"][k])
+        assert ctrl.last["dhat"] == csv["dhat"][k], k
+        n += 1
+    assert n > 900
+
+
+def test_controller_refuses_a_multi_joint_plant_naming_plant_model():
+    with pytest.raises(fxsmc.ConfigError, match=r"plant\.model = \"two-link\" is not supported by "
+                                                r"fxsmc\.Controller.*single-joint"):
+        fxsmc.Controller("configs/examples/two_link.toml")
+
+
+def test_controller_sample_time_argument_still_validated():
+    with pytest.raises(fxsmc.ConfigError, match=r"fxsmc\.Controller: sample_time = "):
+        fxsmc.Controller("configs/examples/manipulator_expression.toml", sample_time=-1.0)
+    c = fxsmc.Controller("configs/examples/manipulator_expression.toml", sample_time=0.005)
+    assert c.sample_time == 0.005 and math.isfinite(c.update(0.0, 2.0))

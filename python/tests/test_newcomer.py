@@ -83,7 +83,7 @@ def test_controller_sample_time_is_checked_not_replaced():
 
 
 @pytest.mark.parametrize("path, key, value", [
-    ("configs/examples/manipulator_expression.toml", "plant.model", '"expression"'),
+    # expression plants are supported since issue 30 (test_controller.py); multi-joint are not
     ("configs/examples/two_link.toml", "plant.model", '"two-link"'),
 ])
 def test_controller_on_an_unsupported_plant_raises_config_error(path, key, value):

@@ -109,6 +109,8 @@ class SampledController {
   [[nodiscard]] const SampledControllerConfig& config() const noexcept { return cfg_; }
   /// The designer's model the laws evaluate (this controller's own copy).
   [[nodiscard]] const Model& model() const noexcept { return ctrl_.model(); }
+  /// The reference the controller tracks (its own copy).
+  [[nodiscard]] const Ref& reference() const noexcept { return ref_; }
 
  private:
   static const SampledControllerConfig& checked(const SampledControllerConfig& c) {
