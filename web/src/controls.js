@@ -193,6 +193,10 @@ export class Controls {
       if (!sections.has(s)) sections.set(s, []);
       sections.get(s).push(entry);
     }
+    // within a section, the keys people tune first lead: the odd-integer exponents (explore
+    // step 2: p, q, m, n of the gains) follow the others (a, b, iota, r, beta, ...)
+    const oddInteger = (entry) => Boolean(entry.key.explore && entry.key.explore.step === 2);
+    for (const list of sections.values()) list.sort((x, y) => oddInteger(x) - oddInteger(y));
     // the method's key leads its group
     if (this.method) {
       const s = sections.get(sectionOf(this.method.name));

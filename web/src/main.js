@@ -9,6 +9,7 @@ import { Plots, PLOT_SIGNALS } from './plots.js';
 import { MetricsTable } from './metrics.js';
 import { splitElement } from './schema.js';
 import { readUrl, writeUrl } from './url.js';
+import { unitMap } from './units.js';
 
 const PRESETS = ['paper-ffsmc', 'paper-ftsmc', 'paper-ofsmc'];
 const DEBOUNCE_MS = 150;
@@ -34,7 +35,9 @@ let table = null;
 // The worker and the run queue: one run in flight, the newest request waits (an older waiting
 // one is dropped), a result that a newer request has superseded is not drawn.
 
-const worker = new Worker('worker.js');
+// Created by boot() once the base configuration is known: the first run travels in the
+// worker's URL and is done while the worker starts (worker.js).
+let worker = null;
 let nextId = 0;
 let inflight = null; // {id, t0}
 let waiting = null; // the request to post when the run in flight ends
@@ -67,11 +70,17 @@ function scheduleRun() {
   debounce = setTimeout(runNow, DEBOUNCE_MS);
 }
 
-worker.onmessage = (ev) => {
+const errorText = (err) => String(err && err.message ? err.message : err);
+
+function onWorkerMessage(ev) {
   const msg = ev.data;
   if (msg.type === 'ready') {
     schema = msg.schema;
-    start().catch((err) => fatal(String(err && err.message ? err.message : err)));
+    try {
+      start();
+    } catch (err) {
+      fatal(errorText(err));
+    }
   } else if (msg.type === 'fatal') {
     fatal(msg.message);
   } else if (msg.type === 'result') {
@@ -83,13 +92,21 @@ worker.onmessage = (ev) => {
       post(req); // superseded: skip drawing this one
       return;
     }
-    onResult(msg, t0).catch((err) => fatal(String(err && err.message ? err.message : err)));
+    onResult(msg, t0).catch((err) => fatal(errorText(err)));
   }
-};
-worker.onerror = (ev) => fatal(`worker: ${ev.message || 'failed to start'}`);
+}
 
+// An error that stops the page. Before the module has started it replaces the loading
+// indicator (the page has nothing else to show); later it joins the error list.
 function fatal(message) {
-  showErrors([{ message }]);
+  if (!schema) {
+    const box = $('loading');
+    box.classList.add('failed');
+    box.setAttribute('role', 'alert');
+    $('loading-text').textContent = `The simulator could not be loaded: ${message}`;
+  } else {
+    showErrors([{ message }]);
+  }
   body.dataset.state = 'error';
 }
 
@@ -113,6 +130,10 @@ async function onResult(msg, t0) {
   if (msg.config) {
     controls.update(msg.config, state.overrides, msg.defaulted || []);
     state.resolvedToml = msg.toml;
+    // units from the configuration echo (metrics.json "run"), the tables' units otherwise
+    const units = unitMap(schema.keys, msg.config);
+    plots.setUnits(units);
+    table.setUnits(units);
   }
   if (!msg.ok) {
     showErrors(msg.errors);
@@ -239,7 +260,7 @@ function download() {
 // ---------------------------------------------------------------------------------------------
 // Start: the schema is known; build the page and run what the URL says.
 
-async function start() {
+function start() {
   const sel = $('preset');
   for (const p of PRESETS) {
     const o = document.createElement('option');
@@ -280,13 +301,34 @@ async function start() {
   $('view-all').addEventListener('click', () => setView('all'));
   $('pin-btn').addEventListener('click', togglePin);
 
+  // The state boot() read from the URL; its run is already in flight (the worker's first).
+  setBase(state.base, [...state.overrides]);
+  setView(bootView || 'all');
+  writeUrl(state);
+  body.dataset.state = 'running';
+}
+
+let bootView = null; // the URL's view, applied by start()
+
+// Reads the URL, fetches the base configuration and starts the worker with the first run.
+async function boot() {
+  if (typeof WebAssembly !== 'object' || typeof Worker !== 'function') {
+    fatal('this browser runs no WebAssembly in a Web Worker');
+    return;
+  }
   const u = readUrl(location.search);
   let base;
   if (u.config !== null) base = { preset: null, toml: u.config, name: u.name || 'config.toml' };
   else base = await loadPreset(PRESETS.includes(u.preset) ? u.preset : PRESETS[0]);
-  setBase(base, u.overrides);
-  setView(u.view || 'all');
-  changed({ immediate: true });
+  state.base = base;
+  state.overrides = new Map(u.overrides);
+  bootView = u.view;
+  const first = request();
+  inflight = { id: first.id, t0: performance.now() };
+  worker = new Worker(`worker.js#${encodeURIComponent(JSON.stringify(first))}`);
+  worker.onmessage = onWorkerMessage;
+  worker.onerror = (ev) => fatal(`worker: ${ev.message || 'failed to start'}`);
 }
 
 body.dataset.state = 'loading';
+boot().catch((err) => fatal(errorText(err)));

@@ -3,6 +3,7 @@
 // pinned run. Above it: the run's status (ok / diverged / g-failure and why).
 
 import { getJsonPath } from './schema.js';
+import { mapUnit } from './units.js';
 
 const KIND_TITLES = {
   integral: 'Integrals (Table 2)',
@@ -11,8 +12,12 @@ const KIND_TITLES = {
   time: 'Run',
 };
 
-// The settling-time bounds of metrics.json's "bounds" shown first (the others follow).
+// The settling-time bounds of metrics.json's "bounds" shown first (the others follow), in s.
 const MAIN_BOUNDS = ['T1', 'T2', 'T'];
+const TIME_UNIT = 's';
+// A settling time: T1, T2, T and their variants (T1_exact, T2_exact_cascade, ...), not the
+// other entries of "bounds" (omega1, its source, ...).
+const isTimeBound = (k) => MAIN_BOUNDS.some((b) => k === b || k.startsWith(`${b}_`));
 
 function fmt(v) {
   if (v === undefined) return '';
@@ -42,6 +47,11 @@ export class MetricsTable {
   constructor(container, metricsSchema) {
     this.container = container;
     this.schema = metricsSchema || [];
+    this.unitMap = {}; // units.js unitMap(): the configuration's plant-level units
+  }
+
+  setUnits(map) {
+    this.unitMap = map || {};
   }
 
   render(current, pinned) {
@@ -59,7 +69,8 @@ export class MetricsTable {
       for (const m of metricsOf(kind)) {
         const title = [m.name, m.equation && `eq. ${m.equation}`, m.table2_row &&
           `Table 2: ${m.table2_row}`, `metrics.json: ${m.json}`].filter(Boolean).join('\n');
-        const unit = m.unit ? ` <span class="unit">[${esc(m.unit)}]</span>` : '';
+        const mu = mapUnit(m.unit, this.unitMap);
+        const unit = mu ? ` <span class="unit">[${esc(mu)}]</span>` : '';
         const v = current ? getJsonPath(current, m.json) : undefined;
         let cells = `<td class="val" data-json="${esc(m.json)}">${esc(fmt(v))}</td>`;
         if (pinned) cells += `<td class="val pin">${esc(fmt(getJsonPath(pinned, m.json)))}</td>`;
@@ -84,7 +95,8 @@ function boundRows(current, pinned) {
     const cls = MAIN_BOUNDS.includes(k) ? '' : ' class="minor"';
     let cells = `<td class="val" data-json="bounds/${esc(k)}">${esc(fmt(b[k]))}</td>`;
     if (pinned) cells += `<td class="val pin">${esc(fmt(pb[k]))}</td>`;
-    rows.push(`<tr${cls} title="metrics.json: bounds/${esc(k)}"><th>${esc(k)}</th>${cells}</tr>`);
+    const unit = isTimeBound(k) ? ` <span class="unit">[${TIME_UNIT}]</span>` : '';
+    rows.push(`<tr${cls} title="metrics.json: bounds/${esc(k)}"><th>${esc(k)}${unit}</th>${cells}</tr>`);
   }
   return rows;
 }

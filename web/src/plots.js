@@ -4,6 +4,8 @@
 // from the full traces whenever the window moves. A pinned run is drawn grey and dashed.
 
 import uPlot from 'uplot';
+import { tickLabels, axisSize } from './ticks.js';
+import { mapUnit } from './units.js';
 
 const PLOTS = [
   { title: 'Position: x1, x̂1, x1d', series: [
@@ -41,13 +43,18 @@ function lowerBound(t, x) {
   return lo;
 }
 
-// Tick labels: as many decimals as the tick spacing needs (uPlot's default stops at 3).
-function tickLabels(u, splits, axisIdx, space, incr) {
-  const a = Math.abs(incr);
-  if (a > 0 && (a < 1e-3 || a >= 1e6)) return splits.map((v) => (v === 0 ? '0' : v.toExponential(1)));
-  const dec = a > 0 ? Math.max(0, Math.min(10, -Math.floor(Math.log10(a) + 1e-9))) : 0;
-  return splits.map((v) => (Math.abs(v) < a / 2 ? '0' : v.toFixed(dec)));
+// Y tick labels (ticks.js: plain or engineering notation, whatever the signal's size); the last
+// labels are kept on the plot's element (data-yticks) for the browser test.
+function yTickLabels(box) {
+  return (u, splits, axisIdx, space, incr) => {
+    const labels = tickLabels(splits, incr);
+    box.dataset.yticks = labels.join(' ');
+    return labels;
+  };
 }
+
+// The y axis as wide as its longest label.
+const yAxisSize = (u, values) => axisSize(values);
 
 // Legend values: four significant digits.
 const legendValue = (u, v) => (v == null ? '--' : String(Number(v.toPrecision(4))));
@@ -122,6 +129,7 @@ export class Plots {
   constructor(container, onWindow = () => {}, units = {}) {
     this.container = container;
     this.units = units;
+    this.unitMap = {}; // units.js unitMap(): the configuration's plant-level units
     this.onWindow = onWindow;
     this.plots = [];
     this.traces = null; // {signal: Float64Array}
@@ -135,7 +143,21 @@ export class Plots {
 
   // The y-axis label: the units of the plot's signals, as the module's signal table gives them.
   axisUnit(spec) {
-    return [...new Set(spec.series.map((s) => this.units[s.sig]).filter(Boolean))].join(', ');
+    return [...new Set(spec.series.map((s) => mapUnit(this.units[s.sig], this.unitMap))
+      .filter(Boolean))].join(', ');
+  }
+
+  // The configuration's units (units.js unitMap()); relabels the y axes when they change.
+  setUnits(map) {
+    const next = map || {};
+    if (JSON.stringify(next) === JSON.stringify(this.unitMap)) return;
+    this.unitMap = next;
+    for (const { u, spec, box } of this.plots) {
+      const label = this.axisUnit(spec);
+      u.axes[1].label = label;
+      box.dataset.ylabel = label;
+      u.redraw(false, true);
+    }
   }
 
   build() {
@@ -158,12 +180,14 @@ export class Plots {
         scales: { x: { time: false } },
         series,
         axes: [{ label: 't [s]', labelSize: 16, size: 34 },
-          { label: this.axisUnit(spec), labelSize: 16, size: 60, values: tickLabels }],
+          { label: this.axisUnit(spec), labelSize: 16, size: yAxisSize, values: yTickLabels(box) }],
         cursor: { sync: { key: 'fxsmc-t', setSeries: false }, drag: { x: true, y: false } },
         legend: { live: true },
         hooks: { setScale: [(self, key) => { if (key === 'x') this.onScale(self); }] },
       }, [[], ...series.slice(1).map(() => [])], box);
-      this.plots.push({ u, spec });
+      box.dataset.xlabel = 't [s]';
+      box.dataset.ylabel = this.axisUnit(spec);
+      this.plots.push({ u, spec, box });
     }
   }
 

@@ -11,12 +11,14 @@
 //   i. "Load config": a file becomes the base (config= in the URL, which reproduces it)
 //   j. an error on an array element marks that element's control
 //   h. lint: no schema key name or leaf name as a quoted string in web/src/*.js
+//   k. loading state then metrics, labelled axes with readable ticks, gains tuned first first,
+//      bounds in s, the error state, plain headless Chromium with --virtual-time-budget
 // Writes <out>/web-test.json and <out>/web-screenshot.png; exit code = the number of failures.
 
 import fs from 'node:fs';
 import os from 'node:os';
 import path from 'node:path';
-import { spawnSync } from 'node:child_process';
+import { spawn, spawnSync } from 'node:child_process';
 import { fileURLToPath } from 'node:url';
 import puppeteer from 'puppeteer-core';
 import { serve } from '../serve.mjs';
@@ -439,6 +441,148 @@ try {
       `state ${st}; "${r.errors.join(' | ')}"; element [0] marked: ${r.element} (${r.others} marked), field shows ${r.field}`);
   } catch (err) {
     report('array element error marked', false, String(err && err.stack ? err.stack : err));
+  }
+
+  // k. the page reads well (issue 30 item 6): the loading state, then the metrics; labelled
+  // axes whose ticks read for any signal size; the gains people tune first; bounds in s; the
+  // error state when the module cannot start; plain headless Chromium with a virtual time
+  // budget gets the finished page (docs/web.md's screenshot recipe)
+  try {
+    const { tickLabels } = await import('../src/ticks.js');
+    const { unitMap, mapUnit } = await import('../src/units.js');
+    const tickCases = [
+      [[-2e-7, -1e-7, 0, 1e-7, 2e-7], 1e-7, ['-200n', '-100n', '0', '100n', '200n']],
+      [[0, 0.5, 1, 1.5], 0.5, ['0', '0.5', '1', '1.5']],
+      [[-0.004, -0.002, 0, 0.002], 0.002, ['-4m', '-2m', '0', '2m']],
+      [[0, 20000, 40000], 20000, ['0', '20k', '40k']],
+      [[1000.0001, 1000.0002], 1e-4, ['1000.0001', '1000.0002']],
+      [[-1.5e-5, 0, 1.5e-5], 1.5e-5, ['-15\u00b5', '0', '15\u00b5']],
+    ];
+    const tickBad = tickCases.filter(([sp, inc, want]) => tickLabels(sp, inc).join('|') !== want.join('|'))
+      .map(([sp, inc]) => `${sp} -> ${tickLabels(sp, inc).join(' ')}`);
+    const keys = [{ name: 'plant.position_unit', type: 'string', default: '"rad"' },
+      { name: 'plant.input_unit', type: 'string', default: '"N m"' }];
+    const umap = unitMap(keys, { plant: { position_unit: 'm', input_unit: 'V' } });
+    const unitBad = [['rad/s^2', 'm/s^2'], ['N m/s', 'V/s'], ['rad s', 'm s'], ['s', 's']]
+      .filter(([a, b]) => mapUnit(a, umap) !== b).map(([a]) => `${a} -> ${mapUnit(a, umap)}`);
+    const fallback = mapUnit('N m', unitMap([], { plant: {} }));
+    report('tick labels and units (ticks.js, units.js)', !tickBad.length && !unitBad.length && fallback === 'N m',
+      `${tickCases.length} tick cases${tickBad.length ? `; wrong: ${tickBad.join('; ')}` : ' as expected'}; ` +
+      `units with a plant-level key: ${unitBad.length ? unitBad.join('; ') : 'rad -> m, N m -> V'}; without: ${fallback}`);
+
+    // the states the page went through, recorded from the first byte
+    const page = await browser.newPage();
+    await page.setViewport({ width: 1400, height: 1000 });
+    await page.evaluateOnNewDocument(() => {
+      window.fxsmcStates = [];
+      const rec = () => {
+        const b = document.body;
+        if (!b) return;
+        const l = document.getElementById('loading');
+        const last = window.fxsmcStates[window.fxsmcStates.length - 1];
+        if (last && last.state === b.dataset.state) return;
+        window.fxsmcStates.push({
+          state: b.dataset.state,
+          loadingVisible: Boolean(l && getComputedStyle(l).display !== 'none'),
+          loadingText: l ? l.textContent.trim() : '',
+          metricCells: document.querySelectorAll('#metrics td.val').length,
+        });
+      };
+      new MutationObserver(rec).observe(document, { attributes: true, subtree: true, attributeFilter: ['data-state'] });
+      document.addEventListener('DOMContentLoaded', rec);
+    });
+    await page.goto(`${base}/index.html?preset=paper-ffsmc`, { waitUntil: 'load' });
+    const st = await waitDone(page);
+    const seen = await page.evaluate(() => window.fxsmcStates);
+    const first = seen[0] || {};
+    const done = seen.find((x) => x.state === 'done');
+    const loadingNow = await page.$eval('#loading', (e) => getComputedStyle(e).display);
+    report('loading state, then the metrics', st === 'done' && first.state === 'loading' && first.loadingVisible &&
+      /Loading/.test(first.loadingText) && done && done.metricCells > 0 && loadingNow === 'none',
+    `states ${seen.map((x) => x.state).join(' -> ')}; while loading the indicator ${first.loadingVisible ? 'shows' : 'is hidden'} ` +
+      `("${first.loadingText}"); done with ${done ? done.metricCells : 0} metric cells; indicator then ${loadingNow}`,
+    { states: seen });
+
+    // axes: every plot labelled (t [s] and the signals' units), ticks that differ from each other
+    const axes = await page.$$eval('#plots .plot', (bs) => bs.map((b) => ({
+      x: b.dataset.xlabel, y: b.dataset.ylabel, ticks: (b.dataset.yticks || '').split(' ').filter(Boolean),
+    })));
+    const axesOk = axes.length === 5 && axes.every((a) => a.x === 't [s]' && a.y && new Set(a.ticks).size >= 2);
+    // a small signal: zoom the e1 plot into the last 10 % of the run, where e1 is tiny
+    const over = await page.$$('#plots .plot .u-over');
+    const bb = await over[1].boundingBox();
+    const seq = await seqOf(page);
+    await page.mouse.move(bb.x + bb.width * 0.9, bb.y + bb.height / 2);
+    await page.mouse.down();
+    await page.mouse.move(bb.x + bb.width * 0.995, bb.y + bb.height / 2, { steps: 5 });
+    await page.mouse.up();
+    await new Promise((r) => setTimeout(r, 300));
+    const small = await page.$$eval('#plots .plot', (bs) => (bs[1].dataset.yticks || '').split(' ').filter(Boolean));
+    const smallOk = new Set(small).size >= 2 && small.some((x) => x !== '0');
+    report('labelled axes, ticks for any size', axesOk && smallOk,
+      `${axes.map((a) => `[${a.y}] ${a.ticks.join(' ')}`).join('; ')}; e1 zoomed into the last 10 %: ${small.join(' ')}`,
+      { axes, small_signal_ticks: small, seq });
+    await page.mouse.click(bb.x + bb.width / 2, bb.y + bb.height / 2, { count: 2 });
+
+    // the gains people tune first come first: the odd-integer exponents (slider step 2) last
+    const order = await page.$$eval('#controls details[data-section="gains"] .row', (rows) => rows.map((r) => ({
+      key: r.dataset.key, odd: Boolean(r.querySelector('input[type="range"][step="2"]')),
+    })));
+    const firstOdd = order.findIndex((r) => r.odd);
+    const orderOk = firstOdd > 0 && order.slice(firstOdd).every((r) => r.odd);
+    const boundUnits = await page.$$eval('#metrics tr[title^="metrics.json: bounds/"] th', (ths) => ths.map((t) => t.textContent));
+    const boundsOk = boundUnits.some((t) => /^T1 \[s\]$/.test(t)) && boundUnits.some((t) => /^T \[s\]$/.test(t));
+    report('gains tuned first come first; bounds in s', orderOk && boundsOk,
+      `gains: ${order.map((r) => r.key).join(', ')}; bounds: ${boundUnits.join(', ')}`);
+    await page.screenshot({ path: path.join(out, 'web-screenshot-axes.png') });
+    await page.close();
+
+    // the error state: a module that cannot be compiled
+    const broken = fs.mkdtempSync(path.join(tmp, 'broken-'));
+    fs.cpSync(dist, broken, { recursive: true });
+    fs.writeFileSync(path.join(broken, 'fxsmc.wasm'), 'not a WebAssembly module');
+    const bad = await serve(broken, { port: 0 });
+    try {
+      const ep = await browser.newPage();
+      await ep.setViewport({ width: 1400, height: 600 });
+      await ep.goto(`http://127.0.0.1:${bad.address().port}/index.html?preset=paper-ffsmc`, { waitUntil: 'load' });
+      const est = await waitDone(ep, 0, 30000);
+      const box = await ep.$eval('#loading', (e) => ({
+        shown: getComputedStyle(e).display !== 'none', failed: e.classList.contains('failed'),
+        role: e.getAttribute('role'), text: e.textContent.trim(),
+      }));
+      await ep.screenshot({ path: path.join(out, 'web-error.png') });
+      report('error state when the module cannot start', est === 'error' && box.shown && box.failed &&
+        box.role === 'alert' && /could not be loaded/.test(box.text), `state ${est}: "${box.text}"`);
+      await ep.close();
+    } finally {
+      bad.close();
+    }
+
+    // docs/web.md's recipe: plain headless Chromium, a virtual time budget, no puppeteer
+    // (asynchronously: this process serves the page, a blocking spawn would starve the server)
+    const headless = (extra) => new Promise((resolve) => {
+      const p = spawn(chromium, ['--headless', '--no-sandbox', '--disable-gpu', '--hide-scrollbars',
+        `--user-data-dir=${fs.mkdtempSync(path.join(tmp, 'chromium-'))}`,
+        '--window-size=1400,1000', '--virtual-time-budget=8000', extra,
+        `${base}/index.html?preset=paper-ffsmc`]);
+      let text = '';
+      p.stdout.on('data', (d) => { text += d; });
+      p.stderr.on('data', () => {});
+      const timer = setTimeout(() => p.kill('SIGKILL'), 120000);
+      p.on('close', (code) => {
+        clearTimeout(timer);
+        resolve({ code, stdout: text });
+      });
+    });
+    const vt = await headless('--dump-dom');
+    const vtState = (/<body[^>]*data-state="([^"]*)"/.exec(vt.stdout || '') || [])[1];
+    const vtShot = path.join(out, 'web-virtual-time.png');
+    await headless(`--screenshot=${vtShot}`);
+    report('headless --virtual-time-budget gets the finished page', vtState === 'done' && fs.existsSync(vtShot),
+      `--dump-dom: data-state="${vtState}"; --screenshot: ${fs.existsSync(vtShot) ? vtShot : 'none'}`);
+  } catch (err) {
+    report('page reads well', false, String(err && err.stack ? err.stack : err));
   }
 
   // h. lint: every schema key name and leaf name, as a quoted string, in web/src/*.js
