@@ -16,11 +16,8 @@
 namespace fxsmc {
 namespace {
 
-namespace fs = std::filesystem;
-using test::Outcome;
-using test::run_cli;
+using namespace test;  // tests/support: kCli, kSrc, fs, the process and compare helpers
 
-const std::string kCli = FXSMC_CLI;
 const fs::path kCorpus = fs::path(FXSMC_SOURCE_DIR) / "tests/data/bad_configs";
 
 std::vector<std::string> corpus() {

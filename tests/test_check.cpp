@@ -21,11 +21,8 @@
 namespace fxsmc {
 namespace {
 
-namespace fs = std::filesystem;
-using test::run_cli;
-using test::slurp;
+using namespace test;  // tests/support: kCli, kSrc, fs, the process and compare helpers
 
-const std::string kCli = FXSMC_CLI;
 constexpr const char* kPaper = FXSMC_SOURCE_DIR "/configs/paper/ffsmc.toml";
 constexpr const char* kPendulum = FXSMC_SOURCE_DIR "/configs/examples/user_pendulum.toml";
 constexpr const char* kTwoLink = FXSMC_SOURCE_DIR "/configs/examples/two_link.toml";

@@ -16,12 +16,8 @@
 namespace fxsmc {
 namespace {
 
-namespace fs = std::filesystem;
-using test::Outcome;
-using test::run_cli;
-using test::slurp;
+using namespace test;  // tests/support: kCli, kSrc, fs, the process and compare helpers
 
-const std::string kCli = FXSMC_CLI;
 const std::string kFfsmc = FXSMC_SOURCE_DIR "/configs/paper/ffsmc.toml";
 const std::string kPaper = FXSMC_SOURCE_DIR "/configs/paper";
 

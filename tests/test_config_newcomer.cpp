@@ -26,11 +26,8 @@
 namespace fxsmc {
 namespace {
 
-namespace fs = std::filesystem;
-using test::run_cli;
-using test::slurp;
+using namespace test;  // tests/support: kCli, kSrc, fs, the process and compare helpers
 
-const std::string kCli = FXSMC_CLI;
 const std::string kPaper = FXSMC_SOURCE_DIR "/configs/paper/ffsmc.toml";
 
 fs::path temp(const std::string& name) { return test::fresh_temp("newcomer", name); }

@@ -15,8 +15,7 @@
 namespace fxsmc {
 namespace {
 
-using test::near;
-using test::Tol;
+using namespace test;  // tests/support: kCli, kSrc, fs, the process and compare helpers
 // Relative tolerance: the hand computation and the library call pow() on the same numbers in a
 // different order; 1e-12 leaves room for a few hundred ulp of cancellation.
 constexpr double kRel = 1e-12;

@@ -28,8 +28,7 @@
 namespace fxsmc {
 namespace {
 
-namespace fs = std::filesystem;
-using test::g_allocs;
+using namespace test;  // tests/support: kCli, kSrc, fs, the process and compare helpers
 
 RunConfig paper(const std::string& m, std::vector<std::string> sets = {}) {
   return load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/paper/" + m + ".toml",

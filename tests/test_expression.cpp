@@ -21,13 +21,7 @@
 namespace fxsmc {
 namespace {
 
-namespace fs = std::filesystem;
-using test::near;
-using test::shell;
-using test::slurp;
-
-const std::string kSrc = FXSMC_SOURCE_DIR;
-const std::string kCli = FXSMC_CLI;
+using namespace test;  // tests/support: kCli, kSrc, fs, the process and compare helpers
 
 static_assert(Plant<ExpressionPlant>);
 static_assert(NominalModel<ExpressionModel>);

@@ -18,9 +18,7 @@
 namespace fxsmc {
 namespace {
 
-namespace fs = std::filesystem;
-
-const std::string kCli = FXSMC_CLI;
+using namespace test;  // tests/support: kCli, kSrc, fs, the process and compare helpers
 
 /// One shipped file of each kind, the command that runs it and its page.
 struct Kind {

@@ -26,15 +26,9 @@
 namespace fxsmc {
 namespace {
 
-namespace fs = std::filesystem;
+using namespace test;  // tests/support: kCli, kSrc, fs, the process and compare helpers
 using nlohmann::json;
-using test::near;
-using test::shell;
-using test::slurp;
-using test::Tol;
 
-const std::string kCli = FXSMC_CLI;
-const std::string kSrc = FXSMC_SOURCE_DIR;
 const std::array<const char*, 3> kMethods = {"ffsmc", "ftsmc", "ofsmc"};
 
 fs::path temp_dir(const std::string& name) { return test::fresh_temp("out", name); }

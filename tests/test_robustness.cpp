@@ -25,13 +25,8 @@
 namespace fxsmc {
 namespace {
 
-namespace fs = std::filesystem;
-using test::Outcome;
-using test::run_cli;
-using test::slurp;
+using namespace test;  // tests/support: kCli, kSrc, fs, the process and compare helpers
 
-const std::string kCli = FXSMC_CLI;
-const std::string kSrc = FXSMC_SOURCE_DIR;
 const std::string kFfsmc = kSrc + "/configs/paper/ffsmc.toml";
 const std::string kUnstable = kSrc + "/configs/examples/unstable.toml";
 

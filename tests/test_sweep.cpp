@@ -24,12 +24,7 @@
 namespace fxsmc {
 namespace {
 
-namespace fs = std::filesystem;
-using test::shell;
-using test::slurp;
-
-const std::string kCli = FXSMC_CLI;
-const std::string kSrc = FXSMC_SOURCE_DIR;
+using namespace test;  // tests/support: kCli, kSrc, fs, the process and compare helpers
 
 fs::path temp_dir(const std::string& name) { return test::fresh_temp("sweep", name); }
 

@@ -22,10 +22,7 @@
 namespace fxsmc {
 namespace {
 
-namespace fs = std::filesystem;
-using test::near;
-using test::shell;
-using test::slurp;
+using namespace test;  // tests/support: kCli, kSrc, fs, the process and compare helpers
 using Vec = TwoLinkArm::Vec;
 
 static_assert(MultiPlant<TwoLinkArm>);

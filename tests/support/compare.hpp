@@ -14,6 +14,11 @@
 
 namespace fxsmc::test {
 
+namespace fs = std::filesystem;
+/// The CLI under test and the source tree (tests/CMakeLists.txt defines both for every test).
+inline const std::string kCli = FXSMC_CLI;
+inline const std::string kSrc = FXSMC_SOURCE_DIR;
+
 enum class Tol { kAbs, kRel };
 
 inline ::testing::AssertionResult near(double actual, double expected, double tol,

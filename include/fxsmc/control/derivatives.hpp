@@ -20,18 +20,10 @@ enum class DerivativeSource {
   kKnownInput,  ///< sampled mode: observer with the known input f̂ + g u (control/known_input.hpp)
 };
 
-template <>
-struct EnumNames<DerivativeSource> {
-  static constexpr std::array<EnumName<DerivativeSource>, 5> kList{
-      {{DerivativeSource::kBackwardDifference, "backward-difference"},
-       {DerivativeSource::kObserver, "observer"},
-       {DerivativeSource::kOracle, "oracle"},
-       {DerivativeSource::kLevant, "levant"},
-       {DerivativeSource::kKnownInput, "known-input"}}};
-};
-[[nodiscard]] inline std::string_view to_string(DerivativeSource v) noexcept {
-  return enum_name(v);
-}
+FXSMC_ENUM_NAMES(DerivativeSource, {DerivativeSource::kBackwardDifference, "backward-difference"},
+                 {DerivativeSource::kObserver, "observer"}, {DerivativeSource::kOracle, "oracle"},
+                 {DerivativeSource::kLevant, "levant"},
+                 {DerivativeSource::kKnownInput, "known-input"});
 [[nodiscard]] inline bool parse_derivative_source(std::string_view s,
                                                   DerivativeSource& out) noexcept {
   return parse_enum(s, out);

@@ -37,15 +37,8 @@ namespace fxsmc {
 
 enum class LevantDiscretisation { kEuler, kHomogeneous };
 
-template <>
-struct EnumNames<LevantDiscretisation> {
-  static constexpr std::array<EnumName<LevantDiscretisation>, 2> kList{
-      {{LevantDiscretisation::kHomogeneous, "homogeneous"},
-       {LevantDiscretisation::kEuler, "euler"}}};
-};
-[[nodiscard]] inline std::string_view to_string(LevantDiscretisation v) noexcept {
-  return enum_name(v);
-}
+FXSMC_ENUM_NAMES(LevantDiscretisation, {LevantDiscretisation::kHomogeneous, "homogeneous"},
+                 {LevantDiscretisation::kEuler, "euler"});
 [[nodiscard]] inline bool parse_levant_discretisation(std::string_view s,
                                                       LevantDiscretisation& out) noexcept {
   return parse_enum(s, out);

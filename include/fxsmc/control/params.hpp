@@ -36,12 +36,8 @@ struct MethodTraits {
   return {};
 }
 
-template <>
-struct EnumNames<Method> {
-  static constexpr std::array<EnumName<Method>, 3> kList{
-      {{Method::kFfsmc, "ffsmc"}, {Method::kFtsmc, "ftsmc"}, {Method::kOfsmc, "ofsmc"}}};
-};
-[[nodiscard]] inline std::string_view to_string(Method v) noexcept { return enum_name(v); }
+FXSMC_ENUM_NAMES(Method, {Method::kFfsmc, "ffsmc"}, {Method::kFtsmc, "ftsmc"},
+                 {Method::kOfsmc, "ofsmc"});
 [[nodiscard]] inline bool parse_method(std::string_view s, Method& out) noexcept {
   return parse_enum(s, out);
 }

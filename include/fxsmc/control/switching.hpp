@@ -13,11 +13,6 @@
 namespace fxsmc {
 
 enum class Switching { kExplicit, kImplicit };
-template <>
-struct EnumNames<Switching> {
-  static constexpr std::array<EnumName<Switching>, 2> kList{
-      {{Switching::kExplicit, "explicit"}, {Switching::kImplicit, "implicit"}}};
-};
-[[nodiscard]] inline std::string_view to_string(Switching v) noexcept { return enum_name(v); }
+FXSMC_ENUM_NAMES(Switching, {Switching::kExplicit, "explicit"}, {Switching::kImplicit, "implicit"});
 
 }  // namespace fxsmc

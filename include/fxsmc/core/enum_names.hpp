@@ -15,9 +15,18 @@ struct EnumName {
   std::string_view name;
 };
 
-/// Specialised next to each enum: `static constexpr std::array<EnumName<E>, N> kList`.
+/// Specialised next to each enum by FXSMC_ENUM_NAMES: `static constexpr std::array kList`.
 template <class E>
 struct EnumNames;
+
+/// Declares the names of enum E, in the order messages list them, and its to_string:
+/// `FXSMC_ENUM_NAMES(Switching, {Switching::kExplicit, "explicit"}, {...});`
+#define FXSMC_ENUM_NAMES(E, ...)                                             \
+  template <>                                                                \
+  struct EnumNames<E> {                                                      \
+    static constexpr auto kList = std::to_array<EnumName<E>>({__VA_ARGS__}); \
+  };                                                                         \
+  [[nodiscard]] inline std::string_view to_string(E v) noexcept { return enum_name(v); }
 
 /// The name of `e` ("?" for a value outside the list).
 template <class E>

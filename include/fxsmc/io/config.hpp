@@ -40,21 +40,11 @@ struct OutputSettings {
 enum class PlantKind { kManipulator, kExpression, kTwoLink, kUrdf };
 /// [reference] model: the sinusoid of eq. (35) ("paper"; "sinusoid" per joint) or expressions.
 enum class ReferenceKind { kPaper, kExpression };
-template <>
-struct EnumNames<PlantKind> {
-  static constexpr std::array<EnumName<PlantKind>, 4> kList{
-      {{PlantKind::kManipulator, "manipulator"},
-       {PlantKind::kExpression, "expression"},
-       {PlantKind::kTwoLink, "two-link"},
-       {PlantKind::kUrdf, "urdf"}}};
-};
-[[nodiscard]] inline std::string_view to_string(PlantKind v) noexcept { return enum_name(v); }
-template <>
-struct EnumNames<ReferenceKind> {
-  static constexpr std::array<EnumName<ReferenceKind>, 2> kList{
-      {{ReferenceKind::kPaper, "paper"}, {ReferenceKind::kExpression, "expression"}}};
-};
-[[nodiscard]] inline std::string_view to_string(ReferenceKind v) noexcept { return enum_name(v); }
+FXSMC_ENUM_NAMES(PlantKind, {PlantKind::kManipulator, "manipulator"},
+                 {PlantKind::kExpression, "expression"}, {PlantKind::kTwoLink, "two-link"},
+                 {PlantKind::kUrdf, "urdf"});
+FXSMC_ENUM_NAMES(ReferenceKind, {ReferenceKind::kPaper, "paper"},
+                 {ReferenceKind::kExpression, "expression"});
 
 /// plant.model = "two-link": the arm, and per joint a reference, initial conditions and gains.
 struct TwoLinkConfig {

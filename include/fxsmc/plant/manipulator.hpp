@@ -18,14 +18,8 @@ namespace fxsmc {
 /// Where d enters: eq. (33) (x2' = f + g u + d, the default) or eq. (31) (J q'' + ... + d = u,
 /// i.e. x2' = f + g u - d/J). See docs/interpretation.md#4.
 enum class DisturbanceEntry { kEq33, kEq31 };
-template <>
-struct EnumNames<DisturbanceEntry> {
-  static constexpr std::array<EnumName<DisturbanceEntry>, 2> kList{
-      {{DisturbanceEntry::kEq33, "eq33"}, {DisturbanceEntry::kEq31, "eq31"}}};
-};
-[[nodiscard]] inline std::string_view to_string(DisturbanceEntry v) noexcept {
-  return enum_name(v);
-}
+FXSMC_ENUM_NAMES(DisturbanceEntry, {DisturbanceEntry::kEq33, "eq33"},
+                 {DisturbanceEntry::kEq31, "eq31"});
 
 /// eq. (32), (35), (36). SI units.
 struct ManipulatorParams {

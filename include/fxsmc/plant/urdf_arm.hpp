@@ -74,23 +74,12 @@ struct UrdfJoint {
 /// The URDF's joint position limits in the true dynamics (plant.limits): not applied, or a
 /// one-sided spring-damper past each limit.
 enum class UrdfLimits { kIgnore, kSpring };
-template <>
-struct EnumNames<UrdfLimits> {
-  static constexpr std::array<EnumName<UrdfLimits>, 2> kList{
-      {{UrdfLimits::kIgnore, "ignore"}, {UrdfLimits::kSpring, "spring"}}};
-};
-[[nodiscard]] inline std::string_view to_string(UrdfLimits v) noexcept { return enum_name(v); }
+FXSMC_ENUM_NAMES(UrdfLimits, {UrdfLimits::kIgnore, "ignore"}, {UrdfLimits::kSpring, "spring"});
 
 /// What the controllers know of the arm (plant.nominal).
 enum class UrdfNominal { kFixed, kDiagonal, kComputedTorque };
-template <>
-struct EnumNames<UrdfNominal> {
-  static constexpr std::array<EnumName<UrdfNominal>, 3> kList{
-      {{UrdfNominal::kFixed, "fixed"},
-       {UrdfNominal::kDiagonal, "diagonal"},
-       {UrdfNominal::kComputedTorque, "computed-torque"}}};
-};
-[[nodiscard]] inline std::string_view to_string(UrdfNominal v) noexcept { return enum_name(v); }
+FXSMC_ENUM_NAMES(UrdfNominal, {UrdfNominal::kFixed, "fixed"}, {UrdfNominal::kDiagonal, "diagonal"},
+                 {UrdfNominal::kComputedTorque, "computed-torque"});
 
 /// Largest number of controlled joints a URDF configuration may have (the run path is compiled
 /// for 1..kMaxUrdfJoints joints).

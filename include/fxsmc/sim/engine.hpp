@@ -41,12 +41,8 @@ namespace fxsmc {
 /// simulation.controller_mode: "continuous" (controller in every RK4 stage, Simulink parity) or
 /// "sampled" (SampledController at simulation.sample_time, u held in between; sim/sampled.hpp).
 enum class ControllerMode { kContinuous, kSampled };
-template <>
-struct EnumNames<ControllerMode> {
-  static constexpr std::array<EnumName<ControllerMode>, 2> kList{
-      {{ControllerMode::kContinuous, "continuous"}, {ControllerMode::kSampled, "sampled"}}};
-};
-[[nodiscard]] inline std::string_view to_string(ControllerMode v) noexcept { return enum_name(v); }
+FXSMC_ENUM_NAMES(ControllerMode, {ControllerMode::kContinuous, "continuous"},
+                 {ControllerMode::kSampled, "sampled"});
 
 struct SimSettings {
   double t0{0.0};

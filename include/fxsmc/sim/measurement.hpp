@@ -28,13 +28,8 @@ namespace fxsmc {
 
 enum class NoiseKind { kNone, kGaussian, kUniform };
 
-template <>
-struct EnumNames<NoiseKind> {
-  static constexpr std::array<EnumName<NoiseKind>, 3> kList{{{NoiseKind::kNone, "none"},
-                                                             {NoiseKind::kGaussian, "gaussian"},
-                                                             {NoiseKind::kUniform, "uniform"}}};
-};
-[[nodiscard]] inline std::string_view to_string(NoiseKind v) noexcept { return enum_name(v); }
+FXSMC_ENUM_NAMES(NoiseKind, {NoiseKind::kNone, "none"}, {NoiseKind::kGaussian, "gaussian"},
+                 {NoiseKind::kUniform, "uniform"});
 [[nodiscard]] inline bool parse_noise_kind(std::string_view s, NoiseKind& out) noexcept {
   return parse_enum(s, out);
 }

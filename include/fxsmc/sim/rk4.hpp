@@ -10,12 +10,7 @@ namespace fxsmc {
 
 enum class Integrator { kRk4, kEuler };
 
-template <>
-struct EnumNames<Integrator> {
-  static constexpr std::array<EnumName<Integrator>, 2> kList{
-      {{Integrator::kRk4, "rk4"}, {Integrator::kEuler, "euler"}}};
-};
-[[nodiscard]] inline std::string_view to_string(Integrator v) noexcept { return enum_name(v); }
+FXSMC_ENUM_NAMES(Integrator, {Integrator::kRk4, "rk4"}, {Integrator::kEuler, "euler"});
 [[nodiscard]] inline bool parse_integrator(std::string_view s, Integrator& out) noexcept {
   return parse_enum(s, out);
 }

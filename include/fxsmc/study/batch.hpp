@@ -31,25 +31,14 @@ namespace fxsmc {
 
 /// `--engine`: one run at a time (the scalar engine) or batches of runs (the SIMD engine).
 enum class EngineKind { kScalar, kSimd };
-template <>
-struct EnumNames<EngineKind> {
-  static constexpr std::array<EnumName<EngineKind>, 2> kList{
-      {{EngineKind::kScalar, "scalar"}, {EngineKind::kSimd, "simd"}}};
-};
-[[nodiscard]] inline std::string_view to_string(EngineKind e) noexcept { return enum_name(e); }
+FXSMC_ENUM_NAMES(EngineKind, {EngineKind::kScalar, "scalar"}, {EngineKind::kSimd, "simd"});
 /// The engine of every sweep, settle and tune API and command unless one is named (--engine).
 inline constexpr EngineKind kDefaultEngine = EngineKind::kSimd;
 
 /// The instruction-set levels of the batch engine, narrowest first.
 enum class SimdLevel { kScalar, kSse2, kAvx2, kAvx512 };
-template <>
-struct EnumNames<SimdLevel> {
-  static constexpr std::array<EnumName<SimdLevel>, 4> kList{{{SimdLevel::kScalar, "scalar"},
-                                                             {SimdLevel::kSse2, "sse2"},
-                                                             {SimdLevel::kAvx2, "avx2"},
-                                                             {SimdLevel::kAvx512, "avx512"}}};
-};
-[[nodiscard]] inline std::string_view to_string(SimdLevel l) noexcept { return enum_name(l); }
+FXSMC_ENUM_NAMES(SimdLevel, {SimdLevel::kScalar, "scalar"}, {SimdLevel::kSse2, "sse2"},
+                 {SimdLevel::kAvx2, "avx2"}, {SimdLevel::kAvx512, "avx512"});
 
 /// The widest level this CPU runs (cpuid), before any cap.
 [[nodiscard]] SimdLevel detected_simd_level() noexcept;
