@@ -993,9 +993,9 @@ void validate_urdf(const RunConfig& c, Validator& v) {
   const int n = robot->dofs();
   if (n > kMaxUrdfJoints) {
     v.fail("plant.joints", fmt::format("({} joints)", n),
-           fmt::format("controls more than {} joints (the most a URDF run is compiled for); "
-                       "list the joints to control in plant.joints",
-                       kMaxUrdfJoints));
+           fmt::format("controls more than {} joints ({}); list at most {} joints to control "
+                       "in plant.joints (the others are locked)",
+                       kMaxUrdfJoints, kMaxUrdfJointsReason, kMaxUrdfJoints));
   }
   const std::string names = fmt::format("{}", fmt::join(robot->joint_names(), ", "));
   const auto sized = [&](const char* key, std::size_t size) {

@@ -1,7 +1,10 @@
 // fxsmc_urdf.so: a URDF's dynamics by DART (src/plant/urdf_module.hpp). DART lives in this file
 // only; libfxsmc loads it on first use (core/module.hpp), so a process that never reads a URDF
 // never loads DART. DART's own joint damping, springs, Coulomb friction and limits are zeroed
-// (plant/urdf_robot.hpp says why).
+// (plant/urdf_robot.hpp says why). DART's log (std::cerr, std::cout) and urdfdom's
+// (console_bridge) are captured while the module works and handed back, not printed.
+#include <console_bridge/console.h>
+
 #include <Eigen/Core>
 #include <algorithm>
 #include <dart/dynamics/BodyNode.hpp>
@@ -10,6 +13,8 @@
 #include <dart/dynamics/Skeleton.hpp>
 #include <dart/dynamics/WeldJoint.hpp>
 #include <dart/utils/urdf/DartLoader.hpp>
+#include <iostream>
+#include <sstream>
 
 #include "urdf_module.hpp"
 
@@ -99,12 +104,82 @@ class DartDynamics final : public Dynamics {
   int n_{0};
 };
 
-void load(const LoadArgs& a, Loaded& out) {
+/// Collects what DART prints (std::cerr, std::cout) and what urdfdom logs (console_bridge)
+/// while it lives, one entry per line: ANSI colours and DART's "Warning [File.cpp:12]" prefix
+/// removed. The streams are the process's: the caller serialises (src/plant/urdf_robot.cpp).
+class Capture final : public console_bridge::OutputHandler {
+ public:
+  Capture() : err_(std::cerr.rdbuf(buf_.rdbuf())), out_(std::cout.rdbuf(buf_.rdbuf())) {
+    previous_ = console_bridge::getOutputHandler();
+    console_bridge::useOutputHandler(this);
+  }
+  Capture(const Capture&) = delete;
+  Capture& operator=(const Capture&) = delete;
+  Capture(Capture&&) = delete;
+  Capture& operator=(Capture&&) = delete;
+  ~Capture() override { restore(); }
+  void log(const std::string& text, console_bridge::LogLevel /*level*/, const char* /*file*/,
+           int /*line*/) override {
+    buf_ << text << '\n';
+  }
+  /// The captured lines (and the streams given back).
+  std::vector<std::string> lines() {
+    restore();
+    std::vector<std::string> out;
+    std::istringstream in(buf_.str());
+    for (std::string l; std::getline(in, l);) {
+      std::string c;  // without ANSI escapes
+      for (std::size_t i = 0; i < l.size(); ++i) {
+        if (l[i] == '\033') {
+          while (i < l.size() && l[i] != 'm') ++i;
+        } else {
+          c += l[i];
+        }
+      }
+      for (const char* level : {"Warning [", "Error [", "Msg [", "Dbg ["}) {
+        if (c.rfind(level, 0) == 0) {
+          const std::size_t close = c.find("] ");
+          if (close != std::string::npos) c = c.substr(close + 2);
+        }
+      }
+      while (!c.empty() && (c.back() == ' ' || c.back() == '\r')) c.pop_back();
+      if (!c.empty()) out.push_back(c);
+    }
+    return out;
+  }
+
+ private:
+  void restore() {
+    if (restored_) return;
+    restored_ = true;
+    std::cerr.rdbuf(err_);
+    std::cout.rdbuf(out_);
+    console_bridge::useOutputHandler(previous_);
+  }
+  std::ostringstream buf_;
+  std::streambuf* err_;
+  std::streambuf* out_;
+  console_bridge::OutputHandler* previous_{nullptr};
+  bool restored_{false};
+};
+
+class DartModel final : public Model {
+ public:
+  explicit DartModel(dart::dynamics::SkeletonPtr s) : skel(std::move(s)) {}
+  dart::dynamics::SkeletonPtr skel;
+};
+
+std::string abi_error(int abi) {
+  return "fxsmc_urdf.so was built for another fxsmc (interface " + std::to_string(kAbi) +
+         ", asked for " + std::to_string(abi) + ")";
+}
+
+void parse(const ParseArgs& a, Parsed& out) {
   if (a.abi != kAbi) {
-    out.error = "fxsmc_urdf.so was built for another fxsmc (interface " + std::to_string(kAbi) +
-                ", asked for " + std::to_string(a.abi) + ")";
+    out.error = abi_error(a.abi);
     return;
   }
+  Capture cap;
   dart::utils::DartLoader::Options opt;
   opt.mDefaultRootJointType = dart::utils::DartLoader::RootJointType::FIXED;
   // A link without <inertial> is massless (as URDF means it), not DART's default 1 kg.
@@ -118,11 +193,21 @@ void load(const LoadArgs& a, Loaded& out) {
   dart::utils::DartLoader loader(opt);
   dart::dynamics::SkeletonPtr skel =
       loader.parseSkeletonString(a.text, dart::common::Uri::createFromPath(a.path));
+  out.log = cap.lines();
   if (skel == nullptr) {
-    out.error =
-        "could not be read as a URDF by DART (" + a.path + "; its parser's message is above)";
+    out.error = "could not be read as a URDF by DART";
     return;
   }
+  out.model = std::make_unique<DartModel>(std::move(skel));
+}
+
+void load(const LoadArgs& a, Loaded& out) {
+  if (a.abi != kAbi) {
+    out.error = abi_error(a.abi);
+    return;
+  }
+  Capture cap;
+  dart::dynamics::SkeletonPtr skel = static_cast<const DartModel*>(a.model)->skel->cloneSkeleton();
   // Lock (weld at q = 0) every joint with degrees of freedom that is not controlled.
   std::vector<std::string> lock;
   for (std::size_t i = 0; i < skel->getNumJoints(); ++i) {
@@ -153,14 +238,19 @@ void load(const LoadArgs& a, Loaded& out) {
       b->setInertia(in);
     }
   }
+  out.log = cap.lines();
   out.dynamics = std::move(dyn);
 }
 
 }  // namespace
 }  // namespace fxsmc::urdf_module
 
-// The module's one entry point (core/module.hpp looks it up by this name).
-extern "C" __attribute__((visibility("default"))) void fxsmc_urdf_load_v1(
+// The module's entry points (core/module.hpp looks them up by these names).
+extern "C" __attribute__((visibility("default"))) void fxsmc_urdf_parse_v2(
+    const fxsmc::urdf_module::ParseArgs& args, fxsmc::urdf_module::Parsed& out) {
+  fxsmc::urdf_module::parse(args, out);
+}
+extern "C" __attribute__((visibility("default"))) void fxsmc_urdf_load_v2(
     const fxsmc::urdf_module::LoadArgs& args, fxsmc::urdf_module::Loaded& out) {
   fxsmc::urdf_module::load(args, out);
 }

@@ -1,6 +1,8 @@
 // The interface between libfxsmc (src/plant/urdf_robot.cpp) and the DART module fxsmc_urdf.so
 // (src/plant/urdf_dart_module.cpp), loaded on first use (core/module.hpp). Both are built by the
 // same compiler in the same build: C++ types cross the boundary; kUrdfModuleAbi guards the rest.
+// parse() reads a URDF once (libfxsmc caches its Model per file, docs/robots.md); load() builds
+// each robot from that Model (a clone of its skeleton). Both return DART's own log.
 #pragma once
 
 #include <array>
@@ -10,9 +12,10 @@
 
 namespace fxsmc::urdf_module {
 
-inline constexpr int kAbi = 1;
+inline constexpr int kAbi = 2;
 inline constexpr const char* kName = "fxsmc_urdf";
-inline constexpr const char* kEntry = "fxsmc_urdf_load_v1";
+inline constexpr const char* kParseEntry = "fxsmc_urdf_parse_v2";
+inline constexpr const char* kEntry = "fxsmc_urdf_load_v2";
 
 /// One robot's rigid-body dynamics (plant/urdf_robot.hpp documents each call). One indirect call
 /// per evaluation, against DART's own O(n) recursions behind it. The evaluations are non-const:
@@ -37,24 +40,51 @@ class Dynamics {
   [[nodiscard]] virtual double energy(const double* q, const double* qd) noexcept = 0;
 };
 
-/// What the module is asked to build: the checked URDF text and the controlled joints.
+/// A URDF as DART read it, before any joint is locked (opaque to libfxsmc; never modified).
+class Model {
+ public:
+  Model() = default;
+  Model(const Model&) = delete;
+  Model& operator=(const Model&) = delete;
+  Model(Model&&) = delete;
+  Model& operator=(Model&&) = delete;
+  virtual ~Model() = default;
+};
+
+/// What the module is asked to read: the checked URDF text, its geometry removed.
+struct ParseArgs {
+  int abi{kAbi};
+  std::string text;  ///< the URDF without <visual>, <collision>, <material> (already checked)
+  std::string path;  ///< the file (its folder is DART's base URI)
+};
+
+/// What it answers: the model, or `error` (DART could not read the text). `log`: each line
+/// DART, urdfdom or console_bridge printed meanwhile (captured, not printed), in order.
+struct Parsed {
+  std::unique_ptr<Model> model;
+  std::vector<std::string> log;
+  std::string error;
+};
+
+/// What the module is asked to build from a parsed Model: the controlled joints.
 struct LoadArgs {
   int abi{kAbi};
-  std::string text;                 ///< the URDF file's contents (already checked as XML)
-  std::string path;                 ///< the file (relative mesh and package URIs)
+  const Model* model{nullptr};
   std::vector<std::string> joints;  ///< controlled joints, in state order (all movable, checked)
   std::array<double, 3> gravity{};  ///< m/s^2
   double mass_scale{1.0};
 };
 
-/// What it answers: the dynamics, or `error` (DART could not read the file).
+/// What it answers: the dynamics, or `error`.
 struct Loaded {
   std::unique_ptr<Dynamics> dynamics;
   std::vector<double> damping;   ///< <dynamics damping> per controlled joint (N m s/rad)
   std::vector<double> friction;  ///< <dynamics friction> per controlled joint (N m)
+  std::vector<std::string> log;
   std::string error;
 };
 
+using ParseFn = void (*)(const ParseArgs& args, Parsed& out);
 using LoadFn = void (*)(const LoadArgs& args, Loaded& out);
 
 }  // namespace fxsmc::urdf_module

@@ -72,8 +72,10 @@ auto with_joint_count(int n, F&& f, std::integer_sequence<int, I...> /*unused*/)
   const bool hit =
       ((n == I + 1 ? (out = f(std::integral_constant<int, I + 1>{}), true) : false) || ...);
   if (!hit) {
-    throw ConfigError({Violation{"plant.joints", fmt::format("({} joints)", n),
-                                 fmt::format("controls more than {} joints", kMaxUrdfJoints), ""}});
+    throw ConfigError({Violation{
+        "plant.joints", fmt::format("({} joints)", n),
+        fmt::format("controls more than {} joints ({})", kMaxUrdfJoints, kMaxUrdfJointsReason),
+        ""}});
   }
   return out;
 }

@@ -87,6 +87,8 @@ UrdfRobot UrdfRobot::load(const UrdfRobotSpec& s) {
   refuse("plant.urdf", "\"" + s.shown + "\"", kNoDart);
 }
 UrdfRobot::~UrdfRobot() = default;
+long UrdfRobot::parses() noexcept { return 0; }
+UrdfRobot::WarningSink UrdfRobot::set_warning_sink(WarningSink s) { return s; }
 // No UrdfRobot is ever made in this build (load() refuses): these only complete the class, which
 // the one run path (study/run.cpp run_configured, plant.model = "urdf") references.
 UrdfRobot::UrdfRobot(const UrdfRobot& o)

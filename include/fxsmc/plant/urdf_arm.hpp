@@ -93,8 +93,13 @@ struct EnumNames<UrdfNominal> {
 [[nodiscard]] inline std::string_view to_string(UrdfNominal v) noexcept { return enum_name(v); }
 
 /// Largest number of controlled joints a URDF configuration may have (the run path is compiled
-/// for 1..kMaxUrdfJoints joints).
+/// for 1..kMaxUrdfJoints joints: UrdfArm<N> and the N-joint loop hold their state in fixed-size
+/// arrays, one instantiation per N; 7 covers the arms people use, docs/robots.md).
 inline constexpr int kMaxUrdfJoints = 7;
+/// Why, in the refusal of a robot with more controlled joints.
+inline constexpr const char* kMaxUrdfJointsReason =
+    "the most a URDF run is compiled for: its N-joint loop keeps its state in fixed-size arrays, "
+    "built once for each joint count 1 to 7 (kMaxUrdfJoints, docs/robots.md)";
 
 /// Joint i's nominal model (what its controller knows): f_i, g_i and eta_i of the manipulator
 /// form, and delta1_i, delta2_i of Assumption 2 either derived from it (eq. 36's form: the

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <array>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -41,6 +42,17 @@ class UrdfRobot {
   [[nodiscard]] static std::unique_ptr<UrdfRobot> load(const UrdfRobotSpec& s, Validator& v);
   /// Throwing form (ConfigError), for code that builds from a validated configuration.
   [[nodiscard]] static UrdfRobot load(const UrdfRobotSpec& s);
+
+  /// A file is read, checked and parsed by DART once per process and content: later loads of
+  /// the same path with the same bytes clone the parsed skeleton (docs/robots.md, "Parsed
+  /// once"). Loads are serialised (one at a time in the process).
+  /// How many times this process has read and parsed a URDF (tests: once per run).
+  [[nodiscard]] static long parses() noexcept;
+  /// Where DART's own log goes, one line each, in fxsmc's warning format
+  /// ("fxsmc: warning: plant.urdf = \"f.urdf\": DART: ..."), each distinct line once per
+  /// process. Empty (the default): stderr. Returns the previous sink.
+  using WarningSink = std::function<void(const std::string& line)>;
+  static WarningSink set_warning_sink(WarningSink s);
 
   UrdfRobot(const UrdfRobot& o);
   UrdfRobot& operator=(const UrdfRobot& o);
