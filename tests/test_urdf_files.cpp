@@ -201,6 +201,29 @@ TEST(UrdfFiles, BrokenInertialNamesElementAndLine) {
   fs::remove_all(d);
 }
 
+// What only DART's parser refuses is reported with its messages, the element it names given its
+// line (a 2-element <axis>: urdfdom's "Malformed axis element for joint [...]").
+TEST(UrdfFiles, DartRefusalNamesTheElementsLine) {
+  const fs::path d = scratch("dart");
+  std::string t = read(kData + "ros_arm_bare.urdf");
+  const std::string axis = "<axis xyz=\"0 1 0\"/>";
+  t.replace(t.find(axis), axis.size(), "<axis xyz=\"0 1\"/>");
+  write(d / "r.urdf", t);
+  const std::string msg =
+      refusal("method = \"ffsmc\"\n[plant]\nmodel = \"urdf\"\nurdf = \"r.urdf\"\n",
+              (d / "r.toml").string());
+  EXPECT_NE(msg.find("plant.urdf = \"r.urdf\" could not be read as a URDF by DART ("),
+            std::string::npos)
+      << msg;
+  const std::size_t at = msg.find("Malformed axis element for joint [shoulder_lift_joint]");
+  ASSERT_NE(at, std::string::npos) << msg;
+  EXPECT_NE(
+      msg.find(fmt::format("(line {})", line_of(t, "<joint name=\"shoulder_lift_joint\"")), at),
+      std::string::npos)
+      << msg;
+  fs::remove_all(d);
+}
+
 // Inertias no rigid body has are refused naming the link and the rule (a negative moment, a
 // tensor not positive semidefinite); the triangle inequality is checked to 1e-3 of the moments'
 // sum (a thin rod printed to 4 digits passes) and warned about.

@@ -194,10 +194,7 @@ void parse(const ParseArgs& a, Parsed& out) {
   dart::dynamics::SkeletonPtr skel =
       loader.parseSkeletonString(a.text, dart::common::Uri::createFromPath(a.path));
   out.log = cap.lines();
-  if (skel == nullptr) {
-    out.error = "could not be read as a URDF by DART";
-    return;
-  }
+  if (skel == nullptr) return;  // the caller words the refusal from out.log
   out.model = std::make_unique<DartModel>(std::move(skel));
 }
 

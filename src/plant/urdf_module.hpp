@@ -58,8 +58,8 @@ struct ParseArgs {
   std::string path;  ///< the file (its folder is DART's base URI)
 };
 
-/// What it answers: the model, or `error` (DART could not read the text). `log`: each line
-/// DART, urdfdom or console_bridge printed meanwhile (captured, not printed), in order.
+/// What it answers: the model, or none (DART could not read the text; `error`: another ABI). `log`:
+/// each line DART, urdfdom or console_bridge printed meanwhile (captured, not printed), in order.
 struct Parsed {
   std::unique_ptr<Model> model;
   std::vector<std::string> log;
