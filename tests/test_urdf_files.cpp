@@ -10,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -281,13 +282,24 @@ TEST(UrdfFiles, ParsedOncePerRunAndDartWarningsShownOnce) {
   write(d / "arm.urdf", read(kData + "ros_arm.urdf") + "<!-- " + d.string() + " -->\n");
   const Warnings w;
   const long before = UrdfRobot::parses();
+  // Nothing of DART's reaches the process's streams (its clones' repeats included).
+  std::ostringstream raw_err, raw_out;
+  std::streambuf* const err = std::cerr.rdbuf(raw_err.rdbuf());
+  std::streambuf* const out = std::cout.rdbuf(raw_out.rdbuf());
   const RunConfig c = parse_config(arm_toml("arm.urdf"), (d / "arm.toml").string());
   const RunOutcome o = run_configured(c, RunRequest{});
+  EXPECT_EQ(UrdfRobot::parses() - before, 1);
+  // Another run of the same file in this process (the controllers' model scaled) parses nothing
+  // again.
+  RunConfig scaled = c;
+  scaled.urdf.nominal_scale = 1.2;
+  (void)run_configured(scaled, RunRequest{});
+  std::cerr.rdbuf(err);
+  std::cout.rdbuf(out);
   EXPECT_TRUE(o.status.ok());
   EXPECT_EQ(UrdfRobot::parses() - before, 1);
-  // Another run of the same file in this process parses nothing again.
-  (void)run_configured(c, RunRequest{});
-  EXPECT_EQ(UrdfRobot::parses() - before, 1);
+  EXPECT_EQ(raw_err.str(), "");
+  EXPECT_EQ(raw_out.str(), "");
   EXPECT_EQ(w.count("BodyNode [tool0]"), 1) << ::testing::PrintToString(w.lines);
   for (const std::string& l : w.lines) {
     EXPECT_EQ(l.rfind("fxsmc: warning: plant.urdf = \"arm.urdf\": DART: ", 0), 0U) << l;

@@ -14,12 +14,80 @@
 #include <dart/dynamics/WeldJoint.hpp>
 #include <dart/utils/urdf/DartLoader.hpp>
 #include <iostream>
+#include <mutex>
 #include <sstream>
 
 #include "urdf_module.hpp"
 
 namespace fxsmc::urdf_module {
 namespace {
+
+/// Collects what DART prints (std::cerr, std::cout) and what urdfdom logs (console_bridge)
+/// while it lives, one entry per line: ANSI colours and DART's "Warning [File.cpp:12]" prefix
+/// removed. The streams are the process's: one Capture at a time (capture_mutex).
+std::mutex& capture_mutex() {
+  static std::mutex m;
+  return m;
+}
+class Capture final : public console_bridge::OutputHandler {
+ public:
+  Capture()
+      : lock_(capture_mutex()),
+        err_(std::cerr.rdbuf(buf_.rdbuf())),
+        out_(std::cout.rdbuf(buf_.rdbuf())) {
+    previous_ = console_bridge::getOutputHandler();
+    console_bridge::useOutputHandler(this);
+  }
+  Capture(const Capture&) = delete;
+  Capture& operator=(const Capture&) = delete;
+  Capture(Capture&&) = delete;
+  Capture& operator=(Capture&&) = delete;
+  ~Capture() override { restore(); }
+  void log(const std::string& text, console_bridge::LogLevel /*level*/, const char* /*file*/,
+           int /*line*/) override {
+    buf_ << text << '\n';
+  }
+  /// The captured lines (and the streams given back).
+  std::vector<std::string> lines() {
+    restore();
+    std::vector<std::string> out;
+    std::istringstream in(buf_.str());
+    for (std::string l; std::getline(in, l);) {
+      std::string c;  // without ANSI escapes
+      for (std::size_t i = 0; i < l.size(); ++i) {
+        if (l[i] == '\033') {
+          while (i < l.size() && l[i] != 'm') ++i;
+        } else {
+          c += l[i];
+        }
+      }
+      for (const char* level : {"Warning [", "Error [", "Msg [", "Dbg ["}) {
+        if (c.rfind(level, 0) == 0) {
+          const std::size_t close = c.find("] ");
+          if (close != std::string::npos) c = c.substr(close + 2);
+        }
+      }
+      while (!c.empty() && (c.back() == ' ' || c.back() == '\r')) c.pop_back();
+      if (!c.empty()) out.push_back(c);
+    }
+    return out;
+  }
+
+ private:
+  void restore() {
+    if (restored_) return;
+    restored_ = true;
+    std::cerr.rdbuf(err_);
+    std::cout.rdbuf(out_);
+    console_bridge::useOutputHandler(previous_);
+  }
+  std::unique_lock<std::mutex> lock_;
+  std::ostringstream buf_;
+  std::streambuf* err_;
+  std::streambuf* out_;
+  console_bridge::OutputHandler* previous_{nullptr};
+  bool restored_{false};
+};
 
 class DartDynamics final : public Dynamics {
  public:
@@ -29,6 +97,9 @@ class DartDynamics final : public Dynamics {
     n_ = static_cast<int>(dof_.size());
   }
   [[nodiscard]] std::unique_ptr<Dynamics> clone() const override {
+    // DART repeats the parse's warnings for the cloned bodies (a massless frame's): dropped,
+    // the parse's were shown.
+    const Capture quiet;
     return std::make_unique<DartDynamics>(skel_->cloneSkeleton(), names_);
   }
   [[nodiscard]] const std::vector<dart::dynamics::DegreeOfFreedom*>& dofs() const { return dof_; }
@@ -102,65 +173,6 @@ class DartDynamics final : public Dynamics {
   std::vector<std::string> names_;
   std::vector<dart::dynamics::DegreeOfFreedom*> dof_;  ///< state order
   int n_{0};
-};
-
-/// Collects what DART prints (std::cerr, std::cout) and what urdfdom logs (console_bridge)
-/// while it lives, one entry per line: ANSI colours and DART's "Warning [File.cpp:12]" prefix
-/// removed. The streams are the process's: the caller serialises (src/plant/urdf_robot.cpp).
-class Capture final : public console_bridge::OutputHandler {
- public:
-  Capture() : err_(std::cerr.rdbuf(buf_.rdbuf())), out_(std::cout.rdbuf(buf_.rdbuf())) {
-    previous_ = console_bridge::getOutputHandler();
-    console_bridge::useOutputHandler(this);
-  }
-  Capture(const Capture&) = delete;
-  Capture& operator=(const Capture&) = delete;
-  Capture(Capture&&) = delete;
-  Capture& operator=(Capture&&) = delete;
-  ~Capture() override { restore(); }
-  void log(const std::string& text, console_bridge::LogLevel /*level*/, const char* /*file*/,
-           int /*line*/) override {
-    buf_ << text << '\n';
-  }
-  /// The captured lines (and the streams given back).
-  std::vector<std::string> lines() {
-    restore();
-    std::vector<std::string> out;
-    std::istringstream in(buf_.str());
-    for (std::string l; std::getline(in, l);) {
-      std::string c;  // without ANSI escapes
-      for (std::size_t i = 0; i < l.size(); ++i) {
-        if (l[i] == '\033') {
-          while (i < l.size() && l[i] != 'm') ++i;
-        } else {
-          c += l[i];
-        }
-      }
-      for (const char* level : {"Warning [", "Error [", "Msg [", "Dbg ["}) {
-        if (c.rfind(level, 0) == 0) {
-          const std::size_t close = c.find("] ");
-          if (close != std::string::npos) c = c.substr(close + 2);
-        }
-      }
-      while (!c.empty() && (c.back() == ' ' || c.back() == '\r')) c.pop_back();
-      if (!c.empty()) out.push_back(c);
-    }
-    return out;
-  }
-
- private:
-  void restore() {
-    if (restored_) return;
-    restored_ = true;
-    std::cerr.rdbuf(err_);
-    std::cout.rdbuf(out_);
-    console_bridge::useOutputHandler(previous_);
-  }
-  std::ostringstream buf_;
-  std::streambuf* err_;
-  std::streambuf* out_;
-  console_bridge::OutputHandler* previous_{nullptr};
-  bool restored_{false};
 };
 
 class DartModel final : public Model {
