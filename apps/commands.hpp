@@ -61,18 +61,16 @@ struct Command {
   std::function<int()> run;
 };
 
-Command add_simulate(CLI::App& app);
-Command add_reproduce(CLI::App& app);
-Command add_bounds(CLI::App& app);
-Command add_validate(CLI::App& app);
-Command add_plot(CLI::App& app);
-Command add_report(CLI::App& app);
-Command add_sweep(CLI::App& app);
-Command add_settle(CLI::App& app);
-Command add_tune(CLI::App& app);
-Command add_config_reference(CLI::App& app);
-Command add_check(CLI::App& app);
-Command add_version(CLI::App& app);
+/// Every command, in `fxsmc --help` order: X(name) for apps/cmd_*.cpp's `add_name`, which
+/// registers the subcommand and returns its Command. Adding a command: its file and its X here.
+// clang-format off
+#define FXSMC_COMMANDS(X)                                                                  \
+  X(simulate) X(reproduce) X(bounds) X(validate) X(plot) X(report) X(sweep) X(settle)      \
+  X(tune) X(config_reference) X(check) X(version)
+// clang-format on
+#define FXSMC_DECLARE_COMMAND(name) Command add_##name(CLI::App& app);
+FXSMC_COMMANDS(FXSMC_DECLARE_COMMAND)
+#undef FXSMC_DECLARE_COMMAND
 /// `fxsmc --version` / `fxsmc version`: version, build type, features compiled in, compiler.
 int run_version();
 

@@ -58,10 +58,9 @@ int run_main(int argc, char** argv) {
   bool show_version = false;
   app.add_flag("--version", show_version,
                "Print the version, build type and the features compiled in, then exit");
-  const std::vector<Command> commands = {
-      add_simulate(app), add_reproduce(app),        add_bounds(app), add_validate(app),
-      add_plot(app),     add_report(app),           add_sweep(app),  add_settle(app),
-      add_tune(app),     add_config_reference(app), add_check(app),  add_version(app)};
+#define FXSMC_ADD_COMMAND(name) add_##name(app),
+  const std::vector<Command> commands = {FXSMC_COMMANDS(FXSMC_ADD_COMMAND)};
+#undef FXSMC_ADD_COMMAND
   std::vector<std::string> names;
   names.reserve(commands.size());
   for (const Command& c : commands) names.push_back(c.sub->get_name());

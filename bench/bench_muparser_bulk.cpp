@@ -22,15 +22,22 @@ void define_constants(mu::Parser& p) {
   p.DefineConst("MGL", 10.0);
 }
 
+/// n lanes' x1, x2, t.
+std::array<std::vector<double>, 3> lane_inputs(std::size_t n) {
+  std::array<std::vector<double>, 3> v{std::vector<double>(n), std::vector<double>(n),
+                                       std::vector<double>(n, 0.3)};
+  for (std::size_t i = 0; i < n; ++i) {
+    v[0][i] = 0.1 * static_cast<double>(i);
+    v[1][i] = -0.05 * static_cast<double>(i);
+  }
+  return v;
+}
+
 /// One Eval() per lane with scalar variables: what LanePlants does.
 void BM_MuParserPerLane(benchmark::State& st, const char* expr) {
   const auto n = static_cast<std::size_t>(st.range(0));
-  std::vector<double> x1(n), x2(n), t(n), out(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    x1[i] = 0.1 * static_cast<double>(i);
-    x2[i] = -0.05 * static_cast<double>(i);
-    t[i] = 0.3;
-  }
+  auto [x1, x2, t] = lane_inputs(n);
+  std::vector<double> out(n);
   double a = 0.0, b = 0.0, c = 0.0;
   mu::Parser p;
   define_constants(p);
@@ -56,12 +63,8 @@ void BM_MuParserPerLane(benchmark::State& st, const char* expr) {
 /// muParser's bulk mode: the variables are arrays of n, one Eval(results, n).
 void BM_MuParserBulk(benchmark::State& st, const char* expr) {
   const auto n = static_cast<std::size_t>(st.range(0));
-  std::vector<double> x1(n), x2(n), t(n), out(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    x1[i] = 0.1 * static_cast<double>(i);
-    x2[i] = -0.05 * static_cast<double>(i);
-    t[i] = 0.3;
-  }
+  auto [x1, x2, t] = lane_inputs(n);
+  std::vector<double> out(n);
   mu::Parser p;
   define_constants(p);
   p.DefineVar("x1", x1.data());

@@ -71,13 +71,7 @@ TEST(Sensor, SampleDoesNotAllocate) {
   EXPECT_TRUE(std::isfinite(acc));
 }
 
-TEST(NoAlloc, CounterSeesAllocations) {
-  const long before = g_allocs.load();
-  std::vector<double> v(static_cast<std::size_t>(g_allocs.load() % 7 + 3));
-  v[0] = 1.0;
-  EXPECT_EQ(v[0], 1.0);
-  EXPECT_EQ(g_allocs.load() - before, 1);  // the counter itself works
-}
+FXSMC_ALLOC_COUNTER_SELF_TEST(NoAlloc)
 
 }  // namespace
 }  // namespace fxsmc

@@ -110,18 +110,20 @@ nlohmann::json bounds_json(const Bounds& b) {
         "finite-time method (eq. 25-28): no fixed-time bound; settling time depends on x(0)";
     return j;
   }
-  j["T1"] = b.T1;
-  j["T2"] = b.T2;
-  j["T"] = b.T;
-  j["omega1"] = b.omega1;
+  for (const auto& [name, x] :
+       {std::pair{"T1", b.T1}, {"T2", b.T2}, {"T", b.T}, {"omega1", b.omega1}}) {
+    j[name] = x;
+  }
   j["omega1_from"] = b.omega1_from;
   j["omega2"] = b.omega2;
   j["omega2_from"] = b.omega2_from;
   j["rho"] = {b.rho1, b.rho2, b.rho3, b.rho4};
   j["T1_exact"] = b.T1_exact;
-  j["T2_terms"] = b.T2_terms;
-  j["T2_terms_corrected"] = b.T2_terms_corrected;
-  j["T2_terms_exact"] = b.T2_terms_exact;
+  for (const auto& [name, x] : {std::pair{"T2_terms", &b.T2_terms},
+                                {"T2_terms_corrected", &b.T2_terms_corrected},
+                                {"T2_terms_exact", &b.T2_terms_exact}}) {
+    j[name] = *x;
+  }
   j["T2_exact_cascade"] = b.T2_exact_cascade;
   j["T_exact"] = b.T_exact;
   return j;

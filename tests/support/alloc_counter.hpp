@@ -21,3 +21,13 @@ void* operator new(std::size_t n) {
 }
 void operator delete(void* p) noexcept { std::free(p); }
 void operator delete(void* p, std::size_t) noexcept { std::free(p); }
+
+/// The counter's own test (each executable has its own replacement): one allocation is seen.
+#define FXSMC_ALLOC_COUNTER_SELF_TEST(Suite)                                                 \
+  TEST(Suite, CounterSeesAllocations) {                                                      \
+    const long before = ::fxsmc::test::g_allocs.load();                                      \
+    std::vector<double> v(static_cast<std::size_t>(::fxsmc::test::g_allocs.load() % 7 + 3)); \
+    v[0] = 1.0;                                                                              \
+    EXPECT_EQ(v[0], 1.0);                                                                    \
+    EXPECT_EQ(::fxsmc::test::g_allocs.load() - before, 1);                                   \
+  }
