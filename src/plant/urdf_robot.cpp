@@ -217,7 +217,7 @@ void check_urdf_xml(const std::string& path, Entry& e, std::string& stripped) {
   const auto where = [&](const tinyxml2::XMLElement* x, const std::string& what) {
     return fmt::format("{} line {}: {}", path, x->GetLineNum(), what);
   };
-  const auto fail_at = [&](const tinyxml2::XMLElement* x, std::string what) {
+  const auto fail_at = [&](const tinyxml2::XMLElement* x, const std::string& what) {
     fail(where(x, what));
   };
   const auto note_at = [&](const tinyxml2::XMLElement* x, const std::string& what) {
