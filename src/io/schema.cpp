@@ -479,6 +479,18 @@ const std::array kKeys{
               .structural = true,
               .check = kNonNegative,
               .breaks = "-1"},
+    ConfigKey{.name = "plant.position_unit",
+              .type = T::kString,
+              .scope = S::kAll,
+              .help = "unit of x1 and x1d, for labels only (x2 is it per s, d and f per s^2; the "
+                      "computations take SI values): \"m\" for a linear axis",
+              FXSMC_KEY_S(output.position_unit)},
+    ConfigKey{.name = "plant.input_unit",
+              .type = T::kString,
+              .scope = S::kAll,
+              .help = "unit of u and u_cmd, for labels only: \"A\" for a current-commanded "
+                      "motor, \"N\" for a linear axis",
+              FXSMC_KEY_S(output.input_unit)},
     ConfigKey{.name = "plant.J",
               .type = T::kFloat,
               .scope = S::kManipulator,

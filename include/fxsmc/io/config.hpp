@@ -33,6 +33,9 @@ struct InitialConditions {
 struct OutputSettings {
   int decimation{1};  ///< write every n-th sample to timeseries.csv (metrics use all samples)
   bool mat{false};    ///< also write timeseries.mat (same columns and samples as the CSV)
+  /// Labels only (plots, the page; echoed in metrics.json): every computation is in SI units.
+  std::string position_unit{"rad"};  ///< x1, x1d; x2 in position_unit/s, d in position_unit/s^2
+  std::string input_unit{"N m"};     ///< u, u_cmd
 };
 
 /// [plant] model: the built-in manipulator (eq. 31-36), an expression plant, the two-link arm, or
