@@ -453,5 +453,38 @@ TEST(RobustnessConfigs, EachRunsToTFinalWithoutDiverging) {
   }
 }
 
+// Issue 30: the DC motor (configs/examples/dc_motor.toml) sampled at 2 ms with its encoder and
+// noise. With the defaults the paper's known_input.lipschitz = 2 would run quietly far off (IAE_e1
+// 16x the continuous run's): it is refused, naming the key. With the plant's own bound it tracks
+// within 2x of the continuous run (the issue's criterion; docs/discretisation.md gives the
+// figures).
+TEST(BoundsForYourPlant, DcMotorSampledIsRefusedWithoutItsBoundAndTracksWithIt) {
+  const std::string f = kSrc + "/configs/examples/dc_motor.toml";
+  const std::vector<std::string> sampled{
+      "simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.002",
+      "measurement.noise=\"gaussian\"", "measurement.noise_std=2e-4",
+      "measurement.counts_per_rev=4096"};
+  try {
+    (void)load_config(f, sampled);
+    FAIL() << "the paper's known_input.lipschitz was used for the DC motor";
+  } catch (const ConfigError& e) {
+    ASSERT_EQ(e.violations().size(), 1u);
+    EXPECT_EQ(e.violations()[0].key, "known_input.lipschitz");
+    EXPECT_NE(e.violations()[0].rule.find("Bounds for your plant"), std::string::npos);
+  }
+  const RunSummary cont = run_summary(load_config(f), false);
+  std::vector<std::string> with_bound = sampled;
+  with_bound.emplace_back("known_input.lipschitz=100");
+  const RunSummary samp = run_summary(load_config(f, with_bound), false);
+  ASSERT_TRUE(cont.status.ok());
+  ASSERT_TRUE(samp.status.ok());
+  EXPECT_LE(samp.metrics.IAE_e1, 2.0 * cont.metrics.IAE_e1)
+      << "sampled " << samp.metrics.IAE_e1 << " vs continuous " << cont.metrics.IAE_e1;
+  // An explicit backward-difference source needs no such bound: it is not refused.
+  std::vector<std::string> bd = sampled;
+  bd.emplace_back("simulation.derivatives=\"backward-difference\"");
+  EXPECT_NO_THROW((void)load_config(f, bd));
+}
+
 }  // namespace
 }  // namespace fxsmc

@@ -138,7 +138,8 @@ x2d = "-sin(t)"
 x2d_dot = "-cos(t)"
 )toml";
   const std::vector<std::string> sampled = {"simulation.controller_mode=\"sampled\"",
-                                            "simulation.sample_time=0.002"};
+                                            "simulation.sample_time=0.002",
+                                            "known_input.lipschitz=10"};
   for (const auto& sets : {std::vector<std::string>{}, sampled}) {
     SCOPED_TRACE(sets.size());
     const RunConfig cfg = parse_config(text, "g.toml", sets);

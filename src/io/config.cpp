@@ -811,6 +811,19 @@ void read_all(const toml::table& root, RunConfig& c, Validator& v) {
       (c.plant_kind == PlantKind::kManipulator || c.plant_kind == PlantKind::kExpression)) {
     c.controller.derivatives = DerivativeSource::kKnownInput;
   }
+  // known_input.lipschitz's default (2) bounds |w'| for the paper's manipulator (the study,
+  // docs/discretisation.md section 3). A plant given by expressions states its own bound: the
+  // paper's number is never used for another plant (issue 30).
+  if (c.sim.mode == ControllerMode::kSampled &&
+      c.controller.derivatives == DerivativeSource::kKnownInput &&
+      c.plant_kind == PlantKind::kExpression && !given(root, "known_input.lipschitz")) {
+    v.fail("known_input.lipschitz", "(not given)",
+           "is required with simulation.controller_mode = \"sampled\", simulation.derivatives = "
+           "\"known-input\" and plant.model = \"expression\": its default 2 bounds |w'| for the "
+           "paper's manipulator only. Give a bound on |w'|, w = f(x2) - f(xhat2) + d the part of "
+           "x1'' the controller does not know: at least your plant's largest |d'| plus "
+           "|df/dx2| |x2'| (docs/discretisation.md, \"Bounds for your plant\")");
+  }
   // anti_windup = true: the laws are told about the actuator limit (not the paper's).
   c.controller.u_limit = c.extras.actuator.anti_windup ? c.extras.actuator.u_max : 0.0;
   r.check_unknown(c);
