@@ -268,5 +268,18 @@ TEST(Outcome, UrdfNominalModelEchoIsTheModelThatRan) {
   }
 }
 
+// Issue 29: a URDF robot's divergence names the joint (the signal) and points to the recipe the
+// shipped robots track with; other plants' messages do not change.
+TEST(Outcome, UrdfDivergencePointsToTheRecipe) {
+  RunConfig cfg;
+  const SimStatus st{SimStatus::Reason::kExceeded, 0.64, "x2_1"};
+  EXPECT_EQ(stop_message(cfg, st), st.describe());
+  cfg.plant_kind = PlantKind::kUrdf;
+  const std::string m = stop_message(cfg, st);
+  EXPECT_NE(m.find("x2_1"), std::string::npos) << m;
+  EXPECT_NE(m.find("plant.nominal = \"computed-torque\""), std::string::npos) << m;
+  EXPECT_NE(m.find("docs/robots.md"), std::string::npos) << m;
+}
+
 }  // namespace
 }  // namespace fxsmc

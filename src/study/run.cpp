@@ -25,6 +25,16 @@ Violation g_failure_violation(const RunConfig& cfg, const SimStatus& st) {
 
 std::string stop_message(const RunConfig& cfg, const SimStatus& st) {
   if (st.reason == SimStatus::Reason::kGVanished) return g_failure_violation(cfg, st).message();
+  // A URDF robot that diverges: the signal names the joint (x2_3: joint 3); the recipe the
+  // shipped robots track with is in docs/robots.md (issue 29).
+  if (cfg.plant_kind == PlantKind::kUrdf && st.diverged()) {
+    return st.describe() +
+           "; a URDF robot tracks with plant.nominal = \"computed-torque\" and the observer's "
+           "gains.c[0] = 5 (docs/robots.md, \"Tracking and effort\"); with \"" +
+           std::string(to_string(cfg.urdf.nominal)) +
+           "\" see \"Where decentralised control stops "
+           "working\"";
+  }
   return st.describe();
 }
 
