@@ -146,8 +146,13 @@ TEST(NewcomerConfig, KeysOfAnotherPlantModelGiveOneMessageNamingTheModel) {
   const std::string two = joined(messages(
       "method = \"ffsmc\"\n[plant]\nm = [1.0, 1.0]\n[joint1.gains]\na = [7.0, 7.0, 30.0, 10.0]\n",
       {"plant.gravity=9.81"}));
-  EXPECT_NE(two.find("joint1.gains.a, plant.gravity and plant.m = (3 keys) belong to "
+  EXPECT_NE(two.find("plant.gravity and plant.m = (2 keys) belong to "
                      "plant.model = \"two-link\""),
+            std::string::npos)
+      << two;
+  // [jointN.gains] are every multi-joint plant's (issue 29: a URDF robot's too).
+  EXPECT_NE(two.find("joint1.gains.a = (given) belongs to plant.model = \"two-link\" or "
+                     "\"urdf\""),
             std::string::npos)
       << two;
   // A key of the paper reference with an expression reference.

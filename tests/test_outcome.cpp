@@ -189,7 +189,7 @@ TEST(Outcome, MultiJointGFailureSaysSoInMetricsJson) {
     std::array<ControllerConfig, 2> cc{cfg.controller, cfg.controller};
     std::array<State, 2> x0;
     for (std::size_t i = 0; i < 2; ++i) {
-      cc[i].gains = cfg.two_link.gains[i];
+      cc[i].gains = cfg.joint_gains[i];
       x0[i] = initial_state(cfg.two_link.initial[i]);
     }
     RunOutcome o;
@@ -200,7 +200,7 @@ TEST(Outcome, MultiJointGFailureSaysSoInMetricsJson) {
     EXPECT_EQ(o.status.signal, "g_2");
     EXPECT_NEAR(o.status.t, 0.5, cfg.sim.step);
     for (std::size_t i = 0; i < 2; ++i) {
-      o.bounds.push_back(compute_bounds(cfg.controller.method, cfg.two_link.gains[i]));
+      o.bounds.push_back(compute_bounds(cfg.controller.method, cfg.joint_gains[i]));
       o.nominal.push_back({"two-link", arm.arm.nominal_inertia(static_cast<int>(i)),
                            cfg.two_link.params.damping[i], 0.0, 1.0});
     }

@@ -459,5 +459,32 @@ TEST(Tune, MetricNamesResolveThroughTheMetricTable) {
   EXPECT_EQ(find_json_metric("convergence.s1"), nullptr);  // not in metrics.json
 }
 
+// Issue 29: tune over a URDF robot's per-joint parameters ([jointN.gains]); the best
+// configurations it writes hold the joint tables and `fxsmc simulate` runs them.
+TEST(Tune, PerJointParametersOfAUrdfRobot) {
+  const fs::path d = temp_dir("per_joint");
+  fs::create_directories(d);
+  const fs::path spec = d / "spec.toml";
+  std::ofstream(spec) << "base = \"" << kSrc << "/configs/robots/planar3.toml\"\n"
+                      << "seed = 3\n[optimizer]\nalgorithm = \"pso\"\npopulation = 6\n"
+                      << "generations = 2\n[parameters]\n\"joint2.gains.a[0]\" = [1.0, 40.0]\n"
+                      << "\"joint3.gains.c[0]\" = { low = 0.1, high = 10.0, scale = \"log\" }\n"
+                      << "[[scenario]]\n\"simulation.t_final\" = 0.2\n[objectives]\n"
+                      << "IAE_e1 = \"mean\"\n";
+  ASSERT_EQ(shell(kCli + " tune " + spec.string() + " --out " + (d / "out").string() +
+                  " > /dev/null 2>&1"),
+            0);
+  const fs::path best = d / "out/best/IAE_e1.toml";
+  ASSERT_TRUE(fs::exists(best));
+  const std::string text = slurp(best.string());
+  EXPECT_NE(text.find("[joint2.gains]"), std::string::npos) << text;
+  EXPECT_NE(text.find("[joint3.gains]"), std::string::npos) << text;
+  EXPECT_EQ(shell(kCli + " simulate " + best.string() + " --out " + (d / "sim").string() +
+                  " --set simulation.t_final=0.2 > /dev/null 2>&1"),
+            0);
+  EXPECT_TRUE(fs::exists(d / "sim/joint3/metrics.json") || fs::exists(d / "sim/metrics.json"));
+  fs::remove_all(d);
+}
+
 }  // namespace
 }  // namespace fxsmc

@@ -133,8 +133,8 @@ TEST(TwoLink, PerJointGainsOverrideTheCommonTable) {
       "[plant]\nmodel = \"two-link\"\n[gains]\na = [8, 7, 30, 10]\n"
       "[joint2.gains]\na = [5, 5, 30, 10]\n",
       "t.toml");
-  EXPECT_EQ(cfg.two_link.gains[0].a[0], 8.0);
-  EXPECT_EQ(cfg.two_link.gains[1].a[0], 5.0);
+  EXPECT_EQ(cfg.joint_gains[0].a[0], 8.0);
+  EXPECT_EQ(cfg.joint_gains[1].a[0], 5.0);
   EXPECT_THROW(
       (void)parse_config(
           "[plant]\nmodel = \"two-link\"\n[joint1.gains]\np = [100, 101, 101, 101]\n", "t"),

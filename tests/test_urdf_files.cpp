@@ -102,6 +102,40 @@ struct Warnings {
   }
 };
 
+// Issue 29: [jointN.gains] for URDF robots, the two-link arm's schema (by joint number in state
+// order). Each table reaches its joint's controller: [gains].a = X with every joint's a = Y runs
+// to the bit as [gains].a = Y, a different joint-2 table changes the run and joint 2's bounds
+// only, and a table for a joint the robot does not have is refused naming the key.
+TEST(UrdfFiles, PerJointGainsReachEachJointsController) {
+  const std::string f = FXSMC_SOURCE_DIR "/configs/robots/planar3.toml";
+  const std::string tf = "simulation.t_final=0.5";
+  const MultiRunOutput y = run_multi(load_config(f, {tf, "gains.a=[9.0, 9.0, 30.0, 10.0]"}));
+  const MultiRunOutput per = run_multi(load_config(
+      f, {tf, "gains.a=[5.0, 5.0, 30.0, 10.0]", "joint1.gains.a=[9.0, 9.0, 30.0, 10.0]",
+          "joint2.gains.a=[9.0, 9.0, 30.0, 10.0]", "joint3.gains.a=[9.0, 9.0, 30.0, 10.0]"}));
+  ASSERT_EQ(y.metrics.size(), 3u);
+  for (std::size_t i = 0; i < 3; ++i) {
+    EXPECT_EQ(per.metrics[i].IAE_e1, y.metrics[i].IAE_e1) << "joint " << i + 1;
+    EXPECT_EQ(per.bounds[i].T, y.bounds[i].T) << "joint " << i + 1;
+  }
+  const MultiRunOutput base = run_multi(load_config(f, {tf}));
+  const MultiRunOutput j2 =
+      run_multi(load_config(f, {tf, "joint2.gains.a=[20.0, 20.0, 30.0, 10.0]"}));
+  EXPECT_NE(j2.metrics[1].IAE_e1, base.metrics[1].IAE_e1);
+  EXPECT_EQ(j2.bounds[0].T, base.bounds[0].T);
+  EXPECT_EQ(j2.bounds[2].T, base.bounds[2].T);
+  EXPECT_NE(j2.bounds[1].T, base.bounds[1].T);
+  try {
+    (void)load_config(f, {"joint4.gains.a=[9.0, 9.0, 30.0, 10.0]"});
+    FAIL() << "a table for joint 4 of a 3-joint robot was accepted";
+  } catch (const ConfigError& e) {
+    ASSERT_EQ(e.violations().size(), 1u);
+    EXPECT_EQ(e.violations()[0].key, "joint4.gains.a");
+    EXPECT_NE(e.violations()[0].rule.find("3 controlled joints"), std::string::npos)
+        << e.violations()[0].rule;
+  }
+}
+
 }  // namespace
 
 // ros_arm.urdf is a description package's file: a massless world root, fixed frames (ee_link,

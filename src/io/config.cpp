@@ -857,7 +857,7 @@ void validate_urdf(const RunConfig& c, Validator& v);
 void validate_two_link(const RunConfig& c, Validator& v) {
   if (c.plant_kind != PlantKind::kTwoLink) return;
   for (std::size_t i = 0; i < 2; ++i) {
-    validate(c.two_link.gains[i], v, fmt::format("joint{}.gains", i + 1));
+    validate(c.joint_gains[i], v, fmt::format("joint{}.gains", i + 1));
   }
 }
 
@@ -903,6 +903,23 @@ void validate_urdf(const RunConfig& c, Validator& v) {
                        kMaxUrdfJoints, kMaxUrdfJointsReason, kMaxUrdfJoints));
   }
   const std::string names = fmt::format("{}", fmt::join(robot->joint_names(), ", "));
+  // [jointN.gains]: joint N's controller, by number in state order; a table for a joint the
+  // robot does not have is refused (its keys follow [gains] unless given).
+  for (int i = 0; i < kMaxUrdfJoints; ++i) {
+    const std::string table = fmt::format("joint{}.gains", i + 1);
+    if (i < n) {
+      validate(c.joint_gains[static_cast<std::size_t>(i)], v, table);
+      continue;
+    }
+    for (const ConfigKey& k : config_keys()) {
+      if (!k.name.starts_with(table + ".") || !applies(k, c)) continue;
+      if (k.get(c) != find_key(k.follows, c)->get(c)) {
+        v.fail(std::string(k.name), "(given)",
+               fmt::format("is for joint {} but the robot has {} controlled joints ({})", i + 1, n,
+                           names));
+      }
+    }
+  }
   const auto sized = [&](const char* key, std::size_t size) {
     if (size != 0 && size != static_cast<std::size_t>(n)) {
       v.fail(key, fmt::format("({} elements)", size),
@@ -1191,10 +1208,11 @@ RunConfig joint_config(const RunConfig& cfg, int i) {
     j.reference = SinusoidReference{urdf_at(u.amplitude, i, 0.0), urdf_at(u.omega, i, 0.0),
                                     urdf_at(u.phase, i, 0.0), urdf_at(u.offset, i, 0.0)};
     j.reference_kind = ReferenceKind::kPaper;
+    j.controller.gains = cfg.joint_gains[k];
     return j;
   }
   RunConfig j = cfg;
-  j.controller.gains = cfg.two_link.gains[k];
+  j.controller.gains = cfg.joint_gains[k];
   j.initial = cfg.two_link.initial[k];
   j.reference = cfg.two_link.reference[k];
   j.reference_kind = ReferenceKind::kPaper;

@@ -29,7 +29,7 @@ RunConfig default_config(Method m) {
   RunConfig c;
   c.controller.method = m;
   c.controller.gains = table1_gains(m);
-  c.two_link.gains = {c.controller.gains, c.controller.gains};
+  c.joint_gains.fill(c.controller.gains);
   c.initial.xhat11 = c.initial.xhat2;
   return c;
 }
@@ -846,8 +846,15 @@ const std::array kKeys{
               .check = kDampingCheck,
               .breaks = "-1"},
     // [jointN.gains]: default = the [gains] value (Table 1 of the method unless given).
-    FXSMC_GAIN_KEYS("joint1.gains.", S::kTwoLink, two_link.gains[0], "gains."),
-    FXSMC_GAIN_KEYS("joint2.gains.", S::kTwoLink, two_link.gains[1], "gains."),
+    // [jointN.gains] of a multi-joint plant, by joint number (state order: a URDF robot's
+    // plant.joints, or its movable joints in file order); joints 3-7 are a URDF robot's.
+    FXSMC_GAIN_KEYS("joint1.gains.", S::kMultiJoint, joint_gains[0], "gains."),
+    FXSMC_GAIN_KEYS("joint2.gains.", S::kMultiJoint, joint_gains[1], "gains."),
+    FXSMC_GAIN_KEYS("joint3.gains.", S::kUrdf, joint_gains[2], "gains."),
+    FXSMC_GAIN_KEYS("joint4.gains.", S::kUrdf, joint_gains[3], "gains."),
+    FXSMC_GAIN_KEYS("joint5.gains.", S::kUrdf, joint_gains[4], "gains."),
+    FXSMC_GAIN_KEYS("joint6.gains.", S::kUrdf, joint_gains[5], "gains."),
+    FXSMC_GAIN_KEYS("joint7.gains.", S::kUrdf, joint_gains[6], "gains."),
     ConfigKey{.name = "reference.amplitude",
               .type = T::kFloatArray,
               .length = 2,
@@ -1409,6 +1416,8 @@ bool applies(const ConfigKey& k, const RunConfig& c) noexcept {
       return !multi && c.reference_kind == ReferenceKind::kPaper;
     case KeyScope::kExpressionReference:
       return c.reference_kind == ReferenceKind::kExpression;
+    case KeyScope::kMultiJoint:
+      return multi;
   }
   return false;
 }
@@ -1506,6 +1515,8 @@ std::string_view scope_condition(KeyScope s) noexcept {
       return "reference.model = \"paper\"";
     case KeyScope::kExpressionReference:
       return "reference.model = \"expression\"";
+    case KeyScope::kMultiJoint:
+      return "plant.model = \"two-link\" or \"urdf\"";
   }
   return "";
 }
@@ -1519,7 +1530,8 @@ std::string default_text(const ConfigKey& k) {
   RunConfig d[3] = {default_config(Method::kFfsmc), default_config(Method::kFtsmc),
                     default_config(Method::kOfsmc)};
   for (RunConfig& c : d) {  // the scope's model, so that the key applies
-    if (k.scope == KeyScope::kTwoLink) c.plant_kind = PlantKind::kTwoLink;
+    if (k.scope == KeyScope::kTwoLink || k.scope == KeyScope::kMultiJoint)
+      c.plant_kind = PlantKind::kTwoLink;
     if (k.scope == KeyScope::kUrdf) c.plant_kind = PlantKind::kUrdf;
     if (k.scope == KeyScope::kExpressionPlant) c.plant_kind = PlantKind::kExpression;
     if (k.scope == KeyScope::kExpressionReference) c.reference_kind = ReferenceKind::kExpression;
@@ -1548,10 +1560,10 @@ nlohmann::json schema_json() {
       "float",     "int",        "bool",      "enum",   "float_array",
       "int_array", "expression", "constants", "string", "string_array"};
   static_assert(static_cast<std::size_t>(KeyType::kStringArray) + 1 == kTypeNames.size());
-  static constexpr std::array<std::string_view, 8> kScopeNames{
-      "all",  "manipulator",  "expression-plant", "two-link",
-      "urdf", "single-joint", "paper-reference",  "expression-reference"};
-  static_assert(static_cast<std::size_t>(KeyScope::kExpressionReference) + 1 == kScopeNames.size());
+  static constexpr std::array<std::string_view, 9> kScopeNames{
+      "all",          "manipulator",     "expression-plant",     "two-link",   "urdf",
+      "single-joint", "paper-reference", "expression-reference", "multi-joint"};
+  static_assert(static_cast<std::size_t>(KeyScope::kMultiJoint) + 1 == kScopeNames.size());
   nlohmann::json keys = nlohmann::json::array();
   for (const ConfigKey& k : kKeys) {
     nlohmann::json j{{"name", k.name},

@@ -56,7 +56,7 @@ void name_non_finite_expression(const RunConfig& cfg, const std::string& plant_c
 }
 
 TwoLinkArm two_link_arm(const RunConfig& cfg) {
-  return TwoLinkArm(cfg.two_link.params, {cfg.two_link.gains[0].c[0], cfg.two_link.gains[1].c[0]});
+  return TwoLinkArm(cfg.two_link.params, {cfg.joint_gains[0].c[0], cfg.joint_gains[1].c[0]});
 }
 
 RunOutput single_output(RunOutcome&& o) {
@@ -99,7 +99,7 @@ void run_two_link(const TwoLinkArm& arm, const RunConfig& cfg, const RunRequest&
   std::array<ControllerConfig, kTwoLinkJoints> cc;
   for (std::size_t i = 0; i < cc.size(); ++i) {
     cc[i] = cfg.controller;
-    cc[i].gains = cfg.two_link.gains[i];
+    cc[i].gains = cfg.joint_gains[i];
   }
   std::array<State, kTwoLinkJoints> x0;
   for (std::size_t i = 0; i < x0.size(); ++i) x0[i] = initial_state(cfg.two_link.initial[i]);
@@ -107,7 +107,7 @@ void run_two_link(const TwoLinkArm& arm, const RunConfig& cfg, const RunRequest&
                   [&](auto& sys, const auto& x) { drive_into(sys, x, cfg, req, stop, out); });
   for (int i = 0; i < kTwoLinkJoints; ++i) {
     const auto k = static_cast<std::size_t>(i);
-    out.bounds.push_back(compute_bounds(cfg.controller.method, cfg.two_link.gains[k]));
+    out.bounds.push_back(compute_bounds(cfg.controller.method, cfg.joint_gains[k]));
     out.nominal.push_back(
         {"two-link", arm.nominal_inertia(i), cfg.two_link.params.damping[k], 0.0, 1.0});
   }

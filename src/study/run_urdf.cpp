@@ -104,14 +104,15 @@ RunOutcome run_configured_urdf(const RunConfig& cfg, const RunRequest& req,
   return with_joint_count(robot.dofs(), [&](auto nc) {
     constexpr int kN = decltype(nc)::value;
     const UrdfArm<kN> arm = urdf_arm<kN>(cfg, robot);
-    // One controller per joint ([gains] for every joint, the common method and derivative
-    // source); joint i's reference and initial state from the per-joint arrays.
+    // One controller per joint (its [jointN.gains], each key following [gains]; the common
+    // method and derivative source); joint i's reference and initial state from the per-joint
+    // arrays.
     std::array<ControllerConfig, kN> cc;
     std::array<SinusoidReference, kN> refs;
     std::array<State, kN> x0;
     for (int i = 0; i < kN; ++i) {
       const RunConfig jc = joint_config(cfg, i);
-      cc[static_cast<std::size_t>(i)] = cfg.controller;
+      cc[static_cast<std::size_t>(i)] = jc.controller;
       refs[static_cast<std::size_t>(i)] = jc.reference;
       x0[static_cast<std::size_t>(i)] = initial_state(jc.initial);
     }
@@ -119,7 +120,8 @@ RunOutcome run_configured_urdf(const RunConfig& cfg, const RunRequest& req,
     with_arm_system(arm, refs, cc, x0, cfg,
                     [&](auto& sys, const auto& x) { drive_into(sys, x, cfg, req, stop, out); });
     for (int i = 0; i < kN; ++i) {
-      out.bounds.push_back(compute_bounds(cfg.controller.method, cfg.controller.gains));
+      out.bounds.push_back(
+          compute_bounds(cfg.controller.method, cfg.joint_gains[static_cast<std::size_t>(i)]));
       out.nominal.push_back(nominal_echo(arm, i, cfg));
     }
     return out;

@@ -164,7 +164,7 @@ std::vector<SettleRow> run_settle(const SettleSpec& spec, int threads, const Sto
       rj.x2_0 = r.x2d + rj.e2_0;
       rj.x0_norm = std::hypot(rj.x1_0, rj.x2_0);
       rj.bounds = compute_bounds(base.controller.method,
-                                 two ? base.two_link.gains[j] : base.controller.gains);
+                                 multi ? base.joint_gains[j] : base.controller.gains);
       rj.tol = base.metrics.convergence_tol;
       x1[j] = rj.x1_0;
       x2[j] = rj.x2_0;

@@ -49,7 +49,8 @@ FXSMC_ENUM_NAMES(PlantKind, {PlantKind::kManipulator, "manipulator"},
 FXSMC_ENUM_NAMES(ReferenceKind, {ReferenceKind::kPaper, "paper"},
                  {ReferenceKind::kExpression, "expression"});
 
-/// plant.model = "two-link": the arm, and per joint a reference, initial conditions and gains.
+/// plant.model = "two-link": the arm, and per joint a reference and initial conditions (the gains
+/// are RunConfig::joint_gains, as a URDF robot's).
 struct TwoLinkConfig {
   TwoLinkParams params{};
   /// Joint 1: 0.5 cos t; joint 2: 2 + 0.4 sin t (elbow kept bent around the nominal q2 = 2 rad,
@@ -59,7 +60,6 @@ struct TwoLinkConfig {
   /// Non-zero initial errors: q(0) = q_d(0) + (0.3, -0.3), q'(0) = 0; observers start at 0.
   std::array<InitialConditions, 2> initial{InitialConditions{0.8, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0},
                                            InitialConditions{1.7, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0}};
-  std::array<Gains, 2> gains{};  ///< [gains] (Table 1 by default), then [jointN.gains] overrides
 };
 
 /// plant.model = "urdf" (docs/robots.md): the robot file and, per controlled joint, one element
@@ -106,6 +106,9 @@ struct RunConfig {
   OutputSettings output{};
   /// Issue 8: the robust differentiator, the x1 sensor and the actuator (all ideal by default).
   LoopExtras extras{};
+  /// A multi-joint plant's gains, joint i in [joint<i+1>.gains] (two-link: joints 1-2; a URDF
+  /// robot: 1 to its joint count), each key following [gains] where the file does not give it.
+  std::array<Gains, kMaxUrdfJoints> joint_gains{};
   /// Keys that took their default (neither the file nor --set gave them), in schema order; the
   /// metrics.json echo lists them under "run"."defaults". Empty for a programmatic configuration.
   std::vector<std::string> defaulted;

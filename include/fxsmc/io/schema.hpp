@@ -45,6 +45,7 @@ enum class KeyScope {
   kSingleJoint,          ///< plant.model = "manipulator" or "expression"
   kPaperReference,       ///< single joint, reference.model = "paper"
   kExpressionReference,  ///< reference.model = "expression"
+  kMultiJoint,           ///< plant.model = "two-link" or "urdf"
 };
 
 /// The interval an interactive explorer offers for a numeric key (each element of an array key):
