@@ -14,6 +14,7 @@
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/json.hpp"
+#include "fxsmc/io/links.hpp"
 #include "fxsmc/io/schema.hpp"
 #include "fxsmc/metrics/metric_table.hpp"
 
@@ -589,6 +590,11 @@ void write_multi_run(const std::string& dir, const RunConfig& cfg, const MultiRu
     top["two_link"] = two_link_json(cfg.two_link.params);
   } else {
     top["urdf"] = {{"file", cfg.urdf.file}, {"joints", cfg.urdf.names}};
+    // links.csv (io/links.hpp): the links' positions, and here the chain that joins them.
+    LinksFile links = links_file(cfg, out);
+    top["urdf"]["links"] = links.names;
+    top["urdf"]["link_parents"] = links.parents;
+    files.emplace_back(dir + "/links.csv", std::move(links.csv));
   }
   files.emplace_back(dir + "/timeseries.csv", multi_csv(out, cfg.output.decimation, oracle));
   files.emplace_back(dir + "/metrics.json", top.dump(2) + "\n");

@@ -149,6 +149,14 @@ class DartDynamics final : public Dynamics {
     }
     return sk.computeKineticEnergy() + v;
   }
+  void link_positions(const double* q, double* xyz) noexcept override {
+    set_state(q, nullptr);
+    const dart::dynamics::Skeleton& sk = *skel_;
+    for (std::size_t i = 0; i < sk.getNumBodyNodes(); ++i) {
+      const Eigen::Vector3d p = sk.getBodyNode(i)->getWorldTransform().translation();
+      for (int c = 0; c < 3; ++c) xyz[3 * i + static_cast<std::size_t>(c)] = p[c];
+    }
+  }
 
  private:
   [[nodiscard]] dart::dynamics::DegreeOfFreedom* dof(int i) const noexcept {
@@ -237,6 +245,13 @@ void load(const LoadArgs& a, Loaded& out) {
     d->setCoulombFriction(0.0);
     d->getJoint()->setLimitEnforcement(false);
   }
+  for (std::size_t i = 0; i < skel->getNumBodyNodes(); ++i) {
+    const dart::dynamics::BodyNode* b = skel->getBodyNode(i);
+    out.links.push_back(b->getName());
+    const dart::dynamics::BodyNode* parent = b->getParentBodyNode();
+    out.link_parents.push_back(parent == nullptr ? -1
+                                                 : static_cast<int>(parent->getIndexInSkeleton()));
+  }
   skel->setGravity(Eigen::Vector3d(a.gravity[0], a.gravity[1], a.gravity[2]));
   if (a.mass_scale != 1.0) {
     for (std::size_t i = 0; i < skel->getNumBodyNodes(); ++i) {
@@ -255,11 +270,11 @@ void load(const LoadArgs& a, Loaded& out) {
 }  // namespace fxsmc::urdf_module
 
 // The module's entry points (core/module.hpp looks them up by these names).
-extern "C" __attribute__((visibility("default"))) void fxsmc_urdf_parse_v2(
+extern "C" __attribute__((visibility("default"))) void fxsmc_urdf_parse_v3(
     const fxsmc::urdf_module::ParseArgs& args, fxsmc::urdf_module::Parsed& out) {
   fxsmc::urdf_module::parse(args, out);
 }
-extern "C" __attribute__((visibility("default"))) void fxsmc_urdf_load_v2(
+extern "C" __attribute__((visibility("default"))) void fxsmc_urdf_load_v3(
     const fxsmc::urdf_module::LoadArgs& args, fxsmc::urdf_module::Loaded& out) {
   fxsmc::urdf_module::load(args, out);
 }

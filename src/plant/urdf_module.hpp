@@ -12,10 +12,10 @@
 
 namespace fxsmc::urdf_module {
 
-inline constexpr int kAbi = 2;
+inline constexpr int kAbi = 3;
 inline constexpr const char* kName = "fxsmc_urdf";
-inline constexpr const char* kParseEntry = "fxsmc_urdf_parse_v2";
-inline constexpr const char* kEntry = "fxsmc_urdf_load_v2";
+inline constexpr const char* kParseEntry = "fxsmc_urdf_parse_v3";
+inline constexpr const char* kEntry = "fxsmc_urdf_load_v3";
 
 /// One robot's rigid-body dynamics (plant/urdf_robot.hpp documents each call). One indirect call
 /// per evaluation, against DART's own O(n) recursions behind it. The evaluations are non-const:
@@ -38,6 +38,9 @@ class Dynamics {
   virtual void coriolis(const double* q, const double* qd, double* c) noexcept = 0;
   virtual void gravity(const double* q, double* g) noexcept = 0;
   [[nodiscard]] virtual double energy(const double* q, const double* qd) noexcept = 0;
+  /// Forward kinematics: the world-frame origin (x, y, z) of each link's frame at q, into xyz
+  /// (3 values per link of Loaded::links, in that order).
+  virtual void link_positions(const double* q, double* xyz) noexcept = 0;
 };
 
 /// A URDF as DART read it, before any joint is locked (opaque to libfxsmc; never modified).
@@ -80,6 +83,10 @@ struct Loaded {
   std::unique_ptr<Dynamics> dynamics;
   std::vector<double> damping;   ///< <dynamics damping> per controlled joint (N m s/rad)
   std::vector<double> friction;  ///< <dynamics friction> per controlled joint (N m)
+  /// The skeleton's links (DART's body nodes: a link is listed after its parent; a `world` root
+  /// link is not a body) and each one's parent's index in that list (-1: fixed to the world).
+  std::vector<std::string> links;
+  std::vector<int> link_parents;
   std::vector<std::string> log;
   std::string error;
 };

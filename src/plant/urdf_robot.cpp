@@ -35,6 +35,8 @@ struct UrdfRobot::Impl {
   std::vector<double> damping, friction;
   std::vector<double> lower, upper;
   int n{0};
+  std::vector<std::string> links;  ///< the skeleton's links (link_names())
+  std::vector<int> link_parents;
 };
 
 namespace {
@@ -507,6 +509,8 @@ std::unique_ptr<UrdfRobot> UrdfRobot::load(const UrdfRobotSpec& s, Validator& v)
   impl->damping = std::move(got.damping);
   impl->friction = std::move(got.friction);
   impl->n = static_cast<int>(impl->names.size());
+  impl->links = std::move(got.links);
+  impl->link_parents = std::move(got.link_parents);
   constexpr double kInf = std::numeric_limits<double>::infinity();
   for (const std::string& j : impl->names) {
     const auto it = e->limits.find(j);
@@ -527,7 +531,7 @@ UrdfRobot::UrdfRobot(std::unique_ptr<Impl> impl) : impl_(std::move(impl)) {}
 UrdfRobot::UrdfRobot(const UrdfRobot& o)
     : impl_(std::make_unique<Impl>(Impl{o.impl_->dyn->clone(), o.impl_->names, o.impl_->damping,
                                         o.impl_->friction, o.impl_->lower, o.impl_->upper,
-                                        o.impl_->n})) {}
+                                        o.impl_->n, o.impl_->links, o.impl_->link_parents})) {}
 UrdfRobot& UrdfRobot::operator=(const UrdfRobot& o) {
   if (this != &o) *this = UrdfRobot(o);
   return *this;
@@ -563,6 +567,11 @@ void UrdfRobot::coriolis(const double* q, const double* qd, double* c) const noe
 void UrdfRobot::gravity(const double* q, double* g) const noexcept { impl_->dyn->gravity(q, g); }
 double UrdfRobot::energy(const double* q, const double* qd) const noexcept {
   return impl_->dyn->energy(q, qd);
+}
+const std::vector<std::string>& UrdfRobot::link_names() const noexcept { return impl_->links; }
+const std::vector<int>& UrdfRobot::link_parents() const noexcept { return impl_->link_parents; }
+void UrdfRobot::link_positions(const double* q, double* xyz) const noexcept {
+  impl_->dyn->link_positions(q, xyz);
 }
 
 }  // namespace fxsmc

@@ -114,5 +114,11 @@ void UrdfRobot::inverse_dynamics(const double* /*q*/, const double* /*qd*/, cons
                                  double* /*tau*/) const noexcept {}
 void UrdfRobot::mass_matrix(const double* /*q*/, double* /*m*/) const noexcept {}
 void UrdfRobot::bias(const double* /*q*/, const double* /*qd*/, double* /*h*/) const noexcept {}
+const std::vector<std::string>& UrdfRobot::link_names() const noexcept { return impl_->names; }
+namespace {
+const std::vector<int> kNoParents;
+}  // namespace
+const std::vector<int>& UrdfRobot::link_parents() const noexcept { return kNoParents; }
+void UrdfRobot::link_positions(const double* /*q*/, double* /*xyz*/) const noexcept {}
 
 }  // namespace fxsmc

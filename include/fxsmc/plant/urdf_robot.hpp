@@ -89,6 +89,15 @@ class UrdfRobot {
   /// Kinetic + potential energy (tests: conservation of the unactuated frictionless arm).
   [[nodiscard]] double energy(const double* q, const double* qd) const noexcept;
 
+  /// The robot's links as DART builds them (one body per URDF link, a `world` root link left
+  /// out), each listed after its parent: the kinematic chain's order (links.csv, docs/robots.md).
+  [[nodiscard]] const std::vector<std::string>& link_names() const noexcept;
+  /// Each link's parent, as an index into link_names(); -1 for the link fixed to the world.
+  [[nodiscard]] const std::vector<int>& link_parents() const noexcept;
+  /// Forward kinematics at q (dofs() values): the world-frame origin of each link's frame,
+  /// x, y, z per link of link_names() into xyz (3 * link_names().size() values, m).
+  void link_positions(const double* q, double* xyz) const noexcept;
+
   struct Impl;
 
  private:
