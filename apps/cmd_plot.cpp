@@ -1,4 +1,5 @@
-// `fxsmc plot DIR [DIR...]`: re-draws the paper's Figs 3-9 from simulate/reproduce output folders.
+// `fxsmc plot DIR [DIR...]`: re-draws the paper's Figs 3-9 from simulate/reproduce output folders,
+// and a URDF run's motion (links.csv: motion.png, motion.gif; docs/robots.md).
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <spawn.h>
@@ -139,7 +140,7 @@ std::string how_to(const PlotOptions& o) {
   for (const auto& d : o.dirs) dirs += " " + d;
   return fmt::format(
       "to get the figures: install matplotlib (sudo apt-get install python3 python3-numpy "
-      "python3-matplotlib, "
+      "python3-matplotlib python3-pil, "
       "or make deps), then run: fxsmc plot{}{}",
       dirs, o.out.empty() ? "" : " --out " + o.out);
 }
@@ -179,7 +180,10 @@ PlotResult run_plot(const PlotOptions& o) {
     case 2:
       return {kExitBadInput, {}};  // the script's error line above says why
     case 4:
-      return {kExitError, fmt::format("numpy/matplotlib missing for {}; {}", r.python, how_to(o))};
+      return {kExitError,
+              fmt::format("numpy/matplotlib (or Pillow, for a URDF run's motion.gif) missing for "
+                          "{}; {}",
+                          r.python, how_to(o))};
     default:
       return {kExitError, fmt::format("{} {} failed with exit status {} (see above); {}", r.python,
                                       script, r.status, how_to(o))};
@@ -189,7 +193,9 @@ PlotResult run_plot(const PlotOptions& o) {
 Command add_plot(CLI::App& app) {
   auto o = std::make_shared<PlotOptions>();
   CLI::App* sub = app.add_subcommand(
-      "plot", "Draw the paper's Figs 3-9 (PNG + SVG) from run folders (simulate/reproduce output)");
+      "plot",
+      "Draw the paper's Figs 3-9 (PNG + SVG) from run folders (simulate/reproduce output), and a "
+      "URDF run's motion (motion.png, motion.svg, motion.gif)");
   sub->add_option(
          "dirs", o->dirs,
          "Run folder(s) (timeseries.csv + metrics.json) or folder(s) whose sub-folders are runs; "
@@ -200,7 +206,8 @@ Command add_plot(CLI::App& app) {
   sub->add_option("--dpi", o->dpi, "Resolution: 100 gives 1200 px wide figures")
       ->check(CLI::Range(10, 600));
   sub->add_option("--formats", o->formats, "Comma-separated: png, svg, pdf, eps (default png,svg)");
-  sub->add_option("--only", o->only, "Comma-separated subset of fig3,...,fig9 (default: all)");
+  sub->add_option("--only", o->only,
+                  "Comma-separated subset of fig3,...,fig9, motion (default: all)");
   sub->add_flag("--force", o->force,
                 "Replace the files of a non-empty figure folder (an earlier plot included)");
   return {sub, [o] {

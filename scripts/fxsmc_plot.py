@@ -18,6 +18,12 @@ Figures (one PNG and one SVG each, FIGDIR/figN.{png,svg}):
 Each quantity is one row of three panels: the whole run, the first second (transient) and a
 short steady-state window where chattering shows.
 
+A URDF run (its folder has links.csv: each link's frame origin over time, docs/robots.md) also
+gets the arm's motion: FIGDIR/motion.{png,svg} (a stick figure of the links, joined parent to
+child, at five instants, and the last link's path) and FIGDIR/motion.gif (the animation, drawn
+with matplotlib's Pillow writer: Debian's python3-pil). A planar motion is drawn in its plane,
+any other in 3-D. Several DIRs: FIGDIR/motion_<DIR>.{png,svg,gif}.
+
 Image size (a contract the tests check): width = 12 in, height = 1.5 + 3.25 * rows in, at --dpi
 (default 100): 1-row figures 1200 x 475 px, 2-row figures 1200 x 800 px.
 
@@ -26,7 +32,8 @@ OFSMC control u), the whole-run panel's y-axis is clipped to the post-transient 
 so in the panel; the transient panel always shows the full range.
 
 Exit status: 0 ok, 2 bad input (no runs, unreadable CSV), 4 matplotlib/numpy missing.
-Needs only numpy and matplotlib (Debian: python3-numpy python3-matplotlib).
+Needs only numpy and matplotlib (Debian: python3-numpy python3-matplotlib), and Pillow
+(python3-pil) for a URDF run's motion.gif.
 """
 
 import argparse
@@ -386,11 +393,184 @@ def draw(name, runs, wins, out_dir, dpi, formats):
     return written
 
 
-_SHARED = []  # [runs, windows, out_dir, dpi, formats], set by main() before the workers fork
+# --- A URDF run's motion (links.csv) ------------------------------------------------------------
+MOTION_INSTANTS = 5  # stick figures in motion.png
+GIF_FRAMES = 60      # at most, evenly spaced over the run
+GIF_FPS = 15
 
 
-def draw_shared(name):
-    return draw(name, *_SHARED)
+class Motion:
+    """links.csv of a URDF run folder: t and each link's frame origin (x, y, z, world frame), and
+    the chain (metrics.json "urdf": "links", "link_parents"; without it, each link's parent is
+    the column before it)."""
+
+    def __init__(self, path, label):
+        self.path = path
+        self.label = label
+        csv = os.path.join(path, "links.csv")
+        try:
+            with open(csv, encoding="utf-8") as f:
+                header = f.readline().strip().split(",")
+            data = np.loadtxt(csv, delimiter=",", skiprows=1, ndmin=2)
+        except (OSError, ValueError) as exc:
+            raise SystemExit(f"fxsmc_plot: error: cannot read {csv}: {exc}") from None
+        if header[0] != "t" or (len(header) - 1) % 3 or data.shape[1] != len(header) or data.shape[0] < 1:
+            raise SystemExit(f"fxsmc_plot: error: {csv}: expected t then x, y, z per link, "
+                             f"got {len(header)} columns and {data.shape[1]} values a row")
+        self.names = [h[:-2] for h in header[1::3]]
+        self.t = data[:, 0]
+        self.p = data[:, 1:].reshape(data.shape[0], len(self.names), 3)
+        keep = np.isfinite(self.p).all(axis=(1, 2))  # a diverged run's bad last sample
+        self.t, self.p = self.t[keep], self.p[keep]
+        if self.t.size < 1:
+            raise SystemExit(f"fxsmc_plot: error: {csv} has no finite row")
+        meta = {}
+        try:
+            with open(os.path.join(path, "metrics.json"), encoding="utf-8") as f:
+                meta = json.load(f).get("urdf", {})
+        except (OSError, ValueError):
+            pass
+        parents = meta.get("link_parents")
+        if meta.get("links") != self.names or not isinstance(parents, list):
+            parents = list(range(-1, len(self.names) - 1))
+        self.parents = parents
+        self.robot = os.path.splitext(os.path.basename(str(meta.get("file", ""))))[0] or label
+
+    def bones(self):
+        """[(parent, child)] link index pairs to join."""
+        return [(pa, i) for i, pa in enumerate(self.parents) if 0 <= pa < len(self.names)]
+
+    def view(self):
+        """(axis labels, projected points [samples, links, 2 or 3]): a motion in a coordinate
+        plane keeps that plane's axes, one in another plane its two principal directions, any
+        other motion all three coordinates."""
+        pts = self.p.reshape(-1, 3)
+        span = float(np.ptp(pts, axis=0).max()) or 1.0
+        flat = np.ptp(pts, axis=0) <= 1e-9 * span
+        if flat.sum() == 1:
+            keep = [i for i in range(3) if not flat[i]]
+            return [["x [m]", "y [m]", "z [m]"][i] for i in keep], self.p[:, :, keep]
+        c = pts.mean(axis=0)
+        _, sv, vt = np.linalg.svd(pts - c, full_matrices=False)
+        if sv.size == 3 and sv[2] <= 1e-9 * max(sv[0], 1e-300) and not flat.all():
+            return ["u [m] (motion plane)", "v [m] (motion plane)"], (self.p - c) @ vt[:2].T
+        return ["x [m]", "y [m]", "z [m]"], self.p
+
+
+def motion_axes(fig, labels, proj):
+    dim = len(labels)
+    ax = fig.add_subplot(111, projection="3d" if dim == 3 else None)
+    lo, hi = proj.reshape(-1, dim).min(axis=0), proj.reshape(-1, dim).max(axis=0)
+    mid, half = (lo + hi) / 2, max(float((hi - lo).max()) / 2, 1e-3) * 1.1
+    if dim == 3:
+        ax.set_xlim(mid[0] - half, mid[0] + half)
+        ax.set_ylim(mid[1] - half, mid[1] + half)
+        ax.set_zlim(mid[2] - half, mid[2] + half)
+        ax.set_xlabel(labels[0], fontsize=9)
+        ax.set_ylabel(labels[1], fontsize=9)
+        ax.set_zlabel(labels[2], fontsize=9)
+        try:
+            ax.set_box_aspect((1, 1, 1))
+        except AttributeError:  # pragma: no cover - old matplotlib
+            pass
+    else:
+        ax.set_xlim(mid[0] - half, mid[0] + half)
+        ax.set_ylim(mid[1] - half, mid[1] + half)
+        ax.set_aspect("equal")
+        ax.set_xlabel(labels[0], fontsize=9)
+        ax.set_ylabel(labels[1], fontsize=9)
+        ax.grid(True, lw=0.4, alpha=0.5)
+    ax.tick_params(labelsize=8)
+    return ax
+
+
+def stick(ax, pts, bones, **kw):
+    """Draws one posture: a line per (parent, child) and a marker at each frame origin."""
+    lines = []
+    for a, b in bones:
+        seg = pts[[a, b]]
+        lines += ax.plot(*seg.T, "-", **kw)
+    kw = {k: v for k, v in kw.items() if k != "lw"}
+    lines += ax.plot(*pts.T, "o", ms=4, **kw)
+    return lines
+
+
+def draw_motion(m, out_dir, stem, dpi, formats):
+    """FIGDIR/<stem>.{formats} (the links at MOTION_INSTANTS instants) and FIGDIR/<stem>.gif."""
+    labels, proj = m.view()
+    bones = m.bones()
+    tip = len(m.names) - 1
+    written = []
+    fig = plt.figure(figsize=(6.5, 6.0), dpi=dpi)
+    ax = motion_axes(fig, labels, proj)
+    ax.plot(*proj[:, tip].T, color="0.6", lw=0.8, ls=":", label=f"path of {m.names[tip]}")
+    ks = np.unique(np.linspace(0, m.t.size - 1, MOTION_INSTANTS).round().astype(int))
+    cmap = plt.get_cmap("viridis")
+    for n, k in enumerate(ks):
+        col = cmap(n / max(len(ks) - 1, 1))
+        h = stick(ax, proj[k], bones, color=col, lw=2.0, alpha=0.9)
+        h[0].set_label(f"t = {m.t[k]:g} s")
+    ax.legend(fontsize=8, loc="best")
+    ax.set_title(f"Motion of {m.robot}: links joined parent to child ({m.label})", fontsize=10)
+    fig.tight_layout()
+    for fmt in formats:
+        path = os.path.join(out_dir, f"{stem}.{fmt}")
+        tmp = f"{path}.tmp-{os.getpid()}.{fmt}"
+        fig.savefig(tmp, dpi=dpi, format=fmt)
+        os.replace(tmp, path)
+        written.append(path)
+    plt.close(fig)
+    written.append(draw_motion_gif(m, labels, proj, bones, out_dir, stem, dpi))
+    return written
+
+
+def draw_motion_gif(m, labels, proj, bones, out_dir, stem, dpi):
+    from matplotlib import animation
+    writer = animation.PillowWriter(fps=GIF_FPS)
+    ks = np.unique(np.linspace(0, m.t.size - 1, min(GIF_FRAMES, m.t.size)).round().astype(int))
+    fig = plt.figure(figsize=(5.0, 5.0), dpi=dpi)
+    ax = motion_axes(fig, labels, proj)
+    tip = len(m.names) - 1
+    ax.plot(*proj[:, tip].T, color="0.7", lw=0.8, ls=":")
+    title = ax.set_title("", fontsize=10)
+    drawn = []
+
+    def frame(k):
+        for h in drawn:
+            h.remove()
+        drawn[:] = stick(ax, proj[k], bones, color="#1f77b4", lw=2.5)
+        title.set_text(f"{m.robot}: t = {m.t[k]:.3f} s")
+        return drawn + [title]
+
+    anim = animation.FuncAnimation(fig, frame, frames=list(ks), blit=False)
+    path = os.path.join(out_dir, f"{stem}.gif")
+    tmp = f"{path}.tmp-{os.getpid()}.gif"
+    anim.save(tmp, writer=writer, dpi=dpi)
+    os.replace(tmp, path)
+    plt.close(fig)
+    return path
+
+
+def find_motions(dirs):
+    """[Motion] of the DIRs that are URDF run folders (hold links.csv)."""
+    found = []
+    for d in dirs:
+        if os.path.isfile(os.path.join(d, "links.csv")):
+            found.append(Motion(d, os.path.basename(os.path.normpath(d)) or d))
+    return found
+
+
+# [runs, windows, out_dir, dpi, formats, motions, number of DIRs], set by main() before the fork
+_SHARED = []
+
+
+def draw_shared(task):
+    """Figure `task` (a name of FIGURES), or motions[task] (an index)."""
+    runs, wins, out_dir, dpi, formats, motions, ndirs = _SHARED
+    if isinstance(task, int):
+        m = motions[task]
+        return draw_motion(m, out_dir, "motion" if ndirs == 1 else f"motion_{m.label}", dpi, formats)
+    return draw(task, runs, wins, out_dir, dpi, formats)
 
 
 def main(argv):
@@ -401,7 +581,7 @@ def main(argv):
     ap.add_argument("--formats", default="png,svg", help="comma-separated matplotlib formats (default png,svg)")
     ap.add_argument("--start", type=float, default=1.0, help="length of the transient zoom, s (default 1)")
     ap.add_argument("--steady", type=float, default=0.1, help="length of the steady-state zoom, s (default 0.1)")
-    ap.add_argument("--only", default="", help="comma-separated subset of fig3..fig9")
+    ap.add_argument("--only", default="", help="comma-separated subset of fig3..fig9, motion")
     a = ap.parse_args(argv)
     if a.out is None:
         if len(a.dirs) > 1:
@@ -413,33 +593,47 @@ def main(argv):
     if bad or not formats:
         sys.stderr.write(f"fxsmc_plot: error: --formats = {a.formats} must list png, svg, pdf or eps\n")
         return EXIT_BAD_INPUT
-    names = [n.strip() for n in a.only.split(",") if n.strip()] or list(FIGURES)
-    bad = [n for n in names if n not in FIGURES]
+    names = [n.strip() for n in a.only.split(",") if n.strip()] or list(FIGURES) + ["motion"]
+    bad = [n for n in names if n not in FIGURES and n != "motion"]
     if bad:
         sys.stderr.write(f"fxsmc_plot: error: --only = {a.only}: unknown figure(s) {', '.join(bad)}\n")
         return EXIT_BAD_INPUT
     if a.dpi < 10 or a.dpi > 600:
         sys.stderr.write(f"fxsmc_plot: error: --dpi = {a.dpi} must be between 10 and 600\n")
         return EXIT_BAD_INPUT
+    want_motion = "motion" in names
+    names = [n for n in names if n != "motion"]
     try:
         runs = collect(a.dirs)
+        motions = find_motions(a.dirs) if want_motion else []
     except SystemExit as exc:
         sys.stderr.write(f"{exc}\n")
         return EXIT_BAD_INPUT
+    if motions:
+        try:
+            import PIL  # noqa: F401  (matplotlib's PillowWriter draws motion.gif with it)
+        except ImportError as exc:
+            sys.stderr.write(f"fxsmc_plot: cannot import Pillow ({exc}) for motion.gif; install it with\n"
+                             "  sudo apt-get install python3-pil   (or: make deps)\n")
+            return EXIT_NO_MATPLOTLIB
     wins = windows(runs, a.start, a.steady)
     os.makedirs(a.out, exist_ok=True)
     # Figures are independent: draw them in parallel worker processes (fork; one per core), the
     # drawing dominates the run time. Each worker writes its own files; the order is irrelevant.
     # The forked workers inherit the loaded runs (_SHARED): only the figure name is sent to them,
     # not megabytes of pickled series.
-    _SHARED[:] = [runs, wins, a.out, a.dpi, formats]
-    workers = min(len(names), os.cpu_count() or 1)
+    # A URDF run's motion figures are tasks of their own (index into motions), drawn first: the
+    # GIF is the longest.
+    _SHARED[:] = [runs, wins, a.out, a.dpi, formats, motions, len(a.dirs)]
+    tasks = list(range(len(motions))) + names
+    names = names + (["motion"] if motions else [])
+    workers = min(len(tasks), os.cpu_count() or 1)
     if workers > 1:
         import multiprocessing
         with multiprocessing.get_context("fork").Pool(workers) as pool:
-            n = sum(len(files) for files in pool.map(draw_shared, names, chunksize=1))
+            n = sum(len(files) for files in pool.map(draw_shared, tasks, chunksize=1))
     else:
-        n = sum(len(draw_shared(name)) for name in names)
+        n = sum(len(draw_shared(task)) for task in tasks)
     print(f"fxsmc_plot: wrote {n} files ({', '.join(names[:1] + (['...', names[-1]] if len(names) > 1 else []))}"
           f" as {'/'.join(formats)}) to {a.out} for {len(runs)} run(s): "
           f"{', '.join(r.display + ('' if r.joint is None else f' joint {r.joint}') for r in runs)}")
