@@ -635,7 +635,7 @@ def main(argv):
     else:
         n = sum(len(draw_shared(task)) for task in tasks)
     print(f"fxsmc_plot: wrote {n} files ({', '.join(names[:1] + (['...', names[-1]] if len(names) > 1 else []))}"
-          f" as {'/'.join(formats)}) to {a.out} for {len(runs)} run(s): "
+          f" as {'/'.join(formats)}{', motion.gif' if motions else ''}) to {a.out} for {len(runs)} run(s): "
           f"{', '.join(r.display + ('' if r.joint is None else f' joint {r.joint}') for r in runs)}")
     return 0
 
