@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/io/links.hpp"
 #include "fxsmc/plant/expression.hpp"
 #include "fxsmc/plant/urdf_robot.hpp"
 
@@ -120,5 +121,8 @@ const std::vector<int> kNoParents;
 }  // namespace
 const std::vector<int>& UrdfRobot::link_parents() const noexcept { return kNoParents; }
 void UrdfRobot::link_positions(const double* /*q*/, double* /*xyz*/) const noexcept {}
+// links.csv (src/io/links.cpp, not in this build): only a URDF run, which this build refuses,
+// writes it.
+LinksFile links_file(const RunConfig& /*cfg*/, const MultiRunOutput& /*out*/) { return {}; }
 
 }  // namespace fxsmc
