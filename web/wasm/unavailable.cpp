@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/io/links.hpp"
 #include "fxsmc/plant/expression.hpp"
 #include "fxsmc/plant/urdf_robot.hpp"
 
@@ -114,5 +115,14 @@ void UrdfRobot::inverse_dynamics(const double* /*q*/, const double* /*qd*/, cons
                                  double* /*tau*/) const noexcept {}
 void UrdfRobot::mass_matrix(const double* /*q*/, double* /*m*/) const noexcept {}
 void UrdfRobot::bias(const double* /*q*/, const double* /*qd*/, double* /*h*/) const noexcept {}
+const std::vector<std::string>& UrdfRobot::link_names() const noexcept { return impl_->names; }
+namespace {
+const std::vector<int> kNoParents;
+}  // namespace
+const std::vector<int>& UrdfRobot::link_parents() const noexcept { return kNoParents; }
+void UrdfRobot::link_positions(const double* /*q*/, double* /*xyz*/) const noexcept {}
+// links.csv (src/io/links.cpp, not in this build): only a URDF run, which this build refuses,
+// writes it.
+LinksFile links_file(const RunConfig& /*cfg*/, const MultiRunOutput& /*out*/) { return {}; }
 
 }  // namespace fxsmc
