@@ -80,17 +80,23 @@ UNIT = {
 }
 
 
+
+def read_table(csv):
+    """The header and the rows (2-D) of a CSV fxsmc wrote; a clear error when it cannot."""
+    try:
+        with open(csv, encoding="utf-8") as f:
+            header = f.readline().strip().split(",")
+        return header, np.loadtxt(csv, delimiter=",", skiprows=1, ndmin=2)
+    except (OSError, ValueError) as exc:
+        raise SystemExit(f"fxsmc_plot: error: cannot read {csv}: {exc}") from None
+
+
 class Run:
     def __init__(self, path, label):
         self.path = path
         self.label = label
         csv = os.path.join(path, "timeseries.csv")
-        try:
-            with open(csv, encoding="utf-8") as f:
-                header = f.readline().strip().split(",")
-            data = np.loadtxt(csv, delimiter=",", skiprows=1, ndmin=2)
-        except (OSError, ValueError) as exc:
-            raise SystemExit(f"fxsmc_plot: error: cannot read {csv}: {exc}") from None
+        header, data = read_table(csv)
         if data.shape[0] < 2 or data.shape[1] != len(header):
             raise SystemExit(f"fxsmc_plot: error: {csv}: {data.shape[0]} rows of {data.shape[1]} values "
                              f"for {len(header)} header columns")
@@ -408,12 +414,7 @@ class Motion:
         self.path = path
         self.label = label
         csv = os.path.join(path, "links.csv")
-        try:
-            with open(csv, encoding="utf-8") as f:
-                header = f.readline().strip().split(",")
-            data = np.loadtxt(csv, delimiter=",", skiprows=1, ndmin=2)
-        except (OSError, ValueError) as exc:
-            raise SystemExit(f"fxsmc_plot: error: cannot read {csv}: {exc}") from None
+        header, data = read_table(csv)
         if header[0] != "t" or (len(header) - 1) % 3 or data.shape[1] != len(header) or data.shape[0] < 1:
             raise SystemExit(f"fxsmc_plot: error: {csv}: expected t then x, y, z per link, "
                              f"got {len(header)} columns and {data.shape[1]} values a row")
