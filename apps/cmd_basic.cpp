@@ -88,7 +88,8 @@ int simulate_multi_joint(const RunConfig& cfg, const std::string& out) {
     fmt::print("  joint {}: t_f = {:g} s{}  e1 settles at {}\n", i + 1, m.t_final,
                summary_indexes(m), settles ? fmt::format("{:.3f} s", *settles) : "never");
   }
-  fmt::print("  wrote {0}/timeseries.csv, {0}/metrics.json, {0}/joint1..{1}/\n", out,
+  fmt::print("  wrote {0}/timeseries.csv, {0}/metrics.json, {1}{0}/joint1..{2}/\n", out,
+             cfg.plant_kind == PlantKind::kUrdf ? fmt::format("{}/links.csv, ", out) : "",
              r.metrics.size());
   if (!r.sim.status.ok()) {
     std::cerr << fmt::format(

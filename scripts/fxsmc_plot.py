@@ -284,6 +284,14 @@ FIGURES = {
 }
 
 
+def units_of(runs):
+    """(position unit, input unit) of the runs' configurations (metrics.json "run"."plant")."""
+    def unit(key, default):
+        found = {r.meta.get("run", {}).get("plant", {}).get(key, default) or default for r in runs}
+        return found.pop() if len(found) == 1 else default
+    return unit("position_unit", "rad"), unit("input_unit", "N m")
+
+
 def draw(name, runs, wins, out_dir, dpi, formats):
     title, rows = FIGURES[name]
     # Per joint (multi-joint runs): each row once per joint, with that joint's runs only.
@@ -293,6 +301,11 @@ def draw(name, runs, wins, out_dir, dpi, formats):
         title += " (per joint)"
     else:
         rows = [(ylabel, series, None) for ylabel, series in rows]
+    # The configuration's units (plant.position_unit, plant.input_unit; labels only) when every
+    # run states the same ones; the built-in plant's rad and N m otherwise.
+    pos, inp = units_of(runs)
+    rows = [(ylabel.replace("[rad", f"[{pos}").replace("[N m]", f"[{inp}]"), series, joint)
+            for ylabel, series, joint in rows]
     labels_seen = []
     for r in runs:
         if r.label not in labels_seen:

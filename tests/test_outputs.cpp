@@ -130,6 +130,27 @@ TEST(Figures, PlotWorksForOneRunAndForAComparisonOfFolders) {
   fs::remove(cmp.string() + ".log");
 }
 
+// Issue 30: the configuration's units (plant.position_unit, plant.input_unit) label the figures;
+// without them the built-in plant's rad and N m.
+TEST(Figures, AxisLabelsUseTheConfigurationsUnits) {
+  if (!have_matplotlib())
+    GTEST_SKIP() << "/usr/bin/python3 has no matplotlib (make deps installs it)";
+  const fs::path a = temp_dir("plot_units");
+  ASSERT_EQ(shell(kCli + " simulate " + kSrc +
+                  "/configs/paper/ffsmc.toml --set simulation.t_final=0.5 --set "
+                  "plant.position_unit=m --set plant.input_unit=N --out " +
+                  a.string() + " > /dev/null"),
+            0);
+  ASSERT_EQ(shell(kCli + " plot " + a.string() + " --formats svg --only fig3,fig9 > /dev/null"), 0);
+  const std::string fig9 = slurp((a / "figures" / "fig9.svg").string());
+  const std::string fig3 = slurp((a / "figures" / "fig3.svg").string());
+  EXPECT_NE(fig9.find("u [N]"), std::string::npos);
+  EXPECT_EQ(fig9.find("N m"), std::string::npos);
+  EXPECT_NE(fig3.find("[m]"), std::string::npos);
+  EXPECT_EQ(fig3.find("[rad"), std::string::npos);
+  fs::remove_all(a);
+}
+
 TEST(Figures, FolderOfRunFoldersIsFoundOneAndTwoLevelsDown) {
   if (!have_matplotlib())
     GTEST_SKIP() << "/usr/bin/python3 has no matplotlib (make deps installs it)";

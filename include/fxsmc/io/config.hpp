@@ -158,7 +158,9 @@ void validate(const RunConfig& cfg);
 /// Element i of a per-joint array of plant.model = "urdf", or `empty_value` when it is empty.
 [[nodiscard]] inline double urdf_at(const std::vector<double>& v, int i,
                                     double empty_value) noexcept {
-  return v.empty() ? empty_value : v[static_cast<std::size_t>(i)];
+  // Past the end (an array of the wrong length, already refused by validate()): the empty value.
+  const auto k = static_cast<std::size_t>(i);
+  return k < v.size() ? v[k] : empty_value;
 }
 
 /// The single-joint view of joint i of a multi-joint configuration (its gains, initial state,
