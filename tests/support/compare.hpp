@@ -19,7 +19,7 @@ namespace fs = std::filesystem;
 /// Not `inline`: an inline variable's dynamic initialisation is only partially ordered (clang
 /// runs it after a test file's own `const std::string kX = kSrc + ...`), a static one is ordered
 /// within its file, before everything below the include.
-static const std::string kCli = FXSMC_CLI;       // NOLINT(cert-err58-cpp)
+static const std::string kCli = FXSMC_CLI;         // NOLINT(cert-err58-cpp)
 static const std::string kSrc = FXSMC_SOURCE_DIR;  // NOLINT(cert-err58-cpp)
 
 enum class Tol { kAbs, kRel };
