@@ -284,6 +284,20 @@ FIGURES = {
 }
 
 
+
+def save_figure(fig, out_dir, stem, formats, dpi):
+    """Writes out_dir/stem.<fmt> for each format, each through a temporary file (never half a
+    figure); returns the paths."""
+    written = []
+    for fmt in formats:
+        path = os.path.join(out_dir, f"{stem}.{fmt}")
+        tmp = f"{path}.tmp-{os.getpid()}.{fmt}"
+        fig.savefig(tmp, dpi=dpi, format=fmt)
+        os.replace(tmp, path)
+        written.append(path)
+    return written
+
+
 def units_of(runs):
     """(position unit, input unit) of the runs' configurations (metrics.json "run"."plant")."""
     def unit(key, default):
@@ -401,13 +415,7 @@ def draw(name, runs, wins, out_dir, dpi, formats):
             labels.append("")
     fig.legend(handles, labels, loc="upper center", ncol=ncol, fontsize=9, frameon=False,
                bbox_to_anchor=(0.5, 1.0 - 0.45 / height), handlelength=3.0, columnspacing=2.0)
-    written = []
-    for fmt in formats:
-        path = os.path.join(out_dir, f"{name}.{fmt}")
-        tmp = f"{path}.tmp-{os.getpid()}.{fmt}"
-        fig.savefig(tmp, dpi=dpi, format=fmt)
-        os.replace(tmp, path)
-        written.append(path)
+    written = save_figure(fig, out_dir, name, formats, dpi)
     plt.close(fig)
     return written
 
@@ -527,12 +535,7 @@ def draw_motion(m, out_dir, stem, dpi, formats):
     ax.legend(fontsize=8, loc="best")
     ax.set_title(f"Motion of {m.robot}: links joined parent to child ({m.label})", fontsize=10)
     fig.tight_layout()
-    for fmt in formats:
-        path = os.path.join(out_dir, f"{stem}.{fmt}")
-        tmp = f"{path}.tmp-{os.getpid()}.{fmt}"
-        fig.savefig(tmp, dpi=dpi, format=fmt)
-        os.replace(tmp, path)
-        written.append(path)
+    written += save_figure(fig, out_dir, stem, formats, dpi)
     plt.close(fig)
     written.append(draw_motion_gif(m, labels, proj, bones, out_dir, stem, dpi))
     return written
