@@ -10,6 +10,13 @@
 4. Cost as work grows: fxsmc time vs t_f and vs 1/h; sweep throughput vs threads.
 5. The sweep rate: the whole `fxsmc sweep configs/sweeps/paper_ic.toml --threads 2` command
    (results.csv written) with `--engine scalar` and `--engine simd`; runs/s = runs / wall.
+6. The goals of the speed issue, each measured as the whole command a user runs: the paper_ic
+   sweep with the widest SIMD level and capped at AVX2, the sampled sweep
+   (configs/sweeps/paper_ic_sampled.toml), `fxsmc tune configs/tune/paper_ffsmc.toml --threads 2`,
+   and one run in process against the fastest Python loop. With --floor-bin (and
+   --floor-bin-avx2) a floor instrument (a standalone C++ program of the same runs, built by the
+   user: `FX tput 3 b32ownF` prints {"threads": 2, "traj_per_s_med": ...}) is run in the same
+   minute as the sweep and the ratio is reported.
 
 Writes OUT/results.json (OUT defaults to results/bench, git-ignored) and prints a summary.
 """
@@ -36,6 +43,8 @@ TOL = {"python-fast": 1e-9, "python-loop": 1e-9, "octave-loop": 1e-9, "python-so
 # Row labels of the printed table (results.json keeps the keys above).
 LABEL = {"python-fast": "python (fastest)", "python-loop": "python-loop (numpy state)"}
 SWEEP_SPEC = "configs/sweeps/paper_ic.toml"
+SAMPLED_SPEC = "configs/sweeps/paper_ic_sampled.toml"
+TUNE_SPEC = "configs/tune/paper_ffsmc.toml"
 
 
 def run_json(cmd, timeout=3600):
@@ -140,10 +149,10 @@ def label(name):
     return LABEL.get(name, name)
 
 
-def sweep_spec(runs, tmp):
-    """SWEEP_SPEC, or (runs given and not its own count) a copy in tmp with `runs` samples and its
-    base made absolute (the base path is relative to the spec's folder)."""
-    src = os.path.join(ROOT, SWEEP_SPEC)
+def sweep_spec(runs, tmp, rel=SWEEP_SPEC):
+    """The spec rel, or (runs given and not its own count) a copy in tmp with `runs` samples and
+    its base made absolute (the base path is relative to the spec's folder)."""
+    src = os.path.join(ROOT, rel)
     with open(src) as f:
         text = f.read()
     full = int(re.search(r"^runs\s*=\s*(\d+)", text, re.M).group(1))
@@ -154,19 +163,22 @@ def sweep_spec(runs, tmp):
                   lambda _: f'base = "{os.path.normpath(os.path.join(os.path.dirname(src), base))}"',
                   text, count=1, flags=re.M)
     text = re.sub(r"^runs\s*=\s*\d+", f"runs = {runs}", text, count=1, flags=re.M)
-    path = os.path.join(tmp, f"paper_ic_{runs}.toml")
+    path = os.path.join(tmp, f"{os.path.splitext(os.path.basename(rel))[0]}_{runs}.toml")
     with open(path, "w") as f:
         f.write(text)
     return path, runs
 
 
-def time_sweep(build, spec, runs, engine, tmp, threads):
-    """Wall time of the whole `fxsmc sweep SPEC [--engine ENGINE]` command: start-up, the runs and
-    results.csv written. {"available": False} when the binary rejects --engine (it names it)."""
+def time_sweep(build, spec, runs, engine, tmp, threads, cap=None):
+    """Wall time of the whole `fxsmc sweep SPEC [--engine ENGINE] [--simd-cap CAP]` command:
+    start-up, the runs and results.csv written. {"available": False} when the binary rejects
+    --engine (it names it)."""
     out = os.path.join(tmp, f"sweep_{engine or 'scalar'}")
     cmd = [f"{build}/bin/fxsmc", "sweep", spec, "--out", out, "--force", "--threads", str(threads)]
     if engine:
         cmd += ["--engine", engine]
+    if cap:
+        cmd += ["--simd-cap", cap]
     t0 = time.perf_counter()
     p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
     wall = time.perf_counter() - t0
@@ -220,6 +232,74 @@ def sweeps(build, runs, reps, threads=2):
         shutil.rmtree(tmp, ignore_errors=True)
 
 
+def floor_rate(binary, threads=2):
+    """The floor instrument's b32ownF rate on `threads` threads (median of its 3 repetitions)."""
+    p = subprocess.run([binary, "tput", "3", "b32ownF"], capture_output=True, text=True, timeout=600)
+    if p.returncode != 0:
+        sys.exit(f"bench: {binary} tput 3 b32ownF failed ({p.returncode}):\n{p.stderr[-1000:]}")
+    for line in p.stdout.splitlines():
+        line = line.strip()
+        if line.startswith("{") and '"tput"' in line:
+            o = json.loads(line)
+            if o.get("threads") == threads:
+                return o["traj_per_s_med"]
+    sys.exit(f"bench: {binary} printed no {threads}-thread rate:\n{p.stdout[-1000:]}")
+
+
+def goals_of_speed(build, a):
+    """The speed issue's whole-command figures (docstring item 6), each with its goal."""
+    tmp = tempfile.mkdtemp(prefix="fxsmc_bench_goals_")
+    out = {}
+    try:
+        spec, n = sweep_spec(a.sweep_runs, tmp)
+        for cap, fl in [(None, a.floor_bin), ("avx2", a.floor_bin_avx2)]:
+            key = "paper_ic_" + (cap or "widest")
+            # the instrument and the sweep in the same minute: instrument, sweep, instrument
+            rates = [floor_rate(fl)] if fl else []
+            o = time_sweep(build, spec, n, "simd", tmp, 2, cap)
+            if fl:
+                rates.append(floor_rate(fl))
+            e = {"runs": n, "wall_s": o["wall_s"], "runs_per_s": n / o["wall_s"], "cmd": o["cmd"],
+                 "full_spec": spec == os.path.join(ROOT, SWEEP_SPEC)}
+            if rates:
+                e["floor_runs_per_s"] = rates
+                e["ratio_to_floor"] = e["runs_per_s"] / statistics.mean(rates)
+                e["goal"] = ">= 0.9 of the floor instrument"
+                e["met"] = e["ratio_to_floor"] >= 0.9
+            out[key] = e
+            print(f"goal sweep {key}: {e['runs_per_s']:.0f} runs/s"
+                  + (f", floor {statistics.mean(rates):.0f} -> {e['ratio_to_floor']:.2f}" if rates else ""),
+                  flush=True)
+        if os.path.exists(os.path.join(ROOT, SAMPLED_SPEC)):
+            sspec, sn = sweep_spec(a.sampled_runs, tmp, SAMPLED_SPEC)
+            res = {}
+            for engine in ["scalar", "simd"]:
+                o = time_sweep(build, sspec, sn, engine, tmp, 2)
+                res[engine] = {"wall_s": o["wall_s"], "runs_per_s": sn / o["wall_s"], "cmd": o["cmd"]}
+            res.update({"runs": sn, "goal": ">= 1000 runs/s (simd)", "met": res["simd"]["runs_per_s"] >= 1000,
+                        "full_spec": sspec == os.path.join(ROOT, SAMPLED_SPEC)})
+            out["paper_ic_sampled"] = res
+            print(f"goal sampled sweep: simd {res['simd']['runs_per_s']:.0f} runs/s, scalar "
+                  f"{res['scalar']['runs_per_s']:.0f} runs/s", flush=True)
+        else:
+            out["paper_ic_sampled"] = {"available": False, "why": f"{SAMPLED_SPEC} is missing"}
+        if not a.skip_tune:
+            tdir = os.path.join(tmp, "tune")
+            cmd = [f"{build}/bin/fxsmc", "tune", os.path.join(ROOT, TUNE_SPEC), "--out", tdir, "--force",
+                   "--threads", "2", "--no-plot"]
+            t0 = time.perf_counter()
+            p = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True)
+            wall = time.perf_counter() - t0
+            if p.returncode != 0:
+                sys.exit(f"bench: {' '.join(cmd)} failed ({p.returncode}):\n{p.stderr[-2000:]}")
+            out["tune"] = {"spec": TUNE_SPEC, "wall_s": wall, "goal": "<= 10 s", "met": wall <= 10.0,
+                           "cmd": " ".join(cmd[1:]).replace(tmp, "TMP")}
+            print(f"goal tune: {wall:.1f} s", flush=True)
+        return out
+    finally:
+        shutil.rmtree(tmp, ignore_errors=True)
+
+
 def hardware_limit(build, cfg, min_time):
     """Google Benchmark and the libm call counts: one RK4 step against its transcendental floor."""
     gb = gbench(build, min_time)
@@ -261,9 +341,22 @@ def main():
                     help=f"runs of the timed sweep (default: {SWEEP_SPEC}'s own, 10000); fewer = a quick "
                          "look, through a temporary copy of the spec")
     ap.add_argument("--sweep-reps", type=int, default=1, help="interleaved scalar/simd sweep repetitions")
+    ap.add_argument("--sampled-runs", type=int, default=None,
+                    help=f"runs of the timed sampled sweep (default: {SAMPLED_SPEC}'s own, 10000)")
+    ap.add_argument("--floor-bin", default=None,
+                    help="a floor instrument binary (`FX tput 3 b32ownF`), run beside the paper_ic sweep")
+    ap.add_argument("--floor-bin-avx2", default=None,
+                    help="the same instrument built for x86-64-v3, beside the sweep with --simd-cap avx2")
+    ap.add_argument("--skip-tune", action="store_true", help="no timed `fxsmc tune` (about 10-25 s)")
+    ap.add_argument("--skip-goals", action="store_true", help="no section 6 (the speed issue's goals)")
     a = ap.parse_args()
     if a.sweep_runs is not None and a.sweep_runs < 1:
         ap.error(f"--sweep-runs = {a.sweep_runs}: must be at least 1")
+    if a.sampled_runs is not None and a.sampled_runs < 1:
+        ap.error(f"--sampled-runs = {a.sampled_runs}: must be at least 1")
+    for fb in [a.floor_bin, a.floor_bin_avx2]:
+        if fb is not None and not os.access(fb, os.X_OK):
+            ap.error(f"--floor-bin {fb}: not an executable file")
     if a.sweep_reps < 1:
         ap.error(f"--sweep-reps = {a.sweep_reps}: must be at least 1")
     os.makedirs(a.out, exist_ok=True)
@@ -359,6 +452,7 @@ def main():
                 "python_loop_numpy_over_fxsmc": summary["python-loop"]["ratio_cpu"],
                 "octave": octave, "octave_over_fxsmc": summary.get("octave-loop", {}).get("ratio_cpu")}
 
+    speed = {} if a.skip_goals else goals_of_speed(a.build, a)
     goals = {"python_loop_ratio_ge_100": summary["python-loop"]["ratio_cpu"],
              "python_fastest_ratio_ge_100": summary["python-fast"]["ratio_cpu"],
              "octave_ratio_ge_1000": summary.get("octave-loop", {}).get("ratio_cpu"),
@@ -367,7 +461,8 @@ def main():
              "runs_per_s_on_2_threads_ge_1000": next((o["runs_per_s"] for o in scaling.get("threads", [])
                                                       if o["threads"] == 2), None),
              "runs_per_cpu_s_per_core": next((o["runs_per_cpu_s"] for o in scaling.get("threads", [])
-                                              if o["threads"] == 2), None)}
+                                              if o["threads"] == 2), None),
+             "speed_issue": speed}
     res = {"machine": machine(), "summary": summary, "limit": limit, "scaling": scaling, "goals": goals,
            "headline": headline, "gbench": gb, "raw": rec}
     path = os.path.join(a.out, "results.json")
@@ -438,6 +533,26 @@ def main():
         print(f"  octave / fxsmc one run:                    {summary['octave-loop']['ratio_cpu']:6.0f}x (CPU){star}")
     else:
         print(f"  octave / fxsmc one run: {octave}")
+    if speed:
+        print("  the speed goals (whole commands, 2 threads):")
+        for key in ["paper_ic_widest", "paper_ic_avx2"]:
+            e = speed[key]
+            fl = (f", floor instrument {statistics.mean(e['floor_runs_per_s']):.0f} runs/s -> "
+                  f"{e['ratio_to_floor']:.2f} of it (goal >= 0.9: {'met' if e['met'] else 'missed'})"
+                  if "ratio_to_floor" in e else " (no --floor-bin: no floor ratio)")
+            print(f"    sweep {key:16s}: {e['runs_per_s']:7.0f} runs/s{fl}")
+        sp = speed["paper_ic_sampled"]
+        if sp.get("available", True):
+            print(f"    sampled sweep     : {sp['simd']['runs_per_s']:7.0f} runs/s simd, "
+                  f"{sp['scalar']['runs_per_s']:.0f} scalar (goal >= 1000: {'met' if sp['met'] else 'missed'})")
+        else:
+            print(f"    sampled sweep     : {sp['why']}")
+        if "tune" in speed:
+            tu = speed["tune"]
+            print(f"    tune              : {tu['wall_s']:7.1f} s (goal <= 10 s: {'met' if tu['met'] else 'missed'})")
+        r = summary["python-fast"]["ratio_cpu"]
+        print(f"    one run           : {r:7.0f}x the fastest Python loop (goal >= 100: "
+              f"{'met' if r >= 100 else 'missed'})")
     print(f"wrote {path}")
 
 
