@@ -60,6 +60,34 @@ target_compile_options(fxsmc_warnings INTERFACE
 file(GLOB_RECURSE FXSMC_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 # src/**/*_module.cpp are the optional back-ends, built as modules below, not into the library.
 list(FILTER FXSMC_SOURCES EXCLUDE REGEX "_module\\.cpp$")
+# src/study/export_abi/ is the exported folder's C interface (fxsmc export), not library code.
+list(FILTER FXSMC_SOURCES EXCLUDE REGEX "/export_abi/")
+# fxsmc export carries the library's own controller files (study/export.hpp): their text is
+# embedded at build time. The list is the include closure of sampled_controller.hpp,
+# manipulator.hpp and reference.hpp (tests/test_export.cpp builds the folder: a missing file
+# fails there).
+set(FXSMC_EXPORT_FILES
+    LICENSE
+    src/study/export_abi/fxsmc_ctrl.h src/study/export_abi/fxsmc_ctrl.cpp
+    include/fxsmc/control/controller.hpp include/fxsmc/control/derivatives.hpp
+    include/fxsmc/control/known_input.hpp include/fxsmc/control/levant.hpp
+    include/fxsmc/control/params.hpp include/fxsmc/control/sampled_controller.hpp
+    include/fxsmc/control/surfaces.hpp include/fxsmc/control/switching.hpp
+    include/fxsmc/core/enum_names.hpp include/fxsmc/core/error.hpp
+    include/fxsmc/core/implicit.hpp include/fxsmc/core/lanes.hpp include/fxsmc/core/math.hpp
+    include/fxsmc/observer/disturbance_observer.hpp include/fxsmc/observer/state_observer.hpp
+    include/fxsmc/plant/concepts.hpp include/fxsmc/plant/manipulator.hpp
+    include/fxsmc/plant/reference.hpp)
+list(TRANSFORM FXSMC_EXPORT_FILES PREPEND ${PROJECT_SOURCE_DIR}/ OUTPUT_VARIABLE FXSMC_EXPORT_DEPS)
+set(FXSMC_EMBED_CPP ${PROJECT_BINARY_DIR}/generated/embedded_sources.cpp)
+string(REPLACE ";" "|" FXSMC_EXPORT_FILES_ARG "${FXSMC_EXPORT_FILES}")
+add_custom_command(
+  OUTPUT ${FXSMC_EMBED_CPP}
+  COMMAND ${CMAKE_COMMAND} -DROOT=${PROJECT_SOURCE_DIR} "-DFILES=${FXSMC_EXPORT_FILES_ARG}"
+          -DOUT=${FXSMC_EMBED_CPP} -P ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
+  DEPENDS ${FXSMC_EXPORT_DEPS} ${PROJECT_SOURCE_DIR}/cmake/embed.cmake
+  COMMENT "Embedding the exported controller's sources" VERBATIM)
+list(APPEND FXSMC_SOURCES ${FXSMC_EMBED_CPP})
 add_library(fxsmc ${FXSMC_SOURCES})
 add_library(fxsmc::fxsmc ALIAS fxsmc)
 # The batch engine's kernels, one per instruction set (study/batch.hpp picks one at run time);

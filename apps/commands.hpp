@@ -66,7 +66,7 @@ struct Command {
 // clang-format off
 #define FXSMC_COMMANDS(X)                                                                  \
   X(simulate) X(reproduce) X(bounds) X(validate) X(plot) X(report) X(sweep) X(settle)      \
-  X(tune) X(config_reference) X(check) X(version)
+  X(tune) X(export) X(config_reference) X(check) X(version)
 // clang-format on
 #define FXSMC_DECLARE_COMMAND(name) Command add_##name(CLI::App& app);
 FXSMC_COMMANDS(FXSMC_DECLARE_COMMAND)

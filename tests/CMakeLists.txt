@@ -40,6 +40,12 @@ file(GLOB FXSMC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_
 foreach(src ${FXSMC_TEST_SOURCES})
   add_fxsmc_test(${src})
 endforeach()
+# tests/test_export.cpp builds exported folders with this build's C++ compiler and Eigen, and
+# (when installed) with arm-none-eabi-g++ for qemu-system-arm's MPS2 boards.
+get_target_property(FXSMC_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTORIES)
+list(GET FXSMC_EIGEN_INCLUDE 0 FXSMC_EIGEN_INCLUDE)
+target_compile_definitions(test_export PRIVATE FXSMC_HOST_CXX="${CMAKE_CXX_COMPILER}"
+                           FXSMC_EIGEN_DIR="${FXSMC_EIGEN_INCLUDE}")
 # tests/test_robots.cpp checks DART's dynamics against Orocos KDL reading the same URDF (the
 # independent library of issue 17; the library itself does not use KDL). Debian's kdl_parser
 # CMake package pulls in ROS's ament; the libraries are found directly.

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <array>
+#include <cmath>
 #include <cstddef>
 #include <string>
 #include <string_view>
@@ -99,8 +100,94 @@ template <class V, class F>
 [[nodiscard]] inline OddRatio pq_ratio(const Gains& g, int j) { return {g.p[j], g.q[j]}; }
 [[nodiscard]] inline OddRatio mn_ratio(const Gains& g, int j) { return {g.m[j], g.n[j]}; }
 
+/// The rules of the gains (eq. 12-15, Remark 7), each declared once (check_gains below) and
+/// read two ways: the host's validate() names the key, its value and the rule's text; an
+/// exported controller (fxsmc export) has no strings or exceptions and returns the first broken
+/// rule as a code (gain_rule_code).
+enum class GainRule : unsigned char {
+  kPositive,   ///< "must be positive and finite"
+  kOdd,        ///< "must be odd (Remark 7)"
+  kPBelowQ,    ///< "must satisfy 0 < p < q = {q} (eq. 12)"
+  kNPositive,  ///< "must be positive (0 < n < m < 2n, eq. 12)"
+  kMBetween,   ///< "must satisfy 0 < n < m < 2n with n = {n} (eq. 12)"
+  kBeta1,      ///< "must satisfy 0 < beta1 < 1 (eq. 13)"
+  kBeta2,      ///< "must satisfy beta2 > 1 (eq. 13)"
+  kEps,        ///< "must satisfy 0 < singularity_eps < 1e-2"
+};
+
+/// The gain a rule is about: its name in the configuration ("a", "beta1", ...) and its index
+/// (-1 for a scalar gain).
+struct GainField {
+  const char* name;
+  int index;
+};
+
+/// Calls check(ok, field, value, rule, arg) for every rule of the gains, in the order the
+/// messages list them; arg is the other number a rule's text names (q for kPBelowQ, n for
+/// kMBetween), else 0. Heap-free and exception-free (the firmware build runs it on the target).
+template <class Check>
+void check_gains(const Gains& g, Check&& check) {
+  const auto positive = [&](const char* name, const auto& arr) {
+    for (int i = 0; i < static_cast<int>(arr.size()); ++i) {
+      const double x = arr[static_cast<std::size_t>(i)];
+      check(std::isfinite(x) && x > 0.0, GainField{name, i}, x, GainRule::kPositive, 0LL);
+    }
+  };
+  positive("a", g.a);
+  positive("b", g.b);
+  positive("iota", g.iota);
+  positive("r", g.r);
+  positive("c", g.c);
+  for (int j = 0; j < 4; ++j) {
+    const auto u = static_cast<std::size_t>(j);
+    const long long p = g.p[u], q = g.q[u], m = g.m[u], n = g.n[u];
+    check(is_odd(g.p[u]), GainField{"p", j}, static_cast<double>(p), GainRule::kOdd, 0LL);
+    check(is_odd(g.q[u]), GainField{"q", j}, static_cast<double>(q), GainRule::kOdd, 0LL);
+    check(is_odd(g.m[u]), GainField{"m", j}, static_cast<double>(m), GainRule::kOdd, 0LL);
+    check(is_odd(g.n[u]), GainField{"n", j}, static_cast<double>(n), GainRule::kOdd, 0LL);
+    check(p > 0 && p < q, GainField{"p", j}, static_cast<double>(p), GainRule::kPBelowQ, q);
+    check(n > 0, GainField{"n", j}, static_cast<double>(n), GainRule::kNPositive, 0LL);
+    // 2n in 64 bits: n may be as large as the reader allows (1e9).
+    check(n <= 0 || (n < m && m < 2 * n), GainField{"m", j}, static_cast<double>(m),
+          GainRule::kMBetween, n);
+  }
+  check(g.beta1 > 0.0 && g.beta1 < 1.0, GainField{"beta1", -1}, g.beta1, GainRule::kBeta1, 0LL);
+  check(std::isfinite(g.beta2) && g.beta2 > 1.0, GainField{"beta2", -1}, g.beta2, GainRule::kBeta2,
+        0LL);
+  check(std::isfinite(g.singularity_eps) && g.singularity_eps > 0.0 && g.singularity_eps < 1e-2,
+        GainField{"singularity_eps", -1}, g.singularity_eps, GainRule::kEps, 0LL);
+}
+
+/// The first broken rule of the gains as a code: 0 when every rule holds, else 1 + the rule's
+/// position in check_gains' order (gain_rule_at gives its field and rule back).
+[[nodiscard]] inline int gain_rule_code(const Gains& g) noexcept {
+  int at = 0, first = 0;
+  check_gains(g, [&](bool ok, GainField, double, GainRule, long long) {
+    ++at;
+    if (!ok && first == 0) first = at;
+  });
+  return first;
+}
+
+/// The field and rule of code (gain_rule_code) for the gains' shape; {nullptr, -1} for 0 or a
+/// code past the last rule.
+[[nodiscard]] inline GainField gain_rule_at(int code, GainRule* rule = nullptr) noexcept {
+  int at = 0;
+  GainField out{nullptr, -1};
+  check_gains(Gains{}, [&](bool, GainField f, double, GainRule r, long long) {
+    if (++at != code) return;
+    out = f;
+    if (rule != nullptr) *rule = r;
+  });
+  return out;
+}
+
+/// The text of a rule as the messages print it (arg: check_gains' arg).
+[[nodiscard]] std::string gain_rule_text(GainRule r, long long arg);
+
 class Validator;
-/// The paper's rules on the gains (eq. 12-15, Remark 7); every violation names its key.
+/// The paper's rules on the gains (check_gains); every violation names its key
+/// ("gains.p[0] = 100 must be odd (Remark 7)").
 void validate(const Gains& g, Validator& v, const std::string& prefix = "gains");
 
 }  // namespace fxsmc

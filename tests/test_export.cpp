@@ -1,0 +1,263 @@
+// fxsmc export (issue 32): the exported folder, built on the host with the host's compiler,
+// replays a recorded measurement sequence to the bit as the library's SampledController does;
+// a continuous or oracle configuration is refused with the CLI's message and nothing written;
+// fxsmc_ctrl_set_gains refuses a broken rule with its code; the update never allocates.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <string>
+#include <type_traits>
+#include <vector>
+
+#include "fxsmc/core/error.hpp"
+#include "fxsmc/io/config.hpp"
+#include "fxsmc/io/output.hpp"
+#include "fxsmc/study/export.hpp"
+#include "fxsmc/study/run.hpp"
+#include "fxsmc/study/system.hpp"
+#include "support/process.hpp"
+
+namespace fs = std::filesystem;
+using namespace fxsmc;
+
+namespace {
+
+template <class S>
+struct IsSampled : std::false_type {};
+template <class P, class R>
+struct IsSampled<SampledSystem<P, R>> : std::true_type {};
+
+/// A sampled, noisy paper case (2 s at Ts = h = 1 ms, 1e-4 rad Gaussian noise) with `extra`.
+std::vector<std::string> sampled(const std::vector<std::string>& extra) {
+  std::vector<std::string> s = {"simulation.controller_mode=\"sampled\"",
+                                "simulation.step=0.001",
+                                "simulation.sample_time=0.001",
+                                "simulation.t_final=2.0",
+                                "measurement.noise=\"gaussian\"",
+                                "measurement.noise_std=1e-4",
+                                "measurement.seed=7"};
+  s.insert(s.end(), extra.begin(), extra.end());
+  return s;
+}
+
+/// The paper's configuration of `method` (Table 1's gains for it) with `sets`.
+RunConfig config_of(const std::vector<std::string>& sets, const std::string& method = "ffsmc") {
+  return load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/paper/" + method + ".toml", sets);
+}
+
+/// The measurement sequence of the closed-loop sampled run (x1_meas at each sample).
+std::vector<double> recorded_y(const RunConfig& cfg) {
+  const RunOutput out = run(cfg);
+  const long m = std::max(1L, std::lround(cfg.sim.sample_time / cfg.sim.step));
+  std::vector<double> y;
+  for (std::size_t k = 0; k < out.sim.log.size(); k += static_cast<std::size_t>(m)) {
+    y.push_back(out.sim.log[k].x1_meas);
+  }
+  return y;
+}
+
+/// u of the library's own sampled controller (the one builder's) at t_k = k Ts, y_k.
+std::vector<double> library_u(const RunConfig& cfg, const std::vector<double>& y) {
+  std::vector<double> u;
+  const Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
+  with_system(plant, cfg, [&](auto& sys, const auto& /*x0*/) {
+    if constexpr (IsSampled<std::decay_t<decltype(sys)>>::value) {
+      auto ctrl = sys.controller();
+      for (std::size_t k = 0; k < y.size(); ++k) {
+        u.push_back(ctrl.update(static_cast<double>(k) * ctrl.sample_time(), y[k]));
+      }
+    }
+  });
+  return u;
+}
+
+fs::path fresh_dir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("fxsmc_test_export_" + name);
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d;
+}
+
+void write_folder(const ExportResult& r, const fs::path& dir) {
+  for (const ExportFile& f : r.files) {
+    const fs::path p = dir / f.path;
+    fs::create_directories(p.parent_path());
+    std::ofstream(p, std::ios::binary) << f.content;
+  }
+}
+
+int sh(const std::string& cmd) { return std::system(cmd.c_str()); }
+
+/// Builds the exported folder with the host's compiler and the folder's own flags (Makefile),
+/// and the replay program (tests/firmware/replay.c, C) with the allocation counter.
+bool build_replay(const fs::path& dir) {
+  const std::string tests = std::string(FXSMC_SOURCE_DIR) + "/tests/firmware";
+  const std::string flags =
+      "-std=c++20 -O2 -fno-exceptions -fno-rtti -ffp-contract=off -fno-math-errno "
+      "-DEIGEN_NO_DEBUG -DEIGEN_DONT_VECTORIZE -DEIGEN_DONT_ALIGN_STATICALLY -I" +
+      dir.string() + " -I" + dir.string() + "/include -isystem " FXSMC_EIGEN_DIR;
+  const std::string cxx = FXSMC_HOST_CXX;
+  return sh(cxx + " " + flags + " -c " + (dir / "fxsmc_ctrl.cpp").string() + " -o " +
+            (dir / "fxsmc_ctrl.o").string()) == 0 &&
+         sh(cxx + " -x c -std=c11 -O2 -DFXSMC_COUNT_ALLOC -I" + dir.string() + " -c " + tests +
+            "/replay.c -o " + (dir / "replay.o").string()) == 0 &&
+         sh(cxx + " " + (dir / "replay.o").string() + " " + (dir / "fxsmc_ctrl.o").string() +
+            " -Wl,--wrap=malloc -o " + (dir / "replay").string()) == 0;
+}
+
+std::vector<double> read_u(const fs::path& p) {
+  std::vector<double> u;
+  std::ifstream in(p);
+  std::string line;
+  while (std::getline(in, line)) u.push_back(std::strtod(line.c_str(), nullptr));
+  return u;
+}
+
+struct Variant {
+  const char* method;
+  const char* source;
+  const char* switching;
+};
+
+class ExportReplay : public ::testing::TestWithParam<Variant> {};
+
+}  // namespace
+
+// Every method x derivative source (the oracle cannot be exported) x switching mode: the
+// exported folder's update, compiled by the host's compiler with -ffp-contract=off, returns the
+// library's u to the bit over 2000 noisy samples (the same code, the same IEEE operations; no
+// tolerance).
+TEST_P(ExportReplay, ReplaysTheLibraryToTheBit) {
+  const Variant v = GetParam();
+  const RunConfig cfg =
+      config_of(sampled({fmt::format("simulation.derivatives=\"{}\"", v.source),
+                         fmt::format("simulation.switching=\"{}\"", v.switching)}),
+                v.method);
+  const std::vector<double> y = recorded_y(cfg);
+  ASSERT_EQ(y.size(), 2001U);
+  const std::vector<double> u_lib = library_u(cfg, y);
+  ASSERT_EQ(u_lib.size(), y.size());
+
+  const fs::path dir = fresh_dir(fmt::format("{}_{}_{}", v.method, v.source, v.switching));
+  write_folder(export_controller(cfg, {}), dir);
+  {
+    std::ofstream f(dir / "y.txt");
+    for (const double x : y) f << fmt::format("{:.17g}\n", x);
+  }
+  ASSERT_TRUE(build_replay(dir)) << dir;
+  ASSERT_EQ(sh((dir / "replay").string() + " " + (dir / "y.txt").string() + " " +
+               (dir / "u.txt").string() + " > " + (dir / "replay.json").string()),
+            0);
+  const std::vector<double> u = read_u(dir / "u.txt");
+  ASSERT_EQ(u.size(), u_lib.size());
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    ASSERT_EQ(std::memcmp(&u[k], &u_lib[k], sizeof(double)), 0)
+        << "tick " << k << ": exported " << u[k] << ", library " << u_lib[k];
+  }
+  // replay.c counts malloc calls inside fxsmc_ctrl_update (--wrap=malloc): none.
+  std::ifstream js(dir / "replay.json");
+  const std::string j((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
+  EXPECT_NE(j.find("\"allocations_in_update\": 0"), std::string::npos) << j;
+  fs::remove_all(dir);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    MethodSourceSwitching, ExportReplay,
+    ::testing::Values(
+        Variant{"ffsmc", "backward-difference", "explicit"},
+        Variant{"ffsmc", "observer", "explicit"}, Variant{"ffsmc", "levant", "explicit"},
+        Variant{"ffsmc", "known-input", "explicit"},
+        Variant{"ffsmc", "backward-difference", "implicit"},
+        Variant{"ffsmc", "observer", "implicit"}, Variant{"ffsmc", "levant", "implicit"},
+        Variant{"ffsmc", "known-input", "implicit"},
+        Variant{"ftsmc", "backward-difference", "explicit"},
+        Variant{"ftsmc", "observer", "explicit"}, Variant{"ftsmc", "levant", "explicit"},
+        Variant{"ftsmc", "known-input", "explicit"},
+        Variant{"ftsmc", "backward-difference", "implicit"},
+        Variant{"ftsmc", "observer", "implicit"}, Variant{"ftsmc", "levant", "implicit"},
+        Variant{"ftsmc", "known-input", "implicit"},
+        Variant{"ofsmc", "backward-difference", "explicit"},
+        Variant{"ofsmc", "observer", "explicit"}, Variant{"ofsmc", "levant", "explicit"},
+        Variant{"ofsmc", "known-input", "explicit"},
+        Variant{"ofsmc", "backward-difference", "implicit"},
+        Variant{"ofsmc", "observer", "implicit"}, Variant{"ofsmc", "levant", "implicit"},
+        Variant{"ofsmc", "known-input", "implicit"}),
+    [](const ::testing::TestParamInfo<Variant>& i) {
+      std::string n = fmt::format("{}_{}_{}", i.param.method, i.param.source, i.param.switching);
+      for (char& c : n) {
+        if (c == '-') c = '_';
+      }
+      return n;
+    });
+
+// Refusals: the CLI's message naming the key, exit 2, nothing written.
+TEST(Export, RefusesContinuousModeAndWritesNothing) {
+  const fs::path dir = fs::temp_directory_path() / "fxsmc_test_export_refused";
+  fs::remove_all(dir);
+  const auto r = fxsmc::test::run_cli({FXSMC_CLI, "export",
+                                       std::string(FXSMC_SOURCE_DIR) + "/configs/paper/ffsmc.toml",
+                                       "--out", dir.string()});
+  EXPECT_TRUE(r.exited && r.code == 2) << r.describe();
+  EXPECT_NE(r.err.find("simulation.controller_mode = \"continuous\" cannot be exported"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
+// The oracle is refused by the loader in sampled mode already; a programmatic configuration
+// that names it is refused by export.
+TEST(Export, RefusesTheOracle) {
+  RunConfig cfg = config_of(sampled({}));
+  cfg.controller.derivatives = DerivativeSource::kOracle;
+  try {
+    (void)export_controller(cfg, {});
+    FAIL() << "the oracle was exported";
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("simulation.derivatives = \"oracle\" cannot be exported"),
+              std::string::npos)
+        << e.what();
+  }
+}
+
+// Backward differences of a noisy sensor: exported, with a warning saying what it does to u.
+TEST(Export, WarnsOnBackwardDifferencesOfANoisySensor) {
+  const RunConfig noisy = config_of(sampled({"simulation.derivatives=\"backward-difference\""}));
+  ASSERT_EQ(export_controller(noisy, {}).warnings.size(), 1U);
+  EXPECT_NE(export_controller(noisy, {}).warnings[0].find("backward-difference"),
+            std::string::npos);
+  const RunConfig quiet = config_of(sampled({"simulation.derivatives=\"known-input\""}));
+  EXPECT_TRUE(export_controller(quiet, {}).warnings.empty());
+}
+
+// The rules of the gains, declared once (control/params.hpp check_gains), give the host's
+// messages and the target's codes: each code names the rule the message names.
+TEST(Export, GainRuleCodesNameTheRulesOfTheMessages) {
+  EXPECT_EQ(gain_rule_code(Gains{}), 0);
+  Gains g;
+  g.p[0] = 100;  // even
+  const int code = gain_rule_code(g);
+  ASSERT_GT(code, 0);
+  GainRule rule{};
+  const GainField f = gain_rule_at(code, &rule);
+  EXPECT_STREQ(f.name, "p");
+  EXPECT_EQ(f.index, 0);
+  EXPECT_EQ(rule, GainRule::kOdd);
+  Validator v;
+  validate(g, v);
+  ASSERT_FALSE(v.violations().empty());
+  EXPECT_EQ(v.violations()[0].key, "gains.p[0]");
+  EXPECT_EQ(v.violations()[0].rule, gain_rule_text(rule, 0));
+  Gains b;
+  b.beta2 = 0.9;
+  GainRule r2{};
+  EXPECT_STREQ(gain_rule_at(gain_rule_code(b), &r2).name, "beta2");
+  EXPECT_EQ(r2, GainRule::kBeta2);
+}
