@@ -12,6 +12,7 @@ PKGS=(build-essential cmake make pkg-config
       liborocos-kdl-dev libkdl-parser-dev  # tests only: KDL checks DART (tests/test_robots.cpp)
       libxsimd-dev libsleef-dev libhwy-dev  # SIMD batches, vector math (bench/bench_vecmath.cpp, docs/vector-math.md)
       qemu-user  # scripts/qemu_check.sh: runs the binaries as CPUs without AVX / AVX-512
+      gcc-arm-none-eabi libnewlib-arm-none-eabi libstdc++-arm-none-eabi-newlib qemu-system-arm  # fxsmc export on emulated Cortex-M (tests/test_export.cpp, docs/deploy.md)
       python3 python3-numpy python3-scipy python3-matplotlib python3-pil  # pil: fxsmc plot's motion.gif
       clang-format clang-tidy clang libclang-rt-14-dev  # clang + runtime: libFuzzer (make fuzz)
       libopenmpi-dev openmpi-bin)

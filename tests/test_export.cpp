@@ -136,6 +136,10 @@ class ExportReplay : public ::testing::TestWithParam<Variant> {};
 // library's u to the bit over 2000 noisy samples (the same code, the same IEEE operations; no
 // tolerance).
 TEST_P(ExportReplay, ReplaysTheLibraryToTheBit) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "builds the exported folder with the host compiler: nothing of the library's "
+                  "own memory use to check under ASan (the release build runs it)";
+#endif
   const Variant v = GetParam();
   const RunConfig cfg =
       config_of(sampled({fmt::format("simulation.derivatives=\"{}\"", v.source),
@@ -260,4 +264,126 @@ TEST(Export, GainRuleCodesNameTheRulesOfTheMessages) {
   GainRule r2{};
   EXPECT_STREQ(gain_rule_at(gain_rule_code(b), &r2).name, "beta2");
   EXPECT_EQ(r2, GainRule::kBeta2);
+}
+
+// ---- The exported folder on emulated Cortex-M (qemu-system-arm's MPS2 boards) ----
+namespace {
+
+bool have(const char* tool) { return sh(std::string("command -v ") + tool + " > /dev/null 2>&1") == 0; }
+
+struct Target {
+  const char* name;     ///< "m4" | "m7"
+  const char* machine;  ///< qemu -M
+  const char* cpu;      ///< compiler flags of the core and its FPU
+};
+constexpr Target kM4{"m4", "mps2-an386", "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard"};
+constexpr Target kM7{"m7", "mps2-an500", "-mcpu=cortex-m7 -mthumb -mfpu=fpv5-d16 -mfloat-abi=hard"};
+
+struct Figures {
+  bool ran{false};
+  std::vector<double> u;
+  std::string json;  ///< replay's line: updates, instructions_per_update, stack_bytes
+  std::string size;  ///< arm-none-eabi-size of fxsmc_ctrl.o
+};
+
+/// Exports cfg with `scalar`, builds it with arm-none-eabi-g++ for `t` (the folder's flags plus
+/// -fstack-usage), runs replay.c under qemu with semihosting and -icount shift=0.
+Figures run_on(const Target& t, const RunConfig& cfg, ExportScalar scalar,
+               const std::vector<double>& y) {
+  Figures f;
+  const fs::path dir = fresh_dir(fmt::format("{}_{}", t.name, to_string(scalar)));
+  write_folder(export_controller(cfg, {scalar}), dir);
+  {
+    std::ofstream o(dir / "y.txt");
+    for (const double x : y) o << fmt::format("{:.17g}\n", x);
+  }
+  const std::string fw = std::string(FXSMC_SOURCE_DIR) + "/tests/firmware";
+  const std::string d = dir.string();
+  const std::string cpu = t.cpu;
+  const std::string cxxflags =
+      "-std=c++20 -O2 -fno-exceptions -fno-rtti -ffp-contract=off -fno-math-errno "
+      "-ffunction-sections -fdata-sections -fstack-usage -DEIGEN_NO_DEBUG -DEIGEN_DONT_VECTORIZE "
+      "-DEIGEN_DONT_ALIGN_STATICALLY -I" + d + " -I" + d + "/include -isystem " FXSMC_EIGEN_DIR;
+  const bool built =
+      sh("cd " + d + " && arm-none-eabi-gcc " + cpu + " -O2 -c " + fw + "/startup.c -o startup.o") == 0 &&
+      sh("cd " + d + " && arm-none-eabi-g++ " + cpu + " " + cxxflags + " -c fxsmc_ctrl.cpp -o fxsmc_ctrl.o") == 0 &&
+      sh("cd " + d + " && arm-none-eabi-gcc " + cpu + " -std=c11 -O2 -DFXSMC_MPS2 -I. -c " + fw + "/replay.c -o replay.o") == 0 &&
+      sh("cd " + d + " && arm-none-eabi-g++ " + cpu + " startup.o replay.o fxsmc_ctrl.o -T " + fw +
+         "/mps2.ld --specs=rdimon.specs -Wl,--gc-sections -o replay.elf") == 0;
+  if (!built) return f;
+  if (sh("cd " + d + " && arm-none-eabi-size fxsmc_ctrl.o > size.txt") == 0) {
+    std::ifstream s(dir / "size.txt");
+    f.size.assign(std::istreambuf_iterator<char>(s), std::istreambuf_iterator<char>());
+  }
+  const int rc = sh("cd " + d + " && timeout 600 qemu-system-arm -M " + t.machine +
+                    " -nographic -icount shift=0 -semihosting-config "
+                    "enable=on,target=native,arg=replay,arg=y.txt,arg=u.txt -kernel replay.elf > "
+                    "replay.json");
+  if (rc != 0) return f;
+  std::ifstream js(dir / "replay.json");
+  f.json.assign(std::istreambuf_iterator<char>(js), std::istreambuf_iterator<char>());
+  f.u = read_u(dir / "u.txt");
+  f.ran = true;
+  return f;
+}
+
+/// max |u - ref| / max |ref| over the sequence.
+double rel_dev(const std::vector<double>& u, const std::vector<double>& ref) {
+  double num = 0.0, den = 0.0;
+  for (std::size_t k = 0; k < ref.size(); ++k) {
+    num = std::max(num, std::abs(u[k] - ref[k]));
+    den = std::max(den, std::abs(ref[k]));
+  }
+  return num / den;
+}
+
+}  // namespace
+
+class ExportFirmware : public ::testing::Test {
+ protected:
+  void SetUp() override {
+#if defined(__SANITIZE_ADDRESS__)
+    GTEST_SKIP() << "cross-builds and emulates the exported folder: the release build runs it";
+#endif
+    if (!have("arm-none-eabi-g++") || !have("qemu-system-arm")) {
+      GTEST_SKIP() << "arm-none-eabi-g++ or qemu-system-arm is not installed (scripts/deps.sh "
+                      "installs them)";
+    }
+  }
+};
+
+// The recorded sequence of a sampled, noisy known-input run on each core and each arithmetic:
+// u against the library's SampledController on the host (double). The figures (max |du| / max |u|,
+// instructions per update, stack, code size) are printed for docs/deploy.md.
+TEST_F(ExportFirmware, CortexM4AndM7AgainstTheHostLibrary) {
+  const RunConfig cfg = config_of(sampled({"simulation.derivatives=\"known-input\"",
+                                           "known_input.noise=1e-4"}));
+  const std::vector<double> y = recorded_y(cfg);
+  const std::vector<double> ref = library_u(cfg, y);
+  struct Case {
+    Target t;
+    ExportScalar s;
+    double bound;  ///< max |du| / max |u| accepted (see the comments)
+  };
+  const Case cases[] = {
+      // newlib's double libm (fdlibm) and glibc's differ in the last bit of some pow/sin results;
+      // the chattering laws carry that through 2000 updates
+      {kM7, ExportScalar::kDouble, 1e-9},
+      // double on the Cortex-M4 is software floating point: the same IEEE results as the M7
+      {kM4, ExportScalar::kDouble, 1e-9},
+      // single precision: 2^-24 relative per operation, grown by the laws' powers and the
+      // chattering switch (docs/deploy.md states the measured figure)
+      {kM4, ExportScalar::kFloat, 1e-2},
+      {kM7, ExportScalar::kFloat, 1e-2},
+  };
+  for (const Case& c : cases) {
+    const Figures f = run_on(c.t, cfg, c.s, y);
+    ASSERT_TRUE(f.ran) << c.t.name << " " << to_string(c.s);
+    ASSERT_EQ(f.u.size(), ref.size());
+    const double dev = rel_dev(f.u, ref);
+    std::printf("firmware %s %s: max|du|/max|u| = %.3g; %s; size: %s\n", c.t.name,
+                std::string(to_string(c.s)).c_str(), dev, f.json.c_str(), f.size.c_str());
+    EXPECT_LE(dev, c.bound) << c.t.name << " " << to_string(c.s);
+    EXPECT_NE(f.json.find("\"set_gains_refused\""), std::string::npos) << f.json;
+  }
 }
