@@ -522,29 +522,6 @@ std::string sweep_row(const SweepSpec& spec, long i, EngineKind engine) {
   return sweep_rows(spec, {i}, engine).front();
 }
 
-void parallel_for(long n, int threads, const std::function<void(long)>& f) {
-  if (n <= 0) return;
-  const int t = std::max(1, std::min<int>(threads, static_cast<int>(std::min<long>(n, 1024))));
-  std::atomic<long> next{0};
-  std::exception_ptr err;
-  std::mutex err_m;
-  const auto worker = [&] {
-    for (long i = next.fetch_add(1); i < n; i = next.fetch_add(1)) {
-      try {
-        f(i);
-      } catch (...) {
-        const std::lock_guard<std::mutex> lock(err_m);
-        if (!err) err = std::current_exception();
-      }
-    }
-  };
-  std::vector<std::thread> pool;
-  for (int k = 1; k < t; ++k) pool.emplace_back(worker);
-  worker();
-  for (std::thread& th : pool) th.join();
-  if (err) std::rethrow_exception(err);
-}
-
 SweepSummary run_sweep(const SweepSpec& spec, const SweepOptions& opts, const StopSource* stop) {
   namespace fs = std::filesystem;
   const auto t_start = std::chrono::steady_clock::now();

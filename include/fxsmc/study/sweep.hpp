@@ -132,7 +132,10 @@ template <MetricValues M = Metrics>
 /// One CSV cell: quoted when it holds a comma, quote or newline.
 [[nodiscard]] std::string csv_cell(const std::string& s);
 
-/// Runs f(i) for i in [0, n) on `threads` std::threads (work shared by an atomic counter).
+/// Runs f(i) for i in [0, n) on at most `threads` threads: the caller and the workers of one pool
+/// for the whole process (started once, src/study/pool.cpp), work shared by an atomic counter.
+/// A nested call, or one while another thread's call runs, runs in the calling thread. The first
+/// exception of any f(i) is rethrown after every index ran.
 void parallel_for(long n, int threads, const std::function<void(long)>& f);
 
 struct SweepOptions {
