@@ -3,6 +3,8 @@
 // best/knee.toml reproducing its pareto.csv row through `fxsmc simulate`.
 #include "fxsmc/study/tune.hpp"
 
+#include "fxsmc/study/sweep.hpp"
+
 #include <gtest/gtest.h>
 #include <unistd.h>
 
@@ -10,9 +12,11 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iostream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -311,6 +315,108 @@ TEST(Tune, ResumeGivesTheSameFront) {
     const TuneSummary s3 = run_tune(spec, eval, part);
     ASSERT_TRUE(s3.complete);
     EXPECT_TRUE(s3.resumed);
+    for (const char* f : {"pareto.csv", "history.csv", "best/knee.toml"}) {
+      EXPECT_EQ(slurp((d / alg / "full" / f).string()), slurp((d / alg / "part" / f).string()))
+          << alg << " " << f;
+    }
+  }
+  fs::remove_all(d);
+}
+
+/// small_spec() for `alg`, with one objective for the single-objective algorithms.
+TuneSpec small_spec_of(const fs::path& dir, const std::string& alg, long pop, long gens) {
+  std::string text = slurp(small_spec(dir, alg, pop, gens));
+  if (alg == "cmaes" || alg == "sade" || alg == "pso") {
+    text = text.substr(0, text.find("[objectives]")) + "[objectives]\nIAE_e1 = \"mean\"\n";
+    std::ofstream(dir / "spec.toml") << text;
+  }
+  return load_tune_spec((dir / "spec.toml").string());
+}
+
+// parallel_for's one pool (src/study/pool.cpp): every index once per call, call after call; a
+// nested call runs in its caller's thread; the first exception is rethrown after every index ran.
+TEST(Tune, ParallelForPoolRunsEveryIndexAndRethrows) {
+  for (int rep = 0; rep < 3; ++rep) {
+    std::vector<int> hit(1000, 0);
+    parallel_for(1000, 2, [&](long i) {
+      std::vector<int> inner(3, 0);
+      parallel_for(3, 2, [&](long j) { ++inner[static_cast<std::size_t>(j)]; });
+      hit[static_cast<std::size_t>(i)] = inner[0] + inner[1] + inner[2];
+    });
+    EXPECT_EQ(std::count(hit.begin(), hit.end(), 3), 1000);
+  }
+  std::vector<int> ran(100, 0);
+  EXPECT_THROW(parallel_for(100, 2,
+                            [&](long i) {
+                              ran[static_cast<std::size_t>(i)] = 1;
+                              if (i == 17) throw std::runtime_error("17");
+                            }),
+               std::runtime_error);
+  EXPECT_EQ(std::count(ran.begin(), ran.end(), 1), 100);
+}
+
+// MOEA/D, CMA-ES and SADE evaluate a generation's points in one batch found by a dry run
+// (TuneOptions::speculate): the same files, bit for bit, as evaluating one point at a time as
+// pagmo asks; every point asked for is either found (a hit) or evaluated then (a miss).
+TEST(Tune, SpeculationGivesTheSameFilesAsOneAtATime) {
+  const fs::path d = temp_dir("speculate");
+  for (const std::string alg : {"moead", "cmaes", "sade"}) {
+    const TuneSpec spec = small_spec_of(d / alg, alg, 8, 4);
+    SpecEvaluator eval(spec, EngineKind::kSimd, 2);
+    TuneOptions one;
+    one.out = (d / alg / "one").string();
+    one.speculate = false;
+    const TuneSummary s1 = run_tune(spec, eval, one);
+    ASSERT_TRUE(s1.complete) << alg;
+    EXPECT_EQ(s1.speculated, 0) << alg;
+    TuneOptions ahead = one;
+    ahead.out = (d / alg / "ahead").string();
+    ahead.speculate = true;
+    const TuneSummary s2 = run_tune(spec, eval, ahead);
+    ASSERT_TRUE(s2.complete) << alg;
+    EXPECT_GT(s2.speculated, 0) << alg;
+    EXPECT_EQ(s2.hits + s2.misses, s2.evaluations - spec.population) << alg;
+    std::cout << alg << ": " << s2.hits << " hits, " << s2.misses << " misses of " << s2.speculated
+              << " evaluated ahead\n";
+    for (const char* f : {"pareto.csv", "history.csv", "best/knee.toml"}) {
+      const std::string x = slurp((d / alg / "one" / f).string());
+      EXPECT_FALSE(x.empty()) << alg << " " << f;
+      EXPECT_EQ(x, slurp((d / alg / "ahead" / f).string())) << alg << " " << f;
+    }
+  }
+  fs::remove_all(d);
+}
+
+// A stop request in mid-batch ends the tune after the chunk of runs under way (16 runs), not
+// after the generation: 16 candidates x 2 scenarios are 2 chunks a generation; a stop during
+// generation 1's first chunk leaves its second unrun, the checkpoint at generation 0, and a
+// resume gives the files of an uninterrupted run (nsga2: pagmo's batch; sade: the dry run's).
+TEST(Tune, StopRequestEndsTheTuneWithinOneBatch) {
+  const fs::path d = temp_dir("stopbatch");
+  for (const std::string alg : {"nsga2", "sade"}) {
+    const TuneSpec spec = small_spec_of(d / alg, alg, 16, 3);
+    SpecEvaluator eval(spec, EngineKind::kSimd, 1);
+    TuneOptions full;
+    full.out = (d / alg / "full").string();
+    ASSERT_TRUE(run_tune(spec, eval, full).complete);
+
+    StopSource stop;
+    long chunks = 0;
+    eval.after_chunk = [&] {
+      if (++chunks == 3) stop.request(2);  // the first chunk of generation 1
+    };
+    TuneOptions part = full;
+    part.out = (d / alg / "part").string();
+    const TuneSummary s1 = run_tune(spec, eval, part, &stop);
+    EXPECT_TRUE(s1.interrupted) << alg;
+    EXPECT_EQ(s1.generations_done, 0) << alg;
+    EXPECT_EQ(s1.evaluations, 16) << alg;
+    EXPECT_EQ(chunks, 3) << alg << ": no chunk starts after the stop";
+    EXPECT_TRUE(fs::exists(d / alg / "part" / "checkpoint.json"));
+    EXPECT_FALSE(fs::exists(d / alg / "part" / "pareto.csv"));
+    eval.after_chunk = nullptr;
+    part.resume = true;
+    ASSERT_TRUE(run_tune(spec, eval, part).complete) << alg;
     for (const char* f : {"pareto.csv", "history.csv", "best/knee.toml"}) {
       EXPECT_EQ(slurp((d / alg / "full" / f).string()), slurp((d / alg / "part" / f).string()))
           << alg << " " << f;

@@ -2,6 +2,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -126,7 +127,8 @@ SpecEvaluator::SpecEvaluator(const TuneSpec& spec, EngineKind engine, int thread
 
 std::vector<TuneEval> SpecEvaluator::evaluate(const std::vector<std::vector<double>>& xs) {
   const detail::Comm comm = detail::world();
-  if (comm.size <= 1) return evaluate_here(xs);
+  if (comm.size <= 1) return evaluate_here(xs, true);
+  if (stop_ != nullptr && comm.any(stop_requested(stop_))) throw TuneStopped();
   // Under mpirun: rank r evaluates the r-th contiguous share of the candidates; every rank gets
   // every evaluation, in order, so every rank's optimiser takes the same next step. A candidate's
   // evaluation does not depend on its neighbours (batch lanes are independent), so the results
@@ -138,14 +140,16 @@ std::vector<TuneEval> SpecEvaluator::evaluate(const std::vector<std::vector<doub
       xs.begin() + static_cast<std::ptrdiff_t>(n * (r + 1) / size));
   std::vector<TuneEval> out;
   out.reserve(n);
-  for (const std::string& b : comm.gather(pack(evaluate_here(mine)), true)) unpack(b, out);
+  for (const std::string& b : comm.gather(pack(evaluate_here(mine, false)), true)) unpack(b, out);
   return out;
 }
 
-std::vector<TuneEval> SpecEvaluator::evaluate_here(const std::vector<std::vector<double>>& xs) {
+std::vector<TuneEval> SpecEvaluator::evaluate_here(const std::vector<std::vector<double>>& xs,
+                                                   bool check_stop) {
   const std::size_t ns = spec_.scenarios.size();
   const std::size_t n = xs.size();
   std::vector<TuneEval> out(n);
+  const StopSource* stop = check_stop ? stop_ : nullptr;
   // Every (candidate, scenario) configuration, parsed on the threads (parsing and validating costs
   // about as much as a short run); an invalid one makes its candidate invalid.
   std::vector<RunConfig> cfgs(n * ns);
@@ -182,14 +186,22 @@ std::vector<TuneEval> SpecEvaluator::evaluate_here(const std::vector<std::vector
   }
   std::vector<RunSummary> sums(run.size());
   const long chunks = (static_cast<long>(run.size()) + kChunk - 1) / kChunk;
+  std::atomic<bool> stopped{false};
   parallel_for(chunks, threads_, [&](long c) {
+    // a stop request: the chunks under way finish, no other starts (the batch is incomplete)
+    if (stop_requested(stop)) {
+      stopped.store(true);
+      return;
+    }
     const auto from = static_cast<std::size_t>(c * kChunk);
     const std::size_t to = std::min(run.size(), from + static_cast<std::size_t>(kChunk));
     const std::vector<const RunConfig*> part(run.begin() + static_cast<std::ptrdiff_t>(from),
                                              run.begin() + static_cast<std::ptrdiff_t>(to));
     std::vector<RunSummary> r = run_summaries(part, spec_.keep_spectrum, engine_);
     for (std::size_t k = 0; k < r.size(); ++k) sums[from + k] = std::move(r[k]);
+    if (after_chunk) after_chunk();
   });
+  if (stopped.load()) throw TuneStopped();
   std::vector<const RunSummary*> by_run(n * ns, nullptr);
   for (std::size_t k = 0; k < at.size(); ++k) by_run[at[k]] = &sums[k];
   for (std::size_t i = 0; i < n; ++i) {

@@ -11,7 +11,7 @@
 
 namespace fxsmc::tune_module {
 
-inline constexpr int kAbi = 1;
+inline constexpr int kAbi = 2;
 inline constexpr const char* kName = "fxsmc_pagmo";
 inline constexpr const char* kEntry = "fxsmc_pagmo_api_v1";
 
@@ -19,6 +19,9 @@ using Point = std::vector<double>;
 using Points = std::vector<Point>;
 /// Evaluates a batch of decision vectors: one row of penalised objectives per point, in order.
 using Batch = std::function<Points(const Points&)>;
+/// Evaluates a batch ahead of need: the points a generation will ask for, found by a dry run of
+/// that generation (its answers are then looked up, not computed one at a time). Empty: none.
+using Prefetch = std::function<void(const Points&)>;
 
 /// One pagmo algorithm and its population on the tune's box-bounded problem.
 class Optimiser {
@@ -32,7 +35,10 @@ class Optimiser {
   /// The first population: `size` points from pagmo's initialisation (seed), evaluated in one
   /// batch.
   virtual void initial(long size, unsigned seed) = 0;
-  /// One generation (pagmo's evolve()).
+  /// One generation (pagmo's evolve()). The algorithms without a batch evaluator in pagmo 2.18
+  /// (moead, cmaes, sade ask for one fitness at a time) first run the generation on a copy of
+  /// themselves (same random engine) whose problem only records the points, hand them to the
+  /// Prefetch in one batch, then run the real generation.
   virtual void evolve() = 0;
   [[nodiscard]] virtual Points x() const = 0;
   [[nodiscard]] virtual Points f() const = 0;
@@ -47,8 +53,8 @@ struct Api {
   int abi{0};
   /// The optimiser of `algorithm` (nsga2, moead, cmaes, pso, sade) with its own seed.
   std::unique_ptr<Optimiser> (*make)(const std::string& algorithm, std::size_t nobj, long pop,
-                                     unsigned seed, const Point& lb, const Point& ub,
-                                     Batch batch){nullptr};
+                                     unsigned seed, const Point& lb, const Point& ub, Batch batch,
+                                     Prefetch prefetch){nullptr};
   /// `total` points of pagmo's uniform initialisation (random_decision_vector, std::mt19937).
   Points (*random_points)(const Point& lb, const Point& ub, std::size_t total,
                           unsigned seed){nullptr};

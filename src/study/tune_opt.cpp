@@ -16,6 +16,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <map>
 #include <nlohmann/json.hpp>
 #include <sstream>
 
@@ -98,9 +99,47 @@ struct Shared {
   long generation{0};
   long next_index{0};
   std::vector<Record> history;
+  /// The points of this generation evaluated ahead (prefetch), until the algorithm asks for them.
+  std::map<vector_double, TuneEval> ahead;
+  long speculated{0}, hits{0}, misses{0};
+
+  /// One batch ahead of need: every distinct point not already known, in order of first
+  /// appearance. Not in the history: a point enters it when the algorithm asks for it (run), so
+  /// history.csv is the same as with one evaluation at a time.
+  void prefetch(const std::vector<vector_double>& xs) {
+    ahead.clear();
+    std::vector<vector_double> todo;
+    for (const vector_double& x : xs) {
+      if (ahead.emplace(x, TuneEval{}).second) todo.push_back(x);
+    }
+    const std::vector<TuneEval> es = eval->evaluate(todo);
+    for (std::size_t k = 0; k < todo.size(); ++k) ahead[todo[k]] = es[k];
+    speculated += static_cast<long>(todo.size());
+  }
 
   std::vector<vector_double> run(const std::vector<vector_double>& xs) {
-    const std::vector<TuneEval> es = eval->evaluate(xs);
+    std::vector<TuneEval> es;
+    if (ahead.empty()) {
+      es = eval->evaluate(xs);
+    } else {
+      std::vector<vector_double> miss;
+      for (const vector_double& x : xs) {
+        if (ahead.count(x) == 0) miss.push_back(x);
+      }
+      const std::vector<TuneEval> got =
+          miss.empty() ? std::vector<TuneEval>{} : eval->evaluate(miss);
+      std::size_t m = 0;
+      for (const vector_double& x : xs) {
+        const auto it = ahead.find(x);
+        if (it != ahead.end()) {
+          es.push_back(it->second);
+          ++hits;
+        } else {
+          es.push_back(got[m++]);
+          ++misses;
+        }
+      }
+    }
     std::vector<vector_double> out;
     for (std::size_t k = 0; k < xs.size(); ++k) {
       history.push_back({generation, next_index++, param_values(*spec, xs[k]), es[k]});
@@ -381,9 +420,12 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
   }
   const auto alg_seed = static_cast<unsigned>(splitmix64(spec.seed) >> 32);
   const auto pop_seed = static_cast<unsigned>(splitmix64(spec.seed + 1) >> 32);
-  const std::unique_ptr<tune_module::Optimiser> opt =
-      pagmo_api().make(spec.algorithm, nobj, spec.population, alg_seed, sh->lb, sh->ub,
-                       [sh](const tune_module::Points& xs) { return sh->run(xs); });
+  const std::unique_ptr<tune_module::Optimiser> opt = pagmo_api().make(
+      spec.algorithm, nobj, spec.population, alg_seed, sh->lb, sh->ub,
+      [sh](const tune_module::Points& xs) { return sh->run(xs); },
+      opts.speculate
+          ? tune_module::Prefetch([sh](const tune_module::Points& xs) { sh->prefetch(xs); })
+          : tune_module::Prefetch());
   long done = -1;  // generations done (0: the initial population)
   double seconds_before = 0.0;
   if (!ck.is_null()) {
@@ -458,6 +500,11 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
     checkpoint();
   }
   if (comm.root() && opts.progress) opts.progress(done, spec.generations, front_size(), elapsed());
+  // From here a stop request ends the tune within a batch (after the chunk of runs under way):
+  // the generation in progress is dropped, the checkpoint holds the last complete one.
+  eval.watch(stop);
+  const std::unique_ptr<TuneEvaluator, void (*)(TuneEvaluator*)> unwatch(
+      &eval, [](TuneEvaluator* e) { e->watch(nullptr); });  // also when an exception leaves
   long this_call = 0;
   while (done < spec.generations) {
     // one answer for every rank: they must stop after the same generation
@@ -466,17 +513,30 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
       break;
     }
     sh->generation = done + 1;
-    if (sampler)
-      sample_generation(done + 1);
-    else
-      opt->evolve();
+    const std::size_t had = sh->history.size();
+    try {
+      if (sampler)
+        sample_generation(done + 1);
+      else
+        opt->evolve();
+    } catch (const TuneStopped&) {
+      sh->history.resize(had);  // the incomplete generation's evaluations are dropped
+      sh->next_index = static_cast<long>(had);
+      sum.interrupted = true;
+      break;
+    }
+    sh->ahead.clear();
     ++done;
     ++this_call;
     checkpoint();
     if (comm.root() && opts.progress)
       opts.progress(done, spec.generations, front_size(), elapsed());
   }
+  eval.watch(nullptr);  // the outputs below (the base point) are not cut short
   sum.generations_done = done;
+  sum.speculated = sh->speculated;
+  sum.hits = sh->hits;
+  sum.misses = sh->misses;
   const std::vector<Record>& h = sh->history;
   sum.evaluations = static_cast<long>(h.size());
   for (const Record& r : h) {
@@ -650,6 +710,8 @@ TuneSummary run_tune(const TuneSpec& spec, TuneEvaluator& eval, const TuneOption
                                         static_cast<double>(spec.scenarios.size()) / sum.seconds
                                   : 0.0},
         {"resumed", sum.resumed}}},
+      {"speculation",
+       {{"evaluated_ahead", sum.speculated}, {"hits", sum.hits}, {"misses", sum.misses}}},
       {"threads", opts.threads},
       {"ranks", comm.size},
       {"engine", to_string(opts.engine)},

@@ -27,13 +27,29 @@ namespace {
 
 using pagmo::vector_double;
 
+/// A dry run's record of the points a generation asks for (TuneUdp::fitness while `on`).
+struct Recorder {
+  bool on{false};
+  Points points;
+};
+
 /// The user-defined problem: the box of the decision variables, the penalised objectives
-/// (evaluated by fxsmc through `batch`; pagmo copies the problem, the batch stays one).
+/// (evaluated by fxsmc through `batch`; pagmo copies the problem, the batch and recorder stay
+/// one). While recording, fitness() answers a constant without evaluating: a large value, as if
+/// no trial improved on anything (the guess that keeps a steady-state algorithm's later points,
+/// MOEA/D's, closest to the real run's while few children replace their neighbours).
 struct TuneUdp {
   std::shared_ptr<const Batch> batch;
+  std::shared_ptr<Recorder> rec;
   Point lb, ub;
   std::size_t nobj{1};
-  [[nodiscard]] vector_double fitness(const vector_double& x) const { return (*batch)({x})[0]; }
+  [[nodiscard]] vector_double fitness(const vector_double& x) const {
+    if (rec && rec->on) {
+      rec->points.push_back(x);
+      return vector_double(nobj, 1e300);
+    }
+    return (*batch)({x})[0];
+  }
   [[nodiscard]] std::pair<vector_double, vector_double> get_bounds() const { return {lb, ub}; }
   [[nodiscard]] vector_double::size_type get_nobj() const { return nobj; }
   [[nodiscard]] std::string get_name() const { return "fxsmc tune"; }
@@ -122,16 +138,36 @@ std::string pagmo_what(const std::string& m) {
 class PagmoOptimiser final : public Optimiser {
  public:
   PagmoOptimiser(const std::string& name, std::size_t nobj, long pop, unsigned seed, Point lb,
-                 Point ub, Batch batch)
-      : prob_(TuneUdp{std::make_shared<const Batch>(std::move(batch)), std::move(lb), std::move(ub),
-                      nobj}),
-        algo_(make_algorithm(name, nobj, pop, seed, true)) {}
+                 Point ub, Batch batch, Prefetch prefetch)
+      : rec_(std::make_shared<Recorder>()),
+        prob_(TuneUdp{std::make_shared<const Batch>(std::move(batch)), rec_, std::move(lb),
+                      std::move(ub), nobj}),
+        algo_(make_algorithm(name, nobj, pop, seed, true)),
+        prefetch_(std::move(prefetch)),
+        speculate_(prefetch_ && name != "nsga2" && name != "pso") {}
 
   void initial(long size, unsigned seed) override {
     pop_ = pagmo::population(prob_, pagmo::bfe(TuneBfe{}),
                              static_cast<pagmo::population::size_type>(size), seed);
   }
-  void evolve() override { pop_ = algo_.evolve(pop_); }
+  void evolve() override {
+    if (speculate_) {
+      // The dry run: a copy of the algorithm (its random engine's state included) on the same
+      // population; the recorder makes the problem note each point instead of evaluating it.
+      pagmo::algorithm dry = algo_;
+      rec_->points.clear();
+      rec_->on = true;
+      try {
+        (void)dry.evolve(pop_);
+      } catch (const std::exception&) {
+        // a dry run that fails prefetches what it recorded; the real run reports the error
+      }
+      rec_->on = false;
+      if (!rec_->points.empty()) prefetch_(rec_->points);
+      rec_->points.clear();
+    }
+    pop_ = algo_.evolve(pop_);
+  }
   [[nodiscard]] Points x() const override { return pop_.get_x(); }
   [[nodiscard]] Points f() const override { return pop_.get_f(); }
   [[nodiscard]] std::string save() const override {
@@ -156,14 +192,19 @@ class PagmoOptimiser final : public Optimiser {
   }
 
  private:
+  std::shared_ptr<Recorder> rec_;
   pagmo::problem prob_;
   pagmo::algorithm algo_;
   pagmo::population pop_;
+  Prefetch prefetch_;
+  bool speculate_{false};
 };
 
 std::unique_ptr<Optimiser> make(const std::string& algorithm, std::size_t nobj, long pop,
-                                unsigned seed, const Point& lb, const Point& ub, Batch batch) {
-  return std::make_unique<PagmoOptimiser>(algorithm, nobj, pop, seed, lb, ub, std::move(batch));
+                                unsigned seed, const Point& lb, const Point& ub, Batch batch,
+                                Prefetch prefetch) {
+  return std::make_unique<PagmoOptimiser>(algorithm, nobj, pop, seed, lb, ub, std::move(batch),
+                                          std::move(prefetch));
 }
 
 Points random_points(const Point& lb, const Point& ub, std::size_t total, unsigned seed) {

@@ -20,6 +20,7 @@
 #pragma once
 
 #include <cstdint>
+#include <exception>
 #include <functional>
 #include <memory>
 #include <optional>
@@ -151,6 +152,14 @@ class TuneEvaluator {
   virtual ~TuneEvaluator() = default;
   [[nodiscard]] virtual std::vector<TuneEval> evaluate(
       const std::vector<std::vector<double>>& xs) = 0;
+  /// The stop request evaluate() honours within a batch (throwing TuneStopped after the chunk of
+  /// runs under way); nullptr: none. run_tune() sets it once the initial population is in.
+  virtual void watch(const StopSource* stop) { (void)stop; }
+};
+
+/// Thrown by evaluate() when a stop request ended a batch early: its evaluations are incomplete.
+struct TuneStopped : std::exception {
+  [[nodiscard]] const char* what() const noexcept override { return "tune stopped in a batch"; }
 };
 
 /// The evaluator of a spec: candidates x scenarios run through run_summaries() in chunks shared
@@ -162,12 +171,19 @@ class SpecEvaluator final : public TuneEvaluator {
  public:
   SpecEvaluator(const TuneSpec& spec, EngineKind engine, int threads);
   [[nodiscard]] std::vector<TuneEval> evaluate(const std::vector<std::vector<double>>& xs) override;
+  /// One process: the stop is checked before each chunk of runs (kChunk, two 8-lane batches);
+  /// under mpirun, collectively at the start of each batch (every rank stops at the same one).
+  void watch(const StopSource* stop) override { stop_ = stop; }
+  /// Called after each chunk of runs of one process (tests: a stop request in mid-batch).
+  std::function<void()> after_chunk;
 
  private:
-  [[nodiscard]] std::vector<TuneEval> evaluate_here(const std::vector<std::vector<double>>& xs);
+  [[nodiscard]] std::vector<TuneEval> evaluate_here(const std::vector<std::vector<double>>& xs,
+                                                    bool check_stop);
   const TuneSpec& spec_;
   EngineKind engine_;
   int threads_;
+  const StopSource* stop_{nullptr};
 };
 
 struct TuneOptions {
@@ -178,6 +194,10 @@ struct TuneOptions {
   EngineKind engine{kDefaultEngine};
   /// Stop (as if interrupted) after this many generations of this call; 0: no limit (tests).
   long stop_after{0};
+  /// moead, cmaes, sade: each generation's points evaluated ahead in one batch (a dry run of the
+  /// generation finds them; TuneUdp in src/study/tune_pagmo_module.cpp); false: one at a time as
+  /// pagmo asks (the same results, tests compare the two).
+  bool speculate{true};
   /// Called after each generation: (generation done, generations, front size, seconds).
   std::function<void(long, long, std::size_t, double)> progress;
 };
@@ -194,6 +214,10 @@ struct TuneSummary {
   bool writer{true};  ///< false on MPI ranks other than 0 (they write and print nothing)
   int ranks{1};       ///< MPI ranks the evaluations were shared by (1 without mpirun)
   double seconds{0.0};
+  /// Speculation (TuneOptions::speculate): points evaluated ahead, and of the points the
+  /// algorithm then asked for, those found among them (hits) and those evaluated one at a time
+  /// (misses). All zero for nsga2, pso and the baselines (they evaluate whole batches anyway).
+  long speculated{0}, hits{0}, misses{0};
   std::vector<std::string> written;  ///< paths of the files written (complete runs)
 };
 
