@@ -355,12 +355,13 @@ TEST(Tune, ParallelForPoolRunsEveryIndexAndRethrows) {
   EXPECT_EQ(std::count(ran.begin(), ran.end(), 1), 100);
 }
 
-// MOEA/D, CMA-ES and SADE evaluate a generation's points in one batch found by a dry run
+// CMA-ES and SADE evaluate a generation's points in one batch found by a dry run
 // (TuneOptions::speculate): the same files, bit for bit, as evaluating one point at a time as
-// pagmo asks; every point asked for is either found (a hit) or evaluated then (a miss).
+// pagmo asks; every point asked for is either found (a hit) or evaluated then (a miss). (MOEA/D
+// asks one at a time: src/study/tune_pagmo_module.cpp.)
 TEST(Tune, SpeculationGivesTheSameFilesAsOneAtATime) {
   const fs::path d = temp_dir("speculate");
-  for (const std::string alg : {"moead", "cmaes", "sade"}) {
+  for (const std::string alg : {"cmaes", "sade"}) {
     const TuneSpec spec = small_spec_of(d / alg, alg, 8, 4);
     SpecEvaluator eval(spec, EngineKind::kSimd, 2);
     TuneOptions one;

@@ -35,10 +35,11 @@ class Optimiser {
   /// The first population: `size` points from pagmo's initialisation (seed), evaluated in one
   /// batch.
   virtual void initial(long size, unsigned seed) = 0;
-  /// One generation (pagmo's evolve()). The algorithms without a batch evaluator in pagmo 2.18
-  /// (moead, cmaes, sade ask for one fitness at a time) first run the generation on a copy of
-  /// themselves (same random engine) whose problem only records the points, hand them to the
-  /// Prefetch in one batch, then run the real generation.
+  /// One generation (pagmo's evolve()). cmaes and sade (no batch evaluator in pagmo 2.18: they
+  /// ask for one fitness at a time) first run the generation on a copy of themselves (same random
+  /// engine) whose problem only records the points, hand them to the Prefetch in one batch, then
+  /// run the real generation. moead asks one at a time (its later points depend on the earlier
+  /// points' fitness, src/study/tune_pagmo_module.cpp).
   virtual void evolve() = 0;
   [[nodiscard]] virtual Points x() const = 0;
   [[nodiscard]] virtual Points f() const = 0;

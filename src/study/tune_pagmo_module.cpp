@@ -36,8 +36,7 @@ struct Recorder {
 /// The user-defined problem: the box of the decision variables, the penalised objectives
 /// (evaluated by fxsmc through `batch`; pagmo copies the problem, the batch and recorder stay
 /// one). While recording, fitness() answers a constant without evaluating: a large value, as if
-/// no trial improved on anything (the guess that keeps a steady-state algorithm's later points,
-/// MOEA/D's, closest to the real run's while few children replace their neighbours).
+/// no trial improved on anything (CMA-ES's and SADE's points do not depend on it).
 struct TuneUdp {
   std::shared_ptr<const Batch> batch;
   std::shared_ptr<Recorder> rec;
@@ -144,7 +143,12 @@ class PagmoOptimiser final : public Optimiser {
                       std::move(ub), nobj}),
         algo_(make_algorithm(name, nobj, pop, seed, true)),
         prefetch_(std::move(prefetch)),
-        speculate_(prefetch_ && name != "nsga2" && name != "pso") {}
+        // MOEA/D is steady-state: each child replaces its neighbours at once and the next
+        // child's parents come from the updated population, so a dry run's later points miss
+        // (26 of 192 hits on a 32 x 6 paper-case tune, 19 % more CPU than one at a time): it
+        // evaluates one point at a time as pagmo asks. CMA-ES and SADE draw a whole generation
+        // from the previous one (every point a hit).
+        speculate_(prefetch_ && (name == "cmaes" || name == "sade")) {}
 
   void initial(long size, unsigned seed) override {
     pop_ = pagmo::population(prob_, pagmo::bfe(TuneBfe{}),

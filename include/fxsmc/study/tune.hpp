@@ -194,9 +194,9 @@ struct TuneOptions {
   EngineKind engine{kDefaultEngine};
   /// Stop (as if interrupted) after this many generations of this call; 0: no limit (tests).
   long stop_after{0};
-  /// moead, cmaes, sade: each generation's points evaluated ahead in one batch (a dry run of the
+  /// cmaes, sade: each generation's points evaluated ahead in one batch (a dry run of the
   /// generation finds them; TuneUdp in src/study/tune_pagmo_module.cpp); false: one at a time as
-  /// pagmo asks (the same results, tests compare the two).
+  /// pagmo asks (the same results, tests compare the two). moead always asks one at a time.
   bool speculate{true};
   /// Called after each generation: (generation done, generations, front size, seconds).
   std::function<void(long, long, std::size_t, double)> progress;
@@ -216,7 +216,8 @@ struct TuneSummary {
   double seconds{0.0};
   /// Speculation (TuneOptions::speculate): points evaluated ahead, and of the points the
   /// algorithm then asked for, those found among them (hits) and those evaluated one at a time
-  /// (misses). All zero for nsga2, pso and the baselines (they evaluate whole batches anyway).
+  /// (misses). All zero for nsga2, pso and the baselines (they evaluate whole batches anyway) and
+  /// for moead (one at a time).
   long speculated{0}, hits{0}, misses{0};
   std::vector<std::string> written;  ///< paths of the files written (complete runs)
 };
