@@ -28,6 +28,10 @@ class Pool {
   Pool(Pool&&) = delete;
   Pool& operator=(Pool&&) = delete;
   ~Pool() {
+    if (pid_ != getpid()) {  // a fork()ed child that exits: its parent's workers are not here
+      new std::vector<std::thread>(std::move(workers_));  // NOLINT: leaked on purpose
+      return;
+    }
     {
       const std::lock_guard<std::mutex> lock(m_);
       quit_ = true;
