@@ -9,9 +9,12 @@
 #include <new>
 #include <vector>
 
+#include "fxsmc/core/simd.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/plant/lane_plants.hpp"
 #include "fxsmc/sim/multi_loop.hpp"
 #include "fxsmc/sim/multi_sampled.hpp"
+#include "fxsmc/sim/sampled.hpp"
 #include "fxsmc/study/run.hpp"
 
 #include "support/alloc_counter.hpp"
@@ -145,6 +148,49 @@ TEST(Engine, TwoLinkLevantAndSampledLoopsDoNotAllocate) {
   using SSys = MultiSampledSystem<TwoLinkArm, SinusoidReference>;
   SSys ssys(arm, sc.two_link.reference, {sc.controller, sc.controller}, c0, sc.sim, sc.extras);
   expect_no_allocation(ssys, z0, one_second(sc));
+}
+
+// The batched sampled path (study/batch_kernel.hpp): the lane-templated sampled system, every
+// derivative source under both switching modes, each lane's sensor (noise, quantisation) and
+// saturation, in SSE2 lanes (the baseline ISA of this binary; the kernels of the other levels are
+// the same template).
+TEST(Engine, BatchedSampledLoopDoesNotAllocate) {
+  using V = BatchPair<xsimd::batch<double, xsimd::sse2>>;
+  using L = Lanes<V>;
+  constexpr int kW = L::kWidth;
+  for (const char* src : {"backward-difference", "observer", "levant", "known-input"}) {
+    for (const char* sw : {"explicit", "implicit"}) {
+      const RunConfig cfg =
+          load_config(FXSMC_SOURCE_DIR "/configs/paper/ffsmc.toml",
+                      {"simulation.controller_mode=\"sampled\"",
+                       std::string("simulation.derivatives=\"") + src + "\"",
+                       "levant.lipschitz=1e4", std::string("simulation.switching=\"") + sw + "\"",
+                       "measurement.noise=\"gaussian\"", "measurement.noise_std=1e-6",
+                       "measurement.counts_per_rev=1048576", "actuator.u_max=150.0"});
+      const Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
+      const BasicManipulator<V> lanes([&](int) -> const Manipulator& { return plant; });
+      const State x0 = initial_state(cfg);
+      const SampledControllerConfig scfg =
+          sampled_controller_config(cfg.controller, ctrl_part(x0), cfg.sim, cfg.extras);
+      const Sensor sensor(cfg.extras.measurement);
+      BasicSampledSystem<BasicManipulator<V>, SinusoidReference, V> sys(
+          lanes, cfg.reference, [&](int) -> const SampledControllerConfig& { return scfg; },
+          [&](int) -> const Sensor& { return sensor; }, [&](int) { return 150.0; },
+          samples_per_period(cfg.sim));
+      LaneVec<V, 2> x;
+      x[0] = V(x0[kX1]);
+      x[1] = V(x0[kX2]);
+      const SimSettings set = one_second(cfg);
+      CountingSink<1> sink;
+      MetricsSink<1> met(kW, set.step, MetricsSettings{}, true,
+                         static_cast<std::size_t>(step_count(set) + 1));
+      const long before = g_allocs.load();
+      const auto st = drive(sys, x, set, nullptr, sink, met);
+      EXPECT_EQ(g_allocs.load() - before, 0) << src << " / " << sw;
+      for (int w = 0; w < kW; ++w) EXPECT_TRUE(st[static_cast<std::size_t>(w)].ok()) << src;
+      EXPECT_EQ(sink.samples, kW * (step_count(set) + 1)) << src << " / " << sw;
+    }
+  }
 }
 
 FXSMC_ALLOC_COUNTER_SELF_TEST(NoAlloc)

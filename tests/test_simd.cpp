@@ -88,6 +88,22 @@ std::vector<RunConfig> agreement_cases() {
 }
 
 double tolerance(std::string_view metric, const RunConfig& c) {
+  // Sampled mode in lanes: the tolerances tests/test_simd_sampled.cpp measures and states (a
+  // last-bit difference flips the held u's sign at a sample; quantised backward differences turn
+  // a count into a kick of q / Ts^2; docs/sweeps.md, "Sampled mode in lanes").
+  if (c.sim.mode == ControllerMode::kSampled) {
+    switch (c.controller.derivatives) {
+      case DerivativeSource::kKnownInput:
+        return 1e-9;
+      case DerivativeSource::kObserver:
+        return c.sim.switching == Switching::kExplicit ? 1e-5 : 1e-9;
+      case DerivativeSource::kLevant:
+        return 2e-7;
+      case DerivativeSource::kBackwardDifference:
+      case DerivativeSource::kOracle:
+        return c.extras.measurement.counts_per_rev > 0 ? 5e-2 : 2e-8;
+    }
+  }
   if (metric == "tv_u" || metric == "tv_dhat" || metric == "IAE_xtilde1") return kLoose;
   // The observer reading (interp-7: d̂ blind, σ chattering at the step) grows the differences
   // more: measured up to 2.1e-9 (FTSMC) and 1.7e-10 (FFSMC) here.
@@ -166,7 +182,8 @@ TEST(SimdLanes, MismatchNamesTheField) {
   // a run the batch engine does not take is named by the key that keeps it out
   EXPECT_EQ(
       batch_mismatch(paper("ffsmc"), paper("ffsmc", {"simulation.controller_mode=\"sampled\""})),
-      "simulation.controller_mode");
+      "simulation.controller_mode");  // sampled runs are batched, with each other
+
   EXPECT_EQ(batch_mismatch(load_config(FXSMC_SOURCE_DIR "/configs/examples/two_link.toml"),
                            paper("ffsmc")),
             "plant.model");
@@ -274,13 +291,23 @@ TEST(SimdLanes, EveryKeySplitsTheBatchOrIsHonouredPerLane) {
   // every key's code path, not the length).
   const std::string t_f = t_final(kTimeScale < 1.0 ? 0.2 : 1.0);
   const std::vector<RunConfig> bases = {
-      paper("ffsmc", {t_f}),
-      paper("ftsmc", {t_f, "simulation.derivatives=\"levant\""}),
+      paper("ffsmc", {t_f}), paper("ftsmc", {t_f, "simulation.derivatives=\"levant\""}),
       paper("ofsmc", {t_f, "simulation.derivatives=\"observer\""}),
       paper("ffsmc", {t_f, "measurement.noise=\"gaussian\"", "measurement.noise_std=1e-4",
                       "measurement.counts_per_rev=4096", "measurement.delay_samples=1"}),
       paper("ffsmc", {t_f, "actuator.u_max=60.0", "actuator.anti_windup=true"}),
-      load_config(FXSMC_SOURCE_DIR "/configs/examples/manipulator_expression.toml", {t_f})};
+      load_config(FXSMC_SOURCE_DIR "/configs/examples/manipulator_expression.toml", {t_f}),
+      // sampled mode in lanes: known-input + implicit (its defaults) with a sensor and a
+      // saturation, levant + explicit, backward-difference on the expression plant
+      paper("ffsmc",
+            {t_f, "simulation.controller_mode=\"sampled\"", "measurement.noise=\"gaussian\"",
+             "measurement.noise_std=1e-4", "actuator.u_max=150.0"}),
+      paper("ftsmc",
+            {t_f, "simulation.controller_mode=\"sampled\"", "simulation.derivatives=\"levant\"",
+             "levant.lipschitz=1e4", "simulation.switching=\"explicit\""}),
+      load_config(FXSMC_SOURCE_DIR "/configs/examples/manipulator_expression.toml",
+                  {t_f, "simulation.controller_mode=\"sampled\"",
+                   "simulation.derivatives=\"backward-difference\""})};
   int shared = 0, split = 0;
   for (std::size_t bi = 0; bi < bases.size(); ++bi) {
     const RunConfig& base = bases[bi];

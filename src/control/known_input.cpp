@@ -24,16 +24,19 @@ void validate(const KnownInputParams& p, double tau, Validator& v) {
   }
 }
 
-KnownInputObserver::KnownInputObserver(const KnownInputParams& p, double tau, double xh2_0)
-    : tau_(tau), half_tau2_(0.5 * tau * tau), x2_(xh2_0) {
+KnownInputGains known_input_gains(const KnownInputParams& p, double tau) noexcept {
+  const double l = p.lipschitz;
+  return {tau, 0.5 * tau * tau, LevantDifferentiator::coefficient(2, 0) * std::cbrt(l),
+          LevantDifferentiator::coefficient(2, 1) * std::pow(l, 2.0 / 3.0),
+          LevantDifferentiator::coefficient(2, 2) * l};
+}
+
+KnownInputGains checked_known_input_gains(const KnownInputParams& p, double tau) {
   Validator v;
   validate(p, tau, v);
   v.require(tau > 0.0, "simulation.sample_time", tau, "must be positive");
   v.throw_if_any();
-  const double l = p.lipschitz;
-  g0_ = LevantDifferentiator::coefficient(2, 0) * std::cbrt(l);
-  g1_ = LevantDifferentiator::coefficient(2, 1) * std::pow(l, 2.0 / 3.0);
-  g2_ = LevantDifferentiator::coefficient(2, 2) * l;
+  return known_input_gains(p, tau);
 }
 
 }  // namespace fxsmc

@@ -31,7 +31,7 @@ void validate(const LevantParams& p, Validator& v, const std::string& prefix) {
             "must be a non-negative noise bound (rad)");
 }
 
-double LevantDifferentiator::coefficient(int n, int i) noexcept {
+double levant_coefficient(int n, int i) noexcept {
   // k_i = prod_{j=0..i} lambda_{n-j}^{(n-i)/(n-j)}: the recursive form (lambda_{n-j}) rewritten
   // in the non-recursive one (Levant 2003, Sec. 3).
   double k = 1.0;
@@ -42,23 +42,32 @@ double LevantDifferentiator::coefficient(int n, int i) noexcept {
   return k;
 }
 
-LevantDifferentiator::LevantDifferentiator(const LevantParams& p, double tau)
-    : n_(p.order), tau_(tau), homogeneous_(p.discretisation == LevantDiscretisation::kHomogeneous) {
-  Validator v;
-  validate(p, v, "levant");
-  v.require(tau > 0.0 && std::isfinite(tau), "levant sample period", tau, "must be positive");
-  v.throw_if_any();
-  const auto np1 = static_cast<double>(n_ + 1);
-  for (int i = 0; i <= n_; ++i) {
+LevantCoefficients levant_coefficients(const LevantParams& p, double tau) noexcept {
+  LevantCoefficients c;
+  c.n = p.order;
+  c.tau = tau;
+  c.homogeneous = p.discretisation == LevantDiscretisation::kHomogeneous;
+  const auto np1 = static_cast<double>(c.n + 1);
+  for (int i = 0; i <= c.n; ++i) {
     const auto iu = static_cast<std::size_t>(i);
-    gain_[iu] = coefficient(n_, i) * std::pow(p.lipschitz, static_cast<double>(i + 1) / np1);
-    expo_[iu] = static_cast<double>(n_ - i) / np1;
+    c.gain[iu] =
+        levant_coefficient(c.n, i) * std::pow(p.lipschitz, static_cast<double>(i + 1) / np1);
+    c.expo[iu] = static_cast<double>(c.n - i) / np1;
   }
   double fact = 1.0;
   for (int j = 1; j <= kLevantMaxOrder; ++j) {
     fact *= static_cast<double>(j);
-    taylor_[static_cast<std::size_t>(j)] = std::pow(tau, j) / fact;
+    c.taylor[static_cast<std::size_t>(j)] = std::pow(tau, j) / fact;
   }
+  return c;
+}
+
+LevantCoefficients checked_levant_coefficients(const LevantParams& p, double tau) {
+  Validator v;
+  validate(p, v, "levant");
+  v.require(tau > 0.0 && std::isfinite(tau), "levant sample period", tau, "must be positive");
+  v.throw_if_any();
+  return levant_coefficients(p, tau);
 }
 
 }  // namespace fxsmc

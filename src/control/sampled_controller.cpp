@@ -24,4 +24,10 @@ void validate(const SampledControllerConfig& c, Validator& v) {
   }
 }
 
+void check(const SampledControllerConfig& c) {
+  Validator v;
+  validate(c, v);
+  v.throw_if_any();
+}
+
 }  // namespace fxsmc

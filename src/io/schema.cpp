@@ -482,6 +482,7 @@ const std::array kKeys{
                       "continuous mode",
               .choices = kSwitchings,
               FXSMC_KEY_E(to_string, parse_enum, sim.switching),
+              .structural = true,  // a batch of sampled runs shares it (always explicit else)
               .check = relation(switching_rule),
               .breaks = "\"implicit\""},
     // [gains]: the default is the method's column of Table 1 (a URDF robot's c1, a1, a2:

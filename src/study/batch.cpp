@@ -12,6 +12,7 @@
 
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/schema.hpp"
+#include "fxsmc/sim/sampled.hpp"
 #include "fxsmc/study/run.hpp"
 
 namespace fxsmc {
@@ -77,7 +78,6 @@ int simd_width(SimdLevel l) noexcept {
 }
 
 bool batchable(const RunConfig& cfg) noexcept {
-  if (cfg.sim.mode != ControllerMode::kContinuous) return false;
   // The plants the lane kernels are compiled for (batch_kernel.hpp with_plant). No default: a
   // new plant kind does not compile until it is placed here.
   switch (cfg.plant_kind) {
@@ -97,10 +97,7 @@ std::string batch_mismatch(const RunConfig& a, const RunConfig& b) {
   // differentiator, u_max, t_final) is per lane.
   // A run the batch engine does not take: the key that keeps it out.
   for (const RunConfig* c : {&a, &b}) {
-    if (!batchable(*c)) {
-      return c->sim.mode != ControllerMode::kContinuous ? "simulation.controller_mode"
-                                                        : "plant.model";
-    }
+    if (!batchable(*c)) return "plant.model";
   }
   for (const ConfigKey& k : config_keys()) {
     if (!k.structural && k.structural_value == nullptr) continue;
@@ -111,6 +108,16 @@ std::string batch_mismatch(const RunConfig& a, const RunConfig& b) {
       return k.structural_value != nullptr ? k.structural_value(c) : k.get(c);
     };
     if (!(shared(a) == shared(b))) return std::string(k.name);
+  }
+  // Sampled mode: the lanes share the sample grid (M = Ts / h steps per sample) and, for the
+  // levant source, the differentiators' order and discretisation (their lanes hold L only).
+  if (a.sim.mode == ControllerMode::kSampled) {
+    if (samples_per_period(a.sim) != samples_per_period(b.sim)) return "simulation.sample_time";
+    if (a.controller.derivatives == DerivativeSource::kLevant) {
+      if (a.extras.levant.order != b.extras.levant.order) return "levant.order";
+      if (a.extras.levant.discretisation != b.extras.levant.discretisation)
+        return "levant.discretisation";
+    }
   }
   return "";
 }
@@ -142,6 +149,9 @@ void run_one_batch(const std::vector<const RunConfig*>& group, SimdLevel level, 
   std::vector<Manipulator> manip;
   std::vector<ExpressionPlant> expr;
   std::vector<double> x0;
+  const bool sampled = c0.sim.mode == ControllerMode::kSampled;
+  std::vector<SampledControllerConfig> scfg;
+  std::vector<Sensor> sensors;
   for (const RunConfig* c : group) {
     // Each lane's plant from the one builder (study/system.hpp); batchable() admits only the
     // kinds the lane kernels have.
@@ -160,6 +170,11 @@ void run_one_batch(const std::vector<const RunConfig*>& group, SimdLevel level, 
         [] { detail::no_lane_kernel(); });
     const State s = initial_state(*c);
     x0.insert(x0.end(), s.data(), s.data() + kNx);
+    if (sampled) {
+      scfg.push_back(sampled_controller_config(c->controller, ctrl_part(s), c->sim, c->extras));
+      check(scfg.back());  // as the scalar run's controller does (ConfigError)
+      sensors.emplace_back(c->extras.measurement);
+    }
   }
   std::optional<ExpressionReference> ref;
   if (c0.reference_kind == ReferenceKind::kExpression)
@@ -170,8 +185,18 @@ void run_one_batch(const std::vector<const RunConfig*>& group, SimdLevel level, 
   MetricsSink<1> met(w, c0.sim.step, c0.metrics, keep_spectrum, reserve);
   std::vector<SimStatus> status(static_cast<std::size_t>(n));
   std::vector<std::string> cause(static_cast<std::size_t>(n));
-  const detail::BatchJob job{group.data(), n,    manip.data(), expr.data(),   ref ? &*ref : nullptr,
-                             x0.data(),    &met, stop,         status.data(), cause.data()};
+  const detail::BatchJob job{group.data(),
+                             n,
+                             manip.data(),
+                             expr.data(),
+                             ref ? &*ref : nullptr,
+                             x0.data(),
+                             &met,
+                             stop,
+                             status.data(),
+                             cause.data(),
+                             sampled ? scfg.data() : nullptr,
+                             sampled ? sensors.data() : nullptr};
   switch (level) {
     case SimdLevel::kAvx512:
       detail::run_batch_avx512(job);

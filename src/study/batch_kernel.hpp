@@ -1,9 +1,9 @@
 /// @file
 /// The batch kernel, compiled once per instruction set (batch_sse2.cpp, batch_avx2.cpp,
 /// batch_avx512.cpp define FXSMC_BATCH_ARCH and the kernel's name, then include this file). It
-/// builds the lane-templated continuous system of the job's runs and drives it through the one
-/// engine. Everything it needs from the scalar side (plants, references, sinks) is built and
-/// called out of line by the common code (batch.cpp), and the kernel is flattened, so that no
+/// builds the lane-templated continuous or sampled system of the job's runs and drives it through
+/// the one engine. Everything it needs from the scalar side (plants, references, sinks) is built
+/// and called out of line by the common code (batch.cpp), and the kernel is flattened, so that no
 /// scalar function is emitted here with wider instructions (scripts/check_isa.py).
 #include <array>
 #include <cstddef>
@@ -13,6 +13,7 @@
 #include "fxsmc/plant/lane_plants.hpp"
 #include "fxsmc/sim/closed_loop.hpp"
 #include "fxsmc/sim/engine.hpp"
+#include "fxsmc/sim/sampled.hpp"
 #include "fxsmc/study/batch.hpp"
 
 namespace fxsmc::detail {
@@ -52,32 +53,75 @@ struct LaneSteps : S {
   }
 };
 
+/// Drives the system of the job's lanes from x0 and records each run's status (and, for the
+/// expression plant, what its copies recorded). One body for both modes.
+template <class Sys, class X>
+void drive_lanes(const BatchJob& job, Sys& sys, const X& x0) {
+  const auto lane = [&](int w) -> int { return w < job.n ? w : job.n - 1; };
+  const RunConfig& c0 = *job.cfgs[0];
+  for (int w = 0; w < kW; ++w)
+    sys.steps[static_cast<std::size_t>(w)] = step_count(job.cfgs[lane(w)]->sim);
+  ForwardSink sink{job.metrics};
+  const auto st = drive(sys, x0, c0.sim, job.stop, sink);
+  for (int w = 0; w < job.n; ++w) job.status[w] = st[static_cast<std::size_t>(w)];
+}
+
+/// Lane w's copies of the expression plant: its plant, its model in the batch plant and in the
+/// controllers (each copy keeps its own fault record).
+template <class P, class Sys>
+void record_causes(const BatchJob& job, const P& plant, const Sys& sys) {
+  if constexpr (std::is_same_v<P, LanePlants<ExpressionPlant, V>>) {
+    for (int w = 0; w < job.n; ++w) {
+      if (job.status[w].reason != SimStatus::Reason::kNonFinite) continue;
+      record_plant_cause(job, w, plant.lane(w), plant.model().lane(w),
+                         sys.controller_model().lane(w));
+    }
+  }
+}
+
+/// The sampled-data system (sim/sampled.hpp) with the controller's model at hand.
+template <class P, class Ref>
+struct SampledLanes : LaneSteps<BasicSampledSystem<P, Ref, V>> {
+  using LaneSteps<BasicSampledSystem<P, Ref, V>>::LaneSteps;
+  [[nodiscard]] const auto& controller_model() const noexcept { return this->controller().model(); }
+};
+/// The continuous system (sim/closed_loop.hpp) with the controller's model at hand.
+template <class P, class Ref>
+struct ContinuousLanes : LaneSteps<BasicContinuousSystem<P, Ref, V>> {
+  using LaneSteps<BasicContinuousSystem<P, Ref, V>>::LaneSteps;
+  [[nodiscard]] const auto& controller_model() const noexcept {
+    return this->loop().controller().model();
+  }
+};
+
 template <class P, class Ref>
 void drive_job(const BatchJob& job, const P& plant, const Ref& ref) {
   const auto lane = [&](int w) -> int { return w < job.n ? w : job.n - 1; };
   const auto cfg = [&](int w) -> const RunConfig& { return *job.cfgs[lane(w)]; };
-  using Loop = BasicClosedLoop<P, Ref, V>;
-  using Sys = LaneSteps<BasicContinuousSystem<P, Ref, V>>;
   const RunConfig& c0 = cfg(0);
-  Sys sys(Loop(plant, ref, [&](int w) -> const ControllerConfig& { return cfg(w).controller; }),
-          c0.sim.step, [&](int w) -> const LoopExtras& { return cfg(w).extras; });
+  const auto x0_of = [&](int i) {
+    return L::make([&](int w) { return job.x0[lane(w) * kNx + i]; });
+  };
+  if (c0.sim.mode == ControllerMode::kSampled) {
+    SampledLanes<P, Ref> sys(
+        plant, ref, [&](int w) -> const SampledControllerConfig& { return job.sampled[lane(w)]; },
+        [&](int w) -> const Sensor& { return job.sensors[lane(w)]; },
+        [&](int w) { return cfg(w).extras.actuator.u_max; }, samples_per_period(c0.sim));
+    LaneVec<V, 2> x0;
+    x0[0] = x0_of(kX1);
+    x0[1] = x0_of(kX2);
+    drive_lanes(job, sys, x0);
+    record_causes(job, sys.plant(), sys);
+    return;
+  }
+  using Loop = BasicClosedLoop<P, Ref, V>;
+  ContinuousLanes<P, Ref> sys(
+      Loop(plant, ref, [&](int w) -> const ControllerConfig& { return cfg(w).controller; }),
+      c0.sim.step, [&](int w) -> const LoopExtras& { return cfg(w).extras; });
   BasicState<V> x0;
-  for (int i = 0; i < kNx; ++i) {
-    x0[i] = L::make([&](int w) { return job.x0[lane(w) * kNx + i]; });
-  }
-  for (int w = 0; w < kW; ++w) sys.steps[static_cast<std::size_t>(w)] = step_count(cfg(w).sim);
-  ForwardSink sink{job.metrics};
-  const auto st = drive(sys, x0, c0.sim, job.stop, sink);
-  for (int w = 0; w < job.n; ++w) job.status[w] = st[static_cast<std::size_t>(w)];
-  if constexpr (std::is_same_v<P, LanePlants<ExpressionPlant, V>>) {
-    // Each copy keeps its own fault record: lane w's plant, its model in the batch plant and in
-    // the controllers.
-    for (int w = 0; w < job.n; ++w) {
-      if (job.status[w].reason != SimStatus::Reason::kNonFinite) continue;
-      record_plant_cause(job, w, sys.loop().plant().lane(w), sys.loop().plant().model().lane(w),
-                         sys.loop().controller().model().lane(w));
-    }
-  }
+  for (int i = 0; i < kNx; ++i) x0[i] = x0_of(i);
+  drive_lanes(job, sys, x0);
+  record_causes(job, sys.loop().plant(), sys);
 }
 
 template <class Ref>

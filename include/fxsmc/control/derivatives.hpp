@@ -43,32 +43,36 @@ using DerivativeEstimate = BasicDerivativeEstimate<double>;
 /// Backward differences of the sampled x1 and of the DO's q = e1' - int p dt, updated once per
 /// step at t_k and held over the RK4 stages (a zero-order hold, as a Simulink Derivative block
 /// followed by a hold would give). Start-up rule (NOTE(interp-7)): a difference whose stencil
-/// lacks samples is 0 (x1' from k >= 1; x1'' and q' from k >= 2).
-class BackwardDifference {
+/// lacks samples is 0 (x1' from k >= 1; x1'' and q' from k >= 2). V: double (one run, the code
+/// as it was), float, or a batch of runs (one per lane, all started at the same sample).
+template <class V>
+class BasicBackwardDifference {
  public:
-  explicit BackwardDifference(double h) : inv_h_(1.0 / h) {}
+  using Estimate = BasicDerivativeEstimate<V>;
+  explicit BasicBackwardDifference(double h) : inv_h_(V(1.0 / h)) {}
 
   /// Push the samples taken at t_k: measured x1, the x2d(t_k) of the reference and the DO
   /// state P = int p dt. Returns the held estimate for the step [t_k, t_k+1].
-  DerivativeEstimate push(double x1, double x2d, double p_int) noexcept {
+  Estimate push(V x1, V x2d, V p_int) noexcept {
     y2_ = y1_;
     y1_ = y0_;
     y0_ = x1;
-    const double q_prev = q0_;
+    const V q_prev = q0_;
     ++count_;
-    DerivativeEstimate e{};
-    if (count_ >= 2) e.x1_dot = (y0_ - y1_) * inv_h_;                        // x1'(t_k)
-    if (count_ >= 3) e.x1_ddot = (y0_ - 2.0 * y1_ + y2_) * inv_h_ * inv_h_;  // x1''
-    q0_ = (e.x1_dot - x2d) - p_int;                                          // q = e1' - ∫p
-    if (count_ >= 3) e.q_dot = (q0_ - q_prev) * inv_h_;                      // q'(t_k)
+    Estimate e{};
+    if (count_ >= 2) e.x1_dot = (y0_ - y1_) * inv_h_;                           // x1'(t_k)
+    if (count_ >= 3) e.x1_ddot = (y0_ - V(2.0) * y1_ + y2_) * inv_h_ * inv_h_;  // x1''
+    q0_ = (e.x1_dot - x2d) - p_int;                                             // q = e1' - ∫p
+    if (count_ >= 3) e.q_dot = (q0_ - q_prev) * inv_h_;                         // q'(t_k)
     return e;
   }
 
  private:
-  double inv_h_;
-  double y0_{0.0}, y1_{0.0}, y2_{0.0};
-  double q0_{0.0};
+  V inv_h_;
+  V y0_ = V(0.0), y1_ = V(0.0), y2_ = V(0.0);
+  V q0_ = V(0.0);
   long count_{0};
 };
+using BackwardDifference = BasicBackwardDifference<double>;
 
 }  // namespace fxsmc

@@ -26,9 +26,11 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <type_traits>
 
 #include "fxsmc/control/derivatives.hpp"
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/math.hpp"
 
 namespace fxsmc {
@@ -68,41 +70,87 @@ inline constexpr double kKnownInputMu2 = 6.0;
 /// when accuracy > 0, the derived bound mu2 L rho must not exceed it.
 void validate(const KnownInputParams& p, double tau, Validator& v);
 
-class KnownInputObserver {
+/// The observer's constants at sample period tau: tau, tau^2/2 and the gains k_i L^{(i+1)/3}.
+struct KnownInputGains {
+  double tau{0.0}, half_tau2{0.0};
+  double g0{0.0}, g1{0.0}, g2{0.0};
+};
+/// The constants of p at tau, without any check (validate() is the rule check; a build without
+/// exceptions calls the two separately).
+[[nodiscard]] KnownInputGains known_input_gains(const KnownInputParams& p, double tau) noexcept;
+/// validate(p, tau) and tau > 0, then the constants: throws ConfigError naming every broken rule.
+[[nodiscard]] KnownInputGains checked_known_input_gains(const KnownInputParams& p, double tau);
+
+/// V: double (one run), float (the laws in single precision) or a batch (one run per lane, each
+/// lane with its own L; all lanes start at the same sample).
+template <class V>
+class BasicKnownInputObserver {
+  using L = Lanes<V>;
+  using S = LaneScalar<V>;
+
  public:
-  /// Throws ConfigError if the parameters break a rule.
-  KnownInputObserver(const KnownInputParams& p, double tau, double xh2_0);
+  /// Throws ConfigError if the parameters break a rule (the host path).
+  BasicKnownInputObserver(const KnownInputParams& p, double tau, V xh2_0)
+      : BasicKnownInputObserver([&](int) { return checked_known_input_gains(p, tau); }, xh2_0) {}
+  /// From checked constants, lane w's from gains_of(w) (no check, no exception).
+  template <class G>
+  requires std::is_invocable_r_v<KnownInputGains, G, int> BasicKnownInputObserver(G&& gains_of,
+                                                                                  V xh2_0)
+      : x2_(xh2_0) {
+    const KnownInputGains k0 = gains_of(0);
+    tau_ = static_cast<S>(k0.tau);
+    half_tau2_ = static_cast<S>(k0.half_tau2);
+    if constexpr (kScalar<V>) {
+      g0_ = static_cast<S>(k0.g0);
+      g1_ = static_cast<S>(k0.g1);
+      g2_ = static_cast<S>(k0.g2);
+    } else {
+      g0_ = L::make([&](int w) { return gains_of(w).g0; });
+      g1_ = L::make([&](int w) { return gains_of(w).g1; });
+      g2_ = L::make([&](int w) { return gains_of(w).g2; });
+    }
+  }
 
   /// The states at t_k (from the samples up to t_{k-1}); the first call sets x̂1 = y.
-  void start(double y) noexcept {
+  void start(V y) noexcept {
     if (started_) return;
     x1_ = y;
     started_ = true;
   }
   /// One sample: y = y_k, a = f(t_k, y_k, x̂2) + g u_k the known acceleration over the sample.
-  void update(double y, double a) noexcept {
+  void update(V y, V a) noexcept {
     start(y);
-    const double e = x1_ - y;
-    const double se = sign(e);
-    const double ae = std::abs(e);
-    const double acc = a + w_;  // x1'' estimate over the sample
-    const double x1n = x1_ + tau_ * (x2_ - g0_ * std::pow(ae, 2.0 / 3.0) * se) + half_tau2_ * acc;
-    const double x2n = x2_ + tau_ * (acc - g1_ * std::cbrt(ae) * se);
-    w_ -= tau_ * g2_ * se;
+    const V e = x1_ - y;
+    const V se = L::sign(e);
+    const V acc = a + w_;  // x1'' estimate over the sample
+    V p23, p13;            // |e|^{2/3}, |e|^{1/3}
+    if constexpr (kScalar<V>) {
+      const V ae = std::abs(e);
+      p23 = std::pow(ae, S(2.0) / S(3.0));
+      p13 = std::cbrt(ae);
+    } else {
+      const auto pp = L::abs_pow_pair(e, V(2.0 / 3.0), V(1.0 / 3.0));
+      p23 = pp.lo;
+      p13 = pp.hi;
+    }
+    const V x1n = x1_ + V(tau_) * (x2_ - g0_ * p23 * se) + V(half_tau2_) * acc;
+    const V x2n = x2_ + V(tau_) * (acc - g1_ * p13 * se);
+    w_ = w_ - V(tau_) * g2_ * se;
     x1_ = x1n;
     x2_ = x2n;
   }
-  [[nodiscard]] double x1() const noexcept { return x1_; }
-  [[nodiscard]] double x2() const noexcept { return x2_; }
+  [[nodiscard]] V x1() const noexcept { return x1_; }
+  [[nodiscard]] V x2() const noexcept { return x2_; }
   /// ŵ: estimate of the unknown part of x1'' (d when x̂2 = x2).
-  [[nodiscard]] double w() const noexcept { return w_; }
+  [[nodiscard]] V w() const noexcept { return w_; }
   [[nodiscard]] bool started() const noexcept { return started_; }
 
  private:
-  double tau_, half_tau2_;
-  double g0_, g1_, g2_;  ///< k_i L^{(i+1)/3}
-  double x1_{0.0}, x2_{0.0}, w_{0.0};
+  S tau_{}, half_tau2_{};
+  V g0_ = V(0.0), g1_ = V(0.0), g2_ = V(0.0);  ///< k_i L^{(i+1)/3}
+  V x1_ = V(0.0), x2_ = V(0.0), w_ = V(0.0);
   bool started_{false};
 };
+using KnownInputObserver = BasicKnownInputObserver<double>;
 
 }  // namespace fxsmc

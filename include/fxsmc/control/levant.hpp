@@ -27,10 +27,13 @@
 #include <array>
 #include <cmath>
 #include <string_view>
+#include <type_traits>
+#include <utility>
 
 #include "fxsmc/control/derivatives.hpp"
 #include "fxsmc/core/enum_names.hpp"
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/math.hpp"
 
 namespace fxsmc {
@@ -66,62 +69,120 @@ void require_levant_order(int order, Validator& v);
 /// validate(p, v, "levant") plus require_levant_order: the controller's differentiator.
 void validate_controller_levant(const LevantParams& p, Validator& v);
 
-class LevantDifferentiator {
+/// The differentiator's constants at period tau (the rule check is validate(); this struct is
+/// what construction needs, so a build without exceptions checks, then constructs).
+struct LevantCoefficients {
+  int n{2};
+  double tau{0.0};
+  bool homogeneous{true};
+  std::array<double, kLevantMaxOrder + 1> gain{};    ///< k_i L^{(i+1)/(n+1)}
+  std::array<double, kLevantMaxOrder + 1> expo{};    ///< (n-i)/(n+1)
+  std::array<double, kLevantMaxOrder + 1> taylor{};  ///< tau^j / j!
+};
+/// The non-recursive coefficient k_i of order n (without the L factor).
+[[nodiscard]] double levant_coefficient(int n, int i) noexcept;
+/// The constants of p at tau, no check (p must satisfy validate(p, v, prefix) and tau > 0).
+[[nodiscard]] LevantCoefficients levant_coefficients(const LevantParams& p, double tau) noexcept;
+/// validate(p, "levant") and tau > 0, then the constants: throws ConfigError.
+[[nodiscard]] LevantCoefficients checked_levant_coefficients(const LevantParams& p, double tau);
+
+/// V: double (one run), float, or a batch (one run per lane: order and discretisation shared,
+/// L per lane; all lanes start at the same sample).
+template <class V>
+class BasicLevantDifferentiator {
+  using L = Lanes<V>;
+  using S = LaneScalar<V>;
+
  public:
   /// Throws ConfigError if `p` breaks a rule or tau <= 0.
-  LevantDifferentiator(const LevantParams& p, double tau);
+  BasicLevantDifferentiator(const LevantParams& p, double tau)
+      : BasicLevantDifferentiator(checked_levant_coefficients(p, tau)) {}
+  /// From checked constants (no check, no exception).
+  explicit BasicLevantDifferentiator(const LevantCoefficients& k)
+      : BasicLevantDifferentiator([&](int) -> const LevantCoefficients& { return k; }) {}
+  /// Lane w's constants coef_of(w) (the same n, tau and discretisation in every lane).
+  template <class C>
+  requires std::is_invocable_v<C, int>
+  explicit BasicLevantDifferentiator(C&& coef_of) {
+    const LevantCoefficients& k0 = coef_of(0);
+    n_ = k0.n;
+    tau_ = static_cast<S>(k0.tau);
+    homogeneous_ = k0.homogeneous;
+    for (std::size_t i = 0; i < gain_.size(); ++i) {
+      if constexpr (kScalar<V>) {
+        gain_[i] = static_cast<S>(k0.gain[i]);
+      } else {
+        gain_[i] = L::make([&](int w) { return coef_of(w).gain[i]; });
+      }
+      expo_[i] = static_cast<S>(k0.expo[i]);
+      taylor_[i] = static_cast<S>(k0.taylor[i]);
+    }
+  }
 
   /// Sets z_0 = f0 and the derivative estimates to 0 (done by the first update()).
-  void reset(double f0) noexcept {
-    z_.fill(0.0);
+  void reset(V f0) noexcept {
+    z_.fill(V(0.0));
     z_[0] = f0;
     started_ = true;
   }
 
   /// One sample: returns nothing; afterwards z(i) estimates f^(i)(t_k + tau).
-  void update(double f) noexcept {
+  void update(V f) noexcept {
     if (!started_) reset(f);
-    const double e = z_[0] - f;
-    const double se = sign(e);
-    const double ae = std::abs(e);
-    std::array<double, kLevantMaxOrder + 1> zn{};
+    const V e = z_[0] - f;
+    const V se = L::sign(e);
+    std::array<V, kLevantMaxOrder + 1> zn;  // NOLINT(cppcoreguidelines-pro-type-member-init)
     for (int i = 0; i <= n_; ++i) {
       const auto iu = static_cast<std::size_t>(i);
       // correction -k_i L^{(i+1)/(n+1)} |e|^{(n-i)/(n+1)} sign(e)
-      double corr = -gain_[iu] * se;
-      if (i < n_) corr *= std::pow(ae, expo_[iu]);
-      double next = z_[iu] + tau_ * corr;
+      V corr = -gain_[iu] * se;
+      if constexpr (kScalar<V>) {
+        if (i < n_) corr = corr * std::pow(std::abs(e), expo_[iu]);
+      } else {
+        if (i < n_) corr = corr * L::abs_pow(e, V(expo_[iu]));
+      }
+      V next = z_[iu] + V(tau_) * corr;
       // Taylor part: tau z_{i+1} (Euler) and, homogeneous, + sum_{j>=2} tau^j/j! z_{i+j}
       const int jmax = homogeneous_ ? n_ - i : std::min(1, n_ - i);
       for (int j = 1; j <= jmax; ++j)
-        next += taylor_[static_cast<std::size_t>(j)] * z_[iu + static_cast<std::size_t>(j)];
+        next += V(taylor_[static_cast<std::size_t>(j)]) * z_[iu + static_cast<std::size_t>(j)];
       zn[iu] = next;
     }
-    z_ = zn;
+    for (int i = 0; i <= n_; ++i) z_[static_cast<std::size_t>(i)] = zn[static_cast<std::size_t>(i)];
   }
 
   /// z_i (i = 0..order): estimate of f^(i) at the time following the last update.
-  [[nodiscard]] double z(int i) const noexcept { return z_[static_cast<std::size_t>(i)]; }
+  [[nodiscard]] V z(int i) const noexcept { return z_[static_cast<std::size_t>(i)]; }
   [[nodiscard]] int order() const noexcept { return n_; }
-  [[nodiscard]] double tau() const noexcept { return tau_; }
+  [[nodiscard]] S tau() const noexcept { return tau_; }
   [[nodiscard]] bool started() const noexcept { return started_; }
   /// The non-recursive coefficient k_i (without the L factor).
-  [[nodiscard]] static double coefficient(int n, int i) noexcept;
+  [[nodiscard]] static double coefficient(int n, int i) noexcept {
+    return levant_coefficient(n, i);
+  }
 
  private:
-  int n_;
-  double tau_;
-  bool homogeneous_;
+  int n_{2};
+  S tau_{};
+  bool homogeneous_{true};
   bool started_{false};
-  std::array<double, kLevantMaxOrder + 1> z_{};
-  std::array<double, kLevantMaxOrder + 1> gain_{};    ///< k_i L^{(i+1)/(n+1)}
-  std::array<double, kLevantMaxOrder + 1> expo_{};    ///< (n-i)/(n+1)
-  std::array<double, kLevantMaxOrder + 1> taylor_{};  ///< tau^j / j!
+  std::array<V, kLevantMaxOrder + 1> z_{};
+  std::array<V, kLevantMaxOrder + 1> gain_{};    ///< k_i L^{(i+1)/(n+1)}
+  std::array<S, kLevantMaxOrder + 1> expo_{};    ///< (n-i)/(n+1)
+  std::array<S, kLevantMaxOrder + 1> taylor_{};  ///< tau^j / j!
 };
+using LevantDifferentiator = BasicLevantDifferentiator<double>;
 
 }  // namespace fxsmc
 
 namespace fxsmc {
+
+/// The parameters of LevantSource's W differentiator: p with lipschitz = lipschitz_q (when > 0).
+[[nodiscard]] inline LevantParams levant_w_params(const LevantParams& p) noexcept {
+  LevantParams w = p;
+  if (p.lipschitz_q > 0.0) w.lipschitz = p.lipschitz_q;
+  return w;
+}
 
 /// The "levant" derivative source (sampled once per step/sample at period h, held in between).
 /// Two differentiators of the same order n >= 2, fed with signals the controller has:
@@ -140,17 +201,26 @@ namespace fxsmc {
 /// W's differentiator has its own Lipschitz constant levant.lipschitz_q (it bounds the third
 /// derivative of W, i.e. the derivative of f + d - f(t,x̂), typically much smaller than that of
 /// x1'' = f + g u + d, which contains g u').
-class LevantSource {
+template <class V>
+class BasicLevantSource {
  public:
+  using Estimate = BasicDerivativeEstimate<V>;
+  using Differentiator = BasicLevantDifferentiator<V>;
   /// Throws ConfigError if the parameters break a rule or p.order < 2 (x1'' is needed by s2).
-  LevantSource(const LevantParams& p, double h) : dx_(checked(p), h), dw_(w_params(p), h), h_(h) {}
+  BasicLevantSource(const LevantParams& p, double h)
+      : dx_(checked(p), h), dw_(levant_w_params(p), h), h_(h) {}
+  /// From checked constants: lane w's differentiators of x1 and of W from x_of(w) and w_of(w)
+  /// (levant_coefficients of p and of levant_w_params(p) at h; no check, no exception).
+  template <class CX, class CW>
+  BasicLevantSource(CX&& x_of, CW&& w_of, double h)
+      : dx_(std::forward<CX>(x_of)), dw_(std::forward<CW>(w_of)), h_(h) {}
 
-  [[nodiscard]] DerivativeEstimate push(double x1, double x1d, double p_int) noexcept {
-    if (count_ >= 1) pp_ += 0.5 * h_ * (p_prev_ + p_int);  // PP = int P dt (trapezoid)
-    const double w = (x1 - x1d) - pp_;
+  [[nodiscard]] Estimate push(V x1, V x1d, V p_int) noexcept {
+    if (count_ >= 1) pp_ += V(0.5 * h_) * (p_prev_ + p_int);  // PP = int P dt (trapezoid)
+    const V w = (x1 - x1d) - pp_;
     if (!dx_.started()) dx_.reset(x1);
     if (!dw_.started()) dw_.reset(w);
-    DerivativeEstimate e{};
+    Estimate e{};
     e.x1_dot = dx_.z(1);
     e.x1_ddot = dx_.z(2);
     e.q_dot = dw_.z(2);
@@ -160,8 +230,8 @@ class LevantSource {
     dw_.update(w);
     return e;
   }
-  [[nodiscard]] const LevantDifferentiator& differentiator() const noexcept { return dx_; }
-  [[nodiscard]] const LevantDifferentiator& q_differentiator() const noexcept { return dw_; }
+  [[nodiscard]] const Differentiator& differentiator() const noexcept { return dx_; }
+  [[nodiscard]] const Differentiator& q_differentiator() const noexcept { return dw_; }
 
  private:
   static const LevantParams& checked(const LevantParams& p) {
@@ -170,17 +240,13 @@ class LevantSource {
     v.throw_if_any();
     return p;
   }
-  static LevantParams w_params(const LevantParams& p) {
-    LevantParams w = p;
-    if (p.lipschitz_q > 0.0) w.lipschitz = p.lipschitz_q;
-    return w;
-  }
-  LevantDifferentiator dx_;
-  LevantDifferentiator dw_;
+  Differentiator dx_;
+  Differentiator dw_;
   double h_;
-  double pp_{0.0};
-  double p_prev_{0.0};
+  V pp_ = V(0.0);
+  V p_prev_ = V(0.0);
   long count_{0};
 };
+using LevantSource = BasicLevantSource<double>;
 
 }  // namespace fxsmc

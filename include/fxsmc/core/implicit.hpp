@@ -99,17 +99,46 @@ template <class V>
   using S = LaneScalar<V>;
   if (!(ts > S(0))) return {k.at(y) * L::sign(y), y, 0};  // the explicit law
   if constexpr (!kScalar<V>) {
-    std::array<BasicImplicitSwitch<S>, static_cast<std::size_t>(L::kWidth)> r;
+    // The scalar step below in lanes (the same closed forms, bracket and Newton/bisection steps;
+    // the powers by the lanes' abs_pow, within 1 ulp): every lane steps until all have met the
+    // tolerance, a converged lane is held (select), so each lane's iterates are its own.
+    // Masks are formed by comparisons and & only (a value 1/0 stands for a negation or an or).
+    const V zero(0.0), one(1.0), tsv(ts);
+    const V c = L::abs(y) - tsv * k.k0;
+    const auto pos = c > zero;  // else |y| <= ts k0: x_{k+1} = 0 (or y is NaN)
+    const V a1 = tsv * k.k1;
+    const V a2 = tsv * k.k2;
+    const auto sqrt_form = (a1 > zero) & (k.e1 == V(0.5));
+    const V z = V(2.0) * c / (a1 + L::sqrt(a1 * a1 + V(4.0) * c));  // z^2 + a1 z = c
+    const V zz = z * z;
+    const V rs = L::select(c < zz, c, zz);  // std::min(z^2, c)
+    V r = L::select(sqrt_form, rs, L::select(a1 > zero, c / (one + a1), c));
+    V hi = L::select(sqrt_form, rs, c);
+    V lo = zero;
+    const V newton =
+        L::select(a2 > zero, one, L::select(a1 > zero, L::select(sqrt_form, zero, one), zero));
+    auto act = pos & (newton > V(0.5));
     int it = 0;
-    for (int w = 0; w < L::kWidth; ++w) {
-      const BasicSwitchGain<S> kw{L::get(k.k0, w), L::get(k.k1, w), L::get(k.e1, w),
-                                  L::get(k.k2, w), L::get(k.e2, w), k.fixed_time};
-      auto& rw = r[static_cast<std::size_t>(w)];
-      rw = implicit_switch(L::get(y, w), ts, kw);
-      it = std::max(it, rw.iterations);
+    const V tol(kImplicitTolerance<S>);
+    for (; it < kImplicitMaxIterations && !L::none(act); ++it) {
+      const V p1 = L::abs_pow(r, k.e1);
+      const V p2 = L::select(a2 > zero, L::abs_pow(r, k.e2), zero);
+      const V phi = r + a1 * p1 + a2 * p2 - c;
+      const auto step = act & (phi != zero);  // phi = 0: r is the root
+      hi = L::select(step & (phi > zero), r, hi);
+      lo = L::select(step & (phi <= zero), r, lo);
+      const V dphi = one + L::select(r > zero, (a1 * k.e1 * p1 + a2 * k.e2 * p2) / r, zero);
+      V rn = r - phi / dphi;
+      rn = L::select((rn > lo) & (rn < hi), rn, V(0.5) * (lo + hi));
+      const V done =
+          L::select(L::abs(rn - r) <= tol * r, one, L::select(hi - lo <= tol * hi, one, zero));
+      r = L::select(step, rn, r);
+      act = step & (done < V(0.5));
     }
-    return {L::make([&](int w) { return r[static_cast<std::size_t>(w)].w; }),
-            L::make([&](int w) { return r[static_cast<std::size_t>(w)].next; }), it};
+    const V kr = k(r);
+    const auto neg = y < zero;
+    return {L::select(pos, L::select(neg, -kr, kr), y / tsv),
+            L::select(pos, L::select(neg, -r, r), zero), it};
   } else {
     const S ay = std::abs(y);
     const S c = ay - ts * k.k0;

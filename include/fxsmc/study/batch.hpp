@@ -19,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fxsmc/control/sampled_controller.hpp"
 #include "fxsmc/core/enum_names.hpp"
 #include "fxsmc/core/stop.hpp"
 #include "fxsmc/io/config.hpp"
@@ -26,6 +27,7 @@
 #include "fxsmc/metrics/run_result.hpp"
 #include "fxsmc/plant/expression.hpp"
 #include "fxsmc/plant/manipulator.hpp"
+#include "fxsmc/sim/measurement.hpp"
 
 namespace fxsmc {
 
@@ -57,14 +59,17 @@ void set_simd_cap(std::optional<SimdLevel> cap) noexcept;
 
 /// The summaries of cfgs[i], in order, equal to run_summary(*cfgs[i], keep_spectrum) per run
 /// with the scalar engine and within 1e-10 relative with the SIMD engine (tests/test_simd.cpp).
-/// Single-joint, continuous-mode runs are batched; the others (sampled mode, the two-link arm)
-/// run one at a time on the scalar engine, also under kSimd. A run whose g fails eq. (8) has that
-/// status, as with run_summary.
+/// Single-joint runs (continuous or sampled mode) of the built-in and expression plants are
+/// batched; the others (the two-link arm, URDF robots, C++/Python plants) run one at a time on the
+/// scalar engine, also under kSimd. Sampled lanes agree with the scalar engine within the
+/// tolerances of tests/test_simd_sampled.cpp (docs/sweeps.md, "Sampled mode in lanes"). A run whose
+/// g fails eq. (8) has that status, as with run_summary.
 [[nodiscard]] std::vector<RunSummary> run_summaries(const std::vector<const RunConfig*>& cfgs,
                                                     bool keep_spectrum, EngineKind engine,
                                                     const StopSource* stop = nullptr);
 
-/// True when the batch engine runs cfg in lanes (continuous mode, one joint).
+/// True when the batch engine runs cfg in lanes (one joint: manipulator or expression plant,
+/// continuous or sampled mode).
 [[nodiscard]] bool batchable(const RunConfig& cfg) noexcept;
 
 namespace detail {
@@ -82,6 +87,10 @@ struct BatchJob {
   const StopSource* stop;
   SimStatus* status;         ///< per run
   std::string* plant_cause;  ///< per run: what its lane's copies of the expression plant recorded
+  /// Sampled mode (else nullptr): per run, its controller's configuration (checked) and its
+  /// sensor as built (each lane copies its run's: its own noise stream).
+  const SampledControllerConfig* sampled{nullptr};
+  const Sensor* sensors{nullptr};
 };
 /// The metric sink's calls, out of line (the kernels call them; they are compiled once).
 void sink_add(MetricsSink<1>& m, int lane, const std::array<Signals, 1>& s, bool good);
