@@ -311,11 +311,14 @@ void expect_lanes_are_scalar_steps(double ts) {
         const SwitchGain kw{L::get(k.k0, w), L::get(k.k1, w), L::get(k.e1, w),
                             L::get(k.k2, w), L::get(k.e2, w), ft};
         const ImplicitSwitch s = implicit_switch(L::get(yv, w), ts, kw);
-        EXPECT_TRUE(same(L::get(r.w, w), s.w)) << y << " lane " << w;
-        EXPECT_TRUE(same(L::get(r.next, w), s.next)) << y << " lane " << w;
+        // the scalar step in lanes, its powers by the lanes' abs_pow (within 1 ulp of glibc's
+        // pow): the iterates differ in the last bits, measured up to 19 ulp here, and a lane
+        // may need up to 5 more steps to meet the 4e-16 tolerance
+        EXPECT_LE(ulps(L::get(r.w, w), s.w), 64.0) << y << " lane " << w;
+        EXPECT_LE(ulps(L::get(r.next, w), s.next), 64.0) << y << " lane " << w;
         most = std::max(most, s.iterations);
       }
-      EXPECT_EQ(r.iterations, most);
+      EXPECT_LE(std::abs(r.iterations - most), 8);
     }
   }
 }
@@ -328,7 +331,7 @@ TEST(LaneImplicit, SwitchStepIsTheScalarStepPerLane) {
 }
 
 // A batch controller with implicit switching: each lane's u1' is the scalar implicit step of the
-// lane's s2 and delta2 (bit for bit), and every rate agrees with the scalar controller of that
+// lane's s2 and delta2 (within 64 ulp, above), and every rate agrees with the scalar controller of that
 // lane's run (the batch evaluates its surfaces by exp/log: 1e-12 relative).
 TEST(LaneImplicit, BatchControllerSolvesEachLaneAsTheScalarController) {
   const double ts = 5e-3;
@@ -377,7 +380,7 @@ TEST(LaneImplicit, BatchControllerSolvesEachLaneAsTheScalarController) {
           const double s2 = Lanes<B4>::get(o.s2, w);
           const double d2 = models[wi].delta2(0.3, Lanes<B4>::get(y.x1, w), cs[kXh2]);
           const SwitchGain k = u1_switch_gain(cfgs[wi].gains, traits_of(m).fixed_time, d2);
-          EXPECT_TRUE(same(Lanes<B4>::get(o.rate[kU1], w), -implicit_switch(s2, ts, k).w));
+          EXPECT_LE(ulps(Lanes<B4>::get(o.rate[kU1], w), -implicit_switch(s2, ts, k).w), 64.0);
         }
       }
     }
