@@ -40,6 +40,29 @@ file(GLOB FXSMC_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_
 foreach(src ${FXSMC_TEST_SOURCES})
   add_fxsmc_test(${src})
 endforeach()
+# tests/test_vecmath.cpp checks core/vecmath.hpp on xsimd::sse2 (the test program, baseline) and,
+# where the CPU has them, on AVX2+FMA and AVX-512F: the same source compiled as two more objects
+# that each export one function (-ffp-contract=off, as the batch kernels). Each renames xsimd's one
+# non-template inline function (sin/cos's large-argument reduction) so that no copy built with
+# wider instructions is merged into the baseline program (docs/vector-math.md, the ODR trap).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
+  foreach(part avx2 avx512)
+    add_library(test_vecmath_${part} OBJECT test_vecmath.cpp)
+    target_compile_features(test_vecmath_${part} PRIVATE cxx_std_20)
+    target_include_directories(test_vecmath_${part} PRIVATE ${PROJECT_SOURCE_DIR}/include)
+    target_include_directories(test_vecmath_${part} SYSTEM PRIVATE ${XSIMD_INCLUDE_DIR})
+    target_link_libraries(test_vecmath_${part} PRIVATE fxsmc_warnings)
+    target_sources(test_vecmath PRIVATE $<TARGET_OBJECTS:test_vecmath_${part}>)
+  endforeach()
+  target_compile_definitions(test_vecmath_avx2 PRIVATE FXSMC_VM_TEST_PART=2)
+  target_compile_options(test_vecmath_avx2 PRIVATE -mavx2 -mfma -ffp-contract=off
+                         ${FXSMC_GCC_FALSE_WARNINGS})
+  target_compile_definitions(test_vecmath_avx512 PRIVATE FXSMC_VM_TEST_PART=3)
+  target_compile_options(test_vecmath_avx512 PRIVATE -mavx512f -mavx2 -mfma -ffp-contract=off
+                         ${FXSMC_GCC_FALSE_WARNINGS})
+  target_compile_definitions(test_vecmath PRIVATE FXSMC_VM_TEST_HAVE_AVX2=1
+                             FXSMC_VM_TEST_HAVE_AVX512=1)
+endif()
 # tests/test_robots.cpp checks DART's dynamics against Orocos KDL reading the same URDF (the
 # independent library of issue 17; the library itself does not use KDL). Debian's kdl_parser
 # CMake package pulls in ROS's ament; the libraries are found directly.

@@ -66,12 +66,12 @@ int simd_width(SimdLevel l) noexcept {
   switch (l) {
     case SimdLevel::kScalar:
       return 1;
-    case SimdLevel::kSse2:  // two registers per value (core/simd.hpp BatchPair)
-      return 4;
+    case SimdLevel::kSse2:
+      return 2 * simd_registers(l);
     case SimdLevel::kAvx2:
-      return 8;
+      return 4 * simd_registers(l);
     case SimdLevel::kAvx512:
-      return 16;
+      return 8 * simd_registers(l);
   }
   return 1;
 }

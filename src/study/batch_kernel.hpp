@@ -18,8 +18,13 @@
 namespace fxsmc::detail {
 namespace {
 
-// Two registers per value: their exp/log chains overlap (docs/performance.md).
-using V = BatchPair<xsimd::batch<double, FXSMC_BATCH_ARCH>>;
+// K registers per value, K = simd_registers(level) (study/batch.hpp: measured per level,
+// docs/vector-math.md): their exp/log chains overlap.
+using Batch = xsimd::batch<double, FXSMC_BATCH_ARCH>;
+constexpr SimdLevel kLevel = Batch::size == 2   ? SimdLevel::kSse2
+                             : Batch::size == 4 ? SimdLevel::kAvx2
+                                                : SimdLevel::kAvx512;
+using V = BatchN<Batch, simd_registers(kLevel)>;
 using L = Lanes<V>;
 constexpr int kW = L::kWidth;
 

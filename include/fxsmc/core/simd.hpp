@@ -6,13 +6,14 @@
 ///
 /// Powers: |x|^e = exp(e log|x|), one log per base shared by its exponents (the issue-14 algebra);
 /// |x|^(1/2) = sqrt. 0 maps to 0 by a select, as the scalar code's branch does.
-/// Vector exp/log/sin/cos come from xsimd (docs/vector-math.md: measured against SLEEF and
-/// libmvec).
+/// Vector exp/log/sin/cos are fxsmc's own (core/vecmath.hpp: within 1 ulp of glibc, cheaper than
+/// xsimd's; docs/vector-math.md); sqrt, hypot and the arithmetic are xsimd's.
 #pragma once
 
 #include <xsimd/xsimd.hpp>
 
 #include "fxsmc/core/lanes.hpp"
+#include "fxsmc/core/vecmath.hpp"
 
 namespace fxsmc {
 
@@ -42,10 +43,10 @@ struct Lanes<xsimd::batch<double, A>> {
   }
   [[nodiscard]] static B abs(const B& a) noexcept { return xsimd::abs(a); }
   [[nodiscard]] static B sqrt(const B& a) noexcept { return xsimd::sqrt(a); }
-  [[nodiscard]] static B sin(const B& a) noexcept { return xsimd::sin(a); }
-  [[nodiscard]] static B cos(const B& a) noexcept { return xsimd::cos(a); }
-  [[nodiscard]] static B exp(const B& a) noexcept { return xsimd::exp(a); }
-  [[nodiscard]] static B log(const B& a) noexcept { return xsimd::log(a); }
+  [[nodiscard]] static B sin(const B& a) noexcept { return vecmath::sin(a); }
+  [[nodiscard]] static B cos(const B& a) noexcept { return vecmath::cos(a); }
+  [[nodiscard]] static B exp(const B& a) noexcept { return vecmath::exp(a); }
+  [[nodiscard]] static B log(const B& a) noexcept { return vecmath::log(a); }
   /// sqrt(a^2 + b^2) without the overflow of the naive form (xsimd::hypot scales).
   [[nodiscard]] static B hypot(const B& a, const B& b) noexcept { return xsimd::hypot(a, b); }
   [[nodiscard]] static B clamp(const B& a, const B& lo, const B& hi) noexcept {
@@ -55,29 +56,29 @@ struct Lanes<xsimd::batch<double, A>> {
   [[nodiscard]] static B sign(const B& a) noexcept {
     return xsimd::select(a > B(0.0), B(1.0), B(0.0)) - xsimd::select(a < B(0.0), B(1.0), B(0.0));
   }
-  /// |a|^b, 0 at a = 0. The zero lanes take log 1 = 0 instead of log 0 = -inf: xsimd's exp
-  /// converts its reduction to int64 lane by lane on SSE2, and -inf -> int64 is undefined
-  /// (clang's UBSan, float-cast-overflow); the lane's result is discarded either way.
+  /// |a|^b, 0 at a = 0. The zero lanes take log 1 = 0 instead of log 0 = -inf (exp(b * -inf)
+  /// would give 0 anyway, or NaN for b = 0); the lane's result is discarded either way.
   [[nodiscard]] static B abs_pow(const B& a, const B& b) noexcept {
     const B x = xsimd::abs(a);
     const Mask zero = x == B(0.0);
-    return xsimd::select(zero, B(0.0), xsimd::exp(b * xsimd::log(xsimd::select(zero, B(1.0), x))));
+    return xsimd::select(zero, B(0.0),
+                         vecmath::exp(b * vecmath::log(xsimd::select(zero, B(1.0), x))));
   }
   /// |a|^e1 and |a|^e2 from one log (e1 = 1/2 in every lane: sqrt, as the scalar code).
   [[nodiscard]] static BasicPowPair<B> abs_pow_pair(const B& a, const B& e1, const B& e2) noexcept {
     const B x = xsimd::abs(a);
     const Mask zero = x == B(0.0);
-    const B l = xsimd::log(xsimd::select(zero, B(1.0), x));  // as abs_pow: no exp(-inf)
+    const B l = vecmath::log(xsimd::select(zero, B(1.0), x));  // as abs_pow: no exp(-inf)
     // Lane by lane, never depending on the other lanes (results.csv must not depend on how runs
     // were grouped): sqrt where e1 = 1/2, exp elsewhere; the exp is skipped when no lane needs it.
     const Mask half = e1 == B(0.5);
-    const B lo =
-        xsimd::all(half) ? xsimd::sqrt(x) : xsimd::select(half, xsimd::sqrt(x), xsimd::exp(e1 * l));
-    return {xsimd::select(zero, B(0.0), lo), xsimd::select(zero, B(0.0), xsimd::exp(e2 * l))};
+    const B lo = xsimd::all(half) ? xsimd::sqrt(x)
+                                  : xsimd::select(half, xsimd::sqrt(x), vecmath::exp(e1 * l));
+    return {xsimd::select(zero, B(0.0), lo), xsimd::select(zero, B(0.0), vecmath::exp(e2 * l))};
   }
   /// w^e for w > 0.
   [[nodiscard]] static B pow_pos(const B& w, const B& e) noexcept {
-    return xsimd::exp(e * xsimd::log(w));
+    return vecmath::exp(e * vecmath::log(w));
   }
 };
 
@@ -85,109 +86,152 @@ struct Lanes<xsimd::batch<double, A>> {
 
 namespace fxsmc {
 
-/// Two batches as one value of 2W lanes: the two halves are independent chains, so their exp/log
-/// latencies overlap (the AVX2 kernel runs 2 x 4 lanes). Lane w < W is lo's, w >= W is hi's.
-template <class B>
-struct BatchPair {
-  B lo, hi;
-  BatchPair() = default;
-  BatchPair(double v) : lo(v), hi(v) {}  // NOLINT(google-explicit-constructor): broadcast
-  BatchPair(B a, B b) : lo(a), hi(b) {}
-#define FXSMC_PAIR_OP(op)                                                         \
-  friend BatchPair operator op(const BatchPair& a, const BatchPair& b) noexcept { \
-    return {a.lo op b.lo, a.hi op b.hi};                                          \
+/// K batches as one value of K W lanes (register j holds lanes [j W, (j + 1) W)): the K
+/// registers are independent chains, so their exp/log latencies overlap (issue 31: K = 2, 4, 8
+/// measured per instruction set, docs/vector-math.md; the kernels' choice is in
+/// src/study/batch_kernel.hpp).
+template <class B, int K>
+struct BatchN {
+  static_assert(K >= 1);
+  std::array<B, static_cast<std::size_t>(K)> r;
+  BatchN() = default;
+  BatchN(double v) {  // NOLINT(google-explicit-constructor): broadcast
+    r.fill(B(v));
   }
-  FXSMC_PAIR_OP(+)
-  FXSMC_PAIR_OP(-)
-  FXSMC_PAIR_OP(*)
-  FXSMC_PAIR_OP(/)
-#undef FXSMC_PAIR_OP
-  friend BatchPair operator-(const BatchPair& a) noexcept { return {-a.lo, -a.hi}; }
-  BatchPair& operator+=(const BatchPair& b) noexcept {
-    lo += b.lo;
-    hi += b.hi;
+#define FXSMC_BATCHN_OP(op)                                                 \
+  friend BatchN operator op(const BatchN& a, const BatchN& b) noexcept {    \
+    BatchN o;                                                               \
+    for (std::size_t j = 0; j < a.r.size(); ++j) o.r[j] = a.r[j] op b.r[j]; \
+    return o;                                                               \
+  }
+  FXSMC_BATCHN_OP(+)
+  FXSMC_BATCHN_OP(-)
+  FXSMC_BATCHN_OP(*)
+  FXSMC_BATCHN_OP(/)
+#undef FXSMC_BATCHN_OP
+  friend BatchN operator-(const BatchN& a) noexcept {
+    BatchN o;
+    for (std::size_t j = 0; j < a.r.size(); ++j) o.r[j] = -a.r[j];
+    return o;
+  }
+  BatchN& operator+=(const BatchN& b) noexcept {
+    for (std::size_t j = 0; j < r.size(); ++j) r[j] += b.r[j];
     return *this;
   }
 };
 
-/// The mask of a BatchPair.
-template <class M>
-struct MaskPair {
-  M lo, hi;
-  explicit MaskPair(bool v) : lo(v), hi(v) {}
-  MaskPair(M a, M b) : lo(a), hi(b) {}
-  friend MaskPair operator&(const MaskPair& a, const MaskPair& b) noexcept {
-    return {a.lo & b.lo, a.hi & b.hi};
+/// Two registers per value (the K = 2 case).
+template <class B>
+using BatchPair = BatchN<B, 2>;
+
+/// The mask of a BatchN.
+template <class M, int K>
+struct MaskN {
+  std::array<M, static_cast<std::size_t>(K)> r;
+  MaskN() = default;
+  explicit MaskN(bool v) { r.fill(M(v)); }
+  friend MaskN operator&(const MaskN& a, const MaskN& b) noexcept {
+    MaskN o;
+    for (std::size_t j = 0; j < a.r.size(); ++j) o.r[j] = a.r[j] & b.r[j];
+    return o;
   }
 };
 
-#define FXSMC_PAIR_CMP(op)                                                            \
-  template <class B>                                                                  \
-  MaskPair<typename B::batch_bool_type> operator op(const BatchPair<B>& a,            \
-                                                    const BatchPair<B>& b) noexcept { \
-    return {a.lo op b.lo, a.hi op b.hi};                                              \
+#define FXSMC_BATCHN_CMP(op)                                                          \
+  template <class B, int K>                                                           \
+  MaskN<typename B::batch_bool_type, K> operator op(const BatchN<B, K>& a,            \
+                                                    const BatchN<B, K>& b) noexcept { \
+    MaskN<typename B::batch_bool_type, K> o;                                          \
+    for (std::size_t j = 0; j < a.r.size(); ++j) o.r[j] = a.r[j] op b.r[j];           \
+    return o;                                                                         \
   }
-FXSMC_PAIR_CMP(==)
-FXSMC_PAIR_CMP(!=)
-FXSMC_PAIR_CMP(<)
-FXSMC_PAIR_CMP(<=)
-FXSMC_PAIR_CMP(>)
-FXSMC_PAIR_CMP(>=)
-#undef FXSMC_PAIR_CMP
+FXSMC_BATCHN_CMP(==)
+FXSMC_BATCHN_CMP(!=)
+FXSMC_BATCHN_CMP(<)
+FXSMC_BATCHN_CMP(<=)
+FXSMC_BATCHN_CMP(>)
+FXSMC_BATCHN_CMP(>=)
+#undef FXSMC_BATCHN_CMP
 
-template <class B>
-struct Lanes<BatchPair<B>> {
-  using P = BatchPair<B>;
+template <class B, int K>
+struct Lanes<BatchN<B, K>> {
+  using P = BatchN<B, K>;
   using H = Lanes<B>;
-  using Mask = MaskPair<typename B::batch_bool_type>;
-  static constexpr int kHalf = H::kWidth;
-  static constexpr int kWidth = 2 * kHalf;
+  using Mask = MaskN<typename B::batch_bool_type, K>;
+  static constexpr int kRegWidth = H::kWidth;
+  static constexpr int kWidth = K * kRegWidth;
+  static constexpr std::size_t kK = static_cast<std::size_t>(K);
 
   [[nodiscard]] static double get(const P& v, int lane) noexcept {
-    return lane < kHalf ? H::get(v.lo, lane) : H::get(v.hi, lane - kHalf);
+    return H::get(v.r[static_cast<std::size_t>(lane / kRegWidth)], lane % kRegWidth);
   }
   template <class F>
   [[nodiscard]] static P make(F&& f) {
-    return {H::make([&](int w) { return f(w); }), H::make([&](int w) { return f(w + kHalf); })};
+    P o;
+    for (std::size_t j = 0; j < kK; ++j) {
+      const int base = static_cast<int>(j) * kRegWidth;
+      o.r[j] = H::make([&](int w) { return f(w + base); });
+    }
+    return o;
   }
   static void store(const P& v, double* out) noexcept {
-    H::store(v.lo, out);
-    H::store(v.hi, out + kHalf);
+    for (std::size_t j = 0; j < kK; ++j) H::store(v.r[j], out + j * kRegWidth);
   }
   [[nodiscard]] static bool lane(const Mask& m, int lane) noexcept {
-    return lane < kHalf ? H::lane(m.lo, lane) : H::lane(m.hi, lane - kHalf);
+    return H::lane(m.r[static_cast<std::size_t>(lane / kRegWidth)], lane % kRegWidth);
   }
-  [[nodiscard]] static bool all(const Mask& m) noexcept { return H::all(m.lo) && H::all(m.hi); }
-  [[nodiscard]] static bool none(const Mask& m) noexcept { return H::none(m.lo) && H::none(m.hi); }
+  [[nodiscard]] static bool all(const Mask& m) noexcept {
+    bool a = true;
+    for (std::size_t j = 0; j < kK; ++j) a = a && H::all(m.r[j]);
+    return a;
+  }
+  [[nodiscard]] static bool none(const Mask& m) noexcept {
+    bool a = true;
+    for (std::size_t j = 0; j < kK; ++j) a = a && H::none(m.r[j]);
+    return a;
+  }
   [[nodiscard]] static P select(const Mask& m, const P& a, const P& b) noexcept {
-    return {H::select(m.lo, a.lo, b.lo), H::select(m.hi, a.hi, b.hi)};
+    P o;
+    for (std::size_t j = 0; j < kK; ++j) o.r[j] = H::select(m.r[j], a.r[j], b.r[j]);
+    return o;
   }
-#define FXSMC_PAIR_FN1(fn) \
-  [[nodiscard]] static P fn(const P& a) noexcept { return {H::fn(a.lo), H::fn(a.hi)}; }
-  FXSMC_PAIR_FN1(abs)
-  FXSMC_PAIR_FN1(sqrt)
-  FXSMC_PAIR_FN1(sin)
-  FXSMC_PAIR_FN1(cos)
-  FXSMC_PAIR_FN1(exp)
-  FXSMC_PAIR_FN1(log)
-  FXSMC_PAIR_FN1(sign)
-#undef FXSMC_PAIR_FN1
-  [[nodiscard]] static P hypot(const P& a, const P& b) noexcept {
-    return {H::hypot(a.lo, b.lo), H::hypot(a.hi, b.hi)};
+#define FXSMC_BATCHN_FN1(fn)                                     \
+  [[nodiscard]] static P fn(const P& a) noexcept {               \
+    P o;                                                         \
+    for (std::size_t j = 0; j < kK; ++j) o.r[j] = H::fn(a.r[j]); \
+    return o;                                                    \
   }
+  FXSMC_BATCHN_FN1(abs)
+  FXSMC_BATCHN_FN1(sqrt)
+  FXSMC_BATCHN_FN1(sin)
+  FXSMC_BATCHN_FN1(cos)
+  FXSMC_BATCHN_FN1(exp)
+  FXSMC_BATCHN_FN1(log)
+  FXSMC_BATCHN_FN1(sign)
+#undef FXSMC_BATCHN_FN1
+#define FXSMC_BATCHN_FN2(fn)                                             \
+  [[nodiscard]] static P fn(const P& a, const P& b) noexcept {           \
+    P o;                                                                 \
+    for (std::size_t j = 0; j < kK; ++j) o.r[j] = H::fn(a.r[j], b.r[j]); \
+    return o;                                                            \
+  }
+  FXSMC_BATCHN_FN2(hypot)
+  FXSMC_BATCHN_FN2(abs_pow)
+  FXSMC_BATCHN_FN2(pow_pos)
+#undef FXSMC_BATCHN_FN2
   [[nodiscard]] static P clamp(const P& a, const P& lo, const P& hi) noexcept {
-    return {H::clamp(a.lo, lo.lo, hi.lo), H::clamp(a.hi, lo.hi, hi.hi)};
-  }
-  [[nodiscard]] static P abs_pow(const P& a, const P& b) noexcept {
-    return {H::abs_pow(a.lo, b.lo), H::abs_pow(a.hi, b.hi)};
+    P o;
+    for (std::size_t j = 0; j < kK; ++j) o.r[j] = H::clamp(a.r[j], lo.r[j], hi.r[j]);
+    return o;
   }
   [[nodiscard]] static BasicPowPair<P> abs_pow_pair(const P& a, const P& e1, const P& e2) noexcept {
-    const auto l = H::abs_pow_pair(a.lo, e1.lo, e2.lo);
-    const auto h = H::abs_pow_pair(a.hi, e1.hi, e2.hi);
-    return {{l.lo, h.lo}, {l.hi, h.hi}};
-  }
-  [[nodiscard]] static P pow_pos(const P& w, const P& e) noexcept {
-    return {H::pow_pos(w.lo, e.lo), H::pow_pos(w.hi, e.hi)};
+    BasicPowPair<P> o;
+    for (std::size_t j = 0; j < kK; ++j) {
+      const auto p = H::abs_pow_pair(a.r[j], e1.r[j], e2.r[j]);
+      o.lo.r[j] = p.lo;
+      o.hi.r[j] = p.hi;
+    }
+    return o;
   }
 };
 

@@ -47,8 +47,23 @@ FXSMC_ENUM_NAMES(SimdLevel, {SimdLevel::kScalar, "scalar"}, {SimdLevel::kSse2, "
 /// use) and is changed by set_simd_cap (the CLI's --simd-cap, tests).
 [[nodiscard]] SimdLevel simd_level();
 void set_simd_cap(std::optional<SimdLevel> cap) noexcept;
-/// Runs per batch at a level: 1 (scalar), 4 (SSE2), 8 (AVX2), 16 (AVX-512F): two registers of
-/// 2, 4 or 8 doubles per value, whose dependency chains overlap.
+/// Registers per value of the batch kernel at a level (core/simd.hpp BatchN; K = 2, 4, 8 measured
+/// on the paper sweep, docs/vector-math.md): independent chains whose exp/log latencies overlap.
+[[nodiscard]] constexpr int simd_registers(SimdLevel l) noexcept {
+  switch (l) {
+    case SimdLevel::kScalar:
+      return 1;
+    case SimdLevel::kSse2:
+      return 2;
+    case SimdLevel::kAvx2:
+      return 2;
+    case SimdLevel::kAvx512:
+      return 2;
+  }
+  return 1;
+}
+/// Runs per batch at a level: the lanes of one batch kernel value, simd_registers(l) registers of
+/// 2 (SSE2), 4 (AVX2) or 8 (AVX-512F) doubles; 1 for the scalar engine.
 [[nodiscard]] int simd_width(SimdLevel l) noexcept;
 
 /// Why runs a and b cannot share a batch ("" when they can): the first differing structural
