@@ -74,6 +74,7 @@ if(FXSMC_XSIMD_INCLUDE_DIR AND SLEEF_FOUND)
   foreach(t bench_vecmath ${FXSMC_VM_PARTS})
     target_compile_features(${t} PRIVATE cxx_std_20)
     target_include_directories(${t} SYSTEM PRIVATE ${FXSMC_XSIMD_INCLUDE_DIR})
+    target_include_directories(${t} PRIVATE ${PROJECT_SOURCE_DIR}/include)  # core/vecmath.hpp
     target_link_libraries(${t} PRIVATE PkgConfig::SLEEF fxsmc_warnings)
   endforeach()
   target_link_libraries(bench_vecmath PRIVATE benchmark::benchmark mvec)

@@ -1,5 +1,6 @@
-// Vector math for the SIMD engine (issue 14): xsimd 8.1, SLEEF 3.5, glibc libmvec, Highway 1.0 and
-// scalar glibc exp/log/sin/cos/hypot/sqrt in double precision. Standalone: does not link fxsmc.
+// Vector math for the SIMD engine (issue 14): xsimd 8.1, SLEEF 3.5, glibc libmvec, Highway 1.0,
+// fxsmc's own (core/vecmath.hpp, issue 31) and scalar glibc exp/log/sin/cos/hypot/sqrt in double
+// precision. Standalone: does not link fxsmc (core/vecmath.hpp is header-only).
 //
 //   bench_vecmath [--benchmark_filter=...]  throughput (ns per lane, independent calls) and
 //                                           latency (ns per call of a dependent chain)
@@ -73,6 +74,8 @@ std::size_t variants_hwy(const Variant** table);     // part 3 (when FXSMC_VM_HA
 #define __ieee754_rem_pio2 fxsmc_vm_sse2_ieee754_rem_pio2
 #include <xsimd/xsimd.hpp>
 
+#include "fxsmc/core/vecmath.hpp"
+
 namespace {
 
 using B2 = xsimd::batch<double, xsimd::sse2>;
@@ -100,6 +103,10 @@ FXSMC_VM_XS2(xs2_sin, xsimd::sin(a), vm::TrigC)
 FXSMC_VM_XS2(xs2_cos, xsimd::cos(a), vm::TrigC)
 FXSMC_VM_XS2(xs2_hypot, xsimd::hypot(a, b), vm::HypotC)
 FXSMC_VM_XS2(xs2_sqrt, xsimd::sqrt(a), vm::SqrtC)
+FXSMC_VM_XS2(fx2_exp, fxsmc::vecmath::exp(a), vm::ExpC)
+FXSMC_VM_XS2(fx2_log, fxsmc::vecmath::log(a), vm::LogC)
+FXSMC_VM_XS2(fx2_sin, fxsmc::vecmath::sin(a), vm::TrigC)
+FXSMC_VM_XS2(fx2_cos, fxsmc::vecmath::cos(a), vm::TrigC)
 
 const vm::Variant kSse2[] = {
     {"xsimd", "exp", "sse2", 2, nullptr, xs2_exp_k, xs2_exp_c},
@@ -108,6 +115,10 @@ const vm::Variant kSse2[] = {
     {"xsimd", "cos", "sse2", 2, nullptr, xs2_cos_k, xs2_cos_c},
     {"xsimd", "hypot", "sse2", 2, nullptr, xs2_hypot_k, xs2_hypot_c},
     {"xsimd", "sqrt", "sse2", 2, nullptr, xs2_sqrt_k, xs2_sqrt_c},
+    {"fxsmc", "exp", "sse2", 2, nullptr, fx2_exp_k, fx2_exp_c},
+    {"fxsmc", "log", "sse2", 2, nullptr, fx2_log_k, fx2_log_c},
+    {"fxsmc", "sin", "sse2", 2, nullptr, fx2_sin_k, fx2_sin_c},
+    {"fxsmc", "cos", "sse2", 2, nullptr, fx2_cos_k, fx2_cos_c},
 };
 
 }  // namespace
@@ -129,6 +140,8 @@ std::size_t vm::variants_sse2(const Variant** table) {
 #define __kernel_rem_pio2 fxsmc_vm_avx512_kernel_rem_pio2
 #define __ieee754_rem_pio2 fxsmc_vm_avx512_ieee754_rem_pio2
 #include <xsimd/xsimd.hpp>
+
+#include "fxsmc/core/vecmath.hpp"
 
 extern "C" {  // glibc libmvec, AVX-512 ABI ('e', 8 lanes). NOLINTBEGIN: ABI names
 __m512d _ZGVeN8v_exp(__m512d);
@@ -184,6 +197,10 @@ FXSMC_VM_XS8(xs8_sin, xsimd::sin(a), vm::TrigC)
 FXSMC_VM_XS8(xs8_cos, xsimd::cos(a), vm::TrigC)
 FXSMC_VM_XS8(xs8_hypot, xsimd::hypot(a, b), vm::HypotC)
 FXSMC_VM_XS8(xs8_sqrt, xsimd::sqrt(a), vm::SqrtC)
+FXSMC_VM_XS8(fx8_exp, fxsmc::vecmath::exp(a), vm::ExpC)
+FXSMC_VM_XS8(fx8_log, fxsmc::vecmath::log(a), vm::LogC)
+FXSMC_VM_XS8(fx8_sin, fxsmc::vecmath::sin(a), vm::TrigC)
+FXSMC_VM_XS8(fx8_cos, fxsmc::vecmath::cos(a), vm::TrigC)
 FXSMC_VM_R8(sl8_exp, Sleef_expd8_u10avx512f(a), vm::ExpC)
 FXSMC_VM_R8(sl8_log, Sleef_logd8_u10avx512f(a), vm::LogC)
 FXSMC_VM_R8(sl8_sin, Sleef_sind8_u10avx512f(a), vm::TrigC)
@@ -212,6 +229,8 @@ const vm::Variant kAvx512[] = {
     FXSMC_VM_ROW8("sleef_u35", "hypot", sl8_hypot35), FXSMC_VM_ROW8("libmvec", "exp", mv8_exp),
     FXSMC_VM_ROW8("libmvec", "log", mv8_log),         FXSMC_VM_ROW8("libmvec", "sin", mv8_sin),
     FXSMC_VM_ROW8("libmvec", "cos", mv8_cos),         FXSMC_VM_ROW8("libmvec", "hypot", mv8_hypot),
+    FXSMC_VM_ROW8("fxsmc", "exp", fx8_exp),           FXSMC_VM_ROW8("fxsmc", "log", fx8_log),
+    FXSMC_VM_ROW8("fxsmc", "sin", fx8_sin),           FXSMC_VM_ROW8("fxsmc", "cos", fx8_cos),
 };
 
 }  // namespace
@@ -295,6 +314,8 @@ std::size_t vm::variants_hwy(const Variant** table) {
 #include <string>
 #include <vector>
 #include <xsimd/xsimd.hpp>
+
+#include "fxsmc/core/vecmath.hpp"
 
 extern "C" {  // glibc libmvec: 'b' = SSE4 ABI (2 lanes), 'd' = AVX2 ABI (4 lanes). NOLINTBEGIN
 __m128d _ZGVbN2v_exp(__m128d);
@@ -395,6 +416,10 @@ FXSMC_VM_XS(xs4_sin, B4, 4, xsimd::sin(a), vm::TrigC)
 FXSMC_VM_XS(xs4_cos, B4, 4, xsimd::cos(a), vm::TrigC)
 FXSMC_VM_XS(xs4_hypot, B4, 4, xsimd::hypot(a, b), vm::HypotC)
 FXSMC_VM_XS(xs4_sqrt, B4, 4, xsimd::sqrt(a), vm::SqrtC)
+FXSMC_VM_XS(fx4_exp, B4, 4, fxsmc::vecmath::exp(a), vm::ExpC)
+FXSMC_VM_XS(fx4_log, B4, 4, fxsmc::vecmath::log(a), vm::LogC)
+FXSMC_VM_XS(fx4_sin, B4, 4, fxsmc::vecmath::sin(a), vm::TrigC)
+FXSMC_VM_XS(fx4_cos, B4, 4, fxsmc::vecmath::cos(a), vm::TrigC)
 FXSMC_VM_XS(xs2f_exp, B2f, 2, xsimd::exp(a), vm::ExpC)
 FXSMC_VM_XS(xs2f_log, B2f, 2, xsimd::log(a), vm::LogC)
 FXSMC_VM_XS(xs2f_sin, B2f, 2, xsimd::sin(a), vm::TrigC)
@@ -517,6 +542,10 @@ const vm::Variant kMain[] = {
     FXSMC_VM_ROW("glibc", "cos", "scalar", 1, nullptr, gl_cos),
     FXSMC_VM_ROW("glibc", "hypot", "scalar", 1, nullptr, gl_hypot),
     FXSMC_VM_ROW("glibc", "sqrt", "scalar", 1, nullptr, gl_sqrt),
+    FXSMC_VM_ROW("fxsmc", "exp", "fma3_avx2", 4, "avx2", fx4_exp),
+    FXSMC_VM_ROW("fxsmc", "log", "fma3_avx2", 4, "avx2", fx4_log),
+    FXSMC_VM_ROW("fxsmc", "sin", "fma3_avx2", 4, "avx2", fx4_sin),
+    FXSMC_VM_ROW("fxsmc", "cos", "fma3_avx2", 4, "avx2", fx4_cos),
 };
 
 std::vector<vm::Variant> all_variants() {
