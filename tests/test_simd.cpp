@@ -181,7 +181,8 @@ TEST(SimdLevel, ParsesAndCaps) {
   EXPECT_FALSE(parse_enum(std::string_view("avx3"), l));
   set_simd_cap(SimdLevel::kSse2);
   EXPECT_EQ(simd_level(), SimdLevel::kSse2);
-  EXPECT_EQ(simd_width(simd_level()), 4);
+  EXPECT_EQ(simd_width(simd_level()),
+            2 * simd_registers(SimdLevel::kSse2));  // 2 doubles a register
   set_simd_cap(std::nullopt);
   EXPECT_EQ(simd_level(), detected_simd_level());
 }

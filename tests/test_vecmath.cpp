@@ -238,6 +238,12 @@ TEST(VecMath, WithinOneUlpOfGlibcOnEachRange) {
   std::mt19937_64 g(20261224);
   for (const Range& r : ranges()) {
     const std::vector<double> x = r.draw(g, kN);
+    std::vector<double> gl(kN);
+    std::vector<long double> ref(kN);
+    for (std::size_t i = 0; i < kN; ++i) {
+      gl[i] = glibc(r.f, x[i]);
+      ref[i] = reference(r.f, x[i]);
+    }
     std::vector<double> y(kN);
     for (const Part& p : parts()) {
       p.apply(r.f, x.data(), y.data(), kN);
@@ -245,8 +251,8 @@ TEST(VecMath, WithinOneUlpOfGlibcOnEachRange) {
       double worst_e = 0.0;
       double at = 0.0;
       for (std::size_t i = 0; i < kN; ++i) {
-        const std::int64_t d = ulp_distance(y[i], glibc(r.f, x[i]));
-        const double e = ulp_error(y[i], reference(r.f, x[i]));
+        const std::int64_t d = ulp_distance(y[i], gl[i]);
+        const double e = ulp_error(y[i], ref[i]);
         worst_d = std::max(worst_d, d);
         if (e > worst_e) {
           worst_e = e;
