@@ -208,7 +208,7 @@ install(TARGETS fxsmc_cli RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # In-tree headers, not installed: the JSON API (nlohmann is private) and the SIMD lane type of
 # the batch kernels (xsimd). Every other installed header includes only the standard library,
 # Eigen and fmt (scripts/check_layers.py reads this list and checks it).
-set(FXSMC_IN_TREE_HEADERS io/json.hpp study/json.hpp core/simd.hpp)
+set(FXSMC_IN_TREE_HEADERS io/json.hpp study/json.hpp core/simd.hpp core/vecmath.hpp)
 set(FXSMC_HEADER_EXCLUDES)
 foreach(h ${FXSMC_IN_TREE_HEADERS})
   list(APPEND FXSMC_HEADER_EXCLUDES REGEX "/fxsmc/${h}$" EXCLUDE)

@@ -67,9 +67,10 @@ std::vector<RunConfig> cases(DerivativeSource src, Switching sw) {
 
 /// The stated tolerance of a source and switching: the measured worst (docs/sweeps.md, "Sampled
 /// mode in lanes"; SSE2 and AVX-512 alike) with a margin of 5-10x.
-///   known-input 9.6e-11 explicit, 1.5e-11 implicit; observer 1.4e-6 explicit (tv_dhat: the
+///   known-input 3.6e-9 explicit (tv_dhat, SSE2 with the own vector exp/log of core/vecmath.hpp;
+///   9.6e-11 with xsimd's), 1.9e-10 implicit; observer 3.7e-6 explicit (tv_dhat: the
 ///   observer reading's d̂ is blind, interp-7, and chatters at the sample), 1.3e-11 implicit;
-///   levant 1.2e-8 / 1.9e-8 (IAE_xtilde1); backward-difference 2.3e-9 without quantisation.
+///   levant 7.0e-9 / 3.0e-8 (IAE_xtilde1); backward-difference 2.3e-9 without quantisation.
 /// Backward differences of a quantised x1 (case 4, 65536 counts and uniform noise): 8.6e-3. A
 /// last-bit difference of x1 moves round(y / q) to the next count at an edge, and the second
 /// difference turns that count (q = 9.6e-5 rad) into a kick of q / Ts^2 = 96 rad/s^2 on x1'':
@@ -78,7 +79,7 @@ std::vector<RunConfig> cases(DerivativeSource src, Switching sw) {
 double tolerance(DerivativeSource src, Switching sw, const RunConfig& c) {
   switch (src) {
     case DerivativeSource::kKnownInput:
-      return 1e-9;
+      return sw == Switching::kExplicit ? 2e-8 : 1e-9;
     case DerivativeSource::kObserver:
       return sw == Switching::kExplicit ? 1e-5 : 1e-9;
     case DerivativeSource::kLevant:
