@@ -19,6 +19,7 @@
 #include <string_view>
 #include <vector>
 
+#include "fxsmc/control/sampled_controller.hpp"
 #include "fxsmc/core/enum_names.hpp"
 #include "fxsmc/core/stop.hpp"
 #include "fxsmc/io/config.hpp"
@@ -26,6 +27,7 @@
 #include "fxsmc/metrics/run_result.hpp"
 #include "fxsmc/plant/expression.hpp"
 #include "fxsmc/plant/manipulator.hpp"
+#include "fxsmc/sim/measurement.hpp"
 
 namespace fxsmc {
 
@@ -47,8 +49,23 @@ FXSMC_ENUM_NAMES(SimdLevel, {SimdLevel::kScalar, "scalar"}, {SimdLevel::kSse2, "
 /// use) and is changed by set_simd_cap (the CLI's --simd-cap, tests).
 [[nodiscard]] SimdLevel simd_level();
 void set_simd_cap(std::optional<SimdLevel> cap) noexcept;
-/// Runs per batch at a level: 1 (scalar), 4 (SSE2), 8 (AVX2), 16 (AVX-512F): two registers of
-/// 2, 4 or 8 doubles per value, whose dependency chains overlap.
+/// Registers per value of the batch kernel at a level (core/simd.hpp BatchN; K = 2, 4, 8 measured
+/// on the paper sweep, docs/vector-math.md): independent chains whose exp/log latencies overlap.
+[[nodiscard]] constexpr int simd_registers(SimdLevel l) noexcept {
+  switch (l) {
+    case SimdLevel::kScalar:
+      return 1;
+    case SimdLevel::kSse2:  // 4 x 2 lanes: 10 % faster than K = 2, 8 % than K = 8
+      return 4;
+    case SimdLevel::kAvx2:  // 2 x 4 lanes: K = 4 costs 1.24x, K = 8 2.3x
+      return 2;
+    case SimdLevel::kAvx512:  // 2 x 8 lanes: K = 4 costs 2.0x, K = 8 4.5x (register spills)
+      return 2;
+  }
+  return 1;
+}
+/// Runs per batch at a level: the lanes of one batch kernel value, simd_registers(l) registers of
+/// 2 (SSE2), 4 (AVX2) or 8 (AVX-512F) doubles; 1 for the scalar engine.
 [[nodiscard]] int simd_width(SimdLevel l) noexcept;
 
 /// Why runs a and b cannot share a batch ("" when they can): the first differing structural
@@ -57,14 +74,17 @@ void set_simd_cap(std::optional<SimdLevel> cap) noexcept;
 
 /// The summaries of cfgs[i], in order, equal to run_summary(*cfgs[i], keep_spectrum) per run
 /// with the scalar engine and within 1e-10 relative with the SIMD engine (tests/test_simd.cpp).
-/// Single-joint, continuous-mode runs are batched; the others (sampled mode, the two-link arm)
-/// run one at a time on the scalar engine, also under kSimd. A run whose g fails eq. (8) has that
-/// status, as with run_summary.
+/// Single-joint runs (continuous or sampled mode) of the built-in and expression plants are
+/// batched; the others (the two-link arm, URDF robots, C++/Python plants) run one at a time on the
+/// scalar engine, also under kSimd. Sampled lanes agree with the scalar engine within the
+/// tolerances of tests/test_simd_sampled.cpp (docs/sweeps.md, "Sampled mode in lanes"). A run whose
+/// g fails eq. (8) has that status, as with run_summary.
 [[nodiscard]] std::vector<RunSummary> run_summaries(const std::vector<const RunConfig*>& cfgs,
                                                     bool keep_spectrum, EngineKind engine,
                                                     const StopSource* stop = nullptr);
 
-/// True when the batch engine runs cfg in lanes (continuous mode, one joint).
+/// True when the batch engine runs cfg in lanes (one joint: manipulator or expression plant,
+/// continuous or sampled mode).
 [[nodiscard]] bool batchable(const RunConfig& cfg) noexcept;
 
 namespace detail {
@@ -82,6 +102,10 @@ struct BatchJob {
   const StopSource* stop;
   SimStatus* status;         ///< per run
   std::string* plant_cause;  ///< per run: what its lane's copies of the expression plant recorded
+  /// Sampled mode (else nullptr): per run, its controller's configuration (checked) and its
+  /// sensor as built (each lane copies its run's: its own noise stream).
+  const SampledControllerConfig* sampled{nullptr};
+  const Sensor* sensors{nullptr};
 };
 /// The metric sink's calls, out of line (the kernels call them; they are compiled once).
 void sink_add(MetricsSink<1>& m, int lane, const std::array<Signals, 1>& s, bool good);
