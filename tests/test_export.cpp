@@ -113,12 +113,27 @@ bool build_replay(const fs::path& dir) {
             " -Wl,--wrap=malloc -o " + (dir / "replay").string()) == 0;
 }
 
+/// replay.c's files: one double per line as the 16 hex digits of its bits (exact).
+std::string bits_of(double x) {
+  std::uint64_t b = 0;
+  std::memcpy(&b, &x, sizeof b);
+  return fmt::format("{:016x}", b);
+}
 std::vector<double> read_u(const fs::path& p) {
   std::vector<double> u;
   std::ifstream in(p);
   std::string line;
-  while (std::getline(in, line)) u.push_back(std::strtod(line.c_str(), nullptr));
+  while (std::getline(in, line)) {
+    const std::uint64_t b = std::strtoull(line.c_str(), nullptr, 16);
+    double x = 0.0;
+    std::memcpy(&x, &b, sizeof x);
+    u.push_back(x);
+  }
   return u;
+}
+void write_y(const fs::path& p, const std::vector<double>& y) {
+  std::ofstream f(p);
+  for (const double x : y) f << bits_of(x) << "\n";
 }
 
 struct Variant {
@@ -152,10 +167,7 @@ TEST_P(ExportReplay, ReplaysTheLibraryToTheBit) {
 
   const fs::path dir = fresh_dir(fmt::format("{}_{}_{}", v.method, v.source, v.switching));
   write_folder(export_controller(cfg, {}), dir);
-  {
-    std::ofstream f(dir / "y.txt");
-    for (const double x : y) f << fmt::format("{:.17g}\n", x);
-  }
+  write_y(dir / "y.txt", y);
   ASSERT_TRUE(build_replay(dir)) << dir;
   ASSERT_EQ(sh((dir / "replay").string() + " " + (dir / "y.txt").string() + " " +
                (dir / "u.txt").string() + " > " + (dir / "replay.json").string()),
@@ -269,14 +281,17 @@ TEST(Export, GainRuleCodesNameTheRulesOfTheMessages) {
 // ---- The exported folder on emulated Cortex-M (qemu-system-arm's MPS2 boards) ----
 namespace {
 
-bool have(const char* tool) { return sh(std::string("command -v ") + tool + " > /dev/null 2>&1") == 0; }
+bool have(const char* tool) {
+  return sh(std::string("command -v ") + tool + " > /dev/null 2>&1") == 0;
+}
 
 struct Target {
   const char* name;     ///< "m4" | "m7"
   const char* machine;  ///< qemu -M
   const char* cpu;      ///< compiler flags of the core and its FPU
 };
-constexpr Target kM4{"m4", "mps2-an386", "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard"};
+constexpr Target kM4{"m4", "mps2-an386",
+                     "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard"};
 constexpr Target kM7{"m7", "mps2-an500", "-mcpu=cortex-m7 -mthumb -mfpu=fpv5-d16 -mfloat-abi=hard"};
 
 struct Figures {
@@ -293,21 +308,22 @@ Figures run_on(const Target& t, const RunConfig& cfg, ExportScalar scalar,
   Figures f;
   const fs::path dir = fresh_dir(fmt::format("{}_{}", t.name, to_string(scalar)));
   write_folder(export_controller(cfg, {scalar}), dir);
-  {
-    std::ofstream o(dir / "y.txt");
-    for (const double x : y) o << fmt::format("{:.17g}\n", x);
-  }
+  write_y(dir / "y.txt", y);
   const std::string fw = std::string(FXSMC_SOURCE_DIR) + "/tests/firmware";
   const std::string d = dir.string();
   const std::string cpu = t.cpu;
   const std::string cxxflags =
       "-std=c++20 -O2 -fno-exceptions -fno-rtti -ffp-contract=off -fno-math-errno "
       "-ffunction-sections -fdata-sections -fstack-usage -DEIGEN_NO_DEBUG -DEIGEN_DONT_VECTORIZE "
-      "-DEIGEN_DONT_ALIGN_STATICALLY -I" + d + " -I" + d + "/include -isystem " FXSMC_EIGEN_DIR;
+      "-DEIGEN_DONT_ALIGN_STATICALLY -I" +
+      d + " -I" + d + "/include -isystem " FXSMC_EIGEN_DIR;
   const bool built =
-      sh("cd " + d + " && arm-none-eabi-gcc " + cpu + " -O2 -c " + fw + "/startup.c -o startup.o") == 0 &&
-      sh("cd " + d + " && arm-none-eabi-g++ " + cpu + " " + cxxflags + " -c fxsmc_ctrl.cpp -o fxsmc_ctrl.o") == 0 &&
-      sh("cd " + d + " && arm-none-eabi-gcc " + cpu + " -std=c11 -O2 -DFXSMC_MPS2 -I. -c " + fw + "/replay.c -o replay.o") == 0 &&
+      sh("cd " + d + " && arm-none-eabi-gcc " + cpu + " -O2 -c " + fw +
+         "/startup.c -o startup.o") == 0 &&
+      sh("cd " + d + " && arm-none-eabi-g++ " + cpu + " " + cxxflags +
+         " -c fxsmc_ctrl.cpp -o fxsmc_ctrl.o") == 0 &&
+      sh("cd " + d + " && arm-none-eabi-gcc " + cpu + " -std=c11 -O2 -DFXSMC_MPS2 -I. -c " + fw +
+         "/replay.c -o replay.o") == 0 &&
       sh("cd " + d + " && arm-none-eabi-g++ " + cpu + " startup.o replay.o fxsmc_ctrl.o -T " + fw +
          "/mps2.ld --specs=rdimon.specs -Wl,--gc-sections -o replay.elf") == 0;
   if (!built) return f;
@@ -356,8 +372,8 @@ class ExportFirmware : public ::testing::Test {
 // u against the library's SampledController on the host (double). The figures (max |du| / max |u|,
 // instructions per update, stack, code size) are printed for docs/deploy.md.
 TEST_F(ExportFirmware, CortexM4AndM7AgainstTheHostLibrary) {
-  const RunConfig cfg = config_of(sampled({"simulation.derivatives=\"known-input\"",
-                                           "known_input.noise=1e-4"}));
+  const RunConfig cfg =
+      config_of(sampled({"simulation.derivatives=\"known-input\"", "known_input.noise=1e-4"}));
   const std::vector<double> y = recorded_y(cfg);
   const std::vector<double> ref = library_u(cfg, y);
   struct Case {

@@ -24,13 +24,6 @@ void validate(const KnownInputParams& p, double tau, Validator& v) {
   }
 }
 
-KnownInputGains known_input_gains(const KnownInputParams& p, double tau) noexcept {
-  const double l = p.lipschitz;
-  return {tau, 0.5 * tau * tau, LevantDifferentiator::coefficient(2, 0) * std::cbrt(l),
-          LevantDifferentiator::coefficient(2, 1) * std::pow(l, 2.0 / 3.0),
-          LevantDifferentiator::coefficient(2, 2) * l};
-}
-
 KnownInputGains checked_known_input_gains(const KnownInputParams& p, double tau) {
   Validator v;
   validate(p, tau, v);

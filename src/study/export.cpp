@@ -177,35 +177,37 @@ std::string cpp_config(const SampledControllerConfig& s, const ManipulatorParams
       "#include \"fxsmc/plant/reference.hpp\"\n\n"
       "namespace fxsmc_export {{\n\n"
       "using Scalar = {};\n"
-      "using Model = fxsmc::BasicManipulatorModel<double>;\n"
+      "using Model = fxsmc::BasicManipulatorModel<Scalar>;\n"
       "using Reference = fxsmc::SinusoidReference;\n"
-      "using Controller = fxsmc::SampledController<Model, Reference>;\n\n"
+      "using Controller = fxsmc::BasicSampledController<Model, Reference, Scalar>;\n\n"
       "inline constexpr double kSampleTime = {};  // Ts, s\n"
       "inline constexpr double kUMax = {};  // [actuator] u_max (0: none)\n\n"
       "/// The controller's configuration (method, gains, Ts, derivative source, initial state).\n"
       "inline fxsmc::SampledControllerConfig config() {{\n"
       "  fxsmc::SampledControllerConfig c{{}};\n{}"
       "  return c;\n}}\n\n"
-      "/// The designer's model of eq. (33), (36): the nominal J, B, MGL, eta, |d'| bound; c1.\n"
-      "inline Model model() {{\n"
+      "/// The designer's model of eq. (33), (36): the nominal J, B, MGL, eta, |d'| bound; c1\n"
+      "/// (gains.c[0]).\n"
+      "inline Model model(double c1) {{\n"
       "  fxsmc::ManipulatorParams p{{}};\n"
       "  p.J = {};\n  p.B = {};\n  p.MGL = {};\n  p.eta = {};\n  p.d_dot_bound = {};\n"
-      "  return Model(p, {});\n}}\n\n"
+      "  return Model(p, c1);\n}}\n\n"
       "/// The reference x1d = offset + amplitude cos(omega t + phase) (eq. 34).\n"
       "inline Reference reference() {{\n"
       "  Reference r{{}};\n"
       "  r.amplitude = {};\n  r.omega = {};\n  r.phase = {};\n  r.offset = {};\n"
       "  return r;\n}}\n\n"
-      "/// The controller of cfg (the exported configuration's, or with gains set on the target).\n"
+      "/// The controller of cfg, checked on the host by fxsmc export (no exception here).\n"
       "inline Controller make_controller(const fxsmc::SampledControllerConfig& cfg) {{\n"
-      "  return Controller(cfg, model(), reference());\n}}\n\n"
+      "  return Controller(cfg, model(cfg.controller.gains.c[0]), reference(),\n"
+      "                    fxsmc::Unchecked{{}});\n}}\n\n"
       "/// fxsmc_ctrl_rule(code): the rules of the gains in fxsmc::check_gains' order.\n"
       "inline constexpr int kRuleCount = {};\n"
       "inline constexpr const char* kRuleText[kRuleCount] = {{\n{}}};\n\n"
       "}}  // namespace fxsmc_export\n",
       source, f ? "float" : "double", lit(s.sample_time), lit(u_max), config_body(s), lit(p.J),
-      lit(p.B), lit(p.MGL), lit(p.eta), lit(p.d_dot_bound), lit(s.controller.gains.c[0]),
-      lit(r.amplitude), lit(r.omega), lit(r.phase), lit(r.offset), texts.size(), rules);
+      lit(p.B), lit(p.MGL), lit(p.eta), lit(p.d_dot_bound), lit(r.amplitude), lit(r.omega),
+      lit(r.phase), lit(r.offset), texts.size(), rules);
 }
 
 /// The folder's CMakeLists.txt: a static library of the controller (host or cross compiler).

@@ -2,7 +2,8 @@
  * prints u for each tick, for the comparison with the library's SampledController on the host
  * (tests/test_export.cpp, scripts/firmware_check.sh).
  *
- *   replay Y_FILE U_FILE      Y_FILE: one measurement per line (%.17g); U_FILE: u per tick, %a
+ *   replay Y_FILE U_FILE      one double per line in both, as its 16 hex digits (IEEE 754 bits:
+ *                             exact, and newlib's printf has no %a)
  *
  * The same file runs on the host and on the emulated Cortex-M (semihosting: fopen/fprintf reach
  * the host's files through newlib's rdimon). On the MPS2 boards (FXSMC_MPS2) it also counts the
@@ -15,6 +16,7 @@
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
+#include <string.h>
 
 #include "fxsmc_ctrl.h"
 
@@ -60,6 +62,19 @@ static void timer_start(void) {
 }
 #endif
 
+static double from_bits(unsigned long hi, unsigned long lo) {
+  const uint64_t b = ((uint64_t)hi << 32) | (uint64_t)lo;
+  double x;
+  memcpy(&x, &b, sizeof x);
+  return x;
+}
+static void to_bits(double x, unsigned long* hi, unsigned long* lo) {
+  uint64_t b;
+  memcpy(&b, &x, sizeof b);
+  *hi = (unsigned long)(b >> 32);
+  *lo = (unsigned long)(b & 0xFFFFFFFFu);
+}
+
 #define MAX_TICKS 20000
 static double g_y[MAX_TICKS];
 static double g_u[MAX_TICKS];
@@ -69,15 +84,18 @@ static double g_u[MAX_TICKS];
  * them and scanned after (the callees' frames included, newlib's libm too). */
 #define PAINT_WORDS 2048u
 static uint32_t* g_paint_lo;
+static uint32_t* stack_pointer(void) {
+  uint32_t* sp;
+  __asm volatile("mov %0, sp" : "=r"(sp));
+  return sp;
+}
 static void paint_stack(void) {
-  uint32_t here;
-  uint32_t* sp = &here;
+  uint32_t* sp = stack_pointer();
   g_paint_lo = sp - PAINT_WORDS;
-  for (uint32_t* p = g_paint_lo; p < sp - 16; ++p) *p = 0xA5A5A5A5u;
+  for (volatile uint32_t* p = g_paint_lo; p < sp - 16; ++p) *p = 0xA5A5A5A5u;
 }
 static unsigned long stack_used(void) {
-  uint32_t here;
-  uint32_t* sp = &here;
+  uint32_t* sp = stack_pointer();
   uint32_t* p = g_paint_lo;
   while (p < sp && *p == 0xA5A5A5A5u) ++p;
   return (unsigned long)((uintptr_t)sp - (uintptr_t)p);
@@ -93,7 +111,8 @@ int main(int argc, char** argv) {
     return 2;
   }
   uint32_t n = 0;
-  while (n < MAX_TICKS && fscanf(fy, "%lf", &g_y[n]) == 1) ++n;
+  unsigned long hi, lo;
+  while (n < MAX_TICKS && fscanf(fy, "%8lx%8lx", &hi, &lo) == 2) g_y[n++] = from_bits(hi, lo);
   fclose(fy);
   static fxsmc_ctrl ctrl;
   if (fxsmc_ctrl_init(&ctrl) != FXSMC_CTRL_OK) return 3;
@@ -125,7 +144,10 @@ int main(int argc, char** argv) {
     fprintf(stderr, "replay: cannot open %s\n", uname);
     return 2;
   }
-  for (uint32_t k = 0; k < n; ++k) fprintf(fu, "%a\n", g_u[k]);
+  for (uint32_t k = 0; k < n; ++k) {
+    to_bits(g_u[k], &hi, &lo);
+    fprintf(fu, "%08lx%08lx\n", hi, lo);
+  }
   fclose(fu);
 #ifdef FXSMC_MPS2
   /* 40 instructions per timer tick (see above), the timer reads included */

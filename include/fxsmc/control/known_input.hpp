@@ -29,6 +29,7 @@
 #include <type_traits>
 
 #include "fxsmc/control/derivatives.hpp"
+#include "fxsmc/control/levant.hpp"
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/math.hpp"
@@ -77,7 +78,12 @@ struct KnownInputGains {
 };
 /// The constants of p at tau, without any check (validate() is the rule check; a build without
 /// exceptions calls the two separately).
-[[nodiscard]] KnownInputGains known_input_gains(const KnownInputParams& p, double tau) noexcept;
+[[nodiscard]] inline KnownInputGains known_input_gains(const KnownInputParams& p,
+                                                       double tau) noexcept {
+  const double l = p.lipschitz;
+  return {tau, 0.5 * tau * tau, levant_coefficient(2, 0) * std::cbrt(l),
+          levant_coefficient(2, 1) * std::pow(l, 2.0 / 3.0), levant_coefficient(2, 2) * l};
+}
 /// validate(p, tau) and tau > 0, then the constants: throws ConfigError naming every broken rule.
 [[nodiscard]] KnownInputGains checked_known_input_gains(const KnownInputParams& p, double tau);
 

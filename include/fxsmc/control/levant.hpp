@@ -79,10 +79,41 @@ struct LevantCoefficients {
   std::array<double, kLevantMaxOrder + 1> expo{};    ///< (n-i)/(n+1)
   std::array<double, kLevantMaxOrder + 1> taylor{};  ///< tau^j / j!
 };
-/// The non-recursive coefficient k_i of order n (without the L factor).
-[[nodiscard]] double levant_coefficient(int n, int i) noexcept;
+/// Levant (2003), recursive-form coefficients lambda_0..lambda_5 (valid choice for n <= 5).
+inline constexpr std::array<double, kLevantMaxOrder + 1> kLevantLambda = {1.1, 1.5, 2.0,
+                                                                          3.0, 5.0, 8.0};
+/// The non-recursive coefficient k_i of order n (without the L factor): k_i =
+/// prod_{j=0..i} lambda_{n-j}^{(n-i)/(n-j)}, the recursive form rewritten in the non-recursive
+/// one (Levant 2003, Sec. 3). Inline: the exported controller (fxsmc export) compiles it.
+[[nodiscard]] inline double levant_coefficient(int n, int i) noexcept {
+  double k = 1.0;
+  for (int j = 0; j <= i; ++j) {
+    const double lam = kLevantLambda[static_cast<std::size_t>(n - j)];
+    k *= j == i ? lam : std::pow(lam, static_cast<double>(n - i) / static_cast<double>(n - j));
+  }
+  return k;
+}
 /// The constants of p at tau, no check (p must satisfy validate(p, v, prefix) and tau > 0).
-[[nodiscard]] LevantCoefficients levant_coefficients(const LevantParams& p, double tau) noexcept;
+[[nodiscard]] inline LevantCoefficients levant_coefficients(const LevantParams& p,
+                                                            double tau) noexcept {
+  LevantCoefficients c;
+  c.n = p.order;
+  c.tau = tau;
+  c.homogeneous = p.discretisation == LevantDiscretisation::kHomogeneous;
+  const auto np1 = static_cast<double>(c.n + 1);
+  for (int i = 0; i <= c.n; ++i) {
+    const auto iu = static_cast<std::size_t>(i);
+    c.gain[iu] =
+        levant_coefficient(c.n, i) * std::pow(p.lipschitz, static_cast<double>(i + 1) / np1);
+    c.expo[iu] = static_cast<double>(c.n - i) / np1;
+  }
+  double fact = 1.0;
+  for (int j = 1; j <= kLevantMaxOrder; ++j) {
+    fact *= static_cast<double>(j);
+    c.taylor[static_cast<std::size_t>(j)] = std::pow(tau, j) / fact;
+  }
+  return c;
+}
 /// validate(p, "levant") and tau > 0, then the constants: throws ConfigError.
 [[nodiscard]] LevantCoefficients checked_levant_coefficients(const LevantParams& p, double tau);
 

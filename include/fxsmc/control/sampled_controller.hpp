@@ -148,6 +148,17 @@ class BasicSampledController {
     return last_.u;
   }
 
+  /// New gains g (already checked: check_gains) and the designer's model that goes with them
+  /// (c1 enters the manipulator's delta2, eq. 36), from the next update on; the internal states
+  /// and the derivative source's state are kept. No exception (fxsmc export's
+  /// fxsmc_ctrl_set_gains).
+  void set_gains(const Gains& g, const Model& model) noexcept requires kScalar<V> {
+    cfg_.controller.gains = g;
+    const double its = ctrl_.implicit_step();
+    ctrl_ = BasicObserverController<Model, V>(cfg_.controller, model);
+    ctrl_.set_implicit_step(its);
+  }
+
   /// The known-input observer (derivatives = known-input), else nullptr.
   [[nodiscard]] const KnownInput* known_input() const noexcept { return kio_ ? &*kio_ : nullptr; }
   /// Signals of the last update (u, d̂, s1, s2, σ, Z, ξ, ...).

@@ -63,7 +63,7 @@ fxsmc_real fxsmc_ctrl_update(fxsmc_ctrl* c, uint32_t k, fxsmc_real y) {
   }
   // t = k Ts in double: a float time would lose the millisecond after a few hours.
   const double t = static_cast<double>(k) * fxsmc_export::kSampleTime;
-  Scalar u = static_cast<Scalar>(b->ctrl.update(t, y));
+  Scalar u = b->ctrl.update(t, static_cast<Scalar>(y));
   if (!std::isfinite(u)) {
     b->status |= FXSMC_CTRL_NONFINITE;
     b->u_held = Scalar(0);
@@ -112,17 +112,11 @@ int fxsmc_ctrl_set_gains(fxsmc_ctrl* c, const fxsmc_gains* in) {
   g.singularity_eps = in->singularity_eps;
   const int code = fxsmc::gain_rule_code(g);
   if (code != 0) return code;
-  // The same controller with the new gains, its internal states carried over.
+  // The new gains and the model that goes with them (c1 = c[0] enters delta2, eq. 36); the
+  // internal states and the derivative source's state are kept.
   Box* b = box(c);
-  const auto state = b->ctrl.state();
-  fxsmc::SampledControllerConfig cfg = fxsmc_export::config();
-  cfg.controller.gains = g;
-  cfg.initial = state;
-  const std::uint32_t status = b->status;
-  const Scalar held = b->u_held;
-  b->~Box();
-  ::new (static_cast<void*>(c->opaque.bytes))
-      Box{fxsmc_export::make_controller(cfg), g, held, status, true};
+  b->ctrl.set_gains(g, fxsmc_export::model(g.c[0]));
+  b->gains = g;
   return FXSMC_CTRL_OK;
 }
 
