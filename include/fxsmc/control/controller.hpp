@@ -88,6 +88,12 @@ template <class V>
 [[nodiscard]] V u1_rate(const GainsT<V>& g, bool fixed_time, V delta2, V s2) noexcept {
   return -(delta2 + u1_switch_gain(g, fixed_time, V(-0.0)).at(s2)) * Lanes<V>::sign(s2);
 }
+/// u1_rate given the powers p of s2 (u1_switch_gain's request).
+template <class V>
+[[nodiscard]] V u1_rate_from(const GainsT<V>& g, bool fixed_time, V delta2, V s2,
+                             const BasicPowPair<V>& p) noexcept {
+  return -(delta2 + u1_switch_gain(g, fixed_time, V(-0.0)).of(p)) * Lanes<V>::sign(s2);
+}
 
 /// The gain of OFSMC's reaching law u_sw = -K(|s1|) sign(s1) (NOTE(interp-11), Remark 5):
 /// K(r) = delta1 + iota1 r^beta1 + iota2 r^beta2.
@@ -100,6 +106,12 @@ template <class V>
 template <class V>
 [[nodiscard]] V ofsmc_switching(const GainsT<V>& g, V delta1, V s1) noexcept {
   return -ofsmc_switch_gain(g, delta1).at(s1) * Lanes<V>::sign(s1);
+}
+/// ofsmc_switching given the powers p of s1 (ofsmc_switch_gain's request).
+template <class V>
+[[nodiscard]] V ofsmc_switching_from(const GainsT<V>& g, V delta1, V s1,
+                                     const BasicPowPair<V>& p) noexcept {
+  return -ofsmc_switch_gain(g, delta1).of(p) * Lanes<V>::sign(s1);
 }
 
 /// OFSMC's reaching law by its implicit step: under the designer's model (f = f̂, d = d̂) the
@@ -155,14 +167,20 @@ class BasicObserverController {
   void set_implicit_step(double ts) noexcept { its_ = ts; }
   [[nodiscard]] double implicit_step() const noexcept { return its_; }
 
-  /// Evaluates the laws. `est` is ignored by the observer derivative source.
+  /// Evaluates the laws. `est` is ignored by the observer derivative source. Pow: how the powers
+  /// are taken (core/power_group.hpp): NativePowers (the reference) or, for one run, the packed
+  /// powers of the single-run SIMD engine (core/packed_pow.hpp). The powers of one right-hand
+  /// side come in three groups, each of bases known at that point: (A) |e1|, |x̃1|, |Z|, |xi|,
+  /// w = |x̂2| + eta; (B) |s1|, |sigma|; (C) |s2|.
+  template <class Pow = NativePowers>
   [[nodiscard]] BasicControlSignals<V> evaluate(
       const BasicMeasurement<V>& y, const RefSample& ref, const BasicCtrlState<V>& c,
       const BasicDerivativeEstimate<V>& est) const noexcept {
-    return evaluate(y, ref, c.data(), est);
+    return evaluate<Pow>(y, ref, c.data(), est);
   }
   /// The same with the controller state given by its first element (a segment of the loop's
   /// state vector, read in place).
+  template <class Pow = NativePowers>
   [[nodiscard]] BasicControlSignals<V> evaluate(
       const BasicMeasurement<V>& y, const RefSample& ref, const V* c,
       const BasicDerivativeEstimate<V>& est) const noexcept {
@@ -177,32 +195,44 @@ class BasicObserverController {
     const V d1 = model_.delta1(t, x1, xh2);
     const V d2 = model_.delta2(t, x1, xh2);
     const bool obs = cfg_.derivatives == DerivativeSource::kObserver;
+    const bool expl = !(its_ > 0.0);  // the explicit laws take their powers in the groups
 
     BasicControlSignals<V> o;
     // NOTE(interp-7): x1' is replaced by x̂2 (observer) or by the source's estimate.
     o.x1_dot_est = obs ? xh2 : est.x1_dot;
-    o.e1 = x1 - x1d;                       // eq. (10)
-    o.e1_dot = o.x1_dot_est - x2d;         // e1' = x1' - x2d
-    const auto t1 = surf_.terms(0, o.e1);  // one |e1| evaluation for A1, B1, Ȧ1, Ḃ1
-    o.s1 = o.e1_dot + t1.ab;               // eq. (12): s1 = e1' + A1(e1) + B1(e1)
-    const V dab1 =
-        t1.slope * o.e1_dot;  // Ȧ1 + Ḃ1 = (a1 (p/q)|e1|^(p/q-1) + b1 (m/n)|e1|^(m/n-1)) e1'
-    const V ab2 = surf_.AB(1, o.s1);  // A2(s1) + B2(s1)
-
-    // State observer, first line of eq. (14), and sigma of eq. (12).
-    const V xt1 = xh1 - x1;  // x̃1 = x̂1 - x1, eq. (10)
-    const V ab3 = surf_.AB(2, xt1);
-    const V xh1_dot = -ab3 + xh11;             // eq. (14)
-    o.sigma = (xh1_dot - o.x1_dot_est) + ab3;  // eq. (12): σ = x̃1' + A3 + B3
-
+    o.e1 = x1 - x1d;                // eq. (10)
+    o.e1_dot = o.x1_dot_est - x2d;  // e1' = x1' - x2d
+    const V xt1 = xh1 - x1;         // x̃1 = x̂1 - x1, eq. (10)
     // Disturbance observer, eq. (15).
     o.q = o.e1_dot - c[kPInt];  // q = e1' - ∫p dt
     o.Z = c[kH] - o.q;          // Z = h - q
     o.xi = o.Z + c[kXiInt];     // ξ = Z + ∫(A4 + B4) dt
-    const V ab4 = surf_.AB(3, o.Z);
+
+    // Group A: one |e1| evaluation for A1, B1, Ȧ1, Ḃ1; A3 + B3 (x̃1); A4 + B4 (Z); the powers of
+    // xi (h1) and of w = |x̂2| + eta (Q).
+    const auto [t1, ab3t, ab4t, pxi, pw] = Pow::group(
+        surf_.request(0, o.e1, true), surf_.request(2, xt1, false), surf_.request(3, o.Z, false),
+        do_switch_gain(g, ft).request(o.xi, expl), so_w_request(g, ft, xh2, V(model_.eta()), expl));
+    const V ab3 = ab3t.ab;
+    const V ab4 = ab4t.ab;
+    o.s1 = o.e1_dot + t1.ab;  // eq. (12): s1 = e1' + A1(e1) + B1(e1)
+    const V dab1 =
+        t1.slope * o.e1_dot;  // Ȧ1 + Ḃ1 = (a1 (p/q)|e1|^(p/q-1) + b1 (m/n)|e1|^(m/n-1)) e1'
+
+    // State observer, first line of eq. (14), and sigma of eq. (12).
+    const V xh1_dot = -ab3 + xh11;             // eq. (14)
+    o.sigma = (xh1_dot - o.x1_dot_est) + ab3;  // eq. (12): σ = x̃1' + A3 + B3
+
+    // Group B: A2(s1) + B2(s1); the powers of sigma (Q) and, OFSMC, of s1 (its reaching law).
+    const bool ofsmc_expl = !tr_.integrated_switching && expl;
+    const auto [ab2t, psig, ps1] =
+        Pow::group(surf_.request(1, o.s1, false), so_sigma_request(g, ft, o.sigma, expl),
+                   ofsmc_switch_gain(g, d1).request(o.s1, ofsmc_expl));
+    const V ab2 = ab2t.ab;  // A2(s1) + B2(s1)
+
     // Implicit (sampled, simulation.switching = "implicit"): xi_{k+1} = xi_k + Ts h1(xi_{k+1}).
-    const V h1 = its_ > 0.0 ? V(-implicit_switch(o.xi, S(its_), do_switch_gain(g, ft)).w)
-                            : do_h1(g, ft, o.xi);  // eq. (15) / (28)
+    const V h1 = !expl ? V(-implicit_switch(o.xi, S(its_), do_switch_gain(g, ft)).w)
+                       : do_h1_from(g, ft, o.xi, pxi);  // eq. (15) / (28)
     // NOTE(interp-7): with the observer source q' = (x̂2' - x2d') - p = -c1 x̂2: the u terms cancel
     // identically, so the DO receives no information about d.
     o.q_dot = obs ? V(-g.c[0] * xh2) : est.q_dot;
@@ -215,8 +245,8 @@ class BasicObserverController {
     } else {
       // NOTE(interp-11) OFSMC: conventional fixed-time reaching law on s1, switching applied
       // directly: -(delta1 + iota1 |s1|^beta1 + iota2 |s1|^beta2) sign(s1).
-      u_sw = its_ > 0.0 ? ofsmc_implicit_reaching(g, d1, o.s1, ab2, S(its_)).w
-                        : ofsmc_switching(g, d1, o.s1);
+      u_sw = !expl ? ofsmc_implicit_reaching(g, d1, o.s1, ab2, S(its_)).w
+                   : ofsmc_switching_from(g, d1, o.s1, ps1);
     }
     // eq. (13): u = g^-1 (-f(t,x̂) + x2d' - Ȧ1 - Ḃ1 - A2(s1) - B2(s1) - d̂ + u1)
     o.u = (-f_hat + x2d_dot - dab1 - ab2 - o.dhat + u_sw) / gg;
@@ -238,15 +268,17 @@ class BasicObserverController {
       const auto k = so_switch_gain(g, ft, xh2, o.dhat, d1, V(model_.eta()));
       o.rate[kXh11] = -implicit_switch(o.sigma + V(its_) * drift, S(its_), k).w + f_hat + gu;
     } else {
-      const V Q = so_gain_Q(g, ft, o.sigma, xh2, o.dhat, d1, V(model_.eta()));
+      const V Q = so_gain_Q_from(g, ft, psig, pw, xh2, o.dhat, d1);
       o.rate[kXh11] = Q * L::sign(o.sigma) + f_hat + gu;  // eq. (14)
     }
     o.rate[kXh2] = xh2_dot;  // eq. (14)
     if (tr_.integrated_switching) {
       // u1' = (-δ2 - ι1|s2|^β1 - ι2|s2|^β2) sign(s2), eq. (13) / (26); implicit: s2_{k+1} =
       // s2_k + Ts u1' (under the designer's model s2 = u1).
-      o.rate[kU1] = its_ > 0.0 ? V(-implicit_switch(o.s2, S(its_), u1_switch_gain(g, ft, d2)).w)
-                               : u1_rate(g, ft, d2, o.s2);
+      // Group C: the powers of s2.
+      const auto [ps2] = Pow::group(u1_switch_gain(g, ft, d2).request(o.s2, expl));
+      o.rate[kU1] = !expl ? V(-implicit_switch(o.s2, S(its_), u1_switch_gain(g, ft, d2)).w)
+                          : u1_rate_from(g, ft, d2, o.s2, ps2);
       // Anti-windup: u1 enters u as u1/g; hold it while it would drive a saturated u further out.
       if (aw) {
         if constexpr (kScalar<V>) {

@@ -14,6 +14,7 @@
 #include "fxsmc/control/params.hpp"
 #include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/math.hpp"
+#include "fxsmc/core/power_group.hpp"
 
 namespace fxsmc {
 
@@ -103,26 +104,57 @@ class BasicSurfaces {
     }
   }
 
+  /// A power request (core/power_group.hpp) for terms(j, rho) (`slope`) or AB(j, rho) (the slope
+  /// left 0). Its entries: |rho|^(p/q), and |rho|^(m/n) when p/q + m/n is not an integer; the
+  /// rest (the k shortcut, the eps clamp, the rare pow of an underflowed |rho|^k) as terms().
+  struct Request {
+    const BasicSurfaces* s;
+    int j;
+    V rho;
+    bool slope;
+    using Result = Terms;
+    [[nodiscard]] Result direct() const noexcept {
+      return slope ? s->terms(j, rho) : Terms{s->AB(j, rho), V(0.0)};
+    }
+    int fill(V* b, V* e) const noexcept requires kScalar<V> {
+      const V x = std::abs(rho);
+      if (x == V(0.0)) return 0;
+      b[0] = x;
+      e[0] = s->pq_[j];
+      if (!s->fixed_time_ || s->k_[j] > 0) return 1;
+      b[1] = x;
+      e[1] = s->mn_[j];
+      return 2;
+    }
+    [[nodiscard]] Result finish(const V* p) const noexcept requires kScalar<V> {
+      return slope ? s->scalar_terms(j, rho, p) : Terms{s->scalar_ab(j, rho, p), V(0.0)};
+    }
+  };
+  [[nodiscard]] Request request(int j, V rho, bool slope) const noexcept {
+    return {this, j, rho, slope};
+  }
+
  private:
-  [[nodiscard]] Terms scalar_terms(int j, V rho) const noexcept {
+  // p: the powers of Request::fill (the packed policy), nullptr: taken here by std::pow.
+  [[nodiscard]] Terms scalar_terms(int j, V rho, const V* p = nullptr) const noexcept {
     using Lim = std::numeric_limits<V>;
     const V x = std::abs(rho);
     if (x == V(0.0)) return {V(0.0), a_[j] * pq_[j] * eps_pow_[j]};
-    const V pa = std::pow(x, pq_[j]);               // |rho|^(p/q)
-    const V da = x >= eps_ ? pa / x : eps_pow_[j];  // max(|rho|, eps)^(p/q-1)
+    const V pa = p != nullptr ? p[0] : std::pow(x, pq_[j]);  // |rho|^(p/q)
+    const V da = x >= eps_ ? pa / x : eps_pow_[j];           // max(|rho|, eps)^(p/q-1)
     if (!fixed_time_) return {sign(rho) * a_[j] * pa, a_[j] * pq_[j] * da};
-    const V pb = pow_mn(j, x, pa);  // |rho|^(m/n)
+    const V pb = pow_mn(j, x, pa, p);  // |rho|^(m/n)
     const bool pb_normal = pb >= Lim::min() && pb <= Lim::max();
     const V db = pb_normal ? pb / x : std::pow(x, mn_[j] - V(1.0));  // |rho|^(m/n-1)
     return {sign(rho) * (a_[j] * pa + b_[j] * pb), a_[j] * pq_[j] * da + b_[j] * mn_[j] * db};
   }
 
-  [[nodiscard]] V scalar_ab(int j, V rho) const noexcept {
+  [[nodiscard]] V scalar_ab(int j, V rho, const V* p = nullptr) const noexcept {
     const V x = std::abs(rho);
     if (x == V(0.0)) return V(0.0);
-    const V pa = std::pow(x, pq_[j]);
+    const V pa = p != nullptr ? p[0] : std::pow(x, pq_[j]);
     if (!fixed_time_) return sign(rho) * a_[j] * pa;
-    return sign(rho) * (a_[j] * pa + b_[j] * pow_mn(j, x, pa));
+    return sign(rho) * (a_[j] * pa + b_[j] * pow_mn(j, x, pa, p));
   }
 
   /// The batch path: one log per base, |rho|^(p/q) = exp((p/q) log|rho|). |rho|^(m/n) and
@@ -195,14 +227,16 @@ class BasicSurfaces {
  private:
   static constexpr long kMaxK = 4;
   /// |rho|^(m/n) given pa = |rho|^(p/q): |rho|^k / pa when k > 0 and |rho|^k is a normal number
-  /// (no underflow/overflow), else pow.
-  [[nodiscard]] V pow_mn(int j, V x, V pa) const noexcept {
+  /// (no underflow/overflow), else pow (k = 0 with the packed powers p: their p[1]).
+  [[nodiscard]] V pow_mn(int j, V x, V pa, const V* p) const noexcept {
     using Lim = std::numeric_limits<V>;
     const int k = k_[j];
     if (k > 0) {
       V xk = x;
       for (int i = 1; i < k; ++i) xk *= x;
       if (xk >= Lim::min() && xk <= Lim::max() && pa >= Lim::min()) return xk / pa;
+    } else if (p != nullptr) {
+      return p[1];
     }
     return std::pow(x, mn_[j]);
   }

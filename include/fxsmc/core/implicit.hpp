@@ -19,6 +19,7 @@
 
 #include "fxsmc/core/lanes.hpp"
 #include "fxsmc/core/math.hpp"
+#include "fxsmc/core/power_group.hpp"
 
 namespace fxsmc {
 
@@ -56,6 +57,10 @@ struct BasicSwitchGain {
     using L = Lanes<V>;
     if (fixed_time) return L::abs_pow_pair(x, e1, e2);
     return {L::abs_pow(x, e1), V(0.0)};
+  }
+  /// powers(x) as a request of a power group (core/power_group.hpp); on = false: not needed.
+  [[nodiscard]] BasicPairRequest<V> request(V x, bool on = true) const noexcept {
+    return {x, e1, e2, fixed_time, false, on};
   }
   /// K(|x|) of the explicit laws.
   [[nodiscard]] V at(V x) const noexcept { return of(powers(x)); }

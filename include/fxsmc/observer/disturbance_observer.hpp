@@ -21,10 +21,16 @@ template <class V>
   return {V(-0.0), g.r[0], g.beta1, fixed_time ? g.r[1] : V(0.0), g.beta2, fixed_time};
 }
 
+/// h1 of eq. (15) / (28), the explicit law, given the powers p of xi (do_switch_gain's request).
+template <class V>
+[[nodiscard]] V do_h1_from(const GainsT<V>& g, bool fixed_time, V xi,
+                           const BasicPowPair<V>& p) noexcept {
+  return -do_switch_gain(g, fixed_time).of(p) * Lanes<V>::sign(xi);
+}
 /// h1 of eq. (15) / (28), the explicit law: -K(|xi|) sign(xi), one |xi| for both powers.
 template <class V>
 [[nodiscard]] V do_h1(const GainsT<V>& g, bool fixed_time, V xi) noexcept {
-  return -do_switch_gain(g, fixed_time).at(xi) * Lanes<V>::sign(xi);
+  return do_h1_from(g, fixed_time, xi, do_switch_gain(g, fixed_time).powers(xi));
 }
 
 /// d̂ = h1 - A4(Z) - B4(Z) + q̇ (eq. 15); ab4 = A4(Z) + B4(Z).

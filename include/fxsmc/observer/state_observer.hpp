@@ -18,23 +18,42 @@
 
 namespace fxsmc {
 
+/// The powers Q of eq. (14) / (27) takes of w = |x̂2| + eta (w^beta1, w^beta2; eq. 27: w^beta1
+/// alone) as a request of a power group (core/power_group.hpp). on = false: not needed.
+template <class V>
+[[nodiscard]] BasicPairRequest<V> so_w_request(const GainsT<V>& g, bool fixed_time, V xh2, V eta,
+                                               bool on = true) noexcept {
+  return {Lanes<V>::abs(xh2) + eta, g.beta1, g.beta2, fixed_time, true, on};  // w >= 0
+}
+/// The powers Q takes of sigma (|sigma|^beta1, |sigma|^beta2; eq. 27: the first alone).
+template <class V>
+[[nodiscard]] BasicPairRequest<V> so_sigma_request(const GainsT<V>& g, bool fixed_time, V sigma,
+                                                   bool on = true) noexcept {
+  return {sigma, g.beta1, g.beta2, fixed_time, false, on};
+}
+
+/// Q of eq. (14) / (27) given its powers: ps of sigma (so_sigma_request), pw of w (so_w_request).
+template <class V>
+[[nodiscard]] V so_gain_Q_from(const GainsT<V>& g, bool fixed_time, const BasicPowPair<V>& ps,
+                               const BasicPowPair<V>& pw, V xh2, V dhat, V delta1) noexcept {
+  using L = Lanes<V>;
+  V q1(0.0);
+  if (fixed_time) {  // eq. (14): one |sigma| and one w evaluation for both exponents
+    q1 = -g.c[1] * ps.lo - g.c[2] * pw.lo;
+    q1 += -g.c[3] * ps.hi - g.c[4] * pw.hi;
+  } else {
+    q1 = -g.c[1] * ps.lo - g.c[2] * pw.lo;  // eq. (27)
+  }
+  return V(-2.0) * (L::abs(dhat) + delta1) - L::abs(g.c[0] * xh2) + q1;  // eq. (14): Q
+}
+
 /// Q of eq. (14) / (27). NOTE(interp-3): the unbalanced bar of eq. (14) is read as eq. (27)
 /// prints it, c3 ||xhat2| + eta|^beta1. V: double, float or a batch (one run per lane).
 template <class V>
 [[nodiscard]] V so_gain_Q(const GainsT<V>& g, bool fixed_time, V sigma, V xh2, V dhat, V delta1,
                           V eta) noexcept {
-  using L = Lanes<V>;
-  const V w = L::abs(xh2) + eta;  // >= 0
-  V q1(0.0);
-  if (fixed_time) {  // eq. (14): one |sigma| and one w evaluation for both exponents
-    const auto ps = L::abs_pow_pair(sigma, g.beta1, g.beta2);
-    const auto pw = L::abs_pow_pair(w, g.beta1, g.beta2);
-    q1 = -g.c[1] * ps.lo - g.c[2] * pw.lo;
-    q1 += -g.c[3] * ps.hi - g.c[4] * pw.hi;
-  } else {
-    q1 = -g.c[1] * L::abs_pow(sigma, g.beta1) - g.c[2] * L::pow_pos(w, g.beta1);  // eq. (27)
-  }
-  return V(-2.0) * (L::abs(dhat) + delta1) - L::abs(g.c[0] * xh2) + q1;  // eq. (14): Q
+  return so_gain_Q_from(g, fixed_time, so_sigma_request(g, fixed_time, sigma).direct(),
+                        so_w_request(g, fixed_time, xh2, eta).direct(), xh2, dhat, delta1);
 }
 
 /// Q of eq. (14) / (27) as -K(|sigma|) (core/implicit.hpp) for the implicit step of

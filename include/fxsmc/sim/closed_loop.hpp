@@ -47,11 +47,14 @@ struct BasicSaturation {
 
 /// The closed loop for one run (V = double) or a batch of runs (one per lane). P is a plant of
 /// value type V: its model carries each lane's parameters; the reference is one for the batch.
-template <class P, class Ref, class V = double>
+/// Pow: how the laws take their powers (core/power_group.hpp; NativePowers: the reference, the
+/// packed powers of the single-run SIMD engine: core/packed_pow.hpp).
+template <class P, class Ref, class V = double, class Pow = NativePowers>
 requires PlantFor<P, V>
 class BasicClosedLoop {
  public:
   using Model = typename P::Model;
+  using Powers = Pow;
   using Controller = BasicObserverController<Model, V>;
   using X = BasicState<V>;
   using Signals_ = BasicSignals<V>;
@@ -101,8 +104,8 @@ class BasicClosedLoop {
     const bool oracle = ctrl_.config().derivatives == DerivativeSource::kOracle;
     const Estimate est = oracle ? oracle_estimate(t, x) : held;
     // The controller sees the measurement x1 and its own states only.
-    return ctrl_.evaluate(BasicMeasurement<V>{t, sensed ? y_held : x[kX1]}, r, x.data() + kNPlant,
-                          est);
+    return ctrl_.template evaluate<Pow>(BasicMeasurement<V>{t, sensed ? y_held : x[kX1]}, r,
+                                        x.data() + kNPlant, est);
   }
   [[nodiscard]] ControlSignals control(
       double t, const State& x, const DerivativeEstimate& held,
@@ -221,7 +224,7 @@ class RefCache {
 /// per step and is what the derivative source AND the controller see; the actuator saturates the
 /// u that drives the plant. V = double: one run; a batch: one run per lane, each lane with its
 /// own sensor and derivative source (scalar, once per step) and the laws and plant in lanes.
-template <class P, class Ref, class V = double>
+template <class P, class Ref, class V = double, class Pow = NativePowers>
 class BasicContinuousSystem {
   using L = Lanes<V>;
   static constexpr auto kW = static_cast<std::size_t>(L::kWidth);
@@ -230,7 +233,7 @@ class BasicContinuousSystem {
   using Value = V;
   using StateVec = BasicState<V>;
   static constexpr int kJoints = 1;
-  using Loop = BasicClosedLoop<P, Ref, V>;
+  using Loop = BasicClosedLoop<P, Ref, V, Pow>;
   using Evaluation = LoopEvaluation<V, 1, StateVec>;
 
   BasicContinuousSystem(const Loop& loop, double step, const LoopExtras& ex) requires kScalar<V>
