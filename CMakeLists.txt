@@ -76,6 +76,13 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
                               COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off;${FXSMC_GCC_FALSE_WARNINGS}")
   set_source_files_properties(${PROJECT_SOURCE_DIR}/src/study/batch_avx512.cpp PROPERTIES
                               COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off;${FXSMC_GCC_FALSE_WARNINGS}")
+  # The packed powers of the single-run SIMD engine (core/packed_pow.hpp), one per instruction set.
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/study/onerun_sse2.cpp PROPERTIES
+                              COMPILE_OPTIONS "-ffp-contract=off;${FXSMC_GCC_FALSE_WARNINGS}")
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/study/onerun_avx2.cpp PROPERTIES
+                              COMPILE_OPTIONS "-mavx2;-mfma;-ffp-contract=off;${FXSMC_GCC_FALSE_WARNINGS}")
+  set_source_files_properties(${PROJECT_SOURCE_DIR}/src/study/onerun_avx512.cpp PROPERTIES
+                              COMPILE_OPTIONS "-mavx512f;-mavx2;-mfma;-ffp-contract=off;${FXSMC_GCC_FALSE_WARNINGS}")
 endif()
 target_compile_features(fxsmc PUBLIC cxx_std_20)
 target_include_directories(fxsmc PUBLIC $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>)

@@ -114,6 +114,7 @@ Command add_simulate(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto mat = std::make_shared<bool>(false);
   auto force = std::make_shared<bool>(false);
+  auto engine = std::make_shared<std::string>("scalar");
   CLI::App* sub = app.add_subcommand(
       "simulate", "Run one configuration; write timeseries.csv and metrics.json");
   add_config_args(sub, *a);
@@ -121,39 +122,51 @@ Command add_simulate(CLI::App& app) {
   sub->add_flag("--mat", *mat, "Also write timeseries.mat (MATLAB; same as output.mat = true)");
   sub->add_flag("--force", *force,
                 "Replace the files of a non-empty output folder (an earlier output included)");
-  return {sub, [a, out, mat, force] {
-            RunConfig cfg = load_config(a->config, a->sets);
-            if (*mat) cfg.output.mat = true;
-            prepare_output_dir(*out, *force);  // io/output.hpp: refuse foreign folders, mark ours
-            if (is_multi_joint(cfg)) return simulate_multi_joint(cfg, *out);
-            const RunOutput r = run_to_folder(cfg, *out, &cli_stop());
-            if (r.sim.status.interrupted()) throw Interrupted(cli_stop().signal());
-            const Metrics& m = r.metrics;
-            fmt::print("{} ({} derivatives{}), t_f = {:g} s, h = {:g} s: {}\n",
-                       to_string(cfg.controller.method), to_string(cfg.controller.derivatives),
-                       cfg.controller.derivatives == DerivativeSource::kOracle
-                           ? ", ORACLE DIAGNOSTIC"
-                           : "",
-                       m.t_final, cfg.sim.step, status_with_warnings(r.sim.status));
-            fmt::print("{}\n", summary_indexes(m));
-            fmt::print("{}", warning_lines(r.sim.status));
-            fmt::print("{}", defaulted_gains_note(cfg));
-            if (const std::string note = model_error_note(cfg); !note.empty()) {
-              fmt::print("  {}\n", note);
-            }
-            fmt::print("  wrote {}/timeseries.csv, {}/metrics.json{}\n", *out, *out,
-                       cfg.output.mat ? fmt::format(", {}/timeseries.mat", *out) : "");
-            if (!r.sim.status.ok()) {
-              std::cerr << fmt::format(
-                  "fxsmc: {}; the time series up to then is kept{} and every metric is partial "
-                  "(t <= {:g} s, metrics.json \"status\": \"{}\", \"partial\": true)\n",
-                  stop_message(cfg, r.sim.status),
-                  r.sim.status.diverged() ? " (its status column marks the bad last row)" : "",
-                  m.t_final, r.sim.status.word());
-              return kExitStopped;
-            }
-            return kExitOk;
-          }};
+  sub->add_option("--engine", *engine,
+                  "scalar: the reference engine (default); simd: the single-run SIMD engine, the "
+                  "laws' powers in SIMD lanes (one joint, continuous mode; docs/performance.md)")
+      ->check(CLI::IsMember({"scalar", "simd"}));
+  return {
+      sub, [a, out, mat, force, engine] {
+        RunConfig cfg = load_config(a->config, a->sets);
+        if (*mat) cfg.output.mat = true;
+        const EngineKind ek = *engine == "simd" ? EngineKind::kSimd : EngineKind::kScalar;
+        if (ek == EngineKind::kSimd) {
+          if (const std::string why = onerun_mismatch(cfg); !why.empty()) {
+            throw ConfigError({Violation{"--engine", "simd", why + "; use --engine scalar", ""}});
+          }
+        }
+        prepare_output_dir(*out, *force);  // io/output.hpp: refuse foreign folders, mark ours
+        if (is_multi_joint(cfg)) return simulate_multi_joint(cfg, *out);
+        const RunOutput r = run_to_folder(cfg, *out, &cli_stop(), ek);
+        if (r.sim.status.interrupted()) throw Interrupted(cli_stop().signal());
+        const Metrics& m = r.metrics;
+        fmt::print(
+            "{} ({} derivatives{}), t_f = {:g} s, h = {:g} s: {}\n",
+            to_string(cfg.controller.method), to_string(cfg.controller.derivatives),
+            cfg.controller.derivatives == DerivativeSource::kOracle ? ", ORACLE DIAGNOSTIC" : "",
+            m.t_final, cfg.sim.step, status_with_warnings(r.sim.status));
+        fmt::print(
+            "{}{}\n", summary_indexes(m),
+            ek == EngineKind::kScalar ? "" : fmt::format("  engine {}", onerun_engine_note(ek)));
+        fmt::print("{}", warning_lines(r.sim.status));
+        fmt::print("{}", defaulted_gains_note(cfg));
+        if (const std::string note = model_error_note(cfg); !note.empty()) {
+          fmt::print("  {}\n", note);
+        }
+        fmt::print("  wrote {}/timeseries.csv, {}/metrics.json{}\n", *out, *out,
+                   cfg.output.mat ? fmt::format(", {}/timeseries.mat", *out) : "");
+        if (!r.sim.status.ok()) {
+          std::cerr << fmt::format(
+              "fxsmc: {}; the time series up to then is kept{} and every metric is partial "
+              "(t <= {:g} s, metrics.json \"status\": \"{}\", \"partial\": true)\n",
+              stop_message(cfg, r.sim.status),
+              r.sim.status.diverged() ? " (its status column marks the bad last row)" : "",
+              m.t_final, r.sim.status.word());
+          return kExitStopped;
+        }
+        return kExitOk;
+      }};
 }
 
 Command add_bounds(CLI::App& app) {

@@ -154,6 +154,12 @@ void run_two_link(const TwoLinkArm& arm, const RunConfig& cfg, const RunRequest&
 }  // namespace
 
 RunOutcome run_configured(const RunConfig& cfg, const RunRequest& req, const StopSource* stop) {
+  if (req.engine == EngineKind::kSimd) {
+    if (const std::string why = onerun_mismatch(cfg); !why.empty()) {
+      throw std::invalid_argument("engine simd (--engine simd): " + why +
+                                  "; use engine scalar (the default)");
+    }
+  }
   RunOutcome out;
   visit_plant(
       cfg,
@@ -194,10 +200,10 @@ int joint_count(const RunConfig& cfg) noexcept {
   return is_multi_joint(cfg) ? kTwoLinkJoints : 1;
 }
 
-RunOutput run(const RunConfig& cfg, const StopSource* stop) {
+RunOutput run(const RunConfig& cfg, const StopSource* stop, EngineKind engine) {
   if (is_multi_joint(cfg))
     throw std::invalid_argument("run(): a multi-joint configuration needs run_multi()");
-  return single_output(run_configured(cfg, {true, true, nullptr, nullptr}, stop));
+  return single_output(run_configured(cfg, {true, true, nullptr, nullptr, engine}, stop));
 }
 
 MultiRunOutput run_multi(const RunConfig& cfg, const StopSource* stop) {
@@ -206,7 +212,8 @@ MultiRunOutput run_multi(const RunConfig& cfg, const StopSource* stop) {
   return multi_output(run_configured(cfg, {true, true, nullptr, nullptr}, stop));
 }
 
-RunOutput run_to_folder(const RunConfig& cfg, const std::string& dir, const StopSource* stop) {
+RunOutput run_to_folder(const RunConfig& cfg, const std::string& dir, const StopSource* stop,
+                        EngineKind engine) {
   if (is_multi_joint(cfg))
     throw std::invalid_argument("run_to_folder(): a multi-joint configuration needs run_multi()");
   const bool oracle = cfg.controller.derivatives == DerivativeSource::kOracle;
@@ -216,18 +223,22 @@ RunOutput run_to_folder(const RunConfig& cfg, const std::string& dir, const Stop
   MatColumnsSink mat(cfg.output.mat ? every : 0,
                      cfg.output.mat ? n / static_cast<std::size_t>(every) + 1 : 0);
   RunOutput out = single_output(
-      run_configured(cfg, {false, true, &csv, cfg.output.mat ? &mat : nullptr}, stop));
+      run_configured(cfg, {false, true, &csv, cfg.output.mat ? &mat : nullptr, engine}, stop));
   if (out.sim.status.interrupted()) return out;  // nothing is written: the caller was stopped
   FileSet files;
   csv.stage(files);
   if (cfg.output.mat) files.add(dir + "/timeseries.mat", mat.bytes(oracle));
-  files.add(dir + "/metrics.json", run_json(cfg, out).dump(2) + "\n");
+  nlohmann::json j = run_json(cfg, out);
+  // --engine simd: the engine the run actually used (absent: the scalar engine, the default).
+  if (engine != EngineKind::kScalar) j["engine"] = onerun_engine_note(engine);
+  files.add(dir + "/metrics.json", j.dump(2) + "\n");
   files.commit(stop);
   return out;
 }
 
-RunSummary run_summary(const RunConfig& cfg, bool keep_spectrum, const StopSource* stop) {
-  return summary_of(run_configured(cfg, {false, keep_spectrum, nullptr, nullptr}, stop));
+RunSummary run_summary(const RunConfig& cfg, bool keep_spectrum, const StopSource* stop,
+                       EngineKind engine) {
+  return summary_of(run_configured(cfg, {false, keep_spectrum, nullptr, nullptr, engine}, stop));
 }
 
 }  // namespace fxsmc

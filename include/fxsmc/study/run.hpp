@@ -8,6 +8,7 @@
 /// web/wasm) decide what to raise and which exit code to use.
 #pragma once
 
+#include <stdexcept>
 #include <string>
 #include <type_traits>
 
@@ -61,8 +62,9 @@ template <class P, class R>
 void name_non_finite_run(const RunConfig& cfg, const SampledSystem<P, R>& sys, SimStatus& st) {
   name_non_finite_run(cfg, sys.plant(), sys.controller().model(), st);
 }
-template <class P, class R>
-void name_non_finite_run(const RunConfig& cfg, const ContinuousSystem<P, R>& sys, SimStatus& st) {
+template <class P, class R, class Pow>
+void name_non_finite_run(const RunConfig& cfg, const BasicContinuousSystem<P, R, double, Pow>& sys,
+                         SimStatus& st) {
   name_non_finite_run(cfg, sys.loop().plant(), sys.loop().controller().model(), st);
 }
 
@@ -71,19 +73,51 @@ void name_non_finite_run(const RunConfig& cfg, const ContinuousSystem<P, R>& sys
 [[nodiscard]] RunOutcome run_configured(const RunConfig& cfg, const RunRequest& req,
                                         const StopSource* stop = nullptr);
 
-/// The single-joint run of cfg around `plant` (any Plant: built-in, expression, C++ or Python):
+/// The single-joint run of cfg around `plant` with power policy Pow (core/power_group.hpp):
 /// with_system, drive_into the sinks `req` asks for, a non-finite value named from the system's
-/// own copies, the bounds. run_configured() runs the built-in single-joint plants through it.
-template <Plant P>
-[[nodiscard]] RunOutcome run_plant(const P& plant, const RunConfig& cfg, const RunRequest& req,
-                                   const StopSource* stop) {
+/// own copies, the bounds.
+template <class Pow, Plant P>
+[[nodiscard]] RunOutcome run_plant_with(const P& plant, const RunConfig& cfg, const RunRequest& req,
+                                        const StopSource* stop) {
   RunOutcome o;
-  with_system(plant, cfg, [&](auto& sys, const auto& x0) {
+  with_system<Pow>(plant, cfg, [&](auto& sys, const auto& x0) {
     drive_into(sys, x0, cfg, req, stop, o);
     name_non_finite_run(cfg, sys, o.status);
   });
   o.bounds = {compute_bounds(cfg.controller.method, cfg.controller.gains)};
   return o;
+}
+
+/// The single-run SIMD engine (req.engine = kSimd; src/study/onerun.cpp): run_plant_with the
+/// packed powers of the widest instruction set this CPU has (simd_level(), capped as the batch
+/// engine's), or NativePowers where the build has none (WebAssembly, non-x86).
+[[nodiscard]] RunOutcome run_plant_simd(const Manipulator& plant, const RunConfig& cfg,
+                                        const RunRequest& req, const StopSource* stop);
+[[nodiscard]] RunOutcome run_plant_simd(const ExpressionPlant& plant, const RunConfig& cfg,
+                                        const RunRequest& req, const StopSource* stop);
+/// Why the single-run SIMD engine does not apply to cfg ("" when it does): it covers one joint
+/// of a built-in plant in continuous mode.
+[[nodiscard]] std::string onerun_mismatch(const RunConfig& cfg);
+/// The engine a run of `engine` actually uses, as echoed (metrics.json "engine", the summary
+/// line): "scalar", "simd (avx512)", or "scalar (simd: no SIMD instructions in this build)".
+[[nodiscard]] std::string onerun_engine_note(EngineKind engine);
+
+/// The single-joint run of cfg around `plant` (any Plant: built-in, expression, C++ or Python)
+/// on the engine req.engine names. run_configured() runs the built-in single-joint plants
+/// through it.
+template <Plant P>
+[[nodiscard]] RunOutcome run_plant(const P& plant, const RunConfig& cfg, const RunRequest& req,
+                                   const StopSource* stop) {
+  if constexpr (std::is_same_v<P, Manipulator> || std::is_same_v<P, ExpressionPlant>) {
+    if (req.engine == EngineKind::kSimd) return run_plant_simd(plant, cfg, req, stop);
+  } else {
+    if (req.engine == EngineKind::kSimd) {
+      throw std::invalid_argument(
+          "engine simd: the single-run SIMD engine covers the built-in plants; a C++ or Python "
+          "plant runs on engine scalar");
+    }
+  }
+  return run_plant_with<NativePowers>(plant, cfg, req, stop);
 }
 
 /// The stored run of cfg with `plant` in place of the configuration's plant: the same system,
@@ -96,7 +130,9 @@ template <Plant P>
 
 /// Single-joint plants (plant.model = "manipulator" | "expression"): every sample, the metrics
 /// and the bounds. A run that stopped early (status) keeps what it computed.
-[[nodiscard]] RunOutput run(const RunConfig& cfg, const StopSource* stop = nullptr);
+/// engine: kScalar (the reference) or kSimd (the single-run SIMD engine; onerun_mismatch()).
+[[nodiscard]] RunOutput run(const RunConfig& cfg, const StopSource* stop = nullptr,
+                            EngineKind engine = EngineKind::kScalar);
 
 /// Joints of the plant of cfg: 2 for plant.model = "two-link", the controlled joints of the
 /// URDF for "urdf" (resolved when the configuration was read), else 1.
@@ -110,11 +146,13 @@ template <Plant P>
 /// with cfg.output.mat, timeseries.mat, committed together for every status but interrupted
 /// (nothing is written then). Returns the status, metrics and bounds; sim.log stays empty.
 [[nodiscard]] RunOutput run_to_folder(const RunConfig& cfg, const std::string& dir,
-                                      const StopSource* stop = nullptr);
+                                      const StopSource* stop = nullptr,
+                                      EngineKind engine = EngineKind::kScalar);
 
 /// The same run as run(cfg) / run_multi(cfg), streamed: status and metrics (per joint), nothing
 /// stored. keep_spectrum = false drops the chattering hf_share (NaN).
 [[nodiscard]] RunSummary run_summary(const RunConfig& cfg, bool keep_spectrum = true,
-                                     const StopSource* stop = nullptr);
+                                     const StopSource* stop = nullptr,
+                                     EngineKind engine = EngineKind::kScalar);
 
 }  // namespace fxsmc

@@ -24,6 +24,7 @@
 #include "fxsmc/sim/multi_loop.hpp"
 #include "fxsmc/sim/multi_sampled.hpp"
 #include "fxsmc/sim/sampled.hpp"
+#include "fxsmc/study/batch.hpp"
 #include "fxsmc/study/watch.hpp"
 
 namespace fxsmc {
@@ -86,6 +87,9 @@ struct RunRequest {
   bool keep_spectrum{true};      ///< false: the chattering hf_share is NaN (nothing stored)
   CsvStreamSink* csv{nullptr};   ///< single joint: timeseries.csv streamed (fxsmc simulate)
   MatColumnsSink* mat{nullptr};  ///< single joint: timeseries.mat columns
+  /// The engine of the run: kScalar (the reference) or kSimd, the single-run SIMD engine (one
+  /// joint, continuous mode: study/onerun.hpp; the laws' powers packed in lanes).
+  EngineKind engine{EngineKind::kScalar};
 };
 
 /// Drives `sys` from x0 into the sinks `req` asks for; fills out.status, out.metrics and, when
@@ -117,8 +121,9 @@ void drive_into(Sys& sys, const typename Sys::StateVec& x0, const RunConfig& cfg
 
 /// The single-joint system of cfg around `plant` (any Plant: built-in, expression, C++ or
 /// Python): the reference of [reference], the mode of simulation.controller_mode, [measurement]
-/// and [actuator]; f(sys, x0) drives it.
-template <Plant P, class F>
+/// and [actuator]; f(sys, x0) drives it. Pow: the power policy of the continuous system's laws
+/// (core/power_group.hpp; the sampled system always takes NativePowers).
+template <class Pow = NativePowers, Plant P, class F>
 void with_system(const P& plant, const RunConfig& cfg, F&& f) {
   const State x0 = initial_state(cfg);
   const auto go = [&](const auto& ref) {
@@ -128,8 +133,8 @@ void with_system(const P& plant, const RunConfig& cfg, F&& f) {
       f(sys, Eigen::Vector2d(x0[kX1], x0[kX2]));
       return;
     }
-    ContinuousSystem<P, R> sys(ClosedLoop<P, R>(plant, ref, cfg.controller), cfg.sim.step,
-                               cfg.extras);
+    BasicContinuousSystem<P, R, double, Pow> sys(
+        BasicClosedLoop<P, R, double, Pow>(plant, ref, cfg.controller), cfg.sim.step, cfg.extras);
     f(sys, x0);
   };
   switch (cfg.reference_kind) {
