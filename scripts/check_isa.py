@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """No wider instruction outside the batch kernels (issue 14): every function of BINARY that uses a
 VEX/EVEX instruction (AVX, AVX2, FMA, AVX-512: mnemonics v*, registers ymm/zmm) must come from one
-of the per-ISA objects (src/study/batch_avx2.cpp, batch_avx512.cpp), and must not be a global or
-weak symbol that a baseline object also defines (the linker keeps one copy of such a symbol for
+of the per-ISA objects (src/study/batch_avx2.cpp, batch_avx512.cpp, and the single-run SIMD
+engine's onerun_avx2.cpp, onerun_avx512.cpp), and must not be a global or weak symbol that a baseline object also defines (the linker keeps one copy of such a symbol for
 the whole program, so a baseline caller could end up in the AVX copy).
 
 usage: check_isa.py BUILD_DIR [BINARY ...]   (default binary: BUILD_DIR/bin/fxsmc)
@@ -13,7 +13,9 @@ import re
 import subprocess
 import sys
 
-ARCH_OBJECTS = ("batch_avx2.cpp.o", "batch_avx512.cpp.o")
+# The batch kernels and the single-run SIMD engine's packed powers (src/study/onerun_*.cpp).
+ARCH_OBJECTS = ("batch_avx2.cpp.o", "batch_avx512.cpp.o", "onerun_avx2.cpp.o",
+                "onerun_avx512.cpp.o")
 
 
 def symbols(obj):
