@@ -31,7 +31,7 @@ set(FXSMC_WEB_SOURCES
     sim/engine.cpp sim/measurement.cpp
     metrics/metrics.cpp
     io/config.cpp io/file_kind.cpp io/output.cpp io/schema.cpp
-    study/run.cpp study/run_urdf.cpp study/watch.cpp)
+    study/onerun.cpp study/run.cpp study/run_urdf.cpp study/watch.cpp)
 list(TRANSFORM FXSMC_WEB_SOURCES PREPEND ${FXSMC_ROOT}/src/)
 
 add_executable(fxsmc_wasm wasm/fxsmc_wasm.cpp wasm/unavailable.cpp ${FXSMC_WEB_SOURCES})

@@ -48,6 +48,8 @@ function request() {
   return {
     type: 'run', id: ++nextId, toml: state.base.toml, name: state.base.name,
     overrides: [...state.overrides].map(([k, v]) => `${k}=${v}`), signals: PLOT_SIGNALS,
+    // ?engine=simd: the single-run SIMD engine (the module says which engine ran: metrics.engine)
+    engine: new URLSearchParams(location.search).get('engine') === 'simd' ? 'simd' : 'scalar',
   };
 }
 

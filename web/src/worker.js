@@ -1,6 +1,7 @@
 // The Web Worker that owns the WebAssembly module (classic worker: the emscripten glue is a
 // classic script). Protocol:
-//   main -> worker  {type: "run", id, toml, name, overrides: ["key=value", ...], signals: [...]}
+//   main -> worker  {type: "run", id, toml, name, overrides: ["key=value", ...], signals: [...],
+//                    engine: "scalar" | "simd"}
 //   worker -> main  {type: "ready", schema, sync} | {type: "fatal", message}
 //                   {type: "result", id, ok, errors?, config?, toml?, defaulted?, metrics?, run?,
 //                    n?, elapsed_ms?, resolve_ms?, traces?: {signal: Float64Array}}
@@ -115,7 +116,7 @@ function run(msg) {
     }
     return out;
   }
-  const sim = JSON.parse(mod.simulate(msg.toml, msg.name, overrides));
+  const sim = JSON.parse(mod.simulate(msg.toml, msg.name, overrides, msg.engine || 'scalar'));
   if (!sim.ok) {
     return {
       type: 'result', id: msg.id, ok: false, stage: 'simulate', errors: sim.errors,

@@ -127,16 +127,21 @@ std::string resolve(const std::string& toml, const std::string& name,
   }
 }
 
-std::string simulate(const std::string& toml, const std::string& name,
-                     const std::string& overrides) {
+/// engine: "scalar" or "simd" (the single-run SIMD engine; without SIMD in this build it runs
+/// the scalar engine, and metrics.engine says so).
+std::string simulate(const std::string& toml, const std::string& name, const std::string& overrides,
+                     const std::string& engine) {
   try {
     std::string text;
     const fxsmc::RunConfig cfg = configuration(toml, name, overrides, text);
+    const fxsmc::EngineKind ek =
+        engine == "simd" ? fxsmc::EngineKind::kSimd : fxsmc::EngineKind::kScalar;
     const auto start = std::chrono::steady_clock::now();
-    fxsmc::RunOutput out = fxsmc::run(cfg);
+    fxsmc::RunOutput out = fxsmc::run(cfg, nullptr, ek);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     json m = fxsmc::run_json(cfg, out);
+    if (ek != fxsmc::EngineKind::kScalar) m["engine"] = fxsmc::onerun_engine_note(ek);
     json run = m["run"];
     m.erase("run");
     last_log() = std::move(out.sim.log);
