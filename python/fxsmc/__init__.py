@@ -181,10 +181,12 @@ Config.with_overrides = _config_with_overrides
 Config.get = _config_get
 
 
-def simulate(config, overrides=(), plant=None):
+def simulate(config, overrides=(), plant=None, engine="scalar"):
     if plant is not None and not isinstance(plant, Plant):
         raise _bad("fxsmc.simulate", "plant", plant, "must be a fxsmc.Plant or None")
-    result = _fxsmc._simulate(config, _overrides("fxsmc.simulate", overrides), plant)
+    if engine not in ("scalar", "simd"):
+        raise _bad("fxsmc.simulate", "engine", engine, "must be 'scalar' or 'simd'")
+    result = _fxsmc._simulate(config, _overrides("fxsmc.simulate", overrides), plant, engine)
     if not result.ok:
         _warnings.warn(f"fxsmc: {result.message}; the result keeps the samples up to then",
                        DivergenceWarning, stacklevel=2)

@@ -53,7 +53,8 @@ class Config {
 struct Result {
   Config config;
   RunOutput out;
-  std::string plant;  ///< "manipulator" (built in) or "python" (callables)
+  std::string plant;             ///< "manipulator" (built in) or "python" (callables)
+  std::string engine{"scalar"};  ///< the engine used (study/run.hpp onerun_engine_note)
 };
 
 /// The exception (not yet raised) for one bad argument of the Python API: a fxsmc.ConfigError

@@ -169,10 +169,12 @@ RunOutput run_python_plant(const PyPlant& plant, const RunConfig& cfg) {
 py::dict metrics_dict(const Result& r) {
   nlohmann::json j = run_json(r.config.run_config(), r.out);
   if (r.plant == "python") j["run"]["plant"] = "python callables";
+  if (r.engine != "scalar") j["engine"] = r.engine;  // engine="simd": the engine used
   return to_py(j).cast<py::dict>();
 }
 
-constexpr const char* kSimulateDoc = R"doc(simulate(config, overrides=(), plant=None) -> Result
+constexpr const char* kSimulateDoc =
+    R"doc(simulate(config, overrides=(), plant=None, engine='scalar') -> Result
 
 Run one closed-loop simulation (the CLI's `fxsmc simulate`, without writing files).
 
@@ -183,6 +185,10 @@ plant      None: the plant chosen by the configuration (the built-in manipulator
            run in C++ with the GIL released). Or a fxsmc.Plant of Python callables (slow: 30
            Python calls per step, see docs/python.md); the configuration then supplies gains, reference,
            initial state and simulation settings, and its [plant] section is not used.
+engine     'scalar' (default, the reference) or 'simd': the single-run SIMD engine (the laws'
+           powers in SIMD lanes; one joint of a built-in plant, continuous mode; agrees with
+           'scalar' to 1e-10 relative on the integrals, docs/performance.md). result.metrics
+           ['engine'] says which engine ran ('simd (avx2)', or 'scalar (...)' without SIMD).
 
 Returns a Result: NumPy views of the log (result.t, result.x1, ... shape (n,), n = t_final/step
 + 1 samples; result.table shape (n, len(result.names))), result.metrics (dict, the keys and values of
@@ -333,8 +339,13 @@ copy.)doc");
   m.def(
       "_simulate",
       [](const py::object& cfg_or_path, const std::vector<std::string>& overrides,
-         const py::object& plant) {
+         const py::object& plant, const std::string& engine) {
         Result r{config_arg(cfg_or_path, overrides, "fxsmc.simulate"), {}, "manipulator"};
+        if (engine != "scalar" && engine != "simd") {
+          raise_argument_error("fxsmc.simulate", "engine", py::str(engine),
+                               "must be 'scalar' or 'simd'", false);
+        }
+        const EngineKind ek = engine == "simd" ? EngineKind::kSimd : EngineKind::kScalar;
         const RunConfig& rc = r.config.run_config();
         if (plant.is_none() && is_multi_joint(rc)) {  // a Result is one joint's log
           throw ConfigError({Violation{
@@ -343,9 +354,20 @@ copy.)doc");
               "fxsmc simulate, which writes one folder per joint)",
               rc.source}});
         }
+        if (ek == EngineKind::kSimd) {
+          std::string why = onerun_mismatch(rc);
+          if (why.empty() && !plant.is_none()) {
+            why = "the single-run SIMD engine covers the built-in plants, not a fxsmc.Plant";
+          }
+          if (!why.empty()) {
+            raise_argument_error("fxsmc.simulate", "engine", py::str(engine),
+                                 why + "; use engine='scalar'", false);
+          }
+        }
+        r.engine = onerun_engine_note(ek);
         if (plant.is_none()) {
           py::gil_scoped_release nogil;
-          r.out = run(r.config.run_config());
+          r.out = run(r.config.run_config(), nullptr, ek);
         } else {
           if (!py::isinstance<Callables>(plant)) {
             raise_argument_error("fxsmc.simulate", "plant", plant, "must be a fxsmc.Plant or None",
@@ -359,7 +381,7 @@ copy.)doc");
         return r;
       },
       py::arg("config"), py::arg("overrides") = std::vector<std::string>{},
-      py::arg("plant") = py::none(), kSimulateDoc);
+      py::arg("plant") = py::none(), py::arg("engine") = "scalar", kSimulateDoc);
 
   m.def(
       "metric_table",

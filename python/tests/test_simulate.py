@@ -207,3 +207,25 @@ def test_warnings_are_the_cli_metrics_json_warnings(tmp_path):
     assert p.returncode == 0
     assert r.warnings == load_json(out / "metrics.json")["warnings"]
     assert fxsmc.simulate(str(PAPER / "ffsmc.toml")).warnings == []
+
+
+def test_engine_simd_agrees_and_says_so(tmp_path):
+    # The single-run SIMD engine (docs/performance.md): the same metrics as the scalar engine
+    # within docs/sweeps.md's rule (1e-10 relative on the integrals: the packed powers differ from
+    # glibc's pow in the last bits, grown by the chattering loop); the CLI's --engine simd writes
+    # the same metrics.json, "engine" included.
+    path = "configs/paper/ffsmc.toml"
+    a = fxsmc.simulate(path, engine="simd")
+    b = fxsmc.simulate(path)
+    assert a.metrics["engine"].startswith(("simd (", "scalar ("))
+    assert "engine" not in b.metrics
+    for k in ("ISV_u", "IAE_e1", "IAE_e2"):
+        assert a.metrics[k] == pytest.approx(b.metrics[k], rel=1e-10)
+    out = tmp_path / "out"
+    p = run_cli("simulate", path, "--out", out, "--engine", "simd")
+    assert p.returncode == 0, p.stderr
+    assert load_json(out / "metrics.json") == a.metrics
+    with pytest.raises(fxsmc.ConfigError, match="engine"):
+        fxsmc.simulate(path, ["simulation.controller_mode='sampled'"], engine="simd")
+    with pytest.raises(fxsmc.ConfigError, match="engine"):
+        fxsmc.simulate(path, engine="avx")
