@@ -9,7 +9,9 @@
 #include <array>
 #include <cmath>
 #include <random>
+#include <type_traits>
 
+#include "fxsmc/core/packed_pow.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/study/run.hpp"
 
@@ -53,6 +55,40 @@ void BM_ControllerEval(benchmark::State& st) {
 }
 BENCHMARK(BM_ControllerEval);
 
+/// False (and the benchmark skipped) when this CPU lacks kernel K's instruction set.
+template <class K>
+bool cpu_has(benchmark::State& st) {
+  const fxsmc::SimdLevel need = std::is_same_v<K, fxsmc::PackedAvx512> ? fxsmc::SimdLevel::kAvx512
+                                : std::is_same_v<K, fxsmc::PackedAvx2> ? fxsmc::SimdLevel::kAvx2
+                                                                       : fxsmc::SimdLevel::kSse2;
+  if (fxsmc::detected_simd_level() >= need) return true;
+  st.SkipWithError("this CPU lacks the kernel's instruction set");
+  return false;
+}
+
+// The same evaluation with the single-run SIMD engine's packed powers (core/packed_pow.hpp):
+// three groups (A: 5 bases, B: 2, C: 1 for the paper's FFSMC), one vector log + exp each.
+template <class K>
+void BM_ControllerEvalPacked(benchmark::State& st) {
+  if (!cpu_has<K>(st)) return;
+  const fxsmc::RunConfig cfg = paper("ffsmc");
+  const fxsmc::ManipulatorModel model(cfg.plant, cfg.controller.gains.c[0]);
+  const fxsmc::ObserverController<fxsmc::ManipulatorModel> ctrl(cfg.controller, model);
+  fxsmc::CtrlState c;
+  c << 0.5, -0.2, -0.4, 0.3, 0.1, -0.05, 0.02;
+  const fxsmc::DerivativeEstimate est{-0.6, -1.5, 0.0, 0.25};
+  double t = 0.3;
+  for (auto _ : st) {
+    const fxsmc::RefSample ref = cfg.reference(t);
+    benchmark::DoNotOptimize(
+        ctrl.evaluate<fxsmc::PackedPowers<K>>(fxsmc::Measurement{t, 0.7}, ref, c, est));
+    t += 1e-9;
+  }
+}
+BENCHMARK_TEMPLATE(BM_ControllerEvalPacked, fxsmc::PackedSse2);
+BENCHMARK_TEMPLATE(BM_ControllerEvalPacked, fxsmc::PackedAvx2);
+BENCHMARK_TEMPLATE(BM_ControllerEvalPacked, fxsmc::PackedAvx512);
+
 void BM_Rk4Step(benchmark::State& st) {
   const fxsmc::RunConfig cfg = paper("ffsmc");
   const fxsmc::Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
@@ -91,6 +127,29 @@ void BM_Simulate10s(benchmark::State& st) {
   st.SetItemsProcessed(st.iterations());
 }
 BENCHMARK(BM_Simulate10s)->Unit(benchmark::kMillisecond);
+
+// BM_Simulate10s on the single-run SIMD engine (`fxsmc simulate --engine simd`): the same loop,
+// system and log with the laws' powers packed (core/packed_pow.hpp).
+template <class K>
+void BM_Simulate10sSimd(benchmark::State& st) {
+  if (!cpu_has<K>(st)) return;
+  using Pow = fxsmc::PackedPowers<K>;
+  const fxsmc::RunConfig cfg = paper("ffsmc");
+  const fxsmc::Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
+  const fxsmc::BasicClosedLoop<fxsmc::Manipulator, fxsmc::SinusoidReference, double, Pow> loop(
+      plant, cfg.reference, cfg.controller);
+  const fxsmc::LoopExtras ideal{};
+  for (auto _ : st) {
+    fxsmc::BasicContinuousSystem<fxsmc::Manipulator, fxsmc::SinusoidReference, double, Pow> sys(
+        loop, cfg.sim.step, ideal);
+    fxsmc::SimResult r = fxsmc::simulate_system(sys, fxsmc::initial_state(cfg), cfg.sim);
+    benchmark::DoNotOptimize(r.log.back().u);
+  }
+  st.SetItemsProcessed(st.iterations());
+}
+BENCHMARK_TEMPLATE(BM_Simulate10sSimd, fxsmc::PackedSse2)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_Simulate10sSimd, fxsmc::PackedAvx2)->Unit(benchmark::kMillisecond);
+BENCHMARK_TEMPLATE(BM_Simulate10sSimd, fxsmc::PackedAvx512)->Unit(benchmark::kMillisecond);
 
 // Sweep throughput: independent 10 s simulations on 1 and 2 threads (items_per_second = runs/s,
 // summed over threads). Until `fxsmc sweep` lands this is the throughput figure.

@@ -2,7 +2,7 @@
 // the way the peers time theirs (start-up excluded), prints the Table 2 metrics for the
 // agreement check, and measures sweep throughput as N independent runs over T std::threads.
 //
-//   fxsmc_timed CONFIG [--set key=value]... [--reps 5]
+//   fxsmc_timed CONFIG [--set key=value]... [--reps 5] [--engine scalar|simd]
 //   fxsmc_timed CONFIG --throughput --threads 2 --runs 200
 //
 // Prints one JSON object on stdout.
@@ -17,6 +17,7 @@
 #include <thread>
 #include <vector>
 
+#include "fxsmc/core/packed_pow.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/metrics/metric_table.hpp"
 #include "fxsmc/study/run.hpp"
@@ -43,17 +44,23 @@ nlohmann::json table2(const fxsmc::Metrics& m) {
   return j;
 }
 
-int timed(const fxsmc::RunConfig& cfg, int reps) {
+/// `fxsmc::simulate` of cfg's loop with the power policy Pow (core/power_group.hpp): the scalar
+/// engine (NativePowers) or the single-run SIMD engine (core/packed_pow.hpp).
+template <class Pow>
+int timed_with(const fxsmc::RunConfig& cfg, int reps, const std::string& engine) {
   const fxsmc::Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
-  const fxsmc::ClosedLoop<fxsmc::Manipulator, fxsmc::SinusoidReference> loop(plant, cfg.reference,
-                                                                             cfg.controller);
+  using Loop = fxsmc::BasicClosedLoop<fxsmc::Manipulator, fxsmc::SinusoidReference, double, Pow>;
+  const Loop loop(plant, cfg.reference, cfg.controller);
+  const fxsmc::LoopExtras ideal{};  // as fxsmc::simulate: the ideal loop
   std::vector<double> sim_s, sim_cpu_s, metrics_s;
   fxsmc::Metrics m;
   long steps = 0;
   for (int r = 0; r < reps; ++r) {
     const auto t0 = Clock::now();
     const double c0 = cpu_now();
-    const fxsmc::SimResult sim = fxsmc::simulate(loop, fxsmc::initial_state(cfg), cfg.sim);
+    fxsmc::BasicContinuousSystem<fxsmc::Manipulator, fxsmc::SinusoidReference, double, Pow> sys(
+        loop, cfg.sim.step, ideal);
+    const fxsmc::SimResult sim = fxsmc::simulate_system(sys, fxsmc::initial_state(cfg), cfg.sim);
     const auto t1 = Clock::now();
     sim_cpu_s.push_back(cpu_now() - c0);
     m = fxsmc::compute_metrics(sim.log, cfg.sim.step, cfg.metrics);
@@ -66,10 +73,27 @@ int timed(const fxsmc::RunConfig& cfg, int reps) {
       return 3;
     }
   }
-  const nlohmann::json out = {{"peer", "fxsmc"},        {"metrics", table2(m)},   {"sim_s", sim_s},
-                              {"sim_cpu_s", sim_cpu_s}, {"metrics_s", metrics_s}, {"steps", steps}};
+  const nlohmann::json out = {
+      {"peer", "fxsmc"}, {"engine", engine},       {"powers", Pow::kName},   {"metrics", table2(m)},
+      {"sim_s", sim_s},  {"sim_cpu_s", sim_cpu_s}, {"metrics_s", metrics_s}, {"steps", steps}};
   std::cout << out.dump() << "\n";
   return 0;
+}
+
+int timed(const fxsmc::RunConfig& cfg, int reps, const std::string& engine) {
+  if (engine == "simd") {
+    switch (fxsmc::simd_level()) {  // the single-run SIMD engine's kernel (study/onerun.cpp)
+      case fxsmc::SimdLevel::kAvx512:
+        return timed_with<fxsmc::PackedPowers<fxsmc::PackedAvx512>>(cfg, reps, engine);
+      case fxsmc::SimdLevel::kAvx2:
+        return timed_with<fxsmc::PackedPowers<fxsmc::PackedAvx2>>(cfg, reps, engine);
+      case fxsmc::SimdLevel::kSse2:
+        return timed_with<fxsmc::PackedPowers<fxsmc::PackedSse2>>(cfg, reps, engine);
+      case fxsmc::SimdLevel::kScalar:
+        break;
+    }
+  }
+  return timed_with<fxsmc::NativePowers>(cfg, reps, engine);
 }
 
 int throughput(const fxsmc::RunConfig& cfg, int threads, int runs) {
@@ -113,17 +137,21 @@ int main(int argc, char** argv) {
   std::string config;
   std::vector<std::string> sets;
   int reps = 5, threads = 1, runs = 100;
+  std::string engine = "scalar";
   bool tp = false;
   app.add_option("config", config, "TOML configuration")->required();
   app.add_option("--set", sets, "Override a key (TOML value syntax)");
   app.add_option("--reps", reps, "Repetitions")->check(CLI::PositiveNumber);
+  app.add_option("--engine", engine,
+                 "scalar (the reference) or simd (the single-run SIMD engine: packed powers)")
+      ->check(CLI::IsMember({"scalar", "simd"}));
   app.add_flag("--throughput", tp, "Measure runs/s of N independent runs over T threads");
   app.add_option("--threads", threads, "Threads for --throughput")->check(CLI::PositiveNumber);
   app.add_option("--runs", runs, "Runs for --throughput")->check(CLI::PositiveNumber);
   CLI11_PARSE(app, argc, argv);
   try {
     const fxsmc::RunConfig cfg = fxsmc::load_config(config, sets);
-    return tp ? throughput(cfg, threads, runs) : timed(cfg, reps);
+    return tp ? throughput(cfg, threads, runs) : timed(cfg, reps, engine);
   } catch (const std::exception& e) {
     std::cerr << "fxsmc_timed: " << e.what() << "\n";
     return 2;

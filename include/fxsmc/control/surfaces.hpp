@@ -116,7 +116,7 @@ class BasicSurfaces {
     [[nodiscard]] Result direct() const noexcept {
       return slope ? s->terms(j, rho) : Terms{s->AB(j, rho), V(0.0)};
     }
-    int fill(V* b, V* e) const noexcept requires kScalar<V> {
+    [[gnu::always_inline]] int fill(V* b, V* e) const noexcept requires kScalar<V> {
       const V x = std::abs(rho);
       if (x == V(0.0)) return 0;
       b[0] = x;
@@ -126,7 +126,7 @@ class BasicSurfaces {
       e[1] = s->mn_[j];
       return 2;
     }
-    [[nodiscard]] Result finish(const V* p) const noexcept requires kScalar<V> {
+    [[nodiscard, gnu::always_inline]] Result finish(const V* p) const noexcept requires kScalar<V> {
       return slope ? s->scalar_terms(j, rho, p) : Terms{s->scalar_ab(j, rho, p), V(0.0)};
     }
   };

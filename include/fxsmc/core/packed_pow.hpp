@@ -27,7 +27,8 @@ namespace fxsmc {
 inline constexpr int kPackedEntries = 16;
 
 /// out[i] = exp(e[i] log b[i]) for i < n (b[i] > 0, or inf/NaN as pow has them); b and e are
-/// kPackedEntries long, the unused entries b = 1, e = 0. One per instruction set.
+/// aligned to 64 bytes and filled up to the next multiple of 8 (b = 1, e = 0 past n). One per
+/// instruction set.
 void packed_pow_sse2(const double* b, const double* e, double* out, int n) noexcept;
 void packed_pow_avx2(const double* b, const double* e, double* out, int n) noexcept;
 void packed_pow_avx512(const double* b, const double* e, double* out, int n) noexcept;
@@ -65,13 +66,20 @@ struct PackedPowers {
   template <std::size_t... I, class... R>
   [[nodiscard]] static auto group_in(std::index_sequence<I...> /*idx*/, const R&... r) noexcept {
     static_assert(sizeof...(R) * kMaxRequestEntries <= kPackedEntries);
-    alignas(64) std::array<double, kPackedEntries> b, e, p;
-    b.fill(1.0);
-    e.fill(0.0);
+    alignas(64) std::array<double, kPackedEntries> b, e;
+    alignas(64) std::array<double, kPackedEntries> p{};  // {}: GCC cannot see finish reads only
+                                                         // what the kernel wrote
     std::array<int, sizeof...(R)> at{};
     int n = 0;
     ((at[I] = n, n += r.fill(b.data() + n, e.data() + n)), ...);
-    if (n > 0) K::pow(b.data(), e.data(), p.data(), n);
+    if (n > 0) {
+      // The rest of the last register (of up to 8 lanes): 1^0, no NaN, nothing read back.
+      for (int i = n; i < ((n + 7) & ~7); ++i) {
+        b[static_cast<std::size_t>(i)] = 1.0;
+        e[static_cast<std::size_t>(i)] = 0.0;
+      }
+      K::pow(b.data(), e.data(), p.data(), n);
+    }
     return std::tuple<typename R::Result...>{r.finish(p.data() + at[I])...};
   }
 };

@@ -47,7 +47,7 @@ struct BasicPairRequest {
     return fixed_time && e1 == V(0.5);
   }
   /// The entries (|x|, e) this request needs; returns their number. sqrt is not an entry.
-  int fill(V* b, V* e) const noexcept requires kScalar<V> {
+  [[gnu::always_inline]] int fill(V* b, V* e) const noexcept requires kScalar<V> {
     if (!on || x == V(0.0)) return 0;
     const V ax = std::abs(x);
     int n = 0;
@@ -61,7 +61,7 @@ struct BasicPairRequest {
     }
     return n;
   }
-  [[nodiscard]] Result finish(const V* p) const noexcept requires kScalar<V> {
+  [[nodiscard, gnu::always_inline]] Result finish(const V* p) const noexcept requires kScalar<V> {
     if (!on || x == V(0.0)) return {};
     int n = 0;
     const V lo = sqrt_lo() ? std::sqrt(std::abs(x)) : p[n++];
