@@ -82,9 +82,10 @@ int timed_with(const fxsmc::RunConfig& cfg, int reps, const std::string& engine)
 
 int timed(const fxsmc::RunConfig& cfg, int reps, const std::string& engine) {
   if (engine == "simd") {
-    switch (fxsmc::simd_level()) {  // the single-run SIMD engine's kernel (study/onerun.cpp)
+    // The single-run SIMD engine's kernel (src/study/onerun.cpp): at most AVX2, measured faster
+    // than AVX-512 (bench_fxsmc's BM_Simulate10sSimd<PackedAvx512> times that one).
+    switch (fxsmc::simd_level()) {
       case fxsmc::SimdLevel::kAvx512:
-        return timed_with<fxsmc::PackedPowers<fxsmc::PackedAvx512>>(cfg, reps, engine);
       case fxsmc::SimdLevel::kAvx2:
         return timed_with<fxsmc::PackedPowers<fxsmc::PackedAvx2>>(cfg, reps, engine);
       case fxsmc::SimdLevel::kSse2:

@@ -6,6 +6,7 @@
 // other CPUs) runs the scalar engine and says so (onerun_engine_note).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <string>
 
 #include "fxsmc/core/packed_pow.hpp"
@@ -21,11 +22,13 @@ constexpr bool kHasKernels = true;
 constexpr bool kHasKernels = false;
 #endif
 
-/// The level the packed powers use: simd_level() (SSE2 at least on x86-64), kScalar without
-/// kernels.
+/// The level the packed powers use: simd_level() (SSE2 at least on x86-64) but at most AVX2,
+/// whose two registers of 4 ran a 10 s paper run faster than one AVX-512 register of 8 (11.3 vs
+/// 12.4 ms CPU, docs/performance.md; PackedAvx512 stays for bench/bench_fxsmc.cpp to measure it
+/// again with another vector exp/log); kScalar without kernels.
 SimdLevel onerun_level() {
 #if (defined(__x86_64__) || defined(_M_X64)) && !defined(FXSMC_WASM)
-  return simd_level();
+  return std::min(simd_level(), SimdLevel::kAvx2);
 #else
   return SimdLevel::kScalar;
 #endif
@@ -36,8 +39,7 @@ RunOutcome simd_run(const P& plant, const RunConfig& cfg, const RunRequest& req,
                     const StopSource* stop) {
 #if (defined(__x86_64__) || defined(_M_X64)) && !defined(FXSMC_WASM)
   switch (onerun_level()) {
-    case SimdLevel::kAvx512:
-      return run_plant_with<PackedPowers<PackedAvx512>>(plant, cfg, req, stop);
+    case SimdLevel::kAvx512:  // the AVX2 kernel: measured faster (docs/performance.md)
     case SimdLevel::kAvx2:
       return run_plant_with<PackedPowers<PackedAvx2>>(plant, cfg, req, stop);
     case SimdLevel::kSse2:

@@ -99,7 +99,7 @@ template <class Pow, Plant P>
 /// of a built-in plant in continuous mode.
 [[nodiscard]] std::string onerun_mismatch(const RunConfig& cfg);
 /// The engine a run of `engine` actually uses, as echoed (metrics.json "engine", the summary
-/// line): "scalar", "simd (avx512)", or "scalar (simd: no SIMD instructions in this build)".
+/// line): "scalar", "simd (avx2)", or "scalar (simd: no SIMD instructions in this build)".
 [[nodiscard]] std::string onerun_engine_note(EngineKind engine);
 
 /// The single-joint run of cfg around `plant` (any Plant: built-in, expression, C++ or Python)
