@@ -66,6 +66,7 @@ struct PackedPowers {
   template <std::size_t... I, class... R>
   [[nodiscard]] static auto group_in(std::index_sequence<I...> /*idx*/, const R&... r) noexcept {
     static_assert(sizeof...(R) * kMaxRequestEntries <= kPackedEntries);
+    // NOLINTNEXTLINE(cppcoreguidelines-pro-type-member-init): the entries read are written first
     alignas(64) std::array<double, kPackedEntries> b, e;
     alignas(64) std::array<double, kPackedEntries> p{};  // {}: GCC cannot see finish reads only
                                                          // what the kernel wrote

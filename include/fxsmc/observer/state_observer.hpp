@@ -34,8 +34,9 @@ template <class V>
 
 /// Q of eq. (14) / (27) given its powers: ps of sigma (so_sigma_request), pw of w (so_w_request).
 template <class V>
-[[nodiscard]] V so_gain_Q_from(const GainsT<V>& g, bool fixed_time, const BasicPowPair<V>& ps,
-                               const BasicPowPair<V>& pw, V xh2, V dhat, V delta1) noexcept {
+[[nodiscard]] V so_gain_Q_from(  // NOLINT(readability-identifier-naming): Q of eq. (14)
+    const GainsT<V>& g, bool fixed_time, const BasicPowPair<V>& ps, const BasicPowPair<V>& pw,
+    V xh2, V dhat, V delta1) noexcept {
   using L = Lanes<V>;
   V q1(0.0);
   if (fixed_time) {  // eq. (14): one |sigma| and one w evaluation for both exponents
