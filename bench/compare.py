@@ -15,8 +15,8 @@
    (configs/sweeps/paper_ic_sampled.toml), `fxsmc tune configs/tune/paper_ffsmc.toml --threads 2`,
    and one run in process against the fastest Python loop. With --floor-bin (and
    --floor-bin-avx2) a floor instrument (a standalone C++ program of the same runs, built by the
-   user: `FX tput 3 b32ownF` prints {"threads": 2, "traj_per_s_med": ...}) is run in the same
-   minute as the sweep and the ratio is reported.
+   user: `FX tput 3 b32ownF` prints {"threads": 2, "traj_per_s_med": ...}; the AVX2 build's widest
+   version is b4ownF) is run in the same minute as the sweep and the ratio is reported.
 
 Writes OUT/results.json (OUT defaults to results/bench, git-ignored) and prints a summary.
 """
@@ -232,11 +232,12 @@ def sweeps(build, runs, reps, threads=2):
         shutil.rmtree(tmp, ignore_errors=True)
 
 
-def floor_rate(binary, threads=2):
-    """The floor instrument's b32ownF rate on `threads` threads (median of its 3 repetitions)."""
-    p = subprocess.run([binary, "tput", "3", "b32ownF"], capture_output=True, text=True, timeout=600)
+def floor_rate(binary, version, threads=2):
+    """The floor instrument's rate of `version` (b32ownF: AVX-512, 4 registers of 8 lanes;
+    b4ownF: AVX2) on `threads` threads (median of its 3 repetitions)."""
+    p = subprocess.run([binary, "tput", "3", version], capture_output=True, text=True, timeout=600)
     if p.returncode != 0:
-        sys.exit(f"bench: {binary} tput 3 b32ownF failed ({p.returncode}):\n{p.stderr[-1000:]}")
+        sys.exit(f"bench: {binary} tput 3 {version} failed ({p.returncode}):\n{p.stderr[-1000:]}")
     for line in p.stdout.splitlines():
         line = line.strip()
         if line.startswith("{") and '"tput"' in line:
@@ -252,17 +253,18 @@ def goals_of_speed(build, a):
     out = {}
     try:
         spec, n = sweep_spec(a.sweep_runs, tmp)
-        for cap, fl in [(None, a.floor_bin), ("avx2", a.floor_bin_avx2)]:
+        for cap, fl, ver in [(None, a.floor_bin, "b32ownF"), ("avx2", a.floor_bin_avx2, "b4ownF")]:
             key = "paper_ic_" + (cap or "widest")
             # the instrument and the sweep in the same minute: instrument, sweep, instrument
-            rates = [floor_rate(fl)] if fl else []
+            rates = [floor_rate(fl, ver)] if fl else []
             o = time_sweep(build, spec, n, "simd", tmp, 2, cap)
             if fl:
-                rates.append(floor_rate(fl))
+                rates.append(floor_rate(fl, ver))
             e = {"runs": n, "wall_s": o["wall_s"], "runs_per_s": n / o["wall_s"], "cmd": o["cmd"],
                  "full_spec": spec == os.path.join(ROOT, SWEEP_SPEC)}
             if rates:
                 e["floor_runs_per_s"] = rates
+                e["floor_version"] = ver
                 e["ratio_to_floor"] = e["runs_per_s"] / statistics.mean(rates)
                 e["goal"] = ">= 0.9 of the floor instrument"
                 e["met"] = e["ratio_to_floor"] >= 0.9
@@ -283,6 +285,12 @@ def goals_of_speed(build, a):
                   f"{res['scalar']['runs_per_s']:.0f} runs/s", flush=True)
         else:
             out["paper_ic_sampled"] = {"available": False, "why": f"{SAMPLED_SPEC} is missing"}
+        # one run in process with the single-run SIMD engine (fxsmc_timed --engine simd)
+        cfg = os.path.join(ROOT, "configs/paper/ffsmc.toml")
+        o = run_json(fx_cmd(build, cfg, [f"simulation.t_final={a.t_final}"], reps=5) + ["--engine", "simd"])
+        out["one_run_simd"] = {"cpu_s": med(o["sim_cpu_s"]), "wall_s": med(o["sim_s"]),
+                               "engine": o.get("engine", "simd")}
+        print(f"goal one run, simd engine: {out['one_run_simd']['cpu_s'] * 1e3:.2f} ms CPU", flush=True)
         if not a.skip_tune:
             tdir = os.path.join(tmp, "tune")
             cmd = [f"{build}/bin/fxsmc", "tune", os.path.join(ROOT, TUNE_SPEC), "--out", tdir, "--force",
@@ -453,6 +461,9 @@ def main():
                 "octave": octave, "octave_over_fxsmc": summary.get("octave-loop", {}).get("ratio_cpu")}
 
     speed = {} if a.skip_goals else goals_of_speed(a.build, a)
+    if "one_run_simd" in speed:
+        speed["one_run_simd"]["python_fastest_over_it"] = (summary["python-fast"]["median_cpu_s"]
+                                                           / speed["one_run_simd"]["cpu_s"])
     goals = {"python_loop_ratio_ge_100": summary["python-loop"]["ratio_cpu"],
              "python_fastest_ratio_ge_100": summary["python-fast"]["ratio_cpu"],
              "octave_ratio_ge_1000": summary.get("octave-loop", {}).get("ratio_cpu"),
@@ -550,9 +561,14 @@ def main():
         if "tune" in speed:
             tu = speed["tune"]
             print(f"    tune              : {tu['wall_s']:7.1f} s (goal <= 10 s: {'met' if tu['met'] else 'missed'})")
+        py = summary["python-fast"]["median_cpu_s"]
         r = summary["python-fast"]["ratio_cpu"]
-        print(f"    one run           : {r:7.0f}x the fastest Python loop (goal >= 100: "
-              f"{'met' if r >= 100 else 'missed'})")
+        print(f"    one run, scalar   : {r:7.1f}x the fastest Python loop")
+        if "one_run_simd" in speed:
+            rs = py / speed["one_run_simd"]["cpu_s"]
+            print(f"    one run, simd     : {rs:7.1f}x the fastest Python loop "
+                  f"({speed['one_run_simd']['cpu_s'] * 1e3:.2f} ms CPU; goal >= 100: "
+                  f"{'met' if rs >= 100 else 'missed'})")
     print(f"wrote {path}")
 
 
