@@ -331,8 +331,8 @@ TEST(LaneImplicit, SwitchStepIsTheScalarStepPerLane) {
 }
 
 // A batch controller with implicit switching: each lane's u1' is the scalar implicit step of the
-// lane's s2 and delta2 (within 64 ulp, above), and every rate agrees with the scalar controller of that
-// lane's run (the batch evaluates its surfaces by exp/log: 1e-12 relative).
+// lane's s2 and delta2 (within 64 ulp, above), and every rate agrees with the scalar controller of
+// that lane's run (the batch evaluates its surfaces by exp/log: 1e-12 relative).
 TEST(LaneImplicit, BatchControllerSolvesEachLaneAsTheScalarController) {
   const double ts = 5e-3;
   for (Method m : {Method::kFfsmc, Method::kFtsmc, Method::kOfsmc}) {
