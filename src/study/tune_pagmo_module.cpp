@@ -45,6 +45,7 @@ struct TuneUdp {
   [[nodiscard]] vector_double fitness(const vector_double& x) const {
     if (rec && rec->on) {
       rec->points.push_back(x);
+      // NOLINTNEXTLINE(modernize-return-braced-init-list): nobj copies, not a 2-element list
       return vector_double(nobj, 1e300);
     }
     return (*batch)({x})[0];

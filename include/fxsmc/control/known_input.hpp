@@ -123,7 +123,8 @@ class BasicKnownInputObserver {
     const V e = x1_ - y;
     const V se = L::sign(e);
     const V acc = a + w_;  // x1'' estimate over the sample
-    V p23, p13;            // |e|^{2/3}, |e|^{1/3}
+    // |e|^{2/3}, |e|^{1/3}: both branches write them
+    V p23, p13;  // NOLINT(cppcoreguidelines-pro-type-member-init)
     if constexpr (kScalar<V>) {
       const V ae = std::abs(e);
       p23 = std::pow(ae, S(2.0) / S(3.0));

@@ -103,6 +103,7 @@ class BasicLevantDifferentiator {
   /// Lane w's constants coef_of(w) (the same n, tau and discretisation in every lane).
   template <class C>
   requires std::is_invocable_v<C, int>
+  // NOLINTNEXTLINE(bugprone-forwarding-reference-overload): constrained to invocables of int
   explicit BasicLevantDifferentiator(C&& coef_of) {
     const LevantCoefficients& k0 = coef_of(0);
     n_ = k0.n;

@@ -100,7 +100,7 @@ struct BatchN {
   }
 #define FXSMC_BATCHN_OP(op)                                                 \
   friend BatchN operator op(const BatchN& a, const BatchN& b) noexcept {    \
-    BatchN o;                                                               \
+    BatchN o; /* NOLINT(cppcoreguidelines-pro-type-member-init): written */ \
     for (std::size_t j = 0; j < a.r.size(); ++j) o.r[j] = a.r[j] op b.r[j]; \
     return o;                                                               \
   }
@@ -110,7 +110,7 @@ struct BatchN {
   FXSMC_BATCHN_OP(/)
 #undef FXSMC_BATCHN_OP
   friend BatchN operator-(const BatchN& a) noexcept {
-    BatchN o;
+    BatchN o;  // NOLINT(cppcoreguidelines-pro-type-member-init): written in full below
     for (std::size_t j = 0; j < a.r.size(); ++j) o.r[j] = -a.r[j];
     return o;
   }
@@ -131,19 +131,19 @@ struct MaskN {
   MaskN() = default;
   explicit MaskN(bool v) { r.fill(M(v)); }
   friend MaskN operator&(const MaskN& a, const MaskN& b) noexcept {
-    MaskN o;
+    MaskN o;  // NOLINT(cppcoreguidelines-pro-type-member-init): written in full below
     for (std::size_t j = 0; j < a.r.size(); ++j) o.r[j] = a.r[j] & b.r[j];
     return o;
   }
 };
 
-#define FXSMC_BATCHN_CMP(op)                                                          \
-  template <class B, int K>                                                           \
-  MaskN<typename B::batch_bool_type, K> operator op(const BatchN<B, K>& a,            \
-                                                    const BatchN<B, K>& b) noexcept { \
-    MaskN<typename B::batch_bool_type, K> o;                                          \
-    for (std::size_t j = 0; j < a.r.size(); ++j) o.r[j] = a.r[j] op b.r[j];           \
-    return o;                                                                         \
+#define FXSMC_BATCHN_CMP(op)                                                                      \
+  template <class B, int K>                                                                       \
+  MaskN<typename B::batch_bool_type, K> operator op(const BatchN<B, K>& a,                        \
+                                                    const BatchN<B, K>& b) noexcept {             \
+    MaskN<typename B::batch_bool_type, K> o; /* NOLINT(cppcoreguidelines-pro-type-member-init) */ \
+    for (std::size_t j = 0; j < a.r.size(); ++j) o.r[j] = a.r[j] op b.r[j];                       \
+    return o;                                                                                     \
   }
 FXSMC_BATCHN_CMP(==)
 FXSMC_BATCHN_CMP(!=)

@@ -122,7 +122,9 @@ class BasicSampledSystem {
     std::array<V, kNx> full;  // NOLINT(cppcoreguidelines-pro-type-member-init): written in full
     full[0] = x[0];
     full[1] = x[1];
-    for (int i = 0; i < kNCtrl; ++i) full[static_cast<std::size_t>(kNPlant + i)] = ctrl_.state()[i];
+    for (int i = 0; i < kNCtrl; ++i) {
+      full[static_cast<std::size_t>(kNPlant) + static_cast<std::size_t>(i)] = ctrl_.state()[i];
+    }
     for_each_checked_joint(0, ev.signals[0], full.data(), f);
   }
 

@@ -57,8 +57,7 @@ void set_simd_cap(std::optional<SimdLevel> cap) noexcept;
       return 1;
     case SimdLevel::kSse2:  // 4 x 2 lanes: 10 % faster than K = 2, 8 % than K = 8
       return 4;
-    case SimdLevel::kAvx2:  // 2 x 4 lanes: K = 4 costs 1.24x, K = 8 2.3x
-      return 2;
+    case SimdLevel::kAvx2:    // 2 x 4 lanes: K = 4 costs 1.24x, K = 8 2.3x
     case SimdLevel::kAvx512:  // 2 x 8 lanes: K = 4 costs 2.0x, K = 8 4.5x (register spills)
       return 2;
   }
@@ -92,16 +91,17 @@ namespace detail {
 /// common code (plants, references, sinks: nothing scalar is compiled for a wider instruction
 /// set); lanes n..W-1 repeat run n-1 and are dropped.
 struct BatchJob {
-  const RunConfig* const* cfgs;
-  int n;
-  const Manipulator* manipulators;       ///< per run, plant.model = "manipulator"
-  const ExpressionPlant* expressions;    ///< per run, plant.model = "expression"
-  const ExpressionReference* reference;  ///< reference.model = "expression" (run 0's)
-  const double* x0;                      ///< per run, its kNx initial values (eq. 34)
-  MetricsSink<1>* metrics;               ///< lanes = W
-  const StopSource* stop;
-  SimStatus* status;         ///< per run
-  std::string* plant_cause;  ///< per run: what its lane's copies of the expression plant recorded
+  const RunConfig* const* cfgs{nullptr};
+  int n{0};
+  const Manipulator* manipulators{nullptr};       ///< per run, plant.model = "manipulator"
+  const ExpressionPlant* expressions{nullptr};    ///< per run, plant.model = "expression"
+  const ExpressionReference* reference{nullptr};  ///< reference.model = "expression" (run 0's)
+  const double* x0{nullptr};                      ///< per run, its kNx initial values (eq. 34)
+  MetricsSink<1>* metrics{nullptr};               ///< lanes = W
+  const StopSource* stop{nullptr};
+  SimStatus* status{nullptr};         ///< per run
+  std::string* plant_cause{nullptr};  ///< per run: what its lane's copies of the expression plant
+                                      ///< recorded
   /// Sampled mode (else nullptr): per run, its controller's configuration (checked) and its
   /// sensor as built (each lane copies its run's: its own noise stream).
   const SampledControllerConfig* sampled{nullptr};
