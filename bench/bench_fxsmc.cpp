@@ -38,8 +38,10 @@ void BM_Rhs(benchmark::State& st) {
 BENCHMARK(BM_Rhs);
 
 // One controller + observer evaluation (eq. 12-15) at a generic point: what each RK4 stage pays
-// besides the plant.
-void BM_ControllerEval(benchmark::State& st) {
+// besides the plant. Pow: the laws' power policy (NativePowers: the scalar engine's calls;
+// PackedPowers<K>: the single-run SIMD engine's groups, core/packed_pow.hpp).
+template <class Pow>
+void controller_eval(benchmark::State& st) {
   const fxsmc::RunConfig cfg = paper("ffsmc");
   const fxsmc::ManipulatorModel model(cfg.plant, cfg.controller.gains.c[0]);
   const fxsmc::ObserverController<fxsmc::ManipulatorModel> ctrl(cfg.controller, model);
@@ -49,10 +51,12 @@ void BM_ControllerEval(benchmark::State& st) {
   double t = 0.3;
   for (auto _ : st) {
     const fxsmc::RefSample ref = cfg.reference(t);
-    benchmark::DoNotOptimize(ctrl.evaluate(fxsmc::Measurement{t, 0.7}, ref, c, est));
+    benchmark::DoNotOptimize(ctrl.evaluate<Pow>(fxsmc::Measurement{t, 0.7}, ref, c, est));
     t += 1e-9;
   }
 }
+
+void BM_ControllerEval(benchmark::State& st) { controller_eval<fxsmc::NativePowers>(st); }
 BENCHMARK(BM_ControllerEval);
 
 /// False (and the benchmark skipped) when this CPU lacks kernel K's instruction set.
@@ -66,24 +70,11 @@ bool cpu_has(benchmark::State& st) {
   return false;
 }
 
-// The same evaluation with the single-run SIMD engine's packed powers (core/packed_pow.hpp):
-// three groups (A: 5 bases, B: 2, C: 1 for the paper's FFSMC), one vector log + exp each.
+// The same evaluation with the single-run SIMD engine's packed powers: three groups (A: 5
+// bases, B: 2, C: 1 for the paper's FFSMC), one vector log + exp each.
 template <class K>
 void BM_ControllerEvalPacked(benchmark::State& st) {
-  if (!cpu_has<K>(st)) return;
-  const fxsmc::RunConfig cfg = paper("ffsmc");
-  const fxsmc::ManipulatorModel model(cfg.plant, cfg.controller.gains.c[0]);
-  const fxsmc::ObserverController<fxsmc::ManipulatorModel> ctrl(cfg.controller, model);
-  fxsmc::CtrlState c;
-  c << 0.5, -0.2, -0.4, 0.3, 0.1, -0.05, 0.02;
-  const fxsmc::DerivativeEstimate est{-0.6, -1.5, 0.0, 0.25};
-  double t = 0.3;
-  for (auto _ : st) {
-    const fxsmc::RefSample ref = cfg.reference(t);
-    benchmark::DoNotOptimize(
-        ctrl.evaluate<fxsmc::PackedPowers<K>>(fxsmc::Measurement{t, 0.7}, ref, c, est));
-    t += 1e-9;
-  }
+  if (cpu_has<K>(st)) controller_eval<fxsmc::PackedPowers<K>>(st);
 }
 BENCHMARK_TEMPLATE(BM_ControllerEvalPacked, fxsmc::PackedSse2);
 BENCHMARK_TEMPLATE(BM_ControllerEvalPacked, fxsmc::PackedAvx2);
