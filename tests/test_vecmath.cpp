@@ -178,7 +178,14 @@ struct Range {
   std::vector<double> (*draw)(std::mt19937_64& g, std::size_t n);
 };
 
-constexpr std::size_t kN = 1'000'000;  // arguments per range (a multiple of 8)
+// Arguments per range (a multiple of 8): 10^6 (the acceptance) in the release build; the
+// sanitizer build (-O0, FXSMC_SANITIZED) checks the same code's memory and UB on 2^14, since
+// its arithmetic is what the release run measured.
+#if defined(FXSMC_SANITIZED)
+constexpr std::size_t kN = 16'384;
+#else
+constexpr std::size_t kN = 1'000'000;
+#endif
 
 std::vector<double> uniform(std::mt19937_64& g, std::size_t n, double lo, double hi) {
   std::uniform_real_distribution<double> u(lo, hi);
