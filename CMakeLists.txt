@@ -75,6 +75,7 @@ set(FXSMC_EXPORT_FILES
     include/fxsmc/control/surfaces.hpp include/fxsmc/control/switching.hpp
     include/fxsmc/core/enum_names.hpp include/fxsmc/core/error.hpp
     include/fxsmc/core/implicit.hpp include/fxsmc/core/lanes.hpp include/fxsmc/core/math.hpp
+    include/fxsmc/core/power_group.hpp
     include/fxsmc/observer/disturbance_observer.hpp include/fxsmc/observer/state_observer.hpp
     include/fxsmc/plant/concepts.hpp include/fxsmc/plant/manipulator.hpp
     include/fxsmc/plant/reference.hpp)
