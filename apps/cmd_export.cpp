@@ -20,6 +20,7 @@ Command add_export(CLI::App& app) {
   auto out = std::make_shared<std::string>();
   auto scalar = std::make_shared<std::string>("double");
   auto force = std::make_shared<bool>(false);
+  auto joint = std::make_shared<std::string>();
   CLI::App* sub = app.add_subcommand(
       "export",
       "Write the deployable controller of a sampled-mode configuration as C/C++ sources for "
@@ -35,12 +36,16 @@ Command add_export(CLI::App& app) {
   sub->add_option("--scalar", *scalar, "The controller's arithmetic on the target")
       ->check(CLI::IsMember({"double", "float"}))
       ->capture_default_str();
+  sub->add_option("--joint", *joint,
+                  "The joint of a multi-joint configuration (two-link, urdf) to export: its "
+                  "name or number 1..N");
   sub->add_flag("--force", *force,
                 "Write into a non-empty folder that is not an fxsmc output folder");
-  return {sub, [config, sets, out, scalar, force] {
+  return {sub, [config, sets, out, scalar, force, joint] {
             const RunConfig cfg = load_config(*config, *sets);
             ExportOptions opt;
             opt.scalar = *scalar == "float" ? ExportScalar::kFloat : ExportScalar::kDouble;
+            opt.joint = *joint;
             const ExportResult r = export_controller(cfg, opt);  // refusals before any file
             prepare_output_dir(*out, *force);
             for (const std::string& w : r.warnings)

@@ -11,7 +11,11 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
+#include <map>
+#include <memory>
 #include <optional>
+#include <set>
 #include <sstream>
 #include <string>
 #include <type_traits>
@@ -20,6 +24,7 @@
 #include "fxsmc/core/error.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/output.hpp"
+#include "fxsmc/study/arm_controller.hpp"
 #include "fxsmc/study/export.hpp"
 #include "fxsmc/study/run.hpp"
 #include "fxsmc/study/system.hpp"
@@ -216,6 +221,110 @@ INSTANTIATE_TEST_SUITE_P(
       return n;
     });
 
+namespace {
+
+/// Replays y through the exported folder in dir (built for the host) and returns its u; the
+/// allocation count of the updates in *allocs.
+std::vector<double> replay_on_host(const fs::path& dir, const std::vector<double>& y) {
+  write_y(dir / "y.txt", y);
+  if (!build_replay(dir)) return {};
+  if (sh((dir / "replay").string() + " " + (dir / "y.txt").string() + " " +
+         (dir / "u.txt").string() + " > " + (dir / "replay.json").string()) != 0) {
+    return {};
+  }
+  return read_u(dir / "u.txt");
+}
+
+/// A measurement sequence about `offset`: the reference's motion plus a deterministic
+/// pseudo-noise of 1e-4 rad (any sequence serves a replay; a recorded one for the firmware).
+std::vector<double> synthetic_y(double offset, std::size_t n) {
+  std::vector<double> y(n);
+  std::uint32_t s = 12345U;
+  for (std::size_t k = 0; k < n; ++k) {
+    s = s * 1664525U + 1013904223U;  // Numerical Recipes' LCG
+    const double noise = (static_cast<double>(s >> 8) / 16777216.0 - 0.5) * 2e-4;
+    const double t = static_cast<double>(k) * 1e-3;
+    y[k] = offset + 0.3 * std::cos(3.141592653589793 * t) + 0.05 * std::sin(7.0 * t) + noise;
+  }
+  return y;
+}
+
+}  // namespace
+
+// A URDF robot's joint with the per-joint "fixed" model (and plant.delta1 / delta2 expressions,
+// translated): the exported joint controller returns, to the bit, the torque the library's arm
+// controller gives that joint (tau = v with the fixed model; no actuator limit).
+TEST(ExportUrdf, AJointOfTheFixedModelReplaysTheArmControllerToTheBit) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "builds the exported folder with the host compiler (the release build runs it)";
+#endif
+  const RunConfig cfg = load_config(
+      std::string(FXSMC_SOURCE_DIR) + "/configs/robots/planar3.toml",
+      {"plant.nominal=\"fixed\"", "simulation.controller_mode=\"sampled\"",
+       "simulation.sample_time=0.001", "simulation.derivatives=\"known-input\"",
+       "known_input.lipschitz=20.0",
+       "plant.delta1=[\"0.5*(abs(xhat2)+2)\", \"0.5*(abs(xhat2)+2)+0.1*abs(sin(x1))\", "
+       "\"1\"]"});
+  const int joint = 1;  // joint2: the one with the translated delta1
+  const std::vector<double> y = synthetic_y(-0.5, 1500);
+  std::unique_ptr<ArmController> arm = make_arm_controller(cfg);
+  std::vector<double> u_lib;
+  const double q_others[3] = {0.6, 0.0, 1.1};
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    double q[3] = {q_others[0], y[k], q_others[2]};
+    double tau[3] = {0.0, 0.0, 0.0};
+    arm->update(static_cast<double>(k) * arm->sample_time(), q, tau);
+    u_lib.push_back(tau[joint]);
+  }
+  ExportOptions opt;
+  opt.joint = "joint2";
+  const fs::path dir = fresh_dir("urdf_joint2");
+  write_folder(export_controller(cfg, opt), dir);
+  const std::vector<double> u = replay_on_host(dir, y);
+  ASSERT_EQ(u.size(), u_lib.size()) << dir;
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    ASSERT_EQ(std::memcmp(&u[k], &u_lib[k], sizeof(double)), 0)
+        << "tick " << k << ": exported " << u[k] << ", library " << u_lib[k];
+  }
+  fs::remove_all(dir);
+}
+
+// A model that needs DART at every sample is refused, with the reason; so is a missing --joint.
+TEST(ExportUrdf, RefusesTheDartModelsAndAMissingJoint) {
+  const std::string c = std::string(FXSMC_SOURCE_DIR) + "/configs/robots/planar3.toml";
+  const std::vector<std::string> sampled_mode = {"simulation.controller_mode=\"sampled\"",
+                                                 "simulation.sample_time=0.001"};
+  for (const char* nominal : {"diagonal", "computed-torque"}) {
+    std::vector<std::string> sets = sampled_mode;
+    sets.push_back(fmt::format("plant.nominal=\"{}\"", nominal));
+    ExportOptions opt;
+    opt.joint = "1";
+    try {
+      (void)export_controller(load_config(c, sets), opt);
+      ADD_FAILURE() << nominal << " was exported";
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("DART does not run on a microcontroller"),
+                std::string::npos)
+          << e.what();
+    }
+  }
+  std::vector<std::string> sets = sampled_mode;
+  sets.emplace_back("plant.nominal=\"fixed\"");
+  const fs::path dir = fs::temp_directory_path() / "fxsmc_test_export_nojoint";
+  fs::remove_all(dir);
+  std::vector<std::string> args = {FXSMC_CLI, "export", c, "--out", dir.string()};
+  for (const std::string& s : sets) {
+    args.emplace_back("--set");
+    args.push_back(s);
+  }
+  const auto r = fxsmc::test::run_cli(args);
+  EXPECT_TRUE(r.exited && r.code == 2) << r.describe();
+  EXPECT_NE(r.err.find("--joint = (not given) is required for a 3-joint configuration"),
+            std::string::npos)
+      << r.err;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
 // Refusals: the CLI's message naming the key, exit 2, nothing written.
 TEST(Export, RefusesContinuousModeAndWritesNothing) {
   const fs::path dir = fs::temp_directory_path() / "fxsmc_test_export_refused";
@@ -296,11 +405,72 @@ constexpr Target kM4{"m4", "mps2-an386",
                      "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard"};
 constexpr Target kM7{"m7", "mps2-an500", "-mcpu=cortex-m7 -mthumb -mfpu=fpv5-d16 -mfloat-abi=hard"};
 
+
+/// The worst stack of fxsmc_ctrl_update by static analysis: the deepest path through the call
+/// graph GCC writes with -fcallgraph-info=su (each function's frame from -fstack-usage), over
+/// the functions of fxsmc_ctrl.cpp; the library functions it reaches outside that file (libm,
+/// the soft-float helpers) have no frame in it and are named in `outside`.
+struct StaticStack {
+  long bytes{-1};
+  bool bounded{true};  ///< false: a dynamic frame or recursion on the path
+  std::vector<std::string> outside;
+};
+StaticStack static_stack(const fs::path& ci, const std::string& root) {
+  std::ifstream in(ci);
+  std::map<std::string, long> frame;
+  std::map<std::string, bool> dynamic;
+  std::map<std::string, std::vector<std::string>> calls;
+  std::string line;
+  const auto field = [](const std::string& l, const std::string& key) {
+    const std::size_t a = l.find(key + ": \"");
+    if (a == std::string::npos) return std::string();
+    const std::size_t b = a + key.size() + 3;
+    return l.substr(b, l.find('"', b) - b);
+  };
+  while (std::getline(in, line)) {
+    if (line.rfind("node:", 0) == 0) {
+      const std::string t = field(line, "title");
+      const std::size_t at = line.rfind("\\n");
+      const std::size_t by = line.find(" bytes (", at == std::string::npos ? 0 : at);
+      if (at != std::string::npos && by != std::string::npos) {
+        frame[t] = std::stol(line.substr(at + 2, by - at - 2));
+        dynamic[t] = line.find("bytes (static)", by) == std::string::npos;
+      }
+    } else if (line.rfind("edge:", 0) == 0) {
+      calls[field(line, "sourcename")].push_back(field(line, "targetname"));
+    }
+  }
+  StaticStack r;
+  std::set<std::string> outside, on_path;
+  std::map<std::string, long> memo;
+  const std::function<long(const std::string&)> depth = [&](const std::string& f) -> long {
+    if (!frame.contains(f)) {
+      outside.insert(f);
+      return 0;
+    }
+    if (memo.contains(f)) return memo[f];
+    if (on_path.contains(f)) {
+      r.bounded = false;  // recursion
+      return 0;
+    }
+    on_path.insert(f);
+    if (dynamic[f]) r.bounded = false;
+    long deepest = 0;
+    for (const std::string& g : calls[f]) deepest = std::max(deepest, depth(g));
+    on_path.erase(f);
+    return memo[f] = frame[f] + deepest;
+  };
+  if (frame.contains(root)) r.bytes = depth(root);
+  r.outside.assign(outside.begin(), outside.end());
+  return r;
+}
+
 struct Figures {
   bool ran{false};
   std::vector<double> u;
   std::string json;  ///< replay's line: updates, instructions_per_update, stack_bytes
   std::string size;  ///< arm-none-eabi-size of fxsmc_ctrl.o
+  StaticStack stack;  ///< fxsmc_ctrl_update's worst path by static analysis
 };
 
 /// Exports cfg with `scalar`, builds it with arm-none-eabi-g++ for `t` (the folder's flags plus
@@ -309,14 +479,16 @@ Figures run_on(const Target& t, const RunConfig& cfg, ExportScalar scalar,
                const std::vector<double>& y) {
   Figures f;
   const fs::path dir = fresh_dir(fmt::format("{}_{}", t.name, to_string(scalar)));
-  write_folder(export_controller(cfg, {scalar}), dir);
+  ExportOptions opt;
+  opt.scalar = scalar;
+  write_folder(export_controller(cfg, opt), dir);
   write_y(dir / "y.txt", y);
   const std::string fw = std::string(FXSMC_SOURCE_DIR) + "/tests/firmware";
   const std::string d = dir.string();
   const std::string cpu = t.cpu;
   const std::string cxxflags =
       "-std=c++20 -O2 -fno-exceptions -fno-rtti -ffp-contract=off -fno-math-errno "
-      "-ffunction-sections -fdata-sections -fstack-usage -DEIGEN_NO_DEBUG -DEIGEN_DONT_VECTORIZE "
+      "-ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su -DEIGEN_NO_DEBUG -DEIGEN_DONT_VECTORIZE "
       "-DEIGEN_DONT_ALIGN_STATICALLY -I" +
       d + " -I" + d + "/include -isystem " FXSMC_EIGEN_DIR;
   const bool built =
@@ -329,6 +501,7 @@ Figures run_on(const Target& t, const RunConfig& cfg, ExportScalar scalar,
       sh("cd " + d + " && arm-none-eabi-g++ " + cpu + " startup.o replay.o fxsmc_ctrl.o -T " + fw +
          "/mps2.ld --specs=rdimon.specs -Wl,--gc-sections -o replay.elf") == 0;
   if (!built) return f;
+  f.stack = static_stack(dir / "fxsmc_ctrl.ci", "fxsmc_ctrl_update");
   if (sh("cd " + d + " && arm-none-eabi-size fxsmc_ctrl.o > size.txt") == 0) {
     std::ifstream s(dir / "size.txt");
     f.size.assign(std::istreambuf_iterator<char>(s), std::istreambuf_iterator<char>());
@@ -385,22 +558,29 @@ TEST_F(ExportFirmware, CortexM4AndM7AgainstTheHostLibrary) {
   };
   const Case cases[] = {
       // newlib's double libm (fdlibm) and glibc's differ in the last bit of some pow/sin results;
-      // the chattering laws carry that through 2000 updates
-      {kM7, ExportScalar::kDouble, 1e-9},
+      // the chattering laws carry that through 2000 updates (measured 1.5e-16)
+      {kM7, ExportScalar::kDouble, 1e-13},
       // double on the Cortex-M4 is software floating point: the same IEEE results as the M7
-      {kM4, ExportScalar::kDouble, 1e-9},
+      {kM4, ExportScalar::kDouble, 1e-13},
       // single precision: 2^-24 relative per operation, grown by the laws' powers and the
-      // chattering switch (docs/deploy.md states the measured figure)
-      {kM4, ExportScalar::kFloat, 1e-2},
-      {kM7, ExportScalar::kFloat, 1e-2},
+      // chattering switch (measured 5.7e-7; docs/deploy.md)
+      {kM4, ExportScalar::kFloat, 1e-5},
+      {kM7, ExportScalar::kFloat, 1e-5},
   };
   for (const Case& c : cases) {
     const Figures f = run_on(c.t, cfg, c.s, y);
     ASSERT_TRUE(f.ran) << c.t.name << " " << to_string(c.s);
     ASSERT_EQ(f.u.size(), ref.size());
     const double dev = rel_dev(f.u, ref);
-    std::printf("firmware %s %s: max|du|/max|u| = %.3g; %s; size: %s\n", c.t.name,
-                std::string(to_string(c.s)).c_str(), dev, f.json.c_str(), f.size.c_str());
+    std::string outside;
+    for (const std::string& o : f.stack.outside) outside += (outside.empty() ? "" : " ") + o;
+    std::printf(
+        "firmware %s %s: max|du|/max|u| = %.3g; %s; static stack of fxsmc_ctrl_update %ld B "
+        "(%s; plus the frames of: %s); size: %s\n",
+        c.t.name, std::string(to_string(c.s)).c_str(), dev, f.json.c_str(), f.stack.bytes,
+        f.stack.bounded ? "bounded" : "NOT bounded", outside.c_str(), f.size.c_str());
+    EXPECT_GT(f.stack.bytes, 0) << "no call graph for fxsmc_ctrl_update";
+    EXPECT_TRUE(f.stack.bounded) << "a dynamic frame or recursion under fxsmc_ctrl_update";
     EXPECT_LE(dev, c.bound) << c.t.name << " " << to_string(c.s);
     EXPECT_NE(f.json.find("\"set_gains_refused\""), std::string::npos) << f.json;
   }

@@ -1,8 +1,11 @@
 #include "fxsmc/study/export.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
+#include <charconv>
+#include <memory>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -11,9 +14,12 @@
 
 #include "fxsmc/control/sampled_controller.hpp"
 #include "fxsmc/core/error.hpp"
+#include "fxsmc/plant/expression.hpp"
 #include "fxsmc/plant/manipulator.hpp"
 #include "fxsmc/plant/reference.hpp"
 #include "fxsmc/sim/sampled.hpp"
+#include "fxsmc/study/arm_controller.hpp"
+#include "fxsmc/study/export_expr.hpp"
 #include "fxsmc/study/system.hpp"
 
 namespace fxsmc {
@@ -160,8 +166,73 @@ std::string c_header_config(const SampledControllerConfig& s, ExportScalar scala
       lit(s.sample_time), lit(u_max), state_size);
 }
 
-std::string cpp_config(const SampledControllerConfig& s, const ManipulatorParams& p,
-                       const SinusoidReference& r, ExportScalar scalar, double u_max,
+/// What the exported folder bakes in besides the controller's configuration: the model and the
+/// reference as C++ (each defines a type and a factory), and how they were obtained.
+struct Deployment {
+  SampledControllerConfig scfg;
+  /// Defines `using Model = ...;` and `inline Model model(double c1)`.
+  std::string model_code;
+  /// Defines `using Reference = ...;` and `inline Reference reference()`.
+  std::string reference_code;
+  /// The argument make_controller gives model(): the gains' c1 where the model's delta2 follows
+  /// the gains (a single-joint plant), a constant where it does not (a URDF joint).
+  std::string model_c1;
+  std::string what;  ///< the plant and joint, for the README
+};
+
+/// The manipulator-form model of eq. (33), (36) from a host model's coefficients; delta1 /
+/// delta2 replaced by translated expressions where given.
+std::string manipulator_model_code(const ManipulatorCoefficients& k, const std::string& delta1,
+                                   const std::string& delta2, const ExprConstants& constants) {
+  std::string coeffs = fmt::format(
+      "  fxsmc::ManipulatorCoefficients k{{}};\n"
+      "  k.theta1 = {};  // -B/J\n  k.theta2 = {};  // -MGL/J\n  k.inv_j = {};  // 1/J\n"
+      "  k.eta = {};\n  k.d_dot_bound = {};\n  k.c1 = c1;\n",
+      lit(k.theta1), lit(k.theta2), lit(k.inv_j), lit(k.eta), lit(k.d_dot_bound));
+  if (delta1.empty() && delta2.empty()) {
+    return "/// The designer's model of eq. (33), (36) (the host model's coefficients).\n"
+           "using Model = fxsmc::BasicManipulatorModel<Scalar>;\n"
+           "inline Model model(double c1) {\n" +
+           coeffs + "  return Model(k);\n}\n";
+  }
+  const std::vector<std::string> vars{"t", "x1", "xhat2"};
+  const auto body = [&](const std::string& text, const char* own) {
+    return text.empty() ? std::string(own) : "return " + expr_to_cpp(text, vars, constants) + ";";
+  };
+  return fmt::format(
+      "/// The designer's model: f, g of eq. (33) from the host model's coefficients; delta1,\n"
+      "/// delta2 the configuration's expressions (plant.delta1 = \"{}\", plant.delta2 = \"{}\"),\n"
+      "/// translated by fxsmc export.\n"
+      "struct Model {{\n"
+      "  fxsmc::BasicManipulatorModel<Scalar> m;\n"
+      "  [[nodiscard]] Scalar f(double t, Scalar x1, Scalar x2) const noexcept {{\n"
+      "    return m.f(t, x1, x2);\n  }}\n"
+      "  [[nodiscard]] Scalar g(double t, Scalar x1) const noexcept {{ return m.g(t, x1); }}\n"
+      "  [[nodiscard]] Scalar delta1([[maybe_unused]] double t, [[maybe_unused]] Scalar x1,\n"
+      "                              [[maybe_unused]] Scalar xhat2) const noexcept {{\n"
+      "    using V = Scalar;\n    {}\n  }}\n"
+      "  [[nodiscard]] Scalar delta2([[maybe_unused]] double t, [[maybe_unused]] Scalar x1,\n"
+      "                              [[maybe_unused]] Scalar xhat2) const noexcept {{\n"
+      "    using V = Scalar;\n    {}\n  }}\n"
+      "  [[nodiscard]] Scalar eta() const noexcept {{ return m.eta(); }}\n"
+      "}};\n"
+      "inline Model model(double c1) {{\n{}  return Model{{fxsmc::BasicManipulatorModel<Scalar>(k)}};\n}}\n",
+      delta1, delta2, body(delta1, "return m.delta1(t, x1, xhat2);"),
+      body(delta2, "return m.delta2(t, x1, xhat2);"), coeffs);
+}
+
+std::string sinusoid_reference_code(const SinusoidReference& r) {
+  return fmt::format(
+      "/// The reference x1d = offset + amplitude cos(omega t + phase) (eq. 34).\n"
+      "using Reference = fxsmc::SinusoidReference;\n"
+      "inline Reference reference() {{\n"
+      "  Reference r{{}};\n"
+      "  r.amplitude = {};\n  r.omega = {};\n  r.phase = {};\n  r.offset = {};\n"
+      "  return r;\n}}\n",
+      lit(r.amplitude), lit(r.omega), lit(r.phase), lit(r.offset));
+}
+
+std::string cpp_config(const Deployment& d, ExportScalar scalar, double u_max,
                        const std::string& source) {
   const bool f = scalar == ExportScalar::kFloat;
   std::string rules;
@@ -171,14 +242,15 @@ std::string cpp_config(const SampledControllerConfig& s, const ManipulatorParams
       "// fxsmc exported controller: the exported configuration, baked in as the library's own\n"
       "// structs (the values `fxsmc simulate` runs). Generated by `fxsmc export` from {} - do\n"
       "// not edit (export again). SPDX-License-Identifier: BSD-3-Clause (LICENSE).\n"
+      "// plant: {}\n"
       "#pragma once\n\n"
+      "#include <cmath>\n\n"
       "#include \"fxsmc/control/sampled_controller.hpp\"\n"
       "#include \"fxsmc/plant/manipulator.hpp\"\n"
       "#include \"fxsmc/plant/reference.hpp\"\n\n"
       "namespace fxsmc_export {{\n\n"
-      "using Scalar = {};\n"
-      "using Model = fxsmc::BasicManipulatorModel<Scalar>;\n"
-      "using Reference = fxsmc::SinusoidReference;\n"
+      "using Scalar = {};\n\n"
+      "{}\n{}\n"
       "using Controller = fxsmc::BasicSampledController<Model, Reference, Scalar>;\n\n"
       "inline constexpr double kSampleTime = {};  // Ts, s\n"
       "inline constexpr double kUMax = {};  // [actuator] u_max (0: none)\n\n"
@@ -186,28 +258,18 @@ std::string cpp_config(const SampledControllerConfig& s, const ManipulatorParams
       "inline fxsmc::SampledControllerConfig config() {{\n"
       "  fxsmc::SampledControllerConfig c{{}};\n{}"
       "  return c;\n}}\n\n"
-      "/// The designer's model of eq. (33), (36): the nominal J, B, MGL, eta, |d'| bound; c1\n"
-      "/// (gains.c[0]).\n"
-      "inline Model model(double c1) {{\n"
-      "  fxsmc::ManipulatorParams p{{}};\n"
-      "  p.J = {};\n  p.B = {};\n  p.MGL = {};\n  p.eta = {};\n  p.d_dot_bound = {};\n"
-      "  return Model(p, c1);\n}}\n\n"
-      "/// The reference x1d = offset + amplitude cos(omega t + phase) (eq. 34).\n"
-      "inline Reference reference() {{\n"
-      "  Reference r{{}};\n"
-      "  r.amplitude = {};\n  r.omega = {};\n  r.phase = {};\n  r.offset = {};\n"
-      "  return r;\n}}\n\n"
+      "/// The model the controller with gains g uses (c1 enters delta2, eq. 36).\n"
+      "inline Model model_for([[maybe_unused]] const fxsmc::Gains& g) {{ return model({}); }}\n\n"
       "/// The controller of cfg, checked on the host by fxsmc export (no exception here).\n"
       "inline Controller make_controller(const fxsmc::SampledControllerConfig& cfg) {{\n"
-      "  return Controller(cfg, model(cfg.controller.gains.c[0]), reference(),\n"
-      "                    fxsmc::Unchecked{{}});\n}}\n\n"
+      "  return Controller(cfg, model_for(cfg.controller.gains), reference(), "
+      "fxsmc::Unchecked{{}});\n}}\n\n"
       "/// fxsmc_ctrl_rule(code): the rules of the gains in fxsmc::check_gains' order.\n"
       "inline constexpr int kRuleCount = {};\n"
       "inline constexpr const char* kRuleText[kRuleCount] = {{\n{}}};\n\n"
       "}}  // namespace fxsmc_export\n",
-      source, f ? "float" : "double", lit(s.sample_time), lit(u_max), config_body(s), lit(p.J),
-      lit(p.B), lit(p.MGL), lit(p.eta), lit(p.d_dot_bound), lit(r.amplitude), lit(r.omega),
-      lit(r.phase), lit(r.offset), texts.size(), rules);
+      source, d.what, f ? "float" : "double", d.model_code, d.reference_code,
+      lit(d.scfg.sample_time), lit(u_max), config_body(d.scfg), d.model_c1, texts.size(), rules);
 }
 
 /// The folder's CMakeLists.txt: a static library of the controller (host or cross compiler).
@@ -249,8 +311,9 @@ std::string makefile() {
          "clean:\n\trm -f fxsmc_ctrl.o libfxsmc_ctrl.a\n\n.PHONY: clean\n";
 }
 
-std::string readme(const RunConfig& cfg, const SampledControllerConfig& s, ExportScalar scalar,
+std::string readme(const RunConfig& cfg, const Deployment& d, ExportScalar scalar,
                    std::size_t state_size) {
+  const SampledControllerConfig& s = d.scfg;
   return fmt::format(
       "# fxsmc exported controller\n\n"
       "Written by `fxsmc export` from `{}`: the deployable controller of fxsmc's sampled mode "
@@ -258,6 +321,7 @@ std::string readme(const RunConfig& cfg, const SampledControllerConfig& s, Expor
       "configuration's gains, sample time, reference and derivative source baked in "
       "(`fxsmc_ctrl_config.hpp`). BSD-3-Clause (`LICENSE`).\n\n"
       "| | |\n|---|---|\n"
+      "| plant | {} |\n"
       "| method | {} |\n| derivative source | {} |\n| switching | {} |\n"
       "| sample time Ts | {} s |\n| arithmetic | {} |\n| state | {} bytes (`fxsmc_ctrl`) |\n\n"
       "## Use\n\n```c\n#include \"fxsmc_ctrl.h\"\nstatic fxsmc_ctrl ctrl;\n"
@@ -281,8 +345,119 @@ std::string readme(const RunConfig& cfg, const SampledControllerConfig& s, Expor
       "```\nmake CXX=arm-none-eabi-g++ AR=arm-none-eabi-ar "
       "CPUFLAGS=\"-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard\"\n```\n"
       "or `add_subdirectory()` this folder and link `fxsmc_ctrl`.\n",
-      cfg.source, to_string(s.controller.method), to_string(s.controller.derivatives),
+      cfg.source, d.what, to_string(s.controller.method), to_string(s.controller.derivatives),
       to_string(s.switching), lit(s.sample_time), to_string(scalar), state_size);
+}
+
+}  // namespace
+
+namespace {
+
+/// The single-joint controller of cfg as the one builder makes it (study/system.hpp).
+template <class P>
+SampledControllerConfig built_config(const P& plant, const RunConfig& cfg,
+                                     ManipulatorCoefficients* coefficients) {
+  std::optional<SampledControllerConfig> scfg;
+  with_system(plant, cfg, [&](auto& sys, const auto& /*x0*/) {
+    if constexpr (IsSampledSystem<std::decay_t<decltype(sys)>>::value) {
+      scfg = sys.controller().config();
+      if constexpr (std::is_same_v<P, Manipulator>) {
+        if (coefficients != nullptr) *coefficients = sys.controller().model().coefficients();
+      }
+    }
+  });
+  if (!scfg) throw std::logic_error("fxsmc export: no sampled controller was built");
+  return *scfg;
+}
+
+/// Index of the joint `--joint` names (a name of plant.joints / the arm's joints, or 1..N).
+int pick_joint(const RunConfig& cfg, const std::string& joint, const std::vector<std::string>& names) {
+  const auto n = static_cast<int>(names.size());
+  const std::string list = fmt::format("{}", fmt::join(names, ", "));
+  if (joint.empty()) {
+    if (n == 1) return 0;
+    throw ConfigError({{"--joint", "(not given)",
+                        fmt::format("is required for a {}-joint configuration: the exported "
+                                    "controller is one joint's (one drive's microcontroller); "
+                                    "name one of {} or give its number 1..{}",
+                                    n, list, n),
+                        cfg.source}});
+  }
+  for (int i = 0; i < n; ++i) {
+    if (names[static_cast<std::size_t>(i)] == joint) return i;
+  }
+  int k = 0;
+  const char* end = joint.data() + joint.size();
+  const auto [ptr, ec] = std::from_chars(joint.data(), end, k);
+  if (ec == std::errc{} && ptr == end && k >= 1 && k <= n) return k - 1;
+  throw ConfigError({{"--joint", quoted(joint),
+                      fmt::format("is not a joint of this configuration: name one of {} or give "
+                                  "its number 1..{}",
+                                  list, n),
+                      cfg.source}});
+}
+
+Deployment single_joint(const RunConfig& cfg) {
+  Deployment d;
+  switch (cfg.plant_kind) {
+    case PlantKind::kManipulator: {
+      const Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
+      ManipulatorCoefficients k;
+      d.scfg = built_config(plant, cfg, &k);
+      d.model_code = manipulator_model_code(k, "", "", {});
+      d.what = "the built-in manipulator (eq. 31-36)";
+      break;
+    }
+    case PlantKind::kExpression: {
+      const ExpressionPlantSpec& e = cfg.expression_plant;
+      d.scfg = built_config(make_expression_plant(e, expression_probe(cfg)), cfg, nullptr);
+      d.model_code = expression_model_cpp(e, "Model") +
+                     "inline Model model(double /*c1*/) { return Model{}; }\n";
+      d.what = "the configuration's expressions (plant.f, plant.g, plant.delta1, "
+               "plant.delta2), translated";
+      break;
+    }
+    default:
+      throw std::logic_error("fxsmc export: not a single-joint plant");
+  }
+  d.model_c1 = "g.c[0]";
+  if (cfg.reference_kind == ReferenceKind::kExpression) {
+    d.reference_code = expression_reference_cpp(cfg.expression_reference, "Reference") +
+                       "inline Reference reference() { return Reference{}; }\n";
+  } else {
+    d.reference_code = sinusoid_reference_code(cfg.reference);
+  }
+  return d;
+}
+
+Deployment arm_joint(const RunConfig& cfg, const std::string& joint) {
+  std::vector<std::string> names;
+  if (cfg.plant_kind == PlantKind::kUrdf) {
+    if (cfg.urdf.nominal != UrdfNominal::kFixed) {
+      refuse(cfg, "plant.nominal", quoted(to_string(cfg.urdf.nominal)),
+             "cannot be exported: its input map evaluates the robot's mass matrix and bias "
+             "forces with DART at every sample, and DART does not run on a microcontroller; "
+             "export the per-joint model plant.nominal = \"fixed\"");
+    }
+    names = cfg.urdf.names;
+  } else {
+    names = {"joint1", "joint2"};
+  }
+  const int i = pick_joint(cfg, joint, names);
+  const std::unique_ptr<ArmController> arm = make_arm_controller(cfg);
+  const JointDeployment j = arm->deployment(i);
+  Deployment d;
+  d.scfg = j.config;
+  d.model_code = manipulator_model_code(j.model, j.delta1, j.delta2,
+                                        cfg.expression_plant.constants);
+  // the model's c1 is the one the arm's model was built with (study/run_urdf.cpp: [gains].c1;
+  // the two-link arm: the joint's), whatever gains set_gains brings
+  d.model_c1 = lit(j.model.c1);
+  d.reference_code = sinusoid_reference_code(j.reference);
+  d.what = fmt::format("joint {} ({} of {}) of {}, its per-joint fixed model",
+                       names[static_cast<std::size_t>(i)], i + 1, names.size(),
+                       cfg.plant_kind == PlantKind::kUrdf ? cfg.urdf.file : "the two-link arm");
+  return d;
 }
 
 }  // namespace
@@ -297,15 +472,12 @@ ExportResult export_controller(const RunConfig& cfg, const ExportOptions& opt) {
     refuse(cfg, "simulation.derivatives", "\"oracle\"",
            "cannot be exported: the oracle reads the true x2 and d, which a target does not have");
   }
-  if (cfg.plant_kind != PlantKind::kManipulator) {
-    refuse(cfg, "plant.model", quoted(to_string(cfg.plant_kind)),
-           "cannot be exported yet: fxsmc export writes the built-in manipulator's controller "
-           "(plant.model = \"manipulator\")");
-  }
-  if (cfg.reference_kind != ReferenceKind::kPaper) {
-    refuse(cfg, "reference.model", quoted(to_string(cfg.reference_kind)),
-           "cannot be exported yet: fxsmc export writes the sinusoid reference "
-           "(reference.model = \"paper\")");
+  const bool multi = is_multi_joint(cfg);
+  if (!multi && !opt.joint.empty() && opt.joint != "1") {
+    throw ConfigError({{"--joint", quoted(opt.joint),
+                        "applies to a multi-joint configuration (plant.model = \"two-link\" or "
+                        "\"urdf\"); this one has one joint",
+                        cfg.source}});
   }
   ExportResult res;
   const bool noisy = cfg.extras.measurement.noise != NoiseKind::kNone;
@@ -315,36 +487,24 @@ ExportResult export_controller(const RunConfig& cfg, const ExportOptions& opt) {
         "amplify the noise by 1/Ts (x1') and 1/Ts^2 (x1''), and u chatters with it "
         "(docs/tuning.md); \"known-input\" or \"levant\" is the deployable choice");
   }
-  // The controller the simulation builds for cfg (the one builder, study/system.hpp): its laws,
-  // Ts = M h, the derivative source's parameters, its initial state and the switching.
-  std::optional<SampledControllerConfig> scfg;
-  std::size_t state_size = 0;
-  const Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
-  with_system(plant, cfg, [&](auto& sys, const auto& /*x0*/) {
-    if constexpr (IsSampledSystem<std::decay_t<decltype(sys)>>::value) {
-      scfg = sys.controller().config();
-      state_size = sizeof(sys.controller());
-    }
-  });
-  if (!scfg) throw std::logic_error("fxsmc export: no sampled controller was built");
+  const Deployment d = multi ? arm_joint(cfg, opt.joint) : single_joint(cfg);
   // The C state holds the controller, its gains (double), u held, status and a flag; rounded up
-  // to 16 bytes with room for a target whose alignment differs.
+  // to 16 bytes with room for a target whose alignment differs. The manipulator-form model and
+  // the sinusoid are the largest a controller holds (translated expressions hold no data).
+  const std::size_t state_size = sizeof(SampledController<ManipulatorModel, SinusoidReference>);
   const std::size_t size = (state_size + sizeof(Gains) + 64 + 15) / 16 * 16;
   const double u_max = cfg.extras.actuator.u_max;
   const std::string src = cfg.source.empty() ? "a configuration" : cfg.source;
-  res.files.push_back(
-      {"fxsmc_ctrl_config.h", c_header_config(*scfg, opt.scalar, size, u_max, src)});
-  res.files.push_back({"fxsmc_ctrl_config.hpp",
-                       cpp_config(*scfg, cfg.plant, cfg.reference, opt.scalar, u_max, src)});
+  res.files.push_back({"fxsmc_ctrl_config.h", c_header_config(d.scfg, opt.scalar, size, u_max, src)});
+  res.files.push_back({"fxsmc_ctrl_config.hpp", cpp_config(d, opt.scalar, u_max, src)});
   res.files.push_back({"CMakeLists.txt", cmake_lists()});
   res.files.push_back({"Makefile", makefile()});
-  res.files.push_back({"README.md", readme(cfg, *scfg, opt.scalar, size)});
+  res.files.push_back({"README.md", readme(cfg, d, opt.scalar, size)});
   for (const EmbeddedFile& e : embedded_controller_sources()) {
     std::string path(e.path);
     // the ABI's own files sit at the top of the folder, the library's keep their include paths
     const std::string abi = "src/study/export_abi/";
     if (path.rfind(abi, 0) == 0) path = path.substr(abi.size());
-    if (path == "LICENSE") path = "LICENSE";
     res.files.push_back({path, std::string(e.text)});
   }
   return res;

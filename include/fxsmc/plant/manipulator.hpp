@@ -10,6 +10,7 @@
 
 #include <cmath>
 #include <optional>
+#include <type_traits>
 
 #include "fxsmc/core/enum_names.hpp"
 #include "fxsmc/core/lanes.hpp"
@@ -53,14 +54,40 @@ struct ManipulatorParams {
   return s;
 }
 
+/// The numbers a manipulator model evaluates (eq. 33, 36): theta1 = -B/J, theta2 = -MGL/J, 1/J,
+/// eta, the |d'| bound and c1, each computed once in double. fxsmc export writes them out so the
+/// target's model is the host's to the bit.
+struct ManipulatorCoefficients {
+  double theta1{-2.0};
+  double theta2{-10.0};
+  double inv_j{1.0};
+  double eta{1.0};
+  double d_dot_bound{1.1};
+  double c1{1e-4};
+};
+
 /// What the designer knows of the manipulator (eq. 33, 36). c1 enters delta2 through eq. (36).
-/// V = double: one run; a batch (core/simd.hpp): lane w holds run w's parameters.
+/// V = double: one run; float: the single-precision firmware build (fxsmc export --scalar
+/// float); a batch (core/simd.hpp): lane w holds run w's parameters.
 template <class V = double>
 class BasicManipulatorModel {
   using L = Lanes<V>;
 
  public:
   BasicManipulatorModel() = default;
+  /// From the coefficients of a model built on the host (each rounded once to V).
+  explicit BasicManipulatorModel(const ManipulatorCoefficients& k) requires kScalar<V>
+      : theta1_(static_cast<V>(k.theta1)),
+        theta2_(static_cast<V>(k.theta2)),
+        inv_j_(static_cast<V>(k.inv_j)),
+        eta_(static_cast<V>(k.eta)),
+        d_dot_bound_(static_cast<V>(k.d_dot_bound)),
+        c1_(static_cast<V>(k.c1)) {}
+  /// The coefficients of a double model (what fxsmc export bakes in).
+  [[nodiscard]] ManipulatorCoefficients coefficients() const noexcept
+      requires std::is_same_v<V, double> {
+    return {theta1_, theta2_, inv_j_, eta_, d_dot_bound_, c1_};
+  }
   BasicManipulatorModel(const ManipulatorParams& p, double c1) requires kScalar<V>
       : theta1_(-p.B / p.J),
         theta2_(-p.MGL / p.J),

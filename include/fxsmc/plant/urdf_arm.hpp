@@ -108,6 +108,11 @@ class UrdfJointModel {
     return has_d2_ ? d2_(t, x1, xh2) : m_.delta2(t, x1, xh2);
   }
   [[nodiscard]] double eta() const noexcept { return m_.eta(); }
+  /// The manipulator-form model underneath (f, g; delta1, delta2 where no expression is given).
+  [[nodiscard]] const ManipulatorModel& manipulator() const noexcept { return m_; }
+  /// plant.delta1 / plant.delta2 of this joint, or nullptr where the model's own are used.
+  [[nodiscard]] const Expr* delta1_expr() const noexcept { return has_d1_ ? &d1_ : nullptr; }
+  [[nodiscard]] const Expr* delta2_expr() const noexcept { return has_d2_ ? &d2_ : nullptr; }
 
  private:
   ManipulatorModel m_;

@@ -8,6 +8,7 @@
 #pragma once
 
 #include <memory>
+#include <string>
 #include <utility>
 
 #include "fxsmc/control/controller.hpp"
@@ -15,6 +16,18 @@
 #include "fxsmc/sim/multi_sampled.hpp"
 
 namespace fxsmc {
+
+/// What joint i's controller is made of, as the one builder made it: its configuration (laws,
+/// Ts, derivative source, initial state), its model's manipulator-form coefficients and the
+/// texts of plant.delta1 / plant.delta2 where they replace the model's ("": the model's),
+/// and its reference. fxsmc export writes a joint's controller from it.
+struct JointDeployment {
+  SampledControllerConfig config;
+  ManipulatorCoefficients model;
+  std::string delta1;
+  std::string delta2;
+  SinusoidReference reference;
+};
 
 /// N joints' controllers: update(t, q, tau) once per sample time.
 class ArmController {
@@ -41,6 +54,8 @@ class ArmController {
   /// The same controllers at sample time ts, not yet updated (ConfigError naming
   /// simulation.sample_time for a bad ts).
   [[nodiscard]] virtual std::unique_ptr<ArmController> with_sample_time(double ts) const = 0;
+  /// Joint i's controller as built (fxsmc export).
+  [[nodiscard]] virtual JointDeployment deployment(int i) const = 0;
 };
 
 /// ArmController over one MultiSampledController type C.
@@ -68,6 +83,20 @@ class ArmControllerOf final : public ArmController {
   }
   [[nodiscard]] std::unique_ptr<ArmController> with_sample_time(double ts) const override {
     return std::make_unique<ArmControllerOf>(c_.with_sample_time(ts));
+  }
+  [[nodiscard]] JointDeployment deployment(int i) const override {
+    const auto& j = c_.joint(i);
+    JointDeployment d;
+    d.config = j.config();
+    d.reference = j.reference();
+    if constexpr (requires { j.model().manipulator(); }) {  // UrdfJointModel
+      d.model = j.model().manipulator().coefficients();
+      if (const Expr* e = j.model().delta1_expr()) d.delta1 = e->text();
+      if (const Expr* e = j.model().delta2_expr()) d.delta2 = e->text();
+    } else {
+      d.model = j.model().coefficients();
+    }
+    return d;
   }
 
  private:

@@ -22,6 +22,9 @@ FXSMC_ENUM_NAMES(ExportScalar, {ExportScalar::kDouble, "double"}, {ExportScalar:
 
 struct ExportOptions {
   ExportScalar scalar{ExportScalar::kDouble};
+  /// `--joint`: the joint of a multi-joint configuration whose controller is exported (a name or
+  /// its number 1..N); required when there are several.
+  std::string joint;
 };
 
 /// One file of the exported folder, its path relative to the folder.
@@ -46,8 +49,9 @@ struct EmbeddedFile {
 [[nodiscard]] const std::vector<EmbeddedFile>& embedded_controller_sources();
 
 /// The exported folder of cfg. Throws ConfigError naming the key when cfg cannot be exported:
-/// continuous mode (simulation.controller_mode), the oracle source, a plant or nominal model the
-/// target cannot evaluate.
+/// continuous mode (simulation.controller_mode), the oracle source, a nominal model the target
+/// cannot evaluate (plant.nominal = "diagonal" / "computed-torque": DART), a missing or
+/// unknown --joint of a multi-joint configuration.
 [[nodiscard]] ExportResult export_controller(const RunConfig& cfg, const ExportOptions& opt);
 
 }  // namespace fxsmc

@@ -115,7 +115,7 @@ int fxsmc_ctrl_set_gains(fxsmc_ctrl* c, const fxsmc_gains* in) {
   // The new gains and the model that goes with them (c1 = c[0] enters delta2, eq. 36); the
   // internal states and the derivative source's state are kept.
   Box* b = box(c);
-  b->ctrl.set_gains(g, fxsmc_export::model(g.c[0]));
+  b->ctrl.set_gains(g, fxsmc_export::model_for(g));
   b->gains = g;
   return FXSMC_CTRL_OK;
 }
