@@ -189,6 +189,8 @@ TEST_P(ExportReplay, ReplaysTheLibraryToTheBit) {
   std::ifstream js(dir / "replay.json");
   const std::string j((std::istreambuf_iterator<char>(js)), std::istreambuf_iterator<char>());
   EXPECT_NE(j.find("\"allocations_in_update\": 0"), std::string::npos) << j;
+  // replay.c checked the lost-measurement and overrun behaviour of the ABI (check_edges)
+  EXPECT_NE(j.find("\"missed_ticks\": 3"), std::string::npos) << j;
   fs::remove_all(dir);
 }
 
@@ -471,6 +473,7 @@ struct Figures {
   std::string json;  ///< replay's line: updates, instructions_per_update, stack_bytes
   std::string size;  ///< arm-none-eabi-size of fxsmc_ctrl.o
   StaticStack stack;  ///< fxsmc_ctrl_update's worst path by static analysis
+  bool example_compiles{false};  ///< examples/firmware/main.c against the folder
 };
 
 /// Exports cfg with `scalar`, builds it with arm-none-eabi-g++ for `t` (the folder's flags plus
@@ -502,6 +505,10 @@ Figures run_on(const Target& t, const RunConfig& cfg, ExportScalar scalar,
          "/mps2.ld --specs=rdimon.specs -Wl,--gc-sections -o replay.elf") == 0;
   if (!built) return f;
   f.stack = static_stack(dir / "fxsmc_ctrl.ci", "fxsmc_ctrl_update");
+  // docs/deploy.md's firmware main loop compiles against the folder, warnings as errors
+  f.example_compiles = sh("cd " + d + " && arm-none-eabi-gcc " + cpu +
+                          " -std=c11 -Wall -Wextra -Werror -O2 -I. -c " + FXSMC_SOURCE_DIR +
+                          "/examples/firmware/main.c -o main.o") == 0;
   if (sh("cd " + d + " && arm-none-eabi-size fxsmc_ctrl.o > size.txt") == 0) {
     std::ifstream s(dir / "size.txt");
     f.size.assign(std::istreambuf_iterator<char>(s), std::istreambuf_iterator<char>());
@@ -583,5 +590,7 @@ TEST_F(ExportFirmware, CortexM4AndM7AgainstTheHostLibrary) {
     EXPECT_TRUE(f.stack.bounded) << "a dynamic frame or recursion under fxsmc_ctrl_update";
     EXPECT_LE(dev, c.bound) << c.t.name << " " << to_string(c.s);
     EXPECT_NE(f.json.find("\"set_gains_refused\""), std::string::npos) << f.json;
+    EXPECT_NE(f.json.find("\"missed_ticks\": 3"), std::string::npos) << f.json;
+    EXPECT_TRUE(f.example_compiles) << "examples/firmware/main.c";
   }
 }

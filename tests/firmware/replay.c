@@ -13,6 +13,7 @@
  * it counts the allocations made inside fxsmc_ctrl_update: there must be none. It also checks
  * that fxsmc_ctrl_set_gains refuses a broken rule (an even p[0]) with its code and changes
  * nothing, and accepts the gains it reads back. */
+#include <math.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -49,6 +50,27 @@ static int check_set_gains(fxsmc_ctrl* c) {
   fxsmc_ctrl_get_gains(c, &now);
   if (now.p[0] != g.p[0]) return 3;
   return fxsmc_ctrl_set_gains(c, &g) == FXSMC_CTRL_OK ? 0 : 4;
+}
+
+/* What the controller does on a lost measurement and on an overrun, on a second object:
+ * a NaN holds the last u and sets FXSMC_CTRL_HELD_NAN; ticks 0, 1, 5 set FXSMC_CTRL_TICK_GAP
+ * and count 3 missed ticks; reset clears both. */
+static int check_edges(double y0) {
+  static fxsmc_ctrl c;
+  if (fxsmc_ctrl_init(&c) != FXSMC_CTRL_OK) return 1;
+  const fxsmc_real u0 = fxsmc_ctrl_update(&c, 0, (fxsmc_real)y0);
+  const fxsmc_real nan = (fxsmc_real)NAN;
+  const fxsmc_real u1 = fxsmc_ctrl_update(&c, 1, nan);
+  if (!(u1 == u0) || (fxsmc_ctrl_status(&c) & FXSMC_CTRL_HELD_NAN) == 0u) return 2;
+  if ((fxsmc_ctrl_status(&c) & FXSMC_CTRL_TICK_GAP) != 0u) return 3;
+  (void)fxsmc_ctrl_update(&c, 5, (fxsmc_real)y0);
+  if ((fxsmc_ctrl_status(&c) & FXSMC_CTRL_TICK_GAP) == 0u || fxsmc_ctrl_missed_ticks(&c) != 3u)
+    return 4;
+  fxsmc_ctrl_reset(&c);
+  if (fxsmc_ctrl_status(&c) != 0u || fxsmc_ctrl_missed_ticks(&c) != 0u) return 5;
+  if (!(fxsmc_ctrl_update(&c, 0, (fxsmc_real)y0) == u0)) return 6;
+  printf("{\"nan_held\": true, \"missed_ticks\": 3}\n");
+  return 0;
 }
 
 #ifdef FXSMC_MPS2
@@ -119,6 +141,10 @@ int main(int argc, char** argv) {
   if (check_set_gains(&ctrl) != 0) {
     fprintf(stderr, "replay: fxsmc_ctrl_set_gains did not refuse an even p[0]\n");
     return 4;
+  }
+  if (n > 0 && check_edges(g_y[0]) != 0) {
+    fprintf(stderr, "replay: the NaN / tick-gap behaviour is not as documented\n");
+    return 5;
   }
 #ifdef FXSMC_MPS2
   uint64_t ticks = 0;

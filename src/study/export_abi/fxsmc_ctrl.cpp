@@ -24,6 +24,9 @@ struct Box {
   Scalar u_held;
   std::uint32_t status;
   bool ready;
+  bool started;         // an update has run since init/reset
+  std::uint32_t next;   // the tick expected next
+  std::uint32_t missed; // ticks skipped
 };
 static_assert(sizeof(Box) <= FXSMC_CTRL_STATE_SIZE,
               "fxsmc_ctrl: FXSMC_CTRL_STATE_SIZE is smaller than the controller's state");
@@ -38,7 +41,7 @@ void build(fxsmc_ctrl* c, const fxsmc::Gains& g) noexcept {
   fxsmc::SampledControllerConfig cfg = fxsmc_export::config();
   cfg.controller.gains = g;
   ::new (static_cast<void*>(c->opaque.bytes))
-      Box{fxsmc_export::make_controller(cfg), g, Scalar(0), 0U, true};
+      Box{fxsmc_export::make_controller(cfg), g, Scalar(0), 0U, true, false, 0U, 0U};
 }
 
 }  // namespace
@@ -55,6 +58,12 @@ fxsmc_real fxsmc_ctrl_update(fxsmc_ctrl* c, uint32_t k, fxsmc_real y) {
   if (c == nullptr) return fxsmc_real(0);
   Box* b = box(c);
   if (!b->ready) return fxsmc_real(0);
+  if (b->started && k != b->next) {
+    b->status |= FXSMC_CTRL_TICK_GAP;
+    if (k > b->next) b->missed += k - b->next;
+  }
+  b->started = true;
+  b->next = k + 1U;
   if ((b->status & FXSMC_CTRL_NONFINITE) != 0U) return fxsmc_real(0);
   if (!std::isfinite(y)) {
     // A lost measurement: hold the last u and leave the observers as they are.
@@ -152,6 +161,10 @@ const char* fxsmc_ctrl_rule(int code) {
 
 uint32_t fxsmc_ctrl_status(const fxsmc_ctrl* c) {
   return c == nullptr || !box(c)->ready ? 0U : box(c)->status;
+}
+
+uint32_t fxsmc_ctrl_missed_ticks(const fxsmc_ctrl* c) {
+  return c == nullptr || !box(c)->ready ? 0U : box(c)->missed;
 }
 
 }  // extern "C"

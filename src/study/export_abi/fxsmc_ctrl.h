@@ -44,13 +44,17 @@ enum { FXSMC_CTRL_OK = 0, FXSMC_CTRL_ERR_NULL = -1, FXSMC_CTRL_ERR_NOT_INIT = -2
 enum {
   FXSMC_CTRL_HELD_NAN = 1,   /* a measurement was NaN or infinite: u was held, the state kept */
   FXSMC_CTRL_SATURATED = 2,  /* the last u was clipped to +-FXSMC_CTRL_U_MAX */
-  FXSMC_CTRL_NONFINITE = 4   /* the laws produced a non-finite u: u = 0 held until reset */
+  FXSMC_CTRL_NONFINITE = 4,  /* the laws produced a non-finite u: u = 0 held until reset */
+  FXSMC_CTRL_TICK_GAP = 8    /* a tick was not the previous one + 1 (an overrun skipped ticks,
+                                or a repeated/backward tick): fxsmc_ctrl_missed_ticks counts */
 };
 
 /* Builds the exported controller in *c (its gains, sample time, reference and initial state). */
 int fxsmc_ctrl_init(fxsmc_ctrl* c);
 /* One sample: tick k (t = k Ts for the reference), measured x1 y (rad); returns u (N m for the
- * manipulator), to be held until tick k + 1. The internal states advance by one Ts per call. */
+ * manipulator), to be held until tick k + 1. The internal states advance by one Ts per call:
+ * after an overrun (ticks skipped) the reference is at the right time, the observers are behind
+ * by the missed ticks (FXSMC_CTRL_TICK_GAP; docs/deploy.md). */
 fxsmc_real fxsmc_ctrl_update(fxsmc_ctrl* c, uint32_t k, fxsmc_real y);
 /* Back to the state of fxsmc_ctrl_init, keeping the gains set since. */
 void fxsmc_ctrl_reset(fxsmc_ctrl* c);
@@ -64,6 +68,9 @@ int fxsmc_ctrl_get_gains(const fxsmc_ctrl* c, fxsmc_gains* g);
 const char* fxsmc_ctrl_rule(int code);
 /* FXSMC_CTRL_* status bits since init/reset. */
 uint32_t fxsmc_ctrl_status(const fxsmc_ctrl* c);
+/* Ticks skipped since init/reset (the sum of k - (previous k + 1) over the updates where k ran
+ * ahead). */
+uint32_t fxsmc_ctrl_missed_ticks(const fxsmc_ctrl* c);
 
 #ifdef __cplusplus
 }
