@@ -341,6 +341,24 @@ TEST(Export, RefusesContinuousModeAndWritesNothing) {
   EXPECT_FALSE(fs::exists(dir));
 }
 
+// A gain that breaks a rule: the loader's message (the one of fxsmc simulate), exit 2, nothing
+// written.
+TEST(Export, RefusesABadGainWithTheCliMessageAndWritesNothing) {
+  const fs::path dir = fs::temp_directory_path() / "fxsmc_test_export_badgain";
+  fs::remove_all(dir);
+  std::vector<std::string> args = {FXSMC_CLI, "export",
+                                   std::string(FXSMC_SOURCE_DIR) + "/configs/paper/ffsmc.toml",
+                                   "--out", dir.string()};
+  for (const std::string& s : sampled({"gains.p=[100, 101, 101, 101]"})) {
+    args.emplace_back("--set");
+    args.push_back(s);
+  }
+  const auto r = fxsmc::test::run_cli(args);
+  EXPECT_TRUE(r.exited && r.code == 2) << r.describe();
+  EXPECT_NE(r.err.find("gains.p[0] = 100 must be odd"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir));
+}
+
 // The oracle is refused by the loader in sampled mode already; a programmatic configuration
 // that names it is refused by export.
 TEST(Export, RefusesTheOracle) {
