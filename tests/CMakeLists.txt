@@ -46,6 +46,8 @@ get_target_property(FXSMC_EIGEN_INCLUDE Eigen3::Eigen INTERFACE_INCLUDE_DIRECTOR
 list(GET FXSMC_EIGEN_INCLUDE 0 FXSMC_EIGEN_INCLUDE)
 target_compile_definitions(test_export PRIVATE FXSMC_HOST_CXX="${CMAKE_CXX_COMPILER}"
                            FXSMC_EIGEN_DIR="${FXSMC_EIGEN_INCLUDE}")
+# tests/test_export_expr.cpp compiles translated expressions with the same compiler.
+target_compile_definitions(test_export_expr PRIVATE FXSMC_HOST_CXX="${CMAKE_CXX_COMPILER}")
 # tests/test_vecmath.cpp checks core/vecmath.hpp on xsimd::sse2 (the test program, baseline) and,
 # where the CPU has them, on AVX2+FMA and AVX-512F: the same source compiled as two more objects
 # that each export one function (-ffp-contract=off, as the batch kernels). Each renames xsimd's one
