@@ -167,7 +167,7 @@ const std::vector<Case> kCases = {
 int sh(const std::string& cmd) { return std::system(cmd.c_str()); }
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() / ("fxsmc_test_export_expr_" + name);
+  fs::path d = fs::temp_directory_path() / ("fxsmc_test_export_expr_" + name);
   fs::remove_all(d);
   fs::create_directories(d);
   return d;

@@ -309,7 +309,7 @@ class Emitter {
  public:
   explicit Emitter(std::string double_var) : double_var_(std::move(double_var)) {}
 
-  Emit emit(const Node& n) const {
+  [[nodiscard]] Emit emit(const Node& n) const {
     switch (n.kind) {
       case Node::Kind::kNum:
         return val(n.value);
@@ -367,7 +367,7 @@ class Emitter {
     return e;
   }
   // x*f + o as cmVARMUL evaluates it (*ptr * f + o); x*1 and +(-0) left out (exact).
-  Emit lin(const std::string& var, double f, double o) const {
+  [[nodiscard]] Emit lin(const std::string& var, double f, double o) const {
     Emit e;
     e.kind = Emit::Kind::kLin;
     e.var = var;
@@ -397,7 +397,7 @@ class Emitter {
     return (a != 0.0 || b != 0.0) ? 1.0 : 0.0;  // ||
   }
 
-  Emit binary(const std::string& op, const Emit& a, const Emit& b) const {
+  [[nodiscard]] Emit binary(const std::string& op, const Emit& a, const Emit& b) const {
     using K = Emit::Kind;
     // ParserByteCode::AddOp: two values fold; a variable's linear forms combine.
     if (a.kind == K::kVal && b.kind == K::kVal) return val(fold(op, a.val, b.val));
@@ -442,7 +442,7 @@ class Emitter {
     return other(fmt::format("{}({} {} {})", ty, l, op, r), v);  // comparisons: 1 or 0
   }
 
-  Emit call(const Node& n) const {
+  [[nodiscard]] Emit call(const Node& n) const {
     std::vector<Emit> args;
     bool v = false;
     for (const Node& k : n.kids) {
@@ -450,6 +450,7 @@ class Emitter {
       v = v || args.back().is_v;
     }
     std::vector<std::string> a;
+    a.reserve(args.size());
     for (const Emit& e : args) a.push_back(as(e, v));
     const std::string& f = n.name;
     // As muParserTemplateMagic.h's MathImpl<double> computes them.
