@@ -151,6 +151,18 @@ const std::vector<Case> kCases = {
     {"0.3 - x1 * 0.1 + x1", ANY},
     {"x1 / 0.3 * 0.7", ANY},
     {"t * 3 * 0.1 + x1", ANY},
+    {"2 * x1 / sqrt(2)", ANY},
+    {"(x1 + 0.1) * sin(1) / 3", ANY},
+    {"x1^(1 + 2)", ANY},
+    {"x1^sqrt(9)", ANY},
+    {"x1 / max(2, 3) * 3", ANY},
+    {"(x1 + 1) * (1 ? 0.3 : 2)", ANY},
+    {"(x1 + 1) * -0.3", ANY},
+    {"(x1 + 1) * (2 < 3) * 0.3", ANY},
+    {"+x1 * 3 / 7", ANY},
+    {"(+x1 + 0.1) * 3", ANY},
+    {"0.5 || 0 ? x1 : x2", ANY, false},
+    {"2.5 && 0.5 ? x1 : x2", ANY, false},
     // typical plants
     {"-9.81 / 0.5 * sin(x1) - 0.1 * x2", ANY},
     {"1 / (0.5 + 0.1 * cos(x1)^2)", ANY},
@@ -211,32 +223,27 @@ std::vector<std::vector<double>> read_rows(const fs::path& p) {
   return rows;
 }
 
-constexpr int kDraws = 2000;  // random argument tuples per expression
-
-}  // namespace
-
-// Each expression, translated and compiled, returns muParser's value to the bit in double (+0
-// and -0 counted equal; NaN where muParser's is NaN): the translation follows muParser's
-// grammar, its MathImpl formulas and its byte code optimiser's rewrites, and the host compiler
-// (-ffp-contract=off, no -ffast-math) performs the same IEEE operations. In float, within
-// 2e-5 of max(1, |double value|) where the expression is continuous and well conditioned on its
-// box (float's eps is 1.2e-7: a few roundings of the arguments and of each operation, times the
-// condition numbers up to ~20 of the boxes' asinh(10 x), exp and pow).
-TEST(ExportExpr, TranslationEvaluatesAsTheEvaluator) {
-#if defined(__SANITIZE_ADDRESS__)
-  GTEST_SKIP() << "compiles the translation with the host compiler: the release build runs it";
-#endif
+/// Translates `texts` (in t, x1, x2, kConstants), compiles them as function templates and
+/// evaluates them at `args` ({index of the text, t, x1, x2} each) in double and float: one row
+/// {double value, float value} per argument; empty after a failure.
+std::vector<std::vector<double>> run_translated(const fs::path& dir,
+                                                const std::vector<std::string>& texts,
+                                                const std::vector<std::vector<double>>& args) {
   const std::vector<std::string> vars = {"t", "x1", "x2"};
-  const fs::path dir = fresh_dir("cases");
   std::string src = "#include <cmath>\n#include <cstdio>\n\n";
   std::string table_d, table_f;
-  for (std::size_t i = 0; i < kCases.size(); ++i) {
+  for (std::size_t i = 0; i < texts.size(); ++i) {
     std::string code;
-    ASSERT_NO_THROW(code = expr_to_cpp(kCases[i].text, vars, kConstants)) << kCases[i].text;
+    try {
+      code = expr_to_cpp(texts[i], vars, kConstants);
+    } catch (const std::invalid_argument& e) {
+      ADD_FAILURE() << texts[i] << ": " << e.what();
+      return {};
+    }
     src += fmt::format(
         "// {}\ntemplate <class V>\nV e{}([[maybe_unused]] double t, [[maybe_unused]] V x1, "
         "[[maybe_unused]] V x2) noexcept {{\n  return {};\n}}\n",
-        kCases[i].text, i, code);
+        texts[i], i, code);
     table_d += fmt::format("e{}<double>, ", i);
     table_f += fmt::format("e{}<float>, ", i);
   }
@@ -263,30 +270,57 @@ TEST(ExportExpr, TranslationEvaluatesAsTheEvaluator) {
 )";
   std::ofstream(dir / "cases.cpp") << src;
   const std::string failed = compile(dir / "cases.cpp", dir / "cases");
-  ASSERT_TRUE(failed.empty()) << failed;
-
-  // The arguments: doubles drawn in each box (the float build gets them rounded to float).
-  std::mt19937_64 rng(20261224);
-  std::vector<std::vector<double>> args;
+  if (!failed.empty()) {
+    ADD_FAILURE() << failed;
+    return {};
+  }
   {
     std::ofstream in(dir / "args.txt");
-    for (std::size_t i = 0; i < kCases.size(); ++i) {
-      for (int k = 0; k < kDraws; ++k) {
-        std::vector<double> a(3);
-        for (int j = 0; j < 3; ++j) {
-          std::uniform_real_distribution<double> u(kCases[i].lo[j], kCases[i].hi[j]);
-          a[j] = u(rng);
-        }
-        in << fmt::format("{} {:a} {:a} {:a}\n", i, a[0], a[1], a[2]);
-        args.push_back(a);
+    for (const auto& a : args) in << fmt::format("{} {:a} {:a} {:a}\n", a[0], a[1], a[2], a[3]);
+  }
+  if (sh((dir / "cases").string() + " " + (dir / "args.txt").string() + " " +
+         (dir / "out.txt").string()) != 0) {
+    ADD_FAILURE() << "running " << (dir / "cases").string();
+    return {};
+  }
+  return read_rows(dir / "out.txt");
+}
+
+constexpr int kDraws = 2000;  // random argument tuples per expression
+
+}  // namespace
+
+// Each expression, translated and compiled, returns muParser's value to the bit in double (+0
+// and -0 counted equal; NaN where muParser's is NaN): the translation follows muParser's
+// grammar, its MathImpl formulas and its byte code optimiser's rewrites, and the host compiler
+// (-ffp-contract=off, no -ffast-math) performs the same IEEE operations. In float, within
+// 2e-5 of max(1, |double value|) where the expression is continuous and well conditioned on its
+// box (float's eps is 1.2e-7: a few roundings of the arguments and of each operation, times the
+// condition numbers up to ~20 of the boxes' asinh(10 x), exp and pow).
+TEST(ExportExpr, TranslationEvaluatesAsTheEvaluator) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "compiles the translation with the host compiler: the release build runs it";
+#endif
+  const std::vector<std::string> vars = {"t", "x1", "x2"};
+  // The arguments: doubles drawn in each box (the float build gets them rounded to float).
+  std::mt19937_64 rng(20261224);
+  std::vector<std::string> texts;
+  std::vector<std::vector<double>> args;
+  for (std::size_t i = 0; i < kCases.size(); ++i) {
+    texts.emplace_back(kCases[i].text);
+    for (int k = 0; k < kDraws; ++k) {
+      std::vector<double> a = {static_cast<double>(i), 0.0, 0.0, 0.0};
+      for (std::size_t j = 0; j < 3; ++j) {
+        std::uniform_real_distribution<double> u(kCases[i].lo[j], kCases[i].hi[j]);
+        a[j + 1] = u(rng);
       }
+      args.push_back(a);
     }
   }
-  ASSERT_EQ(sh((dir / "cases").string() + " " + (dir / "args.txt").string() + " " +
-               (dir / "out.txt").string()),
-            0);
-  const auto rows = read_rows(dir / "out.txt");
+  const fs::path dir = fresh_dir("cases");
+  const auto rows = run_translated(dir, texts, args);
   ASSERT_EQ(rows.size(), args.size());
+  for (auto& a : args) a.erase(a.begin());  // (t, x1, x2)
 
   double worst_float = 0.0;
   std::string worst_float_text;
@@ -323,6 +357,94 @@ TEST(ExportExpr, TranslationEvaluatesAsTheEvaluator) {
   }
   std::printf("[          ] %zu expressions x %d arguments; float vs double: worst %.3g (%s)\n",
               kCases.size(), kDraws, worst_float, worst_float_text.c_str());
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+namespace {
+/// A random expression text over t, x1, x2, kConstants: operands written next to each other
+/// without parentheses where the grammar allows, so the text's parse, not the generator's tree,
+/// decides the precedence.
+std::string random_text(std::mt19937_64& rng, int depth) {
+  const auto pick = [&](std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng);
+  };
+  static const std::vector<std::string> kLeaves = {"t",    "x1",  "x2", "2",   "0.5", "3",
+                                                   "1e-1", ".25", "k",  "_pi", "n",   "x1"};
+  static const std::vector<std::string> kBinary = {"+",  "-",  "*",  "/",  "^",  "<",
+                                                   ">",  "<=", ">=", "==", "!=", "&&",
+                                                   "||", "+",  "-",  "*",  "*",  "/"};
+  if (depth == 0 || pick(4) == 0) return kLeaves[pick(kLeaves.size())];
+  switch (pick(6)) {
+    case 0: {  // a sign
+      std::string a = random_text(rng, depth - 1);
+      if (a[0] == '-' || a[0] == '+') a = "(" + a + ")";  // muParser refuses "--x"
+      return (pick(3) == 0 ? "+" : "-") + a;
+    }
+    case 1:
+      return "(" + random_text(rng, depth - 1) + ")";
+    case 2:
+      return random_text(rng, depth - 1) + " ? " + random_text(rng, depth - 1) + " : " +
+             random_text(rng, depth - 1);
+    case 3: {
+      const std::vector<std::string>& funs = expr_cpp_functions();
+      const std::string f = funs[pick(funs.size())];
+      const int argc = f == "atan2" ? 2
+                       : (f == "sum" || f == "avg" || f == "min" || f == "max")
+                           ? 1 + static_cast<int>(pick(4))
+                           : 1;
+      std::string s = f + "(";
+      for (int k = 0; k < argc; ++k) s += (k > 0 ? ", " : "") + random_text(rng, depth - 1);
+      return s + ")";
+    }
+    default:
+      return random_text(rng, depth - 1) + " " + kBinary[pick(kBinary.size())] + " " +
+             random_text(rng, depth - 1);
+  }
+}
+}  // namespace
+
+// 400 random expressions (every operator, function, sign and ?: mixed without parentheses), each
+// at 200 random arguments in [-3, 3]: the translation returns muParser's value to the bit (NaN
+// where it is NaN), as for the table of cases.
+TEST(ExportExpr, RandomExpressionsEvaluateAsTheEvaluator) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "compiles the translation with the host compiler: the release build runs it";
+#endif
+  const std::vector<std::string> vars = {"t", "x1", "x2"};
+  std::mt19937_64 rng(32);
+  std::vector<std::string> texts;
+  std::vector<Expr> exprs;
+  while (texts.size() < 400) {
+    std::string text = random_text(rng, 4);
+    try {
+      exprs.emplace_back(text, vars, kConstants);
+    } catch (const std::invalid_argument&) {
+      continue;  // muParser refuses it too: nothing to translate
+    }
+    texts.push_back(std::move(text));
+  }
+  constexpr int kPer = 200;
+  std::uniform_real_distribution<double> u(-3.0, 3.0);
+  std::vector<std::vector<double>> args;
+  for (std::size_t i = 0; i < texts.size(); ++i) {
+    for (int k = 0; k < kPer; ++k) args.push_back({static_cast<double>(i), u(rng), u(rng), u(rng)});
+  }
+  const fs::path dir = fresh_dir("random");
+  const auto rows = run_translated(dir, texts, args);
+  ASSERT_EQ(rows.size(), args.size());
+  std::size_t nan = 0;
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    const std::vector<double>& a = args[r];
+    const std::size_t i = r / kPer;
+    const double want = exprs[i](a[1], a[2], a[3]);
+    nan += std::isnan(want) ? 1U : 0U;
+    ASSERT_EQ(ulps(rows[r][0], want), 0U)
+        << texts[i] << " at t = " << a[1] << ", x1 = " << a[2] << ", x2 = " << a[3]
+        << ": translated " << rows[r][0] << ", muParser " << want << "\n  as "
+        << expr_to_cpp(texts[i], vars, kConstants);
+  }
+  std::printf("[          ] %zu random expressions x %d arguments, %zu NaN values\n", texts.size(),
+              kPer, nan);
   if (!HasFailure()) fs::remove_all(dir);
 }
 

@@ -323,9 +323,11 @@ class Emitter {
       }
       case Node::Kind::kUnary: {
         Emit a = emit(n.kids[0]);
-        // An infix operator of a value is folded (ParserByteCode::AddFun); otherwise a function.
-        if (a.kind == Emit::Kind::kVal) return val(n.name == "-" ? -a.val : a.val);
-        return other(n.name == "-" ? "(-" + a.code + ")" : a.code, a.is_v);
+        // A sign "+" leaves no trace in the byte code (+x*3/7 is x*(3/7), as x*3/7); a "-" of a
+        // value is folded (ParserByteCode::AddFun), of anything else it is a function call.
+        if (n.name == "+") return a;
+        if (a.kind == Emit::Kind::kVal) return val(-a.val);
+        return other("(-" + a.code + ")", a.is_v);
       }
       case Node::Kind::kBinary:
         return binary(n.name, emit(n.kids[0]), emit(n.kids[1]));
@@ -393,8 +395,40 @@ class Emitter {
     if (op == ">=") return a >= b ? 1.0 : 0.0;
     if (op == "==") return a == b ? 1.0 : 0.0;
     if (op == "!=") return a != b ? 1.0 : 0.0;
-    if (op == "&&") return (a != 0.0 && b != 0.0) ? 1.0 : 0.0;
-    return (a != 0.0 || b != 0.0) ? 1.0 : 0.0;  // ||
+    // ParserByteCode::ConstantFolding takes && and || of two values as of ints ((int)x && (int)y):
+    // "0.5 || 0" folds to 0, while x || 0 at x = 0.5 is 1. Truncation as the int conversion (NaN
+    // and out of range: x86's INT_MIN, true).
+    const bool ia = std::trunc(a) != 0.0;
+    const bool ib = std::trunc(b) != 0.0;
+    if (op == "&&") return ia && ib ? 1.0 : 0.0;
+    return ia || ib ? 1.0 : 0.0;  // ||
+  }
+
+  // A function of values at translation, as MathImpl<double> computes it (the formulas the
+  // emitted code uses).
+  static double fold_call(const std::string& f, double v, double w) {
+    if (f == "sin") return std::sin(v);
+    if (f == "cos") return std::cos(v);
+    if (f == "tan") return std::tan(v);
+    if (f == "asin") return std::asin(v);
+    if (f == "acos") return std::acos(v);
+    if (f == "atan") return std::atan(v);
+    if (f == "atan2") return std::atan2(v, w);
+    if (f == "sinh") return std::sinh(v);
+    if (f == "cosh") return std::cosh(v);
+    if (f == "tanh") return std::tanh(v);
+    if (f == "asinh") return std::log(v + std::sqrt(v * v + 1.0));
+    if (f == "acosh") return std::log(v + std::sqrt(v * v - 1.0));
+    if (f == "atanh") return 0.5 * std::log((1.0 + v) / (1.0 - v));
+    if (f == "log" || f == "ln") return std::log(v);
+    if (f == "log2") return std::log(v) / std::log(2.0);
+    if (f == "log10") return std::log10(v);
+    if (f == "exp") return std::exp(v);
+    if (f == "sqrt") return std::sqrt(v);
+    if (f == "abs") return v >= 0.0 ? v : -v;
+    if (f == "rint") return std::floor(v + 0.5);
+    if (f == "sign") return v < 0.0 ? -1.0 : (v > 0.0 ? 1.0 : 0.0);
+    throw std::logic_error("export_expr: no fold for " + f);
   }
 
   [[nodiscard]] Emit binary(const std::string& op, const Emit& a, const Emit& b) const {
@@ -449,10 +483,16 @@ class Emitter {
       args.push_back(emit(k));
       v = v || args.back().is_v;
     }
+    const std::string& f = n.name;
+    // ParserByteCode::AddFun folds a function of fixed arity whose arguments are all values.
+    const FunInfo* info = find_function(f);
+    if (info != nullptr && info->argc > 0 &&
+        std::all_of(args.begin(), args.end(),
+                    [](const Emit& e) { return e.kind == Emit::Kind::kVal; }))
+      return val(fold_call(f, args[0].val, args.size() > 1 ? args[1].val : 0.0));
     std::vector<std::string> a;
     a.reserve(args.size());
     for (const Emit& e : args) a.push_back(as(e, v));
-    const std::string& f = n.name;
     // As muParserTemplateMagic.h's MathImpl<double> computes them.
     static constexpr const char* kStd[][2] = {
         {"sin", "sin"},   {"cos", "cos"},   {"tan", "tan"},    {"asin", "asin"},

@@ -14,7 +14,8 @@
 ///    <cmath> does: asinh(v) = log(v + sqrt(v*v + 1)), acosh, atanh likewise, log2(v) =
 ///    log(v)/log(2), log = ln (natural), abs(v) = v >= 0 ? v : -v, rint(v) = floor(v + 0.5),
 ///    sign(NaN) = sign(0) = 0, min/max as std::min/std::max folded left, sum/avg from 0;
-///  - the byte code optimiser's rewrites (muParserBytecode.cpp): constant subexpressions folded,
+///  - the byte code optimiser's rewrites (muParserBytecode.cpp): constant subexpressions folded
+///    (its quirk included: && and || of two constants fold as of ints, "0.5 || 0" is 0),
 ///    x^2, x^3, x^4 of a variable as x*x, x*x*x, x*x*x*x, and the linear forms of one variable
 ///    (x*a + b: "x/3" is x*(1/3), "(x+1)*2" is x*2 + 2) evaluated as it does.
 ///
