@@ -185,15 +185,18 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-/// The flags of an exported folder's host build (tests/test_export.cpp) and warnings that catch
-/// a float build's silent double<->float conversions.
+/// The flags of an exported folder's host build (tests/test_export.cpp), warnings that catch a
+/// float build's silent double<->float conversions, and -fno-builtin: GCC would evaluate a libm
+/// call of constant arguments at compile time (MPFR, correctly rounded) where glibc at run time,
+/// as muParser calls it, may be an ulp off (sinh(sum(0.1, cos(0.1)))).
 std::string compile(const fs::path& src, const fs::path& exe) {
   const std::string cxx = FXSMC_HOST_CXX;
-  const std::string cmd = cxx +
-                          " -std=c++20 -O2 -fno-exceptions -fno-rtti -ffp-contract=off "
-                          "-fno-math-errno -Wall -Wextra -Wconversion -Wdouble-promotion "
-                          "-Wshadow -Werror -I" FXSMC_SOURCE_DIR "/include " +
-                          src.string() + " -o " + exe.string();
+  const std::string cmd =
+      cxx +
+      " -std=c++20 -O2 -fno-exceptions -fno-rtti -ffp-contract=off "
+      "-fno-math-errno -fno-builtin -Wall -Wextra -Wconversion -Wdouble-promotion "
+      "-Wshadow -Werror -I" FXSMC_SOURCE_DIR "/include " +
+      src.string() + " -o " + exe.string();
   return sh(cmd) == 0 ? std::string() : cmd;
 }
 
@@ -611,5 +614,69 @@ int main(int argc, char** argv) {
       ASSERT_EQ(ulps(rows[k][10 + j], want_ref[j]), 0U) << "reference " << j << " at row " << k;
     }
   }
+  if (!HasFailure()) fs::remove_all(dir);
+}
+
+// The translation compiles freestanding for a Cortex-M4F (arm-none-eabi-g++, the exported
+// folder's flags, -Werror with -Wconversion -Wdouble-promotion) in float and double, and the
+// object needs no heap, exceptions or RTTI (its undefined symbols are libm's functions only).
+TEST(ExportExpr, CompilesForCortexM4WithoutHeap) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "cross-compiles the translation: the release build runs it";
+#endif
+  if (sh("command -v arm-none-eabi-g++ > /dev/null 2>&1") != 0) {
+    GTEST_SKIP() << "arm-none-eabi-g++ is not installed (scripts/deps.sh installs it)";
+  }
+  ExpressionPlantSpec s;
+  s.constants = kConstants;
+  s.f = "-m / l * sin(x1) - k * x2 + 0.2 * sin(2 * _pi * t)";
+  s.g = "1 / (l^2 + 0.1 * cos(x1)^2)";
+  s.delta1 = "0.1 * abs(x1) + 0.05 * xhat2^2 + asinh(x1) + acosh(2 + x1^2) + atanh(x1 / 9)";
+  s.delta2 = "max(0.2, sign(xhat2), rint(x1)) + log2(1 + x1^2) + (x1 > 0 && t < 1 ? 1 : 0)";
+  ExpressionReferenceSpec r;
+  r.x1d = "0.5 * sin(2 * t)";
+  r.x2d = "cos(2 * t)";
+  r.x2d_dot = "-2 * sin(2 * t)";
+  const fs::path dir = fresh_dir("m4");
+  std::string src = "#include <cmath>\n#include \"fxsmc/plant/reference.hpp\"\n\n" +
+                    expression_model_cpp(s, "Model") + expression_reference_cpp(r, "Ref");
+  for (std::size_t i = 0; i < kCases.size(); ++i) {
+    src += fmt::format(
+        "template <class V>\nV e{}([[maybe_unused]] double t, [[maybe_unused]] V x1, "
+        "[[maybe_unused]] V x2) noexcept {{\n  return {};\n}}\n",
+        i, expr_to_cpp(kCases[i].text, {"t", "x1", "x2"}, kConstants));
+    src += fmt::format(
+        "extern \"C\" float case_f{0}(double t, float a, float b) {{ return e{0}<float>(t, a, b); "
+        "}}\nextern \"C\" double case_d{0}(double t, double a, double b) {{ return "
+        "e{0}<double>(t, a, b); }}\n",
+        i);
+  }
+  src += R"(extern "C" float model_f(double t, float a, float b) {
+  const Model<float> m;
+  return m.f(t, a, b) + m.g(t, a) + m.delta1(t, a, b) + m.delta2(t, a, b) + m.eta();
+}
+extern "C" double model_d(double t, double a, double b) {
+  const Model<double> m;
+  return m.f(t, a, b) + m.g(t, a) + m.delta1(t, a, b) + m.delta2(t, a, b) + m.eta();
+}
+extern "C" double ref_x1d(double t) { return Ref{}(t).x1d; }
+)";
+  std::ofstream(dir / "m4.cpp") << src;
+  const std::string cmd =
+      "cd " + dir.string() +
+      " && arm-none-eabi-g++ -mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard "
+      "-std=c++20 -O2 -fno-exceptions -fno-rtti -ffp-contract=off -fno-math-errno -Wall -Wextra "
+      "-Wconversion -Wdouble-promotion -Wshadow -Werror -I" FXSMC_SOURCE_DIR
+      "/include -c m4.cpp -o m4.o && arm-none-eabi-nm -u m4.o > undefined.txt";
+  ASSERT_EQ(sh(cmd), 0) << cmd;
+  std::ifstream in(dir / "undefined.txt");
+  std::string line, names;
+  while (std::getline(in, line)) {
+    names += " " + line.substr(line.find_last_of(' ') + 1);
+    for (const char* bad : {"malloc", "free", "_Znw", "_Zdl", "__cxa", "_ZTI", "printf"}) {
+      EXPECT_EQ(line.find(bad), std::string::npos) << line;
+    }
+  }
+  std::printf("[          ] undefined symbols of the Cortex-M4 object:%s\n", names.c_str());
   if (!HasFailure()) fs::remove_all(dir);
 }

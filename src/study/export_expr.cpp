@@ -350,7 +350,7 @@ class Emitter {
   [[nodiscard]] static std::string as(const Emit& e, bool v) {
     if (!v || e.is_v) return e.code;
     if (e.kind == Emit::Kind::kVal) return "V(" + literal(e.val) + ")";
-    return "V(" + e.code + ")";
+    return "static_cast<V>(" + e.code + ")";  // V(lambda(...)) is misparsed by GCC
   }
 
  private:
@@ -471,9 +471,9 @@ class Emitter {
       return other(fmt::format("({} {} {})", l, op, r), v);
     if (op == "&&" || op == "||") {
       const std::string z = v ? "V(0)" : "0.0";
-      return other(fmt::format("{}({} != {} {} {} != {})", ty, l, z, op, r, z), v);
+      return other(fmt::format("static_cast<{}>({} != {} {} {} != {})", ty, l, z, op, r, z), v);
     }
-    return other(fmt::format("{}({} {} {})", ty, l, op, r), v);  // comparisons: 1 or 0
+    return other(fmt::format("static_cast<{}>({} {} {})", ty, l, op, r), v);  // comparisons: 1 or 0
   }
 
   [[nodiscard]] Emit call(const Node& n) const {
@@ -543,7 +543,7 @@ std::string expr_to_cpp(std::string_view text, const std::vector<std::string>& v
   const Emit e = Emitter("t").emit(n);
   if (e.is_v || result_type == "double") return e.code;
   if (e.kind == Emit::Kind::kVal) return fmt::format("{}({})", result_type, literal(e.val));
-  return fmt::format("{}({})", result_type, e.code);
+  return fmt::format("static_cast<{}>({})", result_type, e.code);
 }
 
 const std::vector<std::string>& expr_cpp_functions() {
