@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <muParser.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -179,7 +180,9 @@ const std::vector<Case> kCases = {
 int sh(const std::string& cmd) { return std::system(cmd.c_str()); }
 
 fs::path fresh_dir(const std::string& name) {
-  fs::path d = fs::temp_directory_path() / ("fxsmc_test_export_expr_" + name);
+  // Per process: other builds of the tree may run this test at the same time.
+  fs::path d = fs::temp_directory_path() /
+               ("fxsmc_test_export_expr_" + name + "_" + std::to_string(getpid()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -390,7 +393,7 @@ std::string random_text(std::mt19937_64& rng, int depth) {
              random_text(rng, depth - 1);
     case 3: {
       const std::vector<std::string>& funs = expr_cpp_functions();
-      const std::string f = funs[pick(funs.size())];
+      const std::string& f = funs[pick(funs.size())];
       const int argc = f == "atan2" ? 2
                        : (f == "sum" || f == "avg" || f == "min" || f == "max")
                            ? 1 + static_cast<int>(pick(4))
