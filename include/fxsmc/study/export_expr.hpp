@@ -14,10 +14,14 @@
 ///    <cmath> does: asinh(v) = log(v + sqrt(v*v + 1)), acosh, atanh likewise, log2(v) =
 ///    log(v)/log(2), log = ln (natural), abs(v) = v >= 0 ? v : -v, rint(v) = floor(v + 0.5),
 ///    sign(NaN) = sign(0) = 0, min/max as std::min/std::max folded left, sum/avg from 0;
-///  - the byte code optimiser's rewrites (muParserBytecode.cpp): constant subexpressions folded
-///    (its quirk included: && and || of two constants fold as of ints, "0.5 || 0" is 0),
-///    x^2, x^3, x^4 of a variable as x*x, x*x*x, x*x*x*x, and the linear forms of one variable
-///    (x*a + b: "x/3" is x*(1/3), "(x+1)*2" is x*2 + 2) evaluated as it does.
+///  - the byte code optimiser's rewrites (muParserBytecode.cpp): operators and fixed-arity
+///    functions of constants folded (its quirk included: && and || of two constants fold as of
+///    ints, "0.5 || 0" is 0), x^2, x^3, x^4 of a variable as x*x, x*x*x, x*x*x*x, and the linear
+///    forms x*a + b of one variable ("2*x/3" is x*(2/3), "(x+0.1)*3" is x*3 + 0.3, "x/3" stays a
+///    division, "-x" is a call, "+x" is x) evaluated as it does.
+/// On the host (glibc's libm, no -ffast-math, -ffp-contract=off) the double translation returns
+/// muParser's value to the bit (tests/test_export_expr.cpp); a target's libm (newlib) rounds sin,
+/// exp, pow, ... its own way, within its ulps.
 ///
 /// Types: the emitted text is for a context where `V` (double or float) is the scalar type and
 /// the variable named `t` is a double (the exported struct's `double t`); the other variables are
