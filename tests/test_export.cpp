@@ -69,10 +69,11 @@ std::vector<double> recorded_y(const RunConfig& cfg) {
   return y;
 }
 
-/// u of the library's own sampled controller (the one builder's) at t_k = k Ts, y_k.
-std::vector<double> library_u(const RunConfig& cfg, const std::vector<double>& y) {
+/// u of the library's own sampled controller (the one builder's) around `plant` at t_k = k Ts,
+/// y_k.
+template <class P>
+std::vector<double> library_u(const P& plant, const RunConfig& cfg, const std::vector<double>& y) {
   std::vector<double> u;
-  const Manipulator plant(cfg.plant, cfg.controller.gains.c[0]);
   with_system(plant, cfg, [&](auto& sys, const auto& /*x0*/) {
     if constexpr (IsSampled<std::decay_t<decltype(sys)>>::value) {
       auto ctrl = sys.controller();
@@ -82,6 +83,9 @@ std::vector<double> library_u(const RunConfig& cfg, const std::vector<double>& y
     }
   });
   return u;
+}
+std::vector<double> library_u(const RunConfig& cfg, const std::vector<double>& y) {
+  return library_u(Manipulator(cfg.plant, cfg.controller.gains.c[0]), cfg, y);
 }
 
 fs::path fresh_dir(const std::string& name) {
@@ -253,6 +257,37 @@ std::vector<double> synthetic_y(double offset, std::size_t n) {
 
 }  // namespace
 
+// An expression plant (configs/examples/dc_motor.toml: f, g, delta1, delta2 and the reference
+// as expressions, translated to C++ at export) in sampled mode: the exported controller returns
+// the library's u to the bit, the library evaluating the expressions with muParser.
+TEST(ExportExpression, TheDcMotorReplaysTheLibraryToTheBit) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "builds the exported folder with the host compiler (the release build runs it)";
+#endif
+  for (const char* source : {"known-input", "levant"}) {
+    const RunConfig cfg =
+        load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/examples/dc_motor.toml",
+                    {"simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.001",
+                     "simulation.step=0.0002", "simulation.t_final=1.5",
+                     fmt::format("simulation.derivatives=\"{}\"", source),
+                     "measurement.noise=\"gaussian\"", "measurement.noise_std=2e-4",
+                     "measurement.seed=3", "levant.lipschitz=2e3", "levant.lipschitz_q=100.0"});
+    const std::vector<double> y = recorded_y(cfg);
+    ASSERT_GT(y.size(), 1000U) << source;
+    const std::vector<double> u_lib =
+        library_u(make_expression_plant(cfg.expression_plant, expression_probe(cfg)), cfg, y);
+    const fs::path dir = fresh_dir(fmt::format("dc_motor_{}", source));
+    write_folder(export_controller(cfg, {}), dir);
+    const std::vector<double> u = replay_on_host(dir, y);
+    ASSERT_EQ(u.size(), u_lib.size()) << dir;
+    for (std::size_t k = 0; k < u.size(); ++k) {
+      ASSERT_EQ(std::memcmp(&u[k], &u_lib[k], sizeof(double)), 0)
+          << source << " tick " << k << ": exported " << u[k] << ", library " << u_lib[k];
+    }
+    fs::remove_all(dir);
+  }
+}
+
 // A URDF robot's joint with the per-joint "fixed" model (and plant.delta1 / delta2 expressions,
 // translated): the exported joint controller returns, to the bit, the torque the library's arm
 // controller gives that joint (tau = v with the fixed model; no actuator limit).
@@ -260,13 +295,13 @@ TEST(ExportUrdf, AJointOfTheFixedModelReplaysTheArmControllerToTheBit) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "builds the exported folder with the host compiler (the release build runs it)";
 #endif
-  const RunConfig cfg = load_config(
-      std::string(FXSMC_SOURCE_DIR) + "/configs/robots/planar3.toml",
-      {"plant.nominal=\"fixed\"", "simulation.controller_mode=\"sampled\"",
-       "simulation.sample_time=0.001", "simulation.derivatives=\"known-input\"",
-       "known_input.lipschitz=20.0",
-       "plant.delta1=[\"0.5*(abs(xhat2)+2)\", \"0.5*(abs(xhat2)+2)+0.1*abs(sin(x1))\", "
-       "\"1\"]"});
+  const RunConfig cfg =
+      load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/robots/planar3.toml",
+                  {"plant.nominal=\"fixed\"", "simulation.controller_mode=\"sampled\"",
+                   "simulation.sample_time=0.001", "simulation.derivatives=\"known-input\"",
+                   "known_input.lipschitz=20.0",
+                   "plant.delta1=[\"0.5*(abs(xhat2)+2)\", \"0.5*(abs(xhat2)+2)+0.1*abs(sin(x1))\", "
+                   "\"1\"]"});
   const int joint = 1;  // joint2: the one with the translated delta1
   const std::vector<double> y = synthetic_y(-0.5, 1500);
   std::unique_ptr<ArmController> arm = make_arm_controller(cfg);
@@ -425,7 +460,6 @@ constexpr Target kM4{"m4", "mps2-an386",
                      "-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard"};
 constexpr Target kM7{"m7", "mps2-an500", "-mcpu=cortex-m7 -mthumb -mfpu=fpv5-d16 -mfloat-abi=hard"};
 
-
 /// The worst stack of fxsmc_ctrl_update by static analysis: the deepest path through the call
 /// graph GCC writes with -fcallgraph-info=su (each function's frame from -fstack-usage), over
 /// the functions of fxsmc_ctrl.cpp; the library functions it reaches outside that file (libm,
@@ -488,20 +522,21 @@ StaticStack static_stack(const fs::path& ci, const std::string& root) {
 struct Figures {
   bool ran{false};
   std::vector<double> u;
-  std::string json;  ///< replay's line: updates, instructions_per_update, stack_bytes
-  std::string size;  ///< arm-none-eabi-size of fxsmc_ctrl.o
-  StaticStack stack;  ///< fxsmc_ctrl_update's worst path by static analysis
+  std::string json;              ///< replay's line: updates, instructions_per_update, stack_bytes
+  std::string size;              ///< arm-none-eabi-size of fxsmc_ctrl.o
+  StaticStack stack;             ///< fxsmc_ctrl_update's worst path by static analysis
   bool example_compiles{false};  ///< examples/firmware/main.c against the folder
 };
 
 /// Exports cfg with `scalar`, builds it with arm-none-eabi-g++ for `t` (the folder's flags plus
 /// -fstack-usage), runs replay.c under qemu with semihosting and -icount shift=0.
 Figures run_on(const Target& t, const RunConfig& cfg, ExportScalar scalar,
-               const std::vector<double>& y) {
+               const std::vector<double>& y, const std::string& joint = "") {
   Figures f;
-  const fs::path dir = fresh_dir(fmt::format("{}_{}", t.name, to_string(scalar)));
+  const fs::path dir = fresh_dir(fmt::format("{}_{}{}", t.name, to_string(scalar), joint));
   ExportOptions opt;
   opt.scalar = scalar;
+  opt.joint = joint;
   write_folder(export_controller(cfg, opt), dir);
   write_y(dir / "y.txt", y);
   const std::string fw = std::string(FXSMC_SOURCE_DIR) + "/tests/firmware";
@@ -509,7 +544,8 @@ Figures run_on(const Target& t, const RunConfig& cfg, ExportScalar scalar,
   const std::string cpu = t.cpu;
   const std::string cxxflags =
       "-std=c++20 -O2 -fno-exceptions -fno-rtti -ffp-contract=off -fno-math-errno "
-      "-ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su -DEIGEN_NO_DEBUG -DEIGEN_DONT_VECTORIZE "
+      "-ffunction-sections -fdata-sections -fstack-usage -fcallgraph-info=su -DEIGEN_NO_DEBUG "
+      "-DEIGEN_DONT_VECTORIZE "
       "-DEIGEN_DONT_ALIGN_STATICALLY -I" +
       d + " -I" + d + "/include -isystem " FXSMC_EIGEN_DIR;
   const bool built =
@@ -611,4 +647,49 @@ TEST_F(ExportFirmware, CortexM4AndM7AgainstTheHostLibrary) {
     EXPECT_NE(f.json.find("\"missed_ticks\": 3"), std::string::npos) << f.json;
     EXPECT_TRUE(f.example_compiles) << "examples/firmware/main.c";
   }
+}
+
+// The other models on the Cortex-M4F in single precision: an expression plant (translated f, g,
+// delta1, delta2 and reference) and a URDF joint's fixed model with a translated delta1, each
+// against the library's double controller on the host.
+TEST_F(ExportFirmware, ExpressionPlantAndUrdfJointOnTheCortexM4Float) {
+  const RunConfig motor = load_config(
+      std::string(FXSMC_SOURCE_DIR) + "/configs/examples/dc_motor.toml",
+      {"simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.001",
+       "simulation.step=0.0002", "simulation.t_final=1.0", "simulation.derivatives=\"known-input\"",
+       "measurement.noise=\"gaussian\"", "measurement.noise_std=2e-4"});
+  const std::vector<double> y = recorded_y(motor);
+  const std::vector<double> ref =
+      library_u(make_expression_plant(motor.expression_plant, expression_probe(motor)), motor, y);
+  const Figures f = run_on(kM4, motor, ExportScalar::kFloat, y);
+  ASSERT_TRUE(f.ran);
+  ASSERT_EQ(f.u.size(), ref.size());
+  const double dev = rel_dev(f.u, ref);
+  std::printf("firmware m4 float, dc_motor.toml (expressions): max|du|/max|u| = %.3g; %s\n", dev,
+              f.json.c_str());
+  // single precision through the translated model and the laws (measured 2.1e-5; the URDF
+  // joint below 1.9e-6)
+  EXPECT_LE(dev, 1e-4);
+
+  const RunConfig arm = load_config(
+      std::string(FXSMC_SOURCE_DIR) + "/configs/robots/planar3.toml",
+      {"plant.nominal=\"fixed\"", "simulation.controller_mode=\"sampled\"",
+       "simulation.sample_time=0.001", "simulation.derivatives=\"known-input\"",
+       "known_input.lipschitz=20.0", "plant.delta1=[\"1\", \"0.5*(abs(xhat2)+2)\", \"1\"]"});
+  const std::vector<double> q = synthetic_y(-0.5, 1500);
+  std::unique_ptr<ArmController> c = make_arm_controller(arm);
+  std::vector<double> tau_lib;
+  for (std::size_t k = 0; k < q.size(); ++k) {
+    double qk[3] = {0.6, q[k], 1.1};
+    double tau[3] = {0.0, 0.0, 0.0};
+    c->update(static_cast<double>(k) * c->sample_time(), qk, tau);
+    tau_lib.push_back(tau[1]);
+  }
+  const Figures g = run_on(kM4, arm, ExportScalar::kFloat, q, "joint2");
+  ASSERT_TRUE(g.ran);
+  ASSERT_EQ(g.u.size(), tau_lib.size());
+  const double dev2 = rel_dev(g.u, tau_lib);
+  std::printf("firmware m4 float, planar3.urdf joint2 (fixed): max|du|/max|u| = %.3g; %s\n", dev2,
+              g.json.c_str());
+  EXPECT_LE(dev2, 1e-4);
 }

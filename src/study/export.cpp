@@ -196,8 +196,13 @@ std::string manipulator_model_code(const ManipulatorCoefficients& k, const std::
            coeffs + "  return Model(k);\n}\n";
   }
   const std::vector<std::string> vars{"t", "x1", "xhat2"};
-  const auto body = [&](const std::string& text, const char* own) {
-    return text.empty() ? std::string(own) : "return " + expr_to_cpp(text, vars, constants) + ";";
+  const auto body = [&](const std::string& text, const char* own, const char* key) {
+    if (text.empty()) return std::string(own);
+    try {
+      return "return " + expr_to_cpp(text, vars, constants) + ";";
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(std::string(key) + ": " + e.what());
+    }
   };
   return fmt::format(
       "/// The designer's model: f, g of eq. (33) from the host model's coefficients; delta1,\n"
@@ -216,9 +221,10 @@ std::string manipulator_model_code(const ManipulatorCoefficients& k, const std::
       "    using V = Scalar;\n    {}\n  }}\n"
       "  [[nodiscard]] Scalar eta() const noexcept {{ return m.eta(); }}\n"
       "}};\n"
-      "inline Model model(double c1) {{\n{}  return Model{{fxsmc::BasicManipulatorModel<Scalar>(k)}};\n}}\n",
-      delta1, delta2, body(delta1, "return m.delta1(t, x1, xhat2);"),
-      body(delta2, "return m.delta2(t, x1, xhat2);"), coeffs);
+      "inline Model model(double c1) {{\n{}  return "
+      "Model{{fxsmc::BasicManipulatorModel<Scalar>(k)}};\n}}\n",
+      delta1, delta2, body(delta1, "return m.delta1(t, x1, xhat2);", "plant.delta1"),
+      body(delta2, "return m.delta2(t, x1, xhat2);", "plant.delta2"), coeffs);
 }
 
 std::string sinusoid_reference_code(const SinusoidReference& r) {
@@ -373,7 +379,8 @@ SampledControllerConfig built_config(const P& plant, const RunConfig& cfg,
 }
 
 /// Index of the joint `--joint` names (a name of plant.joints / the arm's joints, or 1..N).
-int pick_joint(const RunConfig& cfg, const std::string& joint, const std::vector<std::string>& names) {
+int pick_joint(const RunConfig& cfg, const std::string& joint,
+               const std::vector<std::string>& names) {
   const auto n = static_cast<int>(names.size());
   const std::string list = fmt::format("{}", fmt::join(names, ", "));
   if (joint.empty()) {
@@ -399,6 +406,29 @@ int pick_joint(const RunConfig& cfg, const std::string& joint, const std::vector
                       cfg.source}});
 }
 
+/// f() with a translation failure (std::invalid_argument "plant.<key>: <why>", or a bare
+/// reason) as a ConfigError naming the key: an expression muParser accepted that the translator
+/// does not (none of muParser's default functions, tests/test_export_expr.cpp).
+template <class F>
+std::string translated(const RunConfig& cfg, const std::string& table, F&& f) {
+  try {
+    return f();
+  } catch (const std::invalid_argument& e) {
+    std::string what = e.what();
+    std::string key = table;
+    if (what.rfind(table + ".", 0) == 0) {
+      const std::size_t colon = what.find(':');
+      key = what.substr(0, colon);
+      what = colon == std::string::npos ? what : what.substr(colon + 1);
+      if (!what.empty() && what.front() == ' ') what.erase(0, 1);
+    }
+    throw ConfigError(
+        {{key, "(expression)",
+          "cannot be exported: fxsmc export does not translate it to C++ (" + what + ")",
+          cfg.source}});
+  }
+}
+
 Deployment single_joint(const RunConfig& cfg) {
   Deployment d;
   switch (cfg.plant_kind) {
@@ -413,10 +443,13 @@ Deployment single_joint(const RunConfig& cfg) {
     case PlantKind::kExpression: {
       const ExpressionPlantSpec& e = cfg.expression_plant;
       d.scfg = built_config(make_expression_plant(e, expression_probe(cfg)), cfg, nullptr);
-      d.model_code = expression_model_cpp(e, "Model") +
-                     "inline Model model(double /*c1*/) { return Model{}; }\n";
-      d.what = "the configuration's expressions (plant.f, plant.g, plant.delta1, "
-               "plant.delta2), translated";
+      d.model_code =
+          translated(cfg, "plant", [&] { return expression_model_cpp(e, "ExprModel"); }) +
+          "using Model = ExprModel<Scalar>;\n"
+          "inline Model model(double /*c1*/) { return Model{}; }\n";
+      d.what =
+          "the configuration's expressions (plant.f, plant.g, plant.delta1, "
+          "plant.delta2), translated";
       break;
     }
     default:
@@ -424,8 +457,11 @@ Deployment single_joint(const RunConfig& cfg) {
   }
   d.model_c1 = "g.c[0]";
   if (cfg.reference_kind == ReferenceKind::kExpression) {
-    d.reference_code = expression_reference_cpp(cfg.expression_reference, "Reference") +
-                       "inline Reference reference() { return Reference{}; }\n";
+    d.reference_code =
+        translated(
+            cfg, "reference",
+            [&] { return expression_reference_cpp(cfg.expression_reference, "Reference"); }) +
+        "inline Reference reference() { return Reference{}; }\n";
   } else {
     d.reference_code = sinusoid_reference_code(cfg.reference);
   }
@@ -450,8 +486,9 @@ Deployment arm_joint(const RunConfig& cfg, const std::string& joint) {
   const JointDeployment j = arm->deployment(i);
   Deployment d;
   d.scfg = j.config;
-  d.model_code = manipulator_model_code(j.model, j.delta1, j.delta2,
-                                        cfg.expression_plant.constants);
+  d.model_code = translated(cfg, "plant", [&] {
+    return manipulator_model_code(j.model, j.delta1, j.delta2, cfg.expression_plant.constants);
+  });
   // the model's c1 is the one the arm's model was built with (study/run_urdf.cpp: [gains].c1;
   // the two-link arm: the joint's), whatever gains set_gains brings
   d.model_c1 = lit(j.model.c1);
@@ -497,7 +534,8 @@ ExportResult export_controller(const RunConfig& cfg, const ExportOptions& opt) {
   const std::size_t size = (state_size + sizeof(Gains) + 64 + 15) / 16 * 16;
   const double u_max = cfg.extras.actuator.u_max;
   const std::string src = cfg.source.empty() ? "a configuration" : cfg.source;
-  res.files.push_back({"fxsmc_ctrl_config.h", c_header_config(d.scfg, opt.scalar, size, u_max, src)});
+  res.files.push_back(
+      {"fxsmc_ctrl_config.h", c_header_config(d.scfg, opt.scalar, size, u_max, src)});
   res.files.push_back({"fxsmc_ctrl_config.hpp", cpp_config(d, opt.scalar, u_max, src)});
   res.files.push_back({"CMakeLists.txt", cmake_lists()});
   res.files.push_back({"Makefile", makefile()});

@@ -84,8 +84,8 @@ class BasicManipulatorModel {
         d_dot_bound_(static_cast<V>(k.d_dot_bound)),
         c1_(static_cast<V>(k.c1)) {}
   /// The coefficients of a double model (what fxsmc export bakes in).
-  [[nodiscard]] ManipulatorCoefficients coefficients() const noexcept
-      requires std::is_same_v<V, double> {
+  [[nodiscard]] ManipulatorCoefficients coefficients()
+      const noexcept requires std::is_same_v<V, double> {
     return {theta1_, theta2_, inv_j_, eta_, d_dot_bound_, c1_};
   }
   BasicManipulatorModel(const ManipulatorParams& p, double c1) requires kScalar<V>

@@ -24,9 +24,9 @@ struct Box {
   Scalar u_held;
   std::uint32_t status;
   bool ready;
-  bool started;         // an update has run since init/reset
-  std::uint32_t next;   // the tick expected next
-  std::uint32_t missed; // ticks skipped
+  bool started;          // an update has run since init/reset
+  std::uint32_t next;    // the tick expected next
+  std::uint32_t missed;  // ticks skipped
 };
 static_assert(sizeof(Box) <= FXSMC_CTRL_STATE_SIZE,
               "fxsmc_ctrl: FXSMC_CTRL_STATE_SIZE is smaller than the controller's state");
