@@ -229,11 +229,12 @@ std::string manipulator_model_code(const ManipulatorCoefficients& k, const std::
 
 std::string sinusoid_reference_code(const SinusoidReference& r) {
   return fmt::format(
-      "/// The reference x1d = offset + amplitude cos(omega t + phase) (eq. 34).\n"
-      "using Reference = fxsmc::SinusoidReference;\n"
+      "/// The reference x1d = offset + amplitude cos(omega t + phase) (eq. 34), its\n"
+      "/// trigonometry in Scalar (fxsmc::SinusoidReference::at).\n"
+      "using Reference = fxsmc::SinusoidReferenceIn<Scalar>;\n"
       "inline Reference reference() {{\n"
       "  Reference r{{}};\n"
-      "  r.amplitude = {};\n  r.omega = {};\n  r.phase = {};\n  r.offset = {};\n"
+      "  r.r.amplitude = {};\n  r.r.omega = {};\n  r.r.phase = {};\n  r.r.offset = {};\n"
       "  return r;\n}}\n",
       lit(r.amplitude), lit(r.omega), lit(r.phase), lit(r.offset));
 }
