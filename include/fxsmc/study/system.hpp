@@ -122,20 +122,39 @@ void drive_into(Sys& sys, const typename Sys::StateVec& x0, const RunConfig& cfg
 /// The single-joint system of cfg around `plant` (any Plant: built-in, expression, C++ or
 /// Python): the reference of [reference], the mode of simulation.controller_mode, [measurement]
 /// and [actuator]; f(sys, x0) drives it. Pow: the power policy of the continuous system's laws
-/// (core/power_group.hpp; the sampled system always takes NativePowers).
-template <class Pow = NativePowers, Plant P, class F>
+/// (core/power_group.hpp; the sampled system always takes NativePowers). CV: the controller's
+/// value type, double (every run) or float (study/float_check.hpp: the sampled system with the
+/// float controller in the loop, sim/sampled.hpp; the manipulator's model in float as the
+/// exported firmware builds it, other plants' through RoundedModel; sampled mode only).
+template <class Pow = NativePowers, class CV = double, Plant P, class F>
 void with_system(const P& plant, const RunConfig& cfg, F&& f) {
   const State x0 = initial_state(cfg);
   const auto go = [&](const auto& ref) {
     using R = std::decay_t<decltype(ref)>;
-    if (cfg.sim.mode == ControllerMode::kSampled) {
-      SampledSystem<P, R> sys(plant, ref, cfg.controller, ctrl_part(x0), cfg.sim, cfg.extras);
-      f(sys, Eigen::Vector2d(x0[kX1], x0[kX2]));
-      return;
+    if constexpr (!std::is_same_v<CV, double>) {
+      if (cfg.sim.mode != ControllerMode::kSampled) {
+        throw std::invalid_argument(
+            "with_system: a float controller runs in simulation.controller_mode = \"sampled\"");
+      }
+      using Sys = BasicSampledSystem<P, R, double, CV>;
+      if constexpr (std::is_same_v<P, Manipulator>) {
+        const typename Sys::ControllerModel model(cfg.plant, cfg.controller.gains.c[0]);
+        Sys sys(plant, model, ref, cfg.controller, ctrl_part(x0), cfg.sim, cfg.extras);
+        f(sys, Eigen::Vector2d(x0[kX1], x0[kX2]));
+      } else {
+        Sys sys(plant, ref, cfg.controller, ctrl_part(x0), cfg.sim, cfg.extras);
+        f(sys, Eigen::Vector2d(x0[kX1], x0[kX2]));
+      }
+    } else {
+      if (cfg.sim.mode == ControllerMode::kSampled) {
+        SampledSystem<P, R> sys(plant, ref, cfg.controller, ctrl_part(x0), cfg.sim, cfg.extras);
+        f(sys, Eigen::Vector2d(x0[kX1], x0[kX2]));
+        return;
+      }
+      BasicContinuousSystem<P, R, double, Pow> sys(
+          BasicClosedLoop<P, R, double, Pow>(plant, ref, cfg.controller), cfg.sim.step, cfg.extras);
+      f(sys, x0);
     }
-    BasicContinuousSystem<P, R, double, Pow> sys(
-        BasicClosedLoop<P, R, double, Pow>(plant, ref, cfg.controller), cfg.sim.step, cfg.extras);
-    f(sys, x0);
   };
   switch (cfg.reference_kind) {
     case ReferenceKind::kExpression:
