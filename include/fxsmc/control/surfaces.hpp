@@ -42,10 +42,17 @@ class BasicSurfaces {
       k_[j] = (den > 0 && num % den == 0 && num / den <= kMaxK) ? static_cast<int>(num / den) : 0;
     }
   }
-  /// Single precision (V = float): the double surfaces' constants rounded to V.
+  /// Single precision (V = float): the double surfaces' constants rounded to V, the singularity
+  /// floor raised to V's smallest normal number where it is below (singularity_eps may be any
+  /// value in (0, 1e-2)): eps = 1e-300 rounds to 0 in float and eps^(p/q-1) overflows (inf, then
+  /// u = inf or NaN at |e1| < eps); with eps >= min, eps^(p/q-1) <= 1/min < max for every
+  /// 0 < p/q < 1 (tests/test_float_controller.cpp).
   BasicSurfaces(const Gains& g, bool fixed_time) requires(kScalar<V> && !std::is_same_v<V, double>)
       : fixed_time_(fixed_time) {
-    const BasicSurfaces<double> s(g, fixed_time);
+    Gains gf = g;
+    gf.singularity_eps =
+        std::max(g.singularity_eps, static_cast<double>(std::numeric_limits<V>::min()));
+    const BasicSurfaces<double> s(gf, fixed_time);
     eps_ = static_cast<V>(s.eps_);
     for (std::size_t j = 0; j < 4; ++j) {
       a_[j] = static_cast<V>(s.a_[j]);

@@ -172,7 +172,27 @@ template <class V>
         (phi > S(0) ? hi : lo) = r;
         const S dphi = S(1) + (r > S(0) ? (a1 * k.e1 * p1 + a2 * k.e2 * p2) / r : S(0));
         S rn = r - phi / dphi;
-        if (!(rn > lo && rn < hi)) rn = S(0.5) * (lo + hi);
+        if (!(rn > lo && rn < hi)) {
+          if constexpr (std::is_same_v<S, double>) {
+            rn = S(0.5) * (lo + hi);
+          } else {
+            // Single precision (tests/test_float_controller.cpp): with k0 = 0, e1 < 1 and a small
+            // |y| the root lies decades below hi (r ~ (c / a1)^(1/e1)), and halving from lo = 0
+            // took the whole iteration cap, ending on a subnormal r with w = K(r) >> y / ts (a
+            // root below the normal range: from |y| ~ 1e-10 on for e1 = 0.3). The first time
+            // Newton leaves the bracket with lo = 0, phi is taken at the smallest normal r: not
+            // negative, the root is in (0, min], x_{k+1} = 0 and w = y / ts to within min / ts;
+            // else lo = min and the bracket is halved geometrically while hi > 16 lo.
+            if (lo == S(0)) {
+              constexpr S kMin = std::numeric_limits<S>::min();
+              const S pm = kMin + a1 * abs_pow(kMin, k.e1) +
+                           (a2 > S(0) ? a2 * abs_pow(kMin, k.e2) : S(0)) - c;
+              if (!(pm < S(0))) return {y / ts, S(0), it + 1};
+              lo = kMin;
+            }
+            rn = hi > S(16) * lo ? std::sqrt(lo) * std::sqrt(hi) : S(0.5) * (lo + hi);
+          }
+        }
         if (std::abs(rn - r) <= kTol * r || hi - lo <= kTol * hi) {
           r = rn;
           ++it;
