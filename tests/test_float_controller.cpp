@@ -24,6 +24,7 @@
 #include "fxsmc/core/math.hpp"
 #include "fxsmc/io/config.hpp"
 #include "fxsmc/io/schema.hpp"
+#include "fxsmc/study/run.hpp"
 
 using namespace fxsmc;
 
@@ -238,7 +239,7 @@ TEST(FloatEdges, SingularityFloorBelowFloatRange) {
 /// |x + ts K(|x|) sign(x) - y|, in double, of a float step.
 double implicit_residual(float y, float ts, const BasicSwitchGain<float>& k,
                          const BasicImplicitSwitch<float>& r) {
-  const double x = r.next;
+  const auto x = static_cast<double>(r.next);
   const double ax = std::abs(x);
   const double kk = double(k.k0) + double(k.k1) * std::pow(ax, double(k.e1)) +
                     double(k.k2) * std::pow(ax, double(k.e2));

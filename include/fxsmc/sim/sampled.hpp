@@ -156,20 +156,20 @@ requires PlantFor<P, V> &&
       y_ = sensor_[0]->sample(x[0]);
       // the float controller: y rounded to CV at its input, u back to V at the hold
       u_cmd_ = static_cast<V>(ctrl_.update(t, static_cast<CV>(y_)));
-      u_ = sat_.apply(u_cmd_);
       hold_controller();
-      return;
-    } else if constexpr (kScalar<V>) {
-      y_ = sensor_[0]->sample(x[0]);
     } else {
-      std::array<double, kW> x1;  // NOLINT(cppcoreguidelines-pro-type-member-init): stored in full
-      L::store(x[0], x1.data());
-      y_ = L::make([&](int w) {
-        const auto wi = static_cast<std::size_t>(w);
-        return sensor_[wi]->sample(x1[wi]);  // lane by lane: each lane's own stream
-      });
+      if constexpr (kScalar<V>) {
+        y_ = sensor_[0]->sample(x[0]);
+      } else {
+        std::array<double, kW> x1;  // NOLINT(cppcoreguidelines-pro-type-member-init): stored
+        L::store(x[0], x1.data());
+        y_ = L::make([&](int w) {
+          const auto wi = static_cast<std::size_t>(w);
+          return sensor_[wi]->sample(x1[wi]);  // lane by lane: each lane's own stream
+        });
+      }
+      u_cmd_ = ctrl_.update(t, y_);
     }
-    u_cmd_ = ctrl_.update(t, y_);
     u_ = sat_.apply(u_cmd_);
   }
   /// Plant quantities at t, controller quantities held from the last sample.
