@@ -99,6 +99,8 @@ TEST(FloatController, PaperCaseSampled) {
     ASSERT_FALSE(c.double_diverged) << c.note;
     EXPECT_FALSE(c.float_diverged) << c.note;
     expect_tracks_as_double(c, method);
+    // The double loop is the run of cfg (the one builder, the same engine): the same metric.
+    EXPECT_EQ(c.iae_e1_double, run(cfg).metrics.IAE_e1) << method;
     // The double loop with an encoder quantum of float's ulp at |x1| = 1 (2 pi / 2^26 = 9.4e-8
     // rad: measurement.counts_per_rev = 2^26) has a steady error of the float loop's order
     // (printed; measured FFSMC 2.0e-4, FTSMC 1.8e-4, OFSMC 1.7e-5 rad): the float loop's extra
