@@ -55,6 +55,15 @@ Command add_export(CLI::App& app) {
             files.commit(&cli_stop());
             fmt::print("exported {} ({} arithmetic): {} files in {}\n", cfg.source, *scalar,
                        r.files.size(), *out);
+            if (const auto& fc = r.float_check) {
+              fmt::print(
+                  "  float controller in the closed loop (host simulation): max|du|/max|u| = "
+                  "{:.3g}, IAE_e1 {:.6g} (float) / {:.6g} (double), max|e1| after {} s {:.3g} / "
+                  "{:.3g} rad{}\n",
+                  fc->max_du_rel, fc->iae_e1_float, fc->iae_e1_double, cfg.metrics.steady_from,
+                  fc->max_e1_float, fc->max_e1_double,
+                  fc->note.empty() ? "" : "; a run stopped early: " + fc->note);
+            }
             return 0;
           }};
 }

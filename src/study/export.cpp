@@ -20,6 +20,7 @@
 #include "fxsmc/sim/sampled.hpp"
 #include "fxsmc/study/arm_controller.hpp"
 #include "fxsmc/study/export_expr.hpp"
+#include "fxsmc/study/float_check.hpp"
 #include "fxsmc/study/system.hpp"
 
 namespace fxsmc {
@@ -318,8 +319,39 @@ std::string makefile() {
          "clean:\n\trm -f fxsmc_ctrl.o libfxsmc_ctrl.a\n\n.PHONY: clean\n";
 }
 
+/// The README's "Measured" section: what fxsmc export measured for this configuration.
+std::string measured_section(const std::optional<FloatCheck>& fc, ExportScalar scalar,
+                             const std::string& no_check) {
+  std::string m =
+      "## Measured\n\n"
+      "- **Against the simulation.** Built with the host's compiler and this folder's flags, the "
+      "double controller returns the u of `fxsmc simulate`'s controller to the bit on a "
+      "recorded measurement sequence (fxsmc's tests/test_export.cpp, every method x derivative "
+      "source x switching mode). On a target the libm differs (newlib): fxsmc's CI runs the "
+      "exported paper case on emulated Cortex-M4F and M7 (qemu) against the host; docs/deploy.md "
+      "of fxsmc gives the measured max |du| / max |u|, instructions per update, stack and code "
+      "size.\n";
+  if (scalar == ExportScalar::kFloat) {
+    if (fc) {
+      m += fmt::format(
+          "- **Single precision in the closed loop** (this configuration, simulated on the host "
+          "by fxsmc export: the float controller and the double one each in the loop of the "
+          "double plant, the same sensor noise): max |u_float - u_double| / max |u_double| = "
+          "{:.3g} ({:.3g} of {:.4g}); IAE_e1 {:.6g} (float) against {:.6g} (double); max |e1| "
+          "after metrics.steady_from {:.3g} rad (float) against {:.3g} rad (double).{}\n",
+          fc->max_du_rel, fc->max_du, fc->max_u, fc->iae_e1_float, fc->iae_e1_double,
+          fc->max_e1_float, fc->max_e1_double,
+          fc->note.empty() ? "" : " A run stopped early: " + fc->note + ".");
+    } else {
+      m += "- **Single precision in the closed loop:** not simulated for this configuration (" +
+           no_check + ").\n";
+    }
+  }
+  return m + "\n";
+}
+
 std::string readme(const RunConfig& cfg, const Deployment& d, ExportScalar scalar,
-                   std::size_t state_size) {
+                   std::size_t state_size, const std::string& measured) {
   const SampledControllerConfig& s = d.scfg;
   return fmt::format(
       "# fxsmc exported controller\n\n"
@@ -348,6 +380,17 @@ std::string readme(const RunConfig& cfg, const Deployment& d, ExportScalar scala
       "- **Gains** can be changed at run time with fxsmc_ctrl_set_gains; every rule of the "
       "gains is checked on the target and a broken one is returned as a code "
       "(fxsmc_ctrl_rule names it).\n\n"
+      "## What it assumes\n\n"
+      "- One call per sample time Ts, with the measured position x1 (rad) of the joint; the "
+      "command u is applied by the drive and held until the next call (zero-order hold). The "
+      "controller's derivative source and observers are discretised for exactly this Ts.\n"
+      "- The designer's model and bounds of the configuration (f, g, delta1, delta2, eta; the "
+      "derivative source's bounds) hold for the real plant: the controller was validated "
+      "against them, not against the hardware.\n"
+      "- Only x1 is measured: the controller never needs the velocity or the disturbance.\n"
+      "- A C++20 compiler with IEEE-754 arithmetic; the flags of the Makefile (no fused "
+      "multiply-add, no fast-math) for the results fxsmc measured.\n\n"
+      "{}"
       "## Build\n\n"
       "It needs a C++20 compiler and Eigen 3.4's headers (header-only; `EIGEN=` / "
       "`FXSMC_EIGEN_DIR`). No heap, exceptions, RTTI or I/O is used.\n\n"
@@ -355,7 +398,7 @@ std::string readme(const RunConfig& cfg, const Deployment& d, ExportScalar scala
       "CPUFLAGS=\"-mcpu=cortex-m4 -mthumb -mfpu=fpv4-sp-d16 -mfloat-abi=hard\"\n```\n"
       "or `add_subdirectory()` this folder and link `fxsmc_ctrl`.\n",
       cfg.source, d.what, to_string(s.controller.method), to_string(s.controller.derivatives),
-      to_string(s.switching), lit(s.sample_time), to_string(scalar), state_size);
+      to_string(s.switching), lit(s.sample_time), to_string(scalar), state_size, measured);
 }
 
 }  // namespace
@@ -540,7 +583,20 @@ ExportResult export_controller(const RunConfig& cfg, const ExportOptions& opt) {
   res.files.push_back({"fxsmc_ctrl_config.hpp", cpp_config(d, opt.scalar, u_max, src)});
   res.files.push_back({"CMakeLists.txt", cmake_lists()});
   res.files.push_back({"Makefile", makefile()});
-  res.files.push_back({"README.md", readme(cfg, d, opt.scalar, size)});
+  // Single precision: the float controller in the closed loop of the host simulation, against
+  // the double one (study/float_check.hpp), reported on stdout and in the README.
+  std::optional<FloatCheck> fc;
+  std::string no_check;
+  if (opt.scalar == ExportScalar::kFloat) {
+    if (multi) {
+      no_check = "a joint of a multi-joint arm; fxsmc's tests measure it by replay";
+    } else {
+      fc = check_float_controller(cfg);
+      res.float_check = fc;
+    }
+  }
+  res.files.push_back(
+      {"README.md", readme(cfg, d, opt.scalar, size, measured_section(fc, opt.scalar, no_check))});
   for (const EmbeddedFile& e : embedded_controller_sources()) {
     std::string path(e.path);
     // the ABI's own files sit at the top of the folder, the library's keep their include paths

@@ -7,12 +7,14 @@
 #pragma once
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
 
 #include "fxsmc/core/enum_names.hpp"
 #include "fxsmc/io/config.hpp"
+#include "fxsmc/study/float_check.hpp"
 
 namespace fxsmc {
 
@@ -37,6 +39,9 @@ struct ExportResult {
   std::vector<ExportFile> files;
   /// Said before the folder is written (e.g. backward differences of a noisy sensor).
   std::vector<std::string> warnings;
+  /// --scalar float of a single-joint configuration: the float controller against the double
+  /// one, each in the closed loop of the host simulation (also in the folder's README).
+  std::optional<FloatCheck> float_check;
 };
 
 /// A file of the library's source tree embedded in fxsmc at build time (the exported folder's

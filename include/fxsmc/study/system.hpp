@@ -125,7 +125,9 @@ void drive_into(Sys& sys, const typename Sys::StateVec& x0, const RunConfig& cfg
 /// (core/power_group.hpp; the sampled system always takes NativePowers). CV: the controller's
 /// value type, double (every run) or float (study/float_check.hpp: the sampled system with the
 /// float controller in the loop, sim/sampled.hpp; the manipulator's model in float as the
-/// exported firmware builds it, other plants' through RoundedModel; sampled mode only).
+/// exported firmware builds it, other plants' through RoundedModel; the sinusoid's trigonometry
+/// in CV, SinusoidReferenceIn: the logged x1d of that loop is the float controller's, within
+/// 1e-7 of the double one; sampled mode only).
 template <class Pow = NativePowers, class CV = double, Plant P, class F>
 void with_system(const P& plant, const RunConfig& cfg, F&& f) {
   const State x0 = initial_state(cfg);
@@ -161,7 +163,11 @@ void with_system(const P& plant, const RunConfig& cfg, F&& f) {
       go(make_expression_reference(cfg.expression_reference, cfg.sim.t0));
       return;
     case ReferenceKind::kPaper:
-      go(cfg.reference);
+      if constexpr (std::is_same_v<CV, double>) {
+        go(cfg.reference);
+      } else {
+        go(SinusoidReferenceIn<CV>{cfg.reference});  // its trigonometry in CV, as exported
+      }
       return;
   }
   throw std::logic_error("with_system: reference.model out of range");
