@@ -88,7 +88,8 @@ TEST(FloatController, ClosedLoopEveryLawTracksAsDouble) {
 }
 
 // The paper case as configured (configs/paper/<method>.toml: its derivative source, the sampled
-// default implicit switching, t_f = 10 s) in sampled mode at Ts = h = 1 ms: the figures of docs/deploy.md.
+// default implicit switching, t_f = 10 s) in sampled mode at Ts = h = 1 ms: the figures of
+// docs/deploy.md.
 TEST(FloatController, PaperCaseSampled) {
   for (const char* method : {"ffsmc", "ftsmc", "ofsmc"}) {
     const RunConfig cfg =
