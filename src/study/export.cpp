@@ -565,7 +565,7 @@ ExportResult export_controller(const RunConfig& cfg, const ExportOptions& opt) {
   ExportResult res;
   const bool noisy = cfg.extras.measurement.noise != NoiseKind::kNone;
   if (cfg.controller.derivatives == DerivativeSource::kBackwardDifference && noisy) {
-    res.warnings.push_back(
+    res.warnings.emplace_back(
         "simulation.derivatives = \"backward-difference\" with sensor noise: the differences "
         "amplify the noise by 1/Ts (x1') and 1/Ts^2 (x1''), and u chatters with it "
         "(docs/tuning.md); \"known-input\" or \"levant\" is the deployable choice");
