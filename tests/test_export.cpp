@@ -18,6 +18,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <tuple>
 #include <type_traits>
 #include <vector>
 
@@ -145,11 +146,8 @@ void write_y(const fs::path& p, const std::vector<double>& y) {
   for (const double x : y) f << bits_of(x) << "\n";
 }
 
-struct Variant {
-  const char* method;
-  const char* source;
-  const char* switching;
-};
+/// method, derivative source, switching.
+using Variant = std::tuple<const char*, const char*, const char*>;
 
 class ExportReplay : public ::testing::TestWithParam<Variant> {};
 
@@ -164,11 +162,10 @@ TEST_P(ExportReplay, ReplaysTheLibraryToTheBit) {
   GTEST_SKIP() << "builds the exported folder with the host compiler: nothing of the library's "
                   "own memory use to check under ASan (the release build runs it)";
 #endif
-  const Variant v = GetParam();
-  const RunConfig cfg =
-      config_of(sampled({fmt::format("simulation.derivatives=\"{}\"", v.source),
-                         fmt::format("simulation.switching=\"{}\"", v.switching)}),
-                v.method);
+  const auto [method, source, switching] = GetParam();
+  const RunConfig cfg = config_of(sampled({fmt::format("simulation.derivatives=\"{}\"", source),
+                                           fmt::format("simulation.switching=\"{}\"", switching)}),
+                                  method);
   // Some variants stop early (OFSMC with Levant under this noise diverges at 0.91 s): the samples
   // up to the stop are a sequence as good as any for the replay.
   const std::vector<double> y = recorded_y(cfg);
@@ -176,7 +173,7 @@ TEST_P(ExportReplay, ReplaysTheLibraryToTheBit) {
   const std::vector<double> u_lib = library_u(cfg, y);
   ASSERT_EQ(u_lib.size(), y.size());
 
-  const fs::path dir = fresh_dir(fmt::format("{}_{}_{}", v.method, v.source, v.switching));
+  const fs::path dir = fresh_dir(fmt::format("{}_{}_{}", method, source, switching));
   write_folder(export_controller(cfg, {}), dir);
   write_y(dir / "y.txt", y);
   ASSERT_TRUE(build_replay(dir)) << dir;
@@ -198,34 +195,19 @@ TEST_P(ExportReplay, ReplaysTheLibraryToTheBit) {
   fs::remove_all(dir);
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    MethodSourceSwitching, ExportReplay,
-    ::testing::Values(
-        Variant{"ffsmc", "backward-difference", "explicit"},
-        Variant{"ffsmc", "observer", "explicit"}, Variant{"ffsmc", "levant", "explicit"},
-        Variant{"ffsmc", "known-input", "explicit"},
-        Variant{"ffsmc", "backward-difference", "implicit"},
-        Variant{"ffsmc", "observer", "implicit"}, Variant{"ffsmc", "levant", "implicit"},
-        Variant{"ffsmc", "known-input", "implicit"},
-        Variant{"ftsmc", "backward-difference", "explicit"},
-        Variant{"ftsmc", "observer", "explicit"}, Variant{"ftsmc", "levant", "explicit"},
-        Variant{"ftsmc", "known-input", "explicit"},
-        Variant{"ftsmc", "backward-difference", "implicit"},
-        Variant{"ftsmc", "observer", "implicit"}, Variant{"ftsmc", "levant", "implicit"},
-        Variant{"ftsmc", "known-input", "implicit"},
-        Variant{"ofsmc", "backward-difference", "explicit"},
-        Variant{"ofsmc", "observer", "explicit"}, Variant{"ofsmc", "levant", "explicit"},
-        Variant{"ofsmc", "known-input", "explicit"},
-        Variant{"ofsmc", "backward-difference", "implicit"},
-        Variant{"ofsmc", "observer", "implicit"}, Variant{"ofsmc", "levant", "implicit"},
-        Variant{"ofsmc", "known-input", "implicit"}),
-    [](const ::testing::TestParamInfo<Variant>& i) {
-      std::string n = fmt::format("{}_{}_{}", i.param.method, i.param.source, i.param.switching);
-      for (char& c : n) {
-        if (c == '-') c = '_';
-      }
-      return n;
-    });
+INSTANTIATE_TEST_SUITE_P(MethodSourceSwitching, ExportReplay,
+                         ::testing::Combine(::testing::Values("ffsmc", "ftsmc", "ofsmc"),
+                                            ::testing::Values("backward-difference", "observer",
+                                                              "levant", "known-input"),
+                                            ::testing::Values("explicit", "implicit")),
+                         [](const ::testing::TestParamInfo<Variant>& i) {
+                           std::string n = fmt::format("{}_{}_{}", std::get<0>(i.param),
+                                                       std::get<1>(i.param), std::get<2>(i.param));
+                           for (char& c : n) {
+                             if (c == '-') c = '_';
+                           }
+                           return n;
+                         });
 
 namespace {
 
