@@ -308,6 +308,38 @@ TEST(ExportUrdf, AJointOfTheFixedModelReplaysTheArmControllerToTheBit) {
   fs::remove_all(dir);
 }
 
+// The two-link arm's joint 2 (its per-joint model of the hand-written arm, plant/two_link.hpp),
+// exported by number: the torque of the library's arm controller, to the bit.
+TEST(ExportUrdf, ATwoLinkJointReplaysTheArmControllerToTheBit) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "builds the exported folder with the host compiler (the release build runs it)";
+#endif
+  const RunConfig cfg =
+      load_config(std::string(FXSMC_SOURCE_DIR) + "/configs/examples/two_link.toml",
+                  {"simulation.controller_mode=\"sampled\"", "simulation.sample_time=0.001"});
+  const std::vector<double> y = synthetic_y(1.7, 1500);
+  std::unique_ptr<ArmController> arm = make_arm_controller(cfg);
+  ASSERT_EQ(arm->joints(), 2);
+  std::vector<double> u_lib;
+  for (std::size_t k = 0; k < y.size(); ++k) {
+    double q[2] = {0.8, y[k]};
+    double tau[2] = {0.0, 0.0};
+    arm->update(static_cast<double>(k) * arm->sample_time(), q, tau);
+    u_lib.push_back(tau[1]);
+  }
+  ExportOptions opt;
+  opt.joint = "2";
+  const fs::path dir = fresh_dir("two_link_joint2");
+  write_folder(export_controller(cfg, opt), dir);
+  const std::vector<double> u = replay_on_host(dir, y);
+  ASSERT_EQ(u.size(), u_lib.size()) << dir;
+  for (std::size_t k = 0; k < u.size(); ++k) {
+    ASSERT_EQ(std::memcmp(&u[k], &u_lib[k], sizeof(double)), 0)
+        << "tick " << k << ": exported " << u[k] << ", library " << u_lib[k];
+  }
+  fs::remove_all(dir);
+}
+
 // A model that needs DART at every sample is refused, with the reason; so is a missing --joint.
 TEST(ExportUrdf, RefusesTheDartModelsAndAMissingJoint) {
   const std::string c = std::string(FXSMC_SOURCE_DIR) + "/configs/robots/planar3.toml";
