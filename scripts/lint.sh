@@ -39,9 +39,11 @@ if [ "$what" = all ] || [ "$what" = tidy ]; then
     exit 1
   fi
   # batch_avx2/avx512.cpp are batch_sse2.cpp's kernel (src/study/batch_kernel.hpp) with other
-  # -m flags: only system headers differ, and tidy does not check those.
+  # -m flags: only system headers differ, and tidy does not check those. src/study/export_abi/
+  # is the exported folder's C ABI: it compiles only beside an export's generated config, which
+  # tests/test_export.cpp builds with the project's warnings as errors (-Werror) instead.
   mapfile -t tidy_files < <(find src apps -type f -name '*.cpp' ! -name 'batch_avx2.cpp' \
-                              ! -name 'batch_avx512.cpp' | sort)
+                              ! -name 'batch_avx512.cpp' ! -path 'src/study/export_abi/*' | sort)
   echo "lint: clang-tidy on ${#tidy_files[@]} files ($JOBS in parallel)"
   if ! printf '%s\n' "${tidy_files[@]}" |
       xargs -P "$JOBS" -n 1 "$TIDY" -p "$BUILD" --quiet --extra-arg=-Wno-unknown-warning-option 2>/dev/null; then

@@ -115,7 +115,11 @@ bool build_replay(const fs::path& dir) {
       "-DEIGEN_NO_DEBUG -DEIGEN_DONT_VECTORIZE -DEIGEN_DONT_ALIGN_STATICALLY -I" +
       dir.string() + " -I" + dir.string() + "/include -isystem " FXSMC_EIGEN_DIR;
   const std::string cxx = FXSMC_HOST_CXX;
-  return sh(cxx + " " + flags + " -c " + (dir / "fxsmc_ctrl.cpp").string() + " -o " +
+  // the project's warnings (CMakeLists.txt fxsmc_warnings) as errors on the ABI and the
+  // generated configuration (clang-tidy cannot see them: scripts/lint.sh)
+  const std::string warnings =
+      " -Wall -Wextra -Wpedantic -Wshadow -Wold-style-cast -Wdouble-promotion -Werror";
+  return sh(cxx + " " + flags + warnings + " -c " + (dir / "fxsmc_ctrl.cpp").string() + " -o " +
             (dir / "fxsmc_ctrl.o").string()) == 0 &&
          sh(cxx + " -x c -std=c11 -O2 -DFXSMC_COUNT_ALLOC -I" + dir.string() + " -c " + tests +
             "/replay.c -o " + (dir / "replay.o").string()) == 0 &&

@@ -200,7 +200,7 @@ std::string manipulator_model_code(const ManipulatorCoefficients& k, const std::
   const auto body = [&](const std::string& text, const char* own, const char* key) {
     if (text.empty()) return std::string(own);
     try {
-      return "return " + expr_to_cpp(text, vars, constants) + ";";
+      return "using V = Scalar;\n    return " + expr_to_cpp(text, vars, constants) + ";";
     } catch (const std::invalid_argument& e) {
       throw std::invalid_argument(std::string(key) + ": " + e.what());
     }
@@ -216,10 +216,10 @@ std::string manipulator_model_code(const ManipulatorCoefficients& k, const std::
       "  [[nodiscard]] Scalar g(double t, Scalar x1) const noexcept {{ return m.g(t, x1); }}\n"
       "  [[nodiscard]] Scalar delta1([[maybe_unused]] double t, [[maybe_unused]] Scalar x1,\n"
       "                              [[maybe_unused]] Scalar xhat2) const noexcept {{\n"
-      "    using V = Scalar;\n    {}\n  }}\n"
+      "    {}\n  }}\n"
       "  [[nodiscard]] Scalar delta2([[maybe_unused]] double t, [[maybe_unused]] Scalar x1,\n"
       "                              [[maybe_unused]] Scalar xhat2) const noexcept {{\n"
-      "    using V = Scalar;\n    {}\n  }}\n"
+      "    {}\n  }}\n"
       "  [[nodiscard]] Scalar eta() const noexcept {{ return m.eta(); }}\n"
       "}};\n"
       "inline Model model(double c1) {{\n{}  return "
