@@ -57,6 +57,13 @@ struct BasicControlSignals {
   V s1 = V(0.0), s2 = V(0.0), sigma = V(0.0), xi = V(0.0), Z = V(0.0), q = V(0.0), q_dot = V(0.0);
   V x1_dot_est = V(0.0);
   BasicCtrlState<V> rate{zero_vec<V, kNCtrl>()};  ///< time derivative of the controller state
+  /// The same signals in scalar W (a float controller's, logged by the double loop).
+  template <class W>
+  [[nodiscard]] BasicControlSignals<W> as() const requires(kScalar<V>&& kScalar<W>) {
+    return {
+        W(u),     W(dhat), W(e1), W(e1_dot), W(e1_ddot), W(s1),         W(s2),
+        W(sigma), W(xi),   W(Z),  W(q),      W(q_dot),   W(x1_dot_est), rate.template cast<W>()};
+  }
 };
 using ControlSignals = BasicControlSignals<double>;
 

@@ -225,22 +225,7 @@ requires PlantFor<P, V> &&
     if constexpr (!kSameValue) {
       held_.used = ctrl_.state_used().template cast<V>();
       held_.next = ctrl_.state().template cast<V>();
-      const BasicControlSignals<CV>& c = ctrl_.last();
-      BasicControlSignals<V>& o = held_.last;
-      o.u = V(c.u);
-      o.dhat = V(c.dhat);
-      o.e1 = V(c.e1);
-      o.e1_dot = V(c.e1_dot);
-      o.e1_ddot = V(c.e1_ddot);
-      o.s1 = V(c.s1);
-      o.s2 = V(c.s2);
-      o.sigma = V(c.sigma);
-      o.xi = V(c.xi);
-      o.Z = V(c.Z);
-      o.q = V(c.q);
-      o.q_dot = V(c.q_dot);
-      o.x1_dot_est = V(c.x1_dot_est);
-      o.rate = c.rate.template cast<V>();
+      held_.last = ctrl_.last().template as<V>();
     }
   }
   [[nodiscard]] const BasicCtrlState<V>& state_used_v() const noexcept {
